@@ -1,0 +1,54 @@
+cmake_minimum_required(VERSION 3.16)
+project(millfire VERSION 0.1.0 LANGUAGES CXX)
+
+# C++17: Kokkos 3.4 with nvcc refuses C++20. The code also compiles as C++20.
+set(CMAKE_CXX_STANDARD 17 CACHE STRING "C++ standard")
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MILLFIRE_ENABLE_TESTS "Build the GoogleTest suite" ON)
+option(MILLFIRE_ENABLE_BENCHMARKS "Build the benchmarks" ON)
+option(MILLFIRE_ENABLE_RENDER "Build the OSMesa renderer" ON)
+set(MILLFIRE_CACHE "/opt/millfire" CACHE PATH "Where scripts/bootstrap.sh caches Kokkos")
+set(MILLFIRE_KOKKOS_VARIANT "serial-openmp" CACHE STRING
+    "Bootstrapped Kokkos to fall back to: serial-openmp or serial-openmp-cuda-ampere80")
+
+# A user's own Kokkos (Kokkos_ROOT / CMAKE_PREFIX_PATH) wins; the bootstrapped one is the fallback.
+find_package(Kokkos QUIET CONFIG)
+if(NOT Kokkos_FOUND)
+  find_package(Kokkos REQUIRED CONFIG
+    PATHS "${MILLFIRE_CACHE}/kokkos-3.4.01-${MILLFIRE_KOKKOS_VARIANT}" NO_DEFAULT_PATH)
+endif()
+message(STATUS "millfire: Kokkos ${Kokkos_VERSION} from ${Kokkos_DIR}, devices: ${Kokkos_DEVICES}")
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(PNG REQUIRED)
+find_package(Threads REQUIRED)
+
+set(MILLFIRE_WARNINGS -Wall -Wextra)
+if(Kokkos_ENABLE_CUDA)
+  # nvcc_wrapper forwards host warnings; keep them for the host compiler only.
+  set(MILLFIRE_WARNINGS -Xcompiler=-Wall)
+endif()
+
+add_subdirectory(kernels)
+# render/ reads plain host snapshots and knows nothing of Kokkos; core/ links it when present.
+if(MILLFIRE_ENABLE_RENDER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
+  add_subdirectory(render)
+endif()
+add_subdirectory(core)
+
+if(MILLFIRE_ENABLE_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(MILLFIRE_ENABLE_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,31 @@
+#pragma once
+// Output that never looks complete unless it is: written to NAME.partial and renamed to
+// NAME by commit(). A killed run leaves only .partial files behind.
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+namespace millfire {
+
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::filesystem::path path);
+  ~AtomicFile();  // without commit(): the .partial file stays, and says so by its name
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  std::FILE* handle() { return file_; }
+  void write(const std::string& text);
+  void flush();
+  void commit();
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_, partial_;
+  std::FILE* file_ = nullptr;
+};
+
+// Whole file at once.
+void write_file_atomically(const std::filesystem::path& path, const std::string& text);
+
+}  // namespace millfire

@@ -1,0 +1,85 @@
+#include "measurements.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace millfire {
+
+ImpactStatistics impact_statistics(const std::vector<ImpactEvent>& events, const OutputParams& output) {
+  ImpactStatistics s;
+  double sum_v = 0, sum_v2 = 0, sum_e = 0, sum_e2 = 0;
+  for (const auto& e : events) {
+    if (e.time_in < output.steady_state_start || e.normal_speed_in < output.impact_speed_threshold) continue;
+    const double restitution = e.normal_speed_out / e.normal_speed_in;
+    ++s.impacts;
+    (e.wall == static_cast<int>(Wall::side) ? s.side_impacts : s.base_impacts)++;
+    sum_v += e.normal_speed_in;
+    sum_v2 += e.normal_speed_in * e.normal_speed_in;
+    sum_e += restitution;
+    sum_e2 += restitution * restitution;
+  }
+  if (s.impacts > 0) {
+    const double n = static_cast<double>(s.impacts);
+    s.mean_speed = sum_v / n;
+    s.mean_restitution = sum_e / n;
+    s.speed_spread = std::sqrt(std::max(0.0, sum_v2 / n - s.mean_speed * s.mean_speed));
+    s.restitution_spread = std::sqrt(std::max(0.0, sum_e2 / n - s.mean_restitution * s.mean_restitution));
+  }
+  return s;
+}
+
+std::vector<double> vial_reversals(const VialMotion& motion, double begin, double end, double resolution) {
+  std::vector<double> out;
+  double t0 = begin, v0 = motion.at(begin).axial_velocity();
+  for (double t1 = begin + resolution; t0 < end; t1 += resolution) {
+    t1 = std::min(t1, end);
+    const double v1 = motion.at(t1).axial_velocity();
+    if ((v0 < 0) != (v1 < 0)) {  // bisect the sign change
+      double a = t0, b = t1, va = v0;
+      for (int k = 0; k < 60; ++k) {
+        const double m = 0.5 * (a + b), vm = motion.at(m).axial_velocity();
+        if ((vm < 0) == (va < 0)) a = m, va = vm;
+        else b = m;
+      }
+      out.push_back(0.5 * (a + b));
+    }
+    t0 = t1;
+    v0 = v1;
+    if (t1 >= end) break;
+  }
+  return out;
+}
+
+ReactionFigures reaction_figures(const std::vector<double>& ignition_time, double frequency) {
+  ReactionFigures f;
+  f.particles = static_cast<int>(ignition_time.size());
+  std::vector<double> times;
+  for (double t : ignition_time)
+    if (t >= 0) times.push_back(t);
+  std::sort(times.begin(), times.end());
+  f.ignited = static_cast<int>(times.size());
+  if (times.empty()) return f;
+  f.first_ignition = times.front();
+  auto reach = [&](double fraction) {
+    const auto needed = static_cast<size_t>(std::ceil(fraction * f.particles));
+    return needed >= 1 && needed <= times.size() ? times[needed - 1] - f.first_ignition : -1.0;
+  };
+  f.time_to_50 = reach(0.5);
+  f.time_to_95 = reach(0.95);
+  if (f.time_to_95 >= 0) f.cycles_to_95 = f.time_to_95 * frequency;
+  return f;
+}
+
+std::vector<int> ignited_by(const std::vector<double>& ignition_time, const std::vector<double>& times) {
+  std::vector<double> sorted;
+  for (double t : ignition_time)
+    if (t >= 0) sorted.push_back(t);
+  std::sort(sorted.begin(), sorted.end());
+  std::vector<int> out;
+  out.reserve(times.size());
+  for (double t : times)
+    out.push_back(static_cast<int>(std::upper_bound(sorted.begin(), sorted.end(), t + 1e-12) - sorted.begin()));
+  return out;
+}
+
+}  // namespace millfire

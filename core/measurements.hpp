@@ -1,0 +1,34 @@
+#pragma once
+// What a run measures (model.md section 8), computed on the host from the rare events and
+// the final ignition times: nothing here touches the step path.
+#include <vector>
+
+#include "../kernels/ball_impacts.hpp"
+#include "parameters.hpp"
+#include "vial_motion.hpp"
+
+namespace millfire {
+
+struct ImpactStatistics {
+  long impacts = 0;                  // counted ones: t_in >= steady_state_start, speed >= threshold
+  double mean_speed = 0, mean_restitution = 0;
+  double speed_spread = 0, restitution_spread = 0;  // standard deviations
+  long side_impacts = 0, base_impacts = 0;
+};
+ImpactStatistics impact_statistics(const std::vector<ImpactEvent>& events, const OutputParams& output);
+
+// Times at which the vial's axial velocity changes sign, in [begin, end].
+std::vector<double> vial_reversals(const VialMotion& motion, double begin, double end, double resolution);
+
+struct ReactionFigures {
+  int particles = 0, ignited = 0;
+  double first_ignition = -1;        // s
+  double time_to_50 = -1, time_to_95 = -1;  // s after the first ignition (-1: not reached)
+  double cycles_to_95 = -1;          // time_to_95 * frequency
+};
+ReactionFigures reaction_figures(const std::vector<double>& ignition_time, double frequency);
+
+// Number of particles ignited at or before each t in `times` (ignition_time < 0 = never).
+std::vector<int> ignited_by(const std::vector<double>& ignition_time, const std::vector<double>& times);
+
+}  // namespace millfire

@@ -1,0 +1,122 @@
+#pragma once
+// Every parameter of a run, one struct per concern, SI units inside. Defaults are the
+// paper's case (model.md section 1); where the paper is silent the default says why.
+#include <string>
+#include <vector>
+
+namespace millfire {
+
+struct RunParams {
+  double end_time = 1.2;   // s: the paper's relaxation (~1 s) plus the combustion window
+  double time_step = 5e-6; // s: the paper's dt
+  unsigned long long seed = 1;
+};
+
+struct VialParams {
+  double length = 58e-3;    // m, inner (paper section 2)
+  double diameter = 38e-3;  // m, inner
+};
+
+// model.md section 2. The SPEX 8000 trajectory is not in the paper: R, psi0 (through the
+// axial stroke amplitude), Az and phi are assumptions, calibrated against the ball's mean
+// impact speed (section 9).
+struct MotionParams {
+  std::string model = "spex8000";  // spex8000 | harmonic | table
+  double frequency = 14.58;        // Hz (875 rpm)
+  double arm_length = 0.10;        // m, spex8000: fulcrum to vial centre (assumed)
+  double stroke_amplitude = 25e-3; // m, axial amplitude: R psi0 (spex8000), a (harmonic) (assumed)
+  double vertical_amplitude = 5e-3;// m, spex8000 figure-eight: z = Az sin(2wt + phi) (assumed)
+  double vertical_phase = 0;       // rad
+  std::string table_file;          // table: CSV of t_s,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad over one period
+};
+
+struct BallParams {
+  double mass = 8e-3;        // kg (paper section 3)
+  double diameter = 12.4e-3; // m
+  bool placed = false;       // true: start at `position` instead of a random spot
+  double position[3] = {0, 0, 0};  // m, vial frame
+};
+
+struct PowderParams {
+  int count = 5000;
+  double mass = 7e-7;        // kg (7e-4 g)
+  double diameter = 0.6e-3;  // m
+};
+
+enum class PairForm { restitution_duration, stiffness_damping };
+
+struct PairParams {
+  PairForm form = PairForm::restitution_duration;
+  double restitution = 0.5;       // e (the paper's e_n ~ 0.5 for the ball)
+  double contact_duration = 50e-6;// t_c, s (10 dt)
+  double stiffness = 0;           // k_n, N/m
+  double damping = 0;             // g_n, kg/s
+};
+
+inline constexpr const char* pair_names[] = {"ball_vial", "particle_vial", "ball_particle", "particle_particle",
+                                             "ball_ball"};
+
+struct ContactParams {
+  PairParams pair[5];             // indexed by PairType
+  bool clamp_attraction = true;   // clamp Eq. (1) at >= 0 (model.md section 4)
+};
+
+struct NeighborParams {
+  double skin = 0.1e-3;  // m: list radius = max(2 a_max, d_ig) + skin
+};
+
+struct SettlingParams {
+  std::string placement = "random";  // random sequential placement, seeded by run.seed
+  double max_time = 0.5;             // s of settling before giving up with a warning
+  double kinetic_energy_per_body = 1e-12;  // J: settled when the mean KE falls below this
+};
+
+enum class IgnitionStart { random_particle, hardest_hit };
+
+struct ReactionParams {
+  bool enabled = true;
+  double rate_constant = 6.86e-2;
+  double avrami_exponent = 1.65;
+  double time_unit = 1e-3;            // s (model.md section 6: the paper gives none)
+  double initial_temperature = 298;   // K
+  double maximum_temperature = 2183;  // K: the measured maximum (T_ad = 1991 K < T_ig)
+  double ignition_temperature = 1993; // K
+  double ignition_distance = 0.7e-3;  // m
+  int check_interval_steps = 1;
+  double ignition_start_time = 1.0;   // s: after the paper's ~1 s relaxation
+  IgnitionStart start = IgnitionStart::random_particle;
+};
+
+struct OutputParams {
+  double trajectory_interval = 1e-4;  // s between trajectory rows
+  double snapshot_interval = 10e-3;   // s between particle snapshots (VTP); 0 = none
+  double reaction_interval = 5e-5;    // s between rows of reaction.csv (new ignitions are exact per row)
+  double impact_speed_threshold = 0.5;// m/s: slower ball-wall contacts are rests, not impacts
+  double steady_state_start = 0.5;    // s: impacts after this count towards the mean
+  double progress_interval = 2.0;     // s of wall time between progress lines
+};
+
+struct RenderParams {
+  bool enabled = true;        // footage from the running simulation
+  bool movies = true;         // MP4 per camera where ffmpeg is on the PATH
+  double start_time = 0.95;   // s: footage window (default: the combustion window)
+  double end_time = 1e30;     // s: until the end of the run
+  std::string cameras_toml;   // the [[render.camera]] array as TOML text, parsed by render/
+};
+
+struct RunConfig {
+  RunParams run;
+  VialParams vial;
+  MotionParams motion;
+  std::vector<BallParams> balls{BallParams{}};
+  PowderParams powder;
+  ContactParams contact;
+  NeighborParams neighbors;
+  SettlingParams settling;
+  ReactionParams reaction;
+  OutputParams output;
+  RenderParams render;
+  std::string source;  // where the config came from
+};
+
+}  // namespace millfire

@@ -1,0 +1,154 @@
+#include "run.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <random>
+
+#include "atomic_file.hpp"
+#include "config.hpp"
+#include "run_outputs.hpp"
+
+namespace millfire {
+namespace {
+
+using clock_type = std::chrono::steady_clock;
+double seconds_since(clock_type::time_point t0) {
+  return std::chrono::duration<double>(clock_type::now() - t0).count();
+}
+
+// First ignited particle at t_ign0 (model.md section 6).
+int first_particle(const RunConfig& c, Simulation& sim) {
+  if (c.reaction.start == IgnitionStart::hardest_hit) {
+    const int hit = sim.hardest_hit_particle();
+    if (hit >= 0) return hit;
+    fmt::print(stderr, "millfire: no particle was hit by a ball in the cycle before t_ign0; igniting a random one\n");
+  }
+  std::mt19937_64 rng(c.run.seed ^ 0x9e3779b97f4a7c15ull);
+  return static_cast<int>(std::uniform_int_distribution<int>(0, c.powder.count - 1)(rng));
+}
+
+}  // namespace
+
+RunSummary run_case(const RunConfig& config, const RunOptions& options) {
+  const double end_time = options.until >= 0 ? options.until : config.run.end_time;
+  auto sim = make_simulation(config, options.backend);
+  RunSummary s;
+  s.backend = sim->backend();
+  s.threads = sim->concurrency();
+  s.particles = config.powder.count;
+  s.end_time = end_time;
+
+  RunOutputs outputs(config, options, *sim);
+  const auto settle_start = clock_type::now();
+  s.settling = sim->settle();
+  s.settle_wall_seconds = seconds_since(settle_start);
+  if (options.progress)
+    fmt::print("millfire: settled in {:.3f} s of simulated time ({} steps, {:.1f} s wall), mean KE {:.2e} J{}\n",
+               s.settling.settling_time, s.settling.steps, s.settle_wall_seconds, s.settling.kinetic_energy_per_body,
+               s.settling.converged ? "" : " (NOT converged: raise settling.max_time_s)");
+
+  const double dt = config.run.time_step;
+  const long total_steps = static_cast<long>(std::llround(end_time / dt));
+  const bool combustion = config.reaction.enabled && config.powder.count > 0;
+  const long ignition_step = static_cast<long>(std::llround(config.reaction.ignition_start_time / dt));
+  const long tracking_step =
+      ignition_step - static_cast<long>(std::llround(sim->motion().period() / dt));  // hardest_hit: last cycle
+  const auto start = clock_type::now();
+  auto last_progress = start;
+  std::vector<ImpactEvent> impacts;
+  outputs.begin(*sim);
+  while (sim->step_index() < total_steps) {
+    const long k = sim->step_index();
+    if (combustion && config.reaction.start == IgnitionStart::hardest_hit && k == std::max(0L, tracking_step))
+      sim->track_ball_hits(true);
+    if (combustion && k == ignition_step) {
+      sim->track_ball_hits(false);
+      sim->ignite(first_particle(config, *sim));
+    }
+    // Run up to the next output or event, so output costs nothing between them.
+    long stride = std::min(total_steps - k, outputs.steps_until_due(*sim));
+    if (combustion && k < ignition_step) stride = std::min(stride, ignition_step - k);
+    if (combustion && k < tracking_step) stride = std::min(stride, tracking_step - k);
+    stride = std::max(1L, std::min(stride, 2000L));
+    sim->steps(stride);
+    outputs.after_steps(*sim, impacts);
+    if (options.progress && seconds_since(last_progress) >= config.output.progress_interval) {
+      last_progress = clock_type::now();
+      const double wall = seconds_since(start), rate = (sim->step_index()) / wall;
+      fmt::print("millfire: t = {:.4f} / {:.4f} s | {:.0f} steps/s | {:.2e} particle-steps/s | ETA {:.0f} s\n",
+                 sim->time(), end_time, rate, rate * std::max(1, config.powder.count),
+                 (total_steps - sim->step_index()) / std::max(rate, 1e-9));
+      std::fflush(stdout);
+    }
+  }
+  s.wall_seconds = seconds_since(start);
+  s.steps = sim->step_index();
+  s.steps_per_second = s.steps / std::max(s.wall_seconds, 1e-9);
+  long lost = 0;
+  auto last = sim->drain_impacts(lost);
+  impacts.insert(impacts.end(), last.begin(), last.end());
+  s.impacts_lost = lost + outputs.impacts_lost();
+  s.impacts = impact_statistics(impacts, config.output);
+  const HostState final_state = sim->host_state(false);
+  s.reaction = reaction_figures(final_state.ignition_time, config.motion.frequency);
+  if (s.reaction.first_ignition >= 0)
+    s.reversals = vial_reversals(sim->motion(), s.reaction.first_ignition, end_time, 1e-4);
+  s.stages = sim->stage_times();
+  outputs.finish(*sim, final_state, impacts, s);
+  return s;
+}
+
+std::string summary_text(const RunConfig& c, const RunSummary& s) {
+  std::string out;
+  out += fmt::format("millfire summary: {}\n", c.source);
+  out += fmt::format("  backend            {} ({} threads), {} grains, {} ball(s)\n", s.backend, s.threads, s.particles,
+                     c.balls.size());
+  out += fmt::format("  simulated          {:.4f} s in {} steps of {:g} s, after {:.3f} s of settling\n", s.end_time,
+                     s.steps, c.run.time_step, s.settling.settling_time);
+  out += fmt::format("  wall time          {:.1f} s ({:.0f} steps/s, {:.3g} particle-steps/s); settling {:.1f} s\n",
+                     s.wall_seconds, s.steps_per_second, s.steps_per_second * std::max(1, s.particles),
+                     s.settle_wall_seconds);
+  out += fmt::format("  ball impacts       {} counted (>= {:g} m/s, after {:g} s): {} base, {} side{}\n", s.impacts.impacts,
+                     c.output.impact_speed_threshold, c.output.steady_state_start, s.impacts.base_impacts,
+                     s.impacts.side_impacts, s.impacts_lost ? fmt::format(" ({} lost)", s.impacts_lost) : "");
+  out += fmt::format("  mean impact speed  {:.3f} m/s (sd {:.3f})   [paper: about 4.9 m/s]\n", s.impacts.mean_speed,
+                     s.impacts.speed_spread);
+  out += fmt::format("  mean restitution   {:.3f} (sd {:.3f})       [paper: about 0.5]\n", s.impacts.mean_restitution,
+                     s.impacts.restitution_spread);
+  if (c.reaction.enabled) {
+    const auto& r = s.reaction;
+    out += fmt::format("  ignited            {} of {} grains; first at {:.4f} s\n", r.ignited, r.particles,
+                       r.first_ignition);
+    auto t = [](double x) { return x >= 0 ? fmt::format("{:.4f} s", x) : std::string("not reached"); };
+    out += fmt::format("  time to 50 %       {}\n", t(r.time_to_50));
+    out += fmt::format("  time to 95 %       {}   [paper: 0.083 s]\n", t(r.time_to_95));
+    out += fmt::format("  cycles to 95 %     {}   [paper: one or two]\n",
+                       r.cycles_to_95 >= 0 ? fmt::format("{:.2f}", r.cycles_to_95) : "not reached");
+  }
+  return out;
+}
+
+std::string summary_json(const RunConfig& c, const RunSummary& s) {
+  const auto& r = s.reaction;
+  std::string rev;
+  for (double t : s.reversals) rev += (rev.empty() ? "" : ", ") + fmt::format("{:.6f}", t);
+  return fmt::format(
+      "{{\n  \"config\": \"{}\",\n  \"backend\": \"{}\",\n  \"threads\": {},\n  \"particles\": {},\n"
+      "  \"end_time_s\": {:.6g},\n  \"steps\": {},\n  \"wall_seconds\": {:.6g},\n  \"steps_per_second\": {:.6g},\n"
+      "  \"settling_time_s\": {:.6g},\n  \"settled\": {},\n"
+      "  \"impacts_counted\": {},\n  \"impacts_lost\": {},\n  \"mean_impact_speed_m_per_s\": {:.6g},\n"
+      "  \"impact_speed_sd_m_per_s\": {:.6g},\n  \"mean_restitution\": {:.6g},\n  \"restitution_sd\": {:.6g},\n"
+      "  \"ignited\": {},\n  \"first_ignition_s\": {:.9g},\n  \"time_to_50_s\": {:.9g},\n  \"time_to_95_s\": {:.9g},\n"
+      "  \"cycles_to_95\": {:.6g},\n  \"vial_reversals_s\": [{}],\n"
+      "  \"stage_seconds\": {{\"integration\": {:.6g}, \"neighbors\": {:.6g}, \"forces\": {:.6g}, \"reaction\": {:.6g}, "
+      "\"measurement\": {:.6g}}},\n  \"neighbor_builds\": {},\n  \"complete\": true\n}}\n",
+      c.source, s.backend, s.threads, s.particles, s.end_time, s.steps, s.wall_seconds, s.steps_per_second,
+      s.settling.settling_time, s.settling.converged, s.impacts.impacts, s.impacts_lost, s.impacts.mean_speed,
+      s.impacts.speed_spread, s.impacts.mean_restitution, s.impacts.restitution_spread, r.ignited, r.first_ignition,
+      r.time_to_50, r.time_to_95, r.cycles_to_95, rev, s.stages.integration, s.stages.neighbors, s.stages.forces,
+      s.stages.reaction, s.stages.measurement, s.stages.neighbor_builds);
+}
+
+}  // namespace millfire

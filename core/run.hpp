@@ -1,0 +1,39 @@
+#pragma once
+// One run of the model, as a user asks for it: settle, move the vial, ignite, measure,
+// write the run directory and its summary.
+#include <filesystem>
+#include <string>
+
+#include "measurements.hpp"
+#include "parameters.hpp"
+#include "simulation.hpp"
+
+namespace millfire {
+
+struct RunOptions {
+  std::filesystem::path out_dir;   // empty: write nothing (sweeps)
+  std::string backend;             // empty: fastest available
+  double until = -1;               // s; < 0: the config's end time
+  bool progress = true;
+  bool render = true;              // footage, where the config enables it and render/ is built
+};
+
+struct RunSummary {
+  std::string backend;
+  int threads = 0;
+  int particles = 0;
+  long steps = 0;
+  double end_time = 0, wall_seconds = 0, steps_per_second = 0, settle_wall_seconds = 0;
+  SettlingResult settling;
+  ImpactStatistics impacts;
+  long impacts_lost = 0;
+  ReactionFigures reaction;
+  std::vector<double> reversals;   // in the combustion window
+  StageTimes stages;
+};
+
+RunSummary run_case(const RunConfig& config, const RunOptions& options);
+std::string summary_text(const RunConfig& config, const RunSummary& s);
+std::string summary_json(const RunConfig& config, const RunSummary& s);
+
+}  // namespace millfire

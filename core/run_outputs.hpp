@@ -1,0 +1,43 @@
+#pragma once
+// The run directory: resolved config, trajectory.csv, impacts.csv, reaction.csv,
+// reversals.csv, snapshots/*.vtp + snapshots.pvd, summary.txt and summary.json.
+// Streams are written as .partial and renamed at the end; summary.json comes last.
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "atomic_file.hpp"
+#include "run.hpp"
+
+namespace millfire {
+
+class RunOutputs {
+ public:
+  RunOutputs(const RunConfig& config, const RunOptions& options, const Simulation& sim);
+  ~RunOutputs();
+  void begin(Simulation& sim);
+  long steps_until_due(const Simulation& sim) const;  // steps to the next output that is due
+  void after_steps(Simulation& sim, std::vector<ImpactEvent>& impacts);
+  void finish(Simulation& sim, const HostState& final_state, const std::vector<ImpactEvent>& impacts,
+              const RunSummary& summary);
+  long impacts_lost() const { return impacts_lost_; }
+
+ private:
+  void write_trajectory_row(const Simulation& sim);
+  void write_snapshot(const Simulation& sim);
+  void write_reaction_table(const Simulation& sim, const HostState& final_state, double end_time);
+
+  const RunConfig& config_;
+  RunOptions options_;
+  bool writing_ = false;
+  long trajectory_every_ = 1, snapshot_every_ = 0, drain_every_ = 1000;
+  long next_trajectory_ = 0, next_snapshot_ = 0, next_drain_ = 0;
+  long impacts_lost_ = 0;
+  std::unique_ptr<AtomicFile> trajectory_, impacts_;
+  std::vector<std::pair<double, std::string>> snapshots_;
+  std::vector<double> ball_position_, ball_velocity_;
+  struct Footage;
+  std::unique_ptr<Footage> footage_;
+};
+
+}  // namespace millfire

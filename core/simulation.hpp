@@ -1,0 +1,69 @@
+#pragma once
+// The simulation as the orchestration sees it: one step of the model on a backend chosen
+// at run time. The implementation (simulation_impl.hpp) is a template on the Kokkos
+// execution space, instantiated for every backend compiled in.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "../kernels/ball_impacts.hpp"
+#include "parameters.hpp"
+#include "vial_motion.hpp"
+
+namespace millfire {
+
+// Host copy of the state, for output only.
+struct HostState {
+  double time = 0;
+  std::vector<double> powder_position, powder_velocity, powder_radius;  // xyz interleaved, vial frame
+  std::vector<double> ignition_time, temperature;
+  std::vector<double> ball_position, ball_velocity, ball_radius;
+};
+
+// Where a step's time goes, in seconds of wall time (fenced per stage).
+struct StageTimes {
+  double integration = 0, neighbors = 0, forces = 0, reaction = 0, measurement = 0;
+  long steps = 0, neighbor_builds = 0;
+};
+
+struct SettlingResult {
+  long steps = 0;
+  double settling_time = 0;   // s of simulated settling
+  double kinetic_energy_per_body = 0;
+  bool converged = false;
+};
+
+class Simulation {
+ public:
+  virtual ~Simulation() = default;
+  virtual std::string backend() const = 0;
+  virtual int concurrency() const = 0;
+
+  virtual SettlingResult settle() = 0;  // vial at rest until the kinetic energy is small
+  virtual void step() = 0;              // t -> t + dt
+  virtual void steps(long count) = 0;
+  virtual double time() const = 0;
+  virtual long step_index() const = 0;
+  virtual const VialMotion& motion() const = 0;
+
+  virtual void ignite(int particle) = 0;             // at the current time
+  virtual void track_ball_hits(bool on) = 0;        // max ball-particle force per particle
+  virtual int hardest_hit_particle() = 0;           // -1 if none was hit while tracking
+  virtual void set_reaction_active(bool on) = 0;
+
+  virtual HostState host_state(bool with_velocities = false) const = 0;
+  virtual void ball_state(std::vector<double>& position, std::vector<double>& velocity) const = 0;  // xyz interleaved
+  virtual std::vector<ImpactEvent> drain_impacts(long& lost) = 0;
+  virtual double total_energy() = 0;                 // kinetic + gravitational + elastic, J (vial at rest)
+  virtual StageTimes stage_times() const = 0;
+  virtual void set_stage_timing(bool fenced) = 0;   // fence after each stage to attribute time
+  virtual size_t device_bytes() const = 0;          // memory held in Views
+};
+
+// "serial" | "openmp" | "cuda" (those compiled in); empty = the fastest available.
+std::unique_ptr<Simulation> make_simulation(const RunConfig& config, const std::string& backend);
+
+// Backends compiled into this binary, fastest first.
+std::vector<std::string> available_backends();
+
+}  // namespace millfire

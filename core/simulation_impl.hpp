@@ -1,0 +1,246 @@
+#pragma once
+// The step of model.md section 5 on one Kokkos execution space:
+//   kick_drift -> neighbours -> forces -> kick -> impacts -> reaction
+#include <Kokkos_Core.hpp>
+#include <algorithm>
+#include <cmath>
+
+#include "../kernels/ball_hits.hpp"
+#include "../kernels/contact_forces.hpp"
+#include "../kernels/energy.hpp"
+#include "../kernels/reaction.hpp"
+#include "../kernels/verlet.hpp"
+#include "contact_calibration.hpp"
+#include "initial_placement.hpp"
+#include "simulation.hpp"
+
+namespace millfire {
+
+ReactionModel reaction_model_from(const ReactionParams& p);
+double interaction_radius_of(const RunConfig& c);
+
+template <class ExecSpace>
+class SimulationOn final : public Simulation {
+  using memory_space = typename ExecSpace::memory_space;
+
+ public:
+  explicit SimulationOn(const RunConfig& config, ExecSpace exec = ExecSpace())
+      : config_(config), exec_(exec), motion_(make_vial_motion(config.motion)) {
+    model_.vial = {0.5 * config.vial.diameter, 0.5 * config.vial.length};
+    model_.laws = contact_laws_from(config.contact);
+    reaction_model_ = reaction_model_from(config.reaction);
+    dt_ = config.run.time_step;
+    const int n = config.powder.count, nb = static_cast<int>(config.balls.size());
+    state_.powder = BodyViews<memory_space>("millfire::powder", n);
+    state_.balls = BodyViews<memory_space>("millfire::balls", nb);
+    state_.reaction = ReactionViews<memory_space>(n, config.reaction.initial_temperature);
+    upload_placement(place_bodies(config));
+    const double interaction = interaction_radius_of(config);
+    const double list_radius = interaction + config.neighbors.skin;
+    neighbors_ = NeighborList<memory_space>(
+        make_grid_shape({model_.vial.half_length, model_.vial.radius, model_.vial.radius}, list_radius), interaction,
+        config.neighbors.skin);
+    ball_buffer_ = BallReductionBuffer<memory_space>(n, nb);
+    impacts_ = ImpactRecorder<memory_space>(nb, 4096);
+    hardest_hit_ = Kokkos::View<double*, memory_space>("millfire::reaction::ball_hit_force", n);
+    frame_now_ = frame_terms(motion_->at(0));
+    neighbors_.build(exec_, state_.powder.position);
+    compute_forces();
+  }
+
+  std::string backend() const override { return ExecSpace::name(); }
+  int concurrency() const override { return exec_.concurrency(); }
+  double time() const override { return time_; }
+  long step_index() const override { return step_; }
+  const VialMotion& motion() const override { return *motion_; }
+
+  SettlingResult settle() override {
+    const FrameTerms rest = frame_terms(make_resting_motion(motion_->at(0))->at(0));
+    const int bodies = std::max(1, state_.powder.size() + state_.balls.size());
+    const long max_steps = static_cast<long>(std::ceil(config_.settling.max_time / dt_));
+    constexpr long check_every = 200;
+    SettlingResult r;
+    frame_now_ = rest;
+    compute_forces();
+    while (r.steps < max_steps) {
+      for (long k = 0; k < check_every; ++k) advance(rest, rest);
+      r.steps += check_every;
+      r.kinetic_energy_per_body =
+          (kinetic_energy(exec_, state_.powder) + kinetic_energy(exec_, state_.balls)) / bodies;
+      if (r.kinetic_energy_per_body < config_.settling.kinetic_energy_per_body && r.steps >= 2 * check_every) {
+        r.converged = true;
+        break;
+      }
+    }
+    r.settling_time = r.steps * dt_;
+    frame_now_ = frame_terms(motion_->at(time_));
+    compute_forces();
+    return r;
+  }
+
+  void step() override {
+    const FrameTerms next = frame_terms(motion_->at(time_ + dt_));
+    advance(frame_now_, next);
+    frame_now_ = next;
+    ++step_;
+    time_ = step_ * dt_;
+    Kokkos::Timer timer;
+    record_ball_impacts(exec_, state_.balls, model_.vial, impacts_, time_);
+    if (tracking_hits_) track_hardest_ball_hits(exec_, state_, model_, hardest_hit_);
+    stage_done(timer, times_.measurement);
+    if (reaction_active_) {
+      advance_kinetics(exec_, state_.reaction, reaction_model_, time_);
+      if (step_ % config_.reaction.check_interval_steps == 0)
+        spread_ignition(exec_, state_.reaction, neighbors_, state_.powder.position, reaction_model_, time_);
+      stage_done(timer, times_.reaction);
+    }
+    ++times_.steps;
+  }
+  void steps(long count) override {
+    for (long k = 0; k < count; ++k) step();
+  }
+
+  void ignite(int particle) override {
+    auto ignition_time = Kokkos::subview(state_.reaction.ignition_time, particle);
+    Kokkos::deep_copy(exec_, ignition_time, time_);
+    exec_.fence();
+    reaction_active_ = true;
+  }
+  void set_reaction_active(bool on) override { reaction_active_ = on; }
+  void track_ball_hits(bool on) override {
+    if (on && !tracking_hits_) Kokkos::deep_copy(exec_, hardest_hit_, 0.0);
+    tracking_hits_ = on;
+  }
+  int hardest_hit_particle() override { return strongest_hit(exec_, hardest_hit_); }
+
+  HostState host_state(bool with_velocities) const override {
+    exec_.fence();
+    HostState h;
+    h.time = time_;
+    copy_out(state_.powder.position, h.powder_position);
+    copy_out(state_.powder.radius, h.powder_radius);
+    copy_out(state_.balls.position, h.ball_position);
+    copy_out(state_.balls.radius, h.ball_radius);
+    copy_out(state_.reaction.ignition_time, h.ignition_time);
+    copy_out(state_.reaction.temperature, h.temperature);
+    if (with_velocities) {
+      copy_out(state_.powder.velocity, h.powder_velocity);
+      copy_out(state_.balls.velocity, h.ball_velocity);
+    }
+    return h;
+  }
+
+  void ball_state(std::vector<double>& position, std::vector<double>& velocity) const override {
+    exec_.fence();
+    copy_out(state_.balls.position, position);
+    copy_out(state_.balls.velocity, velocity);
+  }
+
+  std::vector<ImpactEvent> drain_impacts(long& lost) override {
+    int count = 0;
+    Kokkos::deep_copy(exec_, count, impacts_.event_count);
+    exec_.fence();
+    const int capacity = static_cast<int>(impacts_.events.extent(0));
+    lost = std::max(0, count - capacity);
+    std::vector<ImpactEvent> events(std::min(count, capacity));
+    if (!events.empty()) {
+      auto host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), impacts_.events);
+      std::copy(host.data(), host.data() + events.size(), events.begin());
+    }
+    Kokkos::deep_copy(exec_, impacts_.event_count, 0);
+    return events;
+  }
+
+  double total_energy() override {
+    const Vec3 g = frame_now_.gravity;
+    return energy(exec_, state_, neighbors_, model_, g).total();
+  }
+  StageTimes stage_times() const override {
+    StageTimes t = times_;
+    t.neighbor_builds = neighbors_.builds();
+    return t;
+  }
+  void set_stage_timing(bool fenced) override { fenced_ = fenced; }
+  size_t device_bytes() const override {
+    size_t bytes = 0;
+    auto add = [&](const auto& v) { bytes += v.span() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
+    for (const auto* b : {&state_.powder, &state_.balls}) {
+      add(b->position); add(b->velocity); add(b->force); add(b->radius); add(b->mass);
+    }
+    add(state_.reaction.ignition_time); add(state_.reaction.conversion); add(state_.reaction.temperature);
+    add(neighbors_.neighbors()); add(neighbors_.neighbor_count()); add(neighbors_.reference_positions());
+    add(neighbors_.grid().cell_start()); add(neighbors_.grid().cell_particles()); add(hardest_hit_);
+    bytes += 2 * neighbors_.grid().cell_particles().span() * sizeof(int);  // cell fill + particle cell
+    add(ball_buffer_.partial);
+    return bytes;
+  }
+
+ private:
+  // One velocity-Verlet step between frames `now` and `next`.
+  void advance(const FrameTerms& now, const FrameTerms& next) {
+    Kokkos::Timer timer;
+    kick_drift(exec_, state_.powder, now, dt_, "millfire::verlet::kick_drift_powder");
+    kick_drift(exec_, state_.balls, now, dt_, "millfire::verlet::kick_drift_balls");
+    stage_done(timer, times_.integration);
+    neighbors_.update(exec_, state_.powder.position);
+    stage_done(timer, times_.neighbors);
+    compute_forces();
+    stage_done(timer, times_.forces);
+    kick(exec_, state_.powder, next, dt_, "millfire::verlet::kick_powder");
+    kick(exec_, state_.balls, next, dt_, "millfire::verlet::kick_balls");
+    stage_done(timer, times_.integration);
+  }
+  void compute_forces() {
+    compute_powder_forces(exec_, state_, neighbors_, model_);
+    compute_ball_forces(exec_, state_, model_, ball_buffer_);
+  }
+  void stage_done(Kokkos::Timer& timer, double& bucket) {
+    if (!fenced_) return;
+    exec_.fence();
+    bucket += timer.seconds();
+    timer.reset();
+  }
+  void upload_placement(const Placement& p) {
+    auto fill = [&](BodyViews<memory_space>& b, const std::vector<std::array<double, 3>>& at, auto radius_of,
+                    auto mass_of) {
+      auto pos = Kokkos::create_mirror_view(b.position);
+      auto rad = Kokkos::create_mirror_view(b.radius);
+      auto mass = Kokkos::create_mirror_view(b.mass);
+      for (size_t i = 0; i < at.size(); ++i) {
+        for (int d = 0; d < 3; ++d) pos(i, d) = at[i][d];
+        rad(i) = radius_of(i);
+        mass(i) = mass_of(i);
+      }
+      Kokkos::deep_copy(b.position, pos);
+      Kokkos::deep_copy(b.radius, rad);
+      Kokkos::deep_copy(b.mass, mass);
+    };
+    fill(state_.powder, p.powder_position, [&](size_t) { return 0.5 * config_.powder.diameter; },
+         [&](size_t) { return config_.powder.mass; });
+    fill(state_.balls, p.ball_position, [&](size_t i) { return 0.5 * config_.balls[i].diameter; },
+         [&](size_t i) { return config_.balls[i].mass; });
+  }
+  template <class View>
+  static void copy_out(const View& v, std::vector<double>& out) {
+    auto host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
+    out.assign(host.data(), host.data() + host.span());
+  }
+
+  RunConfig config_;
+  ExecSpace exec_;
+  std::unique_ptr<VialMotion> motion_;
+  ContactModel model_;
+  ReactionModel reaction_model_;
+  SystemState<memory_space> state_;
+  NeighborList<memory_space> neighbors_;
+  BallReductionBuffer<memory_space> ball_buffer_;
+  ImpactRecorder<memory_space> impacts_;
+  Kokkos::View<double*, memory_space> hardest_hit_;
+  FrameTerms frame_now_;
+  double dt_ = 0, time_ = 0;
+  long step_ = 0;
+  bool reaction_active_ = false, tracking_hits_ = false, fenced_ = false;
+  StageTimes times_;
+};
+
+}  // namespace millfire

@@ -1,0 +1,153 @@
+#pragma once
+// Eq. (1) for every pair type: particle-particle (through the neighbour list),
+// particle-vial, ball-particle, ball-vial and ball-ball (model.md sections 3 and 4).
+// Each particle gathers its own force, so no atomics and a fixed summation order:
+// the result does not depend on the backend or the number of threads.
+#include <Kokkos_Core.hpp>
+
+#include "kernel_math.hpp"
+
+#include "contact_law.hpp"
+#include "neighbor_list.hpp"
+#include "particle_state.hpp"
+#include "vial_geometry.hpp"
+
+namespace millfire {
+
+struct ContactModel {
+  VialGeometry vial;
+  ContactLaws laws;
+};
+
+namespace detail {
+template <class V>
+KOKKOS_INLINE_FUNCTION Vec3 row(const V& v, int i) {
+  return {v(i, 0), v(i, 1), v(i, 2)};
+}
+
+// Force on body 1 from a contact with overlap d > 0 along n (pointing from 2 to 1).
+KOKKOS_INLINE_FUNCTION Vec3 pair_force(const ContactLaws& laws, PairType type, double m_star, double overlap,
+                                       Vec3 normal, Vec3 relative_velocity) {
+  const double overlap_rate = -dot(relative_velocity, normal);
+  return laws.normal_force(type, m_star, overlap, overlap_rate) * normal;
+}
+
+KOKKOS_INLINE_FUNCTION Vec3 wall_force(const ContactModel& model, PairType type, double mass, Vec3 r, Vec3 v,
+                                       double a) {
+  Vec3 f;
+  const WallContact side = side_contact(model.vial, r, a);
+  if (side.overlap > 0) f = f + pair_force(model.laws, type, mass, side.overlap, side.normal, v);
+  const WallContact base = base_contact(model.vial, r, a);
+  if (base.overlap > 0) f = f + pair_force(model.laws, type, mass, base.overlap, base.normal, v);
+  return f;
+}
+
+// Ball-particle force on the particle (the ball gets its negative).
+template <class Bodies>
+KOKKOS_INLINE_FUNCTION Vec3 ball_on_particle(const ContactLaws& laws, const Bodies& balls, int b, Vec3 r, Vec3 v,
+                                             double a, double m) {
+  const Vec3 d = r - row(balls.position, b);
+  const double dist_sq = dot(d, d);
+  const double reach = a + balls.radius(b);
+  if (dist_sq >= reach * reach) return {};
+  const double dist = kmath::sqrt(dist_sq);
+  const Vec3 n = (1.0 / dist) * d;
+  return pair_force(laws, PairType::ball_particle, reduced_mass(m, balls.mass(b)), reach - dist, n,
+                    v - row(balls.velocity, b));
+}
+}  // namespace detail
+
+// Contact force on every powder particle.
+template <class ExecSpace, class MemorySpace>
+void compute_powder_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state,
+                           const NeighborList<MemorySpace>& neighbors, const ContactModel& model) {
+  const auto powder = state.powder;
+  const auto balls = state.balls;
+  const auto list = neighbors.neighbors();
+  const auto count = neighbors.neighbor_count();
+  const int n_balls = balls.size();
+  Kokkos::parallel_for(
+      "millfire::forces::powder", Kokkos::RangePolicy<ExecSpace>(exec, 0, powder.size()), KOKKOS_LAMBDA(int i) {
+        using namespace detail;
+        const Vec3 ri = row(powder.position, i), vi = row(powder.velocity, i);
+        const double ai = powder.radius(i), mi = powder.mass(i);
+        Vec3 f = wall_force(model, PairType::particle_vial, mi, ri, vi, ai);
+        const int nn = count(i);
+        for (int k = 0; k < nn; ++k) {
+          const int j = list(i, k);
+          const Vec3 d = ri - row(powder.position, j);
+          const double reach = ai + powder.radius(j);
+          const double dist_sq = dot(d, d);
+          if (dist_sq >= reach * reach) continue;
+          const double dist = kmath::sqrt(dist_sq);
+          f = f + pair_force(model.laws, PairType::particle_particle, reduced_mass(mi, powder.mass(j)), reach - dist,
+                             (1.0 / dist) * d, vi - row(powder.velocity, j));
+        }
+        for (int b = 0; b < n_balls; ++b) f = f + ball_on_particle(model.laws, balls, b, ri, vi, ai, mi);
+        powder.force(i, 0) = f.x;
+        powder.force(i, 1) = f.y;
+        powder.force(i, 2) = f.z;
+      });
+}
+
+// Scratch for the ball's share of the ball-particle forces: summed per fixed chunk of
+// particles, then over chunks in order, so the total is the same on every backend.
+template <class MemorySpace>
+struct BallReductionBuffer {
+  static constexpr int chunk = 512;
+  Kokkos::View<double***, Kokkos::LayoutRight, MemorySpace> partial;  // (chunk, ball, xyz)
+  BallReductionBuffer() = default;
+  BallReductionBuffer(int particles, int balls)
+      : partial("millfire::forces::ball_partial", (particles + chunk - 1) / chunk, balls, 3) {}
+};
+
+// Contact force on every ball: from the vial, the other balls and the powder.
+template <class ExecSpace, class MemorySpace>
+void compute_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state, const ContactModel& model,
+                         const BallReductionBuffer<MemorySpace>& buffer) {
+  const auto powder = state.powder;
+  const auto balls = state.balls;
+  const auto partial = buffer.partial;
+  const int n_powder = powder.size(), n_balls = balls.size();
+  const int chunks = static_cast<int>(partial.extent(0));
+  constexpr int chunk = BallReductionBuffer<MemorySpace>::chunk;
+  if (n_balls == 0) return;
+  Kokkos::parallel_for(
+      "millfire::forces::ball_powder_chunks", Kokkos::RangePolicy<ExecSpace>(exec, 0, chunks),
+      KOKKOS_LAMBDA(int c) {
+        using namespace detail;
+        for (int b = 0; b < n_balls; ++b) {
+          Vec3 sum;
+          const int end = kmath::min(n_powder, (c + 1) * chunk);
+          for (int i = c * chunk; i < end; ++i)
+            sum = sum - ball_on_particle(model.laws, balls, b, row(powder.position, i), row(powder.velocity, i),
+                                         powder.radius(i), powder.mass(i));
+          partial(c, b, 0) = sum.x;
+          partial(c, b, 1) = sum.y;
+          partial(c, b, 2) = sum.z;
+        }
+      });
+  Kokkos::parallel_for(
+      "millfire::forces::balls", Kokkos::RangePolicy<ExecSpace>(exec, 0, n_balls), KOKKOS_LAMBDA(int b) {
+        using namespace detail;
+        const Vec3 rb = row(balls.position, b), vb = row(balls.velocity, b);
+        const double ab = balls.radius(b), mb = balls.mass(b);
+        Vec3 f = wall_force(model, PairType::ball_vial, mb, rb, vb, ab);
+        for (int o = 0; o < n_balls; ++o) {
+          if (o == b) continue;
+          const Vec3 d = rb - row(balls.position, o);
+          const double reach = ab + balls.radius(o);
+          const double dist_sq = dot(d, d);
+          if (dist_sq >= reach * reach) continue;
+          const double dist = kmath::sqrt(dist_sq);
+          f = f + pair_force(model.laws, PairType::ball_ball, reduced_mass(mb, balls.mass(o)), reach - dist,
+                             (1.0 / dist) * d, vb - row(balls.velocity, o));
+        }
+        for (int c = 0; c < chunks; ++c) f = f + Vec3{partial(c, b, 0), partial(c, b, 1), partial(c, b, 2)};
+        balls.force(b, 0) = f.x;
+        balls.force(b, 1) = f.y;
+        balls.force(b, 2) = f.z;
+      });
+}
+
+}  // namespace millfire

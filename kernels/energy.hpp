@@ -1,0 +1,90 @@
+#pragma once
+// Energy bookkeeping for tests and settling: kinetic energy (vial frame), potential energy
+// in the frame's gravity, and the elastic energy stored in the contact springs, 1/2 k_n d^2.
+#include <Kokkos_Core.hpp>
+
+#include "contact_forces.hpp"
+
+namespace millfire {
+
+struct EnergyTally {
+  double kinetic = 0, gravitational = 0, elastic = 0;
+  double total() const { return kinetic + gravitational + elastic; }
+};
+
+template <class ExecSpace, class MemorySpace>
+double kinetic_energy(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies) {
+  double sum = 0;
+  Kokkos::parallel_reduce(
+      "millfire::energy::kinetic", Kokkos::RangePolicy<ExecSpace>(exec, 0, bodies.size()),
+      KOKKOS_LAMBDA(int i, double& e) {
+        const Vec3 v = detail::row(bodies.velocity, i);
+        e += 0.5 * bodies.mass(i) * dot(v, v);
+      },
+      sum);
+  return sum;
+}
+
+namespace detail {
+KOKKOS_INLINE_FUNCTION double spring(const ContactLaws& laws, PairType t, double m_star, double overlap) {
+  return overlap > 0 ? 0.5 * laws[t].k_n(m_star) * overlap * overlap : 0.0;
+}
+}  // namespace detail
+
+template <class ExecSpace, class MemorySpace>
+EnergyTally energy(const ExecSpace& exec, const SystemState<MemorySpace>& state, const NeighborList<MemorySpace>& nl,
+                   const ContactModel& model, Vec3 gravity) {
+  const auto powder = state.powder;
+  const auto balls = state.balls;
+  const auto list = nl.neighbors();
+  const auto count = nl.neighbor_count();
+  const int n_balls = balls.size();
+  EnergyTally tally;
+  double gravitational = 0, elastic = 0;
+  Kokkos::parallel_reduce(
+      "millfire::energy::powder", Kokkos::RangePolicy<ExecSpace>(exec, 0, powder.size()),
+      KOKKOS_LAMBDA(int i, double& g, double& el) {
+        using namespace detail;
+        const Vec3 ri = row(powder.position, i);
+        const double ai = powder.radius(i), mi = powder.mass(i);
+        g -= mi * dot(gravity, ri);
+        el += spring(model.laws, PairType::particle_vial, mi, side_contact(model.vial, ri, ai).overlap);
+        el += spring(model.laws, PairType::particle_vial, mi, base_contact(model.vial, ri, ai).overlap);
+        for (int k = 0; k < count(i); ++k) {  // each pair seen twice: half each time
+          const int j = list(i, k);
+          const Vec3 d = ri - row(powder.position, j);
+          const double overlap = ai + powder.radius(j) - kmath::sqrt(dot(d, d));
+          el += 0.5 * spring(model.laws, PairType::particle_particle, reduced_mass(mi, powder.mass(j)), overlap);
+        }
+        for (int b = 0; b < n_balls; ++b) {
+          const Vec3 d = ri - row(balls.position, b);
+          const double overlap = ai + balls.radius(b) - kmath::sqrt(dot(d, d));
+          el += spring(model.laws, PairType::ball_particle, reduced_mass(mi, balls.mass(b)), overlap);
+        }
+      },
+      gravitational, elastic);
+  double ball_g = 0, ball_el = 0;
+  Kokkos::parallel_reduce(
+      "millfire::energy::balls", Kokkos::RangePolicy<ExecSpace>(exec, 0, n_balls),
+      KOKKOS_LAMBDA(int b, double& g, double& el) {
+        using namespace detail;
+        const Vec3 rb = row(balls.position, b);
+        const double ab = balls.radius(b), mb = balls.mass(b);
+        g -= mb * dot(gravity, rb);
+        el += spring(model.laws, PairType::ball_vial, mb, side_contact(model.vial, rb, ab).overlap);
+        el += spring(model.laws, PairType::ball_vial, mb, base_contact(model.vial, rb, ab).overlap);
+        for (int o = 0; o < n_balls; ++o) {
+          if (o == b) continue;
+          const Vec3 d = rb - row(balls.position, o);
+          const double overlap = ab + balls.radius(o) - kmath::sqrt(dot(d, d));
+          el += 0.5 * spring(model.laws, PairType::ball_ball, reduced_mass(mb, balls.mass(o)), overlap);
+        }
+      },
+      ball_g, ball_el);
+  tally.kinetic = kinetic_energy(exec, powder) + kinetic_energy(exec, balls);
+  tally.gravitational = gravitational + ball_g;
+  tally.elastic = elastic + ball_el;
+  return tally;
+}
+
+}  // namespace millfire

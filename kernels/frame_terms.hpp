@@ -1,0 +1,22 @@
+#pragma once
+// The handful of scalars that the vial's rigid motion hands to the kernels each step
+// (model.md section 2), all in vial-frame components:
+//   dv/dt = F/m + G - A - dW x r - 2 W x v - W x (W x r)
+#include "vec3.hpp"
+
+namespace millfire {
+
+struct FrameTerms {
+  Vec3 origin_acceleration;           // A
+  Vec3 angular_velocity;              // W
+  Vec3 angular_acceleration;          // dW
+  Vec3 gravity;                       // G = Q^T g
+
+  KOKKOS_INLINE_FUNCTION Vec3 acceleration(Vec3 r, Vec3 v) const {
+    const Vec3& W = angular_velocity;
+    return gravity - origin_acceleration - cross(angular_acceleration, r) - 2.0 * cross(W, v) -
+           cross(W, cross(W, r));
+  }
+};
+
+}  // namespace millfire

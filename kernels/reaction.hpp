@@ -1,0 +1,82 @@
+#pragma once
+// JMAE kinetics and ignition spreading (model.md section 6, the paper's Eq. (2)).
+//   alpha(t) = 1 - exp(-k ((t - t_i)/t_unit)^n),   T(alpha) = T0 + alpha (T_max - T0)
+// An unreacted particle ignites at t when a particle j with T_j(t) >= T_ig lies closer than
+// d_ig. The step first brings every burning particle to T(t), then ignites: the ignition
+// kernel reads temperatures that no thread writes during it, and a particle ignited at t
+// has T = T0 < T_ig, so it starts igniting others from the next step on, whatever the
+// order of threads or the backend.
+#include <Kokkos_Core.hpp>
+
+#include "kernel_math.hpp"
+
+#include "neighbor_list.hpp"
+#include "particle_state.hpp"
+
+namespace millfire {
+
+struct ReactionModel {
+  double rate_constant = 6.86e-2;      // k of Eq. (2)
+  double avrami_exponent = 1.65;       // n of Eq. (2)
+  double time_unit = 1e-3;             // t_unit, s: the unit of t in Eq. (2) (model.md section 6)
+  double initial_temperature = 298;    // T0, K
+  double maximum_temperature = 2183;   // T_max, K
+  double ignition_temperature = 1993;  // T_ig, K
+  double ignition_distance = 0.7e-3;   // d_ig, m (centre distance)
+
+  KOKKOS_INLINE_FUNCTION double conversion(double time_since_ignition) const {
+    if (time_since_ignition <= 0) return 0.0;
+    return 1.0 - kmath::exp(-rate_constant * kmath::pow(time_since_ignition / time_unit, avrami_exponent));
+  }
+  KOKKOS_INLINE_FUNCTION double temperature(double conversion_value) const {
+    return initial_temperature + conversion_value * (maximum_temperature - initial_temperature);
+  }
+};
+
+// Brings every burning particle to its conversion and temperature at time t.
+template <class ExecSpace, class MemorySpace>
+void advance_kinetics(const ExecSpace& exec, const ReactionViews<MemorySpace>& reaction, const ReactionModel& model,
+                      double time) {
+  const auto ignition_time = reaction.ignition_time;
+  const auto conversion = reaction.conversion;
+  const auto temperature = reaction.temperature;
+  Kokkos::parallel_for(
+      "millfire::reaction::kinetics", Kokkos::RangePolicy<ExecSpace>(exec, 0, ignition_time.extent(0)),
+      KOKKOS_LAMBDA(int i) {
+        const double ti = ignition_time(i);
+        if (ti < 0) return;
+        const double alpha = model.conversion(time - ti);
+        conversion(i) = alpha;
+        temperature(i) = model.temperature(alpha);
+      });
+}
+
+// Ignites, at time t, every unreacted particle within d_ig of a particle at T >= T_ig.
+template <class ExecSpace, class MemorySpace, class PositionView>
+void spread_ignition(const ExecSpace& exec, const ReactionViews<MemorySpace>& reaction,
+                     const NeighborList<MemorySpace>& neighbors, const PositionView& position,
+                     const ReactionModel& model, double time) {
+  const auto ignition_time = reaction.ignition_time;
+  const auto temperature = reaction.temperature;
+  const auto list = neighbors.neighbors();
+  const auto count = neighbors.neighbor_count();
+  const double reach_sq = model.ignition_distance * model.ignition_distance;
+  const double ignition_temperature = model.ignition_temperature;
+  Kokkos::parallel_for(
+      "millfire::reaction::ignite", Kokkos::RangePolicy<ExecSpace>(exec, 0, ignition_time.extent(0)),
+      KOKKOS_LAMBDA(int i) {
+        if (ignition_time(i) >= 0) return;
+        for (int k = 0; k < count(i); ++k) {
+          const int j = list(i, k);
+          if (temperature(j) < ignition_temperature) continue;
+          const double dx = position(i, 0) - position(j, 0), dy = position(i, 1) - position(j, 1),
+                       dz = position(i, 2) - position(j, 2);
+          if (dx * dx + dy * dy + dz * dz < reach_sq) {
+            ignition_time(i) = time;
+            return;
+          }
+        }
+      });
+}
+
+}  // namespace millfire

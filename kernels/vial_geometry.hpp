@@ -1,0 +1,37 @@
+#pragma once
+// The inside of the flat-ended cylinder (model.md section 3), axis = vial-frame x.
+#include "kernel_math.hpp"
+#include "vec3.hpp"
+
+namespace millfire {
+
+enum class Wall : int { side = 0, base_minus_x = 1, base_plus_x = 2 };
+constexpr int wall_count = 3;
+
+struct VialGeometry {
+  double radius = 0;       // Rv, m
+  double half_length = 0;  // Lh, m
+};
+
+// One wall contact: overlap > 0 means touching; normal points into the vial.
+struct WallContact {
+  double overlap = 0;
+  Vec3 normal;
+};
+
+KOKKOS_INLINE_FUNCTION WallContact side_contact(const VialGeometry& v, Vec3 r, double a) {
+  const double rho = kmath::sqrt(r.y * r.y + r.z * r.z);
+  WallContact c;
+  c.overlap = a - (v.radius - rho);
+  if (rho > 0) c.normal = {0.0, -r.y / rho, -r.z / rho};
+  return c;
+}
+
+KOKKOS_INLINE_FUNCTION WallContact base_contact(const VialGeometry& v, Vec3 r, double a) {
+  WallContact c;
+  c.overlap = a - (v.half_length - kmath::fabs(r.x));
+  c.normal = {r.x > 0 ? -1.0 : 1.0, 0.0, 0.0};
+  return c;
+}
+
+}  // namespace millfire

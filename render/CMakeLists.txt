@@ -1,0 +1,41 @@
+# millfire_render: off-screen camera footage (OSMesa, libpng, ffmpeg pipe).
+# Plain host C++17 (also C++20); no Kokkos, so nvcc_wrapper builds it as host code.
+
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+endif()
+if(NOT OSMESA_FOUND)
+  message(FATAL_ERROR
+    "millfire render: OSMesa not found (pkg-config osmesa). Install the Debian package "
+    "libosmesa6-dev (apt-get install libosmesa6-dev pkg-config), or configure with "
+    "-DMILLFIRE_ENABLE_RENDER=OFF.")
+endif()
+
+add_library(millfire_render STATIC
+  bitmap_font.cpp
+  camera_parsing.cpp
+  camera_view.cpp
+  exposure_pass.cpp
+  footage_recorder.cpp
+  frame_encoder.cpp
+  movie_writer.cpp
+  osmesa_context.cpp
+  planck_table.cpp
+  png_writer.cpp
+  render_target.cpp
+  scene_renderer.cpp
+  shader_program.cpp
+  shaders.cpp
+  sphere_pass.cpp
+  vial_pass.cpp
+)
+add_library(millfire::render ALIAS millfire_render)
+# Users include "render/footage.hpp"; render's own files include each other by bare name.
+target_include_directories(millfire_render
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_compile_features(millfire_render PUBLIC cxx_std_17)
+target_link_libraries(millfire_render
+  PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus
+  PRIVATE PkgConfig::OSMESA PNG::PNG Threads::Threads)
+target_compile_options(millfire_render PRIVATE ${MILLFIRE_WARNINGS})

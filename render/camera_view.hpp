@@ -1,0 +1,30 @@
+// Camera maths: presets framed on the vial, look-at and pinhole projection
+// (OpenGL conventions: the camera looks along its -z, y up in the image).
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include "footage.hpp"
+
+namespace millfire::render {
+
+// A camera's preset turned into an explicit lab-frame camera for the vial
+// pose of the first snapshot. Cameras without a preset come back unchanged.
+CameraSpec resolve_preset(const CameraSpec& camera, const Eigen::Isometry3d& vial_pose);
+
+// World -> camera transform of a camera at eye looking at target.
+Eigen::Isometry3d look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Eigen::Vector3d& up);
+
+// OpenGL clip-from-camera matrix; fov_y_deg is the vertical field of view.
+Eigen::Matrix4d perspective(double fov_y_deg, double aspect, double near_m, double far_m);
+
+struct CameraView {
+  Eigen::Matrix4f camera_from_vial;  // particles, ball and vial are all given in the vial frame
+  Eigen::Matrix4f clip_from_camera;
+};
+
+// View of the snapshot by a camera whose preset has been resolved; near and
+// far planes bracket the vial (and the balls) with margin.
+CameraView camera_view(const CameraSpec& camera, const SceneSnapshot& snapshot);
+
+}  // namespace millfire::render

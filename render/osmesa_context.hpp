@@ -1,0 +1,27 @@
+// GlContext backed by Mesa's off-screen library (llvmpipe on this machine).
+#pragma once
+
+#include <vector>
+
+#include "gl_context.hpp"
+
+namespace millfire::render {
+
+class OsmesaContext final : public GlContext {
+ public:
+  OsmesaContext();
+  ~OsmesaContext() override;
+  OsmesaContext(const OsmesaContext&) = delete;
+  OsmesaContext& operator=(const OsmesaContext&) = delete;
+
+  void make_current() override;
+  std::string description() const override;
+
+ private:
+  void* context_ = nullptr;  // OSMesaContext, kept opaque so osmesa.h stays in the .cpp
+  // OSMesa wants a client buffer to make a context current; frames go to FBOs,
+  // so this one only needs to exist.
+  std::vector<unsigned char> placeholder_buffer_;
+};
+
+}  // namespace millfire::render

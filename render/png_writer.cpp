@@ -1,0 +1,79 @@
+#include "png_writer.hpp"
+
+#include <png.h>
+#include <zlib.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <csetjmp>
+#include <system_error>
+
+namespace millfire::render {
+
+namespace {
+
+// Level 1 with the SUB filter: measured 2-3x faster than the defaults on dark
+// camera frames, for files about 1.3x larger (docs/rendering.md).
+constexpr int kZlibLevel = 1;
+constexpr int kPngFilters = PNG_FILTER_SUB;
+
+// libpng reports errors by longjmp; the encoder keeps only plain locals
+// between setjmp and the calls that may jump.
+struct PngError {
+  char message[256] = "unknown libpng error";
+};
+
+void on_png_error(png_structp png, png_const_charp message) {
+  auto* error = static_cast<PngError*>(png_get_error_ptr(png));
+  std::snprintf(error->message, sizeof error->message, "%s", message);
+  png_longjmp(png, 1);
+}
+void on_png_warning(png_structp, png_const_charp) {}
+
+bool encode(std::FILE* file, const Image& image, PngError& error) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &error, on_png_error, on_png_warning);
+  if (png == nullptr) return false;
+  png_infop info = png_create_info_struct(png);
+  if (info == nullptr || setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, info != nullptr ? &info : nullptr);
+    return false;
+  }
+  png_init_io(png, file);
+  png_set_compression_level(png, kZlibLevel);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, kPngFilters);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(image.width), static_cast<png_uint_32>(image.height), 8,
+               image.channels == 3 ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
+  png_write_info(png, info);
+  for (int y = 0; y < image.height; ++y) png_write_row(png, image.row(y));
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return true;
+}
+
+}  // namespace
+
+void write_png_atomically(const std::filesystem::path& path, const Image& image) {
+  if (image.channels != 1 && image.channels != 3)
+    throw std::runtime_error("PNG writer: images must have 1 or 3 channels, not " + std::to_string(image.channels));
+  const std::filesystem::path partial = path.string() + ".partial";
+  std::FILE* file = std::fopen(partial.c_str(), "wb");
+  if (file == nullptr) throw std::runtime_error("cannot write " + partial.string() + ": " + std::strerror(errno));
+  PngError png_error;
+  const bool encoded = encode(file, image, png_error);
+  const bool closed = std::fclose(file) == 0;
+  if (!encoded || !closed) {
+    std::error_code ignored;
+    std::filesystem::remove(partial, ignored);
+    throw std::runtime_error("cannot write PNG " + partial.string() + ": " +
+                             (encoded ? std::string(std::strerror(errno)) : std::string(png_error.message)));
+  }
+  std::error_code error;
+  std::filesystem::rename(partial, path, error);
+  if (error) throw std::runtime_error("cannot rename " + partial.string() + " to " + path.string() + ": " + error.message());
+}
+
+}  // namespace millfire::render

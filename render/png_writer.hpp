@@ -1,0 +1,14 @@
+// Writes 8-bit grey or RGB PNGs with libpng, tuned for speed over size.
+#pragma once
+
+#include <filesystem>
+
+#include "image.hpp"
+
+namespace millfire::render {
+
+// Writes to "<path>.partial" and renames it to path, so a reader never sees a
+// half-written frame. Throws std::runtime_error (one line) on failure.
+void write_png_atomically(const std::filesystem::path& path, const Image& image);
+
+}  // namespace millfire::render

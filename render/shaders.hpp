@@ -1,0 +1,16 @@
+// GLSL 4.50 sources of the passes.
+#pragma once
+
+namespace millfire::render::shaders {
+
+// Instanced quads around each sphere, ray-cast per fragment (impostors).
+extern const char* const sphere_vertex;
+extern const char* const sphere_fragment;
+// Vial outline lines, blended.
+extern const char* const vial_vertex;
+extern const char* const vial_fragment;
+// Full-screen triangle scaling a texture by a weight (exposure accumulation).
+extern const char* const fullscreen_vertex;
+extern const char* const weighted_copy_fragment;
+
+}  // namespace millfire::render::shaders
