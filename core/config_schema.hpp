@@ -50,6 +50,8 @@ void visit(Visitor& v, RunConfig& c) {
   v.real("max_time_s", c.settling.max_time, 1, Bound::positive, "longest settling before a warning (s)");
   v.real("kinetic_energy_per_body_J", c.settling.kinetic_energy_per_body, 1, Bound::positive,
          "settled when the mean kinetic energy per body is below this (J)");
+  v.real("drag_per_s", c.settling.drag, 1, Bound::non_negative,
+         "velocity drag while settling only, v *= exp(-drag dt) per step (1/s): frictionless grains slosh otherwise");
 
   v.section("reaction", "JMAE kinetics and ignition spreading (model.md section 6)");
   v.boolean("enabled", c.reaction.enabled, "ignite and follow the reaction");

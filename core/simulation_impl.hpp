@@ -59,11 +59,16 @@ class SimulationOn final : public Simulation {
     const int bodies = std::max(1, state_.powder.size() + state_.balls.size());
     const long max_steps = static_cast<long>(std::ceil(config_.settling.max_time / dt_));
     constexpr long check_every = 200;
+    const double drag_factor = std::exp(-config_.settling.drag * dt_);
     SettlingResult r;
     frame_now_ = rest;
     compute_forces();
     while (r.steps < max_steps) {
-      for (long k = 0; k < check_every; ++k) advance(rest, rest);
+      for (long k = 0; k < check_every; ++k) {
+        advance(rest, rest);
+        damp_velocities(exec_, state_.powder, drag_factor);
+        damp_velocities(exec_, state_.balls, drag_factor);
+      }
       r.steps += check_every;
       r.kinetic_energy_per_body =
           (kinetic_energy(exec_, state_.powder) + kinetic_energy(exec_, state_.balls)) / bodies;
@@ -169,8 +174,9 @@ class SimulationOn final : public Simulation {
     }
     add(state_.reaction.ignition_time); add(state_.reaction.conversion); add(state_.reaction.temperature);
     add(neighbors_.neighbors()); add(neighbors_.neighbor_count()); add(neighbors_.reference_positions());
-    add(neighbors_.grid().cell_start()); add(neighbors_.grid().cell_particles()); add(hardest_hit_);
-    bytes += 2 * neighbors_.grid().cell_particles().span() * sizeof(int);  // cell fill + particle cell
+    add(neighbors_.grid().bucket_start()); add(neighbors_.grid().bucket_particles());
+    add(neighbors_.grid().particle_cell()); add(hardest_hit_);
+    bytes += neighbors_.grid().bucket_start().span() * sizeof(int);  // bucket fill
     add(ball_buffer_.partial);
     return bytes;
   }

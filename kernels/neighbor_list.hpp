@@ -84,8 +84,10 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
   }
   const GridShape g = grid_.shape();
   const double radius_sq = list_radius() * list_radius();
-  auto start = grid_.cell_start();
-  auto members = grid_.cell_particles();
+  auto start = grid_.bucket_start();
+  auto members = grid_.bucket_particles();
+  auto particle_cell = grid_.particle_cell();
+  const unsigned mask = grid_.bucket_mask();
   auto count = count_;
   for (;;) {
     if (static_cast<int>(neighbors_.extent(0)) != n || static_cast<int>(neighbors_.extent(1)) != max_neighbors_)
@@ -101,20 +103,14 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
           int ix, iy, iz;
           g.cell_coordinates(ri, ix, iy, iz);
           int found = 0;
-          for (int cz = kmath::max(iz - 1, 0); cz <= kmath::min(iz + 1, g.nz - 1); ++cz)
-            for (int cy = kmath::max(iy - 1, 0); cy <= kmath::min(iy + 1, g.ny - 1); ++cy)
-              for (int cx = kmath::max(ix - 1, 0); cx <= kmath::min(ix + 1, g.nx - 1); ++cx) {
-                const int c = g.flat(cx, cy, cz);
-                for (int a = start(c); a < start(c + 1); ++a) {
-                  const int j = members(a);
-                  if (j == i) continue;
-                  const Vec3 d{ri.x - position(j, 0), ri.y - position(j, 1), ri.z - position(j, 2)};
-                  if (dot(d, d) < radius_sq) {
-                    if (found < capacity) list(i, found) = j;
-                    ++found;
-                  }
-                }
-              }
+          for_each_in_neighbor_cells(g, start, members, particle_cell, mask, ix, iy, iz, [&](int j) {
+            if (j == i) return;
+            const Vec3 d{ri.x - position(j, 0), ri.y - position(j, 1), ri.z - position(j, 2)};
+            if (dot(d, d) < radius_sq) {
+              if (found < capacity) list(i, found) = j;
+              ++found;
+            }
+          });
           count(i) = found;
           if (found > most_found) most_found = found;
         },

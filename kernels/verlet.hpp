@@ -40,4 +40,14 @@ void kick(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies, const Fra
                        KOKKOS_LAMBDA(int i) { detail::half_kick(bodies, i, frame, 0.5 * dt); });
 }
 
+// v *= factor: the settling drag (a numerical device of model.md section 7 only; the
+// frictionless model otherwise sloshes for seconds before it comes to rest).
+template <class ExecSpace, class MemorySpace>
+void damp_velocities(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies, double factor) {
+  Kokkos::parallel_for("millfire::settling::damp", Kokkos::RangePolicy<ExecSpace>(exec, 0, bodies.size()),
+                       KOKKOS_LAMBDA(int i) {
+                         for (int d = 0; d < 3; ++d) bodies.velocity(i, d) *= factor;
+                       });
+}
+
 }  // namespace millfire

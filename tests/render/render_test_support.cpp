@@ -6,11 +6,24 @@
 
 namespace millfire::render::testing {
 
-SceneRenderer& shared_renderer() {
-  static std::unique_ptr<GlContext> context = make_offscreen_gl_context();
-  static SceneRenderer renderer;
-  return renderer;
+namespace {
+
+// Recorders under test make their own contexts current, so every use of the
+// shared renderer makes its context current again first.
+struct SharedGl {
+  std::unique_ptr<GlContext> context = make_offscreen_gl_context();
+  SceneRenderer renderer;
+};
+
+SharedGl& shared_gl() {
+  static SharedGl gl;
+  gl.context->make_current();
+  return gl;
 }
+
+}  // namespace
+
+SceneRenderer& shared_renderer() { return shared_gl().renderer; }
 
 Image render_frame(const CameraSpec& camera, const SceneSnapshot& snapshot) {
   SceneRenderer& renderer = shared_renderer();

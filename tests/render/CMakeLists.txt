@@ -1,0 +1,14 @@
+add_executable(millfire_render_tests
+  camera_parsing_test.cpp
+  footage_recorder_test.cpp
+  png_test_support.cpp
+  png_writer_test.cpp
+  render_test_support.cpp
+  shading_test.cpp
+  sphere_projection_test.cpp
+  time_stamp_test.cpp
+)
+target_link_libraries(millfire_render_tests PRIVATE millfire_render PNG::PNG GTest::gtest_main)
+target_compile_options(millfire_render_tests PRIVATE ${MILLFIRE_WARNINGS})
+include(GoogleTest)
+gtest_discover_tests(millfire_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render)
