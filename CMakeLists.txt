@@ -31,11 +31,7 @@ find_package(fmt REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
 
-set(MILLFIRE_WARNINGS -Wall -Wextra)
-if(Kokkos_ENABLE_CUDA)
-  # nvcc_wrapper forwards host warnings; keep them for the host compiler only.
-  set(MILLFIRE_WARNINGS -Xcompiler=-Wall)
-endif()
+set(MILLFIRE_WARNINGS -Wall -Wextra)  # nvcc_wrapper hands these to the host compiler
 
 add_subdirectory(kernels)
 # render/ reads plain host snapshots and knows nothing of Kokkos; core/ links it when present.

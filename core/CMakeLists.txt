@@ -1,25 +1,39 @@
 # The model: parameters, vial motion, state, the simulation loop, I/O, and the CLI.
+file(READ ${PROJECT_SOURCE_DIR}/configs/paper_case.toml MILLFIRE_PAPER_CASE_TOML)
+configure_file(default_config.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/default_config.hpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/paper_case.toml)
+
 add_library(millfire_core STATIC
   atomic_file.cpp
   config.cpp
+  config_override.cpp
   contact_calibration.cpp
+  contact_durations.cpp
   initial_placement.cpp
   kokkos_session.cpp
   measurements.cpp
+  observers.cpp
   run.cpp
   run_outputs.cpp
   simulation.cpp
+  sweep.cpp
   vial_motion.cpp
   vtp_writer.cpp)
-target_include_directories(millfire_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(millfire_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(millfire_core PUBLIC millfire_kernels Kokkos::kokkos Eigen3::Eigen fmt::fmt
                       PRIVATE tomlplusplus::tomlplusplus)
 target_compile_options(millfire_core PRIVATE ${MILLFIRE_WARNINGS})
+if(Kokkos_ENABLE_CUDA)
+  # toml++ does not get through nvcc's front end: these files are plain host code
+  # (no Kokkos headers) and nvcc_wrapper hands them to the host compiler.
+  set_source_files_properties(config.cpp config_override.cpp contact_durations.cpp
+                              PROPERTIES COMPILE_OPTIONS "--host-only")
+endif()
 if(TARGET millfire_render)
   target_link_libraries(millfire_core PUBLIC millfire_render)
   target_compile_definitions(millfire_core PUBLIC MILLFIRE_WITH_RENDER=1)
 endif()
 
 add_executable(millfire main.cpp)
-target_link_libraries(millfire PRIVATE millfire_core CLI11::CLI11)
+target_link_libraries(millfire PRIVATE millfire_core CLI11::CLI11 tomlplusplus::tomlplusplus)
 target_compile_options(millfire PRIVATE ${MILLFIRE_WARNINGS})

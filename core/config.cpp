@@ -12,7 +12,7 @@
 #include <toml++/toml.h>
 
 #include "config_schema.hpp"
-#include "contact_calibration.hpp"
+#include "contact_durations.hpp"
 
 namespace millfire {
 namespace {
@@ -157,7 +157,7 @@ class Reader {
     const toml::node* n = root_.get("ball");
     if (!n) return;
     const toml::array* a = n->as_array();
-    if (!a || !a->is_array_of_tables()) fail("ball: must be an array of tables ([[ball]] entries)");
+    if (!a || (!a->empty() && !a->is_array_of_tables())) fail("ball: must be an array of tables ([[ball]] entries)");
     balls.assign(a->size(), BallParams{});
     for (size_t i = 0; i < a->size(); ++i) {
       path_ = fmt::format("ball[{}]", i);

@@ -4,11 +4,15 @@
 
 #include <cstdio>
 #include <exception>
+#include <sstream>
 #include <thread>
 
 #include "config.hpp"
+#include "config_override.hpp"
+#include "default_config.hpp"
 #include "kokkos_session.hpp"
 #include "run.hpp"
+#include "sweep.hpp"
 
 namespace {
 
@@ -16,6 +20,44 @@ std::string backend_list() {
   std::string list;
   for (auto& b : millfire::available_backends()) list += (list.empty() ? "" : ", ") + b;
   return list;
+}
+
+// CONFIG may be a path or "paper" (or empty) for the embedded paper's case.
+struct ConfigSource {
+  std::string text, name, directory;
+};
+ConfigSource config_source(const std::string& path) {
+  if (path.empty() || path == "paper") return {millfire::embedded_paper_case, "paper_case (embedded)", ""};
+  return {millfire::read_text_file(path), path, path};
+}
+
+millfire::RunConfig load(const ConfigSource& source, const std::vector<std::string>& sets) {
+  millfire::RunConfig c = millfire::parse_config(millfire::apply_overrides(source.text, sets), source.name);
+  if (!source.directory.empty() && c.motion.model == "table") return millfire::load_config_file(source.directory);
+  return c;
+}
+
+std::vector<std::string> split_list(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream s(list);
+  for (std::string item; std::getline(s, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+// "1-5" or "1,2,7"
+std::vector<unsigned long long> parse_seeds(const std::string& text) {
+  std::vector<unsigned long long> seeds;
+  for (const auto& part : split_list(text)) {
+    const size_t dash = part.find('-');
+    if (dash == std::string::npos) {
+      seeds.push_back(std::stoull(part));
+    } else {
+      for (auto s = std::stoull(part.substr(0, dash)); s <= std::stoull(part.substr(dash + 1)); ++s) seeds.push_back(s);
+    }
+  }
+  if (seeds.empty()) throw millfire::ConfigError("config error: --seeds: give a list like 1-5 or 1,4,9");
+  return seeds;
 }
 
 }  // namespace
@@ -26,21 +68,32 @@ int main(int argc, char** argv) {
   app.fallthrough();  // --threads and --backend also after the subcommand
   int threads = 0;
   std::string backend;
+  std::vector<std::string> sets;
   app.add_option("--threads", threads, "host threads for the OpenMP backend (default: all cores)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--backend", backend, "backend: " + backend_list() + " (default: the first)");
+  app.add_option("--set", sets, "override a config key: section.key=value (repeatable)");
 
   auto* run = app.add_subcommand("run", "run a config: settle, shake, ignite; write the run directory");
   std::string config_path, out_dir = "millfire-run";
   double until = -1;
   bool quiet = false;
-  run->add_option("config", config_path, "TOML config (see configs/ and docs/config.md)")->required();
+  run->add_option("config", config_path, "TOML config, or 'paper' (default) for the embedded paper's case");
   run->add_option("--out", out_dir, "run directory (created; default millfire-run)");
   run->add_option("--until", until, "simulate to this time in s instead of run.end_time_s")->check(CLI::PositiveNumber);
   run->add_flag("--quiet", quiet, "no progress lines");
 
+  auto* sweep = app.add_subcommand("sweep", "one config over several seeds and values of one parameter");
+  std::string parameter, values, seeds = "1-5", sweep_out = "millfire-sweep";
+  sweep->add_option("config", config_path, "TOML config, or 'paper' (default)");
+  sweep->add_option("--param", parameter, "dotted key to vary, e.g. reaction.time_unit_s");
+  sweep->add_option("--values", values, "comma-separated TOML values for --param, e.g. 0.5e-3,1e-3,2e-3");
+  sweep->add_option("--seeds", seeds, "seeds: 1-5 or 1,3,8 (default 1-5)");
+  sweep->add_option("--out", sweep_out, "directory for sweep.md and sweep_runs.csv (default millfire-sweep)");
+  sweep->add_option("--until", until, "simulate each run to this time in s")->check(CLI::PositiveNumber);
+
   auto* check = app.add_subcommand("check", "validate a config and print it resolved, without running");
-  check->add_option("config", config_path, "TOML config")->required();
+  check->add_option("config", config_path, "TOML config, or 'paper'");
 
   auto* keys = app.add_subcommand("keys", "print the reference of every config key (Markdown)");
   auto* backends = app.add_subcommand("backends", "list the backends compiled into this binary");
@@ -56,7 +109,8 @@ int main(int argc, char** argv) {
       fmt::print("{}\n", backend_list());
       return 0;
     }
-    const millfire::RunConfig config = millfire::load_config_file(config_path);
+    const ConfigSource source = config_source(config_path);
+    const millfire::RunConfig config = load(source, sets);
     if (check->parsed()) {
       fmt::print("{}", millfire::resolved_config_toml(config));
       return 0;
@@ -64,9 +118,23 @@ int main(int argc, char** argv) {
     if (threads == 0) threads = static_cast<int>(std::thread::hardware_concurrency());
     millfire::KokkosSession kokkos(threads);
     millfire::RunOptions options;
-    options.out_dir = out_dir;
     options.backend = backend;
     options.until = until;
+    if (sweep->parsed()) {
+      millfire::SweepSpec spec;
+      spec.parameter = parameter;
+      spec.values = split_list(values);
+      spec.seeds = parse_seeds(seeds);
+      spec.overrides = sets;
+      if (!parameter.empty() && spec.values.empty())
+        throw millfire::ConfigError("config error: --param " + parameter + ": give its values with --values a,b,c");
+      options.out_dir = sweep_out;
+      const auto rows = millfire::run_sweep(source.text, source.name, spec, options);
+      fmt::print("\n{}\nmillfire: sweep table in {}/sweep.md, runs in {}/sweep_runs.csv\n",
+                 millfire::sweep_table_markdown(spec, rows), sweep_out, sweep_out);
+      return 0;
+    }
+    options.out_dir = out_dir;
     options.progress = !quiet;
     const millfire::RunSummary summary = millfire::run_case(config, options);
     fmt::print("{}", millfire::summary_text(config, summary));

@@ -48,6 +48,7 @@ RunSummary run_case(const RunConfig& config, const RunOptions& options) {
     fmt::print("millfire: settled in {:.3f} s of simulated time ({} steps, {:.1f} s wall), mean KE {:.2e} J{}\n",
                s.settling.settling_time, s.settling.steps, s.settle_wall_seconds, s.settling.kinetic_energy_per_body,
                s.settling.converged ? "" : " (NOT converged: raise settling.max_time_s)");
+  std::fflush(stdout);
 
   const double dt = config.run.time_step;
   const long total_steps = static_cast<long>(std::llround(end_time / dt));

@@ -12,8 +12,6 @@ namespace millfire {
 
 namespace fs = std::filesystem;
 
-struct RunOutputs::Footage {};  // filled in by the renderer integration
-
 namespace {
 long steps_of(double interval, double dt) { return std::max(1L, static_cast<long>(std::llround(interval / dt))); }
 const char* wall_name(int w) {
@@ -22,7 +20,7 @@ const char* wall_name(int w) {
 }
 }  // namespace
 
-RunOutputs::RunOutputs(const RunConfig& config, const RunOptions& options, const Simulation&)
+RunOutputs::RunOutputs(const RunConfig& config, const RunOptions& options, const Simulation& sim)
     : config_(config), options_(options), writing_(!options.out_dir.empty()) {
   const double dt = config.run.time_step;
   trajectory_every_ = steps_of(config.output.trajectory_interval, dt);
@@ -39,6 +37,7 @@ RunOutputs::RunOutputs(const RunConfig& config, const RunOptions& options, const
   trajectory_->write(header + "\n");
   impacts_ = std::make_unique<AtomicFile>(options.out_dir / "impacts.csv");
   impacts_->write("time_in_s,time_out_s,ball,wall,normal_speed_in_m_per_s,normal_speed_out_m_per_s,restitution\n");
+  observers_ = make_observers(config, sim.motion(), options.out_dir, options.render);
 }
 
 RunOutputs::~RunOutputs() = default;
@@ -47,6 +46,7 @@ void RunOutputs::begin(Simulation& sim) {
   if (!writing_) return;
   write_trajectory_row(sim);
   next_trajectory_ = trajectory_every_;
+  notify_observers(sim);
   if (snapshot_every_) {
     write_snapshot(sim);
     next_snapshot_ = snapshot_every_;
@@ -60,6 +60,11 @@ long RunOutputs::steps_until_due(const Simulation& sim) const {
   if (writing_) {
     next = std::min(next, next_trajectory_);
     if (snapshot_every_) next = std::min(next, next_snapshot_);
+    const double dt = config_.run.time_step;
+    for (const auto& o : observers_) {
+      const double t = o->next_time();
+      if (std::isfinite(t)) next = std::min(next, std::max(k + 1, static_cast<long>(std::ceil(t / dt - 1e-9))));
+    }
   }
   return std::max(1L, next - k);
 }
@@ -87,6 +92,17 @@ void RunOutputs::after_steps(Simulation& sim, std::vector<ImpactEvent>& impacts)
     write_snapshot(sim);
     next_snapshot_ = k + snapshot_every_;
   }
+  notify_observers(sim);
+}
+
+void RunOutputs::notify_observers(const Simulation& sim) {
+  bool due = false;
+  for (const auto& o : observers_) due = due || o->next_time() <= sim.time() + 1e-12;
+  if (!due) return;
+  const HostState state = sim.host_state(false);  // one copy for every observer due now
+  const RigidKinematics vial = sim.motion().at(sim.time());
+  for (const auto& o : observers_)
+    if (o->next_time() <= sim.time() + 1e-12) o->observe(state, vial);
 }
 
 void RunOutputs::write_trajectory_row(const Simulation& sim) {
@@ -147,6 +163,7 @@ void RunOutputs::finish(Simulation& sim, const HostState& final_state, const std
     for (double t : summary.reversals) rev += fmt::format("{:.7f}\n", t);
     write_file_atomically(options_.out_dir / "reversals.csv", rev);
   }
+  for (const auto& o : observers_) o->finish(options_.out_dir);
   write_file_atomically(options_.out_dir / "summary.txt", summary_text(config_, summary));
   write_file_atomically(options_.out_dir / "summary.json", summary_json(config_, summary));  // last: "complete"
 }

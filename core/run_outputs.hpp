@@ -8,6 +8,7 @@
 
 #include "atomic_file.hpp"
 #include "run.hpp"
+#include "run_observer.hpp"
 
 namespace millfire {
 
@@ -25,6 +26,7 @@ class RunOutputs {
  private:
   void write_trajectory_row(const Simulation& sim);
   void write_snapshot(const Simulation& sim);
+  void notify_observers(const Simulation& sim);
   void write_reaction_table(const Simulation& sim, const HostState& final_state, double end_time);
 
   const RunConfig& config_;
@@ -36,8 +38,7 @@ class RunOutputs {
   std::unique_ptr<AtomicFile> trajectory_, impacts_;
   std::vector<std::pair<double, std::string>> snapshots_;
   std::vector<double> ball_position_, ball_velocity_;
-  struct Footage;
-  std::unique_ptr<Footage> footage_;
+  std::vector<std::unique_ptr<RunObserver>> observers_;
 };
 
 }  // namespace millfire

@@ -1,7 +1,8 @@
 #pragma once
 // Velocity Verlet in the vial frame (model.md section 5): kick-drift, forces, kick.
-// The fictitious accelerations of the moving frame are added to F/m; the velocity they
-// see in the second kick is the half-step one (explicit in the Coriolis term).
+// The fictitious accelerations of the moving frame are added to F/m. The second kick takes
+// the Coriolis term -2 W x v at the new velocity v(t+dt), solved in closed form: with the
+// half-step velocity there instead, the step is only first order in a rotating frame.
 #include <Kokkos_Core.hpp>
 
 #include "frame_terms.hpp"
@@ -20,6 +21,24 @@ KOKKOS_INLINE_FUNCTION void half_kick(const Bodies& b, int i, const FrameTerms& 
   b.velocity(i, 1) = v.y + half_dt * a.y;
   b.velocity(i, 2) = v.z + half_dt * a.z;
 }
+
+// v(t+dt) = v(t+dt/2) + dt/2 a(r(t+dt), v(t+dt)). Only the Coriolis term depends on v:
+// (I + dt [W]x) v(t+dt) = b with b = v(t+dt/2) + dt/2 (a without Coriolis), whose
+// solution is (b - c x b + (c.b) c) / (1 + c.c), c = dt W.
+template <class Bodies>
+KOKKOS_INLINE_FUNCTION void final_half_kick(const Bodies& b, int i, const FrameTerms& frame, double half_dt) {
+  const Vec3 r{b.position(i, 0), b.position(i, 1), b.position(i, 2)};
+  const Vec3 v{b.velocity(i, 0), b.velocity(i, 1), b.velocity(i, 2)};
+  const double inv_m = 1.0 / b.mass(i);
+  const Vec3 a = Vec3{inv_m * b.force(i, 0), inv_m * b.force(i, 1), inv_m * b.force(i, 2)} +
+                 frame.acceleration(r, Vec3{});  // zero velocity: no Coriolis term
+  const Vec3 rhs = v + half_dt * a;
+  const Vec3 c = (2.0 * half_dt) * frame.angular_velocity;
+  const Vec3 v_new = (1.0 / (1.0 + dot(c, c))) * (rhs - cross(c, rhs) + dot(c, rhs) * c);
+  b.velocity(i, 0) = v_new.x;
+  b.velocity(i, 1) = v_new.y;
+  b.velocity(i, 2) = v_new.z;
+}
 }  // namespace detail
 
 // v(t+dt/2) = v(t) + dt/2 a(t);  r(t+dt) = r(t) + dt v(t+dt/2). `frame` is evaluated at t.
@@ -32,12 +51,12 @@ void kick_drift(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies, con
   });
 }
 
-// v(t+dt) = v(t+dt/2) + dt/2 a(t+dt). `frame` is evaluated at t+dt.
+// v(t+dt) = v(t+dt/2) + dt/2 a(t+dt), Coriolis at v(t+dt). `frame` is evaluated at t+dt.
 template <class ExecSpace, class MemorySpace>
 void kick(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies, const FrameTerms& frame, double dt,
           const char* label) {
   Kokkos::parallel_for(label, Kokkos::RangePolicy<ExecSpace>(exec, 0, bodies.size()),
-                       KOKKOS_LAMBDA(int i) { detail::half_kick(bodies, i, frame, 0.5 * dt); });
+                       KOKKOS_LAMBDA(int i) { detail::final_half_kick(bodies, i, frame, 0.5 * dt); });
 }
 
 // v *= factor: the settling drag (a numerical device of model.md section 7 only; the

@@ -95,6 +95,10 @@ CameraView camera_view(const CameraSpec& camera, const SceneSnapshot& snapshot) 
   view.camera_from_vial = camera_from_vial.matrix().cast<float>();
   view.clip_from_camera =
       perspective(camera.fov_deg, double(camera.width_px) / camera.height_px, near_m, far_m).cast<float>();
+  view.near_m = near_m;
+  view.far_m = far_m;
+  view.viewport_width_px = camera.width_px;
+  view.viewport_height_px = camera.height_px;
   return view;
 }
 

@@ -2,6 +2,10 @@
 
 #include <GL/osmesa.h>
 
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
@@ -14,6 +18,7 @@ namespace millfire::render {
 namespace {
 
 constexpr int kPlaceholderSize = 4;  // pixels per side of the unused default buffer
+constexpr int kHeapSlackBytes = 256 << 20;
 
 // llvmpipe reads LP_NUM_THREADS when its screen is created. Its default is the
 // core count, which is right here, but say so explicitly unless the user chose.
@@ -24,11 +29,26 @@ void choose_llvmpipe_threads() {
   setenv("LP_NUM_THREADS", std::to_string(cores).c_str(), 0);
 }
 
+// llvmpipe allocates its binned scene afresh for every frame (tens of MB at
+// 500,000 spheres); glibc gives that memory back to the kernel on free and
+// page-faults it in again next frame, which cost about a third of the frame
+// time in the benchmark. Keeping 256 MiB of slack at the heap top avoids it.
+// Process-wide, and left alone when the user set MALLOC_TOP_PAD_.
+void keep_heap_slack_for_llvmpipe() {
+#ifdef __GLIBC__
+  static bool done = false;
+  if (done || std::getenv("MALLOC_TOP_PAD_") != nullptr) return;
+  mallopt(M_TOP_PAD, kHeapSlackBytes);
+  done = true;
+#endif
+}
+
 }  // namespace
 
 OsmesaContext::OsmesaContext()
     : placeholder_buffer_(kPlaceholderSize * kPlaceholderSize * 4, 0) {
   choose_llvmpipe_threads();
+  keep_heap_slack_for_llvmpipe();
   const int attributes[] = {OSMESA_FORMAT,
                             OSMESA_RGBA,
                             OSMESA_DEPTH_BITS,

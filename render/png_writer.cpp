@@ -15,10 +15,12 @@ namespace millfire::render {
 
 namespace {
 
-// Level 1 with the SUB filter: measured 2-3x faster than the defaults on dark
-// camera frames, for files about 1.3x larger (docs/rendering.md).
+// Camera frames are mostly black with small bright discs: run-length deflate
+// without PNG filtering was the fastest of the settings measured and gave the
+// smallest files too (docs/rendering.md); about 4x faster than the defaults.
 constexpr int kZlibLevel = 1;
-constexpr int kPngFilters = PNG_FILTER_SUB;
+constexpr int kZlibStrategy = Z_RLE;
+constexpr int kPngFilters = PNG_FILTER_NONE;
 
 // libpng reports errors by longjmp; the encoder keeps only plain locals
 // between setjmp and the calls that may jump.
@@ -43,6 +45,7 @@ bool encode(std::FILE* file, const Image& image, PngError& error) {
   }
   png_init_io(png, file);
   png_set_compression_level(png, kZlibLevel);
+  png_set_compression_strategy(png, kZlibStrategy);
   png_set_filter(png, PNG_FILTER_TYPE_BASE, kPngFilters);
   png_set_IHDR(png, info, static_cast<png_uint_32>(image.width), static_cast<png_uint_32>(image.height), 8,
                image.channels == 3 ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE,

@@ -15,13 +15,14 @@
 namespace millfire::render {
 
 // One camera's framebuffers: the 8-bit frame (with depth) and, with motion
-// blur, the float exposure it accumulates sub-frames in.
+// blur, the float exposure it accumulates sub-frames in; both larger than
+// the camera's image by kGuardBandPx on each side.
 struct CameraFilm {
   explicit CameraFilm(const CameraSpec& camera);
   RenderTarget frame;
   std::unique_ptr<RenderTarget> exposure;
   int subframes_exposed = 0;
-  int channels;  // of the frames read back: 1 or 3
+  int width_px, height_px, channels;  // of the image read back; channels 1 or 3
 };
 
 class SceneRenderer {
@@ -38,6 +39,10 @@ class SceneRenderer {
   void read_frame(CameraFilm& film, Image& image);
 
   const SensorEmissionTable& emission_table() const { return table_; }
+  // Whether the uploaded powder goes as point sprites for this view (else quads).
+  bool powder_as_points(const CameraView& view, const CameraSpec& camera) const {
+    return spheres_.powder_as_points(view, camera);
+  }
 
  private:
   SensorEmissionTable table_;

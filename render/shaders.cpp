@@ -2,28 +2,42 @@
 
 namespace millfire::render::shaders {
 
+// The shared inputs and outputs of both sphere vertex shaders. The emission
+// table is read per sphere here, not per fragment: texture fetches are dear
+// on llvmpipe. Table: (r, g, b, monochrome) signal, 1 at the reference
+// temperature; texture coordinate = temperature * x + y.
+#define SPHERE_VERTEX_PROLOGUE                              \
+  "#version 450 core\n"                                     \
+  "layout(location = 0) in vec3 centre_vial;\n"             \
+  "layout(location = 1) in float radius;\n"                 \
+  "layout(location = 2) in float temperature;\n"            \
+  "uniform mat4 camera_from_vial;\n"                        \
+  "uniform mat4 clip_from_camera;\n"                        \
+  "uniform vec2 viewport_px;\n"                             \
+  "uniform sampler1D emission_table;\n"                     \
+  "uniform vec2 table_scale;\n"                             \
+  "uniform float gain;\n"                                   \
+  "uniform bool colour_camera;\n"                           \
+  "flat out vec3 centre;\n"                                 \
+  "flat out float sphere_radius;\n"                         \
+  "flat out vec3 emitted;\n"                                \
+  "void emit() {\n"                                         \
+  "  vec4 e = textureLod(emission_table, temperature * table_scale.x + table_scale.y, 0.0);\n" \
+  "  emitted = gain * (colour_camera ? e.rgb : vec3(e.a));\n" \
+  "}\n"
+
 // The quad lies in the plane through the sphere's centre perpendicular to the
 // line of sight to it, with half-size r d / sqrt(d^2 - r^2): the radius of the
 // silhouette cone there, so the quad covers the exact perspective outline.
-const char* const sphere_vertex = R"(#version 450 core
-layout(location = 0) in vec3 centre_vial;
-layout(location = 1) in float radius;
-layout(location = 2) in float temperature;
-uniform mat4 camera_from_vial;
-uniform mat4 clip_from_camera;
-flat out vec3 centre;
-flat out float sphere_radius;
-flat out float sphere_temperature;
-out vec3 quad_point;
+const char* const sphere_quad_vertex = SPHERE_VERTEX_PROLOGUE R"(
 const vec2 corners[4] = vec2[](vec2(-1, -1), vec2(1, -1), vec2(-1, 1), vec2(1, 1));
 void main() {
   centre = (camera_from_vial * vec4(centre_vial, 1)).xyz;
   sphere_radius = radius;
-  sphere_temperature = temperature;
+  emit();
   float d = length(centre);
   if (d <= radius * 1.0001) {  // camera inside the sphere: not drawn
     gl_Position = vec4(2, 2, 2, 1);
-    quad_point = vec3(0);
     return;
   }
   vec3 sight = centre / d;
@@ -31,42 +45,56 @@ void main() {
   vec3 v = cross(u, sight);
   float half_size = radius * d / sqrt(d * d - radius * radius);
   vec2 corner = corners[gl_VertexID];
-  quad_point = centre + half_size * (corner.x * u + corner.y * v);
-  gl_Position = clip_from_camera * vec4(quad_point, 1);
+  gl_Position = clip_from_camera * vec4(centre + half_size * (corner.x * u + corner.y * v), 1);
 }
 )";
 
-// Ray from the eye through the fragment; the nearer intersection gives depth
-// and the normal. The discriminant is r^2 - |c - (c.dir) dir|^2, not
-// (c.dir)^2 - |c|^2 + r^2, which cancels catastrophically in float for
+// One point sprite per sphere, centred on the projected centre. Its half-size
+// bounds the outline: a sphere at depth z lies within |x| + r over z - r.
+const char* const sphere_point_vertex = SPHERE_VERTEX_PROLOGUE R"(
+void main() {
+  centre = (camera_from_vial * vec4(centre_vial, 1)).xyz;
+  sphere_radius = radius;
+  emit();
+  float depth = -centre.z;
+  if (depth <= radius * 1.0001) {  // touches the eye plane: not drawn
+    gl_Position = vec4(2, 2, 2, 1);
+    gl_PointSize = 1.0;
+    return;
+  }
+  float focal_px = 0.5 * viewport_px.x * clip_from_camera[0][0];
+  vec2 off_axis = abs(centre.xy);
+  vec2 half_extent = (off_axis + radius) / (depth - radius) - off_axis / depth;
+  gl_PointSize = 2.0 * focal_px * max(half_extent.x, half_extent.y) + 1.0;
+  gl_Position = clip_from_camera * vec4(centre, 1);
+}
+)";
+
+// Ray from the eye through the fragment's pixel; the nearer intersection
+// gives depth and the normal. The discriminant is r^2 - |c - (c.dir) dir|^2,
+// not (c.dir)^2 - |c|^2 + r^2, which cancels catastrophically in float for
 // sub-millimetre grains seen from decimetres away.
 const char* const sphere_fragment = R"(#version 450 core
 flat in vec3 centre;
 flat in float sphere_radius;
-flat in float sphere_temperature;
-in vec3 quad_point;
+flat in vec3 emitted;
 uniform mat4 clip_from_camera;
-uniform sampler1D emission_table;  // (r, g, b, monochrome) signal, 1 at the reference temperature
-uniform vec2 table_scale;          // texture coordinate = temperature * x + y
-uniform float gain;
+uniform vec2 viewport_px;
 uniform float ambient;
-uniform bool colour_camera;
 out vec4 signal;
 void main() {
-  vec3 dir = normalize(quad_point);
+  vec2 ndc = gl_FragCoord.xy / viewport_px * 2.0 - 1.0;
+  vec3 dir = normalize(vec3(ndc.x / clip_from_camera[0][0], ndc.y / clip_from_camera[1][1], -1.0));
   float along = dot(centre, dir);
   vec3 off_axis = centre - along * dir;
   float discriminant = sphere_radius * sphere_radius - dot(off_axis, off_axis);
   if (discriminant < 0.0) discard;
   vec3 hit = (along - sqrt(discriminant)) * dir;
-  vec3 normal = (hit - centre) / sphere_radius;
-  vec4 clip = clip_from_camera * vec4(hit, 1);
-  gl_FragDepth = 0.5 * clip.z / clip.w + 0.5;
+  // Window depth of the hit: the projection's z row over its w = -z.
+  gl_FragDepth = 0.5 - 0.5 * (clip_from_camera[2][2] * hit.z + clip_from_camera[3][2]) / hit.z;
   // Ambient light from the camera's direction, Lambert: 1 where face-on.
-  float lambert = max(dot(normal, -dir), 0.0);
-  vec4 emitted = texture(emission_table, sphere_temperature * table_scale.x + table_scale.y);
-  vec3 value = gain * (colour_camera ? emitted.rgb : vec3(emitted.a)) + ambient * lambert;
-  signal = vec4(min(value, vec3(1.0)), 1.0);
+  float lambert = max(dot(hit - centre, -dir), 0.0) / sphere_radius;
+  signal = vec4(min(emitted + ambient * lambert, vec3(1.0)), 1.0);
 }
 )";
 

@@ -3,8 +3,10 @@
 
 namespace millfire::render::shaders {
 
-// Instanced quads around each sphere, ray-cast per fragment (impostors).
-extern const char* const sphere_vertex;
+// Sphere impostors, ray-cast per fragment: instanced quads (any size) or
+// point sprites (one vertex per sphere, at most 255 px across on llvmpipe).
+extern const char* const sphere_quad_vertex;
+extern const char* const sphere_point_vertex;
 extern const char* const sphere_fragment;
 // Vial outline lines, blended.
 extern const char* const vial_vertex;

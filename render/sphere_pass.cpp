@@ -1,5 +1,7 @@
 #include "sphere_pass.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -19,15 +21,23 @@ void upload_floats(GLuint buffer, const void* data, std::size_t bytes) {
 
 }  // namespace
 
+SpherePass::ImpostorProgram::ImpostorProgram(const char* name, const char* vertex_source)
+    : program(name, vertex_source, shaders::sphere_fragment),
+      camera_from_vial(program.uniform("camera_from_vial")),
+      clip_from_camera(program.uniform("clip_from_camera")),
+      viewport_px(program.uniform("viewport_px")),
+      table_scale(program.uniform("table_scale")),
+      gain(program.uniform("gain")),
+      ambient(program.uniform("ambient")),
+      colour_camera(program.uniform("colour_camera")),
+      emission_table(program.uniform("emission_table")) {}
+
 SpherePass::SpherePass(const SensorEmissionTable& table)
-    : program_("sphere impostor", shaders::sphere_vertex, shaders::sphere_fragment),
-      camera_from_vial_(program_.uniform("camera_from_vial")),
-      clip_from_camera_(program_.uniform("clip_from_camera")),
-      table_scale_(program_.uniform("table_scale")),
-      gain_(program_.uniform("gain")),
-      ambient_(program_.uniform("ambient")),
-      colour_camera_(program_.uniform("colour_camera")),
-      emission_table_(program_.uniform("emission_table")) {
+    : quads_("sphere impostor quads", shaders::sphere_quad_vertex),
+      points_("sphere impostor points", shaders::sphere_point_vertex) {
+  GLfloat point_sizes[2] = {1, 1};
+  glGetFloatv(GL_POINT_SIZE_RANGE, point_sizes);
+  largest_point_px_ = point_sizes[1];
   glGenTextures(1, &table_texture_);
   glBindTexture(GL_TEXTURE_1D, table_texture_);
   glTexImage1D(GL_TEXTURE_1D, 0, GL_RGBA32F, SensorEmissionTable::kEntries, 0, GL_RGBA, GL_FLOAT,
@@ -104,6 +114,8 @@ void SpherePass::upload(const SceneSnapshot& s) {
                                 ")");
   }
   reserve(powder_, powder);
+  largest_powder_radius_ = 0;
+  for (float radius : s.powder_radius) largest_powder_radius_ = std::max(largest_powder_radius_, radius);
   if (powder > 0) {
     upload_floats(powder_.position, s.powder_position.data(), powder * 3 * sizeof(float));
     upload_floats(powder_.radius, s.powder_radius.data(), powder * sizeof(float));
@@ -117,27 +129,56 @@ void SpherePass::upload(const SceneSnapshot& s) {
   glBindBuffer(GL_ARRAY_BUFFER, 0);
 }
 
+bool SpherePass::powder_as_points(const CameraView& view, const CameraSpec&) const {
+  // The point vertex shader's size bound, for the largest grain at the near
+  // plane and the frame's corner (the worst case), must fit the point size limit.
+  const double r = largest_powder_radius_, depth = view.near_m;
+  if (depth <= 2 * r) return false;
+  const double focal_px = 0.5 * view.viewport_width_px * view.clip_from_camera(0, 0);
+  const double tan_corner = std::hypot(1.0 / view.clip_from_camera(0, 0), 1.0 / view.clip_from_camera(1, 1));
+  const double off_axis = tan_corner * depth;
+  const double size_px = 2 * focal_px * ((off_axis + r) / (depth - r) - off_axis / depth) + 2;
+  return size_px < std::min<double>(largest_point_px_ - 1, 2 * kGuardBandPx);
+}
+
+void SpherePass::use(const ImpostorProgram& impostor, const CameraView& view, const CameraSpec& camera) const {
+  impostor.program.use();
+  glUniformMatrix4fv(impostor.camera_from_vial, 1, GL_FALSE, view.camera_from_vial.data());
+  glUniformMatrix4fv(impostor.clip_from_camera, 1, GL_FALSE, view.clip_from_camera.data());
+  glUniform2f(impostor.viewport_px, static_cast<float>(view.viewport_width_px),
+              static_cast<float>(view.viewport_height_px));
+  glUniform2f(impostor.table_scale, table_scale_x_, table_scale_y_);
+  glUniform1f(impostor.gain, static_cast<float>(camera.gain));
+  glUniform1f(impostor.ambient, static_cast<float>(camera.ambient));
+  glUniform1i(impostor.colour_camera, camera.colour ? 1 : 0);
+  glUniform1i(impostor.emission_table, kEmissionTextureUnit);
+}
+
 void SpherePass::draw(const CameraView& view, const CameraSpec& camera) const {
-  program_.use();
-  glUniformMatrix4fv(camera_from_vial_, 1, GL_FALSE, view.camera_from_vial.data());
-  glUniformMatrix4fv(clip_from_camera_, 1, GL_FALSE, view.clip_from_camera.data());
-  glUniform2f(table_scale_, table_scale_x_, table_scale_y_);
-  glUniform1f(gain_, static_cast<float>(camera.gain));
-  glUniform1f(ambient_, static_cast<float>(camera.ambient));
-  glUniform1i(colour_camera_, camera.colour ? 1 : 0);
-  glUniform1i(emission_table_, kEmissionTextureUnit);
   glActiveTexture(GL_TEXTURE0 + kEmissionTextureUnit);
   glBindTexture(GL_TEXTURE_1D, table_texture_);
-
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
   if (powder_.count > 0) {
     glBindVertexArray(powder_.vertex_array);
-    glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(powder_.count));
+    if (powder_as_points(view, camera)) {
+      use(points_, view, camera);
+      glEnable(GL_PROGRAM_POINT_SIZE);
+      // The per-instance attributes serve as per-vertex ones here: one point per grain.
+      for (GLuint attribute : {kPositionAttribute, kRadiusAttribute, kTemperatureAttribute})
+        glVertexAttribDivisor(attribute, 0);
+      glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(powder_.count));
+      for (GLuint attribute : {kPositionAttribute, kRadiusAttribute, kTemperatureAttribute})
+        glVertexAttribDivisor(attribute, 1);
+    } else {
+      use(quads_, view, camera);
+      glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(powder_.count));
+    }
   }
   if (balls_.count > 0) {
+    use(quads_, view, camera);
     glBindVertexArray(balls_.vertex_array);
     glVertexAttrib1f(kTemperatureAttribute, kBallTemperatureK);  // constant: no per-ball array
     glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(balls_.count));

@@ -1,1 +1,35 @@
-# filled below
+# The physics test suite (model.md sections 2-8; style.md: "tests are physics").
+# One executable, several translation units so that the Kokkos templates compile in
+# parallel; a custom main initialises Kokkos once for the whole process.
+add_executable(millfire_tests
+  test_main.cpp
+  contact_collision_test.cpp
+  energy_conservation_test.cpp
+  vial_motion_test.cpp
+  moving_frame_test.cpp
+  neighbor_list_test.cpp
+  backend_equivalence_test.cpp
+  config_errors_test.cpp
+  reaction_test.cpp
+  cli_test.cpp)
+target_link_libraries(millfire_tests PRIVATE millfire_core GTest::gtest Threads::Threads)
+target_compile_options(millfire_tests PRIVATE ${MILLFIRE_WARNINGS})
+# The CLI binary under test and the source tree (configs/, tests/data/).
+add_dependencies(millfire_tests millfire)
+target_compile_definitions(millfire_tests PRIVATE
+  MILLFIRE_CLI="$<TARGET_FILE:millfire>"
+  MILLFIRE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  MILLFIRE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+include(GoogleTest)
+# OMP_WAIT_POLICY=passive: on a loaded 2-core machine spinning OpenMP threads make the
+# OpenMP runs tens of times slower; results do not depend on it.
+gtest_discover_tests(millfire_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES
+    LABELS physics
+    TIMEOUT 300
+    ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false;OMP_WAIT_POLICY=passive")
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt AND TARGET millfire_render)
+  add_subdirectory(render)
+endif()

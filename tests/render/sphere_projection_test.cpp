@@ -103,3 +103,38 @@ TEST(SphereProjection, NearerGrainHidesFartherOne) {
 
 }  // namespace
 }  // namespace millfire::render::testing
+
+namespace millfire::render::testing {
+namespace {
+
+// A grain whose centre lies just outside the frame must still show its
+// inner part (point sprites are clipped by their centre in plain GL).
+TEST(SphereProjection, GrainCutByTheFrameEdgeIsStillDrawn) {
+  const CameraSpec camera = test_camera({0, 0, 0.2}, {0, 0, 0}, {0, 1, 0});
+  // Frame half-width at depth 0.2 m: 0.2 tan 15 deg = 53.6 mm; centre 1 mm outside it.
+  SceneSnapshot scene = empty_scene();
+  add_grain(scene, {-0.0546f, 0, 0}, 0.003f, 2183);
+  const Image image = render_frame(camera, scene);
+  ASSERT_TRUE(shared_renderer().powder_as_points(camera_view(camera, scene), camera));
+  EXPECT_EQ(image.at(0, 128), 255);
+  EXPECT_EQ(image.at(4, 128), 255);
+}
+
+// Close up, grains can be larger than the largest point sprite; the quad path
+// must then give the same disc.
+TEST(SphereProjection, CloseUpGrainUsesQuadsAndKeepsItsSize) {
+  const CameraSpec camera = test_camera({0, 0, 0.012}, {0, 0, 0}, {0, 1, 0}, 30, 512);
+  SceneSnapshot scene = empty_scene();
+  scene.vial_radius_m = scene.vial_half_length_m = 0.004;  // near plane close to the camera
+  add_grain(scene, {0, 0, 0}, 0.003f, 2183);
+  const Image image = render_frame(camera, scene);
+  ASSERT_FALSE(shared_renderer().powder_as_points(camera_view(camera, scene), camera));
+  const double focal_px = 256 / std::tan(15 * kPi / 180);
+  const double expected_radius_px = focal_px * 0.003 / std::sqrt(0.012 * 0.012 - 0.003 * 0.003);
+  const LitRegion disc = lit_region(image, 128);
+  EXPECT_NEAR(std::sqrt(disc.count / kPi), expected_radius_px, 1.5);
+  EXPECT_GT(expected_radius_px, 128) << "wider than a 255 px point sprite";
+}
+
+}  // namespace
+}  // namespace millfire::render::testing

@@ -1,0 +1,26 @@
+#pragma once
+// Something that watches a run at times of its own choosing (a camera, a pyrometer, the
+// phase histograms): the run copies the state to the host only when one is due.
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#include "parameters.hpp"
+#include "simulation.hpp"
+#include "vial_motion.hpp"
+
+namespace millfire {
+
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  virtual double next_time() const = 0;  // s; +inf when done
+  virtual void observe(const HostState& state, const RigidKinematics& vial) = 0;
+  virtual void finish(const std::filesystem::path& run_dir) = 0;  // write outputs (atomically)
+};
+
+// The observers a config asks for (measurements of model.md section 8, footage of section 11).
+std::vector<std::unique_ptr<RunObserver>> make_observers(const RunConfig& config, const VialMotion& motion,
+                                                         const std::filesystem::path& run_dir, bool render);
+
+}  // namespace millfire

@@ -1,0 +1,109 @@
+#include "sweep.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "atomic_file.hpp"
+#include "config.hpp"
+#include "config_override.hpp"
+
+namespace millfire {
+namespace {
+
+struct Spread {
+  int n = 0;
+  double mean = 0, sd = 0, min = 0, max = 0;
+};
+Spread spread_of(const std::vector<double>& x) {
+  Spread s;
+  s.n = static_cast<int>(x.size());
+  if (x.empty()) return s;
+  s.min = *std::min_element(x.begin(), x.end());
+  s.max = *std::max_element(x.begin(), x.end());
+  for (double v : x) s.mean += v / s.n;
+  for (double v : x) s.sd += (v - s.mean) * (v - s.mean);
+  s.sd = s.n > 1 ? std::sqrt(s.sd / (s.n - 1)) : 0;
+  return s;
+}
+std::string cell(const Spread& s, int total, const char* unit) {
+  if (s.n == 0) return "not reached";
+  return fmt::format("{:.4g} ± {:.2g} {} [{:.4g}, {:.4g}]{}", s.mean, s.sd, unit, s.min, s.max,
+                     s.n < total ? fmt::format(" ({} of {} reached)", s.n, total) : "");
+}
+
+}  // namespace
+
+std::vector<SweepRow> run_sweep(const std::string& text, const std::string& source, const SweepSpec& spec,
+                                const RunOptions& options) {
+  std::vector<std::string> values = spec.values;
+  if (spec.parameter.empty()) values = {""};
+  std::vector<SweepRow> rows;
+  if (!options.out_dir.empty()) std::filesystem::create_directories(options.out_dir);
+  for (const auto& value : values) {
+    for (auto seed : spec.seeds) {
+      std::vector<std::string> sets = spec.overrides;
+      sets.push_back(fmt::format("run.seed={}", seed));
+      sets.push_back("render.enabled=false");
+      if (!spec.parameter.empty()) sets.push_back(spec.parameter + "=" + value);
+      const RunConfig config =
+          parse_config(apply_overrides(text, sets), fmt::format("{} [{} seed={}]", source, spec.parameter.empty() ? "" : spec.parameter + "=" + value, seed));
+      RunOptions run = options;
+      run.out_dir.clear();
+      run.progress = false;
+      fmt::print("millfire sweep: {}{}seed {} ...", spec.parameter.empty() ? "" : spec.parameter + " = " + value,
+                 spec.parameter.empty() ? "" : ", ", seed);
+      std::fflush(stdout);
+      SweepRow row{value, seed, run_case(config, run)};
+      const auto& r = row.summary.reaction;
+      fmt::print(" t95 = {}, cycles = {}, impact speed {:.2f} m/s ({:.0f} s wall)\n",
+                 r.time_to_95 >= 0 ? fmt::format("{:.4f} s", r.time_to_95) : "not reached",
+                 r.cycles_to_95 >= 0 ? fmt::format("{:.2f}", r.cycles_to_95) : "-", row.summary.impacts.mean_speed,
+                 row.summary.wall_seconds + row.summary.settle_wall_seconds);
+      rows.push_back(std::move(row));
+    }
+  }
+  if (!options.out_dir.empty()) {
+    AtomicFile csv(options.out_dir / "sweep_runs.csv");
+    csv.write("parameter,value,seed,ignited,particles,first_ignition_s,time_to_50_s,time_to_95_s,cycles_to_95,"
+              "mean_impact_speed_m_per_s,mean_restitution,wall_seconds\n");
+    for (const auto& r : rows) {
+      const auto& s = r.summary;
+      csv.write(fmt::format("{},{},{},{},{},{:.7f},{:.7f},{:.7f},{:.4f},{:.4f},{:.4f},{:.1f}\n", spec.parameter,
+                            r.value, r.seed, s.reaction.ignited, s.reaction.particles, s.reaction.first_ignition,
+                            s.reaction.time_to_50, s.reaction.time_to_95, s.reaction.cycles_to_95, s.impacts.mean_speed,
+                            s.impacts.mean_restitution, s.wall_seconds + s.settle_wall_seconds));
+    }
+    csv.commit();
+    write_file_atomically(options.out_dir / "sweep.md", sweep_table_markdown(spec, rows));
+  }
+  return rows;
+}
+
+std::string sweep_table_markdown(const SweepSpec& spec, const std::vector<SweepRow>& rows) {
+  std::string out = fmt::format("| {} | seeds | time to 95 % (mean ± sd [min, max]) | cycles to 95 % | time to 50 % | "
+                                "mean ball impact speed |\n|---|---|---|---|---|---|\n",
+                                spec.parameter.empty() ? "config" : spec.parameter);
+  std::vector<std::string> values;
+  for (const auto& r : rows)
+    if (std::find(values.begin(), values.end(), r.value) == values.end()) values.push_back(r.value);
+  for (const auto& v : values) {
+    std::vector<double> t95, c95, t50, speed;
+    int total = 0;
+    for (const auto& r : rows) {
+      if (r.value != v) continue;
+      ++total;
+      const auto& f = r.summary.reaction;
+      if (f.time_to_95 >= 0) t95.push_back(f.time_to_95), c95.push_back(f.cycles_to_95);
+      if (f.time_to_50 >= 0) t50.push_back(f.time_to_50);
+      speed.push_back(r.summary.impacts.mean_speed);
+    }
+    out += fmt::format("| {} | {} | {} | {} | {} | {} |\n", v.empty() ? "as given" : v, total,
+                       cell(spread_of(t95), total, "s"), cell(spread_of(c95), total, ""),
+                       cell(spread_of(t50), total, "s"), cell(spread_of(speed), total, "m/s"));
+  }
+  return out;
+}
+
+}  // namespace millfire

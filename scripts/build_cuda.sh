@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Compiles and links the CUDA variant of the whole project (Serial + OpenMP + CUDA,
+# nvcc 13, AMPERE80; the H100 JITs its PTX). Nothing runs it here: a binary with the
+# CUDA backend needs a GPU driver at Kokkos::initialize.
+#   scripts/build_cuda.sh [BUILD_DIR]     (default: build-cuda)
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${1:-$root/build-cuda}
+"$root/scripts/bootstrap.sh" --cuda
+export PATH=/usr/local/cuda/bin:$PATH
+cache=${MILLFIRE_CACHE:-/opt/millfire}
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DMILLFIRE_KOKKOS_VARIANT=serial-openmp-cuda-ampere80 \
+  -DCMAKE_CXX_COMPILER="$cache/kokkos-3.4.01-serial-openmp-cuda-ampere80/bin/nvcc_wrapper" \
+  -DMILLFIRE_ENABLE_TESTS=OFF > "$build.configure.log" 2>&1 || { cat "$build.configure.log"; exit 1; }
+cmake --build "$build" -j"$(nproc)" 2>&1 | grep -v -E "Warning #20015-D|detected during|instantiation of|^$|Remark" | tail -n 20
+test -x "$build/core/millfire"
+echo "CUDA variant built: $build/core/millfire (backends: cuda, openmp, serial)"

@@ -1,0 +1,57 @@
+// The CLI end to end on configs/small_test.toml: `millfire run` writes a complete run
+// directory, and `millfire check` accepts (and reproduces) the resolved config.
+#include <gtest/gtest.h>
+
+#include "cli_support.hpp"
+
+namespace millfire::test {
+namespace {
+
+TEST(Cli, RunWritesACompleteRunDirectoryAndTheResolvedConfigRoundTrips) {
+  ScratchDir scratch;
+  const fs::path out = scratch.path() / "run";
+  const CommandResult r =
+      run_cli("run " + quoted(MILLFIRE_SOURCE_DIR "/configs/small_test.toml") + " --out " + quoted(out.string()) +
+                  " --threads 2 --quiet",
+              scratch.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  for (const char* name : {"summary.json", "trajectory.csv", "impacts.csv", "config.resolved.toml", "snapshots.pvd"})
+    EXPECT_TRUE(fs::is_regular_file(out / name)) << name;
+  const std::string summary = read_text(out / "summary.json");
+  EXPECT_NE(summary.find("\"complete\": true"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"particles\": 300"), std::string::npos) << summary;
+  for (const auto& entry : fs::recursive_directory_iterator(out))
+    EXPECT_NE(entry.path().extension(), ".partial") << entry.path();
+  // Rows were written: a header and at least one row per 0.1 ms of the 20 ms run.
+  const std::string trajectory = read_text(out / "trajectory.csv");
+  EXPECT_GE(std::count(trajectory.begin(), trajectory.end(), '\n'), 200);
+  // Every snapshot the collection names exists.
+  const std::string pvd = read_text(out / "snapshots.pvd");
+  size_t at = 0, named = 0;
+  while ((at = pvd.find("file=\"", at)) != std::string::npos) {
+    at += 6;
+    const std::string file = pvd.substr(at, pvd.find('"', at) - at);
+    EXPECT_TRUE(fs::is_regular_file(out / file)) << file;
+    ++named;
+  }
+  EXPECT_GE(named, 4u);
+
+  const fs::path resolved = out / "config.resolved.toml";
+  const CommandResult check = run_cli("check " + quoted(resolved.string()), scratch.path());
+  EXPECT_EQ(check.exit_code, 0) << check.err;
+  EXPECT_TRUE(check.err.empty()) << check.err;
+  // Resolving the resolved config changes nothing.
+  EXPECT_EQ(check.out, read_text(resolved));
+}
+
+TEST(Cli, UnknownBackendIsRefused) {
+  ScratchDir scratch;
+  const CommandResult r = run_cli("run " + quoted(MILLFIRE_SOURCE_DIR "/configs/small_test.toml") + " --out " +
+                                      quoted((scratch.path() / "run").string()) + " --backend nosuch --quiet",
+                                  scratch.path());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("nosuch"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace millfire::test

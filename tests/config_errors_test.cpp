@@ -1,0 +1,129 @@
+// Config validation (style.md: "validated in one place with messages that name the key"):
+// each bad config is refused by parse_config with a ConfigError whose one-line message
+// names the key (and the fix, for a wrong unit), and by `millfire check` with exit code 2
+// and that one line on stderr.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "cli_support.hpp"
+#include "config.hpp"
+
+namespace millfire::test {
+namespace {
+
+struct BadConfig {
+  const char* name;
+  const char* toml;
+  std::vector<std::string> message_contains;
+};
+
+std::ostream& operator<<(std::ostream& os, const BadConfig& b) { return os << b.name; }
+
+const BadConfig bad_configs[] = {
+    {"unknown_key", "[vial]\nlenght_mm = 20\n", {"vial.lenght_mm", "unknown key"}},
+    {"unknown_section", "[vail]\nlength_mm = 20\n", {"[vail]", "unknown section"}},
+    {"unknown_key_in_pair_table", "[contact.ball_vial]\nrestitutoin = 0.5\n", {"contact.ball_vial.restitutoin"}},
+    {"wrong_unit_m_for_mm", "[vial]\nlength_m = 0.058\n", {"vial.length_m", "vial.length_mm"}},
+    {"wrong_unit_in_ball", "[[ball]]\nmass_kg = 0.008\n", {"ball[0].mass_kg", "ball[0].mass_g"}},
+    {"wrong_unit_ms_for_us", "[contact.particle_vial]\ncontact_duration_ms = 0.05\n",
+     {"contact.particle_vial.contact_duration_ms", "contact_duration_us"}},
+    {"not_a_number", "[vial]\nlength_mm = \"long\"\n", {"vial.length_mm", "number"}},
+    {"negative_powder_mass", "[powder]\nmass_g = -1\n", {"powder.mass_g", "> 0"}},
+    {"zero_ball_mass", "[[ball]]\nmass_g = 0\n", {"ball[0].mass_g", "> 0"}},
+    {"zero_vial_diameter", "[vial]\ndiameter_mm = 0\n", {"vial.diameter_mm"}},
+    {"restitution_above_one", "[contact.ball_vial]\nrestitution = 1.5\n", {"contact.ball_vial.restitution"}},
+    {"both_pair_forms", "[contact.ball_vial]\nrestitution = 0.5\nstiffness_N_per_m = 1e7\ndamping_kg_per_s = 1\n",
+     {"contact.ball_vial"}},
+    {"overlapping_balls", "[[ball]]\nposition_mm = [0, 0, 0]\n[[ball]]\nposition_mm = [5, 0, 0]\n",
+     {"ball[1].position_mm", "ball[0]"}},
+    {"ball_outside_the_vial", "[[ball]]\nposition_mm = [28, 0, 0]\n", {"ball[0].position_mm"}},
+    {"ball_too_big", "[[ball]]\ndiameter_mm = 40\n", {"ball[0].diameter_mm"}},
+    {"time_step_above_tc_over_5",
+     "[run]\ntime_step_s = 5e-6\n[contact.particle_particle]\ncontact_duration_us = 10\n",
+     {"run.time_step_s", "contact.particle_particle"}},
+    {"time_step_above_tc_over_5_raw_form",
+     "[contact.ball_vial]\nstiffness_N_per_m = 1e10\ndamping_kg_per_s = 0\n",  // t_c = pi sqrt(m/k) = 2.8 us
+     {"run.time_step_s", "contact.ball_vial"}},
+    {"ignition_above_maximum_temperature", "[reaction]\nignition_temperature_K = 2500\n",
+     {"reaction.ignition_temperature_K"}},
+    {"invalid_toml", "[vial\nlength_mm = 20\n", {"not valid TOML", "bad.toml:1:"}},
+};
+
+class ConfigErrors : public ::testing::TestWithParam<BadConfig> {};
+
+TEST(ConfigErrorsBaseline, EmptyAndSmallConfigsAreValid) {
+  EXPECT_NO_THROW(parse_config("", "empty.toml"));  // the paper's case
+  EXPECT_NO_THROW(parse_config("[run]\ntime_step_s = 5e-6\n[contact.particle_particle]\ncontact_duration_us = 26\n",
+                               "limit.toml"));  // dt <= t_c/5
+  EXPECT_NO_THROW(load_config_file(MILLFIRE_SOURCE_DIR "/configs/small_test.toml"));
+  EXPECT_NO_THROW(load_config_file(MILLFIRE_SOURCE_DIR "/configs/paper_case.toml"));
+}
+
+TEST_P(ConfigErrors, ParseConfigNamesTheKey) {
+  const BadConfig& bad = GetParam();
+  try {
+    parse_config(bad.toml, "bad.toml");
+    ADD_FAILURE() << bad.name << ": accepted";
+  } catch (const ConfigError& e) {
+    const std::string message = e.what();
+    for (const auto& s : bad.message_contains) EXPECT_NE(message.find(s), std::string::npos) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << "one line: " << message;
+  }
+}
+
+TEST_P(ConfigErrors, CliCheckExitsWith2AndOneLineNamingTheKey) {
+  const BadConfig& bad = GetParam();
+  ScratchDir scratch;
+  const fs::path file = scratch.path() / "bad.toml";
+  write_text(file, bad.toml);
+  const CommandResult r = run_cli("check " + quoted(file.string()), scratch.path());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "one line on stderr: " << r.err;
+  for (const auto& s : bad.message_contains) {
+    // The CLI reads the file by its path, so a position reads "<path>:line:col".
+    const std::string want = s == "bad.toml:1:" ? file.string() + ":1:" : s;
+    EXPECT_NE(r.err.find(want), std::string::npos) << r.err;
+  }
+  EXPECT_TRUE(r.out.empty()) << "nothing resolved on stdout: " << r.out;
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryCase, ConfigErrors, ::testing::ValuesIn(bad_configs),
+                         [](const ::testing::TestParamInfo<BadConfig>& i) { return std::string(i.param.name); });
+
+TEST(ConfigErrorsFiles, MissingFileIsRefusedWithItsPath) {
+  ScratchDir scratch;
+  const fs::path missing = scratch.path() / "no_such_config.toml";
+  try {
+    load_config_file(missing.string());
+    ADD_FAILURE() << "accepted a missing file";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(missing.string()), std::string::npos) << e.what();
+  }
+  const CommandResult r = run_cli("check " + quoted(missing.string()), scratch.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(missing.string()), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+}
+
+TEST(ConfigErrorsFiles, TableMotionWithoutItsFileIsRefused) {
+  ScratchDir scratch;
+  const fs::path file = scratch.path() / "table.toml";
+  write_text(file, "[motion]\nmodel = \"table\"\ntable_file = \"missing.csv\"\n");
+  const CommandResult r = run_cli("check " + quoted(file.string()), scratch.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("motion.table_file"), std::string::npos) << r.err;
+}
+
+TEST(ConfigErrorsFiles, CliCheckAcceptsAGoodConfig) {
+  ScratchDir scratch;
+  const CommandResult r = run_cli("check " + quoted(MILLFIRE_SOURCE_DIR "/configs/small_test.toml"), scratch.path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  EXPECT_NE(r.out.find("length_mm = 20"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace millfire::test

@@ -1,0 +1,307 @@
+// Eq. (1) on two bodies (model.md section 4): head-on collisions for every pair type, in
+// the (e, t_c) form and the raw (k_n, g_n) form, and a sphere dropped on a wall under
+// gravity. The measured restitution (separation / approach speed) and contact duration
+// (time with overlap > 0, from linearly interpolated zero crossings) must match the ideal
+// damped oscillator of the pair's reduced mass. dt = t_c / 1000, so that the Verlet error
+// (and the dashpot's half-step lag, O(w0 dt)) is far below the 1 % tolerance.
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <string>
+
+#include "contact_calibration.hpp"
+#include "test_support.hpp"
+#include "vial_motion.hpp"
+
+namespace millfire::test {
+namespace {
+
+constexpr double ball_mass = 8e-3, ball_radius = 6.2e-3;      // the paper's ball
+constexpr double grain_mass = 7e-7, grain_radius = 0.3e-3;    // the paper's grain
+constexpr double approach_speed = 1.0;                        // m/s
+const VialGeometry big_vial{50e-3, 100e-3};                   // radius, half-length: walls far away
+
+struct HostBodies {
+  std::vector<std::array<double, 3>> powder_r, powder_v, ball_r, ball_v;
+};
+
+// One two-body contact: the bodies, and (from a host copy) the overlap and the normal
+// approach speed (d overlap / dt).
+struct Collision {
+  std::string name;
+  PairType type;
+  double reduced_mass;
+  std::vector<BodySpec> powder, balls;
+  std::function<double(const HostBodies&)> overlap, approach;
+};
+
+std::array<double, 3> unit(double x, double y, double z) {
+  const double n = std::sqrt(x * x + y * y + z * z);
+  return {x / n, y / n, z / n};
+}
+double dot3(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+std::array<double, 3> sub3(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
+
+// Body 1 at p1 approaching body 2 at p2 along n, both free spheres.
+Collision sphere_pair(std::string name, PairType type, BodySpec a, BodySpec b, std::array<double, 3> n,
+                      bool a_is_ball, bool b_is_ball, double gap) {
+  const double m_star = a.mass * b.mass / (a.mass + b.mass);
+  // Centre of mass at rest at the origin; relative speed approach_speed along -n for a.
+  const double reach = a.radius + b.radius + gap;
+  for (int d = 0; d < 3; ++d) {
+    a.position[d] = n[d] * reach * b.mass / (a.mass + b.mass);
+    b.position[d] = -n[d] * reach * a.mass / (a.mass + b.mass);
+    a.velocity[d] = -n[d] * approach_speed * b.mass / (a.mass + b.mass);
+    b.velocity[d] = n[d] * approach_speed * a.mass / (a.mass + b.mass);
+  }
+  Collision c{std::move(name), type, m_star, {}, {}, {}, {}};
+  (a_is_ball ? c.balls : c.powder).push_back(a);
+  (b_is_ball ? c.balls : c.powder).push_back(b);
+  const int ia = 0, ib = (a_is_ball == b_is_ball) ? 1 : 0;
+  auto r_of = [=](const HostBodies& h, bool ball, int i) { return ball ? h.ball_r[i] : h.powder_r[i]; };
+  auto v_of = [=](const HostBodies& h, bool ball, int i) { return ball ? h.ball_v[i] : h.powder_v[i]; };
+  const double radii = a.radius + b.radius;
+  c.overlap = [=](const HostBodies& h) {
+    const auto d = sub3(r_of(h, a_is_ball, ia), r_of(h, b_is_ball, ib));
+    return radii - std::sqrt(dot3(d, d));
+  };
+  c.approach = [=](const HostBodies& h) {
+    const auto d = sub3(r_of(h, a_is_ball, ia), r_of(h, b_is_ball, ib));
+    const auto normal = unit(d[0], d[1], d[2]);
+    return -dot3(sub3(v_of(h, a_is_ball, ia), v_of(h, b_is_ball, ib)), normal);
+  };
+  return c;
+}
+
+// A sphere moving towards the +x base (axis = 0) or the side wall along +y (axis = 1).
+Collision wall_hit(std::string name, PairType type, BodySpec s, bool is_ball, int axis, double gap) {
+  const double wall = axis == 0 ? big_vial.half_length : big_vial.radius;
+  s.position = {0, 0, 0};
+  s.position[axis] = wall - s.radius - gap;
+  s.velocity = {0, 0, 0};
+  s.velocity[axis] = approach_speed;
+  Collision c{std::move(name), type, s.mass, {}, {}, {}, {}};
+  (is_ball ? c.balls : c.powder).push_back(s);
+  const double a = s.radius;
+  c.overlap = [=](const HostBodies& h) {
+    const auto& r = is_ball ? h.ball_r[0] : h.powder_r[0];
+    return axis == 0 ? a - (wall - std::fabs(r[0])) : a - (wall - std::hypot(r[1], r[2]));
+  };
+  c.approach = [=](const HostBodies& h) { return (is_ball ? h.ball_v[0] : h.powder_v[0])[axis]; };
+  return c;
+}
+
+std::vector<Collision> all_collisions(double gap) {
+  const BodySpec ball{{}, {}, ball_radius, ball_mass};
+  const BodySpec small_ball{{}, {}, 5e-3, 4e-3};
+  const BodySpec grain{{}, {}, grain_radius, grain_mass};
+  const BodySpec small_grain{{}, {}, 0.2e-3, 3.5e-7};
+  return {
+      wall_hit("ball_vial_base", PairType::ball_vial, ball, true, 0, gap),
+      wall_hit("ball_vial_side", PairType::ball_vial, ball, true, 1, gap),
+      wall_hit("particle_vial_base", PairType::particle_vial, grain, false, 0, gap),
+      wall_hit("particle_vial_side", PairType::particle_vial, grain, false, 1, gap),
+      sphere_pair("ball_particle", PairType::ball_particle, grain, ball, unit(1, -2, 2), false, true, gap),
+      sphere_pair("particle_particle", PairType::particle_particle, grain, small_grain, unit(2, 1, -2), false, false,
+                  gap),
+      sphere_pair("ball_ball", PairType::ball_ball, ball, small_ball, unit(-1, 2, 2), true, true, gap),
+  };
+}
+
+struct Measured {
+  double restitution = 0, contact_duration = 0;
+  bool complete = false;
+};
+
+template <class ExecSpace>
+Measured collide(const Collision& c, const ContactLaws& laws, double dt, const FrameTerms& frame) {
+  // Interaction radius covering the largest grain pair (0.3 + 0.3 mm).
+  KernelSystem<ExecSpace> sys(c.powder, c.balls, big_vial, laws, dt, 2 * grain_radius, 0.1e-3);
+  auto host = [&] {
+    HostBodies h;
+    h.powder_r = host_rows(sys.state.powder.position);
+    h.powder_v = host_rows(sys.state.powder.velocity);
+    h.ball_r = host_rows(sys.state.balls.position);
+    h.ball_v = host_rows(sys.state.balls.velocity);
+    return h;
+  };
+  HostBodies h = host();
+  double t = 0, d_prev = c.overlap(h), v_prev = c.approach(h);
+  double t_in = -1, t_out = -1, v_in = 0, v_out = 0;
+  const long max_steps = 100000;
+  long after = 0;
+  for (long k = 0; k < max_steps && after < 5; ++k) {
+    sys.step(frame);
+    t += dt;
+    h = host();
+    const double d = c.overlap(h), v = c.approach(h);
+    if (t_in < 0 && d > 0) {
+      const double s = -d_prev / (d - d_prev);  // fraction of the step at the crossing
+      t_in = t - dt + s * dt;
+      v_in = v_prev + s * (v - v_prev);
+    } else if (t_in >= 0 && t_out < 0 && d <= 0) {
+      const double s = d_prev / (d_prev - d);
+      t_out = t - dt + s * dt;
+      v_out = -(v_prev + s * (v - v_prev));
+    }
+    if (t_out >= 0) ++after;
+    d_prev = d;
+    v_prev = v;
+  }
+  Measured m;
+  m.complete = t_in >= 0 && t_out >= 0;
+  m.contact_duration = t_out - t_in;
+  m.restitution = v_out / v_in;
+  return m;
+}
+
+// (e, t_c) of each pair type, all different, so that a pair type using another's law fails.
+struct Target {
+  double e, t_c;
+};
+constexpr Target targets[] = {{0.5, 50e-6}, {0.6, 40e-6}, {0.7, 30e-6}, {0.4, 60e-6}, {0.8, 45e-6}};
+
+ContactParams restitution_params(bool clamp) {
+  ContactParams p;
+  for (int t = 0; t < 5; ++t) {
+    p.pair[t].form = PairForm::restitution_duration;
+    p.pair[t].restitution = targets[t].e;
+    p.pair[t].contact_duration = targets[t].t_c;
+  }
+  p.clamp_attraction = clamp;
+  return p;
+}
+
+template <class ExecSpace>
+class ContactCollision : public ::testing::Test {};
+TYPED_TEST_SUITE(ContactCollision, Backends);
+
+TYPED_TEST(ContactCollision, RestitutionAndDurationMatchTheOscillatorForEveryPairType) {
+  const ContactLaws laws = contact_laws_from(restitution_params(false));  // unclamped: the ideal oscillator
+  for (const Collision& c : all_collisions(0.02e-3)) {
+    const Target want = targets[static_cast<int>(c.type)];
+    const Measured m = collide<TypeParam>(c, laws, want.t_c / 1000, FrameTerms{});
+    ASSERT_TRUE(m.complete) << c.name;
+    std::printf("%-20s e %.6f (want %.3f)  t_c %.6e s (want %.3e)\n", c.name.c_str(), m.restitution, want.e,
+                m.contact_duration, want.t_c);
+    EXPECT_NEAR(m.restitution, want.e, 1e-2 * want.e) << c.name;
+    EXPECT_NEAR(m.contact_duration, want.t_c, 1e-2 * want.t_c) << c.name;
+  }
+}
+
+TYPED_TEST(ContactCollision, RawStiffnessAndDampingGiveThePredictedRestitutionAndDuration) {
+  ContactParams p;
+  p.clamp_attraction = false;
+  // k_n, g_n per pair type (N/m, kg/s): under-damped for the masses of all_collisions.
+  const double k[5] = {3e7, 2e3, 2.5e3, 1e3, 2e7}, g[5] = {300, 1.5e-2, 1e-2, 5e-3, 50};
+  for (int t = 0; t < 5; ++t) {
+    p.pair[t].form = PairForm::stiffness_damping;
+    p.pair[t].stiffness = k[t];
+    p.pair[t].damping = g[t];
+  }
+  const ContactLaws laws = contact_laws_from(p);
+  for (const Collision& c : all_collisions(0.02e-3)) {
+    const int t = static_cast<int>(c.type);
+    const double e = restitution_of(k[t], g[t], c.reduced_mass);
+    const double t_c = contact_duration_of(k[t], g[t], c.reduced_mass);
+    ASSERT_GT(e, 0.05) << c.name;  // the case is under-damped, as intended
+    ASSERT_LT(e, 0.95) << c.name;
+    const Measured m = collide<TypeParam>(c, laws, t_c / 1000, FrameTerms{});
+    ASSERT_TRUE(m.complete) << c.name;
+    EXPECT_NEAR(m.restitution, e, 1e-2 * e) << c.name;
+    EXPECT_NEAR(m.contact_duration, t_c, 1e-2 * t_c) << c.name;
+  }
+}
+
+// With the clamp (the default) the dashpot cannot pull: the body leaves faster than the
+// ideal oscillator says, but never faster than it came.
+TYPED_TEST(ContactCollision, ClampedDashpotNeverPullsSoRestitutionExceedsTheOscillators) {
+  const ContactLaws laws = contact_laws_from(restitution_params(true));
+  for (const Collision& c : all_collisions(0.02e-3)) {
+    const Target want = targets[static_cast<int>(c.type)];
+    const Measured m = collide<TypeParam>(c, laws, want.t_c / 1000, FrameTerms{});
+    ASSERT_TRUE(m.complete) << c.name;
+    EXPECT_GT(m.restitution, want.e * 1.005) << c.name;  // 1 % for e = 0.8 and more below
+    EXPECT_LT(m.restitution, 1.0) << c.name;
+  }
+}
+
+// A sphere dropped at 1 m/s on a wall of a vial at rest, gravity on: gravity's impulse
+// over t_c (g t_c ~ 5e-4 m/s) and its static overlap (g / w0^2 ~ 2e-9 m) are negligible,
+// so the rebound ratio is e.
+TYPED_TEST(ContactCollision, SphereDroppedOnAWallReboundsWithRatioE) {
+  const ContactLaws laws = contact_laws_from(restitution_params(false));
+  const RigidKinematics lying = make_resting_motion(RigidKinematics{})->at(0);  // vial axis horizontal
+  RigidKinematics standing;                                                        // vial axis up: +x = lab z
+  standing.orientation << 0, 0, -1, 0, 1, 0, 1, 0, 0;
+  ASSERT_NEAR(standing.orientation.determinant(), 1.0, 1e-15);
+
+  {  // ball on the lower base of the standing vial (vial-frame gravity along -x)
+    const FrameTerms f = frame_terms(standing);
+    ASSERT_NEAR(f.gravity.x, -9.81, 1e-12);
+    BodySpec ball{{-big_vial.half_length + ball_radius + 0.02e-3, 0, 0}, {-approach_speed, 0, 0}, ball_radius,
+                  ball_mass};
+    Collision c{"ball_on_base", PairType::ball_vial, ball_mass, {}, {ball}, {}, {}};
+    c.overlap = [](const HostBodies& h) { return ball_radius - (big_vial.half_length - std::fabs(h.ball_r[0][0])); };
+    c.approach = [](const HostBodies& h) { return -h.ball_v[0][0]; };
+    const Target want = targets[static_cast<int>(PairType::ball_vial)];
+    const Measured m = collide<TypeParam>(c, laws, want.t_c / 1000, f);
+    ASSERT_TRUE(m.complete);
+    EXPECT_NEAR(m.restitution, want.e, 1e-2 * want.e);
+  }
+  {  // grain on the side wall of the lying vial (gravity along -z)
+    const FrameTerms f = frame_terms(lying);
+    ASSERT_NEAR(f.gravity.z, -9.81, 1e-12);
+    BodySpec grain{{0, 0, -big_vial.radius + grain_radius + 0.02e-3}, {0, 0, -approach_speed}, grain_radius,
+                   grain_mass};
+    Collision c{"grain_on_side", PairType::particle_vial, grain_mass, {grain}, {}, {}, {}};
+    c.overlap = [](const HostBodies& h) {
+      return grain_radius - (big_vial.radius - std::hypot(h.powder_r[0][1], h.powder_r[0][2]));
+    };
+    c.approach = [](const HostBodies& h) { return -h.powder_v[0][2]; };
+    const Target want = targets[static_cast<int>(PairType::particle_vial)];
+    const Measured m = collide<TypeParam>(c, laws, want.t_c / 1000, f);
+    ASSERT_TRUE(m.complete);
+    EXPECT_NEAR(m.restitution, want.e, 1e-2 * want.e);
+  }
+}
+
+// The calibration of model.md section 4 in numbers: the defaults (e = 0.5, t_c = 50 us)
+// with the paper's masses give the stiffnesses and dampings the model quotes.
+TEST(ContactCalibration, DefaultsGiveModelMdStiffnessesForThePapersMasses) {
+  const ContactLaws laws = contact_laws_from(ContactParams{});
+  struct Row {
+    PairType type;
+    double m_star, k_n, g_n;
+  };
+  const double ball_grain = reduced_mass(grain_mass, ball_mass);
+  const Row rows[] = {{PairType::ball_vial, ball_mass, 3.31e7, 222},
+                      {PairType::particle_vial, grain_mass, 2.90e3, 1.94e-2},
+                      {PairType::ball_particle, ball_grain, 2.90e3, 1.94e-2},
+                      {PairType::particle_particle, grain_mass / 2, 1.45e3, 9.70e-3}};
+  for (const Row& r : rows) {
+    EXPECT_NEAR(laws[r.type].k_n(r.m_star), r.k_n, 5e-3 * r.k_n) << pair_names[static_cast<int>(r.type)];
+    EXPECT_NEAR(laws[r.type].g_n(r.m_star), r.g_n, 5e-3 * r.g_n) << pair_names[static_cast<int>(r.type)];
+  }
+}
+
+// (e, t_c) -> (k_n, g_n) -> (e, t_c) is the identity for any reduced mass.
+TEST(ContactCalibration, RestitutionAndDurationRoundTripThroughStiffnessAndDamping) {
+  for (double e : {0.05, 0.3, 0.5, 0.9, 1.0})
+    for (double t_c : {1e-6, 50e-6, 1e-3})
+      for (double m : {1e-9, 7e-7, 8e-3, 10.0}) {
+        PairParams p;
+        p.restitution = e;
+        p.contact_duration = t_c;
+        const PairLaw law = pair_law_from(p);
+        EXPECT_NEAR(restitution_of(law.k_n(m), law.g_n(m), m), e, 1e-12);
+        EXPECT_NEAR(contact_duration_of(law.k_n(m), law.g_n(m), m), t_c, 1e-12 * t_c);
+      }
+}
+
+}  // namespace
+}  // namespace millfire::test

@@ -1,0 +1,99 @@
+// Energy conservation without damping (model.md sections 4-5): with e = 1 for every pair
+// type (g_n = 0) the step is symplectic velocity Verlet, so kinetic + gravitational +
+// spring energy stays within O((w0 dt)^2) of its initial value over any number of steps.
+// A dilute elastic gas of 300 grains and a ball in a vial at rest under gravity.
+#include <cmath>
+#include <random>
+
+#include "contact_calibration.hpp"
+#include "initial_placement.hpp"
+#include "test_support.hpp"
+#include "vial_motion.hpp"
+
+namespace millfire::test {
+namespace {
+
+RunConfig gas_config() {
+  RunConfig c;
+  c.vial.length = 20e-3;
+  c.vial.diameter = 12e-3;
+  c.balls.assign(1, BallParams{});
+  c.balls[0].mass = 1e-3;
+  c.balls[0].diameter = 6e-3;
+  c.powder.count = 300;
+  c.powder.mass = 7e-7;
+  c.powder.diameter = 0.6e-3;
+  c.run.seed = 11;
+  return c;
+}
+
+struct EnergyHistory {
+  double initial = 0, initial_kinetic = 0, max_deviation = 0;
+  double max_kinetic_change = 0;  // how much energy moved between kinds: the test is not trivial
+  int samples_with_contacts = 0;
+};
+
+template <class ExecSpace>
+EnergyHistory run_gas(double restitution, long steps) {
+  const RunConfig c = gas_config();
+  ContactParams contact;
+  for (auto& p : contact.pair) {
+    p.restitution = restitution;
+    p.contact_duration = 50e-6;
+  }
+  contact.clamp_attraction = false;
+  const double dt = 50e-6 / 50;  // t_c / 50
+
+  const Placement place = place_bodies(c);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> gauss(0.0, 0.3);  // m/s per component
+  std::vector<BodySpec> powder, balls;
+  for (const auto& r : place.powder_position)
+    powder.push_back({r, {gauss(rng), gauss(rng), gauss(rng)}, 0.5 * c.powder.diameter, c.powder.mass});
+  for (const auto& r : place.ball_position)
+    balls.push_back({r, {gauss(rng), gauss(rng), gauss(rng)}, 0.5 * c.balls[0].diameter, c.balls[0].mass});
+
+  const RigidKinematics rest = make_resting_motion(make_vial_motion(MotionParams{})->at(0))->at(0);
+  const FrameTerms frame = frame_terms(rest);  // gravity only
+  KernelSystem<ExecSpace> sys(powder, balls, {0.5 * c.vial.diameter, 0.5 * c.vial.length},
+                              contact_laws_from(contact), dt, c.powder.diameter, 0.1e-3);
+  EnergyHistory h;
+  const EnergyTally e0 = sys.energy_now(frame.gravity);
+  h.initial = e0.total();
+  h.initial_kinetic = e0.kinetic;
+  for (long k = 1; k <= steps; ++k) {
+    sys.step(frame);
+    if (k % 50 == 0) {
+      const EnergyTally e = sys.energy_now(frame.gravity);
+      h.max_deviation = std::max(h.max_deviation, std::fabs(e.total() - h.initial));
+      h.max_kinetic_change = std::max(h.max_kinetic_change, std::fabs(e.kinetic - h.initial_kinetic));
+      if (e.elastic > 0) ++h.samples_with_contacts;
+    }
+  }
+  return h;
+}
+
+template <class ExecSpace>
+class EnergyConservation : public ::testing::Test {};
+TYPED_TEST_SUITE(EnergyConservation, Backends);
+
+// The scale is the initial kinetic energy: the gravitational energy's zero (the vial
+// centre) is arbitrary, so the total alone could be near zero.
+TYPED_TEST(EnergyConservation, ElasticGasConservesTotalEnergyOver10000Steps) {
+  const EnergyHistory h = run_gas<TypeParam>(1.0, 10000);
+  ASSERT_GT(h.initial_kinetic, 0);
+  EXPECT_LT(h.max_deviation, 1e-3 * h.initial_kinetic)
+      << "initial total " << h.initial << " J, kinetic " << h.initial_kinetic << " J";
+  // Something happened: contacts were seen and energy moved between kinetic and the rest.
+  EXPECT_GT(h.samples_with_contacts, 10);
+  EXPECT_GT(h.max_kinetic_change, 3e-3 * h.initial_kinetic);
+}
+
+// The same gas with e = 0.5 loses energy: the measure above can tell.
+TYPED_TEST(EnergyConservation, DampedGasLosesEnergy) {
+  const EnergyHistory h = run_gas<TypeParam>(0.5, 5000);
+  EXPECT_GT(h.max_deviation, 1e-2 * h.initial_kinetic);
+}
+
+}  // namespace
+}  // namespace millfire::test

@@ -1,0 +1,89 @@
+// The fictitious-force formulation (model.md section 2): a free body integrated in the
+// vial frame of the rotating spex8000 motion, with
+//   dv/dt = G - A - dW x r - 2 W x v - W x (W x r),
+// mapped back to the lab (Q r + c), must follow the lab's straight line x0 + v0 t.
+#include <cmath>
+
+#include "test_support.hpp"
+#include "vial_motion.hpp"
+
+namespace millfire::test {
+namespace {
+
+struct FreeFlight {
+  double position_error = 0;  // max over the flight of |lab position - straight line|, m
+  double velocity_error = 0;  // max |lab velocity - v0|, m/s
+  double displacement = 0;    // |v0| t at the end, m
+  double travel_in_vial = 0;  // max |r(t) - r(0)| in the vial frame: the frame really moves
+};
+
+template <class ExecSpace>
+FreeFlight fly(const VialMotion& motion, double dt, double duration) {
+  const Eigen::Vector3d no_gravity = Eigen::Vector3d::Zero();
+  const double t0 = 0.0037;  // any phase of the cycle
+  const RigidKinematics k0 = motion.at(t0);
+  const Eigen::Vector3d r0(5e-3, 2e-3, -3e-3);  // vial frame
+  const Eigen::Vector3d x0 = k0.orientation * r0 + k0.position;
+  const Eigen::Vector3d v0(0.3, -0.2, 0.1);  // lab, m/s
+  // Vial-frame velocity of a body moving at v0 in the lab: v0 = c' + w x (Q r) + Q u.
+  const Eigen::Vector3d u0 =
+      k0.orientation.transpose() * (v0 - k0.velocity - k0.angular_velocity.cross(k0.orientation * r0));
+  BodySpec body{{r0.x(), r0.y(), r0.z()}, {u0.x(), u0.y(), u0.z()}, 0.3e-3, 7e-7};
+  // A vial far larger than the flight: no wall contact.
+  KernelSystem<ExecSpace> sys({body}, {}, VialGeometry{1.0, 1.0}, ContactLaws{}, dt, 0.6e-3, 0.1e-3);
+  sys.compute_forces();
+  const long steps = std::lround(duration / dt);
+  FreeFlight f;
+  FrameTerms now = frame_terms(k0, no_gravity);
+  for (long n = 1; n <= steps; ++n) {
+    const double t = t0 + n * dt;
+    const RigidKinematics k = motion.at(t);
+    const FrameTerms next = frame_terms(k, no_gravity);
+    sys.step(now, next);
+    now = next;
+    if (n % 50 == 0 || n == steps) {
+      const auto r = host_rows(sys.state.powder.position)[0];
+      const auto u = host_rows(sys.state.powder.velocity)[0];
+      const Eigen::Vector3d rv(r[0], r[1], r[2]), uv(u[0], u[1], u[2]);
+      const Eigen::Vector3d x = k.orientation * rv + k.position;
+      const Eigen::Vector3d v = k.velocity + k.angular_velocity.cross(k.orientation * rv) + k.orientation * uv;
+      f.position_error = std::max(f.position_error, (x - (x0 + v0 * (t - t0))).norm());
+      f.velocity_error = std::max(f.velocity_error, (v - v0).norm());
+      f.travel_in_vial = std::max(f.travel_in_vial, (rv - r0).norm());
+    }
+  }
+  f.displacement = v0.norm() * steps * dt;
+  return f;
+}
+
+template <class ExecSpace>
+class MovingFrame : public ::testing::Test {};
+TYPED_TEST_SUITE(MovingFrame, Backends);
+
+// Velocity Verlet is second order: the error after a fixed time scales as dt^2. With the
+// spex8000 defaults (|A| ~ 240 m/s^2, |W| ~ 23 rad/s, w = 92 rad/s) and dt = 1 us, the
+// global error is ~ (w dt)^2 times the vial-frame excursion (~ 25 mm), i.e. ~ 1e-10 m, or
+// ~ 1e-8 of the 7.5 mm lab displacement over 0.02 s; 1e-6 leaves room for the constant.
+TYPED_TEST(MovingFrame, FreeBodyFollowsTheLabStraightLine) {
+  MotionParams p;  // spex8000 defaults: rotates (yaw) and translates (arc + figure-eight)
+  const auto motion = make_vial_motion(p);
+  const FreeFlight f = fly<TypeParam>(*motion, 1e-6, 0.02);
+  EXPECT_GT(f.travel_in_vial, 10e-3);  // the vial moved a lot under the body
+  EXPECT_LT(f.position_error, 1e-6 * f.displacement) << "displacement " << f.displacement << " m";
+  EXPECT_LT(f.velocity_error, 1e-6 * 0.374) << "lab speed 0.374 m/s";
+}
+
+// The error is that of a second-order method: halving dt divides it by about 4.
+TYPED_TEST(MovingFrame, ErrorConvergesAtSecondOrder) {
+  MotionParams p;
+  const auto motion = make_vial_motion(p);
+  const FreeFlight coarse = fly<TypeParam>(*motion, 8e-6, 0.02);
+  const FreeFlight fine = fly<TypeParam>(*motion, 4e-6, 0.02);
+  std::printf("moving frame: position error %.3e m (dt 8 us), %.3e m (dt 4 us); velocity error %.3e, %.3e m/s\n",
+              coarse.position_error, fine.position_error, coarse.velocity_error, fine.velocity_error);
+  EXPECT_GT(coarse.position_error / fine.position_error, 3.0);
+  EXPECT_GT(coarse.velocity_error / fine.velocity_error, 3.0);
+}
+
+}  // namespace
+}  // namespace millfire::test

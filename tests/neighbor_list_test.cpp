@@ -1,0 +1,167 @@
+// Contact detection (model.md section 5): the Verlet list built through the cell grid holds
+// exactly the brute-force set of pairs closer than list_radius = interaction + skin, on
+// dense and sparse random configurations (including grains slightly outside the grid's
+// box, which the grid clamps into its boundary cells); until some grain has moved by
+// skin/2 it still holds every pair closer than the interaction radius; beyond, update()
+// rebuilds.
+#include <random>
+#include <set>
+#include <utility>
+
+#include "test_support.hpp"
+
+namespace millfire::test {
+namespace {
+
+using PairSet = std::set<std::pair<int, int>>;
+using Positions = std::vector<std::array<double, 3>>;
+
+double distance_sq(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+  return dx * dx + dy * dy + dz * dz;
+}
+
+PairSet brute_force(const Positions& r, double radius) {
+  PairSet s;
+  for (size_t i = 0; i < r.size(); ++i)
+    for (size_t j = 0; j < r.size(); ++j)
+      if (i != j && distance_sq(r[i], r[j]) < radius * radius) s.insert({static_cast<int>(i), static_cast<int>(j)});
+  return s;
+}
+
+// Uniform in the box [-h, h] grown by `outside` on every side.
+Positions random_positions(int n, std::array<double, 3> h, double outside, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  Positions r(n);
+  for (auto& p : r)
+    for (int d = 0; d < 3; ++d) p[d] = std::uniform_real_distribution<double>(-h[d] - outside, h[d] + outside)(rng);
+  return r;
+}
+
+template <class ExecSpace>
+struct ListUnderTest {
+  using memory_space = typename ExecSpace::memory_space;
+  using position_view = typename NeighborList<memory_space>::position_view;
+  ExecSpace exec;
+  NeighborList<memory_space> list;
+  position_view position;
+
+  ListUnderTest(const Positions& r, std::array<double, 3> h, double interaction, double skin)
+      : list(make_grid_shape({h[0], h[1], h[2]}, interaction + skin), interaction, skin),
+        position("test::position", r.size()) {
+    upload(r);
+    list.build(exec, position);
+  }
+  void upload(const Positions& r) {
+    auto host = Kokkos::create_mirror_view(position);
+    for (size_t i = 0; i < r.size(); ++i)
+      for (int d = 0; d < 3; ++d) host(i, d) = r[i][d];
+    Kokkos::deep_copy(position, host);
+  }
+  // Every (i, j) in the list, checking that no entry repeats.
+  PairSet pairs(int& duplicates) const {
+    auto nb = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.neighbors());
+    auto count = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.neighbor_count());
+    PairSet s;
+    duplicates = 0;
+    for (size_t i = 0; i < count.extent(0); ++i) {
+      EXPECT_LE(count(i), static_cast<int>(nb.extent(1)));
+      for (int k = 0; k < count(i); ++k)
+        if (!s.insert({static_cast<int>(i), nb(i, k)}).second) ++duplicates;
+    }
+    return s;
+  }
+};
+
+template <class ExecSpace>
+class NeighborListTest : public ::testing::Test {};
+TYPED_TEST_SUITE(NeighborListTest, Backends);
+
+struct Case {
+  const char* name;
+  int n;
+  std::array<double, 3> half_extent;  // m
+  double outside;                     // m beyond the box
+};
+// Interaction 0.7 mm (d_ig), skin 0.1 mm. Dense: ~30 neighbours each (beyond the list's
+// initial capacity of 16, so it must grow); sparse: < 1 on average.
+const Case cases[] = {{"dense", 1500, {2e-3, 1.5e-3, 1.5e-3}, 0.3e-3},
+                      {"sparse", 2000, {20e-3, 10e-3, 10e-3}, 0.5e-3},
+                      {"clustered_line", 400, {10e-3, 0.2e-3, 0.2e-3}, 0.1e-3}};
+constexpr double interaction = 0.7e-3, skin = 0.1e-3;
+
+TYPED_TEST(NeighborListTest, BuildFindsExactlyTheBruteForcePairs) {
+  for (const Case& c : cases) {
+    const Positions r = random_positions(c.n, c.half_extent, c.outside, 17);
+    ListUnderTest<TypeParam> t(r, c.half_extent, interaction, skin);
+    int duplicates = 0;
+    const PairSet found = t.pairs(duplicates);
+    const PairSet expected = brute_force(r, interaction + skin);
+    EXPECT_EQ(duplicates, 0) << c.name;
+    EXPECT_EQ(found.size(), expected.size()) << c.name;
+    EXPECT_TRUE(found == expected) << c.name;
+    EXPECT_GT(expected.size(), static_cast<size_t>(c.n / 10)) << c.name << ": a case with pairs to find";
+  }
+}
+
+TYPED_TEST(NeighborListTest, SmallMovesKeepEveryContactWithoutRebuilding) {
+  std::mt19937_64 rng(23);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::uniform_real_distribution<double> fraction(0.0, 1.0);
+  for (const Case& c : cases) {
+    Positions r = random_positions(c.n, c.half_extent, c.outside, 29);
+    ListUnderTest<TypeParam> t(r, c.half_extent, interaction, skin);
+    const int builds = t.list.builds();
+    // Random directions, lengths up to 0.499 skin: below the rebuild threshold skin/2.
+    Positions moved = r;
+    for (auto& p : moved) {
+      const std::array<double, 3> d{gauss(rng), gauss(rng), gauss(rng)};
+      const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      const double step = 0.499 * skin * (fraction(rng) < 0.3 ? 1.0 : fraction(rng));
+      for (int k = 0; k < 3; ++k) p[k] += step * d[k] / len;
+    }
+    t.upload(moved);
+    EXPECT_FALSE(t.list.update(t.exec, t.position)) << c.name;
+    EXPECT_EQ(t.list.builds(), builds) << c.name;
+    int duplicates = 0;
+    const PairSet listed = t.pairs(duplicates);
+    const PairSet contacts = brute_force(moved, interaction);
+    for (const auto& pair : contacts)
+      EXPECT_TRUE(listed.count(pair)) << c.name << ": pair " << pair.first << "-" << pair.second << " lost";
+
+    // One grain further than skin/2 from where the list was built: rebuild.
+    moved[c.n / 2][0] = r[c.n / 2][0] + 0.51 * skin;
+    t.upload(moved);
+    EXPECT_TRUE(t.list.update(t.exec, t.position)) << c.name;
+    EXPECT_EQ(t.list.builds(), builds + 1) << c.name;
+    EXPECT_TRUE(t.pairs(duplicates) == brute_force(moved, interaction + skin)) << c.name;
+  }
+}
+
+// The grid's own invariant: every grain appears once, in the bucket of its cell.
+TYPED_TEST(NeighborListTest, CellGridHoldsEveryGrainOnce) {
+  const Case& c = cases[0];
+  const Positions r = random_positions(c.n, c.half_extent, c.outside, 31);
+  ListUnderTest<TypeParam> t(r, c.half_extent, interaction, skin);
+  const auto& grid = t.list.grid();
+  auto start = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), grid.bucket_start());
+  auto members = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), grid.bucket_particles());
+  auto cell = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), grid.particle_cell());
+  std::vector<int> seen(c.n, 0);
+  const int buckets = static_cast<int>(grid.bucket_mask()) + 1;
+  ASSERT_EQ(start(buckets), c.n);
+  for (int b = 0; b < buckets; ++b)
+    for (int a = start(b); a < start(b + 1); ++a) {
+      const int i = members(a);
+      ++seen[i];
+      EXPECT_EQ(CellGrid<typename TypeParam::memory_space>::bucket_of(cell(i), grid.bucket_mask()),
+                static_cast<unsigned>(b));
+      if (a > start(b)) {
+        EXPECT_LT(members(a - 1), i);  // index order inside a bucket
+      }
+    }
+  for (int i = 0; i < c.n; ++i) EXPECT_EQ(seen[i], 1);
+}
+
+}  // namespace
+}  // namespace millfire::test

@@ -1,0 +1,110 @@
+#pragma once
+// Shared by the kernel tests: the compiled backends (tests are written once and run on
+// each, as in Cabana) and a small system driven through the kernels exactly as
+// SimulationOn::step drives them (kick_drift -> neighbours -> forces -> kick).
+#include <gtest/gtest.h>
+
+#include <Kokkos_Core.hpp>
+#include <array>
+#include <vector>
+
+#include "../kernels/contact_forces.hpp"
+#include "../kernels/energy.hpp"
+#include "../kernels/verlet.hpp"
+
+namespace millfire::test {
+
+using Backends = ::testing::Types<
+#ifdef KOKKOS_ENABLE_OPENMP
+    Kokkos::OpenMP,
+#endif
+    Kokkos::Serial>;
+
+struct BodySpec {
+  std::array<double, 3> position{}, velocity{};
+  double radius = 0, mass = 0;
+};
+
+template <class ExecSpace>
+struct KernelSystem {
+  using memory_space = typename ExecSpace::memory_space;
+  ExecSpace exec;
+  SystemState<memory_space> state;
+  NeighborList<memory_space> neighbors;
+  BallReductionBuffer<memory_space> ball_buffer;
+  ContactModel model;
+  double dt = 0;
+
+  // interaction_radius must cover every particle-particle contact distance (a_i + a_j).
+  KernelSystem(const std::vector<BodySpec>& powder, const std::vector<BodySpec>& balls, const VialGeometry& vial,
+               const ContactLaws& laws, double time_step, double interaction_radius, double skin) {
+    model.vial = vial;
+    model.laws = laws;
+    dt = time_step;
+    state.powder = upload("test::powder", powder);
+    state.balls = upload("test::balls", balls);
+    state.reaction = ReactionViews<memory_space>(static_cast<int>(powder.size()), 298);
+    neighbors = NeighborList<memory_space>(
+        make_grid_shape({vial.half_length, vial.radius, vial.radius}, interaction_radius + skin), interaction_radius,
+        skin);
+    ball_buffer = BallReductionBuffer<memory_space>(static_cast<int>(powder.size()), static_cast<int>(balls.size()));
+    neighbors.build(exec, state.powder.position);
+    compute_forces();
+  }
+
+  static BodyViews<memory_space> upload(const std::string& name, const std::vector<BodySpec>& bodies) {
+    BodyViews<memory_space> b(name, static_cast<int>(bodies.size()));
+    auto pos = Kokkos::create_mirror_view(b.position);
+    auto vel = Kokkos::create_mirror_view(b.velocity);
+    auto rad = Kokkos::create_mirror_view(b.radius);
+    auto mass = Kokkos::create_mirror_view(b.mass);
+    for (size_t i = 0; i < bodies.size(); ++i) {
+      for (int d = 0; d < 3; ++d) {
+        pos(i, d) = bodies[i].position[d];
+        vel(i, d) = bodies[i].velocity[d];
+      }
+      rad(i) = bodies[i].radius;
+      mass(i) = bodies[i].mass;
+    }
+    Kokkos::deep_copy(b.position, pos);
+    Kokkos::deep_copy(b.velocity, vel);
+    Kokkos::deep_copy(b.radius, rad);
+    Kokkos::deep_copy(b.mass, mass);
+    return b;
+  }
+
+  void compute_forces() {
+    compute_powder_forces(exec, state, neighbors, model);
+    compute_ball_forces(exec, state, model, ball_buffer);
+  }
+
+  // One velocity-Verlet step from frame `now` (at t) to frame `next` (at t + dt).
+  void step(const FrameTerms& now, const FrameTerms& next) {
+    kick_drift(exec, state.powder, now, dt, "millfire::test::kick_drift_powder");
+    kick_drift(exec, state.balls, now, dt, "millfire::test::kick_drift_balls");
+    neighbors.update(exec, state.powder.position);
+    compute_forces();
+    kick(exec, state.powder, next, dt, "millfire::test::kick_powder");
+    kick(exec, state.balls, next, dt, "millfire::test::kick_balls");
+    state.time += dt;
+  }
+  void step(const FrameTerms& frame) { step(frame, frame); }
+
+  EnergyTally energy_now(Vec3 gravity) { return energy(exec, state, neighbors, model, gravity); }
+};
+
+// Host copies of an (n, 3) view and of a scalar view.
+template <class View>
+std::vector<std::array<double, 3>> host_rows(const View& v) {
+  auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
+  std::vector<std::array<double, 3>> out(h.extent(0));
+  for (size_t i = 0; i < h.extent(0); ++i) out[i] = {h(i, 0), h(i, 1), h(i, 2)};
+  return out;
+}
+template <class View>
+std::vector<double> host_values(const View& v) {
+  auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
+  return std::vector<double>(h.data(), h.data() + h.extent(0));
+}
+
+}  // namespace millfire::test
