@@ -11,8 +11,18 @@ add_library(millfire_core STATIC
   contact_durations.cpp
   initial_placement.cpp
   kokkos_session.cpp
+  measure/phase_histograms.cpp
+  measure/pyrometers.cpp
+  measure/steady_flow.cpp
+  measure/stroke_axis.cpp
   measurements.cpp
   observers.cpp
+  report/calibration.cpp
+  report/csv_table.cpp
+  report/figures.cpp
+  report/ignition_peaks.cpp
+  report/page.cpp
+  report/report.cpp
   run.cpp
   run_outputs.cpp
   simulation.cpp

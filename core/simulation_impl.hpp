@@ -8,8 +8,7 @@
 #include "../kernels/ball_hits.hpp"
 #include "../kernels/contact_forces.hpp"
 #include "../kernels/energy.hpp"
-#include "../kernels/reaction.hpp"
-#include "../kernels/verlet.hpp"
+#include "../kernels/fused_step.hpp"
 #include "contact_calibration.hpp"
 #include "initial_placement.hpp"
 #include "simulation.hpp"
@@ -64,8 +63,10 @@ class SimulationOn final : public Simulation {
     frame_now_ = rest;
     compute_forces();
     while (r.steps < max_steps) {
+      EndOfStep end;
+      end.impacts = false;
       for (long k = 0; k < check_every; ++k) {
-        advance(rest, rest);
+        advance(rest, rest, end);
         damp_velocities(exec_, state_.powder, drag_factor);
         damp_velocities(exec_, state_.balls, drag_factor);
       }
@@ -85,20 +86,20 @@ class SimulationOn final : public Simulation {
 
   void step() override {
     const FrameTerms next = frame_terms(motion_->at(time_ + dt_));
-    advance(frame_now_, next);
+    EndOfStep end;
+    end.time = (step_ + 1) * dt_;
+    end.reaction = reaction_active_;
+    end.model = reaction_model_;
+    end.vial = model_.vial;
+    advance(frame_now_, next, end);
     frame_now_ = next;
     ++step_;
-    time_ = step_ * dt_;
+    time_ = end.time;
     Kokkos::Timer timer;
-    record_ball_impacts(exec_, state_.balls, model_.vial, impacts_, time_);
     if (tracking_hits_) track_hardest_ball_hits(exec_, state_, model_, hardest_hit_);
-    stage_done(timer, times_.measurement);
-    if (reaction_active_) {
-      advance_kinetics(exec_, state_.reaction, reaction_model_, time_);
-      if (step_ % config_.reaction.check_interval_steps == 0)
-        spread_ignition(exec_, state_.reaction, neighbors_, state_.powder.position, reaction_model_, time_);
-      stage_done(timer, times_.reaction);
-    }
+    if (reaction_active_ && step_ % config_.reaction.check_interval_steps == 0)
+      spread_ignition(exec_, state_.reaction, neighbors_, state_.powder.position, reaction_model_, time_);
+    stage_done(timer, times_.reaction);
     ++times_.steps;
   }
   void steps(long count) override {
@@ -182,18 +183,18 @@ class SimulationOn final : public Simulation {
   }
 
  private:
-  // One velocity-Verlet step between frames `now` and `next`.
-  void advance(const FrameTerms& now, const FrameTerms& next) {
+  // One velocity-Verlet step between frames `now` and `next` (model.md section 5); the
+  // closing kick also advances Eq. (2) and the impact bookkeeping (kernels/fused_step.hpp).
+  void advance(const FrameTerms& now, const FrameTerms& next, const EndOfStep& end) {
     Kokkos::Timer timer;
-    kick_drift(exec_, state_.powder, now, dt_, "millfire::verlet::kick_drift_powder");
-    kick_drift(exec_, state_.balls, now, dt_, "millfire::verlet::kick_drift_balls");
+    const double moved_sq =
+        begin_step(exec_, state_.powder, state_.balls, now, dt_, neighbors_.reference_positions());
     stage_done(timer, times_.integration);
-    neighbors_.update(exec_, state_.powder.position);
+    neighbors_.rebuild_if_moved(exec_, state_.powder.position, moved_sq);
     stage_done(timer, times_.neighbors);
     compute_forces();
     stage_done(timer, times_.forces);
-    kick(exec_, state_.powder, next, dt_, "millfire::verlet::kick_powder");
-    kick(exec_, state_.balls, next, dt_, "millfire::verlet::kick_balls");
+    end_step(exec_, state_, next, dt_, end, impacts_);
     stage_done(timer, times_.integration);
   }
   void compute_forces() {

@@ -33,42 +33,46 @@ struct ImpactRecorder {
         event_count("millfire::impacts::event_count") {}
 };
 
+// Opens or closes ball b's contact with each wall at `time` and logs closed contacts.
+template <class Bodies, class MemorySpace>
+KOKKOS_INLINE_FUNCTION void record_impacts_of(const Bodies& balls, const VialGeometry& vial,
+                                              const ImpactRecorder<MemorySpace>& rec, double time, int b) {
+  const int capacity = static_cast<int>(rec.events.extent(0));
+  const Vec3 r{balls.position(b, 0), balls.position(b, 1), balls.position(b, 2)};
+  const Vec3 v{balls.velocity(b, 0), balls.velocity(b, 1), balls.velocity(b, 2)};
+  const WallContact side = side_contact(vial, r, balls.radius(b));
+  const WallContact base = base_contact(vial, r, balls.radius(b));
+  for (int w = 0; w < wall_count; ++w) {
+    const WallContact& c = (w == 0) ? side : base;
+    const int base_wall = r.x < 0 ? static_cast<int>(Wall::base_minus_x) : static_cast<int>(Wall::base_plus_x);
+    const bool touching = c.overlap > 0 && (w == 0 || w == base_wall);
+    const double approach = -dot(v, c.normal);
+    if (touching && !rec.in_contact(b, w)) {
+      rec.in_contact(b, w) = 1;
+      rec.time_in(b, w) = time;
+      rec.speed_in(b, w) = approach;
+    } else if (!touching && rec.in_contact(b, w)) {
+      rec.in_contact(b, w) = 0;
+      const int slot = Kokkos::atomic_fetch_add(&rec.event_count(), 1);
+      if (slot < capacity) {
+        ImpactEvent e;
+        e.time_in = rec.time_in(b, w);
+        e.time_out = time;
+        e.normal_speed_in = rec.speed_in(b, w);
+        e.normal_speed_out = -approach;
+        e.ball = b;
+        e.wall = w;
+        rec.events(slot) = e;
+      }
+    }
+  }
+}
+
 template <class ExecSpace, class MemorySpace>
 void record_ball_impacts(const ExecSpace& exec, const BodyViews<MemorySpace>& balls, const VialGeometry& vial,
                          const ImpactRecorder<MemorySpace>& rec, double time) {
-  const int capacity = static_cast<int>(rec.events.extent(0));
-  Kokkos::parallel_for(
-      "millfire::measure::ball_wall_impacts", Kokkos::RangePolicy<ExecSpace>(exec, 0, balls.size()),
-      KOKKOS_LAMBDA(int b) {
-        const Vec3 r{balls.position(b, 0), balls.position(b, 1), balls.position(b, 2)};
-        const Vec3 v{balls.velocity(b, 0), balls.velocity(b, 1), balls.velocity(b, 2)};
-        const WallContact side = side_contact(vial, r, balls.radius(b));
-        const WallContact base = base_contact(vial, r, balls.radius(b));
-        for (int w = 0; w < wall_count; ++w) {
-          const WallContact& c = (w == 0) ? side : base;
-          const int base_wall = r.x < 0 ? static_cast<int>(Wall::base_minus_x) : static_cast<int>(Wall::base_plus_x);
-          const bool touching = c.overlap > 0 && (w == 0 || w == base_wall);
-          const double approach = -dot(v, c.normal);
-          if (touching && !rec.in_contact(b, w)) {
-            rec.in_contact(b, w) = 1;
-            rec.time_in(b, w) = time;
-            rec.speed_in(b, w) = approach;
-          } else if (!touching && rec.in_contact(b, w)) {
-            rec.in_contact(b, w) = 0;
-            const int slot = Kokkos::atomic_fetch_add(&rec.event_count(), 1);
-            if (slot < capacity) {
-              ImpactEvent e;
-              e.time_in = rec.time_in(b, w);
-              e.time_out = time;
-              e.normal_speed_in = rec.speed_in(b, w);
-              e.normal_speed_out = -approach;
-              e.ball = b;
-              e.wall = w;
-              rec.events(slot) = e;
-            }
-          }
-        }
-      });
+  Kokkos::parallel_for("millfire::measure::ball_wall_impacts", Kokkos::RangePolicy<ExecSpace>(exec, 0, balls.size()),
+                       KOKKOS_LAMBDA(int b) { record_impacts_of(balls, vial, rec, time, b); });
 }
 
 }  // namespace millfire

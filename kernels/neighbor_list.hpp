@@ -29,6 +29,14 @@ class NeighborList {
   template <class ExecSpace>
   void build(const ExecSpace& exec, const position_view& position);
 
+  // The rebuild test when the caller already has the largest squared displacement.
+  template <class ExecSpace>
+  bool rebuild_if_moved(const ExecSpace& exec, const position_view& position, double max_displacement_sq) {
+    if (max_displacement_sq <= 0.25 * skin_ * skin_) return false;
+    build(exec, position);
+    return true;
+  }
+
   neighbor_view neighbors() const { return neighbors_; }
   index_view neighbor_count() const { return count_; }
   position_view reference_positions() const { return reference_position_; }

@@ -33,22 +33,23 @@ struct ReactionModel {
   }
 };
 
+template <class MemorySpace>
+KOKKOS_INLINE_FUNCTION void kinetics_of(const ReactionViews<MemorySpace>& reaction, const ReactionModel& model,
+                                        double time, int i) {
+  const double ti = reaction.ignition_time(i);
+  if (ti < 0) return;
+  const double alpha = model.conversion(time - ti);
+  reaction.conversion(i) = alpha;
+  reaction.temperature(i) = model.temperature(alpha);
+}
+
 // Brings every burning particle to its conversion and temperature at time t.
 template <class ExecSpace, class MemorySpace>
 void advance_kinetics(const ExecSpace& exec, const ReactionViews<MemorySpace>& reaction, const ReactionModel& model,
                       double time) {
-  const auto ignition_time = reaction.ignition_time;
-  const auto conversion = reaction.conversion;
-  const auto temperature = reaction.temperature;
-  Kokkos::parallel_for(
-      "millfire::reaction::kinetics", Kokkos::RangePolicy<ExecSpace>(exec, 0, ignition_time.extent(0)),
-      KOKKOS_LAMBDA(int i) {
-        const double ti = ignition_time(i);
-        if (ti < 0) return;
-        const double alpha = model.conversion(time - ti);
-        conversion(i) = alpha;
-        temperature(i) = model.temperature(alpha);
-      });
+  Kokkos::parallel_for("millfire::reaction::kinetics",
+                       Kokkos::RangePolicy<ExecSpace>(exec, 0, reaction.ignition_time.extent(0)),
+                       KOKKOS_LAMBDA(int i) { kinetics_of(reaction, model, time, i); });
 }
 
 // Ignites, at time t, every unreacted particle within d_ig of a particle at T >= T_ig.

@@ -14,12 +14,11 @@ add_executable(millfire_tests
   cli_test.cpp)
 target_link_libraries(millfire_tests PRIVATE millfire_core GTest::gtest Threads::Threads)
 target_compile_options(millfire_tests PRIVATE ${MILLFIRE_WARNINGS})
-# The CLI binary under test and the source tree (configs/, tests/data/).
+# The CLI binary under test and the source tree (configs/).
 add_dependencies(millfire_tests millfire)
 target_compile_definitions(millfire_tests PRIVATE
   MILLFIRE_CLI="$<TARGET_FILE:millfire>"
-  MILLFIRE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  MILLFIRE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  MILLFIRE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 include(GoogleTest)
 # OMP_WAIT_POLICY=passive: on a loaded 2-core machine spinning OpenMP threads make the

@@ -251,6 +251,7 @@ TYPED_TEST(ContactCollision, SphereDroppedOnAWallReboundsWithRatioE) {
     const Target want = targets[static_cast<int>(PairType::ball_vial)];
     const Measured m = collide<TypeParam>(c, laws, want.t_c / 1000, f);
     ASSERT_TRUE(m.complete);
+    std::printf("%s: rebound ratio %.6f (e = %.3f)\n", c.name.c_str(), m.restitution, want.e);
     EXPECT_NEAR(m.restitution, want.e, 1e-2 * want.e);
   }
   {  // grain on the side wall of the lying vial (gravity along -z)
@@ -266,6 +267,7 @@ TYPED_TEST(ContactCollision, SphereDroppedOnAWallReboundsWithRatioE) {
     const Target want = targets[static_cast<int>(PairType::particle_vial)];
     const Measured m = collide<TypeParam>(c, laws, want.t_c / 1000, f);
     ASSERT_TRUE(m.complete);
+    std::printf("%s: rebound ratio %.6f (e = %.3f)\n", c.name.c_str(), m.restitution, want.e);
     EXPECT_NEAR(m.restitution, want.e, 1e-2 * want.e);
   }
 }

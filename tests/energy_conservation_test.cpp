@@ -3,6 +3,7 @@
 // spring energy stays within O((w0 dt)^2) of its initial value over any number of steps.
 // A dilute elastic gas of 300 grains and a ball in a vial at rest under gravity.
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "contact_calibration.hpp"
@@ -82,6 +83,8 @@ TYPED_TEST_SUITE(EnergyConservation, Backends);
 TYPED_TEST(EnergyConservation, ElasticGasConservesTotalEnergyOver10000Steps) {
   const EnergyHistory h = run_gas<TypeParam>(1.0, 10000);
   ASSERT_GT(h.initial_kinetic, 0);
+  std::printf("elastic gas: max |E - E0| = %.3e of the initial kinetic energy %.3e J; max kinetic change %.3e\n",
+              h.max_deviation / h.initial_kinetic, h.initial_kinetic, h.max_kinetic_change / h.initial_kinetic);
   EXPECT_LT(h.max_deviation, 1e-3 * h.initial_kinetic)
       << "initial total " << h.initial << " J, kinetic " << h.initial_kinetic << " J";
   // Something happened: contacts were seen and energy moved between kinetic and the rest.
@@ -92,6 +95,7 @@ TYPED_TEST(EnergyConservation, ElasticGasConservesTotalEnergyOver10000Steps) {
 // The same gas with e = 0.5 loses energy: the measure above can tell.
 TYPED_TEST(EnergyConservation, DampedGasLosesEnergy) {
   const EnergyHistory h = run_gas<TypeParam>(0.5, 5000);
+  std::printf("damped gas: max |E - E0| = %.3e of the initial kinetic energy\n", h.max_deviation / h.initial_kinetic);
   EXPECT_GT(h.max_deviation, 1e-2 * h.initial_kinetic);
 }
 

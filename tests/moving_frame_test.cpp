@@ -2,8 +2,12 @@
 // vial frame of the rotating spex8000 motion, with
 //   dv/dt = G - A - dW x r - 2 W x v - W x (W x r),
 // mapped back to the lab (Q r + c), must follow the lab's straight line x0 + v0 t.
+#include <algorithm>
 #include <cmath>
+#include <string>
 
+#include "config.hpp"
+#include "simulation.hpp"
 #include "test_support.hpp"
 #include "vial_motion.hpp"
 
@@ -83,6 +87,53 @@ TYPED_TEST(MovingFrame, ErrorConvergesAtSecondOrder) {
               coarse.position_error, fine.position_error, coarse.velocity_error, fine.velocity_error);
   EXPECT_GT(coarse.position_error / fine.position_error, 3.0);
   EXPECT_GT(coarse.velocity_error / fine.velocity_error, 3.0);
+}
+
+
+// The same through the simulation's own step (SimulationOn, whatever kernels it fuses):
+// a ball far from every wall of a large spex8000 vial, at rest in the vial frame at t = 0,
+// falls in the lab along x0 + v0 t + g t^2 / 2 with v0 = c'(0) + w(0) x (Q(0) r0).
+double simulated_fall_error(const std::string& backend, double dt, double duration, double& displacement) {
+  const RunConfig config = parse_config(
+      "[run]\ntime_step_s = " + std::to_string(dt) +
+          "\n[vial]\nlength_mm = 400\ndiameter_mm = 200\n"
+          "[motion]\nmodel = \"spex8000\"\n"
+          "[[ball]]\nmass_g = 8\ndiameter_mm = 12.4\nposition_mm = [5, 2, -3]\n"
+          "[powder]\ncount = 0\n[reaction]\nenabled = false\n[render]\nenabled = false\n",
+      "free_fall.toml");
+  auto sim = make_simulation(config, backend);
+  const RigidKinematics k0 = sim->motion().at(0);
+  const Eigen::Vector3d r0(5e-3, 2e-3, -3e-3);
+  const Eigen::Vector3d x0 = k0.orientation * r0 + k0.position;
+  const Eigen::Vector3d v0 = k0.velocity + k0.angular_velocity.cross(k0.orientation * r0);
+  const long steps = std::lround(duration / dt);
+  double error = 0;
+  std::vector<double> r, v;
+  for (long done = 0; done < steps;) {
+    const long chunk = std::min(500L, steps - done);
+    sim->steps(chunk);
+    done += chunk;
+    sim->ball_state(r, v);
+    const double t = sim->time();
+    const RigidKinematics k = sim->motion().at(t);
+    const Eigen::Vector3d x = k.orientation * Eigen::Vector3d(r[0], r[1], r[2]) + k.position;
+    error = std::max(error, (x - (x0 + v0 * t + 0.5 * lab_gravity * t * t)).norm());
+    displacement = (v0 * t + 0.5 * lab_gravity * t * t).norm();
+  }
+  return error;
+}
+
+TEST(MovingFrameSimulation, BallInTheSimulationFallsAlongTheLabParabola) {
+  for (const std::string& backend : available_backends()) {
+    double displacement = 0;
+    const double error = simulated_fall_error(backend, 1e-6, 0.02, displacement);
+    EXPECT_GT(displacement, 10e-3) << backend;
+    EXPECT_LT(error, 1e-6 * displacement) << backend << ": error " << error << " m";
+    double coarse_displacement = 0;
+    const double coarse = simulated_fall_error(backend, 4e-6, 0.02, coarse_displacement);
+    const double fine = simulated_fall_error(backend, 2e-6, 0.02, coarse_displacement);
+    EXPECT_GT(coarse / fine, 3.0) << backend << ": second order (" << coarse << " m, " << fine << " m)";
+  }
 }
 
 }  // namespace

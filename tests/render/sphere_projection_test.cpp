@@ -22,7 +22,7 @@ Eigen::Isometry3d spex_rest_pose() {
 TEST(SphereProjection, GrainLandsOnItsPinholeDisc) {
   SceneSnapshot scene = empty_scene();
   scene.vial_pose = spex_rest_pose();
-  const Eigen::Vector3f grain_vial(0.012f, -0.006f, 0.004f);
+  const Eigen::Vector3f grain_vial(0.012f, -0.02f, 0.004f);
   const float radius = 0.003f;
   add_grain(scene, grain_vial, radius, 2183);
   // Looking straight down at the vial centre, lab +x to the right, lab +y up.

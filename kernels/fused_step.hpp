@@ -1,0 +1,72 @@
+#pragma once
+// The step's per-body kernels fused into two launches (a launch costs microseconds on a
+// CPU and more on a GPU, comparable to the work of a few thousand grains):
+//   begin_step: kick-drift of powder and balls, and the largest displacement since the
+//               neighbour list was built (the rebuild test);
+//   end_step:   the closing kick of powder and balls, then, per grain, Eq. (2) at the new
+//               time and, per ball, the ball-wall impact bookkeeping.
+// Each body touches only its own data, so fusing changes no result.
+#include <Kokkos_Core.hpp>
+
+#include "ball_impacts.hpp"
+#include "reaction.hpp"
+#include "verlet.hpp"
+
+namespace millfire {
+
+// Returns the largest squared displacement of a grain from `reference`.
+template <class ExecSpace, class MemorySpace>
+double begin_step(const ExecSpace& exec, const BodyViews<MemorySpace>& powder, const BodyViews<MemorySpace>& balls,
+                  const FrameTerms& frame, double dt,
+                  const Kokkos::View<double* [3], Kokkos::LayoutRight, MemorySpace>& reference) {
+  const int n = powder.size();
+  double max_displacement_sq = 0;
+  Kokkos::parallel_reduce(
+      "millfire::step::kick_drift", Kokkos::RangePolicy<ExecSpace>(exec, 0, n + balls.size()),
+      KOKKOS_LAMBDA(int k, double& m) {
+        const bool grain = k < n;
+        const auto& b = grain ? powder : balls;
+        const int i = grain ? k : k - n;
+        detail::half_kick(b, i, frame, 0.5 * dt);
+        for (int d = 0; d < 3; ++d) b.position(i, d) += dt * b.velocity(i, d);
+        if (grain) {
+          const double dx = b.position(i, 0) - reference(i, 0), dy = b.position(i, 1) - reference(i, 1),
+                       dz = b.position(i, 2) - reference(i, 2);
+          const double d2 = dx * dx + dy * dy + dz * dz;
+          if (d2 > m) m = d2;
+        }
+      },
+      Kokkos::Max<double>(max_displacement_sq));
+  return max_displacement_sq;
+}
+
+struct EndOfStep {
+  double time = 0;          // t + dt, the time the kick brings the bodies to
+  bool reaction = false;    // advance Eq. (2) for the burning grains
+  bool impacts = true;      // ball-wall impact bookkeeping (off while settling)
+  ReactionModel model;
+  VialGeometry vial;
+};
+
+template <class ExecSpace, class MemorySpace>
+void end_step(const ExecSpace& exec, const SystemState<MemorySpace>& state, const FrameTerms& frame, double dt,
+              const EndOfStep& what, const ImpactRecorder<MemorySpace>& impacts) {
+  const auto powder = state.powder;
+  const auto balls = state.balls;
+  const auto reaction = state.reaction;
+  const int n = powder.size();
+  Kokkos::parallel_for(
+      "millfire::step::kick_kinetics_impacts", Kokkos::RangePolicy<ExecSpace>(exec, 0, n + balls.size()),
+      KOKKOS_LAMBDA(int k) {
+        if (k < n) {
+          detail::half_kick(powder, k, frame, 0.5 * dt);
+          if (what.reaction) kinetics_of(reaction, what.model, what.time, k);
+        } else {
+          const int b = k - n;
+          detail::half_kick(balls, b, frame, 0.5 * dt);
+          if (what.impacts) record_impacts_of(balls, what.vial, impacts, what.time, b);
+        }
+      });
+}
+
+}  // namespace millfire
