@@ -1,0 +1,227 @@
+// Step-throughput benchmark: particle-steps per second of the full step (contacts, forces,
+// integration, reaction) for every backend compiled in, over N = 5e3 (the paper's case),
+// 5e4, 5e5 and 2e6 grains (configs/scaling_*.toml: the same fill fraction), with where a
+// step's time goes and the device memory per grain. Before a backend's figure is reported,
+// its final state after a short run is checked against Serial's.
+//
+//   millfire_step_benchmark [--sizes 5e3,5e4,5e5,2e6] [--threads-list 1,2] [--json FILE]
+//
+// OpenMP's thread count is fixed when Kokkos starts, so each thread count runs in a child
+// process of this binary (--worker); the parent prints one table and writes the JSON.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <Kokkos_Core.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "config.hpp"
+#include "config_override.hpp"
+#include "default_config.hpp"
+#include "kokkos_session.hpp"
+#include "simulation.hpp"
+
+namespace {
+
+struct Row {
+  std::string backend;
+  int threads = 0;
+  long particles = 0, steps = 0;
+  double particle_steps_per_s = 0, ns_per_particle_step = 0, bytes_per_particle = 0;
+  double integration = 0, neighbors = 0, forces = 0, reaction = 0;  // fractions of the fenced step
+  double max_deviation_from_serial = -1;                              // m; < 0: not checked
+};
+
+std::string config_text_for(long n, const std::string& config_dir) {
+  if (n == 5000) return millfire::embedded_paper_case;
+  const std::string tag = n == 50000 ? "5e4" : n == 500000 ? "5e5" : n == 2000000 ? "2e6" : "";
+  if (tag.empty()) throw std::invalid_argument(fmt::format("--sizes: {} has no config (use 5e3, 5e4, 5e5, 2e6)", n));
+  return millfire::read_text_file(config_dir + "/scaling_" + tag + ".toml");
+}
+
+millfire::RunConfig bench_config(long n, const std::string& dir) {
+  // A random gas start (no settling: 2e6 grains would settle for hours), reaction on and
+  // burning from the start so that its kernels are in the timing.
+  return millfire::parse_config(millfire::apply_overrides(config_text_for(n, dir),
+                                                          {"reaction.ignition_start_time_s=0", "render.enabled=false"}),
+                                fmt::format("bench N={}", n));
+}
+
+std::vector<double> final_positions(const millfire::RunConfig& c, const std::string& backend, long steps) {
+  auto sim = millfire::make_simulation(c, backend);
+  sim->ignite(0);
+  sim->steps(steps);
+  return sim->host_state(false).powder_position;
+}
+
+Row measure(const millfire::RunConfig& c, const std::string& backend, double seconds, long check_steps) {
+  Row r;
+  auto sim = millfire::make_simulation(c, backend);
+  r.backend = backend;
+  r.threads = sim->concurrency();
+  r.particles = c.powder.count;
+  r.bytes_per_particle = static_cast<double>(sim->device_bytes()) / std::max(1, c.powder.count);
+  sim->ignite(0);
+  sim->steps(20);  // warm-up: first neighbour build, first touches
+  // Untimed stages first, sized to take about `seconds`.
+  long steps = 10;
+  double elapsed = 0;
+  for (;;) {
+    const auto t0 = std::chrono::steady_clock::now();
+    sim->steps(steps);
+    Kokkos::fence();
+    elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (elapsed > 0.2 * seconds || steps > 1000000) break;
+    steps *= 4;
+  }
+  const long timed = std::max(10L, static_cast<long>(steps * seconds / std::max(elapsed, 1e-6)));
+  const auto t0 = std::chrono::steady_clock::now();
+  sim->steps(timed);
+  Kokkos::fence();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.steps = timed;
+  r.particle_steps_per_s = static_cast<double>(timed) * c.powder.count / wall;
+  r.ns_per_particle_step = 1e9 / r.particle_steps_per_s;
+  // Where the time goes: a shorter fenced run (fences cost a little; fractions only).
+  const auto before = sim->stage_times();
+  sim->set_stage_timing(true);
+  sim->steps(std::max(10L, timed / 5));
+  const auto after = sim->stage_times();
+  const double total = (after.integration - before.integration) + (after.neighbors - before.neighbors) +
+                       (after.forces - before.forces) + (after.reaction - before.reaction);
+  if (total > 0) {
+    r.integration = (after.integration - before.integration) / total;
+    r.neighbors = (after.neighbors - before.neighbors) / total;
+    r.forces = (after.forces - before.forces) / total;
+    r.reaction = (after.reaction - before.reaction) / total;
+  }
+  if (check_steps > 0 && backend != "serial") {
+    const auto mine = final_positions(c, backend, check_steps), serial = final_positions(c, "serial", check_steps);
+    double worst = 0;
+    for (size_t i = 0; i < mine.size(); ++i) worst = std::max(worst, std::fabs(mine[i] - serial[i]));
+    r.max_deviation_from_serial = worst;
+  } else if (check_steps > 0) {
+    r.max_deviation_from_serial = 0;
+  }
+  return r;
+}
+
+std::string row_json(const Row& r) {
+  return fmt::format(
+      "{{\"backend\": \"{}\", \"threads\": {}, \"particles\": {}, \"steps\": {}, \"particle_steps_per_s\": {:.6g}, "
+      "\"ns_per_particle_step\": {:.6g}, \"bytes_per_particle\": {:.1f}, \"fraction_integration\": {:.3f}, "
+      "\"fraction_neighbors\": {:.3f}, \"fraction_forces\": {:.3f}, \"fraction_reaction\": {:.3f}, "
+      "\"max_deviation_from_serial_m\": {:.3g}}}",
+      r.backend, r.threads, r.particles, r.steps, r.particle_steps_per_s, r.ns_per_particle_step, r.bytes_per_particle,
+      r.integration, r.neighbors, r.forces, r.reaction, r.max_deviation_from_serial);
+}
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown CPU";
+}
+
+std::vector<long> parse_sizes(const std::string& text) {
+  std::vector<long> out;
+  std::stringstream s(text);
+  for (std::string item; std::getline(s, item, ',');) out.push_back(std::lround(std::stod(item)));
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"millfire step-throughput benchmark"};
+  std::string sizes = "5e3,5e4,5e5,2e6", threads_list = "1,2", json = "step_benchmark.json",
+              config_dir = MILLFIRE_CONFIG_DIR;
+  double seconds = 3;
+  long check_steps = 200;
+  bool worker = false;
+  int threads = 0;
+  std::string worker_backends;
+  app.add_option("--sizes", sizes, "grain counts (5e3, 5e4, 5e5, 2e6)");
+  app.add_option("--threads-list", threads_list, "OpenMP thread counts, one child process each");
+  app.add_option("--seconds", seconds, "timed seconds per case (after sizing)");
+  app.add_option("--check-steps", check_steps, "steps of the check against Serial (N <= 5e4; 0 = off)");
+  app.add_option("--json", json, "where to write the table as JSON");
+  app.add_option("--config-dir", config_dir, "where configs/scaling_*.toml are");
+  app.add_flag("--worker", worker, "(internal) measure in this process");
+  app.add_option("--threads", threads, "(internal) threads of this process");
+  app.add_option("--backends", worker_backends, "(internal) backends to measure here");
+  CLI11_PARSE(app, argc, argv);
+
+  if (worker) {
+    millfire::KokkosSession kokkos(threads);
+    std::stringstream bs(worker_backends);
+    std::vector<std::string> backends;
+    for (std::string b; std::getline(bs, b, ',');) backends.push_back(b);
+    for (long n : parse_sizes(sizes)) {
+      const auto config = bench_config(n, config_dir);
+      for (const auto& b : backends) {
+        const Row r = measure(config, b, seconds, n <= 50000 ? check_steps : 0);
+        fmt::print("ROW {}\n", row_json(r));
+        std::fflush(stdout);
+      }
+    }
+    return 0;
+  }
+
+  // Parent: one child per OpenMP thread count (Serial and CUDA run in the first child).
+  std::vector<std::string> rows;
+  const auto all = millfire::available_backends();
+  bool first = true;
+  fmt::print("millfire step throughput on {} ({})\n", cpu_model(), fmt::format("backends: {}", fmt::join(all, ", ")));
+  fmt::print("{:<8} {:>7} {:>9} {:>14} {:>10} {:>9}  {:>6} {:>6} {:>6} {:>6}  {}\n", "backend", "threads", "N",
+             "particle-st/s", "ns/p-step", "B/grain", "integ", "neigh", "force", "react", "vs serial");
+  std::stringstream ts(threads_list);
+  for (std::string t; std::getline(ts, t, ',');) {
+    std::vector<std::string> here;
+    for (const auto& b : all)
+      if (b == "openmp" || first) here.push_back(b);
+    first = false;
+    if (here.empty()) continue;
+    const std::string command = fmt::format("OMP_PROC_BIND=false '{}' --worker --threads {} --backends {} --sizes {} "
+                                            "--seconds {} --check-steps {} --config-dir '{}'",
+                                            argv[0], t, fmt::join(here, ","), sizes, seconds, check_steps, config_dir);
+    FILE* child = popen(command.c_str(), "r");
+    if (!child) return 1;
+    char buffer[4096];
+    while (std::fgets(buffer, sizeof buffer, child)) {
+      std::string line(buffer);
+      if (line.rfind("ROW ", 0) != 0) {
+        fmt::print("{}", line);
+        continue;
+      }
+      const std::string j = line.substr(4, line.size() - 5);
+      rows.push_back(j);
+      auto field = [&](const char* key) {
+        const size_t a = j.find(fmt::format("\"{}\": ", key)) + std::string(key).size() + 4;
+        return j.substr(a, j.find_first_of(",}", a) - a);
+      };
+      const double dev = std::stod(field("max_deviation_from_serial_m"));
+      fmt::print("{:<8} {:>7} {:>9} {:>14.4g} {:>10.2f} {:>9.0f}  {:>5.0f}% {:>5.0f}% {:>5.0f}% {:>5.0f}%  {}\n",
+                 field("backend").substr(1, field("backend").size() - 2), field("threads"), field("particles"),
+                 std::stod(field("particle_steps_per_s")), std::stod(field("ns_per_particle_step")),
+                 std::stod(field("bytes_per_particle")), 100 * std::stod(field("fraction_integration")),
+                 100 * std::stod(field("fraction_neighbors")), 100 * std::stod(field("fraction_forces")),
+                 100 * std::stod(field("fraction_reaction")),
+                 dev < 0 ? "not checked (N > 5e4)" : fmt::format("max |dx| = {:.2g} m", dev));
+      std::fflush(stdout);
+    }
+    if (pclose(child) != 0) {
+      fmt::print(stderr, "millfire_step_benchmark: a worker failed\n");
+      return 1;
+    }
+  }
+  std::ofstream out(json);
+  out << fmt::format("{{\n  \"cpu\": \"{}\",\n  \"rows\": [\n    {}\n  ]\n}}\n", cpu_model(), fmt::join(rows, ",\n    "));
+  fmt::print("millfire_step_benchmark: table written to {}\n", json);
+  return 0;
+}
