@@ -41,7 +41,8 @@ class SimulationOn final : public Simulation {
         config.neighbors.skin);
     ball_buffer_ = BallReductionBuffer<memory_space>(n, nb);
     impacts_ = ImpactRecorder<memory_space>(nb, 4096);
-    hardest_hit_ = Kokkos::View<double*, memory_space>("millfire::reaction::ball_hit_force", n);
+    if (config.reaction.start == IgnitionStart::hardest_hit)
+      hardest_hit_ = Kokkos::View<double*, memory_space>("millfire::reaction::ball_hit_force", n);
     frame_now_ = frame_terms(motion_->at(0));
     neighbors_.build(exec_, state_.powder.position);
     compute_forces();
@@ -114,10 +115,14 @@ class SimulationOn final : public Simulation {
   }
   void set_reaction_active(bool on) override { reaction_active_ = on; }
   void track_ball_hits(bool on) override {
+    if (on && hardest_hit_.extent(0) != static_cast<size_t>(state_.powder.size()))
+      hardest_hit_ = Kokkos::View<double*, memory_space>("millfire::reaction::ball_hit_force", state_.powder.size());
     if (on && !tracking_hits_) Kokkos::deep_copy(exec_, hardest_hit_, 0.0);
     tracking_hits_ = on;
   }
-  int hardest_hit_particle() override { return strongest_hit(exec_, hardest_hit_); }
+  int hardest_hit_particle() override {
+    return hardest_hit_.extent(0) ? strongest_hit(exec_, hardest_hit_) : -1;
+  }
 
   HostState host_state(bool with_velocities) const override {
     exec_.fence();

@@ -1,7 +1,7 @@
 #pragma once
 // Uniform cell grid over the vial's bounding box (fixed in the vial frame). The powder is
 // dilute (the paper's case fills < 1 % of the vial), so most cells are empty: cells are
-// hashed into ~2N buckets and the grid is built by a counting sort over buckets, which
+// hashed into N to 2N buckets and the grid is built by a counting sort over buckets, which
 // costs O(N) whatever the size of the vial. A bucket may hold several cells; a search
 // keeps only the particles whose own cell is the one it visits, so nothing is seen twice.
 // Each bucket keeps its particles in increasing index order, so that every loop visits
@@ -88,7 +88,7 @@ void CellGrid<MemorySpace>::rebuild(const ExecSpace& exec, const PositionView& p
   const int n = static_cast<int>(position.extent(0));
   if (static_cast<int>(bucket_particles_.extent(0)) != n || bucket_start_.extent(0) == 0) {
     unsigned buckets = 64;
-    while (buckets < 2u * static_cast<unsigned>(n)) buckets *= 2;
+    while (buckets < static_cast<unsigned>(n)) buckets *= 2;
     bucket_mask_ = buckets - 1;
     bucket_start_ = index_view("millfire::cells::bucket_start", buckets + 1);
     bucket_fill_ = index_view("millfire::cells::bucket_fill", buckets);

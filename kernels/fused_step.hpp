@@ -18,7 +18,7 @@ namespace millfire {
 template <class ExecSpace, class MemorySpace>
 double begin_step(const ExecSpace& exec, const BodyViews<MemorySpace>& powder, const BodyViews<MemorySpace>& balls,
                   const FrameTerms& frame, double dt,
-                  const Kokkos::View<double* [3], Kokkos::LayoutRight, MemorySpace>& reference) {
+                  const Kokkos::View<float* [3], Kokkos::LayoutRight, MemorySpace>& reference) {
   const int n = powder.size();
   double max_displacement_sq = 0;
   Kokkos::parallel_reduce(
@@ -59,11 +59,11 @@ void end_step(const ExecSpace& exec, const SystemState<MemorySpace>& state, cons
       "millfire::step::kick_kinetics_impacts", Kokkos::RangePolicy<ExecSpace>(exec, 0, n + balls.size()),
       KOKKOS_LAMBDA(int k) {
         if (k < n) {
-          detail::half_kick(powder, k, frame, 0.5 * dt);
+          detail::final_half_kick(powder, k, frame, 0.5 * dt);
           if (what.reaction) kinetics_of(reaction, what.model, what.time, k);
         } else {
           const int b = k - n;
-          detail::half_kick(balls, b, frame, 0.5 * dt);
+          detail::final_half_kick(balls, b, frame, 0.5 * dt);
           if (what.impacts) record_impacts_of(balls, what.vial, impacts, what.time, b);
         }
       });

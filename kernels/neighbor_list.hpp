@@ -16,6 +16,9 @@ class NeighborList {
   using index_view = Kokkos::View<int*, MemorySpace>;
   using neighbor_view = Kokkos::View<int**, Kokkos::LayoutRight, MemorySpace>;
   using position_view = Kokkos::View<double* [3], Kokkos::LayoutRight, MemorySpace>;
+  // Positions at the last build, in single precision: the rebuild test compares a
+  // displacement with skin/2 (~50 um), far above float's resolution on a vial (~10 nm).
+  using reference_view = Kokkos::View<float* [3], Kokkos::LayoutRight, MemorySpace>;
 
   NeighborList() = default;
   NeighborList(GridShape shape, double interaction_radius, double skin)
@@ -39,7 +42,7 @@ class NeighborList {
 
   neighbor_view neighbors() const { return neighbors_; }
   index_view neighbor_count() const { return count_; }
-  position_view reference_positions() const { return reference_position_; }
+  reference_view reference_positions() const { return reference_position_; }
   double list_radius() const { return interaction_radius_ + skin_; }
   double interaction_radius() const { return interaction_radius_; }
   int builds() const { return builds_; }
@@ -52,7 +55,7 @@ class NeighborList {
   int builds_ = 0;
   neighbor_view neighbors_;
   index_view count_;
-  position_view reference_position_;
+  reference_view reference_position_;
 };
 
 template <class MemorySpace>
@@ -88,7 +91,7 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
   grid_.rebuild(exec, position);
   if (static_cast<int>(count_.extent(0)) != n) {
     count_ = index_view("millfire::neighbors::count", n);
-    reference_position_ = position_view("millfire::neighbors::reference_position", n);
+    reference_position_ = reference_view("millfire::neighbors::reference_position", n);
   }
   const GridShape g = grid_.shape();
   const double radius_sq = list_radius() * list_radius();
@@ -124,9 +127,13 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
         },
         Kokkos::Max<int>(most));
     if (most <= max_neighbors_) break;
-    max_neighbors_ = most + most / 4 + 1;  // grow and rebuild: a dense pack needs more room
+    max_neighbors_ = most + 2;  // grow and rebuild: a dense pack needs more room
   }
-  Kokkos::deep_copy(exec, reference_position_, position);
+  auto reference = reference_position_;
+  Kokkos::parallel_for(
+      "millfire::neighbors::remember_positions", Kokkos::RangePolicy<ExecSpace>(exec, 0, n), KOKKOS_LAMBDA(int i) {
+        for (int d = 0; d < 3; ++d) reference(i, d) = static_cast<float>(position(i, d));
+      });
   ++builds_;
 }
 
