@@ -29,7 +29,7 @@ namespace mr = millfire::render;
 namespace {
 
 constexpr double kVialRadius = 0.019, kVialHalfLength = 0.029, kStroke = 0.025;  // model.md section 1
-constexpr double kGrainRadius = 0.0003;                                           // 0.6 mm powder
+constexpr double kGrainRadius = 0.0003;                                          // 0.6 mm powder
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
@@ -207,21 +207,23 @@ int main(int argc, char** argv) {
   std::printf("millfire_render_benchmark: %dx%d monochrome, %s\n", size, size, renderer_name.c_str());
   std::printf("LP_NUM_THREADS=%s, %u CPU threads, load average %.2f before, %.2f after\n", lp_threads.c_str(),
               std::thread::hardware_concurrency(), load_before, load_average());
-  std::printf("%-14s %8s %7s %8s %8s %9s %8s %8s %9s %9s\n", "case", "spheres", "r", "draw", "draw", "readback",
-              "png", "png", "recorder", "recorder");
+  std::printf("%-14s %8s %7s %8s %8s %9s %8s %8s %9s %9s\n", "case", "spheres", "r", "draw", "draw", "readback", "png",
+              "png", "recorder", "recorder");
   std::printf("%-14s %8s %7s %8s %8s %9s %8s %8s %9s %9s\n", "", "", "[mm]", "[ms]", "[cpu ms]", "[ms]", "[ms]",
               "[KiB]", "[fps]", "[cpu ms]");
   for (const Row& row : rows)
     std::printf("%-14s %8zu %7.3f %8.2f %8.2f %9.2f %8.2f %8.0f %9.1f %9.1f\n", row.case_name.c_str(), row.spheres,
                 row.grain_radius_mm, row.draw_ms, row.draw_cpu_ms, row.readback_ms, row.png_ms, row.png_kib,
                 row.recorder_fps, row.recorder_cpu_ms);
-  std::printf("draw: upload + render + glFinish; recorder: the whole FootageRecorder path, PNGs written on its\n"
-              "encoder thread; cpu ms: process CPU time per frame, all threads.\n");
+  std::printf(
+      "draw: upload + render + glFinish; recorder: the whole FootageRecorder path, PNGs written on its\n"
+      "encoder thread; cpu ms: process CPU time per frame, all threads.\n");
 
   if (!json_path.empty()) {
     std::ofstream json(json_path);
     json << "{\n  \"benchmark\": \"millfire_render\",\n  \"width_px\": " << size << ",\n  \"height_px\": " << size
-         << ",\n  \"renderer\": \"" << renderer_name << "\",\n  \"cpu_threads\": " << std::thread::hardware_concurrency()
+         << ",\n  \"renderer\": \"" << renderer_name
+         << "\",\n  \"cpu_threads\": " << std::thread::hardware_concurrency()
          << ",\n  \"load_average_before\": " << load_before << ",\n  \"rows\": [\n";
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const Row& row = rows[i];

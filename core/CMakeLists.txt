@@ -3,41 +3,45 @@ file(READ ${PROJECT_SOURCE_DIR}/configs/paper_case.toml MILLFIRE_PAPER_CASE_TOML
 configure_file(default_config.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/default_config.hpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/paper_case.toml)
 
-add_library(millfire_core STATIC
+# Host code: no Kokkos headers. In a CUDA build nvcc_wrapper hands these to the host
+# compiler (toml++ does not get through nvcc's front end, and g++ is faster).
+set(MILLFIRE_HOST_SOURCES
   atomic_file.cpp
   config.cpp
   config_override.cpp
-  contact_calibration.cpp
   contact_durations.cpp
+  footage_observer.cpp
   initial_placement.cpp
-  kokkos_session.cpp
   measure/phase_histograms.cpp
   measure/pyrometers.cpp
   measure/steady_flow.cpp
   measure/stroke_axis.cpp
-  measurements.cpp
   observers.cpp
   report/calibration.cpp
   report/csv_table.cpp
   report/figures.cpp
   report/ignition_peaks.cpp
   report/page.cpp
-  report/report.cpp
+  report/run_directory.cpp
+  report/report.cpp)
+# Code that includes Kokkos (kernels, the driver, whatever sees the device state).
+set(MILLFIRE_DEVICE_SOURCES
+  contact_calibration.cpp
+  kokkos_session.cpp
+  measurements.cpp
   run.cpp
   run_outputs.cpp
   simulation.cpp
   sweep.cpp
   vial_motion.cpp
   vtp_writer.cpp)
+add_library(millfire_core STATIC ${MILLFIRE_HOST_SOURCES} ${MILLFIRE_DEVICE_SOURCES})
 target_include_directories(millfire_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(millfire_core PUBLIC millfire_kernels Kokkos::kokkos Eigen3::Eigen fmt::fmt
                       PRIVATE tomlplusplus::tomlplusplus)
 target_compile_options(millfire_core PRIVATE ${MILLFIRE_WARNINGS})
 if(Kokkos_ENABLE_CUDA)
-  # toml++ does not get through nvcc's front end: these files are plain host code
-  # (no Kokkos headers) and nvcc_wrapper hands them to the host compiler.
-  set_source_files_properties(config.cpp config_override.cpp contact_durations.cpp
-                              PROPERTIES COMPILE_OPTIONS "--host-only")
+  set_source_files_properties(${MILLFIRE_HOST_SOURCES} PROPERTIES COMPILE_OPTIONS "--host-only")
 endif()
 if(TARGET millfire_render)
   target_link_libraries(millfire_core PUBLIC millfire_render)

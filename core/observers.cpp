@@ -1,5 +1,6 @@
 #include "run_observer.hpp"
 
+#include "footage_observer.hpp"
 #include "measure/phase_histograms.hpp"
 #include "measure/pyrometers.hpp"
 #include "measure/steady_flow.hpp"
@@ -7,7 +8,7 @@
 namespace millfire {
 
 std::vector<std::unique_ptr<RunObserver>> make_observers(const RunConfig& config, const VialMotion& motion,
-                                                         const std::filesystem::path&, bool) {
+                                                         const std::filesystem::path& run_dir, bool render) {
   std::vector<std::unique_ptr<RunObserver>> observers;
   const StrokeAxis stroke = stroke_axis(motion);
   const double period = motion.period(), length = config.vial.length;
@@ -21,6 +22,8 @@ std::vector<std::unique_ptr<RunObserver>> make_observers(const RunConfig& config
     pyrometers.start_time = config.reaction.ignition_start_time;
     observers.push_back(std::make_unique<Pyrometers>(pyrometers, stroke));
   }
+  if (render)
+    if (auto footage = make_footage_observer(config, run_dir)) observers.push_back(std::move(footage));  // Figs. 2, 5
   return observers;
 }
 

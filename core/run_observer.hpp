@@ -5,8 +5,8 @@
 #include <memory>
 #include <vector>
 
+#include "host_state.hpp"
 #include "parameters.hpp"
-#include "simulation.hpp"
 #include "vial_motion.hpp"
 
 namespace millfire {

@@ -7,18 +7,11 @@
 #include <vector>
 
 #include "../kernels/ball_impacts.hpp"
+#include "host_state.hpp"
 #include "parameters.hpp"
 #include "vial_motion.hpp"
 
 namespace millfire {
-
-// Host copy of the state, for output only.
-struct HostState {
-  double time = 0;
-  std::vector<double> powder_position, powder_velocity, powder_radius;  // xyz interleaved, vial frame
-  std::vector<double> ignition_time, temperature;
-  std::vector<double> ball_position, ball_velocity, ball_radius;
-};
 
 // Where a step's time goes, in seconds of wall time (fenced per stage).
 struct StageTimes {

@@ -10,6 +10,7 @@
 #include "../kernels/energy.hpp"
 #include "../kernels/fused_step.hpp"
 #include "contact_calibration.hpp"
+#include "frame_terms.hpp"
 #include "initial_placement.hpp"
 #include "simulation.hpp"
 

@@ -1,5 +1,7 @@
 #include "vial_motion.hpp"
 
+#include "frame_terms.hpp"
+
 #include <fmt/format.h>
 
 #include <Eigen/Sparse>

@@ -1,12 +1,12 @@
 #pragma once
 // The vial's prescribed rigid motion (model.md section 2): its pose and the pose's first
 // two derivatives as analytic functions of time, in the lab frame (z up). The simulation
-// integrates in the vial frame and needs only the frame terms A, W, dW, G of each step.
+// integrates in the vial frame and needs only the frame terms A, W, dW, G of each step
+// (frame_terms.hpp). No Kokkos here: host-only code includes this header.
 #include <Eigen/Dense>
 #include <memory>
 #include <string>
 
-#include "../kernels/frame_terms.hpp"
 #include "parameters.hpp"
 
 namespace millfire {
@@ -39,8 +39,5 @@ std::unique_ptr<VialMotion> make_vial_motion(const MotionParams& params);
 std::unique_ptr<VialMotion> make_resting_motion(const RigidKinematics& pose);
 
 inline const Eigen::Vector3d lab_gravity{0.0, 0.0, -9.81};  // m/s^2
-
-// A, W, dW, G in vial-frame components, for the kernels.
-FrameTerms frame_terms(const RigidKinematics& k, const Eigen::Vector3d& gravity = lab_gravity);
 
 }  // namespace millfire

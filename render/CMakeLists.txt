@@ -39,3 +39,8 @@ target_link_libraries(millfire_render
   PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus
   PRIVATE PkgConfig::OSMESA PNG::PNG Threads::Threads)
 target_compile_options(millfire_render PRIVATE ${MILLFIRE_WARNINGS})
+if(Kokkos_ENABLE_CUDA)
+  # Host code: in a CUDA build nvcc_wrapper hands it to the host compiler.
+  get_target_property(millfire_render_sources millfire_render SOURCES)
+  set_source_files_properties(${millfire_render_sources} PROPERTIES COMPILE_OPTIONS "--host-only")
+endif()

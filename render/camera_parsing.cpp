@@ -16,9 +16,9 @@ const char* const kAllowedKeys =
 
 const std::set<std::string>& allowed_keys() {
   static const std::set<std::string> keys = {
-      "name",  "preset",    "frame",     "position_m", "target_m",   "up",
-      "fov_deg", "width_px", "height_px", "fps",        "exposure_s", "gain",
-      "ambient", "colour",  "motion_blur_subframes"};
+      "name",       "preset",  "frame",    "position_m", "target_m",
+      "up",         "fov_deg", "width_px", "height_px",  "fps",
+      "exposure_s", "gain",    "ambient",  "colour",     "motion_blur_subframes"};
   return keys;
 }
 
@@ -37,8 +37,7 @@ class CameraTable {
   double number(const char* key, double fallback) const {
     const toml::node* node = table_.get(key);
     if (node == nullptr) return fallback;
-    if (auto value = node->value<double>(); value && (node->is_floating_point() || node->is_integer()))
-      return *value;
+    if (auto value = node->value<double>(); value && (node->is_floating_point() || node->is_integer())) return *value;
     fail(key, "must be a number");
   }
 
@@ -93,8 +92,7 @@ class CameraTable {
 bool is_file_name_safe(const std::string& name) {
   if (name.empty()) return false;
   for (char c : name) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                    c == '_' || c == '-';
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
     if (!ok) return false;
   }
   return true;

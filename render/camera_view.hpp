@@ -21,7 +21,7 @@ Eigen::Matrix4d perspective(double fov_y_deg, double aspect, double near_m, doub
 struct CameraView {
   Eigen::Matrix4f camera_from_vial;  // particles, ball and vial are all given in the vial frame
   Eigen::Matrix4f clip_from_camera;
-  double near_m = 0, far_m = 0;  // clip planes: nothing drawn is nearer than near_m
+  double near_m = 0, far_m = 0;                       // clip planes: nothing drawn is nearer than near_m
   int viewport_width_px = 0, viewport_height_px = 0;  // the framebuffer area clip space maps to
 };
 

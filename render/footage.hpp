@@ -3,25 +3,26 @@
 // PNG frames and, where ffmpeg is on the PATH, one MP4 per camera.
 #pragma once
 
+#include <toml++/toml.h>
+
 #include <Eigen/Geometry>
 #include <filesystem>
 #include <memory>
 #include <string>
-#include <toml++/toml.h>
 #include <vector>
 
 namespace millfire::render {
 
 // One instant of the simulation, copied to host memory, SI units.
 struct SceneSnapshot {
-  double time_s = 0;  // simulated time (shown in the time stamp)
+  double time_s = 0;                                            // simulated time (shown in the time stamp)
   Eigen::Isometry3d vial_pose = Eigen::Isometry3d::Identity();  // vial frame -> lab frame (lab: z up)
-  double vial_radius_m = 0, vial_half_length_m = 0;  // inner cylinder, axis = vial-frame x
-  std::vector<Eigen::Vector3f> powder_position;      // vial frame, metres
-  std::vector<float> powder_radius;                  // metres
-  std::vector<float> powder_temperature;             // kelvin (298 = cold/unreacted)
-  std::vector<Eigen::Vector3f> ball_position;        // vial frame, metres
-  std::vector<float> ball_radius;                    // metres
+  double vial_radius_m = 0, vial_half_length_m = 0;             // inner cylinder, axis = vial-frame x
+  std::vector<Eigen::Vector3f> powder_position;                 // vial frame, metres
+  std::vector<float> powder_radius;                             // metres
+  std::vector<float> powder_temperature;                        // kelvin (298 = cold/unreacted)
+  std::vector<Eigen::Vector3f> ball_position;                   // vial frame, metres
+  std::vector<float> ball_radius;                               // metres
 };
 
 // The frame a camera's position, target and up are given in.
@@ -44,13 +45,13 @@ struct CameraSpec {
   Eigen::Vector3d position_m = Eigen::Vector3d(0, 0, 0.3);
   Eigen::Vector3d target_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d up = Eigen::Vector3d::UnitY();  // image up, need not be orthogonal to the view
-  double fov_deg = 35;  // vertical field of view
+  double fov_deg = 35;                            // vertical field of view
   int width_px = 1024, height_px = 512;
   double fps = 1000;
-  double exposure_s = 1e-3;  // <= 1/fps; parse_cameras sets 1/fps unless given
-  double gain = 1;           // 1: a particle at 2183 K gives exactly full scale
-  double ambient = 0.08;     // fraction of full scale lighting a face-on surface
-  bool colour = false;       // false: monochrome 8-bit; true: RGB 8-bit per channel
+  double exposure_s = 1e-3;       // <= 1/fps; parse_cameras sets 1/fps unless given
+  double gain = 1;                // 1: a particle at 2183 K gives exactly full scale
+  double ambient = 0.08;          // fraction of full scale lighting a face-on surface
+  bool colour = false;            // false: monochrome 8-bit; true: RGB 8-bit per channel
   int motion_blur_subframes = 1;  // sub-frames averaged over the exposure; 1 = off
   // What presets need to frame the vial over its whole stroke.
   double vial_radius_m = 0, vial_half_length_m = 0, stroke_amplitude_m = 0;

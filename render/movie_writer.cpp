@@ -77,12 +77,33 @@ MovieWriter::MovieWriter(std::filesystem::path path, int width, int height, int 
   const std::string size = std::to_string(width) + "x" + std::to_string(height);
   const std::string rate = std::to_string(kMoviePlaybackFps);
   // yuv420p needs even sizes: pad by one black row/column where odd.
-  std::vector<std::string> arguments = {"ffmpeg", "-nostdin", "-y", "-loglevel", "error",
-                                        "-f", "rawvideo", "-pix_fmt", channels == 3 ? "rgb24" : "gray",
-                                        "-s", size, "-framerate", rate, "-i", "-",
-                                        "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2",
-                                        "-c:v", "libx264", "-preset", "veryfast", "-crf", "18",
-                                        "-pix_fmt", "yuv420p", "-movflags", "+faststart",
+  std::vector<std::string> arguments = {"ffmpeg",
+                                        "-nostdin",
+                                        "-y",
+                                        "-loglevel",
+                                        "error",
+                                        "-f",
+                                        "rawvideo",
+                                        "-pix_fmt",
+                                        channels == 3 ? "rgb24" : "gray",
+                                        "-s",
+                                        size,
+                                        "-framerate",
+                                        rate,
+                                        "-i",
+                                        "-",
+                                        "-vf",
+                                        "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                                        "-c:v",
+                                        "libx264",
+                                        "-preset",
+                                        "veryfast",
+                                        "-crf",
+                                        "18",
+                                        "-pix_fmt",
+                                        "yuv420p",
+                                        "-movflags",
+                                        "+faststart",
                                         partial_path_.string()};
   std::vector<char*> argv;
   for (std::string& argument : arguments) argv.push_back(argument.data());
@@ -90,7 +111,8 @@ MovieWriter::MovieWriter(std::filesystem::path path, int width, int height, int 
 
   int fds[2];
   // CLOEXEC: a second camera's ffmpeg must not inherit (and hold open) this pipe.
-  if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("cannot create a pipe to ffmpeg: ") + std::strerror(errno));
+  if (::pipe2(fds, O_CLOEXEC) != 0)
+    throw std::runtime_error(std::string("cannot create a pipe to ffmpeg: ") + std::strerror(errno));
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, fds[0], STDIN_FILENO);

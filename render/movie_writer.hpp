@@ -3,9 +3,10 @@
 // it to path once ffmpeg has exited cleanly.
 #pragma once
 
+#include <sys/types.h>
+
 #include <filesystem>
 #include <string>
-#include <sys/types.h>
 
 #include "image.hpp"
 

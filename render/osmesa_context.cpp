@@ -45,8 +45,7 @@ void keep_heap_slack_for_llvmpipe() {
 
 }  // namespace
 
-OsmesaContext::OsmesaContext()
-    : placeholder_buffer_(kPlaceholderSize * kPlaceholderSize * 4, 0) {
+OsmesaContext::OsmesaContext() : placeholder_buffer_(kPlaceholderSize * kPlaceholderSize * 4, 0) {
   choose_llvmpipe_threads();
   keep_heap_slack_for_llvmpipe();
   const int attributes[] = {OSMESA_FORMAT,
@@ -79,8 +78,8 @@ OsmesaContext::~OsmesaContext() {
 }
 
 void OsmesaContext::make_current() {
-  if (!OSMesaMakeCurrent(static_cast<OSMesaContext>(context_), placeholder_buffer_.data(),
-                         GL_UNSIGNED_BYTE, kPlaceholderSize, kPlaceholderSize)) {
+  if (!OSMesaMakeCurrent(static_cast<OSMesaContext>(context_), placeholder_buffer_.data(), GL_UNSIGNED_BYTE,
+                         kPlaceholderSize, kPlaceholderSize)) {
     throw std::runtime_error("millfire render: OSMesaMakeCurrent failed");
   }
 }
@@ -93,8 +92,6 @@ std::string OsmesaContext::description() const {
   return text(GL_RENDERER) + " / " + text(GL_VERSION);
 }
 
-std::unique_ptr<GlContext> make_offscreen_gl_context() {
-  return std::make_unique<OsmesaContext>();
-}
+std::unique_ptr<GlContext> make_offscreen_gl_context() { return std::make_unique<OsmesaContext>(); }
 
 }  // namespace millfire::render

@@ -7,9 +7,9 @@ namespace millfire::render {
 
 namespace {
 
-constexpr double kPlanck = 6.62607015e-34;     // J s
-constexpr double kLightSpeed = 2.99792458e8;   // m/s
-constexpr double kBoltzmann = 1.380649e-23;    // J/K
+constexpr double kPlanck = 6.62607015e-34;    // J s
+constexpr double kLightSpeed = 2.99792458e8;  // m/s
+constexpr double kBoltzmann = 1.380649e-23;   // J/K
 constexpr double kFirstWavelengthNm = 400;
 constexpr double kLastWavelengthNm = 1000;
 constexpr double kWavelengthStepNm = 1;
@@ -46,9 +46,12 @@ double bayer_filter_transmission(int channel, double wavelength_nm) {
   constexpr double kIrCutNm = 700;
   if (wavelength_nm > kIrCutNm) return 0;
   switch (channel) {
-    case 0: return gaussian(wavelength_nm, 610, 40);
-    case 1: return gaussian(wavelength_nm, 540, 40);
-    default: return gaussian(wavelength_nm, 460, 35);
+    case 0:
+      return gaussian(wavelength_nm, 610, 40);
+    case 1:
+      return gaussian(wavelength_nm, 540, 40);
+    default:
+      return gaussian(wavelength_nm, 460, 35);
   }
 }
 
@@ -61,7 +64,7 @@ SensorEmissionTable::SensorEmissionTable() : texels_(kEntries * 4, 0.0f) {
     const double qe = silicon_quantum_efficiency(nm);
     wavelength_m[s] = nm * 1e-9;
     response[s] = {qe * bayer_filter_transmission(0, nm), qe * bayer_filter_transmission(1, nm),
-                                             qe * bayer_filter_transmission(2, nm), qe};
+                   qe * bayer_filter_transmission(2, nm), qe};
   }
   auto signal = [&](double temperature_k) {
     std::array<double, 4> sum = {0, 0, 0, 0};
@@ -76,9 +79,7 @@ SensorEmissionTable::SensorEmissionTable() : texels_(kEntries * 4, 0.0f) {
   const double step = (kMaxTemperatureK - kMinTemperatureK) / (kEntries - 1);
   for (int i = 0; i < kEntries; ++i) {
     const std::array<double, 4> value = signal(kMinTemperatureK + i * step);
-    for (int c = 0; c < 4; ++c)
-      texels_[i * 4 + c] =
-          static_cast<float>(value[c] / reference[c]);
+    for (int c = 0; c < 4; ++c) texels_[i * 4 + c] = static_cast<float>(value[c] / reference[c]);
   }
 }
 

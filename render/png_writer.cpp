@@ -4,11 +4,11 @@
 #include <zlib.h>
 
 #include <cerrno>
+#include <csetjmp>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
 #include <string>
-#include <csetjmp>
 #include <system_error>
 
 namespace millfire::render {
@@ -76,7 +76,8 @@ void write_png_atomically(const std::filesystem::path& path, const Image& image)
   }
   std::error_code error;
   std::filesystem::rename(partial, path, error);
-  if (error) throw std::runtime_error("cannot rename " + partial.string() + " to " + path.string() + ": " + error.message());
+  if (error)
+    throw std::runtime_error("cannot rename " + partial.string() + " to " + path.string() + ": " + error.message());
 }
 
 }  // namespace millfire::render

@@ -9,10 +9,14 @@ namespace {
 
 GLenum internal_format(TargetFormat format) {
   switch (format) {
-    case TargetFormat::grey8: return GL_R8;
-    case TargetFormat::rgba8: return GL_RGBA8;
-    case TargetFormat::grey32f: return GL_R32F;
-    case TargetFormat::rgba32f: return GL_RGBA32F;
+    case TargetFormat::grey8:
+      return GL_R8;
+    case TargetFormat::rgba8:
+      return GL_RGBA8;
+    case TargetFormat::grey32f:
+      return GL_R32F;
+    case TargetFormat::rgba32f:
+      return GL_RGBA32F;
   }
   return GL_RGBA8;
 }

@@ -7,10 +7,10 @@
 namespace millfire::render {
 
 enum class TargetFormat {
-  grey8,   // monochrome frame
-  rgba8,   // colour frame
-  grey32f, // monochrome exposure accumulator
-  rgba32f, // colour exposure accumulator
+  grey8,    // monochrome frame
+  rgba8,    // colour frame
+  grey32f,  // monochrome exposure accumulator
+  rgba32f,  // colour exposure accumulator
 };
 
 class RenderTarget {

@@ -40,14 +40,15 @@ void SceneRenderer::render(const CameraSpec& camera, const SceneSnapshot& snapsh
 }
 
 void SceneRenderer::read_frame(CameraFilm& film, Image& image) {
-  if (film.exposure && film.subframes_exposed > 0) exposure_.resolve(*film.exposure, film.frame, film.subframes_exposed);
+  if (film.exposure && film.subframes_exposed > 0)
+    exposure_.resolve(*film.exposure, film.frame, film.subframes_exposed);
   film.subframes_exposed = 0;
   image.resize(film.width_px, film.height_px, film.channels);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, film.frame.framebuffer());
   glReadBuffer(GL_COLOR_ATTACHMENT0);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(kGuardBandPx, kGuardBandPx, image.width, image.height, film.channels == 3 ? GL_RGB : GL_RED, GL_UNSIGNED_BYTE,
-               image.pixels.data());
+  glReadPixels(kGuardBandPx, kGuardBandPx, image.width, image.height, film.channels == 3 ? GL_RGB : GL_RED,
+               GL_UNSIGNED_BYTE, image.pixels.data());
   glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
 }
 

@@ -24,8 +24,8 @@ GLuint compile(const std::string& name, GLenum stage, const char* source) {
   if (ok != GL_TRUE) {
     const std::string log = shader_log(shader);
     glDeleteShader(shader);
-    throw std::runtime_error("millfire render: shader " + name + (stage == GL_VERTEX_SHADER ? " (vertex)" : " (fragment)") +
-                             " does not compile: " + log);
+    throw std::runtime_error("millfire render: shader " + name +
+                             (stage == GL_VERTEX_SHADER ? " (vertex)" : " (fragment)") + " does not compile: " + log);
   }
   return shader;
 }

@@ -6,24 +6,24 @@ namespace millfire::render::shaders {
 // table is read per sphere here, not per fragment: texture fetches are dear
 // on llvmpipe. Table: (r, g, b, monochrome) signal, 1 at the reference
 // temperature; texture coordinate = temperature * x + y.
-#define SPHERE_VERTEX_PROLOGUE                              \
-  "#version 450 core\n"                                     \
-  "layout(location = 0) in vec3 centre_vial;\n"             \
-  "layout(location = 1) in float radius;\n"                 \
-  "layout(location = 2) in float temperature;\n"            \
-  "uniform mat4 camera_from_vial;\n"                        \
-  "uniform mat4 clip_from_camera;\n"                        \
-  "uniform vec2 viewport_px;\n"                             \
-  "uniform sampler1D emission_table;\n"                     \
-  "uniform vec2 table_scale;\n"                             \
-  "uniform float gain;\n"                                   \
-  "uniform bool colour_camera;\n"                           \
-  "flat out vec3 centre;\n"                                 \
-  "flat out float sphere_radius;\n"                         \
-  "flat out vec3 emitted;\n"                                \
-  "void emit() {\n"                                         \
+#define SPHERE_VERTEX_PROLOGUE                                                                 \
+  "#version 450 core\n"                                                                        \
+  "layout(location = 0) in vec3 centre_vial;\n"                                                \
+  "layout(location = 1) in float radius;\n"                                                    \
+  "layout(location = 2) in float temperature;\n"                                               \
+  "uniform mat4 camera_from_vial;\n"                                                           \
+  "uniform mat4 clip_from_camera;\n"                                                           \
+  "uniform vec2 viewport_px;\n"                                                                \
+  "uniform sampler1D emission_table;\n"                                                        \
+  "uniform vec2 table_scale;\n"                                                                \
+  "uniform float gain;\n"                                                                      \
+  "uniform bool colour_camera;\n"                                                              \
+  "flat out vec3 centre;\n"                                                                    \
+  "flat out float sphere_radius;\n"                                                            \
+  "flat out vec3 emitted;\n"                                                                   \
+  "void emit() {\n"                                                                            \
   "  vec4 e = textureLod(emission_table, temperature * table_scale.x + table_scale.y, 0.0);\n" \
-  "  emitted = gain * (colour_camera ? e.rgb : vec3(e.a));\n" \
+  "  emitted = gain * (colour_camera ? e.rgb : vec3(e.a));\n"                                  \
   "}\n"
 
 // The quad lies in the plane through the sphere's centre perpendicular to the
@@ -136,3 +136,5 @@ void main() {
 )";
 
 }  // namespace millfire::render::shaders
+
+#undef SPHERE_VERTEX_PROLOGUE

@@ -48,8 +48,7 @@ SpherePass::SpherePass(const SensorEmissionTable& table)
   glBindTexture(GL_TEXTURE_1D, 0);
   // Texel i sits at (i + 0.5) / N; entry i is temperature T_min + i * step.
   const double n = SensorEmissionTable::kEntries;
-  const double step =
-      (SensorEmissionTable::kMaxTemperatureK - SensorEmissionTable::kMinTemperatureK) / (n - 1);
+  const double step = (SensorEmissionTable::kMaxTemperatureK - SensorEmissionTable::kMinTemperatureK) / (n - 1);
   table_scale_x_ = static_cast<float>(1.0 / (step * n));
   table_scale_y_ = static_cast<float>((0.5 - SensorEmissionTable::kMinTemperatureK / step) / n);
   create(powder_, true);
@@ -104,9 +103,10 @@ void SpherePass::upload(const SceneSnapshot& s) {
   static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "positions are uploaded as packed xyz");
   const std::size_t powder = s.powder_position.size();
   if (s.powder_radius.size() != powder || s.powder_temperature.size() != powder) {
-    throw std::invalid_argument("SceneSnapshot: powder_position, powder_radius and powder_temperature differ in length (" +
-                                std::to_string(powder) + ", " + std::to_string(s.powder_radius.size()) + ", " +
-                                std::to_string(s.powder_temperature.size()) + ")");
+    throw std::invalid_argument(
+        "SceneSnapshot: powder_position, powder_radius and powder_temperature differ in length (" +
+        std::to_string(powder) + ", " + std::to_string(s.powder_radius.size()) + ", " +
+        std::to_string(s.powder_temperature.size()) + ")");
   }
   if (s.ball_radius.size() != s.ball_position.size()) {
     throw std::invalid_argument("SceneSnapshot: ball_position and ball_radius differ in length (" +

@@ -17,9 +17,7 @@ constexpr float kLoopPositions[] = {-1.0f, 0.0f, 1.0f};  // ends and middle, in 
 std::vector<float> unit_cylinder_lines() {
   constexpr float kTwoPi = 6.28318530718f;
   std::vector<float> points;
-  const auto add = [&](float x, float angle) {
-    points.insert(points.end(), {x, std::cos(angle), std::sin(angle)});
-  };
+  const auto add = [&](float x, float angle) { points.insert(points.end(), {x, std::cos(angle), std::sin(angle)}); };
   for (float x : kLoopPositions) {
     for (int i = 0; i < kLoopSegments; ++i) {
       add(x, kTwoPi * i / kLoopSegments);
@@ -65,8 +63,8 @@ void VialPass::draw(const CameraView& view, const CameraSpec& camera, const Scen
   const Eigen::Matrix4f clip_from_vial = view.clip_from_camera * view.camera_from_vial;
   program_.use();
   glUniformMatrix4fv(clip_from_vial_, 1, GL_FALSE, clip_from_vial.data());
-  glUniform3f(cylinder_scale_, static_cast<float>(snapshot.vial_half_length_m), static_cast<float>(snapshot.vial_radius_m),
-              static_cast<float>(snapshot.vial_radius_m));
+  glUniform3f(cylinder_scale_, static_cast<float>(snapshot.vial_half_length_m),
+              static_cast<float>(snapshot.vial_radius_m), static_cast<float>(snapshot.vial_radius_m));
   glUniform1f(outline_, std::min(1.0f, kVialOutlineToAmbient * static_cast<float>(camera.ambient)));
   glUniform1f(opacity_, kVialOpacity);
   glEnable(GL_DEPTH_TEST);

@@ -11,7 +11,7 @@
 
 #include "contact_calibration.hpp"
 #include "test_support.hpp"
-#include "vial_motion.hpp"
+#include "frame_terms.hpp"
 
 namespace millfire::test {
 namespace {

@@ -9,7 +9,7 @@
 #include "config.hpp"
 #include "simulation.hpp"
 #include "test_support.hpp"
-#include "vial_motion.hpp"
+#include "frame_terms.hpp"
 
 namespace millfire::test {
 namespace {

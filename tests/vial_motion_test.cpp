@@ -10,7 +10,7 @@
 #include <unistd.h>
 
 #include "config.hpp"
-#include "vial_motion.hpp"
+#include "frame_terms.hpp"
 
 namespace millfire::test {
 namespace {

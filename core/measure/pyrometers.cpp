@@ -97,7 +97,7 @@ void Pyrometers::finish(const std::filesystem::path& run_dir) {
   AtomicFile f(run_dir / "pyrometers.csv");
   std::string header = "time_s,vial_stroke_position_m";
   for (const auto& p : instruments_)
-    header += fmt::format(",{0}_K,{0}_hot_grains,{0}_fill", p.spec().name);
+    header += fmt::format(",{0}_temperature_K,{0}_hot_grains,{0}_fill", p.spec().name);
   f.write(header + "\n");
   for (const auto& row : rows_) f.write(row);
   f.commit();

@@ -45,8 +45,8 @@ struct PyrometerSpec {
 
 struct PyrometerParams {
   std::vector<PyrometerSpec> instruments{
-      PyrometerSpec{"pyrometer_873_1873K", 873, 1873},
-      PyrometerSpec{"pyrometer_1273_2873K", 1273, 2873},
+      PyrometerSpec{"pyrometer_873_1873", 873, 1873},
+      PyrometerSpec{"pyrometer_1273_2873", 1273, 2873},
   };
   double interval = 1e-4;   // s between readings
   double start_time = -1;   // s; < 0: reaction.ignition_start_time_s (nothing glows before)

@@ -1,3 +1,7 @@
+# Needs the renderer (MILLFIRE_ENABLE_RENDER, OSMesa found).
+if(NOT TARGET millfire_render)
+  return()
+endif()
 add_executable(millfire_render_tests
   camera_parsing_test.cpp
   footage_recorder_test.cpp

@@ -1,9 +1,10 @@
+#include "render/png_writer.hpp"
+
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "png_test_support.hpp"
-#include "render/png_writer.hpp"
 
 namespace millfire::render::testing {
 namespace {

@@ -15,9 +15,7 @@ const CameraSpec& overhead_camera() {
   return camera;
 }
 
-int brightest_pixel(const Image& image) {
-  return *std::max_element(image.pixels.begin(), image.pixels.end());
-}
+int brightest_pixel(const Image& image) { return *std::max_element(image.pixels.begin(), image.pixels.end()); }
 
 int centre_of_grain(const CameraSpec& camera, float temperature_k) {
   SceneSnapshot scene = empty_scene();

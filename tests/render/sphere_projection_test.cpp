@@ -82,8 +82,8 @@ TEST(SphereProjection, NearerGrainHidesFartherOne) {
     float near_temperature, far_temperature;
     bool near_first;
   };
-  for (const Case& c : {Case{1700, 2183, true}, Case{1700, 2183, false}, Case{2183, 1700, true},
-                        Case{2183, 1700, false}}) {
+  for (const Case& c :
+       {Case{1700, 2183, true}, Case{1700, 2183, false}, Case{2183, 1700, true}, Case{2183, 1700, false}}) {
     SceneSnapshot scene = empty_scene();
     if (c.near_first) add_grain(scene, near_grain, near_radius, c.near_temperature);
     add_grain(scene, far_grain, far_radius, c.far_temperature);

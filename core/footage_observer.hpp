@@ -1,0 +1,15 @@
+#pragma once
+// The run's high-speed cameras (model.md section 11): frames at each camera's rate, from
+// host copies made only when a frame is due. Host code only (render/ knows no Kokkos).
+#include <memory>
+
+#include "run_observer.hpp"
+
+namespace millfire {
+
+// Null when the config disables footage or the renderer is not built in.
+std::unique_ptr<RunObserver> make_footage_observer(const RunConfig& config, const std::filesystem::path& run_dir);
+
+bool footage_available();  // render/ compiled in
+
+}  // namespace millfire

@@ -1,0 +1,281 @@
+#include "figures.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include "../atomic_file.hpp"
+
+namespace millfire {
+namespace fs = std::filesystem;
+namespace {
+
+std::string block(const std::string& name, const std::string& rows) { return "$" + name + " << EOD\n" + rows + "EOD\n"; }
+
+// Counts of x in bins of `width` from `low`: "centre count" rows.
+std::string histogram_rows(const std::vector<double>& x, double low, double width) {
+  std::map<long, long> counts;
+  for (double v : x) ++counts[static_cast<long>(std::floor((v - low) / width))];
+  std::string rows;
+  for (const auto& [bin, n] : counts) rows += fmt::format("{:.6g} {}\n", low + (bin + 0.5) * width, n);
+  return rows;
+}
+
+double mean_of(const std::vector<double>& x) {
+  double s = 0;
+  for (double v : x) s += v / x.size();
+  return s;
+}
+
+const std::string temperature_suffix = "_temperature_K";  // pyrometers.csv: NAME_temperature_K
+bool ends_with(const std::string& s, const std::string& end) {
+  return s.size() >= end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
+}
+
+std::string png(const std::string& id) { return "report/" + id + ".png"; }
+std::string output(const std::string& id) { return fmt::format("set output '{}'\n", png(id)); }
+
+// Fig. 1: each instrument's reading, with a blank line (a break in the trace) where it has none.
+bool pyrometer_plot(const RunDirectory& run, std::string& script) {
+  const CsvTable& t = run.pyrometers;
+  const auto time = t.numbers("time_s");
+  const auto stroke = t.numbers("vial_stroke_position_m");
+  std::vector<std::string> names;
+  for (const auto& h : t.header)
+    if (ends_with(h, temperature_suffix)) names.push_back(h.substr(0, h.size() - temperature_suffix.size()));
+  if (time.empty() || names.empty()) return false;
+  std::string plot = "plot ";
+  int readings = 0;
+  for (size_t p = 0; p < names.size(); ++p) {
+    const auto T = t.numbers(names[p] + temperature_suffix);
+    std::string rows;
+    bool gap = true;
+    for (size_t i = 0; i < time.size(); ++i) {
+      if (std::isfinite(T[i])) rows += fmt::format("{:.7f} {:.2f}\n", time[i], T[i]), gap = false, ++readings;
+      else if (!gap) rows += "\n", gap = true;
+    }
+    if (rows.empty()) rows = "NaN NaN\n";
+    script += block(fmt::format("pyro{}", p), rows);
+    std::string label = names[p];
+    std::replace(label.begin(), label.end(), '_', ' ');
+    plot += fmt::format("$pyro{} using 1:2 with linespoints pt 7 ps 0.25 lw 1.5 title '{}', ", p, label);
+  }
+  std::string rows;
+  for (size_t i = 0; i < time.size(); ++i) rows += fmt::format("{:.7f} {:.4f}\n", time[i], 1e3 * stroke[i]);
+  script += block("stroke", rows);
+  script += output("fig1_pyrometers");
+  script += "set title 'Synthetic pyrometers on a fixed lab spot (cf. paper Fig. 1)'\n"
+            "set xlabel 'time (s)'\nset ylabel 'temperature (K)'\nset y2label 'vial stroke position (mm)'\n"
+            "set ytics nomirror\nset y2tics\nset key outside bottom center horizontal\n";
+  if (readings == 0) script += "set yrange [800:2900]\nset label 1 'no reading in range' at graph 0.4, graph 0.5\n";
+  script += plot + "$stroke using 1:2 axes x1y2 with lines lc rgb '#bbbbbb' title 'vial stroke position'\n";
+  script += "unset label 1\nunset y2tics\nunset y2label\nset ytics mirror\nset yrange [*:*]\nset key default\n";
+  return true;
+}
+
+// Fig. 3: four panels, the histogram on the stroke axis (vial-frame x + vial position) and the vial's ends.
+bool histogram_plot(const RunDirectory& run, std::string& script) {
+  const CsvTable& t = run.histograms;
+  const auto phase = t.numbers("phase"), cycles = t.numbers("cycles"), stroke = t.numbers("vial_stroke_position_m"),
+             low = t.numbers("bin_low_m"), high = t.numbers("bin_high_m"), frac = t.numbers("fraction");
+  if (phase.empty()) return false;
+  std::vector<double> phases;
+  for (double p : phase)
+    if (std::find(phases.begin(), phases.end(), p) == phases.end()) phases.push_back(p);
+  const double half = 0.5e3 * run.config.vial.length;
+  const double reach = half + 1e3 * run.config.motion.stroke_amplitude + 2;
+  script += output("fig3_axial_histograms");
+  script += fmt::format("set multiplot layout 2,2 title 'Powder along the vial axis at four phases of the cycle "
+                        "(cf. paper Fig. 3)'\nset style fill solid 0.6\nset xrange [{:.3f}:{:.3f}]\n"
+                        "set xlabel 'position along the stroke (mm)'\nset ylabel 'fraction of grains'\n"
+                        "unset key\n", -reach, reach);
+  for (size_t j = 0; j < phases.size(); ++j) {
+    std::string rows;
+    double s = NAN, n = 0;
+    for (size_t i = 0; i < phase.size(); ++i) {
+      if (phase[i] != phases[j]) continue;
+      s = stroke[i];
+      n = cycles[i];
+      const double offset = std::isfinite(s) ? 1e3 * s : 0;
+      rows += fmt::format("{:.4f} {:.6g} {:.4f}\n", offset + 0.5e3 * (low[i] + high[i]), frac[i],
+                          1e3 * (high[i] - low[i]));
+    }
+    script += block(fmt::format("hist{}", j), rows);
+    const double centre = std::isfinite(s) ? 1e3 * s : 0;
+    script += fmt::format("set title 'phase {:.2f} of the cycle: vial at {:+.1f} mm ({:.0f} cycles)'\n", phases[j],
+                          centre, n);
+    script += fmt::format("set arrow 1 from {0:.3f}, graph 0 to {0:.3f}, graph 1 nohead lw 2 lc rgb '#cc0000'\n"
+                          "set arrow 2 from {1:.3f}, graph 0 to {1:.3f}, graph 1 nohead lw 2 lc rgb '#cc0000'\n",
+                          centre - half, centre + half);
+    script += fmt::format("plot $hist{} using 1:2:3 with boxes lc rgb '#3060a0'\n", j);
+  }
+  script += "unset multiplot\nunset arrow 1\nunset arrow 2\nset xrange [*:*]\nset key default\n";
+  return true;
+}
+
+// Fig. 4: reacting grains and the smoothed new-ignition rate, vial reversals as dashed lines.
+bool reaction_plot(const RunDirectory& run, const IgnitionPeakAnalysis& peaks, std::string& script) {
+  const auto time = run.reaction.numbers("time_s"), reacting = run.reaction.numbers("reacting");
+  if (time.empty()) return false;
+  std::string rows;
+  for (size_t i = 0; i < time.size(); ++i)
+    rows += fmt::format("{:.7f} {:.0f} {:.6g}\n", time[i], reacting[i],
+                        i < peaks.smoothed_rate.size() ? 1e-3 * peaks.smoothed_rate[i] : 0.0);
+  script += block("reaction", rows);
+  std::string peak_rows;
+  for (const auto& p : peaks.peaks)
+    peak_rows += fmt::format("{:.7f} {:.6g} {}\n", p.time, 1e-3 * p.rate, p.after_reversal() ? 1 : 0);
+  script += block("peaks", peak_rows.empty() ? "NaN NaN 0\n" : peak_rows);
+  script += output("fig4_reaction");
+  script += "set title 'Reacting grains and new ignitions; dashed: vial reversals (cf. paper Fig. 4)'\n"
+            "set xlabel 'time (s)'\nset ylabel 'reacting grains'\nset y2label 'new ignitions per ms (1 ms average)'\n"
+            "set ytics nomirror\nset y2tics\nset key top left\n";
+  int k = 10;
+  for (double r : run.reversals.numbers("reversal_time_s"))
+    if (std::isfinite(r))
+      script += fmt::format("set arrow {} from {:.7f}, graph 0 to {:.7f}, graph 1 nohead dt 2 lc rgb '#888888'\n", k++,
+                            r, r);
+  script += "plot $reaction using 1:2 with lines lw 2 lc rgb '#202020' title 'reacting', "
+            "$reaction using 1:3 axes x1y2 with lines lc rgb '#d04000' title 'new ignitions', "
+            "$peaks using 1:($3 > 0 ? $2 : NaN) axes x1y2 with points pt 7 ps 1 lc rgb '#008000' "
+            "title 'peak within 1/4 cycle after a reversal', "
+            "$peaks using 1:($3 > 0 ? NaN : $2) axes x1y2 with points pt 6 ps 1.2 lc rgb '#c00000' title 'other peak'\n";
+  for (int a = 10; a < k; ++a) script += fmt::format("unset arrow {}\n", a);
+  script += "unset y2tics\nunset y2label\nset ytics mirror\nset key default\n";
+  return true;
+}
+
+bool distribution_plot(const std::string& id, const std::string& title, const std::string& xlabel,
+                       const std::vector<double>& x, double width, std::string& script) {
+  if (x.empty()) return false;
+  const double low = std::floor(*std::min_element(x.begin(), x.end()) / width) * width;
+  script += block(id, histogram_rows(x, low, width));
+  script += output(id);
+  script += fmt::format("set title '{} ({} impacts, mean {:.3g})'\nset xlabel '{}'\nset ylabel 'impacts'\n"
+                        "set style fill solid 0.6\nset boxwidth {:g}\nunset key\n"
+                        "set arrow 1 from {:.6g}, graph 0 to {:.6g}, graph 1 nohead lw 2 lc rgb '#cc0000'\n"
+                        "plot ${} using 1:2 with boxes lc rgb '#3060a0'\nunset arrow 1\nset boxwidth\nset key default\n",
+                        title, x.size(), mean_of(x), xlabel, width, mean_of(x), mean_of(x), id);
+  return true;
+}
+
+bool steady_flow_plot(const RunDirectory& run, std::string& script) {
+  const auto time = run.steady_flow.numbers("time_s"), change = run.steady_flow.numbers("change_from_previous"),
+             distance = run.steady_flow.numbers("distance_to_final"), limit = run.steady_flow.numbers("limit");
+  if (time.size() < 2 || change.size() != time.size()) return false;
+  std::string rows;
+  for (size_t i = 0; i < time.size(); ++i)
+    rows += fmt::format("{:.6f} {:.6g} {:.6g} {:.6g}\n", time[i], change[i], distance[i], limit[i]);
+  script += block("steady", rows);
+  script += output("steady_flow");
+  script += "set title 'Steady flow: axial distribution at one phase, cycle by cycle'\n"
+            "set xlabel 'time (s)'\nset ylabel 'L1 distance'\nset key top right\n";
+  const double t = json_number(run.steady_flow_json, "time_to_steady_flow_s");
+  if (t >= 0)
+    script += fmt::format("set arrow 1 from {0:.6f}, graph 0 to {0:.6f}, graph 1 nohead lw 2 lc rgb '#008000'\n", t);
+  script += "plot $steady using 1:2 with linespoints pt 7 ps 0.4 lc rgb '#aaaaaa' title 'change from the previous "
+            "cycle', $steady using 1:3 with linespoints pt 7 ps 0.5 lc rgb '#3060a0' title 'window average to the "
+            "final state', $steady using 1:4 with lines dt 2 lc rgb '#c00000' title 'limit'\n"
+            "unset arrow 1\nset key default\n";
+  return true;
+}
+
+}  // namespace
+
+CountedImpacts counted_impacts(const RunDirectory& run) {
+  CountedImpacts c;
+  const auto t = run.impacts.numbers("time_in_s"), v = run.impacts.numbers("normal_speed_in_m_per_s"),
+             e = run.impacts.numbers("restitution");
+  for (size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= run.config.output.steady_state_start && v[i] >= run.config.output.impact_speed_threshold) {
+      c.speed.push_back(v[i]);
+      c.restitution.push_back(e[i]);
+    }
+  return c;
+}
+
+std::string find_program(const std::string& program) {
+  if (program.find('/') != std::string::npos) return fs::exists(program) ? program : "";
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path ? path : "");
+  for (std::string dir; std::getline(dirs, dir, ':');) {
+    const fs::path candidate = fs::path(dir.empty() ? "." : dir) / program;
+    std::error_code ec;
+    if (fs::is_regular_file(candidate, ec)) return candidate.string();
+  }
+  return "";
+}
+
+std::vector<Figure> make_figures(const RunDirectory& run, const IgnitionPeakAnalysis& peaks,
+                                 const std::string& gnuplot, std::string& gnuplot_error) {
+  std::vector<Figure> figures = {
+      {"fig1_pyrometers", "Fig. 1: pyrometers", "The two synthetic pyrometers (ranges 873-1873 K and 1273-2873 K) on a "
+       "fixed lab spot over the combustion; gaps are times without a reading in range. Grey: the vial's stroke "
+       "position, whose motion makes the readings oscillate.", "", "", false},
+      {"fig3_axial_histograms", "Fig. 3: powder along the vial axis", "Fraction of the grains per bin of vial-frame x "
+       "at four phases of the vial cycle, averaged over the steady-state cycles, drawn on the stroke axis with the "
+       "vial's ends (red) where the vial is at that phase.", "", "", false},
+      {"fig4_reaction", "Fig. 4: reacting grains and new ignitions", "Reacting grains (black) and new ignitions per "
+       "ms averaged over 1 ms (orange); dashed lines: vial reversals; dots: ignition peaks (green: within a quarter "
+       "cycle after a reversal).", "", "", false},
+      {"impact_speeds", "Ball impact speeds", "Normal speed of the ball at first touch with the vial, for the counted "
+       "impacts (after output.steady_state_start_s, above output.impact_speed_threshold_m_per_s); red: the mean.",
+       "", "", false},
+      {"restitution", "Ball restitution", "Restitution (speed out / speed in) of the counted ball-vial impacts; red: "
+       "the mean.", "", "", false},
+      {"steady_flow", "Steady periodic flow", "L1 distance of the axial histogram at one phase: grey, from one "
+       "cycle to the next; blue, of a window average of cycles to the final state (the mean over the second half of "
+       "the run); dashed, the final state's own band; green, the time of steady flow.", "", "", false},
+  };
+  const CountedImpacts impacts = counted_impacts(run);
+  std::string script = "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
+                       "  set terminal pngcairo size 1000,560 font 'sans,10'\n} else {\n"
+                       "  set terminal png size 1000,560\n}\nset grid\n";
+  const bool wanted[] = {
+      pyrometer_plot(run, script),
+      histogram_plot(run, script),
+      reaction_plot(run, peaks, script),
+      distribution_plot("impact_speeds", "Ball impact speed", "normal impact speed (m/s)", impacts.speed, 0.25, script),
+      distribution_plot("restitution", "Ball restitution", "restitution", impacts.restitution, 0.02, script),
+      steady_flow_plot(run, script),
+  };
+  const char* missing[] = {"no pyrometers.csv (no reaction in this run?)",
+                           "no axial_histograms.csv",
+                           "no reaction.csv (no ignition in this run?)",
+                           "no counted impacts in impacts.csv",
+                           "no counted impacts in impacts.csv",
+                           "fewer than two cycles in steady_flow.csv"};
+  script += "set output\n";
+  const fs::path folder = run.dir / "report";
+  fs::create_directories(folder);
+  for (size_t i = 0; i < figures.size(); ++i) {
+    figures[i].file = png(figures[i].id);
+    fs::remove(run.dir / figures[i].file);  // a stale figure from an earlier report must not pass for a new one
+    if (!wanted[i]) figures[i].note = missing[i];
+  }
+  write_file_atomically(folder / "figures.gp", script);
+  const std::string program = find_program(gnuplot);
+  if (program.empty()) {
+    gnuplot_error = fmt::format("gnuplot not found on the PATH (install gnuplot-nox): no figures drawn; the "
+                                "script is {}", (folder / "figures.gp").string());
+  } else {
+    // gnuplot runs in the run directory, so the script's output paths are relative to it.
+    const std::string command = fmt::format("cd '{}' && '{}' report/figures.gp > report/figures.log 2>&1",
+                                            run.dir.string(), program);
+    if (std::system(command.c_str()) != 0)
+      gnuplot_error = fmt::format("gnuplot failed on {}: see {}", (folder / "figures.gp").string(),
+                                  (folder / "figures.log").string());
+  }
+  for (auto& f : figures) {
+    f.made = f.note.empty() && fs::exists(run.dir / f.file) && fs::file_size(run.dir / f.file) > 0;
+    if (f.note.empty() && !f.made) f.note = gnuplot_error.empty() ? "gnuplot wrote no file" : gnuplot_error;
+  }
+  return figures;
+}
+
+}  // namespace millfire

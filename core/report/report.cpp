@@ -1,0 +1,217 @@
+#include "report.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "../vial_motion.hpp"
+#include "calibration.hpp"
+#include "figures.hpp"
+#include "ignition_peaks.hpp"
+#include "page.hpp"
+#include "run_directory.hpp"
+
+namespace millfire {
+namespace fs = std::filesystem;
+namespace {
+
+double finite_or_nan(double x, bool valid = true) { return valid && std::isfinite(x) ? x : NAN; }
+double reached(double x) { return x >= 0 ? x : NAN; }  // the run's -1 = not reached
+
+double period_of(const RunConfig& c) {
+  try {
+    return make_vial_motion(c.motion)->period();
+  } catch (const std::exception&) {
+    return 1 / c.motion.frequency;
+  }
+}
+
+SeedFigures run_figures(const RunDirectory& run, const IgnitionPeakAnalysis& peaks) {
+  const std::string& s = run.summary_json;
+  const bool impacts = json_number(s, "impacts_counted") > 0;
+  SeedFigures f;
+  f.label = fmt::format("run (seed {})", run.config.run.seed);
+  f.time_to_steady_flow = reached(finite_or_nan(json_number(run.steady_flow_json, "time_to_steady_flow_s")));
+  f.restitution = finite_or_nan(json_number(s, "mean_restitution"), impacts);
+  f.impact_speed = finite_or_nan(json_number(s, "mean_impact_speed_m_per_s"), impacts);
+  f.time_to_95 = reached(finite_or_nan(json_number(s, "time_to_95_s")));
+  f.cycles_to_95 = reached(finite_or_nan(json_number(s, "cycles_to_95")));
+  f.ignition_peak_fraction = peaks.fraction_after_reversal;
+  return f;
+}
+
+// sweep_runs.csv rows of one value; the run's own seed is not counted twice.
+std::vector<SeedFigures> sweep_figures(const fs::path& dir, const std::string& value, unsigned long long run_seed,
+                                       std::vector<std::string>& notes) {
+  const CsvTable t = read_csv(dir / "sweep_runs.csv");
+  if (t.header.empty()) throw std::runtime_error(fmt::format("--seeds-dir {}: no sweep_runs.csv there", dir.string()));
+  const auto values = t.text("value"), params = t.text("parameter");
+  std::vector<std::string> distinct;
+  for (const auto& v : values)
+    if (std::find(distinct.begin(), distinct.end(), v) == distinct.end()) distinct.push_back(v);
+  if (distinct.size() > 1 && value.empty())
+    throw std::runtime_error(fmt::format("--seeds-dir {}: the sweep varies {} over {} values: choose one with "
+                                         "--sweep-value", dir.string(), params.empty() ? "?" : params[0], distinct.size()));
+  auto column = [&](const char* name) {
+    auto x = t.numbers(name);
+    x.resize(t.rows.size(), NAN);
+    return x;
+  };
+  const auto seed = column("seed"), t95 = column("time_to_95_s"), c95 = column("cycles_to_95"),
+             speed = column("mean_impact_speed_m_per_s"), e = column("mean_restitution"),
+             steady = column("time_to_steady_flow_s"), peaks = column("ignition_peak_fraction");
+  std::vector<SeedFigures> out;
+  for (size_t i = 0; i < t.rows.size(); ++i) {
+    if (!value.empty() && values[i] != value) continue;
+    if (seed[i] == static_cast<double>(run_seed)) {
+      notes.push_back(fmt::format("sweep seed {} is the run's own seed: counted once (the run's values)", run_seed));
+      continue;
+    }
+    SeedFigures f;
+    f.label = fmt::format("sweep seed {:.0f}", seed[i]);
+    f.time_to_steady_flow = reached(steady[i]);
+    f.restitution = e[i] > 0 ? e[i] : NAN;  // the sweep writes 0 without counted impacts
+    f.impact_speed = speed[i] > 0 ? speed[i] : NAN;
+    f.time_to_95 = reached(t95[i]);
+    f.cycles_to_95 = reached(c95[i]);
+    f.ignition_peak_fraction = peaks[i];
+    out.push_back(f);
+  }
+  return out;
+}
+
+// The model's grains never cool, so the brightness rises to a plateau: proxies from the
+// mean temperature of reaction.csv (95 % and 99 % of its final rise).
+double mean_temperature_reaches(const RunDirectory& run, double fraction) {
+  const auto t = run.reaction.numbers("time_s"), T = run.reaction.numbers("mean_temperature_K");
+  if (T.empty()) return NAN;
+  const double T0 = run.config.reaction.initial_temperature, rise = T.back() - T0;
+  for (size_t i = 0; i < T.size(); ++i)
+    if (rise > 0 && T[i] - T0 >= fraction * rise) return t[i];
+  return NAN;
+}
+
+const CameraFrame* nearest(const CameraFrames& c, double t) {
+  const CameraFrame* best = nullptr;
+  for (const auto& f : c.frames)
+    if (!best || std::abs(f.time - t) < std::abs(best->time - t)) best = &f;
+  return best;
+}
+
+void add_frames(const RunDirectory& run, double ignition, double bright, double complete, ReportPage& page) {
+  if (run.cameras.empty()) {
+    page.frames_note = "No frames: the run has no frames/<camera>/ folders (the renderer was off, or not built: "
+                       "render.enabled = true and a build with MILLFIRE_ENABLE_RENDER give them).";
+    return;
+  }
+  bool measured = false;
+  for (const auto& c : run.cameras) {
+    if (c.frames.empty()) continue;
+    double t_bright = bright;
+    const auto top = std::max_element(c.frames.begin(), c.frames.end(),
+                                      [](const auto& a, const auto& b) { return a.brightness < b.brightness; });
+    if (top->brightness >= 0) t_bright = top->time, measured = true;
+    const std::pair<const char*, double> moments[] = {
+        {"ignition", ignition}, {"maximum brightness", t_bright}, {"completion", complete}};
+    for (const auto& [moment, t] : moments)
+      if (std::isfinite(t))
+        if (const CameraFrame* f = nearest(c, t)) page.frames.push_back({c.camera, moment, f->time, f->file});
+  }
+  page.frames_note = page.frames.empty()
+                         ? "Frame folders exist but hold no frame listed in a times.csv (or no ignition to show)."
+                         : fmt::format("Frames nearest to the first ignition, the maximum brightness ({}) and the "
+                                       "completion (mean temperature at 99 % of its final rise).",
+                                       measured ? "brightest frame, from times.csv"
+                                                : "proxy: mean temperature at 95 % of its final rise");
+}
+
+std::string seconds(double t) { return std::isfinite(t) ? fmt::format("{:.4f} s", t) : std::string("not reached"); }
+
+}  // namespace
+
+int run_report(const fs::path& run_dir, const ReportOptions& options) {
+  RunDirectory run;
+  std::vector<SeedFigures> seeds;
+  std::vector<std::string> seed_notes;
+  try {
+    run = read_run_directory(run_dir);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "millfire report: {}\n", e.what());
+    return 2;
+  }
+  const double period = period_of(run.config);
+  const IgnitionPeakAnalysis peaks = ignition_peaks(run.reaction.numbers("time_s"), run.reaction.numbers("new_ignitions"),
+                                                    run.reversals.numbers("reversal_time_s"), period);
+  seeds.push_back(run_figures(run, peaks));
+  if (!options.seeds_dir.empty()) {
+    try {
+      const auto more = sweep_figures(options.seeds_dir, options.sweep_value, run.config.run.seed, seed_notes);
+      seeds.insert(seeds.end(), more.begin(), more.end());
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "millfire report: {}\n", e.what());
+      return 2;
+    }
+  }
+  fs::path notes_file = options.notes_file.empty() ? run_dir / "report_notes.txt" : options.notes_file;
+  if (!options.notes_file.empty() && !fs::exists(notes_file)) {
+    fmt::print(stderr, "millfire report: --notes {}: file not found\n", notes_file.string());
+    return 2;
+  }
+  ReportPage page;
+  page.calibration = calibration_table(seeds, parse_notes(read_text(notes_file)));
+  if (options.print_table)
+    fmt::print("millfire report: {} ({} seed{})\n{}", run_dir.string(), seeds.size(), seeds.size() > 1 ? "s" : "",
+               calibration_text(page.calibration));
+
+  std::string gnuplot_error;
+  page.figures = make_figures(run, peaks, options.gnuplot, gnuplot_error);
+
+  const auto& s = run.summary_json;
+  const double first = json_number(s, "first_ignition_s");
+  const double ignition = first >= 0 ? first : NAN;
+  const double bright = mean_temperature_reaches(run, 0.95), complete = mean_temperature_reaches(run, 0.99);
+  page.title = "millfire report: " + run.config.source;
+  std::string seed_list;
+  for (const auto& f : seeds) seed_list += (seed_list.empty() ? "" : ", ") + f.label;
+  page.facts = {
+      {"run directory", run_dir.string()},
+      {"config", run.config.source},
+      {"case", fmt::format("{} grains, {} ball(s), vial {:g} x {:g} mm, motion {} at {:g} Hz, stroke {:g} mm",
+                           run.config.powder.count, run.config.balls.size(), 1e3 * run.config.vial.length,
+                           1e3 * run.config.vial.diameter, run.config.motion.model, run.config.motion.frequency,
+                           1e3 * run.config.motion.stroke_amplitude)},
+      {"simulated", fmt::format("{:.4g} s (first ignition at {})", json_number(s, "end_time_s"), seconds(ignition))},
+      {"seeds in the table", seed_list},
+  };
+  for (const auto& n : seed_notes) page.facts.emplace_back("note", n);
+  page.problems = run.problems;
+  double hottest = NAN;
+  for (const auto& h : run.pyrometers.header)
+    if (h.size() > 14 && h.compare(h.size() - 14, 14, "_temperature_K") == 0)
+      for (double T : run.pyrometers.numbers(h))
+        if (std::isfinite(T) && !(T <= hottest)) hottest = T;
+  page.comparisons = {
+      {"brightness plateau after ignition (experiment: maximum brightness about 355 ms after ignition)",
+       std::isfinite(bright - ignition) ? fmt::format("{:.1f} ms (mean temperature at 95 % of its final rise)",
+                                                      1e3 * (bright - ignition))
+                                        : "not reached"},
+      {"combustion complete after ignition (experiment: about 400 ms)",
+       std::isfinite(complete - ignition) ? fmt::format("{:.1f} ms (mean temperature at 99 % of its final rise)",
+                                                        1e3 * (complete - ignition))
+                                          : "not reached"},
+      {"hottest pyrometer reading (experiment: about 2183 K)",
+       std::isfinite(hottest) ? fmt::format("{:.0f} K", hottest) : "no reading"},
+  };
+  add_frames(run, ignition, bright, complete, page);
+  write_report_page(run_dir, page);
+  fmt::print("millfire report: {} and {}\n", (run_dir / "report.html").string(), (run_dir / "report.md").string());
+  if (!gnuplot_error.empty()) {
+    fmt::print(stderr, "millfire report: {}\n", gnuplot_error);
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace millfire

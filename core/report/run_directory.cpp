@@ -1,0 +1,77 @@
+#include "run_directory.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "../config.hpp"
+
+namespace millfire {
+namespace fs = std::filesystem;
+namespace {
+
+// times.csv: a column whose name has "time" (s), optionally "frame"/"file" (index or file
+// name) and "bright" (mean brightness); without a frame column row k is frame_k.
+CameraFrames read_camera(const fs::path& run_dir, const fs::path& folder) {
+  CameraFrames c;
+  c.camera = folder.filename().string();
+  const CsvTable t = read_csv(folder / "times.csv");
+  std::string time_col, frame_col, bright_col;
+  for (const auto& h : t.header) {
+    if (time_col.empty() && h.find("time") != std::string::npos) time_col = h;
+    if (frame_col.empty() && (h.find("frame") != std::string::npos || h.find("file") != std::string::npos))
+      frame_col = h;
+    if (bright_col.empty() && h.find("bright") != std::string::npos) bright_col = h;
+  }
+  if (time_col.empty()) return c;
+  const auto times = t.numbers(time_col);
+  const auto names = t.text(frame_col);
+  const auto bright = t.numbers(bright_col);
+  for (size_t k = 0; k < times.size(); ++k) {
+    std::string name = fmt::format("frame_{:06d}.png", k);
+    if (!names.empty() && !names[k].empty()) {
+      char* end = nullptr;
+      const long index = std::strtol(names[k].c_str(), &end, 10);
+      name = *end == '\0' ? fmt::format("frame_{:06d}.png", index) : fs::path(names[k]).filename().string();
+    }
+    const fs::path file = folder / name;
+    if (!std::isfinite(times[k]) || !fs::exists(file)) continue;
+    c.frames.push_back({times[k], bright.empty() || !std::isfinite(bright[k]) ? -1 : bright[k],
+                        fs::relative(file, run_dir).generic_string()});
+  }
+  std::sort(c.frames.begin(), c.frames.end(), [](const auto& a, const auto& b) { return a.time < b.time; });
+  return c;
+}
+
+}  // namespace
+
+RunDirectory read_run_directory(const fs::path& dir) {
+  RunDirectory r;
+  r.dir = dir;
+  const fs::path config = dir / "config.resolved.toml";
+  if (!fs::exists(config))
+    throw std::runtime_error(fmt::format("{} is not a run directory (no config.resolved.toml)", dir.string()));
+  r.config = load_config_file(config.string());
+  r.summary_json = read_text(dir / "summary.json");
+  if (r.summary_json.empty()) r.problems.push_back("summary.json is missing: the run did not complete");
+  auto csv = [&](const char* name, CsvTable& t) {
+    t = read_csv(dir / name);
+    if (t.header.empty()) r.problems.push_back(fmt::format("{} is missing", name));
+  };
+  csv("reaction.csv", r.reaction);
+  csv("reversals.csv", r.reversals);
+  csv("impacts.csv", r.impacts);
+  csv("axial_histograms.csv", r.histograms);
+  csv("pyrometers.csv", r.pyrometers);
+  csv("steady_flow.csv", r.steady_flow);
+  r.steady_flow_json = read_text(dir / "steady_flow.json");
+  if (fs::is_directory(dir / "frames"))
+    for (const auto& entry : fs::directory_iterator(dir / "frames"))
+      if (entry.is_directory()) r.cameras.push_back(read_camera(dir, entry.path()));
+  std::sort(r.cameras.begin(), r.cameras.end(), [](const auto& a, const auto& b) { return a.camera < b.camera; });
+  return r;
+}
+
+}  // namespace millfire

@@ -1,0 +1,21 @@
+# The measurements of model.md section 8 (axial histograms, pyrometers, steady flow) and
+# `millfire report`. Host code only: no Kokkos session is needed.
+add_executable(millfire_report_tests
+  axial_histogram_test.cpp
+  pyrometer_test.cpp
+  steady_flow_test.cpp
+  ignition_peaks_test.cpp
+  report_test.cpp)
+target_link_libraries(millfire_report_tests PRIVATE millfire_core GTest::gtest_main)
+target_compile_options(millfire_report_tests PRIVATE ${MILLFIRE_WARNINGS})
+add_dependencies(millfire_report_tests millfire)
+target_compile_definitions(millfire_report_tests PRIVATE
+  MILLFIRE_CLI="$<TARGET_FILE:millfire>"
+  MILLFIRE_SOURCE_DIR="${millfire_SOURCE_DIR}")
+
+include(GoogleTest)
+gtest_discover_tests(millfire_report_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES
+    LABELS report
+    TIMEOUT 120
+    ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false;OMP_WAIT_POLICY=passive")
