@@ -23,7 +23,9 @@ set(MILLFIRE_HOST_SOURCES
   report/ignition_peaks.cpp
   report/page.cpp
   report/run_directory.cpp
-  report/report.cpp)
+  render_command.cpp
+  report/report.cpp
+  vtp_writer.cpp)
 # Code that includes Kokkos (kernels, the driver, whatever sees the device state).
 set(MILLFIRE_DEVICE_SOURCES
   contact_calibration.cpp
@@ -33,8 +35,7 @@ set(MILLFIRE_DEVICE_SOURCES
   run_outputs.cpp
   simulation.cpp
   sweep.cpp
-  vial_motion.cpp
-  vtp_writer.cpp)
+  vial_motion.cpp)
 add_library(millfire_core STATIC ${MILLFIRE_HOST_SOURCES} ${MILLFIRE_DEVICE_SOURCES})
 target_include_directories(millfire_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(millfire_core PUBLIC millfire_kernels Kokkos::kokkos Eigen3::Eigen fmt::fmt

@@ -11,6 +11,7 @@
 #include "config_override.hpp"
 #include "default_config.hpp"
 #include "kokkos_session.hpp"
+#include "render_command.hpp"
 #include "run.hpp"
 #include "sweep.hpp"
 
@@ -92,6 +93,14 @@ int main(int argc, char** argv) {
   sweep->add_option("--out", sweep_out, "directory for sweep.md and sweep_runs.csv (default millfire-sweep)");
   sweep->add_option("--until", until, "simulate each run to this time in s")->check(CLI::PositiveNumber);
 
+  auto* rerender = app.add_subcommand("render", "re-render a finished run's snapshots with other cameras");
+  std::string run_dir, cameras_file, render_out;
+  bool no_movies = false;
+  rerender->add_option("run_dir", run_dir, "run directory (with snapshots.pvd)")->required();
+  rerender->add_option("--cameras", cameras_file, "TOML file with [[camera]] entries (default: the run's cameras)");
+  rerender->add_option("--out", render_out, "where the frames go (default RUN_DIR/rerender)");
+  rerender->add_flag("--no-movies", no_movies, "PNG frames only");
+
   auto* check = app.add_subcommand("check", "validate a config and print it resolved, without running");
   check->add_option("config", config_path, "TOML config, or 'paper'");
 
@@ -107,6 +116,11 @@ int main(int argc, char** argv) {
     }
     if (backends->parsed()) {
       fmt::print("{}\n", backend_list());
+      return 0;
+    }
+    if (rerender->parsed()) {
+      const int n = millfire::rerender_run({run_dir, cameras_file, render_out, !no_movies});
+      fmt::print("millfire: rendered {} snapshots into {}\n", n, render_out.empty() ? run_dir + "/rerender" : render_out);
       return 0;
     }
     const ConfigSource source = config_source(config_path);

@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "simulation.hpp"
+#include "host_state.hpp"
 
 namespace millfire {
 
