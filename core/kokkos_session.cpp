@@ -6,9 +6,13 @@
 namespace millfire {
 
 KokkosSession::KokkosSession(int threads) {
-  // Thread binding unless the user chose otherwise (and no OpenMP warning at start-up).
+  // Unless the user chose otherwise: bound threads (and no OpenMP warning at start-up), and
+  // threads that sleep while they wait. A step is a handful of short kernels; on a machine
+  // shared with other work, spinning threads made the OpenMP backend 5-25x slower
+  // (docs/performance.md). OMP_WAIT_POLICY=active may gain a little on an idle machine.
   setenv("OMP_PROC_BIND", "spread", 0);
   setenv("OMP_PLACES", "threads", 0);
+  setenv("OMP_WAIT_POLICY", "passive", 0);
 #if KOKKOS_VERSION >= 40000
   Kokkos::InitializationSettings settings;
   if (threads > 0) settings.set_num_threads(threads);

@@ -6,12 +6,12 @@
 namespace millfire::kmath {
 
 #if KOKKOS_VERSION >= 30700
-using kmath::ceil;
-using kmath::exp;
-using kmath::fabs;
-using kmath::floor;
-using kmath::pow;
-using kmath::sqrt;
+using Kokkos::ceil;
+using Kokkos::exp;
+using Kokkos::fabs;
+using Kokkos::floor;
+using Kokkos::pow;
+using Kokkos::sqrt;
 #else
 using Kokkos::Experimental::ceil;
 using Kokkos::Experimental::exp;

@@ -35,7 +35,7 @@ class NeighborList {
   // The rebuild test when the caller already has the largest squared displacement.
   template <class ExecSpace>
   bool rebuild_if_moved(const ExecSpace& exec, const position_view& position, double max_displacement_sq) {
-    if (max_displacement_sq <= 0.25 * skin_ * skin_) return false;
+    if (max_displacement_sq <= rebuild_threshold_sq()) return false;
     build(exec, position);
     return true;
   }
@@ -47,6 +47,14 @@ class NeighborList {
   double interaction_radius() const { return interaction_radius_; }
   int builds() const { return builds_; }
   const CellGrid<MemorySpace>& grid() const { return grid_; }
+
+  // Rebuild when a grain has moved by skin/2, less 1 um: the float reference positions are
+  // exact to ~3e-8 m inside a 1 m vial, so no pair can slip inside the interaction radius
+  // unseen.
+  double rebuild_threshold_sq() const {
+    const double allowed = 0.5 * skin_ - 1e-6;
+    return allowed > 0 ? allowed * allowed : 0.0;
+  }
 
  private:
   CellGrid<MemorySpace> grid_;
@@ -77,7 +85,7 @@ bool NeighborList<MemorySpace>::update(const ExecSpace& exec, const position_vie
         if (d2 > m) m = d2;
       },
       Kokkos::Max<double>(max_displacement_sq));
-  if (max_displacement_sq > 0.25 * skin_ * skin_) {
+  if (max_displacement_sq > rebuild_threshold_sq()) {
     build(exec, position);
     return true;
   }

@@ -9,6 +9,7 @@
 #include "contact_calibration.hpp"
 #include "initial_placement.hpp"
 #include "test_support.hpp"
+#include "frame_terms.hpp"  // core: frame_terms(RigidKinematics)
 #include "vial_motion.hpp"
 
 namespace millfire::test {
