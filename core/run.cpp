@@ -42,7 +42,12 @@ RunSummary run_case(const RunConfig& config, const RunOptions& options) {
 
   RunOutputs outputs(config, options, *sim);
   const auto settle_start = clock_type::now();
-  s.settling = sim->settle();
+  if (options.start_state) {
+    sim->restore(*options.start_state, options.start_step);
+    s.settling.converged = true;
+  } else {
+    s.settling = sim->settle();
+  }
   s.settle_wall_seconds = seconds_since(settle_start);
   if (options.progress)
     fmt::print("millfire: settled in {:.3f} s of simulated time ({} steps, {:.1f} s wall), mean KE {:.2e} J{}\n",
@@ -57,6 +62,7 @@ RunSummary run_case(const RunConfig& config, const RunOptions& options) {
   const long tracking_step =
       ignition_step - static_cast<long>(std::llround(sim->motion().period() / dt));  // hardest_hit: last cycle
   const auto start = clock_type::now();
+  const long first_step = sim->step_index();
   auto last_progress = start;
   std::vector<ImpactEvent> impacts;
   outputs.begin(*sim);
@@ -77,7 +83,7 @@ RunSummary run_case(const RunConfig& config, const RunOptions& options) {
     outputs.after_steps(*sim, impacts);
     if (options.progress && seconds_since(last_progress) >= config.output.progress_interval) {
       last_progress = clock_type::now();
-      const double wall = seconds_since(start), rate = (sim->step_index()) / wall;
+      const double wall = seconds_since(start), rate = (sim->step_index() - first_step) / wall;
       fmt::print("millfire: t = {:.4f} / {:.4f} s | {:.0f} steps/s | {:.2e} particle-steps/s | ETA {:.0f} s\n",
                  sim->time(), end_time, rate, rate * std::max(1, config.powder.count),
                  (total_steps - sim->step_index()) / std::max(rate, 1e-9));
@@ -86,13 +92,14 @@ RunSummary run_case(const RunConfig& config, const RunOptions& options) {
   }
   s.wall_seconds = seconds_since(start);
   s.steps = sim->step_index();
-  s.steps_per_second = s.steps / std::max(s.wall_seconds, 1e-9);
+  s.steps_per_second = (s.steps - first_step) / std::max(s.wall_seconds, 1e-9);
   long lost = 0;
   auto last = sim->drain_impacts(lost);
   impacts.insert(impacts.end(), last.begin(), last.end());
   s.impacts_lost = lost + outputs.impacts_lost();
   s.impacts = impact_statistics(impacts, config.output);
-  const HostState final_state = sim->host_state(false);
+  const HostState final_state = sim->host_state(options.state_out != nullptr);
+  if (options.state_out) *options.state_out = final_state;
   s.reaction = reaction_figures(final_state.ignition_time, config.motion.frequency);
   if (s.reaction.first_ignition >= 0)
     s.reversals = vial_reversals(sim->motion(), s.reaction.first_ignition, end_time, 1e-4);

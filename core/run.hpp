@@ -16,6 +16,9 @@ struct RunOptions {
   double until = -1;               // s; < 0: the config's end time
   bool progress = true;
   bool render = true;              // footage, where the config enables it and render/ is built
+  const HostState* start_state = nullptr;  // continue from this state (no settling) ...
+  long start_step = 0;                     // ... saved at this step
+  HostState* state_out = nullptr;          // the final state with velocities, if wanted
 };
 
 struct RunSummary {

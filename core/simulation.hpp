@@ -45,6 +45,9 @@ class Simulation {
   virtual void set_reaction_active(bool on) = 0;
 
   virtual HostState host_state(bool with_velocities = false) const = 0;
+  // Continues from a state saved by host_state(true) at step `step` (a restart: the
+  // reaction state, impact contacts and neighbour list start afresh).
+  virtual void restore(const HostState& state, long step) = 0;
   virtual void ball_state(std::vector<double>& position, std::vector<double>& velocity) const = 0;  // xyz interleaved
   virtual std::vector<ImpactEvent> drain_impacts(long& lost) = 0;
   virtual double total_energy() = 0;                 // kinetic + gravitational + elastic, J (vial at rest)

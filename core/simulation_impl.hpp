@@ -142,6 +142,19 @@ class SimulationOn final : public Simulation {
     return h;
   }
 
+  void restore(const HostState& s, long step) override {
+    copy_in(s.powder_position, state_.powder.position);
+    copy_in(s.powder_velocity, state_.powder.velocity);
+    copy_in(s.ball_position, state_.balls.position);
+    copy_in(s.ball_velocity, state_.balls.velocity);
+    step_ = step;
+    time_ = step * dt_;
+    frame_now_ = frame_terms(motion_->at(time_));
+    neighbors_.build(exec_, state_.powder.position);
+    compute_forces();
+    exec_.fence();
+  }
+
   void ball_state(std::vector<double>& position, std::vector<double>& velocity) const override {
     exec_.fence();
     copy_out(state_.balls.position, position);
@@ -232,6 +245,13 @@ class SimulationOn final : public Simulation {
          [&](size_t) { return config_.powder.mass; });
     fill(state_.balls, p.ball_position, [&](size_t i) { return 0.5 * config_.balls[i].diameter; },
          [&](size_t i) { return config_.balls[i].mass; });
+  }
+  template <class View>
+  static void copy_in(const std::vector<double>& in, const View& v) {
+    if (in.size() != v.span()) throw std::invalid_argument("restore: the saved state does not match the config");
+    auto host = Kokkos::create_mirror_view(v);
+    std::copy(in.begin(), in.end(), host.data());
+    Kokkos::deep_copy(v, host);
   }
   template <class View>
   static void copy_out(const View& v, std::vector<double>& out) {

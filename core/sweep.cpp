@@ -41,21 +41,52 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
   if (spec.parameter.empty()) values = {""};
   std::vector<SweepRow> rows;
   if (!options.out_dir.empty()) std::filesystem::create_directories(options.out_dir);
-  for (const auto& value : values) {
-    for (auto seed : spec.seeds) {
-      std::vector<std::string> sets = spec.overrides;
-      sets.push_back(fmt::format("run.seed={}", seed));
-      sets.push_back("render.enabled=false");
+  // The reaction does not act back on the grains' motion, so each seed's relaxation up to
+  // the first ignition is simulated once and every value continues from it.
+  for (auto seed : spec.seeds) {
+    std::vector<std::string> common = spec.overrides;
+    common.push_back(fmt::format("run.seed={}", seed));
+    common.push_back("render.enabled=false");
+    const RunConfig base = parse_config(apply_overrides(text, common), fmt::format("{} [seed={}]", source, seed));
+    RunOptions relax = options;
+    relax.out_dir.clear();
+    relax.progress = false;
+    relax.until = base.reaction.ignition_start_time;
+    HostState relaxed;
+    relax.state_out = &relaxed;
+    RunSummary mechanics;
+    const bool share = base.reaction.enabled && spec.parameter.rfind("reaction.", 0) == 0 &&
+                       spec.parameter != "reaction.enabled" && base.reaction.ignition_start_time > 0;
+    if (share) {
+      fmt::print("millfire sweep: seed {}: relaxation to t = {:g} s ...", seed, relax.until);
+      std::fflush(stdout);
+      std::vector<std::string> no_fire = common;
+      no_fire.push_back(fmt::format("reaction.ignition_start_time_s={}", 2 * base.run.end_time + 1));
+      mechanics = run_case(parse_config(apply_overrides(text, no_fire), base.source), relax);
+      fmt::print(" {:.0f} s wall\n", mechanics.wall_seconds + mechanics.settle_wall_seconds);
+    }
+    for (const auto& value : values) {
+      std::vector<std::string> sets = common;
       if (!spec.parameter.empty()) sets.push_back(spec.parameter + "=" + value);
-      const RunConfig config =
-          parse_config(apply_overrides(text, sets), fmt::format("{} [{} seed={}]", source, spec.parameter.empty() ? "" : spec.parameter + "=" + value, seed));
+      const RunConfig config = parse_config(
+          apply_overrides(text, sets),
+          fmt::format("{} [{} seed={}]", source, spec.parameter.empty() ? "" : spec.parameter + "=" + value, seed));
       RunOptions run = options;
       run.out_dir.clear();
       run.progress = false;
+      if (share) {
+        run.start_state = &relaxed;
+        run.start_step = static_cast<long>(std::llround(relax.until / config.run.time_step));
+      }
       fmt::print("millfire sweep: {}{}seed {} ...", spec.parameter.empty() ? "" : spec.parameter + " = " + value,
                  spec.parameter.empty() ? "" : ", ", seed);
       std::fflush(stdout);
       SweepRow row{value, seed, run_case(config, run)};
+      if (share) {  // the ball's impacts belong to the whole run: take them from the relaxation
+        row.summary.impacts = mechanics.impacts;
+        row.summary.settling = mechanics.settling;
+        row.summary.wall_seconds += mechanics.wall_seconds / values.size();
+      }
       const auto& r = row.summary.reaction;
       fmt::print(" t95 = {}, cycles = {}, impact speed {:.2f} m/s ({:.0f} s wall)\n",
                  r.time_to_95 >= 0 ? fmt::format("{:.4f} s", r.time_to_95) : "not reached",

@@ -76,7 +76,7 @@ void SteadyFlow::finish(const std::filesystem::path& run_dir) {
   f.write(header + "\n");
   for (size_t k = 0; k < times_.size(); ++k) {
     std::string row = fmt::format("{},{:.7f},{:.6g},{:.6g},{:.6g},{}", k, times_[k], a.change[k], a.distance[k],
-                                  a.limit, a.first_steady_cycle >= 0 && static_cast<int>(k) >= a.first_steady_cycle);
+                                  a.limit, a.first_steady_cycle >= 0 && static_cast<int>(k) >= a.first_steady_cycle ? 1 : 0);
     for (double x : histograms_[k]) row += fmt::format(",{:.5g}", x);
     f.write(row + "\n");
   }

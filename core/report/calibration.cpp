@@ -11,6 +11,7 @@ namespace {
 
 struct Target {
   const char* id;
+  const char* moved_by;  // what the model says moves it
   const char* target;
   const char* paper;
   const char* unit;
@@ -19,21 +20,23 @@ struct Target {
 };
 
 const Target targets[] = {
-    {"steady_flow", "time to steady periodic flow", "about 1 s", "s", 0.5, 1.5, &SeedFigures::time_to_steady_flow},
-    {"restitution", "mean ball restitution at the vial", "about 0.5", "", 0.45, 0.55, &SeedFigures::restitution},
-    {"impact_speed", "mean ball impact speed", "about 4.9 m/s", "m/s", 4.2, 5.6, &SeedFigures::impact_speed},
-    {"time_to_95", "time from first ignition to 95 % ignited", "0.083 s", "s", 0.04, 0.17, &SeedFigures::time_to_95},
-    {"cycles_to_95", "cycles for the reaction to propagate", "1-2", "cycles", 1, 3, &SeedFigures::cycles_to_95},
-    {"ignition_peaks", "ignition peaks after vial reversals (fraction of peaks within 1/4 cycle after one)", "yes",
+    {"steady_flow", "the settled initial state and the motion (motion.*); the criterion's own resolution is half the run",
+     "time to steady periodic flow", "about 1 s", "s", 0.5, 1.5, &SeedFigures::time_to_steady_flow},
+    {"restitution", "contact.ball_vial.restitution and contact_duration_us, contact.clamp_attraction (a clamped "
+     "dashpot dissipates less than the input e says)", "mean ball restitution at the vial", "about 0.5", "", 0.45, 0.55, &SeedFigures::restitution},
+    {"impact_speed", "the assumed SPEX trajectory: motion.stroke_amplitude_mm, motion.arm_length_mm, "
+     "motion.vertical_amplitude_mm", "mean ball impact speed", "about 4.9 m/s", "m/s", 4.2, 5.6, &SeedFigures::impact_speed},
+    {"time_to_95", "reaction.time_unit_s, reaction.ignition_distance_mm, reaction.maximum_temperature_K", "time from first ignition to 95 % ignited", "0.083 s", "s", 0.04, 0.17, &SeedFigures::time_to_95},
+    {"cycles_to_95", "as the time to 95 %, with motion.frequency_hz", "cycles for the reaction to propagate", "1-2", "cycles", 1, 3, &SeedFigures::cycles_to_95},
+    {"ignition_peaks", "few peaks per run make it noisy: more seeds (--seeds-dir); reaction.time_unit_s", "ignition peaks after vial reversals (fraction of peaks within 1/4 cycle after one)", "yes",
      "", 0.75, 1.0, &SeedFigures::ignition_peak_fraction},
 };
 
-std::string generic_note(const CalibrationRow& r) {
-  if (r.seeds == 0)
-    return "no value: the run did not reach this measurement (run longer, or to the paper's 1.2 s); nothing was "
-           "tuned for it yet.";
-  return "outside the band with the configuration as run; no calibration of this target was attempted in this "
-         "report (see docs/report.md for the parameters that move it).";
+std::string generic_note(const CalibrationRow& r, const Target& t) {
+  const std::string what = r.seeds == 0 ? "no value: the run did not reach this measurement (run to the paper's 1.2 s "
+                                          "or longer)"
+                                        : "outside the band with the configuration as run";
+  return what + "; nothing was tried for it yet (no entry in the notes file). What moves it: " + t.moved_by + ".";
 }
 
 std::string html_escape(const std::string& s) {
@@ -70,7 +73,7 @@ std::vector<CalibrationRow> calibration_table(const std::vector<SeedFigures>& se
     r.pass = r.seeds > 0 && r.mean >= r.band_low && r.mean <= r.band_high;
     if (!r.pass) {
       const auto n = notes.find(r.id);
-      r.note = n != notes.end() ? n->second : generic_note(r);
+      r.note = n != notes.end() ? n->second : generic_note(r, t);
     }
     rows.push_back(r);
   }

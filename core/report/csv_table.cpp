@@ -77,4 +77,12 @@ double json_number(const std::string& json, const std::string& key) {
   return to_number(json.substr(json.find_first_not_of(" \t\n", colon + 1)));
 }
 
+std::string json_text(const std::string& json, const std::string& key) {
+  const auto at = json.find("\"" + key + "\"");
+  if (at == std::string::npos) return "";
+  const auto open = json.find('"', json.find(':', at));
+  if (open == std::string::npos) return "";
+  return json.substr(open + 1, json.find('"', open + 1) - open - 1);
+}
+
 }  // namespace millfire

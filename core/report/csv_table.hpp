@@ -24,5 +24,7 @@ std::string read_text(const std::filesystem::path& path);  // "" if absent
 
 // The number after "key": in a flat JSON object; NaN if absent.
 double json_number(const std::string& json, const std::string& key);
+// The string after "key": in a flat JSON object (no escapes); empty if absent.
+std::string json_text(const std::string& json, const std::string& key);
 
 }  // namespace millfire

@@ -5,8 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <sstream>
 
+#include "../config.hpp"
 #include "../vial_motion.hpp"
+#include "default_config.hpp"
 #include "calibration.hpp"
 #include "figures.hpp"
 #include "ignition_peaks.hpp"
@@ -127,6 +131,37 @@ void add_frames(const RunDirectory& run, double ignition, double bright, double 
                                                 : "proxy: mean temperature at 95 % of its final rise");
 }
 
+// "section.key = value" lines of a resolved config.
+std::map<std::string, std::string> resolved_keys(const RunConfig& c) {
+  std::map<std::string, std::string> keys;
+  std::stringstream text(resolved_config_toml(c));
+  std::string section;
+  for (std::string line; std::getline(text, line);) {
+    line.erase(0, line.find_first_not_of(" \t"));
+    if (line.empty() || line[0] == '#') continue;
+    if (line[0] == '[') section = line;
+    else if (const auto eq = line.find(" = "); eq != std::string::npos) keys[section + " " + line.substr(0, eq)] = line.substr(eq + 3);
+  }
+  return keys;
+}
+
+// Where the run's config departs from the paper's case (the embedded default config).
+std::string differences_from_paper_case(const RunConfig& c) {
+  std::string out;
+  try {
+    const auto paper = resolved_keys(parse_config(embedded_paper_case, "paper")), run = resolved_keys(c);
+    for (const auto& [key, value] : run) {
+      const auto p = paper.find(key);
+      if (p == paper.end() || p->second != value)
+        out += fmt::format("{}{} = {} (paper case: {})", out.empty() ? "" : "; ", key, value,
+                           p == paper.end() ? "absent" : p->second);
+    }
+  } catch (const std::exception& e) {
+    return std::string("could not compare: ") + e.what();
+  }
+  return out.empty() ? "none: this is the paper's case" : out;
+}
+
 std::string seconds(double t) { return std::isfinite(t) ? fmt::format("{:.4f} s", t) : std::string("not reached"); }
 
 }  // namespace
@@ -172,17 +207,20 @@ int run_report(const fs::path& run_dir, const ReportOptions& options) {
   const double first = json_number(s, "first_ignition_s");
   const double ignition = first >= 0 ? first : NAN;
   const double bright = mean_temperature_reaches(run, 0.95), complete = mean_temperature_reaches(run, 0.99);
-  page.title = "millfire report: " + run.config.source;
+  const std::string source = json_text(s, "config");
+  page.title = "millfire report: " + (source.empty() ? run_dir.string() : source);
   std::string seed_list;
   for (const auto& f : seeds) seed_list += (seed_list.empty() ? "" : ", ") + f.label;
   page.facts = {
       {"run directory", run_dir.string()},
-      {"config", run.config.source},
+      {"config", source.empty() ? run.config.source : source},
+      {"departures from the paper's case", differences_from_paper_case(run.config)},
       {"case", fmt::format("{} grains, {} ball(s), vial {:g} x {:g} mm, motion {} at {:g} Hz, stroke {:g} mm",
                            run.config.powder.count, run.config.balls.size(), 1e3 * run.config.vial.length,
                            1e3 * run.config.vial.diameter, run.config.motion.model, run.config.motion.frequency,
                            1e3 * run.config.motion.stroke_amplitude)},
-      {"simulated", fmt::format("{:.4g} s (first ignition at {})", json_number(s, "end_time_s"), seconds(ignition))},
+      {"simulated", fmt::format("{:.4g} s (first ignition at {})",
+                                json_number(s, "end_time_s"), seconds(ignition))},
       {"seeds in the table", seed_list},
   };
   for (const auto& n : seed_notes) page.facts.emplace_back("note", n);
