@@ -398,6 +398,16 @@ std::string config_reference_markdown() {
   return doc.text();
 }
 
+std::vector<std::string> config_warnings(const RunConfig& c) {
+  std::vector<std::string> out;
+  for (const auto& check : contact_duration_checks(c))
+    if (c.run.time_step > check.contact_duration / 10)
+      out.push_back(fmt::format("run.time_step_s = {:g} is above t_c/10 = {:.3g} s for contact.{}: expect a few % error "
+                                "in its restitution and duration",
+                                c.run.time_step, check.contact_duration / 10, check.pair_name));
+  return out;
+}
+
 void validate(const RunConfig& c) {
   const double Rv = 0.5 * c.vial.diameter, Lh = 0.5 * c.vial.length;
   if (c.balls.empty() && c.powder.count == 0) fail("ball, powder.count: nothing to simulate; add a [[ball]] or powder");

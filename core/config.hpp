@@ -3,6 +3,7 @@
 // the fix), writing the resolved config, and the key reference for the docs.
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "parameters.hpp"
 
@@ -21,5 +22,8 @@ std::string config_reference_markdown();                    // one table row per
 
 // Cross-key checks (bodies fit, dt against t_c, ...). Called by the loaders; throws ConfigError.
 void validate(const RunConfig& config);
+
+// What is allowed but doubtful (dt above t_c/10 for some pair type), one line each.
+std::vector<std::string> config_warnings(const RunConfig& config);
 
 }  // namespace millfire

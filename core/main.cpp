@@ -125,6 +125,7 @@ int main(int argc, char** argv) {
     }
     const ConfigSource source = config_source(config_path);
     const millfire::RunConfig config = load(source, sets);
+    for (const auto& w : millfire::config_warnings(config)) fmt::print(stderr, "millfire: warning: {}\n", w);
     if (check->parsed()) {
       fmt::print("{}", millfire::resolved_config_toml(config));
       return 0;
