@@ -11,6 +11,7 @@
 #include "config_override.hpp"
 #include "default_config.hpp"
 #include "kokkos_session.hpp"
+#include "report/report.hpp"
 #include "render_command.hpp"
 #include "run.hpp"
 #include "sweep.hpp"
@@ -101,6 +102,13 @@ int main(int argc, char** argv) {
   rerender->add_option("--out", render_out, "where the frames go (default RUN_DIR/rerender)");
   rerender->add_flag("--no-movies", no_movies, "PNG frames only");
 
+  auto* report = app.add_subcommand("report", "figures, calibration table and report.html for a finished run");
+  std::string report_dir, report_seeds, report_value, report_notes;
+  report->add_option("run_dir", report_dir, "run directory written by `millfire run`")->required();
+  report->add_option("--seeds-dir", report_seeds, "a `millfire sweep --out` directory: its seeds join the table");
+  report->add_option("--sweep-value", report_value, "the value of the sweep's --param to take, if it has several");
+  report->add_option("--notes", report_notes, "'target_id: what was tried' lines (default RUN_DIR/report_notes.txt)");
+
   auto* check = app.add_subcommand("check", "validate a config and print it resolved, without running");
   check->add_option("config", config_path, "TOML config, or 'paper'");
 
@@ -118,6 +126,7 @@ int main(int argc, char** argv) {
       fmt::print("{}\n", backend_list());
       return 0;
     }
+    if (report->parsed()) return millfire::run_report(report_dir, {report_seeds, report_value, report_notes});
     if (rerender->parsed()) {
       const int n = millfire::rerender_run({run_dir, cameras_file, render_out, !no_movies});
       fmt::print("millfire: rendered {} snapshots into {}\n", n, render_out.empty() ? run_dir + "/rerender" : render_out);

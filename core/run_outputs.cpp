@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "config.hpp"
+#include "measure/stroke_axis.hpp"
 #include "vtp_writer.hpp"
 
 namespace millfire {
@@ -21,7 +22,7 @@ const char* wall_name(int w) {
 }  // namespace
 
 RunOutputs::RunOutputs(const RunConfig& config, const RunOptions& options, const Simulation& sim)
-    : config_(config), options_(options), writing_(!options.out_dir.empty()) {
+    : config_(config), options_(options), writing_(!options.out_dir.empty()), stroke_(stroke_axis(sim.motion())) {
   const double dt = config.run.time_step;
   trajectory_every_ = steps_of(config.output.trajectory_interval, dt);
   snapshot_every_ = config.output.snapshot_interval > 0 ? steps_of(config.output.snapshot_interval, dt) : 0;
@@ -31,7 +32,7 @@ RunOutputs::RunOutputs(const RunConfig& config, const RunOptions& options, const
   if (snapshot_every_) fs::create_directories(options.out_dir / "snapshots");
   write_file_atomically(options.out_dir / "config.resolved.toml", resolved_config_toml(config));
   trajectory_ = std::make_unique<AtomicFile>(options.out_dir / "trajectory.csv");
-  std::string header = "time_s,vial_x_m,vial_y_m,vial_z_m,vial_axial_position_m,vial_axial_velocity_m_per_s";
+  std::string header = "time_s,vial_x_m,vial_y_m,vial_z_m,vial_stroke_position_m,vial_axial_velocity_m_per_s";
   for (size_t b = 0; b < config.balls.size(); ++b)
     header += fmt::format(",ball{0}_x_m,ball{0}_y_m,ball{0}_z_m,ball{0}_vx_m_per_s,ball{0}_vy_m_per_s,ball{0}_vz_m_per_s", b);
   trajectory_->write(header + "\n");
@@ -109,7 +110,7 @@ void RunOutputs::write_trajectory_row(const Simulation& sim) {
   const RigidKinematics vial = sim.motion().at(sim.time());
   sim.ball_state(ball_position_, ball_velocity_);
   std::string row = fmt::format("{:.7f},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g}", sim.time(), vial.position.x(),
-                                vial.position.y(), vial.position.z(), vial.axial_position(), vial.axial_velocity());
+                                vial.position.y(), vial.position.z(), stroke_.stroke_position(vial), vial.axial_velocity());
   for (size_t b = 0; b < ball_position_.size() / 3; ++b)
     row += fmt::format(",{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g}", ball_position_[3 * b], ball_position_[3 * b + 1],
                        ball_position_[3 * b + 2], ball_velocity_[3 * b], ball_velocity_[3 * b + 1],
@@ -133,7 +134,7 @@ void RunOutputs::write_reaction_table(const Simulation& sim, const HostState& s,
   for (long k = first; k <= last; k += every) times.push_back(k * dt);
   const auto reacting = ignited_by(s.ignition_time, times);
   AtomicFile f(options_.out_dir / "reaction.csv");
-  f.write("time_s,reacting,new_ignitions,mean_temperature_K,vial_axial_position_m,vial_axial_velocity_m_per_s\n");
+  f.write("time_s,reacting,new_ignitions,mean_temperature_K,vial_stroke_position_m,vial_axial_velocity_m_per_s\n");
   const double T0 = r.initial_temperature, dT = r.maximum_temperature - r.initial_temperature;
   const double n = std::max<size_t>(1, s.ignition_time.size());
   for (size_t row = 0; row < times.size(); ++row) {
@@ -144,7 +145,7 @@ void RunOutputs::write_reaction_table(const Simulation& sim, const HostState& s,
         sum += dT * (1 - std::exp(-r.rate_constant * std::pow((t - ti) / r.time_unit, r.avrami_exponent)));
     const RigidKinematics vial = sim.motion().at(t);
     f.write(fmt::format("{:.7f},{},{},{:.6g},{:.7g},{:.7g}\n", t, reacting[row],
-                        reacting[row] - (row ? reacting[row - 1] : 0), T0 + sum / n, vial.axial_position(),
+                        reacting[row] - (row ? reacting[row - 1] : 0), T0 + sum / n, stroke_.stroke_position(vial),
                         vial.axial_velocity()));
   }
   f.commit();

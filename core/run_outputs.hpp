@@ -8,6 +8,7 @@
 
 #include "atomic_file.hpp"
 #include "run.hpp"
+#include "measure/stroke_axis.hpp"
 #include "run_observer.hpp"
 
 namespace millfire {
@@ -39,6 +40,7 @@ class RunOutputs {
   std::vector<std::pair<double, std::string>> snapshots_;
   std::vector<double> ball_position_, ball_velocity_;
   std::vector<std::unique_ptr<RunObserver>> observers_;
+  StrokeAxis stroke_;  // the vial's position along its stroke, for the CSVs
 };
 
 }  // namespace millfire

@@ -22,7 +22,8 @@ struct RigidKinematics {                    // all lab-frame components
   Eigen::Isometry3d pose() const;
   Eigen::Vector3d axis() const { return orientation.col(0); }          // vial x in the lab
   double axial_velocity() const { return axis().dot(velocity); }       // sign change = reversal
-  double axial_position() const { return axis().dot(position); }
+  // (The position along the stroke is measure/stroke_axis.hpp's: for spex8000 the centre's
+  // projection on its own axis is identically zero.)
 };
 
 class VialMotion {

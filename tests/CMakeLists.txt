@@ -29,6 +29,8 @@ gtest_discover_tests(millfire_tests DISCOVERY_TIMEOUT 60
     TIMEOUT 300
     ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false;OMP_WAIT_POLICY=passive")
 
+add_subdirectory(report)
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt AND TARGET millfire_render)
   add_subdirectory(render)
 endif()

@@ -55,7 +55,7 @@ void prepare_run(const fs::path& dir) {
   write(dir / "config.resolved.toml", resolved_config_toml(config));
   const auto motion = make_vial_motion(config.motion);
   const double T = motion->period();
-  std::string reaction = "time_s,reacting,new_ignitions,mean_temperature_K,vial_axial_position_m,"
+  std::string reaction = "time_s,reacting,new_ignitions,mean_temperature_K,vial_stroke_position_m,"
                          "vial_axial_velocity_m_per_s\n";
   std::string reversals = "reversal_time_s\n";
   for (int k = 0; k < 6; ++k) reversals += std::to_string((k / 2 + (k % 2 ? 0.75 : 0.25)) * T) + "\n";
