@@ -19,7 +19,7 @@
 #                        0.12 s, the top grains reach the bed; 400 measures a dilute gas)
 #   --particles N        grains (default 6000)
 #   --json PATH          write the results there (default ./peer_benchmark.json)
-#   --millfire PATH      millfire binary (default: $MILLFIRE, else /tmp/build-peer/core/millfire,
+#   --millfire PATH      millfire binary (default: $MILLFIRE, else build/core/millfire, else /tmp/build-peer/core/millfire,
 #                        else millfire on the PATH)
 #   --no-sweep           skip the neighbour-skin sweep; use --lammps-skin / --millfire-skin
 #   --lammps-skin M      LAMMPS neighbor skin in m (default: the sweep's fastest, else 0.0003)
@@ -64,7 +64,9 @@ fi
 command -v python3 >/dev/null || { echo "run_peer_benchmark.sh: python3 is needed to parse the results" >&2; exit 2; }
 
 if [ -z "$millfire" ]; then
-  if [ -x /tmp/build-peer/core/millfire ]; then millfire=/tmp/build-peer/core/millfire
+  repo_build="$(cd "$(dirname "$0")/../.." && pwd)/build/core/millfire"  # scripts/run_tests.sh builds it
+  if [ -x "$repo_build" ]; then millfire="$repo_build"
+  elif [ -x /tmp/build-peer/core/millfire ]; then millfire=/tmp/build-peer/core/millfire
   elif command -v millfire >/dev/null; then millfire="$(command -v millfire)"
   fi
 fi
