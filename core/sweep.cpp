@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "atomic_file.hpp"
 #include "config.hpp"
@@ -40,7 +41,14 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
   std::vector<std::string> values = spec.values;
   if (spec.parameter.empty()) values = {""};
   std::vector<SweepRow> rows;
-  if (!options.out_dir.empty()) std::filesystem::create_directories(options.out_dir);
+  // Rows are appended as runs finish: a killed sweep leaves sweep_runs.csv.partial with them.
+  std::unique_ptr<AtomicFile> csv;
+  if (!options.out_dir.empty()) {
+    std::filesystem::create_directories(options.out_dir);
+    csv = std::make_unique<AtomicFile>(options.out_dir / "sweep_runs.csv");
+    csv->write("parameter,value,seed,ignited,particles,first_ignition_s,time_to_50_s,time_to_95_s,cycles_to_95,"
+               "mean_impact_speed_m_per_s,mean_restitution,wall_seconds\n");
+  }
   // The reaction does not act back on the grains' motion, so each seed's relaxation up to
   // the first ignition is simulated once and every value continues from it.
   for (auto seed : spec.seeds) {
@@ -92,21 +100,19 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
                  r.time_to_95 >= 0 ? fmt::format("{:.4f} s", r.time_to_95) : "not reached",
                  r.cycles_to_95 >= 0 ? fmt::format("{:.2f}", r.cycles_to_95) : "-", row.summary.impacts.mean_speed,
                  row.summary.wall_seconds + row.summary.settle_wall_seconds);
+      if (csv) {
+        const auto& f = row.summary;
+        csv->write(fmt::format("{},{},{},{},{},{:.7f},{:.7f},{:.7f},{:.4f},{:.4f},{:.4f},{:.1f}\n", spec.parameter,
+                               row.value, row.seed, f.reaction.ignited, f.reaction.particles, f.reaction.first_ignition,
+                               f.reaction.time_to_50, f.reaction.time_to_95, f.reaction.cycles_to_95,
+                               f.impacts.mean_speed, f.impacts.mean_restitution, f.wall_seconds + f.settle_wall_seconds));
+        csv->flush();
+      }
       rows.push_back(std::move(row));
     }
   }
-  if (!options.out_dir.empty()) {
-    AtomicFile csv(options.out_dir / "sweep_runs.csv");
-    csv.write("parameter,value,seed,ignited,particles,first_ignition_s,time_to_50_s,time_to_95_s,cycles_to_95,"
-              "mean_impact_speed_m_per_s,mean_restitution,wall_seconds\n");
-    for (const auto& r : rows) {
-      const auto& s = r.summary;
-      csv.write(fmt::format("{},{},{},{},{},{:.7f},{:.7f},{:.7f},{:.4f},{:.4f},{:.4f},{:.1f}\n", spec.parameter,
-                            r.value, r.seed, s.reaction.ignited, s.reaction.particles, s.reaction.first_ignition,
-                            s.reaction.time_to_50, s.reaction.time_to_95, s.reaction.cycles_to_95, s.impacts.mean_speed,
-                            s.impacts.mean_restitution, s.wall_seconds + s.settle_wall_seconds));
-    }
-    csv.commit();
+  if (csv) {
+    csv->commit();
     write_file_atomically(options.out_dir / "sweep.md", sweep_table_markdown(spec, rows));
   }
   return rows;
