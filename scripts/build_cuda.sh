@@ -13,6 +13,11 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DMILLFIRE_KOKKOS_VARIANT=serial-openmp-cuda-ampere80 \
   -DCMAKE_CXX_COMPILER="$cache/kokkos-3.4.01-serial-openmp-cuda-ampere80/bin/nvcc_wrapper" \
   -DMILLFIRE_ENABLE_TESTS=OFF > "$build.configure.log" 2>&1 || { cat "$build.configure.log"; exit 1; }
-cmake --build "$build" -j"$(nproc)" 2>&1 | grep -v -E "Warning #20015-D|detected during|instantiation of|^$|Remark" | tail -n 20
+# nvcc repeats Eigen's host/device warnings for every instantiation: keep them in the log.
+if ! cmake --build "$build" -j"$(nproc)" > "$build.build.log" 2>&1; then
+  grep -E "error|Error" -A5 "$build.build.log" | head -n 60
+  echo "CUDA variant: build failed (full log: $build.build.log)"
+  exit 1
+fi
 test -x "$build/core/millfire"
 echo "CUDA variant built: $build/core/millfire (backends: cuda, openmp, serial)"
