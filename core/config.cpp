@@ -401,7 +401,7 @@ std::string config_reference_markdown() {
 std::vector<std::string> config_warnings(const RunConfig& c) {
   std::vector<std::string> out;
   for (const auto& check : contact_duration_checks(c))
-    if (c.run.time_step > check.contact_duration / 10)
+    if (c.run.time_step > check.contact_duration / 10 * (1 + 1e-9))  // t_c = 10 dt exactly is fine
       out.push_back(fmt::format("run.time_step_s = {:g} is above t_c/10 = {:.3g} s for contact.{}: expect a few % error "
                                 "in its restitution and duration",
                                 c.run.time_step, check.contact_duration / 10, check.pair_name));
@@ -448,7 +448,7 @@ void validate(const RunConfig& c) {
 
   // dt against the shortest contact duration of every pair type (model.md section 4).
   for (const auto& check : contact_duration_checks(c)) {
-    if (c.run.time_step > check.contact_duration / 5)
+    if (c.run.time_step > check.contact_duration / 5 * (1 + 1e-9))
       fail(fmt::format("run.time_step_s = {:g}: too large for contact.{} (t_c = {:.3g} s); dt must be <= t_c/5 = {:.3g} s: "
                        "lower time_step_s or raise contact_duration_us",
                        c.run.time_step, check.pair_name, check.contact_duration, check.contact_duration / 5));

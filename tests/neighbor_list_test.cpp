@@ -112,12 +112,13 @@ TYPED_TEST(NeighborListTest, SmallMovesKeepEveryContactWithoutRebuilding) {
     Positions r = random_positions(c.n, c.half_extent, c.outside, 29);
     ListUnderTest<TypeParam> t(r, c.half_extent, interaction, skin);
     const int builds = t.list.builds();
-    // Random directions, lengths up to 0.499 skin: below the rebuild threshold skin/2.
+    // Random directions, lengths up to 0.48 skin: below the rebuild threshold (skin/2 less
+    // the 1 um margin for the float reference positions).
     Positions moved = r;
     for (auto& p : moved) {
       const std::array<double, 3> d{gauss(rng), gauss(rng), gauss(rng)};
       const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-      const double step = 0.499 * skin * (fraction(rng) < 0.3 ? 1.0 : fraction(rng));
+      const double step = 0.48 * skin * (fraction(rng) < 0.3 ? 1.0 : fraction(rng));
       for (int k = 0; k < 3; ++k) p[k] += step * d[k] / len;
     }
     t.upload(moved);

@@ -79,7 +79,7 @@ TEST(StrokeAxis, Spex8000StrokeIsTheArcNotTheVialAxis) {
   const auto motion = make_vial_motion(m);
   const StrokeAxis axis = stroke_axis(*motion);
   const RigidKinematics end = motion->at(motion->period() / 4);
-  EXPECT_NEAR(end.axial_position(), 0, 1e-12);
+  EXPECT_NEAR(end.axis().dot(end.position), 0, 1e-12);
   EXPECT_NEAR(axis.stroke_position(end), m.arm_length * std::sin(m.stroke_amplitude / m.arm_length), 1e-4);
   EXPECT_NEAR(axis.stroke_position(motion->at(3 * motion->period() / 4)),
               -m.arm_length * std::sin(m.stroke_amplitude / m.arm_length), 1e-4);
