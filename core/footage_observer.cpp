@@ -11,6 +11,8 @@
 #ifdef MILLFIRE_WITH_RENDER
 #include <toml++/toml.h>
 
+#include "measure/stroke_axis.hpp"
+#include "render/camera_view.hpp"
 #include "render/footage.hpp"
 #endif
 
@@ -45,21 +47,28 @@ render::SceneSnapshot scene_of(const HostState& s, const RigidKinematics& vial, 
   return scene;
 }
 
-std::vector<render::CameraSpec> cameras_of(const RunConfig& c) {
+std::vector<render::CameraSpec> cameras_of(const RunConfig& c, const VialMotion& motion) {
   toml::table parsed;
   if (!c.render.cameras_toml.empty()) parsed = toml::parse(c.render.cameras_toml);
+  std::vector<render::CameraSpec> cameras;
   try {
-    return render::parse_cameras(parsed["camera"].as_array(), 0.5 * c.vial.diameter, 0.5 * c.vial.length,
-                                 c.motion.stroke_amplitude);
+    cameras = render::parse_cameras(parsed["camera"].as_array(), 0.5 * c.vial.diameter, 0.5 * c.vial.length,
+                                    c.motion.stroke_amplitude);
   } catch (const std::invalid_argument& e) {
     throw ConfigError(std::string("config error: render.") + e.what());
   }
+  const StrokeAxis mean = stroke_axis(motion);
+  Eigen::Isometry3d mean_pose = Eigen::Isometry3d::Identity();
+  mean_pose.linear() = mean.mean_orientation;
+  mean_pose.translation() = mean.mean_position;
+  for (auto& camera : cameras) camera = render::resolve_preset(camera, mean_pose);
+  return cameras;
 }
 
 class FootageObserver final : public RunObserver {
  public:
-  FootageObserver(const RunConfig& c, const std::filesystem::path& dir)
-      : config_(c), cameras_(cameras_of(c)), recorder_(cameras_, dir, c.render.movies) {}
+  FootageObserver(const RunConfig& c, const VialMotion& motion, const std::filesystem::path& dir)
+      : config_(c), cameras_(cameras_of(c, motion)), recorder_(cameras_, dir, c.render.movies) {}
   double next_time() const override {
     const double t = recorder_.next_frame_time();
     const double next = std::isfinite(t) ? t : config_.render.start_time;
@@ -90,13 +99,15 @@ class FootageObserver final : public RunObserver {
 
 }  // namespace
 
-std::unique_ptr<RunObserver> make_footage_observer(const RunConfig& config, const std::filesystem::path& run_dir) {
+std::unique_ptr<RunObserver> make_footage_observer(const RunConfig& config, const VialMotion& motion,
+                                                   const std::filesystem::path& run_dir) {
   if (!config.render.enabled) return nullptr;
-  return std::make_unique<FootageObserver>(config, run_dir);
+  return std::make_unique<FootageObserver>(config, motion, run_dir);
 }
 bool footage_available() { return true; }
 #else
-std::unique_ptr<RunObserver> make_footage_observer(const RunConfig& config, const std::filesystem::path&) {
+std::unique_ptr<RunObserver> make_footage_observer(const RunConfig& config, const VialMotion&,
+                                                   const std::filesystem::path&) {
   if (config.render.enabled)
     fmt::print(stderr, "millfire: footage skipped: this build has no renderer (configure with MILLFIRE_ENABLE_RENDER=ON)\n");
   return nullptr;

@@ -8,7 +8,10 @@
 namespace millfire {
 
 // Null when the config disables footage or the renderer is not built in.
-std::unique_ptr<RunObserver> make_footage_observer(const RunConfig& config, const std::filesystem::path& run_dir);
+// Preset cameras (top, lateral) frame the vial's mean pose over a cycle, so that the whole
+// stroke stays in the picture wherever the footage starts.
+std::unique_ptr<RunObserver> make_footage_observer(const RunConfig& config, const VialMotion& motion,
+                                                   const std::filesystem::path& run_dir);
 
 bool footage_available();  // render/ compiled in
 

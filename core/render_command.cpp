@@ -54,7 +54,7 @@ int rerender_run(const RerenderOptions& o) {
   const fs::path out = o.out_dir.empty() ? o.run_dir / "rerender" : o.out_dir;
   fs::create_directories(out);
   const auto motion = make_vial_motion(config.motion);
-  auto footage = make_footage_observer(config, out);
+  auto footage = make_footage_observer(config, *motion, out);
   std::ifstream pvd(collection);
   const std::regex entry("file=\"([^\"]+)\"");
   int rendered = 0;
