@@ -20,5 +20,5 @@ if [[ -n "${MILLFIRE_REPORT_SEEDS:-}" ]]; then
   "$millfire" sweep paper --seeds "$MILLFIRE_REPORT_SEEDS" --out "$out/seeds" --threads "$(nproc)"
   seeds_dir=(--seeds-dir "$out/seeds")
 fi
-"$millfire" report "$out" "${seeds_dir[@]}" || echo "report: see the message above (the run itself is complete)"
+"$millfire" report "$out" "${seeds_dir[@]}" --notes "$root/configs/paper_case_report_notes.txt" || echo "report: see the message above (the run itself is complete)"
 echo "paper case: $out/summary.txt, $out/report.html"
