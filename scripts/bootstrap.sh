@@ -21,7 +21,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 log() { echo "[bootstrap] $*"; }
 
 # ---- Debian packages -------------------------------------------------------
-packages=(build-essential cmake ninja-build pkg-config git xz-utils dpkg-dev
+packages=(build-essential cmake ninja-build pkg-config git xz-utils dpkg-dev python3
   libeigen3-dev libpng-dev zlib1g-dev libosmesa6-dev libgl-dev
   libgtest-dev googletest libbenchmark-dev libtomlplusplus-dev libcli11-dev libfmt-dev
   ffmpeg gnuplot-nox)
