@@ -104,7 +104,7 @@ RunSummary run_case(const RunConfig& config, const RunOptions& options) {
   if (s.reaction.first_ignition >= 0)
     s.reversals = vial_reversals(sim->motion(), s.reaction.first_ignition, end_time, 1e-4);
   s.stages = sim->stage_times();
-  outputs.finish(*sim, final_state, impacts, s);
+  outputs.finish(*sim, final_state, s);
   return s;
 }
 

@@ -151,8 +151,7 @@ void RunOutputs::write_reaction_table(const Simulation& sim, const HostState& s,
   f.commit();
 }
 
-void RunOutputs::finish(Simulation& sim, const HostState& final_state, const std::vector<ImpactEvent>&,
-                        const RunSummary& summary) {
+void RunOutputs::finish(Simulation& sim, const HostState& final_state, const RunSummary& summary) {
   if (!writing_) return;
   if (snapshot_every_ && (snapshots_.empty() || snapshots_.back().first < sim.time())) write_snapshot(sim);
   trajectory_->commit();

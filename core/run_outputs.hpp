@@ -20,8 +20,7 @@ class RunOutputs {
   void begin(Simulation& sim);
   long steps_until_due(const Simulation& sim) const;  // steps to the next output that is due
   void after_steps(Simulation& sim, std::vector<ImpactEvent>& impacts);
-  void finish(Simulation& sim, const HostState& final_state, const std::vector<ImpactEvent>& impacts,
-              const RunSummary& summary);
+  void finish(Simulation& sim, const HostState& final_state, const RunSummary& summary);
   long impacts_lost() const { return impacts_lost_; }
 
  private:
