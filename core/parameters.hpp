@@ -62,7 +62,7 @@ struct ContactParams {
 };
 
 struct NeighborParams {
-  double skin = 0.1e-3;  // m: list radius = max(2 a_max, d_ig) + skin
+  double skin = 0.3e-3;  // m: list radius = max(2 a_max, d_ig) + skin (docs/performance.md: the measured best)
 };
 
 struct SettlingParams {

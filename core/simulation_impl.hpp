@@ -194,9 +194,9 @@ class SimulationOn final : public Simulation {
     }
     add(state_.reaction.ignition_time); add(state_.reaction.conversion); add(state_.reaction.temperature);
     add(neighbors_.neighbors()); add(neighbors_.neighbor_count()); add(neighbors_.reference_positions());
-    add(neighbors_.grid().bucket_start()); add(neighbors_.grid().bucket_particles());
-    add(neighbors_.grid().particle_cell()); add(hardest_hit_);
-    bytes += neighbors_.grid().bucket_start().span() * sizeof(int);  // bucket fill
+    add(neighbors_.grid().bucket_start()); add(neighbors_.grid().bucket_fill());
+    add(neighbors_.grid().bucket_particles()); add(neighbors_.grid().slot_cell());
+    add(neighbors_.grid().slot_position()); add(hardest_hit_);
     add(ball_buffer_.partial);
     return bytes;
   }
@@ -206,10 +206,10 @@ class SimulationOn final : public Simulation {
   // closing kick also advances Eq. (2) and the impact bookkeeping (kernels/fused_step.hpp).
   void advance(const FrameTerms& now, const FrameTerms& next, const EndOfStep& end) {
     Kokkos::Timer timer;
-    const double moved_sq =
-        begin_step(exec_, state_.powder, state_.balls, now, dt_, neighbors_.reference_positions());
+    const DisplacementBound moved =
+        begin_step(exec_, state_.powder, state_.balls, now, dt_, neighbors_.reference_positions(), neighbors_.drift());
     stage_done(timer, times_.integration);
-    neighbors_.rebuild_if_moved(exec_, state_.powder.position, moved_sq);
+    neighbors_.rebuild_if_moved(exec_, state_.powder.position, moved);
     stage_done(timer, times_.neighbors);
     compute_forces();
     stage_done(timer, times_.forces);

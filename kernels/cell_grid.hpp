@@ -1,9 +1,12 @@
 #pragma once
 // Uniform cell grid over the vial's bounding box (fixed in the vial frame). The powder is
-// dilute (the paper's case fills < 1 % of the vial), so most cells are empty: cells are
-// hashed into N to 2N buckets and the grid is built by a counting sort over buckets, which
-// costs O(N) whatever the size of the vial. A bucket may hold several cells; a search
-// keeps only the particles whose own cell is the one it visits, so nothing is seen twice.
+// dilute (the paper's case fills < 1 % of the vial), so most cells are empty: cell c goes
+// to bucket c mod B, with B a power of two between N and 2N, and the grid is built by a
+// counting sort over buckets, which costs O(N) whatever the size of the vial. A bucket may
+// hold several cells; a search keeps only the slots whose cell is one it visits, so
+// nothing is seen twice. Neighbouring cells along x are neighbouring buckets, so a search
+// reads each of its nine rows of three cells as one contiguous run of slots, and each slot
+// carries its particle's cell and position (no gather through the particle index).
 // Each bucket keeps its particles in increasing index order, so that every loop visits
 // particles in the same order on every backend and thread count: forces and ignitions
 // summed through the grid are then independent of the backend.
@@ -37,10 +40,52 @@ struct GridShape {
 // within cell_size in the same or adjacent cells.
 GridShape make_grid_shape(Vec3 half_extent, double min_cell_size);
 
+// What a kernel needs to search the grid: copied into the kernel by value.
+template <class MemorySpace>
+struct CellSearch {
+  using index_view = Kokkos::View<int*, MemorySpace>;
+  using position_view = Kokkos::View<double* [3], Kokkos::LayoutRight, MemorySpace>;
+  GridShape shape;
+  unsigned mask = 0;          // buckets - 1
+  index_view bucket_start;    // first slot of each bucket; size buckets + 1
+  index_view slot_particle;   // particle id in each slot
+  index_view slot_cell;       // flat cell of the slot's particle
+  position_view slot_position;
+
+  // Calls visit(j, r_j) for every particle j in the 27 cells around cell (ix, iy, iz), in
+  // an order that depends only on the positions.
+  template <class Visit>
+  KOKKOS_INLINE_FUNCTION void for_each_near(int ix, int iy, int iz, Visit&& visit) const {
+    const int x0 = kmath::max(ix - 1, 0), x1 = kmath::min(ix + 1, shape.nx - 1);
+    for (int cz = kmath::max(iz - 1, 0); cz <= kmath::min(iz + 1, shape.nz - 1); ++cz)
+      for (int cy = kmath::max(iy - 1, 0); cy <= kmath::min(iy + 1, shape.ny - 1); ++cy) {
+        const int first = shape.flat(x0, cy, cz), last = shape.flat(x1, cy, cz);
+        const unsigned b0 = static_cast<unsigned>(first) & mask, b1 = static_cast<unsigned>(last) & mask;
+        if (b0 <= b1) {
+          visit_slots(bucket_start(b0), bucket_start(b1 + 1), first, last, visit);
+        } else {  // the row wraps around the last bucket
+          visit_slots(bucket_start(b0), bucket_start(mask + 1), first, last, visit);
+          visit_slots(bucket_start(0), bucket_start(b1 + 1), first, last, visit);
+        }
+      }
+  }
+
+ private:
+  template <class Visit>
+  KOKKOS_INLINE_FUNCTION void visit_slots(int begin, int end, int first_cell, int last_cell, Visit& visit) const {
+    for (int a = begin; a < end; ++a) {
+      const int c = slot_cell(a);
+      if (c >= first_cell && c <= last_cell)
+        visit(slot_particle(a), Vec3{slot_position(a, 0), slot_position(a, 1), slot_position(a, 2)});
+    }
+  }
+};
+
 template <class MemorySpace>
 class CellGrid {
  public:
   using index_view = Kokkos::View<int*, MemorySpace>;
+  using position_view = Kokkos::View<double* [3], Kokkos::LayoutRight, MemorySpace>;
 
   CellGrid() = default;
   explicit CellGrid(GridShape shape) : shape_(shape) {}
@@ -49,94 +94,95 @@ class CellGrid {
   void rebuild(const ExecSpace& exec, const PositionView& position);
 
   const GridShape& shape() const { return shape_; }
-  index_view bucket_start() const { return bucket_start_; }      // size buckets+1
-  index_view bucket_particles() const { return bucket_particles_; }  // particle ids by bucket
-  index_view particle_cell() const { return particle_cell_; }    // flat cell of each particle
+  CellSearch<MemorySpace> search() const {
+    return {shape_, bucket_mask_, bucket_start_, slot_particle_, slot_cell_, slot_position_};
+  }
+  index_view bucket_start() const { return bucket_start_; }    // size buckets+1
+  index_view bucket_fill() const { return bucket_fill_; }      // scratch, size buckets
+  index_view bucket_particles() const { return slot_particle_; }  // particle ids by bucket
+  index_view slot_cell() const { return slot_cell_; }          // flat cell of each slot
+  position_view slot_position() const { return slot_position_; }
   unsigned bucket_mask() const { return bucket_mask_; }
 
-  KOKKOS_INLINE_FUNCTION static unsigned bucket_of(int cell, unsigned mask) {
-    return (static_cast<unsigned>(cell) * 2654435761u) & mask;  // Knuth's multiplicative hash
-  }
+  KOKKOS_INLINE_FUNCTION static unsigned bucket_of(int cell, unsigned mask) { return static_cast<unsigned>(cell) & mask; }
 
  private:
   GridShape shape_;
   unsigned bucket_mask_ = 0;
-  index_view bucket_start_, bucket_fill_, bucket_particles_, particle_cell_;
+  index_view bucket_start_, bucket_fill_, slot_particle_, slot_cell_;
+  position_view slot_position_;
 };
-
-// Calls visit(j) for every particle j in the 27 cells around cell (ix, iy, iz), in an
-// order that depends only on the positions.
-template <class Grid, class Visit>
-KOKKOS_INLINE_FUNCTION void for_each_in_neighbor_cells(const GridShape& g, const Grid& start, const Grid& members,
-                                                       const Grid& particle_cell, unsigned mask, int ix, int iy,
-                                                       int iz, Visit&& visit) {
-  for (int cz = kmath::max(iz - 1, 0); cz <= kmath::min(iz + 1, g.nz - 1); ++cz)
-    for (int cy = kmath::max(iy - 1, 0); cy <= kmath::min(iy + 1, g.ny - 1); ++cy)
-      for (int cx = kmath::max(ix - 1, 0); cx <= kmath::min(ix + 1, g.nx - 1); ++cx) {
-        const int c = g.flat(cx, cy, cz);
-        const unsigned b = (static_cast<unsigned>(c) * 2654435761u) & mask;
-        for (int a = start(b); a < start(b + 1); ++a) {
-          const int j = members(a);
-          if (particle_cell(j) == c) visit(j);
-        }
-      }
-}
 
 template <class MemorySpace>
 template <class ExecSpace, class PositionView>
 void CellGrid<MemorySpace>::rebuild(const ExecSpace& exec, const PositionView& position) {
   const int n = static_cast<int>(position.extent(0));
-  if (static_cast<int>(bucket_particles_.extent(0)) != n || bucket_start_.extent(0) == 0) {
+  if (static_cast<int>(slot_particle_.extent(0)) != n || bucket_start_.extent(0) == 0) {
     unsigned buckets = 64;
     while (buckets < static_cast<unsigned>(n)) buckets *= 2;
     bucket_mask_ = buckets - 1;
     bucket_start_ = index_view("millfire::cells::bucket_start", buckets + 1);
     bucket_fill_ = index_view("millfire::cells::bucket_fill", buckets);
-    bucket_particles_ = index_view("millfire::cells::bucket_particles", n);
-    particle_cell_ = index_view("millfire::cells::particle_cell", n);
+    slot_particle_ = index_view("millfire::cells::slot_particle", n);
+    slot_cell_ = index_view("millfire::cells::slot_cell", n);
+    slot_position_ = position_view("millfire::cells::slot_position", n);
   }
   const GridShape g = shape_;
   const unsigned mask = bucket_mask_;
-  const int cells = static_cast<int>(mask + 1);  // buckets
+  const int buckets = static_cast<int>(mask + 1);
   auto start = bucket_start_;
   auto fill = bucket_fill_;
-  auto members = bucket_particles_;
-  auto particle_cell = particle_cell_;
+  auto members = slot_particle_;
+  auto slot_cell = slot_cell_;
+  auto slot_position = slot_position_;
 
   Kokkos::deep_copy(exec, fill, 0);
   Kokkos::parallel_for(
       "millfire::cells::count", Kokkos::RangePolicy<ExecSpace>(exec, 0, n), KOKKOS_LAMBDA(int i) {
         int ix, iy, iz;
         g.cell_coordinates({position(i, 0), position(i, 1), position(i, 2)}, ix, iy, iz);
-        const int c = g.flat(ix, iy, iz);
-        particle_cell(i) = c;
-        Kokkos::atomic_increment(&fill(bucket_of(c, mask)));
+        Kokkos::atomic_increment(&fill(bucket_of(g.flat(ix, iy, iz), mask)));
       });
   Kokkos::parallel_scan(
-      "millfire::cells::offsets", Kokkos::RangePolicy<ExecSpace>(exec, 0, cells + 1),
-      KOKKOS_LAMBDA(int c, int& running, bool final_pass) {
-        const int count = c < cells ? fill(c) : 0;
-        if (final_pass) start(c) = running;
+      "millfire::cells::offsets", Kokkos::RangePolicy<ExecSpace>(exec, 0, buckets + 1),
+      KOKKOS_LAMBDA(int b, int& running, bool final_pass) {
+        const int count = b < buckets ? fill(b) : 0;
+        if (final_pass) {
+          start(b) = running;
+          if (b < buckets) fill(b) = 0;
+        }
         running += count;
       });
-  Kokkos::deep_copy(exec, fill, 0);
   Kokkos::parallel_for(
       "millfire::cells::fill", Kokkos::RangePolicy<ExecSpace>(exec, 0, n), KOKKOS_LAMBDA(int i) {
-        const unsigned c = bucket_of(particle_cell(i), mask);
-        members(start(c) + Kokkos::atomic_fetch_add(&fill(c), 1)) = i;
+        int ix, iy, iz;
+        g.cell_coordinates({position(i, 0), position(i, 1), position(i, 2)}, ix, iy, iz);
+        const unsigned b = bucket_of(g.flat(ix, iy, iz), mask);
+        members(start(b) + Kokkos::atomic_fetch_add(&fill(b), 1)) = i;
       });
-  // Atomic fill order depends on the threads; restore index order inside each bucket.
+  // Atomic fill order depends on the threads; restore index order inside each bucket,
+  // then give every slot its particle's cell and position.
   Kokkos::parallel_for(
-      "millfire::cells::order", Kokkos::RangePolicy<ExecSpace>(exec, 0, cells), KOKKOS_LAMBDA(int c) {
-        const int begin = start(c), end = start(c + 1);
+      "millfire::cells::order", Kokkos::RangePolicy<ExecSpace>(exec, 0, buckets), KOKKOS_LAMBDA(int b) {
+        const int begin = start(b), end = start(b + 1);
         for (int a = begin + 1; a < end; ++a) {
           const int id = members(a);
-          int b = a - 1;
-          while (b >= begin && members(b) > id) {
-            members(b + 1) = members(b);
-            --b;
+          int k = a - 1;
+          while (k >= begin && members(k) > id) {
+            members(k + 1) = members(k);
+            --k;
           }
-          members(b + 1) = id;
+          members(k + 1) = id;
+        }
+        for (int a = begin; a < end; ++a) {
+          const int i = members(a);
+          const Vec3 r{position(i, 0), position(i, 1), position(i, 2)};
+          int ix, iy, iz;
+          g.cell_coordinates(r, ix, iy, iz);
+          slot_cell(a) = g.flat(ix, iy, iz);
+          slot_position(a, 0) = r.x;
+          slot_position(a, 1) = r.y;
+          slot_position(a, 2) = r.z;
         }
       });
 }

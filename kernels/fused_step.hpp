@@ -1,43 +1,42 @@
 #pragma once
 // The step's per-body kernels fused into two launches (a launch costs microseconds on a
 // CPU and more on a GPU, comparable to the work of a few thousand grains):
-//   begin_step: kick-drift of powder and balls, and the largest displacement since the
-//               neighbour list was built (the rebuild test);
+//   begin_step: kick-drift of powder and balls, and the grains' displacements since the
+//               neighbour list was built (the rebuild test's DisplacementBound);
 //   end_step:   the closing kick of powder and balls, then, per grain, Eq. (2) at the new
 //               time and, per ball, the ball-wall impact bookkeeping.
 // Each body touches only its own data, so fusing changes no result.
 #include <Kokkos_Core.hpp>
 
 #include "ball_impacts.hpp"
+#include "displacement_bound.hpp"
 #include "reaction.hpp"
 #include "verlet.hpp"
 
 namespace millfire {
 
-// Returns the largest squared displacement of a grain from `reference`.
+// Returns the grains' displacements from `reference`, measured against the common `drift`.
 template <class ExecSpace, class MemorySpace>
-double begin_step(const ExecSpace& exec, const BodyViews<MemorySpace>& powder, const BodyViews<MemorySpace>& balls,
-                  const FrameTerms& frame, double dt,
-                  const Kokkos::View<float* [3], Kokkos::LayoutRight, MemorySpace>& reference) {
+DisplacementBound begin_step(const ExecSpace& exec, const BodyViews<MemorySpace>& powder,
+                             const BodyViews<MemorySpace>& balls, const FrameTerms& frame, double dt,
+                             const Kokkos::View<float* [3], Kokkos::LayoutRight, MemorySpace>& reference, Vec3 drift) {
   const int n = powder.size();
-  double max_displacement_sq = 0;
+  DisplacementBound bound;
   Kokkos::parallel_reduce(
       "millfire::step::kick_drift", Kokkos::RangePolicy<ExecSpace>(exec, 0, n + balls.size()),
-      KOKKOS_LAMBDA(int k, double& m) {
+      KOKKOS_LAMBDA(int k, DisplacementBound& moved) {
         const bool grain = k < n;
         const auto& b = grain ? powder : balls;
         const int i = grain ? k : k - n;
         detail::half_kick(b, i, frame, 0.5 * dt);
         for (int d = 0; d < 3; ++d) b.position(i, d) += dt * b.velocity(i, d);
-        if (grain) {
-          const double dx = b.position(i, 0) - reference(i, 0), dy = b.position(i, 1) - reference(i, 1),
-                       dz = b.position(i, 2) - reference(i, 2);
-          const double d2 = dx * dx + dy * dy + dz * dz;
-          if (d2 > m) m = d2;
-        }
+        if (grain)
+          moved.add({b.position(i, 0) - reference(i, 0), b.position(i, 1) - reference(i, 1),
+                     b.position(i, 2) - reference(i, 2)},
+                    drift);
       },
-      Kokkos::Max<double>(max_displacement_sq));
-  return max_displacement_sq;
+      DisplacementBoundReducer(bound));
+  return bound;
 }
 
 struct EndOfStep {

@@ -1,12 +1,15 @@
 #pragma once
 // Verlet neighbour list of the powder, built through the cell grid. It holds every pair
 // closer than list_radius = interaction_radius + skin at build time, so that until some
-// particle has moved by skin/2 it contains every pair closer than interaction_radius: the
-// contact set (and the ignition set, within d_ig) equals the brute-force set at every step.
+// pair's separation has changed by the skin it contains every pair closer than
+// interaction_radius: the contact set (and the ignition set, within d_ig) equals the
+// brute-force set at every step. The rebuild test bounds that change by the two largest
+// displacements relative to the powder's common drift (kernels/displacement_bound.hpp).
 // Neighbours are stored in cell-traversal order, which is the same on every backend.
 #include <Kokkos_Core.hpp>
 
 #include "cell_grid.hpp"
+#include "displacement_bound.hpp"
 
 namespace millfire {
 
@@ -24,21 +27,50 @@ class NeighborList {
   NeighborList(GridShape shape, double interaction_radius, double skin)
       : grid_(shape), interaction_radius_(interaction_radius), skin_(skin) {}
 
-  // Rebuilds the list if some particle moved by more than skin/2 since the last build.
-  // Returns true when it rebuilt.
+  // Rebuilds the list if some pair's separation may have changed by the skin since the
+  // last build. Returns true when it rebuilt.
   template <class ExecSpace>
-  bool update(const ExecSpace& exec, const position_view& position);
+  bool update(const ExecSpace& exec, const position_view& position) {
+    if (static_cast<int>(count_.extent(0)) != static_cast<int>(position.extent(0))) {
+      build(exec, position);
+      return true;
+    }
+    return rebuild_if_moved(exec, position, measure_displacements(exec, position, drift_));
+  }
 
   template <class ExecSpace>
   void build(const ExecSpace& exec, const position_view& position);
 
-  // The rebuild test when the caller already has the largest squared displacement.
+  // The rebuild test when the caller has measured the displacements against drift(), as
+  // the step's kick-drift kernel does. A failed test is measured again against the
+  // bound's own centre before the list is rebuilt (one reduction, far cheaper than a build).
   template <class ExecSpace>
-  bool rebuild_if_moved(const ExecSpace& exec, const position_view& position, double max_displacement_sq) {
-    if (max_displacement_sq <= rebuild_threshold_sq()) return false;
+  bool rebuild_if_moved(const ExecSpace& exec, const position_view& position, const DisplacementBound& bound) {
+    drift_ = bound.centre();
+    if (bound.largest_pair_separation_change() <= allowed_separation_change()) return false;
+    const DisplacementBound centred = measure_displacements(exec, position, drift_);
+    if (centred.largest_pair_separation_change() <= allowed_separation_change()) return false;
     build(exec, position);
     return true;
   }
+
+  // Displacements since the last build, against the common shift `shift`.
+  template <class ExecSpace>
+  DisplacementBound measure_displacements(const ExecSpace& exec, const position_view& position, Vec3 shift) const {
+    auto reference = reference_position_;
+    DisplacementBound bound;
+    Kokkos::parallel_reduce(
+        "millfire::neighbors::displacement", Kokkos::RangePolicy<ExecSpace>(exec, 0, position.extent(0)),
+        KOKKOS_LAMBDA(int i, DisplacementBound& b) {
+          b.add({position(i, 0) - reference(i, 0), position(i, 1) - reference(i, 1), position(i, 2) - reference(i, 2)},
+                shift);
+        },
+        DisplacementBoundReducer(bound));
+    return bound;
+  }
+
+  // The common shift the next displacement measurement should use (zero after a build).
+  Vec3 drift() const { return drift_; }
 
   neighbor_view neighbors() const { return neighbors_; }
   index_view neighbor_count() const { return count_; }
@@ -48,12 +80,12 @@ class NeighborList {
   int builds() const { return builds_; }
   const CellGrid<MemorySpace>& grid() const { return grid_; }
 
-  // Rebuild when a grain has moved by skin/2, less 1 um: the float reference positions are
-  // exact to ~3e-8 m inside a 1 m vial, so no pair can slip inside the interaction radius
-  // unseen.
-  double rebuild_threshold_sq() const {
-    const double allowed = 0.5 * skin_ - 1e-6;
-    return allowed > 0 ? allowed * allowed : 0.0;
+  // Rebuild when two displacements (against the drift) add up to the skin, less 1 um for
+  // each: the float reference positions are exact to ~3e-8 m inside a 1 m vial, so no pair
+  // can slip inside the interaction radius unseen.
+  double allowed_separation_change() const {
+    const double allowed = skin_ - 2e-6;
+    return allowed > 0 ? allowed : 0.0;
   }
 
  private:
@@ -61,36 +93,11 @@ class NeighborList {
   double interaction_radius_ = 0, skin_ = 0;
   int max_neighbors_ = 16;
   int builds_ = 0;
+  Vec3 drift_;
   neighbor_view neighbors_;
   index_view count_;
   reference_view reference_position_;
 };
-
-template <class MemorySpace>
-template <class ExecSpace>
-bool NeighborList<MemorySpace>::update(const ExecSpace& exec, const position_view& position) {
-  const int n = static_cast<int>(position.extent(0));
-  if (static_cast<int>(count_.extent(0)) != n) {
-    build(exec, position);
-    return true;
-  }
-  auto reference = reference_position_;
-  double max_displacement_sq = 0;
-  Kokkos::parallel_reduce(
-      "millfire::neighbors::displacement", Kokkos::RangePolicy<ExecSpace>(exec, 0, n),
-      KOKKOS_LAMBDA(int i, double& m) {
-        const double dx = position(i, 0) - reference(i, 0), dy = position(i, 1) - reference(i, 1),
-                     dz = position(i, 2) - reference(i, 2);
-        const double d2 = dx * dx + dy * dy + dz * dz;
-        if (d2 > m) m = d2;
-      },
-      Kokkos::Max<double>(max_displacement_sq));
-  if (max_displacement_sq > rebuild_threshold_sq()) {
-    build(exec, position);
-    return true;
-  }
-  return false;
-}
 
 template <class MemorySpace>
 template <class ExecSpace>
@@ -103,11 +110,9 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
   }
   const GridShape g = grid_.shape();
   const double radius_sq = list_radius() * list_radius();
-  auto start = grid_.bucket_start();
-  auto members = grid_.bucket_particles();
-  auto particle_cell = grid_.particle_cell();
-  const unsigned mask = grid_.bucket_mask();
+  const CellSearch<MemorySpace> cells = grid_.search();
   auto count = count_;
+  auto reference = reference_position_;
   for (;;) {
     if (static_cast<int>(neighbors_.extent(0)) != n || static_cast<int>(neighbors_.extent(1)) != max_neighbors_)
       neighbors_ = neighbor_view(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millfire::neighbors::list"), n,
@@ -115,16 +120,19 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
     auto list = neighbors_;
     const int capacity = max_neighbors_;
     int most = 0;
+    // Over the grid's slots rather than the particle index: consecutive work items are
+    // neighbours in space and read the same runs of slots.
     Kokkos::parallel_reduce(
         "millfire::neighbors::build", Kokkos::RangePolicy<ExecSpace>(exec, 0, n),
-        KOKKOS_LAMBDA(int i, int& most_found) {
-          const Vec3 ri{position(i, 0), position(i, 1), position(i, 2)};
+        KOKKOS_LAMBDA(int a, int& most_found) {
+          const int i = cells.slot_particle(a);
+          const Vec3 ri{cells.slot_position(a, 0), cells.slot_position(a, 1), cells.slot_position(a, 2)};
           int ix, iy, iz;
           g.cell_coordinates(ri, ix, iy, iz);
           int found = 0;
-          for_each_in_neighbor_cells(g, start, members, particle_cell, mask, ix, iy, iz, [&](int j) {
+          cells.for_each_near(ix, iy, iz, [&](int j, const Vec3& rj) {
             if (j == i) return;
-            const Vec3 d{ri.x - position(j, 0), ri.y - position(j, 1), ri.z - position(j, 2)};
+            const Vec3 d = ri - rj;
             if (dot(d, d) < radius_sq) {
               if (found < capacity) list(i, found) = j;
               ++found;
@@ -132,16 +140,15 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
           });
           count(i) = found;
           if (found > most_found) most_found = found;
+          reference(i, 0) = static_cast<float>(ri.x);
+          reference(i, 1) = static_cast<float>(ri.y);
+          reference(i, 2) = static_cast<float>(ri.z);
         },
         Kokkos::Max<int>(most));
     if (most <= max_neighbors_) break;
     max_neighbors_ = most + 2;  // grow and rebuild: a dense pack needs more room
   }
-  auto reference = reference_position_;
-  Kokkos::parallel_for(
-      "millfire::neighbors::remember_positions", Kokkos::RangePolicy<ExecSpace>(exec, 0, n), KOKKOS_LAMBDA(int i) {
-        for (int d = 0; d < 3; ++d) reference(i, d) = static_cast<float>(position(i, d));
-      });
+  drift_ = Vec3{};
   ++builds_;
 }
 

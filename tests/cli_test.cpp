@@ -53,5 +53,15 @@ TEST(Cli, UnknownBackendIsRefused) {
   EXPECT_NE(r.err.find("nosuch"), std::string::npos) << r.err;
 }
 
+// docs/config.md is `millfire keys` verbatim: a changed default or a new key without the
+// regenerated reference fails here (regenerate: build/core/millfire keys > docs/config.md).
+TEST(Cli, ConfigReferenceInDocsIsCurrent) {
+  ScratchDir scratch;
+  const CommandResult r = run_cli("keys", scratch.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, read_text(MILLFIRE_SOURCE_DIR "/docs/config.md"))
+      << "docs/config.md is stale: regenerate it with `millfire keys > docs/config.md`";
+}
+
 }  // namespace
 }  // namespace millfire::test

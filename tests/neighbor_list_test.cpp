@@ -1,9 +1,10 @@
 // Contact detection (model.md section 5): the Verlet list built through the cell grid holds
 // exactly the brute-force set of pairs closer than list_radius = interaction + skin, on
 // dense and sparse random configurations (including grains slightly outside the grid's
-// box, which the grid clamps into its boundary cells); until some grain has moved by
-// skin/2 it still holds every pair closer than the interaction radius; beyond, update()
-// rebuilds.
+// box, which the grid clamps into its boundary cells); until the two largest displacements
+// against the powder's common drift add up to the skin it still holds every pair closer
+// than the interaction radius (a block move or one grain thrown far keep the list);
+// beyond, update() rebuilds.
 #include <random>
 #include <set>
 #include <utility>
@@ -104,42 +105,101 @@ TYPED_TEST(NeighborListTest, BuildFindsExactlyTheBruteForcePairs) {
   }
 }
 
-TYPED_TEST(NeighborListTest, SmallMovesKeepEveryContactWithoutRebuilding) {
-  std::mt19937_64 rng(23);
+// Every pair closer than the interaction radius in `moved` is in the list.
+template <class List>
+void expect_every_contact_listed(const List& t, const Positions& moved, const char* name) {
+  int duplicates = 0;
+  const PairSet listed = t.pairs(duplicates);
+  for (const auto& pair : brute_force(moved, interaction))
+    EXPECT_TRUE(listed.count(pair)) << name << ": pair " << pair.first << "-" << pair.second << " lost";
+}
+
+// Random directions, lengths up to `most` (times a random fraction for 70 % of the grains).
+Positions jittered(const Positions& r, double most, std::array<double, 3> shift, unsigned seed) {
+  std::mt19937_64 rng(seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::uniform_real_distribution<double> fraction(0.0, 1.0);
+  Positions moved = r;
+  for (auto& p : moved) {
+    const std::array<double, 3> d{gauss(rng), gauss(rng), gauss(rng)};
+    const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    const double step = most * (fraction(rng) < 0.3 ? 1.0 : fraction(rng));
+    for (int k = 0; k < 3; ++k) p[k] += shift[k] + step * d[k] / len;
+  }
+  return moved;
+}
+
+TYPED_TEST(NeighborListTest, SmallMovesKeepEveryContactWithoutRebuilding) {
   for (const Case& c : cases) {
-    Positions r = random_positions(c.n, c.half_extent, c.outside, 29);
+    const Positions r = random_positions(c.n, c.half_extent, c.outside, 29);
     ListUnderTest<TypeParam> t(r, c.half_extent, interaction, skin);
     const int builds = t.list.builds();
-    // Random directions, lengths up to 0.48 skin: below the rebuild threshold (skin/2 less
-    // the 1 um margin for the float reference positions).
-    Positions moved = r;
-    for (auto& p : moved) {
-      const std::array<double, 3> d{gauss(rng), gauss(rng), gauss(rng)};
-      const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-      const double step = 0.48 * skin * (fraction(rng) < 0.3 ? 1.0 : fraction(rng));
-      for (int k = 0; k < 3; ++k) p[k] += step * d[k] / len;
-    }
+    // Up to 0.48 skin each: two of them change a separation by at most 0.96 skin, below the
+    // skin less the 2 x 1 um margin for the float reference positions.
+    Positions moved = jittered(r, 0.48 * skin, {0, 0, 0}, 23);
     t.upload(moved);
     EXPECT_FALSE(t.list.update(t.exec, t.position)) << c.name;
     EXPECT_EQ(t.list.builds(), builds) << c.name;
-    int duplicates = 0;
-    const PairSet listed = t.pairs(duplicates);
-    const PairSet contacts = brute_force(moved, interaction);
-    for (const auto& pair : contacts)
-      EXPECT_TRUE(listed.count(pair)) << c.name << ": pair " << pair.first << "-" << pair.second << " lost";
+    expect_every_contact_listed(t, moved, c.name);
 
-    // One grain further than skin/2 from where the list was built: rebuild.
+    // Two grains moved apart by 0.51 skin each: some separation may have changed by 1.02
+    // skin, so the list must be rebuilt, and then holds the brute-force set again.
     moved[c.n / 2][0] = r[c.n / 2][0] + 0.51 * skin;
+    moved[c.n / 3][0] = r[c.n / 3][0] - 0.51 * skin;
     t.upload(moved);
     EXPECT_TRUE(t.list.update(t.exec, t.position)) << c.name;
     EXPECT_EQ(t.list.builds(), builds + 1) << c.name;
+    int duplicates = 0;
     EXPECT_TRUE(t.pairs(duplicates) == brute_force(moved, interaction + skin)) << c.name;
   }
 }
 
-// The grid's own invariant: every grain appears once, in the bucket of its cell.
+TYPED_TEST(NeighborListTest, OneGrainMayMoveAlmostTheSkinAlone) {
+  for (const Case& c : cases) {
+    const Positions r = random_positions(c.n, c.half_extent, c.outside, 37);
+    ListUnderTest<TypeParam> t(r, c.half_extent, interaction, skin);
+    const int builds = t.list.builds();
+    // One grain thrown 0.97 skin, the rest still: no separation changed by more than that.
+    Positions moved = r;
+    const int thrown = c.n / 4;
+    moved[thrown][1] += 0.97 * skin;
+    t.upload(moved);
+    EXPECT_FALSE(t.list.update(t.exec, t.position)) << c.name;
+    EXPECT_EQ(t.list.builds(), builds) << c.name;
+    expect_every_contact_listed(t, moved, c.name);
+    // A second grain moving 0.05 skin the other way takes the sum past the skin.
+    moved[thrown + 1][1] -= 0.05 * skin;
+    t.upload(moved);
+    EXPECT_TRUE(t.list.update(t.exec, t.position)) << c.name;
+    EXPECT_EQ(t.list.builds(), builds + 1) << c.name;
+  }
+}
+
+TYPED_TEST(NeighborListTest, APowderBedMovingAsABlockKeepsItsList) {
+  for (const Case& c : cases) {
+    const Positions r = random_positions(c.n, c.half_extent, c.outside, 41);
+    ListUnderTest<TypeParam> t(r, c.half_extent, interaction, skin);
+    const int builds = t.list.builds();
+    // Everything flies 5 skins along the axis and 2 across, with 0.4 skin of jitter: every
+    // separation changed by at most 0.8 skin, so the list is still exact.
+    const Positions moved = jittered(r, 0.4 * skin, {5 * skin, 2 * skin, 0}, 43);
+    t.upload(moved);
+    EXPECT_FALSE(t.list.update(t.exec, t.position)) << c.name;
+    EXPECT_EQ(t.list.builds(), builds) << c.name;
+    expect_every_contact_listed(t, moved, c.name);
+    // The drift is remembered for the next test: the same positions pass without a rebuild.
+    EXPECT_FALSE(t.list.update(t.exec, t.position)) << c.name;
+    EXPECT_NEAR(t.list.drift().x, 5 * skin, 0.4 * skin) << c.name;
+    // (The classic test, 2 max|d| > skin, would have rebuilt.) With the jitter doubled,
+    // separations may have changed by 1.6 skin: rebuild.
+    const Positions shaken = jittered(r, 0.8 * skin, {5 * skin, 2 * skin, 0}, 43);
+    t.upload(shaken);
+    EXPECT_TRUE(t.list.update(t.exec, t.position)) << c.name;
+  }
+}
+
+// The grid's own invariant: every grain appears once, in the bucket of its cell, and its
+// slot carries that cell and its position.
 TYPED_TEST(NeighborListTest, CellGridHoldsEveryGrainOnce) {
   const Case& c = cases[0];
   const Positions r = random_positions(c.n, c.half_extent, c.outside, 31);
@@ -147,7 +207,9 @@ TYPED_TEST(NeighborListTest, CellGridHoldsEveryGrainOnce) {
   const auto& grid = t.list.grid();
   auto start = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), grid.bucket_start());
   auto members = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), grid.bucket_particles());
-  auto cell = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), grid.particle_cell());
+  auto cell = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), grid.slot_cell());
+  auto at = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), grid.slot_position());
+  const GridShape& g = grid.shape();
   std::vector<int> seen(c.n, 0);
   const int buckets = static_cast<int>(grid.bucket_mask()) + 1;
   ASSERT_EQ(start(buckets), c.n);
@@ -155,7 +217,11 @@ TYPED_TEST(NeighborListTest, CellGridHoldsEveryGrainOnce) {
     for (int a = start(b); a < start(b + 1); ++a) {
       const int i = members(a);
       ++seen[i];
-      EXPECT_EQ(CellGrid<typename TypeParam::memory_space>::bucket_of(cell(i), grid.bucket_mask()),
+      int ix, iy, iz;
+      g.cell_coordinates({r[i][0], r[i][1], r[i][2]}, ix, iy, iz);
+      EXPECT_EQ(cell(a), g.flat(ix, iy, iz));
+      for (int d = 0; d < 3; ++d) EXPECT_EQ(at(a, d), r[i][d]);
+      EXPECT_EQ(CellGrid<typename TypeParam::memory_space>::bucket_of(cell(a), grid.bucket_mask()),
                 static_cast<unsigned>(b));
       if (a > start(b)) {
         EXPECT_LT(members(a - 1), i);  // index order inside a bucket

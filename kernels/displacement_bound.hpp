@@ -1,0 +1,97 @@
+#pragma once
+// How far the powder has moved since the neighbour list was built, in the form the rebuild
+// test needs. A pair (i, j) missing from the list was at least list_radius apart at the
+// build, so it can be inside the interaction radius now only if |d_i - d_j| > skin, where
+// d is a grain's displacement since the build. For any common shift c,
+//   |d_i - d_j| = |(d_i - c) - (d_j - c)| <= |d_i - c| + |d_j - c| <= e_1 + e_2,
+// with e_1 >= e_2 the two largest |d_k - c|. So the list stays exact while e_1 + e_2 <=
+// skin: a powder bed that flies across the vial as a block (large d, small d - c) or one
+// grain thrown by the ball (large e_1, small e_2) no longer forces a rebuild, where the
+// classic test 2 max|d| > skin did. c is best near the centre of the displacements; the
+// bounding box of the d's, reduced alongside, gives the next step its c.
+#include <Kokkos_Core.hpp>
+#include <cmath>
+
+#include "vec3.hpp"
+
+namespace millfire {
+
+struct DisplacementBound {
+  double lower[3], upper[3];  // bounding box of the displacements d_k, m
+  double first_sq, second_sq;  // the two largest |d_k - c|^2, m^2
+
+  KOKKOS_INLINE_FUNCTION void clear() {
+    for (int a = 0; a < 3; ++a) {
+      lower[a] = 1e300;
+      upper[a] = -1e300;
+    }
+    first_sq = second_sq = 0;
+  }
+  KOKKOS_INLINE_FUNCTION void add(const Vec3& d, const Vec3& shift) {
+    const double v[3] = {d.x, d.y, d.z};
+    for (int a = 0; a < 3; ++a) {
+      lower[a] = v[a] < lower[a] ? v[a] : lower[a];
+      upper[a] = v[a] > upper[a] ? v[a] : upper[a];
+    }
+    const Vec3 e = d - shift;
+    const double e_sq = dot(e, e);
+    if (e_sq > first_sq) {
+      second_sq = first_sq;
+      first_sq = e_sq;
+    } else if (e_sq > second_sq) {
+      second_sq = e_sq;
+    }
+  }
+  // The centre of the bounding box: the common shift for the next test.
+  Vec3 centre() const {
+    if (lower[0] > upper[0]) return {};
+    return {0.5 * (lower[0] + upper[0]), 0.5 * (lower[1] + upper[1]), 0.5 * (lower[2] + upper[2])};
+  }
+  // e_1 + e_2, m.
+  double largest_pair_separation_change() const;
+};
+
+inline double DisplacementBound::largest_pair_separation_change() const {
+  return std::sqrt(first_sq) + std::sqrt(second_sq);
+}
+
+// Merges two partial bounds; written for both plain and volatile operands (Kokkos < 3.7
+// joins through volatile references).
+template <class Into, class From>
+KOKKOS_INLINE_FUNCTION void merge_displacement_bounds(Into& into, const From& from) {
+  for (int a = 0; a < 3; ++a) {
+    if (from.lower[a] < into.lower[a]) into.lower[a] = from.lower[a];
+    if (from.upper[a] > into.upper[a]) into.upper[a] = from.upper[a];
+  }
+  const double a1 = into.first_sq, a2 = into.second_sq, b1 = from.first_sq, b2 = from.second_sq;
+  const double low = a1 < b1 ? a1 : b1, rest = a2 > b2 ? a2 : b2;
+  into.first_sq = a1 > b1 ? a1 : b1;
+  into.second_sq = low > rest ? low : rest;
+}
+
+// Kokkos reducer over DisplacementBound, result on the host.
+struct DisplacementBoundReducer {
+  using reducer = DisplacementBoundReducer;
+  using value_type = DisplacementBound;
+  using result_view_type = Kokkos::View<value_type, Kokkos::HostSpace, Kokkos::MemoryUnmanaged>;
+
+  KOKKOS_INLINE_FUNCTION explicit DisplacementBoundReducer(value_type& result) : result_(&result) {}
+
+  KOKKOS_INLINE_FUNCTION void join(value_type& into, const value_type& from) const {
+    merge_displacement_bounds(into, from);
+  }
+#if KOKKOS_VERSION < 30700
+  KOKKOS_INLINE_FUNCTION void join(volatile value_type& into, const volatile value_type& from) const {
+    merge_displacement_bounds(into, from);
+  }
+#endif
+  KOKKOS_INLINE_FUNCTION void init(value_type& v) const { v.clear(); }
+  KOKKOS_INLINE_FUNCTION value_type& reference() const { return *result_.data(); }
+  KOKKOS_INLINE_FUNCTION result_view_type view() const { return result_; }
+  KOKKOS_INLINE_FUNCTION bool references_scalar() const { return true; }
+
+ private:
+  result_view_type result_;
+};
+
+}  // namespace millfire
