@@ -65,7 +65,6 @@ Row measure(const millfire::RunConfig& c, const std::string& backend, double sec
   r.backend = backend;
   r.threads = sim->concurrency();
   r.particles = c.powder.count;
-  r.bytes_per_particle = static_cast<double>(sim->device_bytes()) / std::max(1, c.powder.count);
   sim->ignite(0);
   sim->steps(20);  // warm-up: first neighbour build, first touches
   // Untimed stages first, sized to take about `seconds`.
@@ -87,6 +86,8 @@ Row measure(const millfire::RunConfig& c, const std::string& backend, double sec
   r.steps = timed;
   r.particle_steps_per_s = static_cast<double>(timed) * c.powder.count / wall;
   r.ns_per_particle_step = 1e9 / r.particle_steps_per_s;
+  // Memory after the timed run: the neighbour list's width follows the state it has seen.
+  r.bytes_per_particle = static_cast<double>(sim->device_bytes()) / std::max(1, c.powder.count);
   // Where the time goes: a shorter fenced run (fences cost a little; fractions only).
   const auto before = sim->stage_times();
   sim->set_stage_timing(true);

@@ -91,7 +91,8 @@ class NeighborList {
  private:
   CellGrid<MemorySpace> grid_;
   double interaction_radius_ = 0, skin_ = 0;
-  int max_neighbors_ = 16;
+  int max_neighbors_ = 16;  // the list's width: the most neighbours of any grain, plus room
+  int most_found_ = -1;      // the most neighbours of any grain at the last build
   int builds_ = 0;
   Vec3 drift_;
   neighbor_view neighbors_;
@@ -108,11 +109,17 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
     count_ = index_view("millfire::neighbors::count", n);
     reference_position_ = reference_view("millfire::neighbors::reference_position", n);
   }
+  constexpr int room = 2;
   const GridShape g = grid_.shape();
   const double radius_sq = list_radius() * list_radius();
   const CellSearch<MemorySpace> cells = grid_.search();
   auto count = count_;
   auto reference = reference_position_;
+  // The width follows the need both ways: it grows when a grain has more neighbours than
+  // fit, and shrinks to the last build's need plus room when that is under two thirds of
+  // the width (a powder that has spread out), so memory tracks the state rather than its
+  // worst moment; the margin keeps a fluctuating need from reallocating at every build.
+  if (most_found_ >= 0 && 3 * (most_found_ + room) < 2 * max_neighbors_) max_neighbors_ = most_found_ + room;
   for (;;) {
     if (static_cast<int>(neighbors_.extent(0)) != n || static_cast<int>(neighbors_.extent(1)) != max_neighbors_)
       neighbors_ = neighbor_view(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millfire::neighbors::list"), n,
@@ -145,8 +152,9 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
           reference(i, 2) = static_cast<float>(ri.z);
         },
         Kokkos::Max<int>(most));
+    most_found_ = most;
     if (most <= max_neighbors_) break;
-    max_neighbors_ = most + 2;  // grow and rebuild: a dense pack needs more room
+    max_neighbors_ = most + room;  // grow and rebuild: a dense pack needs more room
   }
   drift_ = Vec3{};
   ++builds_;

@@ -198,6 +198,32 @@ TYPED_TEST(NeighborListTest, APowderBedMovingAsABlockKeepsItsList) {
   }
 }
 
+TYPED_TEST(NeighborListTest, WidthFollowsTheNeedBothWays) {
+  const Case& dense = cases[0];
+  const Positions packed = random_positions(dense.n, dense.half_extent, 0, 53);
+  ListUnderTest<TypeParam> t(packed, cases[1].half_extent, interaction, skin);
+  const size_t packed_width = t.list.neighbors().extent(1);
+  EXPECT_GT(packed_width, 16u) << "the dense case needs more than the initial width";
+  // The same grains spread over a box 8 times wider: a handful of neighbours each.
+  Positions spread = packed;
+  for (auto& p : spread)
+    for (double& x : p) x *= 8;
+  t.upload(spread);
+  ASSERT_TRUE(t.list.update(t.exec, t.position));  // the first build after the spread measures the need...
+  EXPECT_EQ(t.list.neighbors().extent(1), packed_width);
+  t.list.build(t.exec, t.position);  // ...and the next one shrinks to it
+  const size_t spread_width = t.list.neighbors().extent(1);
+  EXPECT_LT(3 * spread_width, packed_width) << packed_width << " -> " << spread_width;
+  int duplicates = 0;
+  EXPECT_TRUE(t.pairs(duplicates) == brute_force(spread, interaction + skin));
+  EXPECT_EQ(duplicates, 0);
+  // And back: the packed state grows it again, still exact.
+  t.upload(packed);
+  ASSERT_TRUE(t.list.update(t.exec, t.position));
+  EXPECT_EQ(t.list.neighbors().extent(1), packed_width);
+  EXPECT_TRUE(t.pairs(duplicates) == brute_force(packed, interaction + skin));
+}
+
 // The grid's own invariant: every grain appears once, in the bucket of its cell, and its
 // slot carries that cell and its position.
 TYPED_TEST(NeighborListTest, CellGridHoldsEveryGrainOnce) {
