@@ -25,15 +25,14 @@ DisplacementBound begin_step(const ExecSpace& exec, const BodyViews<MemorySpace>
   Kokkos::parallel_reduce(
       "millfire::step::kick_drift", Kokkos::RangePolicy<ExecSpace>(exec, 0, n + balls.size()),
       KOKKOS_LAMBDA(int k, DisplacementBound& moved) {
-        const bool grain = k < n;
-        const auto& b = grain ? powder : balls;
-        const int i = grain ? k : k - n;
-        detail::half_kick(b, i, frame, 0.5 * dt);
-        for (int d = 0; d < 3; ++d) b.position(i, d) += dt * b.velocity(i, d);
-        if (grain)
-          moved.add({b.position(i, 0) - reference(i, 0), b.position(i, 1) - reference(i, 1),
-                     b.position(i, 2) - reference(i, 2)},
-                    drift);
+        // Two inlined copies rather than one through a reference chosen per item: the
+        // grains' loop then keeps its View pointers in registers.
+        if (k < n) {
+          const Vec3 r = detail::kick_drift_of(powder, k, frame, dt);
+          moved.add({r.x - reference(k, 0), r.y - reference(k, 1), r.z - reference(k, 2)}, drift);
+        } else {
+          detail::kick_drift_of(balls, k - n, frame, dt);
+        }
       },
       DisplacementBoundReducer(bound));
   return bound;

@@ -11,22 +11,32 @@
 namespace millfire {
 
 namespace detail {
+// Half kick then drift of body i, everything read once and kept in registers; returns
+// r(t+dt).
+// (Forced inline: called in two branches of the fused kernels, it was otherwise compiled
+// as a call per grain.)
 template <class Bodies>
-KOKKOS_INLINE_FUNCTION void half_kick(const Bodies& b, int i, const FrameTerms& frame, double half_dt) {
+KOKKOS_FORCEINLINE_FUNCTION Vec3 kick_drift_of(const Bodies& b, int i, const FrameTerms& frame, double dt) {
   const Vec3 r{b.position(i, 0), b.position(i, 1), b.position(i, 2)};
   const Vec3 v{b.velocity(i, 0), b.velocity(i, 1), b.velocity(i, 2)};
   const double inv_m = 1.0 / b.mass(i);
   const Vec3 a = Vec3{inv_m * b.force(i, 0), inv_m * b.force(i, 1), inv_m * b.force(i, 2)} + frame.acceleration(r, v);
-  b.velocity(i, 0) = v.x + half_dt * a.x;
-  b.velocity(i, 1) = v.y + half_dt * a.y;
-  b.velocity(i, 2) = v.z + half_dt * a.z;
+  const Vec3 v_half = v + (0.5 * dt) * a;
+  const Vec3 r_new = r + dt * v_half;
+  b.velocity(i, 0) = v_half.x;
+  b.velocity(i, 1) = v_half.y;
+  b.velocity(i, 2) = v_half.z;
+  b.position(i, 0) = r_new.x;
+  b.position(i, 1) = r_new.y;
+  b.position(i, 2) = r_new.z;
+  return r_new;
 }
 
 // v(t+dt) = v(t+dt/2) + dt/2 a(r(t+dt), v(t+dt)). Only the Coriolis term depends on v:
 // (I + dt [W]x) v(t+dt) = b with b = v(t+dt/2) + dt/2 (a without Coriolis), whose
 // solution is (b - c x b + (c.b) c) / (1 + c.c), c = dt W.
 template <class Bodies>
-KOKKOS_INLINE_FUNCTION void final_half_kick(const Bodies& b, int i, const FrameTerms& frame, double half_dt) {
+KOKKOS_FORCEINLINE_FUNCTION void final_half_kick(const Bodies& b, int i, const FrameTerms& frame, double half_dt) {
   const Vec3 r{b.position(i, 0), b.position(i, 1), b.position(i, 2)};
   const Vec3 v{b.velocity(i, 0), b.velocity(i, 1), b.velocity(i, 2)};
   const double inv_m = 1.0 / b.mass(i);
@@ -46,8 +56,7 @@ template <class ExecSpace, class MemorySpace>
 void kick_drift(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies, const FrameTerms& frame, double dt,
                 const char* label) {
   Kokkos::parallel_for(label, Kokkos::RangePolicy<ExecSpace>(exec, 0, bodies.size()), KOKKOS_LAMBDA(int i) {
-    detail::half_kick(bodies, i, frame, 0.5 * dt);
-    for (int d = 0; d < 3; ++d) bodies.position(i, d) += dt * bodies.velocity(i, d);
+    detail::kick_drift_of(bodies, i, frame, dt);
   });
 }
 
