@@ -14,7 +14,8 @@
 #
 # Options:
 #   --rounds N           rounds of alternating runs (default 3)
-#   --steps N            timed shaking steps per run (default 3000)
+#   --steps N            timed shaking steps per run (default 20000: 0.1 s of shaking; shorter
+#                        windows are at the mercy of the hypervisor's noise)
 #   --settle-steps N     untimed steps at rest before shaking, multiple of 200 (default 24000:
 #                        0.12 s, the top grains reach the bed; 400 measures a dilute gas)
 #   --particles N        grains (default 6000)
@@ -34,7 +35,7 @@
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-rounds=3 steps=3000 settle=24000 particles=6000 json="./peer_benchmark.json"
+rounds=3 steps=20000 settle=24000 particles=6000 json="./peer_benchmark.json"
 millfire="${MILLFIRE:-}" sweep=1 lammps_skin="" millfire_skin="" skins="0.1 0.2 0.3"
 use_mpi=1 use_lab=0 workdir="" keep=0
 while [ $# -gt 0 ]; do
