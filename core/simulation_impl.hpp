@@ -187,18 +187,11 @@ class SimulationOn final : public Simulation {
   }
   void set_stage_timing(bool fenced) override { fenced_ = fenced; }
   size_t device_bytes() const override {
-    size_t bytes = 0;
-    auto add = [&](const auto& v) { bytes += v.span() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
-    for (const auto* b : {&state_.powder, &state_.balls}) {
-      add(b->position); add(b->velocity); add(b->force); add(b->radius); add(b->mass);
-    }
-    add(state_.reaction.ignition_time); add(state_.reaction.conversion); add(state_.reaction.temperature);
-    add(neighbors_.neighbors()); add(neighbors_.neighbor_count()); add(neighbors_.reference_positions());
-    add(neighbors_.grid().bucket_start()); add(neighbors_.grid().bucket_fill());
-    add(neighbors_.grid().bucket_particles()); add(neighbors_.grid().slot_cell());
-    add(neighbors_.grid().slot_position()); add(hardest_hit_);
-    add(ball_buffer_.partial);
-    return bytes;
+    size_t bytes = neighbors_.device_bytes() + view_bytes(hardest_hit_, ball_buffer_.partial);
+    for (const auto* b : {&state_.powder, &state_.balls})
+      bytes += view_bytes(b->position, b->velocity, b->force, b->radius, b->mass);
+    const auto& r = state_.reaction;
+    return bytes + view_bytes(r.ignition_time, r.conversion, r.temperature);
   }
 
  private:

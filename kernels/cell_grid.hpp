@@ -14,6 +14,7 @@
 
 #include "kernel_math.hpp"
 #include "vec3.hpp"
+#include "view_bytes.hpp"
 
 namespace millfire {
 
@@ -98,11 +99,13 @@ class CellGrid {
     return {shape_, bucket_mask_, bucket_start_, slot_particle_, slot_cell_, slot_position_};
   }
   index_view bucket_start() const { return bucket_start_; }    // size buckets+1
-  index_view bucket_fill() const { return bucket_fill_; }      // scratch, size buckets
-  index_view bucket_particles() const { return slot_particle_; }  // particle ids by bucket
+  index_view slot_particle() const { return slot_particle_; }  // particle ids by bucket
   index_view slot_cell() const { return slot_cell_; }          // flat cell of each slot
   position_view slot_position() const { return slot_position_; }
   unsigned bucket_mask() const { return bucket_mask_; }
+  std::size_t device_bytes() const {
+    return view_bytes(bucket_start_, bucket_fill_, slot_particle_, slot_cell_, slot_position_);
+  }
 
   KOKKOS_INLINE_FUNCTION static unsigned bucket_of(int cell, unsigned mask) { return static_cast<unsigned>(cell) & mask; }
 

@@ -48,12 +48,8 @@ struct DisplacementBound {
     return {0.5 * (lower[0] + upper[0]), 0.5 * (lower[1] + upper[1]), 0.5 * (lower[2] + upper[2])};
   }
   // e_1 + e_2, m.
-  double largest_pair_separation_change() const;
+  double largest_pair_separation_change() const { return std::sqrt(first_sq) + std::sqrt(second_sq); }
 };
-
-inline double DisplacementBound::largest_pair_separation_change() const {
-  return std::sqrt(first_sq) + std::sqrt(second_sq);
-}
 
 // Merges two partial bounds; written for both plain and volatile operands (Kokkos < 3.7
 // joins through volatile references).

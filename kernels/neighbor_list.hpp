@@ -79,6 +79,9 @@ class NeighborList {
   double interaction_radius() const { return interaction_radius_; }
   int builds() const { return builds_; }
   const CellGrid<MemorySpace>& grid() const { return grid_; }
+  std::size_t device_bytes() const {
+    return view_bytes(neighbors_, count_, reference_position_) + grid_.device_bytes();
+  }
 
   // Rebuild when two displacements (against the drift) add up to the skin, less 1 um for
   // each: the float reference positions are exact to ~3e-8 m inside a 1 m vial, so no pair

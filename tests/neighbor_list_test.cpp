@@ -232,7 +232,7 @@ TYPED_TEST(NeighborListTest, CellGridHoldsEveryGrainOnce) {
   ListUnderTest<TypeParam> t(r, c.half_extent, interaction, skin);
   const auto& grid = t.list.grid();
   auto start = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), grid.bucket_start());
-  auto members = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), grid.bucket_particles());
+  auto members = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), grid.slot_particle());
   auto cell = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), grid.slot_cell());
   auto at = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), grid.slot_position());
   const GridShape& g = grid.shape();
