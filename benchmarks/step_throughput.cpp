@@ -35,6 +35,7 @@ struct Row {
   double particle_steps_per_s = 0, ns_per_particle_step = 0, bytes_per_particle = 0;
   double integration = 0, neighbors = 0, forces = 0, reaction = 0;  // fractions of the fenced step
   double max_deviation_from_serial = -1;                              // m; < 0: not checked
+  double steps_per_build = 0;                                         // of the neighbour list, timed run
 };
 
 std::string config_text_for(long n, const std::string& config_dir) {
@@ -79,9 +80,11 @@ Row measure(const millfire::RunConfig& c, const std::string& backend, double sec
     steps *= 4;
   }
   const long timed = std::max(10L, static_cast<long>(steps * seconds / std::max(elapsed, 1e-6)));
+  const long builds_before = sim->stage_times().neighbor_builds;
   const auto t0 = std::chrono::steady_clock::now();
   sim->steps(timed);
   Kokkos::fence();
+  r.steps_per_build = static_cast<double>(timed) / std::max(1L, sim->stage_times().neighbor_builds - builds_before);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.steps = timed;
   r.particle_steps_per_s = static_cast<double>(timed) * c.powder.count / wall;
@@ -117,9 +120,9 @@ std::string row_json(const Row& r) {
       "{{\"backend\": \"{}\", \"threads\": {}, \"particles\": {}, \"steps\": {}, \"particle_steps_per_s\": {:.6g}, "
       "\"ns_per_particle_step\": {:.6g}, \"bytes_per_particle\": {:.1f}, \"fraction_integration\": {:.3f}, "
       "\"fraction_neighbors\": {:.3f}, \"fraction_forces\": {:.3f}, \"fraction_reaction\": {:.3f}, "
-      "\"max_deviation_from_serial_m\": {:.3g}}}",
+      "\"steps_per_neighbor_build\": {:.1f}, \"max_deviation_from_serial_m\": {:.3g}}}",
       r.backend, r.threads, r.particles, r.steps, r.particle_steps_per_s, r.ns_per_particle_step, r.bytes_per_particle,
-      r.integration, r.neighbors, r.forces, r.reaction, r.max_deviation_from_serial);
+      r.integration, r.neighbors, r.forces, r.reaction, r.steps_per_build, r.max_deviation_from_serial);
 }
 
 std::string cpu_model() {
@@ -179,8 +182,9 @@ int main(int argc, char** argv) {
   const auto all = millfire::available_backends();
   bool first = true;
   fmt::print("millfire step throughput on {} ({})\n", cpu_model(), fmt::format("backends: {}", fmt::join(all, ", ")));
-  fmt::print("{:<8} {:>7} {:>9} {:>14} {:>10} {:>9}  {:>6} {:>6} {:>6} {:>6}  {}\n", "backend", "threads", "N",
-             "particle-st/s", "ns/p-step", "B/grain", "integ", "neigh", "force", "react", "vs serial");
+  fmt::print("{:<8} {:>7} {:>9} {:>14} {:>10} {:>9}  {:>6} {:>6} {:>6} {:>6} {:>11}  {}\n", "backend", "threads",
+             "N", "particle-st/s", "ns/p-step", "B/grain", "integ", "neigh", "force", "react", "steps/build",
+             "vs serial");
   std::stringstream ts(threads_list);
   for (std::string t; std::getline(ts, t, ',');) {
     std::vector<std::string> here;
@@ -207,12 +211,12 @@ int main(int argc, char** argv) {
         return j.substr(a, j.find_first_of(",}", a) - a);
       };
       const double dev = std::stod(field("max_deviation_from_serial_m"));
-      fmt::print("{:<8} {:>7} {:>9} {:>14.4g} {:>10.2f} {:>9.0f}  {:>5.0f}% {:>5.0f}% {:>5.0f}% {:>5.0f}%  {}\n",
+      fmt::print("{:<8} {:>7} {:>9} {:>14.4g} {:>10.2f} {:>9.0f}  {:>5.0f}% {:>5.0f}% {:>5.0f}% {:>5.0f}% {:>11.1f}  {}\n",
                  field("backend").substr(1, field("backend").size() - 2), field("threads"), field("particles"),
                  std::stod(field("particle_steps_per_s")), std::stod(field("ns_per_particle_step")),
                  std::stod(field("bytes_per_particle")), 100 * std::stod(field("fraction_integration")),
                  100 * std::stod(field("fraction_neighbors")), 100 * std::stod(field("fraction_forces")),
-                 100 * std::stod(field("fraction_reaction")),
+                 100 * std::stod(field("fraction_reaction")), std::stod(field("steps_per_neighbor_build")),
                  dev < 0 ? "not checked (N > 5e4)" : fmt::format("max |dx| = {:.2g} m", dev));
       std::fflush(stdout);
     }
