@@ -200,7 +200,7 @@ class SimulationOn final : public Simulation {
   void advance(const FrameTerms& now, const FrameTerms& next, const EndOfStep& end) {
     Kokkos::Timer timer;
     const DisplacementBound moved =
-        begin_step(exec_, state_.powder, state_.balls, now, dt_, neighbors_.reference_positions(), neighbors_.drift());
+        begin_step(exec_, state_.powder, state_.balls, now, dt_, neighbors_.watch());
     stage_done(timer, times_.integration);
     neighbors_.rebuild_if_moved(exec_, state_.powder.position, moved);
     stage_done(timer, times_.neighbors);

@@ -7,8 +7,12 @@
 // with e_1 >= e_2 the two largest |d_k - c|. So the list stays exact while e_1 + e_2 <=
 // skin: a powder bed that flies across the vial as a block (large d, small d - c) or one
 // grain thrown by the ball (large e_1, small e_2) no longer forces a rebuild, where the
-// classic test 2 max|d| > skin did. c is best near the centre of the displacements; the
-// bounding box of the d's, reduced alongside, gives the next step its c.
+// classic test 2 max|d| > skin did. c is best near the centre of the displacements.
+// Grains with |d_k - c| beyond an escape distance (half the skin) are counted apart: when
+// e_1 + e_2 fails, pairs of two grains that did not escape are still safe, and the escaped
+// grains' own pairs can be checked one by one (kernels/escaped_grains.hpp). The bounding
+// box of the d's of the grains that stayed, reduced alongside, gives the next step its c,
+// which so follows the powder rather than the few grains the ball threw.
 #include <Kokkos_Core.hpp>
 #include <cmath>
 
@@ -17,8 +21,9 @@
 namespace millfire {
 
 struct DisplacementBound {
-  double lower[3], upper[3];  // bounding box of the displacements d_k, m
+  double lower[3], upper[3];  // bounding box of the d_k within the escape distance, m
   double first_sq, second_sq;  // the two largest |d_k - c|^2, m^2
+  int escaped;                 // grains beyond the escape distance
 
   KOKKOS_INLINE_FUNCTION void clear() {
     for (int a = 0; a < 3; ++a) {
@@ -26,13 +31,10 @@ struct DisplacementBound {
       upper[a] = -1e300;
     }
     first_sq = second_sq = 0;
+    escaped = 0;
   }
-  KOKKOS_INLINE_FUNCTION void add(const Vec3& d, const Vec3& shift) {
-    const double v[3] = {d.x, d.y, d.z};
-    for (int a = 0; a < 3; ++a) {
-      lower[a] = v[a] < lower[a] ? v[a] : lower[a];
-      upper[a] = v[a] > upper[a] ? v[a] : upper[a];
-    }
+  // Adds displacement d; returns whether it is farther than sqrt(escape_sq) from `shift`.
+  KOKKOS_FORCEINLINE_FUNCTION bool add(const Vec3& d, const Vec3& shift, double escape_sq) {
     const Vec3 e = d - shift;
     const double e_sq = dot(e, e);
     if (e_sq > first_sq) {
@@ -41,10 +43,23 @@ struct DisplacementBound {
     } else if (e_sq > second_sq) {
       second_sq = e_sq;
     }
+    if (e_sq > escape_sq) {
+      ++escaped;
+      return true;
+    }
+    const double v[3] = {d.x, d.y, d.z};
+    for (int a = 0; a < 3; ++a) {
+      lower[a] = v[a] < lower[a] ? v[a] : lower[a];
+      upper[a] = v[a] > upper[a] ? v[a] : upper[a];
+    }
+    return false;
   }
-  // The centre of the bounding box: the common shift for the next test.
-  Vec3 centre() const {
-    if (lower[0] > upper[0]) return {};
+  // Whether some grain stayed within the escape distance.
+  bool any_stayed() const { return lower[0] <= upper[0]; }
+  // The common shift for the next test: the centre of the bounding box of the grains that
+  // stayed (`fallback` when none did).
+  Vec3 centre(Vec3 fallback) const {
+    if (!any_stayed()) return fallback;
     return {0.5 * (lower[0] + upper[0]), 0.5 * (lower[1] + upper[1]), 0.5 * (lower[2] + upper[2])};
   }
   // e_1 + e_2, m.
@@ -59,6 +74,7 @@ KOKKOS_INLINE_FUNCTION void merge_displacement_bounds(Into& into, const From& fr
     if (from.lower[a] < into.lower[a]) into.lower[a] = from.lower[a];
     if (from.upper[a] > into.upper[a]) into.upper[a] = from.upper[a];
   }
+  into.escaped += from.escaped;
   const double a1 = into.first_sq, a2 = into.second_sq, b1 = from.first_sq, b2 = from.second_sq;
   const double low = a1 < b1 ? a1 : b1, rest = a2 > b2 ? a2 : b2;
   into.first_sq = a1 > b1 ? a1 : b1;

@@ -5,33 +5,56 @@
 //               neighbour list was built (the rebuild test's DisplacementBound);
 //   end_step:   the closing kick of powder and balls, then, per grain, Eq. (2) at the new
 //               time and, per ball, the ball-wall impact bookkeeping.
-// Each body touches only its own data, so fusing changes no result.
+// Each body touches only its own data, so fusing changes no result. On the host (Serial,
+// OpenMP) a launch costs far less and the per-item branch costs more, so there the powder
+// and the balls get a loop each and the powder's loop compiles to a tight inlined body.
 #include <Kokkos_Core.hpp>
+#include <type_traits>
 
 #include "ball_impacts.hpp"
 #include "displacement_bound.hpp"
+#include "escaped_grains.hpp"
 #include "reaction.hpp"
 #include "verlet.hpp"
 
 namespace millfire {
 
-// Returns the grains' displacements from `reference`, measured against the common `drift`.
+// Whether the step's kernels run as one launch over powder and balls together.
+template <class ExecSpace>
+inline constexpr bool fuse_body_loops =
+    !Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename ExecSpace::memory_space>::accessible;
+
+// Returns the grains' displacements since the neighbour list's build, measured (and the
+// escaped grains recorded) through `watch`.
 template <class ExecSpace, class MemorySpace>
 DisplacementBound begin_step(const ExecSpace& exec, const BodyViews<MemorySpace>& powder,
                              const BodyViews<MemorySpace>& balls, const FrameTerms& frame, double dt,
-                             const Kokkos::View<float* [3], Kokkos::LayoutRight, MemorySpace>& reference, Vec3 drift) {
+                             const DisplacementWatch<MemorySpace>& watch) {
   const int n = powder.size();
+  const KickDriftTerms terms = kick_drift_terms(frame, dt);
   DisplacementBound bound;
+  if constexpr (!fuse_body_loops<ExecSpace>) {
+    Kokkos::parallel_reduce(
+        "millfire::step::kick_drift_powder", Kokkos::RangePolicy<ExecSpace>(exec, 0, n),
+        KOKKOS_LAMBDA(int k, DisplacementBound& moved) {
+          watch.add(moved, k, detail::kick_drift_of(powder, k, terms));
+        },
+        DisplacementBoundReducer(bound));
+    if (balls.size() > 0)
+      Kokkos::parallel_for(
+          "millfire::step::kick_drift_balls", Kokkos::RangePolicy<ExecSpace>(exec, 0, balls.size()),
+          KOKKOS_LAMBDA(int b) { detail::kick_drift_of(balls, b, terms); });
+    return bound;
+  }
   Kokkos::parallel_reduce(
       "millfire::step::kick_drift", Kokkos::RangePolicy<ExecSpace>(exec, 0, n + balls.size()),
       KOKKOS_LAMBDA(int k, DisplacementBound& moved) {
         // Two inlined copies rather than one through a reference chosen per item: the
         // grains' loop then keeps its View pointers in registers.
         if (k < n) {
-          const Vec3 r = detail::kick_drift_of(powder, k, frame, dt);
-          moved.add({r.x - reference(k, 0), r.y - reference(k, 1), r.z - reference(k, 2)}, drift);
+          watch.add(moved, k, detail::kick_drift_of(powder, k, terms));
         } else {
-          detail::kick_drift_of(balls, k - n, frame, dt);
+          detail::kick_drift_of(balls, k - n, terms);
         }
       },
       DisplacementBoundReducer(bound));
@@ -53,15 +76,36 @@ void end_step(const ExecSpace& exec, const SystemState<MemorySpace>& state, cons
   const auto balls = state.balls;
   const auto reaction = state.reaction;
   const int n = powder.size();
+  const ClosingKickTerms terms = closing_kick_terms(frame, dt);
+  if constexpr (!fuse_body_loops<ExecSpace>) {
+    if (what.reaction)
+      Kokkos::parallel_for(
+          "millfire::step::kick_kinetics_powder", Kokkos::RangePolicy<ExecSpace>(exec, 0, n), KOKKOS_LAMBDA(int k) {
+            detail::final_half_kick(powder, k, terms);
+            kinetics_of(reaction, what.model, what.time, k);
+          });
+    else
+      Kokkos::parallel_for(
+          "millfire::step::kick_powder", Kokkos::RangePolicy<ExecSpace>(exec, 0, n),
+          KOKKOS_LAMBDA(int k) { detail::final_half_kick(powder, k, terms); });
+    if (balls.size() > 0)
+      Kokkos::parallel_for(
+          "millfire::step::kick_impacts_balls", Kokkos::RangePolicy<ExecSpace>(exec, 0, balls.size()),
+          KOKKOS_LAMBDA(int b) {
+            detail::final_half_kick(balls, b, terms);
+            if (what.impacts) record_impacts_of(balls, what.vial, impacts, what.time, b);
+          });
+    return;
+  }
   Kokkos::parallel_for(
       "millfire::step::kick_kinetics_impacts", Kokkos::RangePolicy<ExecSpace>(exec, 0, n + balls.size()),
       KOKKOS_LAMBDA(int k) {
         if (k < n) {
-          detail::final_half_kick(powder, k, frame, 0.5 * dt);
+          detail::final_half_kick(powder, k, terms);
           if (what.reaction) kinetics_of(reaction, what.model, what.time, k);
         } else {
           const int b = k - n;
-          detail::final_half_kick(balls, b, frame, 0.5 * dt);
+          detail::final_half_kick(balls, b, terms);
           if (what.impacts) record_impacts_of(balls, what.vial, impacts, what.time, b);
         }
       });

@@ -4,12 +4,15 @@
 // pair's separation has changed by the skin it contains every pair closer than
 // interaction_radius: the contact set (and the ignition set, within d_ig) equals the
 // brute-force set at every step. The rebuild test bounds that change by the two largest
-// displacements relative to the powder's common drift (kernels/displacement_bound.hpp).
+// displacements relative to the powder's common drift (kernels/displacement_bound.hpp);
+// when that bound fails because a few grains escaped, their own pairs are checked and the
+// list kept if they are all listed (kernels/escaped_grains.hpp).
 // Neighbours are stored in cell-traversal order, which is the same on every backend.
 #include <Kokkos_Core.hpp>
 
 #include "cell_grid.hpp"
 #include "displacement_bound.hpp"
+#include "escaped_grains.hpp"
 
 namespace millfire {
 
@@ -25,7 +28,10 @@ class NeighborList {
 
   NeighborList() = default;
   NeighborList(GridShape shape, double interaction_radius, double skin)
-      : grid_(shape), interaction_radius_(interaction_radius), skin_(skin) {}
+      : grid_(shape),
+        interaction_radius_(interaction_radius),
+        skin_(skin),
+        escaped_count_("millfire::neighbors::escaped_count") {}
 
   // Rebuilds the list if some pair's separation may have changed by the skin since the
   // last build. Returns true when it rebuilt.
@@ -35,38 +41,55 @@ class NeighborList {
       build(exec, position);
       return true;
     }
-    return rebuild_if_moved(exec, position, measure_displacements(exec, position, drift_));
+    return rebuild_if_moved(exec, position, measure_displacements(exec, position, drift_, escape_sq()));
   }
 
   template <class ExecSpace>
   void build(const ExecSpace& exec, const position_view& position);
 
-  // The rebuild test when the caller has measured the displacements against drift(), as
+  // The rebuild test when the caller has measured the displacements through watch(), as
   // the step's kick-drift kernel does. A failed test is measured again against the
   // bound's own centre before the list is rebuilt (one reduction, far cheaper than a build).
   template <class ExecSpace>
   bool rebuild_if_moved(const ExecSpace& exec, const position_view& position, const DisplacementBound& bound) {
-    drift_ = bound.centre();
-    if (bound.largest_pair_separation_change() <= allowed_separation_change()) return false;
-    const DisplacementBound centred = measure_displacements(exec, position, drift_);
-    if (centred.largest_pair_separation_change() <= allowed_separation_change()) return false;
+    const Vec3 measured_against = drift_;
+    // When every grain escaped (a jump, not a step), the centre of all of them.
+    drift_ = bound.any_stayed() ? bound.centre(drift_)
+                                : measure_displacements(exec, position, drift_, 1e300).centre(drift_);
+    if (still_exact(exec, position, bound, measured_against)) return false;
+    const DisplacementBound centred = measure_displacements(exec, position, drift_, escape_sq());
+    if (still_exact(exec, position, centred, drift_)) return false;
     build(exec, position);
     return true;
   }
 
-  // Displacements since the last build, against the common shift `shift`.
+  // Displacements since the last build, against the common shift `shift`, with the grains
+  // beyond sqrt(escape_sq) recorded as escaped (the caller passes the bound to
+  // rebuild_if_moved, which clears the record).
   template <class ExecSpace>
-  DisplacementBound measure_displacements(const ExecSpace& exec, const position_view& position, Vec3 shift) const {
-    auto reference = reference_position_;
+  DisplacementBound measure_displacements(const ExecSpace& exec, const position_view& position, Vec3 shift,
+                                          double escape_sq) const {
+    DisplacementWatch<MemorySpace> w = watch(shift);
+    w.escape_sq = escape_sq;
     DisplacementBound bound;
     Kokkos::parallel_reduce(
         "millfire::neighbors::displacement", Kokkos::RangePolicy<ExecSpace>(exec, 0, position.extent(0)),
-        KOKKOS_LAMBDA(int i, DisplacementBound& b) {
-          b.add({position(i, 0) - reference(i, 0), position(i, 1) - reference(i, 1), position(i, 2) - reference(i, 2)},
-                shift);
-        },
+        KOKKOS_LAMBDA(int i, DisplacementBound& b) { w.add(b, i, {position(i, 0), position(i, 1), position(i, 2)}); },
         DisplacementBoundReducer(bound));
     return bound;
+  }
+
+  // What a kernel needs to measure the displacements against `shift` (by default the
+  // drift the next test expects) and record the escaped grains.
+  DisplacementWatch<MemorySpace> watch(Vec3 shift) const {
+    return {reference_position_, shift, escape_sq(), escaped_, escaped_count_};
+  }
+  DisplacementWatch<MemorySpace> watch() const { return watch(drift_); }
+
+  // Grains farther than this from the drift have escaped: half the allowed change, m^2.
+  double escape_sq() const {
+    const double escape = 0.5 * allowed_separation_change();
+    return escape * escape;
   }
 
   // The common shift the next displacement measurement should use (zero after a build).
@@ -80,7 +103,7 @@ class NeighborList {
   int builds() const { return builds_; }
   const CellGrid<MemorySpace>& grid() const { return grid_; }
   std::size_t device_bytes() const {
-    return view_bytes(neighbors_, count_, reference_position_) + grid_.device_bytes();
+    return view_bytes(neighbors_, count_, reference_position_, escaped_, escaped_count_) + grid_.device_bytes();
   }
 
   // Rebuild when two displacements (against the drift) add up to the skin, less 1 um for
@@ -92,15 +115,42 @@ class NeighborList {
   }
 
  private:
+  // Whether `bound` (measured against `shift`) proves the list still exact: by e_1 + e_2,
+  // else by checking the escaped grains' pairs. Clears the record of escapes either way.
+  template <class ExecSpace>
+  bool still_exact(const ExecSpace& exec, const position_view& position, const DisplacementBound& bound, Vec3 shift) {
+    bool exact = bound.largest_pair_separation_change() <= allowed_separation_change();
+    if (!exact && can_check_escapes(bound)) {
+      exact = escaped_pairs_listed(exec, grid_.search(), neighbors_, count_, position, escaped_, bound.escaped, shift,
+                                   interaction_radius_);
+      escapes_checked_ += bound.escaped;
+    }
+    if (bound.escaped > 0) Kokkos::deep_copy(exec, escaped_count_, 0);
+    return exact;
+  }
+  // The escapes can be checked when all of them were recorded, no grain moved so far from
+  // the drift that the build's cells could miss one of its pairs, and the escapes checked
+  // since the build, these included, are fewer than the grains: a build searches the cells
+  // once per grain, so checking never costs much more than rebuilding would have.
+  bool can_check_escapes(const DisplacementBound& b) const {
+    const long grains = static_cast<long>(count_.extent(0));
+    const double reach = grid_.shape().cell_size - interaction_radius_ - 2e-6;
+    return b.escaped <= static_cast<int>(escaped_.extent(0)) && std::sqrt(b.first_sq) <= reach &&
+           escapes_checked_ + b.escaped <= grains;
+  }
+
   CellGrid<MemorySpace> grid_;
   double interaction_radius_ = 0, skin_ = 0;
   int max_neighbors_ = 16;  // the list's width: the most neighbours of any grain, plus room
   int most_found_ = -1;      // the most neighbours of any grain at the last build
   int builds_ = 0;
+  long escapes_checked_ = 0;  // escaped grains checked since the last build
   Vec3 drift_;
   neighbor_view neighbors_;
   index_view count_;
   reference_view reference_position_;
+  index_view escaped_;
+  Kokkos::View<int, MemorySpace> escaped_count_;
 };
 
 template <class MemorySpace>
@@ -111,6 +161,7 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
   if (static_cast<int>(count_.extent(0)) != n) {
     count_ = index_view("millfire::neighbors::count", n);
     reference_position_ = reference_view("millfire::neighbors::reference_position", n);
+    escaped_ = index_view("millfire::neighbors::escaped", n / 4 + 32);
   }
   constexpr int room = 2;
   const GridShape g = grid_.shape();
@@ -140,13 +191,14 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
           int ix, iy, iz;
           g.cell_coordinates(ri, ix, iy, iz);
           int found = 0;
+          // Without a branch on the distance: about one candidate in six is a neighbour,
+          // and a mispredicted branch per hit cost more than the search. Every candidate
+          // is written at the next free place (the last one once the row is full) and
+          // counted only if near; a row that overflows makes the loop below grow the list.
           cells.for_each_near(ix, iy, iz, [&](int j, const Vec3& rj) {
-            if (j == i) return;
             const Vec3 d = ri - rj;
-            if (dot(d, d) < radius_sq) {
-              if (found < capacity) list(i, found) = j;
-              ++found;
-            }
+            list(i, found < capacity ? found : capacity - 1) = j;
+            found += (dot(d, d) < radius_sq) & (j != i);
           });
           count(i) = found;
           if (found > most_found) most_found = found;
@@ -160,6 +212,7 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
     max_neighbors_ = most + room;  // grow and rebuild: a dense pack needs more room
   }
   drift_ = Vec3{};
+  escapes_checked_ = 0;
   ++builds_;
 }
 

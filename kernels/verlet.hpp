@@ -10,19 +10,40 @@
 
 namespace millfire {
 
+// The frame's part of dv/dt is affine in r and v (kernels/frame_terms.hpp):
+//   G - A - dW x r - 2 W x v - W x (W x r) = a0 + P r + V v,
+//   a0 = G - A,  P = -[dW]x - (W W^T - |W|^2 I),  V = -2 [W]x,
+// so the host folds the frame into a0, P and V once per step and a kick costs two
+// matrix-vector products per body instead of four cross products.
+struct KickDriftTerms {
+  Vec3 a0;
+  Mat3 position, velocity;  // P, V
+  double dt = 0;
+};
+// The closing kick solves (I + [c]x) v(t+dt) = b, c = dt W, once for every body:
+//   v(t+dt) = S b,  S = (I - [c]x + c c^T) / (1 + c.c).
+struct ClosingKickTerms {
+  Vec3 a0;
+  Mat3 position, solve;  // P, S
+  double half_dt = 0;
+};
+KickDriftTerms kick_drift_terms(const FrameTerms& frame, double dt);
+ClosingKickTerms closing_kick_terms(const FrameTerms& frame, double dt);
+
 namespace detail {
 // Half kick then drift of body i, everything read once and kept in registers; returns
 // r(t+dt).
 // (Forced inline: called in two branches of the fused kernels, it was otherwise compiled
 // as a call per grain.)
 template <class Bodies>
-KOKKOS_FORCEINLINE_FUNCTION Vec3 kick_drift_of(const Bodies& b, int i, const FrameTerms& frame, double dt) {
+KOKKOS_FORCEINLINE_FUNCTION Vec3 kick_drift_of(const Bodies& b, int i, const KickDriftTerms& t) {
   const Vec3 r{b.position(i, 0), b.position(i, 1), b.position(i, 2)};
   const Vec3 v{b.velocity(i, 0), b.velocity(i, 1), b.velocity(i, 2)};
   const double inv_m = 1.0 / b.mass(i);
-  const Vec3 a = Vec3{inv_m * b.force(i, 0), inv_m * b.force(i, 1), inv_m * b.force(i, 2)} + frame.acceleration(r, v);
-  const Vec3 v_half = v + (0.5 * dt) * a;
-  const Vec3 r_new = r + dt * v_half;
+  const Vec3 a = Vec3{inv_m * b.force(i, 0), inv_m * b.force(i, 1), inv_m * b.force(i, 2)} + t.a0 +
+                 t.position * r + t.velocity * v;
+  const Vec3 v_half = v + (0.5 * t.dt) * a;
+  const Vec3 r_new = r + t.dt * v_half;
   b.velocity(i, 0) = v_half.x;
   b.velocity(i, 1) = v_half.y;
   b.velocity(i, 2) = v_half.z;
@@ -33,18 +54,14 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 kick_drift_of(const Bodies& b, int i, const Fra
 }
 
 // v(t+dt) = v(t+dt/2) + dt/2 a(r(t+dt), v(t+dt)). Only the Coriolis term depends on v:
-// (I + dt [W]x) v(t+dt) = b with b = v(t+dt/2) + dt/2 (a without Coriolis), whose
-// solution is (b - c x b + (c.b) c) / (1 + c.c), c = dt W.
+// (I + dt [W]x) v(t+dt) = b with b = v(t+dt/2) + dt/2 (a without Coriolis), solved by S.
 template <class Bodies>
-KOKKOS_FORCEINLINE_FUNCTION void final_half_kick(const Bodies& b, int i, const FrameTerms& frame, double half_dt) {
+KOKKOS_FORCEINLINE_FUNCTION void final_half_kick(const Bodies& b, int i, const ClosingKickTerms& t) {
   const Vec3 r{b.position(i, 0), b.position(i, 1), b.position(i, 2)};
   const Vec3 v{b.velocity(i, 0), b.velocity(i, 1), b.velocity(i, 2)};
   const double inv_m = 1.0 / b.mass(i);
-  const Vec3 a = Vec3{inv_m * b.force(i, 0), inv_m * b.force(i, 1), inv_m * b.force(i, 2)} +
-                 frame.acceleration(r, Vec3{});  // zero velocity: no Coriolis term
-  const Vec3 rhs = v + half_dt * a;
-  const Vec3 c = (2.0 * half_dt) * frame.angular_velocity;
-  const Vec3 v_new = (1.0 / (1.0 + dot(c, c))) * (rhs - cross(c, rhs) + dot(c, rhs) * c);
+  const Vec3 a = Vec3{inv_m * b.force(i, 0), inv_m * b.force(i, 1), inv_m * b.force(i, 2)} + t.a0 + t.position * r;
+  const Vec3 v_new = t.solve * (v + t.half_dt * a);
   b.velocity(i, 0) = v_new.x;
   b.velocity(i, 1) = v_new.y;
   b.velocity(i, 2) = v_new.z;
@@ -55,17 +72,18 @@ KOKKOS_FORCEINLINE_FUNCTION void final_half_kick(const Bodies& b, int i, const F
 template <class ExecSpace, class MemorySpace>
 void kick_drift(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies, const FrameTerms& frame, double dt,
                 const char* label) {
-  Kokkos::parallel_for(label, Kokkos::RangePolicy<ExecSpace>(exec, 0, bodies.size()), KOKKOS_LAMBDA(int i) {
-    detail::kick_drift_of(bodies, i, frame, dt);
-  });
+  const KickDriftTerms terms = kick_drift_terms(frame, dt);
+  Kokkos::parallel_for(label, Kokkos::RangePolicy<ExecSpace>(exec, 0, bodies.size()),
+                       KOKKOS_LAMBDA(int i) { detail::kick_drift_of(bodies, i, terms); });
 }
 
 // v(t+dt) = v(t+dt/2) + dt/2 a(t+dt), Coriolis at v(t+dt). `frame` is evaluated at t+dt.
 template <class ExecSpace, class MemorySpace>
 void kick(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies, const FrameTerms& frame, double dt,
           const char* label) {
+  const ClosingKickTerms terms = closing_kick_terms(frame, dt);
   Kokkos::parallel_for(label, Kokkos::RangePolicy<ExecSpace>(exec, 0, bodies.size()),
-                       KOKKOS_LAMBDA(int i) { detail::final_half_kick(bodies, i, frame, 0.5 * dt); });
+                       KOKKOS_LAMBDA(int i) { detail::final_half_kick(bodies, i, terms); });
 }
 
 // v *= factor: the settling drag (a numerical device of model.md section 7 only; the

@@ -4,7 +4,9 @@
 // box, which the grid clamps into its boundary cells); until the two largest displacements
 // against the powder's common drift add up to the skin it still holds every pair closer
 // than the interaction radius (a block move or one grain thrown far keep the list);
-// beyond, update() rebuilds.
+// beyond, the escaped grains' pairs are checked: the list is kept while they are all
+// listed and rebuilt when one is not, when a grain moved beyond the grid's reach, or when
+// the checks since the build add up to more grains than the list holds.
 #include <random>
 #include <set>
 #include <utility>
@@ -143,14 +145,17 @@ TYPED_TEST(NeighborListTest, SmallMovesKeepEveryContactWithoutRebuilding) {
     expect_every_contact_listed(t, moved, c.name);
 
     // Two grains moved apart by 0.51 skin each: some separation may have changed by 1.02
-    // skin, so the list must be rebuilt, and then holds the brute-force set again.
+    // skin, so the bound fails; rebuilt or kept after checking the two, the list holds
+    // every contact, and after a build exactly the brute-force set.
     moved[c.n / 2][0] = r[c.n / 2][0] + 0.51 * skin;
     moved[c.n / 3][0] = r[c.n / 3][0] - 0.51 * skin;
     t.upload(moved);
-    EXPECT_TRUE(t.list.update(t.exec, t.position)) << c.name;
-    EXPECT_EQ(t.list.builds(), builds + 1) << c.name;
-    int duplicates = 0;
-    EXPECT_TRUE(t.pairs(duplicates) == brute_force(moved, interaction + skin)) << c.name;
+    if (t.list.update(t.exec, t.position)) {
+      EXPECT_EQ(t.list.builds(), builds + 1) << c.name;
+      int duplicates = 0;
+      EXPECT_TRUE(t.pairs(duplicates) == brute_force(moved, interaction + skin)) << c.name;
+    }
+    expect_every_contact_listed(t, moved, c.name);
   }
 }
 
@@ -167,11 +172,12 @@ TYPED_TEST(NeighborListTest, OneGrainMayMoveAlmostTheSkinAlone) {
     EXPECT_FALSE(t.list.update(t.exec, t.position)) << c.name;
     EXPECT_EQ(t.list.builds(), builds) << c.name;
     expect_every_contact_listed(t, moved, c.name);
-    // A second grain moving 0.05 skin the other way takes the sum past the skin.
+    // A second grain moving 0.05 skin the other way takes the sum past the skin: the list
+    // is kept only if the check of the escaped grain finds its pairs listed.
     moved[thrown + 1][1] -= 0.05 * skin;
     t.upload(moved);
-    EXPECT_TRUE(t.list.update(t.exec, t.position)) << c.name;
-    EXPECT_EQ(t.list.builds(), builds + 1) << c.name;
+    t.list.update(t.exec, t.position);
+    expect_every_contact_listed(t, moved, c.name);
   }
 }
 
@@ -222,6 +228,90 @@ TYPED_TEST(NeighborListTest, WidthFollowsTheNeedBothWays) {
   ASSERT_TRUE(t.list.update(t.exec, t.position));
   EXPECT_EQ(t.list.neighbors().extent(1), packed_width);
   EXPECT_TRUE(t.pairs(duplicates) == brute_force(packed, interaction + skin));
+}
+
+// Grains on a cubic lattice of spacing `a` (the box's corner at -half).
+Positions lattice(int per_side, double a) {
+  Positions r;
+  const double half = 0.5 * a * (per_side - 1);
+  for (int x = 0; x < per_side; ++x)
+    for (int y = 0; y < per_side; ++y)
+      for (int z = 0; z < per_side; ++z) r.push_back({x * a - half, y * a - half, z * a - half});
+  return r;
+}
+
+// e_1 + e_2 beyond the skin, but the escaped grains meet nobody new: the check keeps the
+// list. Two escaped grains closing on each other past the interaction radius: rebuilt.
+TYPED_TEST(NeighborListTest, EscapedGrainsKeepTheListUntilTheyMeetSomeone) {
+  const double a = interaction + skin + 10e-6;  // neighbours just outside the list radius
+  const Positions r = lattice(8, a);
+  const std::array<double, 3> half{5 * a, 5 * a, 5 * a};
+  ListUnderTest<TypeParam> t(r, half, interaction, skin);
+  int duplicates = 0;
+  ASSERT_EQ(t.pairs(duplicates).size(), 0u) << "no grain lists another";
+  const int builds = t.list.builds();
+  // Two grains 0.6 skin along +y (past the escape distance, their sum past the skin),
+  // staying a lattice spacing less 0.6 skin from everyone: no one inside the interaction radius.
+  Positions moved = r;
+  moved[100][1] += 0.6 * skin;
+  moved[300][1] += 0.6 * skin;
+  t.upload(moved);
+  EXPECT_FALSE(t.list.update(t.exec, t.position));
+  EXPECT_EQ(t.list.builds(), builds);
+  expect_every_contact_listed(t, moved, "escaped, alone");
+  // Neighbours 100 and 101 (along z) each 0.6 skin toward the other: 1.2 skin closer, inside
+  // the interaction radius and not listed.
+  moved = r;
+  moved[100][2] += 0.6 * skin;
+  moved[101][2] -= 0.6 * skin;
+  t.upload(moved);
+  EXPECT_TRUE(t.list.update(t.exec, t.position));
+  EXPECT_EQ(t.list.builds(), builds + 1);
+  EXPECT_TRUE(t.pairs(duplicates) == brute_force(moved, interaction + skin));
+  expect_every_contact_listed(t, moved, "escaped, met");
+}
+
+// The check is trusted only so far: a grain that moved more than the grid's cells can
+// cover forces a rebuild even alone, and so do checks that add up to more grains than the
+// list holds (a build would have been cheaper).
+TYPED_TEST(NeighborListTest, EscapeChecksHaveTheirLimits) {
+  const double a = 3e-3;  // far apart: nobody ever meets
+  const Positions r = lattice(6, a);
+  const std::array<double, 3> half{4 * a, 4 * a, 4 * a};
+  ListUnderTest<TypeParam> t(r, half, interaction, skin);
+  const int builds = t.list.builds();
+  const double cell = t.list.grid().shape().cell_size;
+  // One grain thrown beyond the reach of the build's cells (cell - interaction radius).
+  Positions moved = r;
+  moved[7][0] += 1.2 * (cell - interaction);
+  moved[8][0] += 0.6 * skin;
+  t.upload(moved);
+  EXPECT_TRUE(t.list.update(t.exec, t.position)) << "beyond the cells' reach";
+  EXPECT_EQ(t.list.builds(), builds + 1);
+  // Grains 0.6 skin along a direction of their own, meeting no one. Every grain: more
+  // escapes than the record holds (a quarter of the grains), rebuilt.
+  auto scatter = [&](int every) {
+    Positions out = moved;
+    const Positions dir = jittered(moved, 1.0, {0, 0, 0}, 61);
+    for (size_t i = 0; i < moved.size(); i += every) {
+      const double dx = dir[i][0] - moved[i][0], dy = dir[i][1] - moved[i][1], dz = dir[i][2] - moved[i][2];
+      const double len = std::sqrt(dx * dx + dy * dy + dz * dz);
+      for (int k = 0; k < 3; ++k) out[i][k] += 0.6 * skin * (k == 0 ? dx : k == 1 ? dy : dz) / len;
+    }
+    return out;
+  };
+  t.upload(scatter(1));
+  EXPECT_TRUE(t.list.update(t.exec, t.position)) << "more escapes than recorded";
+  EXPECT_EQ(t.list.builds(), builds + 2);
+  // Every 8th grain (27 of 216): checked and kept, step after step, until the escapes
+  // checked since the build would pass 216: after 8 checks the 9th test rebuilds.
+  t.upload(moved);
+  t.list.build(t.exec, t.position);
+  t.upload(scatter(8));
+  for (int k = 0; k < 8; ++k) EXPECT_FALSE(t.list.update(t.exec, t.position)) << "check " << k + 1;
+  EXPECT_EQ(t.list.builds(), builds + 3);
+  EXPECT_TRUE(t.list.update(t.exec, t.position)) << "over budget";
+  EXPECT_EQ(t.list.builds(), builds + 4);
 }
 
 // The grid's own invariant: every grain appears once, in the bucket of its cell, and its

@@ -1,0 +1,78 @@
+#pragma once
+// The grains that escaped since the neighbour list was built, and the check that lets the
+// list outlive them. A grain escapes when its displacement against the common drift c is
+// beyond half the allowed separation change (kernels/displacement_bound.hpp): two grains
+// that did not escape cannot have closed a missing pair, so when e_1 + e_2 fails the list
+// is still exact if every pair within the interaction radius that has an escaped grain in
+// it is listed. In the paper's case those are a few grains the ball throws across the empty
+// vial, and they meet nobody for hundreds of steps; the classic test rebuilt the whole list
+// every few steps for them.
+//
+// The kick-drift kernel records the escaped grains (DisplacementWatch::add); the check
+// (escaped_pairs_listed) then looks at each one's current neighbourhood through the grid
+// of the build. A grain j within the interaction radius R of escaped grain i now sat at
+// the build within R + |d_j - c| <= R + e_1 of r_i - c, so while R + e_1 is at most the
+// cell size the 27 build-time cells around r_i - c hold every such j, escaped or not.
+// The record's order depends on the threads, the check's answer does not: the run stays
+// the same on every backend.
+#include <Kokkos_Core.hpp>
+
+#include "cell_grid.hpp"
+#include "displacement_bound.hpp"
+
+namespace millfire {
+
+// What the kick-drift kernel needs to measure displacements and record escapes.
+template <class MemorySpace>
+struct DisplacementWatch {
+  Kokkos::View<float* [3], Kokkos::LayoutRight, MemorySpace> reference;  // positions at the build
+  Vec3 shift;                                                            // the common drift c
+  double escape_sq = 0;                                                  // escape distance^2, m^2
+  Kokkos::View<int*, MemorySpace> escaped;                               // ids, up to its extent
+  Kokkos::View<int, MemorySpace> escaped_count;                          // all escapes, recorded or not
+
+  // Grain k is at r: adds its displacement to `bound`, and records it if it escaped.
+  KOKKOS_FORCEINLINE_FUNCTION void add(DisplacementBound& bound, int k, const Vec3& r) const {
+    const Vec3 d{r.x - reference(k, 0), r.y - reference(k, 1), r.z - reference(k, 2)};
+    if (bound.add(d, shift, escape_sq)) {
+      const int slot = Kokkos::atomic_fetch_add(&escaped_count(), 1);
+      if (slot < static_cast<int>(escaped.extent(0))) escaped(slot) = k;
+    }
+  }
+};
+
+// True when every pair closer than `radius` at `position` that has one of the first
+// `count` recorded grains in it is in the list. `shift` is the drift the escapes were
+// measured against; the caller makes sure that no grain moved farther from it than the
+// grid's cell size less `radius`.
+template <class ExecSpace, class MemorySpace>
+bool escaped_pairs_listed(const ExecSpace& exec, const CellSearch<MemorySpace>& cells,
+                          const Kokkos::View<int**, Kokkos::LayoutRight, MemorySpace>& list,
+                          const Kokkos::View<int*, MemorySpace>& list_count,
+                          const Kokkos::View<double* [3], Kokkos::LayoutRight, MemorySpace>& position,
+                          const Kokkos::View<int*, MemorySpace>& escaped, int count, Vec3 shift, double radius) {
+  const double radius_sq = radius * radius;
+  int missing = 0;
+  Kokkos::parallel_reduce(
+      "millfire::neighbors::escaped_pairs", Kokkos::RangePolicy<ExecSpace>(exec, 0, count),
+      KOKKOS_LAMBDA(int e, int& lost) {
+        const int i = escaped(e);
+        const Vec3 ri{position(i, 0), position(i, 1), position(i, 2)};
+        const int listed = list_count(i);
+        auto check = [&](int j) {
+          if (j == i) return;
+          const Vec3 d{ri.x - position(j, 0), ri.y - position(j, 1), ri.z - position(j, 2)};
+          if (dot(d, d) >= radius_sq) return;
+          for (int m = 0; m < listed; ++m)
+            if (list(i, m) == j) return;
+          ++lost;
+        };
+        int ix, iy, iz;
+        cells.shape.cell_coordinates(ri - shift, ix, iy, iz);
+        cells.for_each_near(ix, iy, iz, [&](int j, const Vec3&) { check(j); });
+      },
+      Kokkos::Sum<int>(missing));
+  return missing == 0;
+}
+
+}  // namespace millfire
