@@ -32,6 +32,11 @@ find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
 
 set(MILLFIRE_WARNINGS -Wall -Wextra)  # nvcc_wrapper hands these to the host compiler
+# sqrt without the errno branch (a compare and a rarely taken call per contact, 10 % of the
+# force kernel in perf): the results are the same bits, only errno is never set.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  add_compile_options(-fno-math-errno)
+endif()
 
 add_subdirectory(kernels)
 # render/ reads plain host snapshots and knows nothing of Kokkos; core/ links it when present.
