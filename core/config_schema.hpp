@@ -44,6 +44,9 @@ void visit(Visitor& v, RunConfig& c) {
 
   v.section("neighbors", "Verlet list built through the cell grid");
   v.real("skin_mm", c.neighbors.skin, 1e-3, Bound::positive, "list radius beyond max(2a, d_ig) (mm)");
+  v.integer("reorder_every_builds", c.neighbors.reorder_every_builds, 0,
+            "store the grains in space order every n-th list build, for memory locality (0: never; results "
+            "differ in the last bits only)");
 
   v.section("settling", "static equilibrium before the motion starts (model.md section 7)");
   v.choice("placement", c.settling.placement, {"random"}, "random sequential placement (seeded)");

@@ -9,6 +9,7 @@
 #include "../kernels/contact_forces.hpp"
 #include "../kernels/energy.hpp"
 #include "../kernels/fused_step.hpp"
+#include "../kernels/spatial_order.hpp"
 #include "contact_calibration.hpp"
 #include "frame_terms.hpp"
 #include "initial_placement.hpp"
@@ -34,6 +35,8 @@ class SimulationOn final : public Simulation {
     state_.powder = BodyViews<memory_space>("millfire::powder", n);
     state_.balls = BodyViews<memory_space>("millfire::balls", nb);
     state_.reaction = ReactionViews<memory_space>(n, config.reaction.initial_temperature);
+    original_id_ = Kokkos::View<int*, memory_space>("millfire::powder::original_id", n);
+    number_in_placement_order();
     upload_placement(place_bodies(config));
     const double interaction = interaction_radius_of(config);
     const double list_radius = interaction + config.neighbors.skin;
@@ -45,7 +48,7 @@ class SimulationOn final : public Simulation {
     if (config.reaction.start == IgnitionStart::hardest_hit)
       hardest_hit_ = Kokkos::View<double*, memory_space>("millfire::reaction::ball_hit_force", n);
     frame_now_ = frame_terms(motion_->at(0));
-    neighbors_.build(exec_, state_.powder.position);
+    build_neighbors();
     compute_forces();
   }
 
@@ -109,7 +112,7 @@ class SimulationOn final : public Simulation {
   }
 
   void ignite(int particle) override {
-    auto ignition_time = Kokkos::subview(state_.reaction.ignition_time, particle);
+    auto ignition_time = Kokkos::subview(state_.reaction.ignition_time, index_of(particle));
     Kokkos::deep_copy(exec_, ignition_time, time_);
     exec_.fence();
     reaction_active_ = true;
@@ -122,7 +125,12 @@ class SimulationOn final : public Simulation {
     tracking_hits_ = on;
   }
   int hardest_hit_particle() override {
-    return hardest_hit_.extent(0) ? strongest_hit(exec_, hardest_hit_) : -1;
+    const int k = hardest_hit_.extent(0) ? strongest_hit(exec_, hardest_hit_) : -1;
+    if (k < 0) return -1;
+    int id = 0;
+    Kokkos::deep_copy(exec_, id, Kokkos::subview(original_id_, k));
+    exec_.fence();
+    return id;
   }
 
   HostState host_state(bool with_velocities) const override {
@@ -139,10 +147,18 @@ class SimulationOn final : public Simulation {
       copy_out(state_.powder.velocity, h.powder_velocity);
       copy_out(state_.balls.velocity, h.ball_velocity);
     }
+    // Back to the grains' own numbers (kernels/spatial_order.hpp).
+    const auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), original_id_);
+    to_original_order(id, h.powder_position, 3);
+    to_original_order(id, h.powder_radius, 1);
+    to_original_order(id, h.ignition_time, 1);
+    to_original_order(id, h.temperature, 1);
+    if (with_velocities) to_original_order(id, h.powder_velocity, 3);
     return h;
   }
 
   void restore(const HostState& s, long step) override {
+    number_in_placement_order();
     copy_in(s.powder_position, state_.powder.position);
     copy_in(s.powder_velocity, state_.powder.velocity);
     copy_in(s.ball_position, state_.balls.position);
@@ -150,7 +166,7 @@ class SimulationOn final : public Simulation {
     step_ = step;
     time_ = step * dt_;
     frame_now_ = frame_terms(motion_->at(time_));
-    neighbors_.build(exec_, state_.powder.position);
+    build_neighbors();
     compute_forces();
     exec_.fence();
   }
@@ -191,7 +207,7 @@ class SimulationOn final : public Simulation {
     for (const auto* b : {&state_.powder, &state_.balls})
       bytes += view_bytes(b->position, b->velocity, b->force, b->radius, b->mass);
     const auto& r = state_.reaction;
-    return bytes + view_bytes(r.ignition_time, r.conversion, r.temperature);
+    return bytes + view_bytes(r.ignition_time, r.conversion, r.temperature, original_id_);
   }
 
  private:
@@ -202,12 +218,58 @@ class SimulationOn final : public Simulation {
     const DisplacementBound moved =
         begin_step(exec_, state_.powder, state_.balls, now, dt_, neighbors_.watch());
     stage_done(timer, times_.integration);
-    neighbors_.rebuild_if_moved(exec_, state_.powder.position, moved);
+    if (neighbors_.rebuild_if_moved(exec_, state_.powder.position, moved) && reorder_due()) renumber_in_space_order();
     stage_done(timer, times_.neighbors);
     compute_forces();
     stage_done(timer, times_.forces);
     end_step(exec_, state_, next, dt_, end, impacts_);
     stage_done(timer, times_.integration);
+  }
+  // Every reorder_every_builds-th build, the powder is renumbered in the grid's order and
+  // the list built again (kernels/spatial_order.hpp). The forces are recomputed next, so
+  // they need no renumbering.
+  // The list's first build in a state: the powder renumbered in space order first (the
+  // placement numbers the grains at random).
+  void build_neighbors() {
+    if (config_.neighbors.reorder_every_builds > 0)
+      renumber_in_space_order();
+    else
+      neighbors_.build(exec_, state_.powder.position);
+  }
+  bool reorder_due() const {
+    const int every = config_.neighbors.reorder_every_builds;
+    return every > 0 && neighbors_.builds() - builds_at_reorder_ >= every;
+  }
+  void renumber_in_space_order() {
+    const auto order = neighbors_.grid_order(exec_, state_.powder.position);
+    const auto& p = state_.powder;
+    const auto& r = state_.reaction;
+    gather_rows(exec_, order, p.position, p.velocity, p.radius, p.mass, r.ignition_time, r.conversion, r.temperature,
+                hardest_hit_, original_id_);
+    neighbors_.build(exec_, p.position);
+    builds_at_reorder_ = neighbors_.builds();
+  }
+  void number_in_placement_order() {
+    auto id = original_id_;
+    Kokkos::parallel_for(
+        "millfire::reorder::identity", Kokkos::RangePolicy<ExecSpace>(exec_, 0, id.extent(0)),
+        KOKKOS_LAMBDA(int k) { id(k) = k; });
+    builds_at_reorder_ = neighbors_.builds();
+  }
+  // The current index of grain `particle` (a linear search: ignite is called once a run).
+  int index_of(int particle) const {
+    const auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), original_id_);
+    for (size_t k = 0; k < id.extent(0); ++k)
+      if (id(k) == particle) return static_cast<int>(k);
+    throw std::out_of_range("ignite: no grain " + std::to_string(particle));
+  }
+  template <class Ids>
+  static void to_original_order(const Ids& id, std::vector<double>& values, int width) {
+    if (values.empty()) return;
+    std::vector<double> own(values.size());
+    for (size_t k = 0; k < id.extent(0); ++k)
+      for (int c = 0; c < width; ++c) own[static_cast<size_t>(id(k)) * width + c] = values[k * width + c];
+    values.swap(own);
   }
   void compute_forces() {
     compute_powder_forces(exec_, state_, neighbors_, model_);
@@ -262,6 +324,8 @@ class SimulationOn final : public Simulation {
   BallReductionBuffer<memory_space> ball_buffer_;
   ImpactRecorder<memory_space> impacts_;
   Kokkos::View<double*, memory_space> hardest_hit_;
+  Kokkos::View<int*, memory_space> original_id_;  // the grain's own number, by current index
+  int builds_at_reorder_ = 0;
   FrameTerms frame_now_;
   double dt_ = 0, time_ = 0;
   long step_ = 0;

@@ -10,6 +10,7 @@
 // Neighbours are stored in cell-traversal order, which is the same on every backend.
 #include <Kokkos_Core.hpp>
 
+#include "grain_policy.hpp"
 #include "cell_grid.hpp"
 #include "displacement_bound.hpp"
 #include "escaped_grains.hpp"
@@ -46,6 +47,15 @@ class NeighborList {
 
   template <class ExecSpace>
   void build(const ExecSpace& exec, const position_view& position);
+
+  // The grains in the order of the cell grid's slots (new index k holds grain order(k)),
+  // for renumbering the powder in space order (kernels/spatial_order.hpp). Valid until the
+  // next build.
+  template <class ExecSpace>
+  index_view grid_order(const ExecSpace& exec, const position_view& position) {
+    grid_.rebuild(exec, position);
+    return grid_.slot_particle();
+  }
 
   // The rebuild test when the caller has measured the displacements through watch(), as
   // the step's kick-drift kernel does. A failed test is measured again against the
@@ -184,7 +194,7 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
     // Over the grid's slots rather than the particle index: consecutive work items are
     // neighbours in space and read the same runs of slots.
     Kokkos::parallel_reduce(
-        "millfire::neighbors::build", Kokkos::RangePolicy<ExecSpace>(exec, 0, n),
+        "millfire::neighbors::build", grain_policy(exec, n),
         KOKKOS_LAMBDA(int a, int& most_found) {
           const int i = cells.slot_particle(a);
           const Vec3 ri{cells.slot_position(a, 0), cells.slot_position(a, 1), cells.slot_position(a, 2)};

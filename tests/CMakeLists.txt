@@ -8,6 +8,7 @@ add_executable(millfire_tests
   vial_motion_test.cpp
   moving_frame_test.cpp
   neighbor_list_test.cpp
+  spatial_order_test.cpp
   backend_equivalence_test.cpp
   config_errors_test.cpp
   reaction_test.cpp
