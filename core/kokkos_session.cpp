@@ -7,12 +7,16 @@ namespace millfire {
 
 KokkosSession::KokkosSession(int threads) {
   // Unless the user chose otherwise: bound threads (and no OpenMP warning at start-up), and
-  // threads that sleep while they wait. A step is a handful of short kernels; on a machine
-  // shared with other work, spinning threads made the OpenMP backend 5-25x slower
-  // (docs/performance.md). OMP_WAIT_POLICY=active may gain a little on an idle machine.
+  // threads that spin a few microseconds, then sleep, while they wait. A step is a handful
+  // of short kernels: on a machine shared with other work, threads spinning without end
+  // made the OpenMP backend 5-25x slower, while threads that go to sleep at once pay a
+  // wake-up per launch (23 us against 4 us here, more than a 6000-grain kernel takes).
+  // GOMP_SPINCOUNT bounds libgomp's spin and wins over the passive policy
+  // (docs/performance.md).
   setenv("OMP_PROC_BIND", "spread", 0);
   setenv("OMP_PLACES", "threads", 0);
   setenv("OMP_WAIT_POLICY", "passive", 0);
+  setenv("GOMP_SPINCOUNT", "10000", 0);
 #if KOKKOS_VERSION >= 40000
   Kokkos::InitializationSettings settings;
   if (threads > 0) settings.set_num_threads(threads);

@@ -5,6 +5,7 @@
 // the result does not depend on the backend or the number of threads.
 #include <Kokkos_Core.hpp>
 
+#include "grain_policy.hpp"
 #include "kernel_math.hpp"
 
 #include "contact_law.hpp"
@@ -67,7 +68,7 @@ void compute_powder_forces(const ExecSpace& exec, const SystemState<MemorySpace>
   const auto count = neighbors.neighbor_count();
   const int n_balls = balls.size();
   Kokkos::parallel_for(
-      "millfire::forces::powder", Kokkos::RangePolicy<ExecSpace>(exec, 0, powder.size()), KOKKOS_LAMBDA(int i) {
+      "millfire::forces::powder", grain_policy(exec, powder.size()), KOKKOS_LAMBDA(int i) {
         using namespace detail;
         const Vec3 ri = row(powder.position, i), vi = row(powder.velocity, i);
         const double ai = powder.radius(i), mi = powder.mass(i);

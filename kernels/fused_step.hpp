@@ -11,6 +11,7 @@
 #include <Kokkos_Core.hpp>
 #include <type_traits>
 
+#include "grain_policy.hpp"
 #include "ball_impacts.hpp"
 #include "displacement_bound.hpp"
 #include "escaped_grains.hpp"
@@ -35,7 +36,7 @@ DisplacementBound begin_step(const ExecSpace& exec, const BodyViews<MemorySpace>
   DisplacementBound bound;
   if constexpr (!fuse_body_loops<ExecSpace>) {
     Kokkos::parallel_reduce(
-        "millfire::step::kick_drift_powder", Kokkos::RangePolicy<ExecSpace>(exec, 0, n),
+        "millfire::step::kick_drift_powder", grain_policy(exec, n),
         KOKKOS_LAMBDA(int k, DisplacementBound& moved) {
           watch.add(moved, k, detail::kick_drift_of(powder, k, terms));
         },
@@ -80,13 +81,13 @@ void end_step(const ExecSpace& exec, const SystemState<MemorySpace>& state, cons
   if constexpr (!fuse_body_loops<ExecSpace>) {
     if (what.reaction)
       Kokkos::parallel_for(
-          "millfire::step::kick_kinetics_powder", Kokkos::RangePolicy<ExecSpace>(exec, 0, n), KOKKOS_LAMBDA(int k) {
+          "millfire::step::kick_kinetics_powder", grain_policy(exec, n), KOKKOS_LAMBDA(int k) {
             detail::final_half_kick(powder, k, terms);
             kinetics_of(reaction, what.model, what.time, k);
           });
     else
       Kokkos::parallel_for(
-          "millfire::step::kick_powder", Kokkos::RangePolicy<ExecSpace>(exec, 0, n),
+          "millfire::step::kick_powder", grain_policy(exec, n),
           KOKKOS_LAMBDA(int k) { detail::final_half_kick(powder, k, terms); });
     if (balls.size() > 0)
       Kokkos::parallel_for(
