@@ -6,7 +6,9 @@
 // hold several cells; a search keeps only the slots whose cell is one it visits, so
 // nothing is seen twice. Neighbouring cells along x are neighbouring buckets, so a search
 // reads each of its nine rows of three cells as one contiguous run of slots, and each slot
-// carries its particle's cell and position (no gather through the particle index).
+// carries its particle's cell and position (no gather through the particle index). Slot
+// positions are single precision (12 bytes a grain less): rounded to ~3e-8 m inside a 1 m
+// vial, a pair's distance moves by < 1e-7 m, inside the 2 um the rebuild test keeps.
 // Each bucket keeps its particles in increasing index order, so that every loop visits
 // particles in the same order on every backend and thread count: forces and ignitions
 // summed through the grid are then independent of the backend.
@@ -45,7 +47,7 @@ GridShape make_grid_shape(Vec3 half_extent, double min_cell_size);
 template <class MemorySpace>
 struct CellSearch {
   using index_view = Kokkos::View<int*, MemorySpace>;
-  using position_view = Kokkos::View<double* [3], Kokkos::LayoutRight, MemorySpace>;
+  using position_view = Kokkos::View<float* [3], Kokkos::LayoutRight, MemorySpace>;
   GridShape shape;
   unsigned mask = 0;          // buckets - 1
   index_view bucket_start;    // first slot of each bucket; size buckets + 1
@@ -86,7 +88,7 @@ template <class MemorySpace>
 class CellGrid {
  public:
   using index_view = Kokkos::View<int*, MemorySpace>;
-  using position_view = Kokkos::View<double* [3], Kokkos::LayoutRight, MemorySpace>;
+  using position_view = Kokkos::View<float* [3], Kokkos::LayoutRight, MemorySpace>;
 
   CellGrid() = default;
   explicit CellGrid(GridShape shape) : shape_(shape) {}
@@ -183,9 +185,9 @@ void CellGrid<MemorySpace>::rebuild(const ExecSpace& exec, const PositionView& p
           int ix, iy, iz;
           g.cell_coordinates(r, ix, iy, iz);
           slot_cell(a) = g.flat(ix, iy, iz);
-          slot_position(a, 0) = r.x;
-          slot_position(a, 1) = r.y;
-          slot_position(a, 2) = r.z;
+          slot_position(a, 0) = static_cast<float>(r.x);
+          slot_position(a, 1) = static_cast<float>(r.y);
+          slot_position(a, 2) = static_cast<float>(r.z);
         }
       });
 }

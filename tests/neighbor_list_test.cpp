@@ -315,7 +315,7 @@ TYPED_TEST(NeighborListTest, EscapeChecksHaveTheirLimits) {
 }
 
 // The grid's own invariant: every grain appears once, in the bucket of its cell, and its
-// slot carries that cell and its position.
+// slot carries that cell and its position (in single precision).
 TYPED_TEST(NeighborListTest, CellGridHoldsEveryGrainOnce) {
   const Case& c = cases[0];
   const Positions r = random_positions(c.n, c.half_extent, c.outside, 31);
@@ -336,7 +336,7 @@ TYPED_TEST(NeighborListTest, CellGridHoldsEveryGrainOnce) {
       int ix, iy, iz;
       g.cell_coordinates({r[i][0], r[i][1], r[i][2]}, ix, iy, iz);
       EXPECT_EQ(cell(a), g.flat(ix, iy, iz));
-      for (int d = 0; d < 3; ++d) EXPECT_EQ(at(a, d), r[i][d]);
+      for (int d = 0; d < 3; ++d) EXPECT_EQ(at(a, d), static_cast<float>(r[i][d]));
       EXPECT_EQ(CellGrid<typename TypeParam::memory_space>::bucket_of(cell(a), grid.bucket_mask()),
                 static_cast<unsigned>(b));
       if (a > start(b)) {
