@@ -246,6 +246,7 @@ class SimulationOn final : public Simulation {
     const auto& r = state_.reaction;
     gather_rows(exec_, order, p.position, p.velocity, p.radius, p.mass, r.ignition_time, r.conversion, r.temperature,
                 hardest_hit_, original_id_);
+    neighbors_.follow_renumbering(exec_, order);
     neighbors_.build(exec_, p.position);
     builds_at_reorder_ = neighbors_.builds();
   }

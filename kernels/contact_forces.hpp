@@ -64,8 +64,7 @@ void compute_powder_forces(const ExecSpace& exec, const SystemState<MemorySpace>
                            const NeighborList<MemorySpace>& neighbors, const ContactModel& model) {
   const auto powder = state.powder;
   const auto balls = state.balls;
-  const auto list = neighbors.neighbors();
-  const auto count = neighbors.neighbor_count();
+  const auto list = neighbors.rows();
   const int n_balls = balls.size();
   Kokkos::parallel_for(
       "millfire::forces::powder", grain_policy(exec, powder.size()), KOKKOS_LAMBDA(int i) {
@@ -73,7 +72,7 @@ void compute_powder_forces(const ExecSpace& exec, const SystemState<MemorySpace>
         const Vec3 ri = row(powder.position, i), vi = row(powder.velocity, i);
         const double ai = powder.radius(i), mi = powder.mass(i);
         Vec3 f = wall_force(model, PairType::particle_vial, mi, ri, vi, ai);
-        const int nn = count(i);
+        const int nn = list.size(i);
         for (int k = 0; k < nn; ++k) {
           const int j = list(i, k);
           const Vec3 d = ri - row(powder.position, j);

@@ -36,8 +36,7 @@ EnergyTally energy(const ExecSpace& exec, const SystemState<MemorySpace>& state,
                    const ContactModel& model, Vec3 gravity) {
   const auto powder = state.powder;
   const auto balls = state.balls;
-  const auto list = nl.neighbors();
-  const auto count = nl.neighbor_count();
+  const auto list = nl.rows();
   const int n_balls = balls.size();
   EnergyTally tally;
   double gravitational = 0, elastic = 0;
@@ -50,7 +49,7 @@ EnergyTally energy(const ExecSpace& exec, const SystemState<MemorySpace>& state,
         g -= mi * dot(gravity, ri);
         el += spring(model.laws, PairType::particle_vial, mi, side_contact(model.vial, ri, ai).overlap);
         el += spring(model.laws, PairType::particle_vial, mi, base_contact(model.vial, ri, ai).overlap);
-        for (int k = 0; k < count(i); ++k) {  // each pair seen twice: half each time
+        for (int k = 0; k < list.size(i); ++k) {  // each pair seen twice: half each time
           const int j = list(i, k);
           const Vec3 d = ri - row(powder.position, j);
           const double overlap = ai + powder.radius(j) - kmath::sqrt(dot(d, d));

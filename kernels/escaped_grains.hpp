@@ -45,10 +45,8 @@ struct DisplacementWatch {
 // `count` recorded grains in it is in the list. `shift` is the drift the escapes were
 // measured against; the caller makes sure that no grain moved farther from it than the
 // grid's cell size less `radius`.
-template <class ExecSpace, class MemorySpace>
-bool escaped_pairs_listed(const ExecSpace& exec, const CellSearch<MemorySpace>& cells,
-                          const Kokkos::View<int**, Kokkos::LayoutRight, MemorySpace>& list,
-                          const Kokkos::View<int*, MemorySpace>& list_count,
+template <class ExecSpace, class MemorySpace, class Rows>
+bool escaped_pairs_listed(const ExecSpace& exec, const CellSearch<MemorySpace>& cells, const Rows& list,
                           const Kokkos::View<double* [3], Kokkos::LayoutRight, MemorySpace>& position,
                           const Kokkos::View<int*, MemorySpace>& escaped, int count, Vec3 shift, double radius) {
   const double radius_sq = radius * radius;
@@ -58,7 +56,7 @@ bool escaped_pairs_listed(const ExecSpace& exec, const CellSearch<MemorySpace>& 
       KOKKOS_LAMBDA(int e, int& lost) {
         const int i = escaped(e);
         const Vec3 ri{position(i, 0), position(i, 1), position(i, 2)};
-        const int listed = list_count(i);
+        const int listed = list.size(i);
         auto check = [&](int j) {
           if (j == i) return;
           const Vec3 d{ri.x - position(j, 0), ri.y - position(j, 1), ri.z - position(j, 2)};

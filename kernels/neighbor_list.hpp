@@ -9,19 +9,31 @@
 // list kept if they are all listed (kernels/escaped_grains.hpp).
 // Neighbours are stored in cell-traversal order, which is the same on every backend.
 #include <Kokkos_Core.hpp>
+#include <stdexcept>
+#include <string>
 
 #include "grain_policy.hpp"
 #include "cell_grid.hpp"
 #include "displacement_bound.hpp"
 #include "escaped_grains.hpp"
+#include "spatial_order.hpp"
 
 namespace millfire {
+
+// The list as the kernels read it: grain i's count(i) neighbours are entries(start(i)) on,
+// in a row of start(i + 1) - start(i) places. Rows are as long as each grain's need at the
+// last build plus room, so the list's memory follows the mean need, not the largest.
+template <class MemorySpace>
+struct NeighborRows {
+  Kokkos::View<int*, MemorySpace> start, count, entries;
+  KOKKOS_INLINE_FUNCTION int size(int i) const { return count(i); }
+  KOKKOS_INLINE_FUNCTION int operator()(int i, int k) const { return entries(start(i) + k); }
+};
 
 template <class MemorySpace>
 class NeighborList {
  public:
   using index_view = Kokkos::View<int*, MemorySpace>;
-  using neighbor_view = Kokkos::View<int**, Kokkos::LayoutRight, MemorySpace>;
   using position_view = Kokkos::View<double* [3], Kokkos::LayoutRight, MemorySpace>;
   // Positions at the last build, in single precision: the rebuild test compares a
   // displacement with skin/2 (~50 um), far above float's resolution on a vial (~10 nm).
@@ -62,6 +74,10 @@ class NeighborList {
   // bound's own centre before the list is rebuilt (one reduction, far cheaper than a build).
   template <class ExecSpace>
   bool rebuild_if_moved(const ExecSpace& exec, const position_view& position, const DisplacementBound& bound) {
+    if (bound.non_finite > 0)
+      throw std::runtime_error(std::to_string(bound.non_finite) +
+                               " grain(s) reached a NaN or infinite position: the run diverged (a time step too "
+                               "large for the contact stiffness, or overlapping bodies at the start)");
     const Vec3 measured_against = drift_;
     // When every grain escaped (a jump, not a step), the centre of all of them.
     drift_ = bound.any_stayed() ? bound.centre(drift_)
@@ -105,15 +121,23 @@ class NeighborList {
   // The common shift the next displacement measurement should use (zero after a build).
   Vec3 drift() const { return drift_; }
 
-  neighbor_view neighbors() const { return neighbors_; }
+  NeighborRows<MemorySpace> rows() const { return {start_, count_, entries_}; }
   index_view neighbor_count() const { return count_; }
+  std::size_t capacity() const { return entries_.extent(0); }  // places in all rows
+
+  // The grains were renumbered (new index k holds old grain order(k)): the rows' sizes for
+  // the next build follow them. The list itself is rebuilt by the caller.
+  template <class ExecSpace>
+  void follow_renumbering(const ExecSpace& exec, const index_view& order) {
+    gather_rows(exec, order, count_);
+  }
   reference_view reference_positions() const { return reference_position_; }
   double list_radius() const { return interaction_radius_ + skin_; }
   double interaction_radius() const { return interaction_radius_; }
   int builds() const { return builds_; }
   const CellGrid<MemorySpace>& grid() const { return grid_; }
   std::size_t device_bytes() const {
-    return view_bytes(neighbors_, count_, reference_position_, escaped_, escaped_count_) + grid_.device_bytes();
+    return view_bytes(start_, count_, entries_, reference_position_, escaped_, escaped_count_) + grid_.device_bytes();
   }
 
   // Rebuild when two displacements (against the drift) add up to the skin, less 1 um for
@@ -131,7 +155,7 @@ class NeighborList {
   bool still_exact(const ExecSpace& exec, const position_view& position, const DisplacementBound& bound, Vec3 shift) {
     bool exact = bound.largest_pair_separation_change() <= allowed_separation_change();
     if (!exact && can_check_escapes(bound)) {
-      exact = escaped_pairs_listed(exec, grid_.search(), neighbors_, count_, position, escaped_, bound.escaped, shift,
+      exact = escaped_pairs_listed(exec, grid_.search(), rows(), position, escaped_, bound.escaped, shift,
                                    interaction_radius_);
       escapes_checked_ += bound.escaped;
     }
@@ -151,13 +175,11 @@ class NeighborList {
 
   CellGrid<MemorySpace> grid_;
   double interaction_radius_ = 0, skin_ = 0;
-  int max_neighbors_ = 16;  // the list's width: the most neighbours of any grain, plus room
-  int most_found_ = -1;      // the most neighbours of any grain at the last build
+  bool counted_ = false;  // count_ holds the need of a build (else rows start at 16)
   int builds_ = 0;
   long escapes_checked_ = 0;  // escaped grains checked since the last build
   Vec3 drift_;
-  neighbor_view neighbors_;
-  index_view count_;
+  index_view start_, count_, entries_;
   reference_view reference_position_;
   index_view escaped_;
   Kokkos::View<int, MemorySpace> escaped_count_;
@@ -168,58 +190,77 @@ template <class ExecSpace>
 void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view& position) {
   const int n = static_cast<int>(position.extent(0));
   grid_.rebuild(exec, position);
-  if (static_cast<int>(count_.extent(0)) != n) {
+  if (static_cast<int>(start_.extent(0)) != n + 1) {
     count_ = index_view("millfire::neighbors::count", n);
+    start_ = index_view("millfire::neighbors::start", n + 1);
     reference_position_ = reference_view("millfire::neighbors::reference_position", n);
     escaped_ = index_view("millfire::neighbors::escaped", n / 4 + 32);
+    counted_ = false;
   }
-  constexpr int room = 2;
   const GridShape g = grid_.shape();
   const double radius_sq = list_radius() * list_radius();
   const CellSearch<MemorySpace> cells = grid_.search();
+  auto start = start_;
   auto count = count_;
   auto reference = reference_position_;
-  // The width follows the need both ways: it grows when a grain has more neighbours than
-  // fit, and shrinks to the last build's need plus room when that is under two thirds of
-  // the width (a powder that has spread out), so memory tracks the state rather than its
-  // worst moment; the margin keeps a fluctuating need from reallocating at every build.
-  if (most_found_ >= 0 && 3 * (most_found_ + room) < 2 * max_neighbors_) max_neighbors_ = most_found_ + room;
   for (;;) {
-    if (static_cast<int>(neighbors_.extent(0)) != n || static_cast<int>(neighbors_.extent(1)) != max_neighbors_)
-      neighbors_ = neighbor_view(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millfire::neighbors::list"), n,
-                                 max_neighbors_);
-    auto list = neighbors_;
-    const int capacity = max_neighbors_;
-    int most = 0;
+    // Row i: the last build's need plus an eighth and 2 (16 before any build), so that a
+    // grain gaining a neighbour or two between builds still fits.
+    const bool counted = counted_;
+    Kokkos::parallel_scan(
+        "millfire::neighbors::row_starts", Kokkos::RangePolicy<ExecSpace>(exec, 0, n + 1),
+        KOKKOS_LAMBDA(int i, int& running, bool final_pass) {
+          if (final_pass) start(i) = running;
+          if (i < n) {
+            const int need = counted ? count(i) : 14;
+            running += need + need / 8 + 2;
+          }
+        });
+    int total = 0;
+    Kokkos::deep_copy(exec, total, Kokkos::subview(start_, n));
+    exec.fence();
+    // The allocation follows the need both ways: it grows when the rows do not fit, and
+    // shrinks when they fill less than two thirds of it (a powder that spread out), so the
+    // memory tracks the state rather than its worst moment.
+    // (Grown with a quarter to spare, so that a slowly growing need does not reallocate at
+    // every build.)
+    const int allocated = static_cast<int>(entries_.extent(0));
+    if (allocated < total || 3 * total < 2 * allocated)
+      entries_ = index_view(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millfire::neighbors::entries"),
+                            allocated < total ? total + total / 4 : total);
+    auto entries = entries_;
+    int overflow = 0;
     // Over the grid's slots rather than the particle index: consecutive work items are
     // neighbours in space and read the same runs of slots.
     Kokkos::parallel_reduce(
         "millfire::neighbors::build", grain_policy(exec, n),
-        KOKKOS_LAMBDA(int a, int& most_found) {
+        KOKKOS_LAMBDA(int a, int& worst) {
           const int i = cells.slot_particle(a);
           const Vec3 ri{cells.slot_position(a, 0), cells.slot_position(a, 1), cells.slot_position(a, 2)};
           int ix, iy, iz;
           g.cell_coordinates(ri, ix, iy, iz);
+          const int first = start(i), capacity = start(i + 1) - first;
           int found = 0;
           // Without a branch on the distance: about one candidate in six is a neighbour,
           // and a mispredicted branch per hit cost more than the search. Every candidate
-          // is written at the next free place (the last one once the row is full) and
-          // counted only if near; a row that overflows makes the loop below grow the list.
+          // is written at the next free place and counted only if near, so a row needs one
+          // place beyond its neighbours, the scratch for the last candidate (a row whose
+          // neighbours filled it kept whatever candidate came last, itself included); a
+          // row without that place makes the loop build again with its need.
           cells.for_each_near(ix, iy, iz, [&](int j, const Vec3& rj) {
             const Vec3 d = ri - rj;
-            list(i, found < capacity ? found : capacity - 1) = j;
+            entries(first + (found < capacity ? found : capacity - 1)) = j;
             found += (dot(d, d) < radius_sq) & (j != i);
           });
           count(i) = found;
-          if (found > most_found) most_found = found;
+          if (found + 1 - capacity > worst) worst = found + 1 - capacity;
           reference(i, 0) = static_cast<float>(ri.x);
           reference(i, 1) = static_cast<float>(ri.y);
           reference(i, 2) = static_cast<float>(ri.z);
         },
-        Kokkos::Max<int>(most));
-    most_found_ = most;
-    if (most <= max_neighbors_) break;
-    max_neighbors_ = most + room;  // grow and rebuild: a dense pack needs more room
+        Kokkos::Max<int>(overflow));
+    counted_ = true;  // count now holds every grain's need, overflowing or not
+    if (overflow <= 0) break;
   }
   drift_ = Vec3{};
   escapes_checked_ = 0;

@@ -59,15 +59,14 @@ void spread_ignition(const ExecSpace& exec, const ReactionViews<MemorySpace>& re
                      const ReactionModel& model, double time) {
   const auto ignition_time = reaction.ignition_time;
   const auto temperature = reaction.temperature;
-  const auto list = neighbors.neighbors();
-  const auto count = neighbors.neighbor_count();
+  const auto list = neighbors.rows();
   const double reach_sq = model.ignition_distance * model.ignition_distance;
   const double ignition_temperature = model.ignition_temperature;
   Kokkos::parallel_for(
       "millfire::reaction::ignite", Kokkos::RangePolicy<ExecSpace>(exec, 0, ignition_time.extent(0)),
       KOKKOS_LAMBDA(int i) {
         if (ignition_time(i) >= 0) return;
-        for (int k = 0; k < count(i); ++k) {
+        for (int k = 0; k < list.size(i); ++k) {
           const int j = list(i, k);
           if (temperature(j) < ignition_temperature) continue;
           const double dx = position(i, 0) - position(j, 0), dy = position(i, 1) - position(j, 1),

@@ -7,7 +7,9 @@
 // beyond, the escaped grains' pairs are checked: the list is kept while they are all
 // listed and rebuilt when one is not, when a grain moved beyond the grid's reach, or when
 // the checks since the build add up to more grains than the list holds.
+#include <cmath>
 #include <random>
+#include <stdexcept>
 #include <set>
 #include <utility>
 
@@ -63,14 +65,17 @@ struct ListUnderTest {
   }
   // Every (i, j) in the list, checking that no entry repeats.
   PairSet pairs(int& duplicates) const {
-    auto nb = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.neighbors());
-    auto count = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list.neighbor_count());
+    const auto rows = list.rows();
+    auto start = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), rows.start);
+    auto count = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), rows.count);
+    auto entries = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), rows.entries);
     PairSet s;
     duplicates = 0;
     for (size_t i = 0; i < count.extent(0); ++i) {
-      EXPECT_LE(count(i), static_cast<int>(nb.extent(1)));
+      EXPECT_LE(count(i), start(i + 1) - start(i)) << "row " << i << " overflows";
+      EXPECT_LE(start(i + 1), static_cast<int>(entries.extent(0)));
       for (int k = 0; k < count(i); ++k)
-        if (!s.insert({static_cast<int>(i), nb(i, k)}).second) ++duplicates;
+        if (!s.insert({static_cast<int>(i), entries(start(i) + k)}).second) ++duplicates;
     }
     return s;
   }
@@ -204,29 +209,29 @@ TYPED_TEST(NeighborListTest, APowderBedMovingAsABlockKeepsItsList) {
   }
 }
 
-TYPED_TEST(NeighborListTest, WidthFollowsTheNeedBothWays) {
+TYPED_TEST(NeighborListTest, CapacityFollowsTheNeedBothWays) {
   const Case& dense = cases[0];
   const Positions packed = random_positions(dense.n, dense.half_extent, 0, 53);
   ListUnderTest<TypeParam> t(packed, cases[1].half_extent, interaction, skin);
-  const size_t packed_width = t.list.neighbors().extent(1);
-  EXPECT_GT(packed_width, 16u) << "the dense case needs more than the initial width";
+  const size_t packed_capacity = t.list.capacity();
+  EXPECT_GT(packed_capacity, 16u * dense.n) << "the dense case needs longer rows than the first guess";
   // The same grains spread over a box 8 times wider: a handful of neighbours each.
   Positions spread = packed;
   for (auto& p : spread)
     for (double& x : p) x *= 8;
   t.upload(spread);
   ASSERT_TRUE(t.list.update(t.exec, t.position));  // the first build after the spread measures the need...
-  EXPECT_EQ(t.list.neighbors().extent(1), packed_width);
+  EXPECT_EQ(t.list.capacity(), packed_capacity);
   t.list.build(t.exec, t.position);  // ...and the next one shrinks to it
-  const size_t spread_width = t.list.neighbors().extent(1);
-  EXPECT_LT(3 * spread_width, packed_width) << packed_width << " -> " << spread_width;
+  const size_t spread_capacity = t.list.capacity();
+  EXPECT_LT(3 * spread_capacity, packed_capacity) << packed_capacity << " -> " << spread_capacity;
   int duplicates = 0;
   EXPECT_TRUE(t.pairs(duplicates) == brute_force(spread, interaction + skin));
   EXPECT_EQ(duplicates, 0);
-  // And back: the packed state grows it again, still exact.
+  // And back: the packed state grows it again (rows too short: built again), still exact.
   t.upload(packed);
   ASSERT_TRUE(t.list.update(t.exec, t.position));
-  EXPECT_EQ(t.list.neighbors().extent(1), packed_width);
+  EXPECT_EQ(t.list.capacity(), packed_capacity);
   EXPECT_TRUE(t.pairs(duplicates) == brute_force(packed, interaction + skin));
 }
 
@@ -238,6 +243,23 @@ Positions lattice(int per_side, double a) {
     for (int y = 0; y < per_side; ++y)
       for (int z = 0; z < per_side; ++z) r.push_back({x * a - half, y * a - half, z * a - half});
   return r;
+}
+
+// A row is sized from the grain's need at the last build plus room; when the new need fills
+// it exactly, the branch-free fill still needs one place for its last candidate. Grains
+// 1 and 2 join grain 100 (a larger index, so it is visited after them in its cell) whose
+// row was sized for no neighbour at all: the list must still be the brute-force one.
+TYPED_TEST(NeighborListTest, ARowFilledByItsNeighboursStaysExact) {
+  const Positions r = lattice(6, 3e-3);
+  const std::array<double, 3> half{10e-3, 10e-3, 10e-3};
+  ListUnderTest<TypeParam> t(r, half, interaction, skin);
+  Positions moved = r;
+  for (int k : {1, 2}) moved[k] = {r[100][0] + 0.2e-3 * k, r[100][1], r[100][2]};
+  t.upload(moved);
+  t.list.build(t.exec, t.position);  // rows sized from the last build's need (none)
+  int duplicates = 0;
+  EXPECT_TRUE(t.pairs(duplicates) == brute_force(moved, interaction + skin));
+  EXPECT_EQ(duplicates, 0);
 }
 
 // e_1 + e_2 beyond the skin, but the escaped grains meet nobody new: the check keeps the
@@ -312,6 +334,17 @@ TYPED_TEST(NeighborListTest, EscapeChecksHaveTheirLimits) {
   EXPECT_EQ(t.list.builds(), builds + 3);
   EXPECT_TRUE(t.list.update(t.exec, t.position)) << "over budget";
   EXPECT_EQ(t.list.builds(), builds + 4);
+}
+
+// A diverged run stops at the rebuild test with a clear error instead of going on with
+// NaN positions (NaN compares false, so no bound would ever fail by itself).
+TYPED_TEST(NeighborListTest, ANonFinitePositionStopsTheRun) {
+  const Positions r = lattice(4, 3e-3);
+  ListUnderTest<TypeParam> t(r, {10e-3, 10e-3, 10e-3}, interaction, skin);
+  Positions broken = r;
+  broken[5][1] = std::nan("");
+  t.upload(broken);
+  EXPECT_THROW(t.list.update(t.exec, t.position), std::runtime_error);
 }
 
 // The grid's own invariant: every grain appears once, in the bucket of its cell, and its
