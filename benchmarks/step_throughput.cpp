@@ -107,7 +107,10 @@ Row measure(const millfire::RunConfig& c, const std::string& backend, double sec
   if (check_steps > 0 && backend != "serial") {
     const auto mine = final_positions(c, backend, check_steps), serial = final_positions(c, "serial", check_steps);
     double worst = 0;
-    for (size_t i = 0; i < mine.size(); ++i) worst = std::max(worst, std::fabs(mine[i] - serial[i]));
+    for (size_t i = 0; i < mine.size(); ++i) {
+      const double d = std::fabs(mine[i] - serial[i]);
+      worst = std::isfinite(mine[i]) && std::isfinite(serial[i]) ? std::max(worst, d) : INFINITY;  // NaN fails
+    }
     r.max_deviation_from_serial = worst;
   } else if (check_steps > 0) {
     r.max_deviation_from_serial = 0;

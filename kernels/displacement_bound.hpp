@@ -24,6 +24,7 @@ struct DisplacementBound {
   double lower[3], upper[3];  // bounding box of the d_k within the escape distance, m
   double first_sq, second_sq;  // the two largest |d_k - c|^2, m^2
   int escaped;                 // grains beyond the escape distance
+  int non_finite;              // grains whose position is NaN or infinite
 
   KOKKOS_INLINE_FUNCTION void clear() {
     for (int a = 0; a < 3; ++a) {
@@ -31,12 +32,13 @@ struct DisplacementBound {
       upper[a] = -1e300;
     }
     first_sq = second_sq = 0;
-    escaped = 0;
+    escaped = non_finite = 0;
   }
   // Adds displacement d; returns whether it is farther than sqrt(escape_sq) from `shift`.
   KOKKOS_FORCEINLINE_FUNCTION bool add(const Vec3& d, const Vec3& shift, double escape_sq) {
     const Vec3 e = d - shift;
     const double e_sq = dot(e, e);
+    if (!(e_sq < 1e300)) ++non_finite;  // NaN compares false
     if (e_sq > first_sq) {
       second_sq = first_sq;
       first_sq = e_sq;
@@ -75,6 +77,7 @@ KOKKOS_INLINE_FUNCTION void merge_displacement_bounds(Into& into, const From& fr
     if (from.upper[a] > into.upper[a]) into.upper[a] = from.upper[a];
   }
   into.escaped += from.escaped;
+  into.non_finite += from.non_finite;
   const double a1 = into.first_sq, a2 = into.second_sq, b1 = from.first_sq, b2 = from.second_sq;
   const double low = a1 < b1 ? a1 : b1, rest = a2 > b2 ? a2 : b2;
   into.first_sq = a1 > b1 ? a1 : b1;
