@@ -204,8 +204,8 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
   auto count = count_;
   auto reference = reference_position_;
   for (;;) {
-    // Row i: the last build's need plus an eighth and 2 (16 before any build), so that a
-    // grain gaining a neighbour or two between builds still fits.
+    // Row i: the last build's need plus an eighth and 2 (17 places before any build), so
+    // that a grain gaining a neighbour or two between builds still fits.
     const bool counted = counted_;
     Kokkos::parallel_scan(
         "millfire::neighbors::row_starts", Kokkos::RangePolicy<ExecSpace>(exec, 0, n + 1),
@@ -260,7 +260,9 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
         },
         Kokkos::Max<int>(overflow));
     counted_ = true;  // count now holds every grain's need, overflowing or not
-    if (overflow <= 0) break;
+    // A pass on the first guess is always followed by one on the counts just found, so
+    // that the rows fit the state from the first build on (a gas needs a few places, not 16).
+    if (overflow <= 0 && counted) break;
   }
   drift_ = Vec3{};
   escapes_checked_ = 0;

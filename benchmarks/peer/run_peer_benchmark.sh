@@ -119,7 +119,9 @@ millfire_run() {  # kind round backend threads skin_mm [OMP_WAIT_POLICY]
   local cfg="$workdir/millfire-$skin.toml" out="$workdir/mf-$kind-$round-$backend-t$threads-$skin${policy:+-$policy}"
   local variant="$backend${policy:+, OMP_WAIT_POLICY=$policy}"
   local env=(OMP_NUM_THREADS="$threads")
-  [ -n "$policy" ] && env+=(OMP_WAIT_POLICY="$policy")
+  # (millfire sets GOMP_SPINCOUNT=10000 unless set, which wins over the policy: a passive
+  # run must say GOMP_SPINCOUNT=0 to sleep at once.)
+  [ -n "$policy" ] && env+=(OMP_WAIT_POLICY="$policy" GOMP_SPINCOUNT=0)
   sed -e "s/^count = .*/count = $particles/" -e "s/^skin_mm = .*/skin_mm = $skin/" \
       -e "s/^max_time_s = .*/max_time_s = $settle_s/" -e "s/^kinetic_energy_per_body_J = .*/kinetic_energy_per_body_J = 1e-300/" \
       "$here/millfire_vial.toml" > "$cfg"
