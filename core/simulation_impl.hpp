@@ -251,10 +251,7 @@ class SimulationOn final : public Simulation {
     builds_at_reorder_ = neighbors_.builds();
   }
   void number_in_placement_order() {
-    auto id = original_id_;
-    Kokkos::parallel_for(
-        "millfire::reorder::identity", Kokkos::RangePolicy<ExecSpace>(exec_, 0, id.extent(0)),
-        KOKKOS_LAMBDA(int k) { id(k) = k; });
+    number_in_index_order(exec_, original_id_);
     builds_at_reorder_ = neighbors_.builds();
   }
   // The current index of grain `particle` (a linear search: ignite is called once a run).

@@ -44,4 +44,12 @@ void gather_rows(const ExecSpace& exec, const Kokkos::View<int*, typename ExecSp
   (gather_rows_of(exec, order, views), ...);
 }
 
+// id(k) = k: every grain under its own number.
+template <class ExecSpace>
+void number_in_index_order(const ExecSpace& exec, const Kokkos::View<int*, typename ExecSpace::memory_space>& id) {
+  Kokkos::parallel_for(
+      "millfire::reorder::identity", Kokkos::RangePolicy<ExecSpace>(exec, 0, id.extent(0)),
+      KOKKOS_LAMBDA(int k) { id(k) = k; });
+}
+
 }  // namespace millfire
