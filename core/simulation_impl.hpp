@@ -36,7 +36,7 @@ class SimulationOn final : public Simulation {
     state_.balls = BodyViews<memory_space>("millfire::balls", nb);
     state_.reaction = ReactionViews<memory_space>(n, config.reaction.initial_temperature);
     original_id_ = Kokkos::View<int*, memory_space>("millfire::powder::original_id", n);
-    number_in_placement_order();
+    number_in_index_order(exec_, original_id_);
     upload_placement(place_bodies(config));
     const double interaction = interaction_radius_of(config);
     const double list_radius = interaction + config.neighbors.skin;
@@ -158,7 +158,7 @@ class SimulationOn final : public Simulation {
   }
 
   void restore(const HostState& s, long step) override {
-    number_in_placement_order();
+    number_in_index_order(exec_, original_id_);  // the saved state is in the grains' own order
     copy_in(s.powder_position, state_.powder.position);
     copy_in(s.powder_velocity, state_.powder.velocity);
     copy_in(s.ball_position, state_.balls.position);
@@ -225,9 +225,6 @@ class SimulationOn final : public Simulation {
     end_step(exec_, state_, next, dt_, end, impacts_);
     stage_done(timer, times_.integration);
   }
-  // Every reorder_every_builds-th build, the powder is renumbered in the grid's order and
-  // the list built again (kernels/spatial_order.hpp). The forces are recomputed next, so
-  // they need no renumbering.
   // The list's first build in a state: the powder renumbered in space order first (the
   // placement numbers the grains at random).
   void build_neighbors() {
@@ -236,6 +233,9 @@ class SimulationOn final : public Simulation {
     else
       neighbors_.build(exec_, state_.powder.position);
   }
+  // Every reorder_every_builds-th build, the powder is renumbered in the grid's order and
+  // the list built again (kernels/spatial_order.hpp). The forces are recomputed next, so
+  // they need no renumbering.
   bool reorder_due() const {
     const int every = config_.neighbors.reorder_every_builds;
     return every > 0 && neighbors_.builds() - builds_at_reorder_ >= every;
@@ -248,10 +248,6 @@ class SimulationOn final : public Simulation {
                 hardest_hit_, original_id_);
     neighbors_.follow_renumbering(exec_, order);
     neighbors_.build(exec_, p.position);
-    builds_at_reorder_ = neighbors_.builds();
-  }
-  void number_in_placement_order() {
-    number_in_index_order(exec_, original_id_);
     builds_at_reorder_ = neighbors_.builds();
   }
   // The current index of grain `particle` (a linear search: ignite is called once a run).

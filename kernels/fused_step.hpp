@@ -9,12 +9,11 @@
 // OpenMP) a launch costs far less and the per-item branch costs more, so there the powder
 // and the balls get a loop each and the powder's loop compiles to a tight inlined body.
 #include <Kokkos_Core.hpp>
-#include <type_traits>
 
-#include "grain_policy.hpp"
 #include "ball_impacts.hpp"
 #include "displacement_bound.hpp"
 #include "escaped_grains.hpp"
+#include "grain_policy.hpp"
 #include "reaction.hpp"
 #include "verlet.hpp"
 

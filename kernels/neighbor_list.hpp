@@ -12,10 +12,10 @@
 #include <stdexcept>
 #include <string>
 
-#include "grain_policy.hpp"
 #include "cell_grid.hpp"
 #include "displacement_bound.hpp"
 #include "escaped_grains.hpp"
+#include "grain_policy.hpp"
 #include "spatial_order.hpp"
 
 namespace millfire {
@@ -122,7 +122,6 @@ class NeighborList {
   Vec3 drift() const { return drift_; }
 
   NeighborRows<MemorySpace> rows() const { return {start_, count_, entries_}; }
-  index_view neighbor_count() const { return count_; }
   std::size_t capacity() const { return entries_.extent(0); }  // places in all rows
 
   // The grains were renumbered (new index k holds old grain order(k)): the rows' sizes for
@@ -131,7 +130,6 @@ class NeighborList {
   void follow_renumbering(const ExecSpace& exec, const index_view& order) {
     gather_rows(exec, order, count_);
   }
-  reference_view reference_positions() const { return reference_position_; }
   double list_radius() const { return interaction_radius_ + skin_; }
   double interaction_radius() const { return interaction_radius_; }
   int builds() const { return builds_; }
@@ -175,7 +173,7 @@ class NeighborList {
 
   CellGrid<MemorySpace> grid_;
   double interaction_radius_ = 0, skin_ = 0;
-  bool counted_ = false;  // count_ holds the need of a build (else rows start at 16)
+  bool counted_ = false;  // count_ holds the need of a build (else rows start at 17 places)
   int builds_ = 0;
   long escapes_checked_ = 0;  // escaped grains checked since the last build
   Vec3 drift_;
