@@ -20,9 +20,10 @@
 
 namespace millfire {
 
-// The list as the kernels read it: grain i's count(i) neighbours are entries(start(i)) on,
-// in a row of start(i + 1) - start(i) places. Rows are as long as each grain's need at the
-// last build plus room, so the list's memory follows the mean need, not the largest.
+// The list as the kernels read it: grain i's count(i) neighbours are entries(start(i)) on.
+// Rows are as long as each grain's need at the last build plus room, so the list's memory
+// follows the mean need, not the largest; they are laid out in grain order, except those
+// that outgrew their places at a build, which lie after the last row (rows never overlap).
 template <class MemorySpace>
 struct NeighborRows {
   Kokkos::View<int*, MemorySpace> start, count, entries;
@@ -44,7 +45,8 @@ class NeighborList {
       : grid_(shape),
         interaction_radius_(interaction_radius),
         skin_(skin),
-        escaped_count_("millfire::neighbors::escaped_count") {}
+        escaped_count_("millfire::neighbors::escaped_count"),
+        overflowed_count_("millfire::neighbors::overflowed_count") {}
 
   // Rebuilds the list if some pair's separation may have changed by the skin since the
   // last build. Returns true when it rebuilt.
@@ -59,6 +61,10 @@ class NeighborList {
 
   template <class ExecSpace>
   void build(const ExecSpace& exec, const position_view& position);
+  // Part of build() (public only because CUDA's extended lambdas cannot live in a private
+  // member): moves the rows that overflowed the pass just made, below.
+  template <class ExecSpace>
+  bool rows_moved_to_spare(const ExecSpace& exec, int total);
 
   // The grains in the order of the cell grid's slots (new index k holds grain order(k)),
   // for renumbering the powder in space order (kernels/spatial_order.hpp). Valid until the
@@ -133,9 +139,13 @@ class NeighborList {
   double list_radius() const { return interaction_radius_ + skin_; }
   double interaction_radius() const { return interaction_radius_; }
   int builds() const { return builds_; }
+  // Rows moved to the spare places, searched again alone, since construction.
+  long rows_moved() const { return rows_moved_; }
   const CellGrid<MemorySpace>& grid() const { return grid_; }
   std::size_t device_bytes() const {
-    return view_bytes(start_, count_, entries_, reference_position_, escaped_, escaped_count_) + grid_.device_bytes();
+    return view_bytes(start_, count_, entries_, reference_position_, escaped_, escaped_count_, overflowed_,
+                      overflowed_count_) +
+           grid_.device_bytes();
   }
 
   // Rebuild when two displacements (against the drift) add up to the skin, less 1 um for
@@ -181,7 +191,32 @@ class NeighborList {
   reference_view reference_position_;
   index_view escaped_;
   Kokkos::View<int, MemorySpace> escaped_count_;
+  index_view overflowed_;  // grains whose row overflowed in the last pass
+  Kokkos::View<int, MemorySpace> overflowed_count_;
+  long rows_moved_ = 0;
 };
+
+// Grain i's row: every grain within sqrt(radius_sq) of ri (i's own slot position) written
+// from entries(first) on, into at most `capacity` places; returns how many it found.
+// Without a branch on the distance: about one candidate in six is a neighbour, and a
+// mispredicted branch per hit cost more than the search. Every candidate is written at the
+// next free place and counted only if near, so a row needs one place beyond its
+// neighbours, the scratch for the last candidate (a row whose neighbours filled it kept
+// whatever candidate came last, itself included): found + 1 > capacity means the row
+// must be searched again with more room.
+template <class MemorySpace>
+KOKKOS_INLINE_FUNCTION int fill_row(const CellSearch<MemorySpace>& cells, int i, const Vec3& ri, double radius_sq,
+                                    const Kokkos::View<int*, MemorySpace>& entries, int first, int capacity) {
+  int ix, iy, iz;
+  cells.shape.cell_coordinates(ri, ix, iy, iz);
+  int found = 0;
+  cells.for_each_near(ix, iy, iz, [&](int j, const Vec3& rj) {
+    const Vec3 d = ri - rj;
+    entries(first + (found < capacity ? found : capacity - 1)) = j;
+    found += (dot(d, d) < radius_sq) & (j != i);
+  });
+  return found;
+}
 
 template <class MemorySpace>
 template <class ExecSpace>
@@ -193,14 +228,17 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
     start_ = index_view("millfire::neighbors::start", n + 1);
     reference_position_ = reference_view("millfire::neighbors::reference_position", n);
     escaped_ = index_view("millfire::neighbors::escaped", n / 4 + 32);
+    overflowed_ = index_view("millfire::neighbors::overflowed", n / 8 + 32);
     counted_ = false;
   }
-  const GridShape g = grid_.shape();
   const double radius_sq = list_radius() * list_radius();
   const CellSearch<MemorySpace> cells = grid_.search();
   auto start = start_;
   auto count = count_;
   auto reference = reference_position_;
+  auto overflowed = overflowed_;
+  auto overflowed_count = overflowed_count_;
+  const int overflow_record = static_cast<int>(overflowed_.extent(0));
   for (;;) {
     // Row i: the last build's need plus an eighth and 2 (17 places before any build), so
     // that a grain gaining a neighbour or two between builds still fits.
@@ -219,15 +257,15 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
     exec.fence();
     // The allocation follows the need both ways: it grows when the rows do not fit, and
     // shrinks when they fill less than two thirds of it (a powder that spread out), so the
-    // memory tracks the state rather than its worst moment.
-    // (Grown with a quarter to spare, so that a slowly growing need does not reallocate at
-    // every build.)
+    // memory tracks the state rather than its worst moment. It keeps an eighth to spare
+    // (a quarter when it grows), where the rows that overflow are moved (below).
     const int allocated = static_cast<int>(entries_.extent(0));
     if (allocated < total || 3 * total < 2 * allocated)
       entries_ = index_view(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millfire::neighbors::entries"),
-                            allocated < total ? total + total / 4 : total);
+                            allocated < total ? total + total / 4 : total + total / 8);
     auto entries = entries_;
     int overflow = 0;
+    Kokkos::deep_copy(exec, overflowed_count_, 0);
     // Over the grid's slots rather than the particle index: consecutive work items are
     // neighbours in space and read the same runs of slots.
     Kokkos::parallel_reduce(
@@ -235,22 +273,13 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
         KOKKOS_LAMBDA(int a, int& worst) {
           const int i = cells.slot_particle(a);
           const Vec3 ri{cells.slot_position(a, 0), cells.slot_position(a, 1), cells.slot_position(a, 2)};
-          int ix, iy, iz;
-          g.cell_coordinates(ri, ix, iy, iz);
           const int first = start(i), capacity = start(i + 1) - first;
-          int found = 0;
-          // Without a branch on the distance: about one candidate in six is a neighbour,
-          // and a mispredicted branch per hit cost more than the search. Every candidate
-          // is written at the next free place and counted only if near, so a row needs one
-          // place beyond its neighbours, the scratch for the last candidate (a row whose
-          // neighbours filled it kept whatever candidate came last, itself included); a
-          // row without that place makes the loop build again with its need.
-          cells.for_each_near(ix, iy, iz, [&](int j, const Vec3& rj) {
-            const Vec3 d = ri - rj;
-            entries(first + (found < capacity ? found : capacity - 1)) = j;
-            found += (dot(d, d) < radius_sq) & (j != i);
-          });
+          const int found = fill_row(cells, i, ri, radius_sq, entries, first, capacity);
           count(i) = found;
+          if (found + 1 > capacity) {
+            const int k = Kokkos::atomic_fetch_add(&overflowed_count(), 1);
+            if (k < overflow_record) overflowed(k) = i;
+          }
           if (found + 1 - capacity > worst) worst = found + 1 - capacity;
           reference(i, 0) = static_cast<float>(ri.x);
           reference(i, 1) = static_cast<float>(ri.y);
@@ -260,11 +289,55 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
     counted_ = true;  // count now holds every grain's need, overflowing or not
     // A pass on the first guess is always followed by one on the counts just found, so
     // that the rows fit the state from the first build on (a gas needs a few places, not 16).
-    if (overflow <= 0 && counted) break;
+    if (!counted) continue;
+    if (overflow <= 0 || rows_moved_to_spare(exec, total)) break;
   }
   drift_ = Vec3{};
   escapes_checked_ = 0;
   ++builds_;
+}
+
+// A gas of thousands of grains has some grain gaining neighbours at nearly every build
+// (seen: 88 % of the 5e3 benchmark's builds), and one short row cost a second search of
+// every grain. The rows that overflowed move instead to the allocation's spare places
+// after the last row, sized to their need just found, and only they are searched again.
+// Each row's content and order are what a full pass gives (the same slot positions, the
+// same traversal), so nothing downstream changes; only where a row lies. The next build
+// lays every row out again from the counts. False (a full pass is needed) when the record
+// or the spare places are too small.
+template <class MemorySpace>
+template <class ExecSpace>
+bool NeighborList<MemorySpace>::rows_moved_to_spare(const ExecSpace& exec, int total) {
+  int recorded = 0;
+  Kokkos::deep_copy(exec, recorded, overflowed_count_);
+  exec.fence();
+  if (recorded > static_cast<int>(overflowed_.extent(0))) return false;
+  auto start = start_;
+  auto count = count_;
+  auto overflowed = overflowed_;
+  int moved_places = 0;
+  Kokkos::parallel_scan(
+      "millfire::neighbors::spare_rows", Kokkos::RangePolicy<ExecSpace>(exec, 0, recorded),
+      KOKKOS_LAMBDA(int k, int& running, bool final_pass) {
+        const int i = overflowed(k);
+        if (final_pass) start(i) = total + running;
+        running += count(i) + 1;
+      },
+      moved_places);
+  if (total + moved_places > static_cast<int>(entries_.extent(0))) return false;  // starts are laid out again
+  const double radius_sq = list_radius() * list_radius();
+  const CellSearch<MemorySpace> cells = grid_.search();
+  auto entries = entries_;
+  auto reference = reference_position_;
+  Kokkos::parallel_for(
+      "millfire::neighbors::search_moved_rows", Kokkos::RangePolicy<ExecSpace>(exec, 0, recorded),
+      KOKKOS_LAMBDA(int k) {
+        const int i = overflowed(k);
+        const Vec3 ri{reference(i, 0), reference(i, 1), reference(i, 2)};  // its slot position
+        fill_row(cells, i, ri, radius_sq, entries, start(i), count(i) + 1);
+      });
+  rows_moved_ += recorded;
+  return true;
 }
 
 }  // namespace millfire

@@ -7,11 +7,13 @@
 // beyond, the escaped grains' pairs are checked: the list is kept while they are all
 // listed and rebuilt when one is not, when a grain moved beyond the grid's reach, or when
 // the checks since the build add up to more grains than the list holds.
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
 #include <set>
 #include <utility>
+#include <vector>
 
 #include "test_support.hpp"
 
@@ -71,12 +73,16 @@ struct ListUnderTest {
     auto entries = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), rows.entries);
     PairSet s;
     duplicates = 0;
+    std::vector<std::pair<int, int>> places;  // [first, end) of every row
     for (size_t i = 0; i < count.extent(0); ++i) {
-      EXPECT_LE(count(i), start(i + 1) - start(i)) << "row " << i << " overflows";
-      EXPECT_LE(start(i + 1), static_cast<int>(entries.extent(0)));
+      places.push_back({start(i), start(i) + count(i)});
+      EXPECT_LE(start(i) + count(i), static_cast<int>(entries.extent(0))) << "row " << i << " beyond the list";
       for (int k = 0; k < count(i); ++k)
         if (!s.insert({static_cast<int>(i), entries(start(i) + k)}).second) ++duplicates;
     }
+    std::sort(places.begin(), places.end());
+    for (size_t k = 1; k < places.size(); ++k)
+      EXPECT_LE(places[k - 1].second, places[k].first) << "two rows overlap";
     return s;
   }
 };
@@ -259,6 +265,33 @@ TYPED_TEST(NeighborListTest, ARowFilledByItsNeighboursStaysExact) {
   t.list.build(t.exec, t.position);  // rows sized from the last build's need (none)
   int duplicates = 0;
   EXPECT_TRUE(t.pairs(duplicates) == brute_force(moved, interaction + skin));
+  EXPECT_EQ(duplicates, 0);
+}
+
+// Rows that outgrow their places at a build move to the spare places after the last row and
+// are searched again alone; the list is the brute-force one, and no row overlaps another.
+// Then so many (every row) that the record and the spare places cannot hold them: a full
+// second pass.
+TYPED_TEST(NeighborListTest, RowsThatOutgrowTheirPlacesMoveToTheSpare) {
+  const Positions r = lattice(6, 3e-3);  // 216 grains, none within the list radius
+  const std::array<double, 3> half{10e-3, 10e-3, 10e-3};
+  ListUnderTest<TypeParam> t(r, half, interaction, skin);
+  Positions moved = r;
+  for (int k : {1, 2}) moved[k] = {r[100][0] + 0.2e-3 * k, r[100][1], r[100][2]};  // three rows of 2
+  t.upload(moved);
+  t.list.build(t.exec, t.position);
+  EXPECT_EQ(t.list.rows_moved(), 3);
+  int duplicates = 0;
+  EXPECT_TRUE(t.pairs(duplicates) == brute_force(moved, interaction + skin));
+  EXPECT_EQ(duplicates, 0);
+  // Every grain joins a cluster of four: 216 rows of 3 neighbours.
+  Positions clustered = r;
+  for (size_t i = 0; i < r.size(); ++i) clustered[i] = {r[i / 4 * 4][0] + 0.1e-3 * (i % 4), r[i / 4 * 4][1], r[i / 4 * 4][2]};
+  t.upload(clustered);
+  const long moved_before = t.list.rows_moved();
+  t.list.build(t.exec, t.position);
+  EXPECT_EQ(t.list.rows_moved(), moved_before) << "a full pass, not a move";
+  EXPECT_TRUE(t.pairs(duplicates) == brute_force(clustered, interaction + skin));
   EXPECT_EQ(duplicates, 0);
 }
 
