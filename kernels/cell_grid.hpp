@@ -106,7 +106,7 @@ class CellGrid {
   position_view slot_position() const { return slot_position_; }
   unsigned bucket_mask() const { return bucket_mask_; }
   std::size_t device_bytes() const {
-    return view_bytes(bucket_start_, bucket_fill_, slot_particle_, slot_cell_, slot_position_);
+    return view_bytes(bucket_start_, slot_particle_, slot_cell_, slot_position_);
   }
 
   KOKKOS_INLINE_FUNCTION static unsigned bucket_of(int cell, unsigned mask) { return static_cast<unsigned>(cell) & mask; }
@@ -114,7 +114,7 @@ class CellGrid {
  private:
   GridShape shape_;
   unsigned bucket_mask_ = 0;
-  index_view bucket_start_, bucket_fill_, slot_particle_, slot_cell_;
+  index_view bucket_start_, slot_particle_, slot_cell_;
   position_view slot_position_;
 };
 
@@ -127,7 +127,6 @@ void CellGrid<MemorySpace>::rebuild(const ExecSpace& exec, const PositionView& p
     while (buckets < static_cast<unsigned>(n)) buckets *= 2;
     bucket_mask_ = buckets - 1;
     bucket_start_ = index_view("millfire::cells::bucket_start", buckets + 1);
-    bucket_fill_ = index_view("millfire::cells::bucket_fill", buckets);
     slot_particle_ = index_view("millfire::cells::slot_particle", n);
     slot_cell_ = index_view("millfire::cells::slot_cell", n);
     slot_position_ = position_view("millfire::cells::slot_position", n);
@@ -136,34 +135,31 @@ void CellGrid<MemorySpace>::rebuild(const ExecSpace& exec, const PositionView& p
   const unsigned mask = bucket_mask_;
   const int buckets = static_cast<int>(mask + 1);
   auto start = bucket_start_;
-  auto fill = bucket_fill_;
   auto members = slot_particle_;
   auto slot_cell = slot_cell_;
   auto slot_position = slot_position_;
 
-  Kokkos::deep_copy(exec, fill, 0);
+  // Counting sort in one view: each bucket's count, then (an inclusive scan) its end, and
+  // each member placed by taking one from the end, which leaves every bucket's start.
+  Kokkos::deep_copy(exec, start, 0);
   Kokkos::parallel_for(
       "millfire::cells::count", Kokkos::RangePolicy<ExecSpace>(exec, 0, n), KOKKOS_LAMBDA(int i) {
         int ix, iy, iz;
         g.cell_coordinates({position(i, 0), position(i, 1), position(i, 2)}, ix, iy, iz);
-        Kokkos::atomic_increment(&fill(bucket_of(g.flat(ix, iy, iz), mask)));
+        Kokkos::atomic_increment(&start(bucket_of(g.flat(ix, iy, iz), mask)));
       });
   Kokkos::parallel_scan(
-      "millfire::cells::offsets", Kokkos::RangePolicy<ExecSpace>(exec, 0, buckets + 1),
+      "millfire::cells::ends", Kokkos::RangePolicy<ExecSpace>(exec, 0, buckets + 1),
       KOKKOS_LAMBDA(int b, int& running, bool final_pass) {
-        const int count = b < buckets ? fill(b) : 0;
-        if (final_pass) {
-          start(b) = running;
-          if (b < buckets) fill(b) = 0;
-        }
-        running += count;
+        running += b < buckets ? start(b) : 0;
+        if (final_pass) start(b) = running;
       });
   Kokkos::parallel_for(
       "millfire::cells::fill", Kokkos::RangePolicy<ExecSpace>(exec, 0, n), KOKKOS_LAMBDA(int i) {
         int ix, iy, iz;
         g.cell_coordinates({position(i, 0), position(i, 1), position(i, 2)}, ix, iy, iz);
         const unsigned b = bucket_of(g.flat(ix, iy, iz), mask);
-        members(start(b) + Kokkos::atomic_fetch_add(&fill(b), 1)) = i;
+        members(Kokkos::atomic_fetch_sub(&start(b), 1) - 1) = i;
       });
   // Atomic fill order depends on the threads; restore index order inside each bucket,
   // then give every slot its particle's cell and position.
