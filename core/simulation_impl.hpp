@@ -233,7 +233,7 @@ class SimulationOn final : public Simulation {
     else
       neighbors_.build(exec_, state_.powder.position);
   }
-  // Every reorder_every_builds-th build, the powder is renumbered in the grid's order and
+  // Every reorder_every_builds-th build, the powder is renumbered along a Morton curve and
   // the list built again (kernels/spatial_order.hpp). The forces are recomputed next, so
   // they need no renumbering.
   bool reorder_due() const {
@@ -241,7 +241,7 @@ class SimulationOn final : public Simulation {
     return every > 0 && neighbors_.builds() - builds_at_reorder_ >= every;
   }
   void renumber_in_space_order() {
-    const auto order = neighbors_.grid_order(exec_, state_.powder.position);
+    const auto order = space_filling_order(exec_, state_.powder.position, neighbors_.grid().shape());
     const auto& p = state_.powder;
     const auto& r = state_.reaction;
     gather_rows(exec_, order, p.position, p.velocity, p.radius, p.mass, r.ignition_time, r.conversion, r.temperature,

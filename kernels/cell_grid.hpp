@@ -4,7 +4,7 @@
 // to bucket c mod B, with B a power of two between N and 2N, and the grid is built by a
 // counting sort over buckets, which costs O(N) whatever the size of the vial. A bucket may
 // hold several cells; a search keeps only the slots whose cell is one it visits, so
-// nothing is seen twice. Neighbouring cells along x are neighbouring buckets, so a search
+// nothing is seen twice (the sort: kernels/counting_sort.hpp). Neighbouring cells along x are neighbouring buckets, so a search
 // reads each of its nine rows of three cells as one contiguous run of slots, and each slot
 // carries its particle's cell and position (no gather through the particle index). Slot
 // positions are single precision (12 bytes a grain less): rounded to ~3e-8 m inside a 1 m
@@ -14,6 +14,7 @@
 // summed through the grid are then independent of the backend.
 #include <Kokkos_Core.hpp>
 
+#include "counting_sort.hpp"
 #include "kernel_math.hpp"
 #include "vec3.hpp"
 #include "view_bytes.hpp"
@@ -133,58 +134,29 @@ void CellGrid<MemorySpace>::rebuild(const ExecSpace& exec, const PositionView& p
   }
   const GridShape g = shape_;
   const unsigned mask = bucket_mask_;
-  const int buckets = static_cast<int>(mask + 1);
-  auto start = bucket_start_;
   auto members = slot_particle_;
   auto slot_cell = slot_cell_;
   auto slot_position = slot_position_;
 
-  // Counting sort in one view: each bucket's count, then (an inclusive scan) its end, and
-  // each member placed by taking one from the end, which leaves every bucket's start.
-  Kokkos::deep_copy(exec, start, 0);
-  Kokkos::parallel_for(
-      "millfire::cells::count", Kokkos::RangePolicy<ExecSpace>(exec, 0, n), KOKKOS_LAMBDA(int i) {
+  sort_into_bins(
+      exec, "millfire::cells", n,
+      KOKKOS_LAMBDA(int i) {
         int ix, iy, iz;
         g.cell_coordinates({position(i, 0), position(i, 1), position(i, 2)}, ix, iy, iz);
-        Kokkos::atomic_increment(&start(bucket_of(g.flat(ix, iy, iz), mask)));
-      });
-  Kokkos::parallel_scan(
-      "millfire::cells::ends", Kokkos::RangePolicy<ExecSpace>(exec, 0, buckets + 1),
-      KOKKOS_LAMBDA(int b, int& running, bool final_pass) {
-        running += b < buckets ? start(b) : 0;
-        if (final_pass) start(b) = running;
-      });
+        return static_cast<int>(bucket_of(g.flat(ix, iy, iz), mask));
+      },
+      bucket_start_, slot_particle_);
+  // Every slot gets its particle's cell and position.
   Kokkos::parallel_for(
-      "millfire::cells::fill", Kokkos::RangePolicy<ExecSpace>(exec, 0, n), KOKKOS_LAMBDA(int i) {
+      "millfire::cells::slots", Kokkos::RangePolicy<ExecSpace>(exec, 0, n), KOKKOS_LAMBDA(int a) {
+        const int i = members(a);
+        const Vec3 r{position(i, 0), position(i, 1), position(i, 2)};
         int ix, iy, iz;
-        g.cell_coordinates({position(i, 0), position(i, 1), position(i, 2)}, ix, iy, iz);
-        const unsigned b = bucket_of(g.flat(ix, iy, iz), mask);
-        members(Kokkos::atomic_fetch_sub(&start(b), 1) - 1) = i;
-      });
-  // Atomic fill order depends on the threads; restore index order inside each bucket,
-  // then give every slot its particle's cell and position.
-  Kokkos::parallel_for(
-      "millfire::cells::order", Kokkos::RangePolicy<ExecSpace>(exec, 0, buckets), KOKKOS_LAMBDA(int b) {
-        const int begin = start(b), end = start(b + 1);
-        for (int a = begin + 1; a < end; ++a) {
-          const int id = members(a);
-          int k = a - 1;
-          while (k >= begin && members(k) > id) {
-            members(k + 1) = members(k);
-            --k;
-          }
-          members(k + 1) = id;
-        }
-        for (int a = begin; a < end; ++a) {
-          const int i = members(a);
-          const Vec3 r{position(i, 0), position(i, 1), position(i, 2)};
-          int ix, iy, iz;
-          g.cell_coordinates(r, ix, iy, iz);
-          slot_cell(a) = g.flat(ix, iy, iz);
-          slot_position(a, 0) = static_cast<float>(r.x);
-          slot_position(a, 1) = static_cast<float>(r.y);
-          slot_position(a, 2) = static_cast<float>(r.z);
-        }
+        g.cell_coordinates(r, ix, iy, iz);
+        slot_cell(a) = g.flat(ix, iy, iz);
+        slot_position(a, 0) = static_cast<float>(r.x);
+        slot_position(a, 1) = static_cast<float>(r.y);
+        slot_position(a, 2) = static_cast<float>(r.z);
       });
 }
 

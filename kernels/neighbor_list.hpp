@@ -66,15 +66,6 @@ class NeighborList {
   template <class ExecSpace>
   bool rows_moved_to_spare(const ExecSpace& exec, int total);
 
-  // The grains in the order of the cell grid's slots (new index k holds grain order(k)),
-  // for renumbering the powder in space order (kernels/spatial_order.hpp). Valid until the
-  // next build.
-  template <class ExecSpace>
-  index_view grid_order(const ExecSpace& exec, const position_view& position) {
-    grid_.rebuild(exec, position);
-    return grid_.slot_particle();
-  }
-
   // The rebuild test when the caller has measured the displacements through watch(), as
   // the step's kick-drift kernel does. A failed test is measured again against the
   // bound's own centre before the list is rebuilt (one reduction, far cheaper than a build).

@@ -2,15 +2,68 @@
 // The powder stored in space order. A grain's neighbours are read through the list by
 // index; with grains numbered as they were placed, those reads land anywhere in memory, and
 // with two threads half of them in the other core's cache. Every few list builds the
-// simulation renumbers the grains in the order of the cell grid's slots (cells along x
-// are consecutive slots), so that neighbours in space are mostly neighbours in memory.
+// simulation renumbers the grains along a Morton (Z-order) curve through the grid's cells,
+// in blocks of a few cells, so that neighbours in space are mostly neighbours in memory
+// along all three axes. (The grid's own slot order is by cell along x only, and its
+// buckets fold far-apart cells together: at 2e6 grains a grain's neighbours in z were
+// megabytes away.)
 // The grains keep their identity through `original_id`, which every host-side reader
 // (outputs, ignite, restore) goes through. The new order depends only on the positions,
 // so every backend renumbers alike and runs stay the same across backends.
 #include <Kokkos_Core.hpp>
+#include <cstdint>
 #include <type_traits>
 
+#include "cell_grid.hpp"
+#include "counting_sort.hpp"
+
 namespace millfire {
+
+// The 21 low bits of v spread to every third bit.
+KOKKOS_INLINE_FUNCTION std::uint64_t spread_to_every_third_bit(std::uint32_t v) {
+  std::uint64_t x = v & 0x1fffffu;
+  x = (x | x << 32) & 0x1f00000000ffffull;
+  x = (x | x << 16) & 0x1f0000ff0000ffull;
+  x = (x | x << 8) & 0x100f00f00f00f00full;
+  x = (x | x << 4) & 0x10c30c30c30c30c3ull;
+  x = (x | x << 2) & 0x1249249249249249ull;
+  return x;
+}
+
+// Position of cell (ix, iy, iz) along the Morton curve.
+KOKKOS_INLINE_FUNCTION std::uint64_t morton_code(int ix, int iy, int iz) {
+  return spread_to_every_third_bit(static_cast<std::uint32_t>(ix)) |
+         spread_to_every_third_bit(static_cast<std::uint32_t>(iy)) << 1 |
+         spread_to_every_third_bit(static_cast<std::uint32_t>(iz)) << 2;
+}
+
+// The grains in Morton order of their cells (new index k holds grain order(k)): the curve
+// cut into about n/2 blocks of equal length (a block: a box of a few cells), the grains of
+// a block in their current order. Depends only on the positions and the current order.
+template <class ExecSpace, class PositionView>
+Kokkos::View<int*, typename ExecSpace::memory_space> space_filling_order(const ExecSpace& exec,
+                                                                         const PositionView& position,
+                                                                         const GridShape& g) {
+  using index_view = Kokkos::View<int*, typename ExecSpace::memory_space>;
+  const int n = static_cast<int>(position.extent(0));
+  int bits_per_axis = 0;  // enough for the largest cell coordinate
+  while ((1 << bits_per_axis) < g.nx || (1 << bits_per_axis) < g.ny || (1 << bits_per_axis) < g.nz) ++bits_per_axis;
+  int block_bits = 0;  // log2 of the number of blocks: about n / 2, at most the curve's length
+  while ((2 << block_bits) < n && block_bits < 3 * bits_per_axis && block_bits < 30) ++block_bits;
+  const int shift = 3 * bits_per_axis - block_bits;
+  const index_view block_start(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millfire::reorder::block_start"),
+                               (std::size_t{1} << block_bits) + 1);
+  const index_view order(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millfire::reorder::order"), n);
+  sort_into_bins(
+      exec, "millfire::reorder::blocks", n,
+      KOKKOS_LAMBDA(int i) {
+        int ix, iy, iz;
+        g.cell_coordinates({position(i, 0), position(i, 1), position(i, 2)}, ix, iy, iz);
+        return static_cast<int>(morton_code(ix, iy, iz) >> shift);
+      },
+      block_start, order);
+  return order;
+}
 
 namespace detail {
 template <class View>

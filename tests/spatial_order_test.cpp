@@ -1,11 +1,19 @@
 // Renumbering the powder in space order (kernels/spatial_order.hpp) is invisible from the
 // host: with the renumbering at every list build, the same run gives every grain (by its
 // own number) the same trajectory as without it, to the rounding of the reordered force
-// sums; the ignited grain and the grain the ball hit hardest are the same grains.
+// sums; the ignited grain and the grain the ball hit hardest are the same grains. The
+// Morton order itself is a permutation, the same on every backend, and puts grains near in
+// space near in memory.
 #include <gtest/gtest.h>
 
+#include <Kokkos_Core.hpp>
 #include <algorithm>
 #include <cmath>
+#include <random>
+#include <vector>
+
+#include "../kernels/spatial_order.hpp"
+#include "test_support.hpp"
 
 #include "config.hpp"
 #include "config_override.hpp"
@@ -51,6 +59,57 @@ TEST(SpatialOrder, RenumberingKeepsEveryGrainsIdentity) {
   EXPECT_EQ(plain.state.ignition_time, renumbered.state.ignition_time);
   ASSERT_GE(plain.hardest_hit, 0) << "the ball hit some grain";
   EXPECT_EQ(plain.hardest_hit, renumbered.hardest_hit);
+}
+
+TEST(SpatialOrder, MortonCodesInterleaveTheAxes) {
+  EXPECT_EQ(morton_code(0, 0, 0), 0u);
+  EXPECT_EQ(morton_code(1, 0, 0), 1u);
+  EXPECT_EQ(morton_code(0, 1, 0), 2u);
+  EXPECT_EQ(morton_code(0, 0, 1), 4u);
+  EXPECT_EQ(morton_code(3, 3, 3), 63u);
+  EXPECT_EQ(morton_code(2, 0, 0), 8u);
+  EXPECT_EQ(morton_code((1 << 21) - 1, 0, 0), 0x1249249249249249ull);
+}
+
+template <class ExecSpace>
+class SpatialOrderOnBackend : public ::testing::Test {};
+TYPED_TEST_SUITE(SpatialOrderOnBackend, Backends);
+
+// 20,000 grains at random in a 40 mm box with 0.9 mm cells: the order is a permutation,
+// the same as Serial's, and consecutive grains in it lie far closer than in index order.
+TYPED_TEST(SpatialOrderOnBackend, MortonOrderIsAPermutationThatKeepsNeighboursNear) {
+  using memory_space = typename TypeParam::memory_space;
+  const int n = 20000;
+  const GridShape g = make_grid_shape({20e-3, 20e-3, 20e-3}, 0.9e-3);
+  Kokkos::View<double* [3], Kokkos::LayoutRight, memory_space> position("test::position", n);
+  auto host = Kokkos::create_mirror_view(position);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-20e-3, 20e-3);
+  for (int i = 0; i < n; ++i)
+    for (int d = 0; d < 3; ++d) host(i, d) = u(rng);
+  Kokkos::deep_copy(position, host);
+  const auto order = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), space_filling_order(TypeParam(), position, g));
+  const auto serial_position = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), position);
+  const auto serial_order = space_filling_order(Kokkos::Serial(), serial_position, g);
+  std::vector<int> seen(n, 0);
+  for (int k = 0; k < n; ++k) {
+    ASSERT_GE(order(k), 0);
+    ASSERT_LT(order(k), n);
+    ++seen[order(k)];
+    EXPECT_EQ(order(k), serial_order(k)) << "position " << k;
+  }
+  EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), n) << "not a permutation";
+  const auto gap = [&](int a, int b) {
+    double s = 0;
+    for (int d = 0; d < 3; ++d) s += (host(a, d) - host(b, d)) * (host(a, d) - host(b, d));
+    return std::sqrt(s);
+  };
+  double along_curve = 0, by_index = 0;
+  for (int k = 1; k < n; ++k) {
+    along_curve += gap(order(k - 1), order(k));
+    by_index += gap(k - 1, k);
+  }
+  EXPECT_LT(along_curve, 0.2 * by_index) << along_curve / n << " m against " << by_index / n << " m";
 }
 
 }  // namespace

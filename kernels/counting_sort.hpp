@@ -1,0 +1,48 @@
+#pragma once
+// Stable counting sort of items 0..n-1 into bins, for the cell grid (bins: buckets of cells)
+// and the space-filling order (bins: blocks of the Morton curve). One view holds each
+// bin's count, then (an inclusive scan) its end, and each item is placed by taking one
+// from its bin's end, which leaves every bin's start. The atomic placement order depends
+// on the threads, so each bin is then put back in increasing item order: the result
+// depends only on bin_of, the same on every backend and thread count.
+#include <Kokkos_Core.hpp>
+#include <string>
+
+namespace millfire {
+
+// bin_start (size bins + 1): bin b holds members(bin_start(b)) to members(bin_start(b + 1) - 1).
+// bin_of(i) must be in [0, bins) and callable in a kernel. Kernels are labelled label::count,
+// label::ends, label::fill, label::order.
+template <class ExecSpace, class BinOf, class MemorySpace>
+void sort_into_bins(const ExecSpace& exec, const std::string& label, int n, const BinOf& bin_of,
+                    const Kokkos::View<int*, MemorySpace>& bin_start, const Kokkos::View<int*, MemorySpace>& members) {
+  const int bins = static_cast<int>(bin_start.extent(0)) - 1;
+  Kokkos::deep_copy(exec, bin_start, 0);
+  Kokkos::parallel_for(
+      label + "::count", Kokkos::RangePolicy<ExecSpace>(exec, 0, n),
+      KOKKOS_LAMBDA(int i) { Kokkos::atomic_increment(&bin_start(bin_of(i))); });
+  Kokkos::parallel_scan(
+      label + "::ends", Kokkos::RangePolicy<ExecSpace>(exec, 0, bins + 1),
+      KOKKOS_LAMBDA(int b, int& running, bool final_pass) {
+        running += b < bins ? bin_start(b) : 0;
+        if (final_pass) bin_start(b) = running;
+      });
+  Kokkos::parallel_for(
+      label + "::fill", Kokkos::RangePolicy<ExecSpace>(exec, 0, n),
+      KOKKOS_LAMBDA(int i) { members(Kokkos::atomic_fetch_sub(&bin_start(bin_of(i)), 1) - 1) = i; });
+  Kokkos::parallel_for(
+      label + "::order", Kokkos::RangePolicy<ExecSpace>(exec, 0, bins), KOKKOS_LAMBDA(int b) {
+        const int begin = bin_start(b), end = bin_start(b + 1);
+        for (int a = begin + 1; a < end; ++a) {
+          const int id = members(a);
+          int k = a - 1;
+          while (k >= begin && members(k) > id) {
+            members(k + 1) = members(k);
+            --k;
+          }
+          members(k + 1) = id;
+        }
+      });
+}
+
+}  // namespace millfire
