@@ -2,9 +2,12 @@
 // integration, reaction) for every backend compiled in, over N = 5e3 (the paper's case),
 // 5e4, 5e5 and 2e6 grains (configs/scaling_*.toml: the same fill fraction), with where a
 // step's time goes and the device memory per grain. Before a backend's figure is reported,
-// its final state after a short run is checked against Serial's.
+// its final state after a short run is checked against Serial's. Every case starts from
+// the same stirred gas and times the same window of steps (the median of fresh runs, with
+// their spread): see stirred_gas and Window below.
 //
-//   millfire_step_benchmark [--sizes 5e3,5e4,5e5,2e6] [--threads-list 1,2] [--json FILE]
+//   millfire_step_benchmark [--sizes 5e3,5e4,5e5,2e6] [--threads-list 1,2] [--steps 400]
+//                           [--work 5e7] [--stir-speed 1] [--json FILE]
 //
 // OpenMP's thread count is fixed when Kokkos starts, so each thread count runs in a child
 // process of this binary (--worker); the parent prints one table and writes the JSON.
@@ -12,10 +15,13 @@
 #include <fmt/format.h>
 
 #include <Kokkos_Core.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <memory>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -31,7 +37,9 @@ namespace {
 struct Row {
   std::string backend;
   int threads = 0;
-  long particles = 0, steps = 0;
+  long particles = 0, steps = 0;  // steps timed per run, the same window for every case
+  int runs = 0;                    // fresh runs of the window; the figures are their median
+  double spread = 0;               // (slowest - fastest) / median wall time
   double particle_steps_per_s = 0, ns_per_particle_step = 0, bytes_per_particle = 0;
   double integration = 0, neighbors = 0, forces = 0, reaction = 0;  // fractions of the fenced step
   double max_deviation_from_serial = -1;                              // m; < 0: not checked
@@ -46,55 +54,88 @@ std::string config_text_for(long n, const std::string& config_dir) {
 }
 
 millfire::RunConfig bench_config(long n, const std::string& dir) {
-  // A random gas start (no settling: 2e6 grains would settle for hours), reaction on and
-  // burning from the start so that its kernels are in the timing.
+  // A random gas start (no settling: 2e6 grains would settle for hours, see stirred_gas),
+  // reaction on and burning from the start so that its kernels are in the timing.
   return millfire::parse_config(millfire::apply_overrides(config_text_for(n, dir),
                                                           {"reaction.ignition_start_time_s=0", "render.enabled=false"}),
                                 fmt::format("bench N={}", n));
 }
 
-std::vector<double> final_positions(const millfire::RunConfig& c, const std::string& backend, long steps) {
+// The state every case starts from: the config's random placement with every grain given an
+// isotropic random velocity of RMS `stir_speed` (seeded by run.seed), burning from grain 0.
+// A gas stirred alike at every N: from rest, the first hundred steps of a large system
+// would have no contact and no rebuild, while the 5e3 run would be timed into its flight.
+// 1 m/s is the order of the paper's grain speeds (the vial wall peaks at 2 pi f A = 2.3 m/s).
+std::unique_ptr<millfire::Simulation> stirred_gas(const millfire::RunConfig& c, const std::string& backend,
+                                                  double stir_speed) {
   auto sim = millfire::make_simulation(c, backend);
+  millfire::HostState s = sim->host_state(true);
+  std::mt19937_64 rng(static_cast<unsigned long>(c.run.seed));
+  std::normal_distribution<double> component(0.0, stir_speed / std::sqrt(3.0));
+  for (double& v : s.powder_velocity) v = component(rng);
+  sim->restore(s, 0);
   sim->ignite(0);
+  return sim;
+}
+
+std::vector<double> final_positions(const millfire::RunConfig& c, const std::string& backend, long steps,
+                                    double stir_speed) {
+  auto sim = stirred_gas(c, backend, stir_speed);
   sim->steps(steps);
   return sim->host_state(false).powder_position;
 }
 
-Row measure(const millfire::RunConfig& c, const std::string& backend, double seconds, long check_steps) {
+// Every backend, every N and every run times the same window of its case: steps warm-up
+// + 1 to warm-up + steps from the stirred start, the same stretch of simulated time (2 ms by
+// default), so the figures compare the same dynamics. (A window sized by the machine's speed
+// put a faster backend or a smaller system later into its run, where more grains have met
+// the walls and the list is rebuilt more often.) Small systems run the window more times,
+// fresh, so that every case times about `work` particle-steps; the median run is reported.
+struct Window {
+  long warm_up = 50, steps = 400;
+  int runs = 1;
+};
+Window window_for(long particles, long steps, double work) {
+  Window w;
+  w.steps = std::max(1L, steps);
+  const double runs = std::ceil(work / (static_cast<double>(particles) * w.steps));
+  w.runs = static_cast<int>(std::clamp(runs, 1.0, 25.0));
+  return w;
+}
+
+Row measure(const millfire::RunConfig& c, const std::string& backend, long steps, double work, double stir_speed,
+            long check_steps) {
   Row r;
-  auto sim = millfire::make_simulation(c, backend);
+  const Window w = window_for(c.powder.count, steps, work);
+  std::vector<double> walls;
+  std::unique_ptr<millfire::Simulation> sim;
+  for (int k = 0; k < w.runs; ++k) {
+    sim = stirred_gas(c, backend, stir_speed);
+    sim->steps(w.warm_up);  // first neighbour build, first touches
+    Kokkos::fence();
+    const long builds_before = sim->stage_times().neighbor_builds;
+    const auto t0 = std::chrono::steady_clock::now();
+    sim->steps(w.steps);
+    Kokkos::fence();
+    walls.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    r.steps_per_build = static_cast<double>(w.steps) / std::max(1L, sim->stage_times().neighbor_builds - builds_before);
+  }
+  std::sort(walls.begin(), walls.end());
+  const double median = walls[walls.size() / 2];
   r.backend = backend;
   r.threads = sim->concurrency();
   r.particles = c.powder.count;
-  sim->ignite(0);
-  sim->steps(20);  // warm-up: first neighbour build, first touches
-  // Untimed stages first, sized to take about `seconds`.
-  long steps = 10;
-  double elapsed = 0;
-  for (;;) {
-    const auto t0 = std::chrono::steady_clock::now();
-    sim->steps(steps);
-    Kokkos::fence();
-    elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (elapsed > 0.2 * seconds || steps > 1000000) break;
-    steps *= 4;
-  }
-  const long timed = std::max(10L, static_cast<long>(steps * seconds / std::max(elapsed, 1e-6)));
-  const long builds_before = sim->stage_times().neighbor_builds;
-  const auto t0 = std::chrono::steady_clock::now();
-  sim->steps(timed);
-  Kokkos::fence();
-  r.steps_per_build = static_cast<double>(timed) / std::max(1L, sim->stage_times().neighbor_builds - builds_before);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  r.steps = timed;
-  r.particle_steps_per_s = static_cast<double>(timed) * c.powder.count / wall;
+  r.steps = w.steps;
+  r.runs = w.runs;
+  r.particle_steps_per_s = static_cast<double>(w.steps) * c.powder.count / median;
   r.ns_per_particle_step = 1e9 / r.particle_steps_per_s;
+  r.spread = (walls.back() - walls.front()) / median;
   // Memory after the timed run: the neighbour list's width follows the state it has seen.
   r.bytes_per_particle = static_cast<double>(sim->device_bytes()) / std::max(1, c.powder.count);
   // Where the time goes: a shorter fenced run (fences cost a little; fractions only).
   const auto before = sim->stage_times();
   sim->set_stage_timing(true);
-  sim->steps(std::max(10L, timed / 5));
+  sim->steps(std::max(20L, w.steps / 5));
   const auto after = sim->stage_times();
   const double total = (after.integration - before.integration) + (after.neighbors - before.neighbors) +
                        (after.forces - before.forces) + (after.reaction - before.reaction);
@@ -105,7 +146,8 @@ Row measure(const millfire::RunConfig& c, const std::string& backend, double sec
     r.reaction = (after.reaction - before.reaction) / total;
   }
   if (check_steps > 0 && backend != "serial") {
-    const auto mine = final_positions(c, backend, check_steps), serial = final_positions(c, "serial", check_steps);
+    const auto mine = final_positions(c, backend, check_steps, stir_speed),
+               serial = final_positions(c, "serial", check_steps, stir_speed);
     double worst = 0;
     for (size_t i = 0; i < mine.size(); ++i) {
       const double d = std::fabs(mine[i] - serial[i]);
@@ -123,9 +165,10 @@ std::string row_json(const Row& r) {
       "{{\"backend\": \"{}\", \"threads\": {}, \"particles\": {}, \"steps\": {}, \"particle_steps_per_s\": {:.6g}, "
       "\"ns_per_particle_step\": {:.6g}, \"bytes_per_particle\": {:.1f}, \"fraction_integration\": {:.3f}, "
       "\"fraction_neighbors\": {:.3f}, \"fraction_forces\": {:.3f}, \"fraction_reaction\": {:.3f}, "
-      "\"steps_per_neighbor_build\": {:.1f}, \"max_deviation_from_serial_m\": {:.3g}}}",
+      "\"steps_per_neighbor_build\": {:.1f}, \"max_deviation_from_serial_m\": {:.3g}, \"runs\": {}, "
+      "\"spread\": {:.3f}}}",
       r.backend, r.threads, r.particles, r.steps, r.particle_steps_per_s, r.ns_per_particle_step, r.bytes_per_particle,
-      r.integration, r.neighbors, r.forces, r.reaction, r.steps_per_build, r.max_deviation_from_serial);
+      r.integration, r.neighbors, r.forces, r.reaction, r.steps_per_build, r.max_deviation_from_serial, r.runs, r.spread);
 }
 
 std::string cpu_model() {
@@ -148,14 +191,18 @@ int main(int argc, char** argv) {
   CLI::App app{"millfire step-throughput benchmark"};
   std::string sizes = "5e3,5e4,5e5,2e6", threads_list = "1,2", json = "step_benchmark.json",
               config_dir = MILLFIRE_CONFIG_DIR;
-  double seconds = 3;
+  long steps = 400;
+  double work = 5e7;
+  double stir_speed = 1.0;
   long check_steps = 200;
   bool worker = false;
   int threads = 0;
   std::string worker_backends;
   app.add_option("--sizes", sizes, "grain counts (5e3, 5e4, 5e5, 2e6)");
   app.add_option("--threads-list", threads_list, "OpenMP thread counts, one child process each");
-  app.add_option("--seconds", seconds, "timed seconds per case (after sizing)");
+  app.add_option("--steps", steps, "steps timed per run, after 50 of warm-up (the same for every N)");
+  app.add_option("--work", work, "particle-steps per case: runs = work / (N steps), 1 to 25; median reported");
+  app.add_option("--stir-speed", stir_speed, "RMS speed of the grains at the start, m/s (0: at rest as placed)");
   app.add_option("--check-steps", check_steps, "steps of the check against Serial (N <= 5e4; 0 = off)");
   app.add_option("--json", json, "where to write the table as JSON");
   app.add_option("--config-dir", config_dir, "where configs/scaling_*.toml are");
@@ -172,7 +219,7 @@ int main(int argc, char** argv) {
     for (long n : parse_sizes(sizes)) {
       const auto config = bench_config(n, config_dir);
       for (const auto& b : backends) {
-        const Row r = measure(config, b, seconds, n <= 50000 ? check_steps : 0);
+        const Row r = measure(config, b, steps, work, stir_speed, n <= 50000 ? check_steps : 0);
         fmt::print("ROW {}\n", row_json(r));
         std::fflush(stdout);
       }
@@ -185,9 +232,9 @@ int main(int argc, char** argv) {
   const auto all = millfire::available_backends();
   bool first = true;
   fmt::print("millfire step throughput on {} ({})\n", cpu_model(), fmt::format("backends: {}", fmt::join(all, ", ")));
-  fmt::print("{:<8} {:>7} {:>9} {:>14} {:>10} {:>9}  {:>6} {:>6} {:>6} {:>6} {:>11}  {}\n", "backend", "threads",
-             "N", "particle-st/s", "ns/p-step", "B/grain", "integ", "neigh", "force", "react", "steps/build",
-             "vs serial");
+  fmt::print("{:<8} {:>7} {:>9} {:>14} {:>10} {:>7} {:>9}  {:>6} {:>6} {:>6} {:>6} {:>11}  {}\n", "backend",
+             "threads", "N", "particle-st/s", "ns/p-step", "spread", "B/grain", "integ", "neigh", "force", "react",
+             "steps/build", "vs serial");
   std::stringstream ts(threads_list);
   for (std::string t; std::getline(ts, t, ',');) {
     std::vector<std::string> here;
@@ -196,8 +243,9 @@ int main(int argc, char** argv) {
     first = false;
     if (here.empty()) continue;
     const std::string command = fmt::format("OMP_PROC_BIND=false '{}' --worker --threads {} --backends {} --sizes {} "
-                                            "--seconds {} --check-steps {} --config-dir '{}'",
-                                            argv[0], t, fmt::join(here, ","), sizes, seconds, check_steps, config_dir);
+                                            "--steps {} --work {} --stir-speed {} --check-steps {} --config-dir '{}'",
+                                            argv[0], t, fmt::join(here, ","), sizes, steps, work, stir_speed,
+                                            check_steps, config_dir);
     FILE* child = popen(command.c_str(), "r");
     if (!child) return 1;
     char buffer[4096];
@@ -214,9 +262,11 @@ int main(int argc, char** argv) {
         return j.substr(a, j.find_first_of(",}", a) - a);
       };
       const double dev = std::stod(field("max_deviation_from_serial_m"));
-      fmt::print("{:<8} {:>7} {:>9} {:>14.4g} {:>10.2f} {:>9.0f}  {:>5.0f}% {:>5.0f}% {:>5.0f}% {:>5.0f}% {:>11.1f}  {}\n",
+      fmt::print("{:<8} {:>7} {:>9} {:>14.4g} {:>10.2f} {:>6.0f}% {:>9.0f}  {:>5.0f}% {:>5.0f}% {:>5.0f}% {:>5.0f}% "
+                 "{:>11.1f}  {}\n",
                  field("backend").substr(1, field("backend").size() - 2), field("threads"), field("particles"),
                  std::stod(field("particle_steps_per_s")), std::stod(field("ns_per_particle_step")),
+                 100 * std::stod(field("spread")),
                  std::stod(field("bytes_per_particle")), 100 * std::stod(field("fraction_integration")),
                  100 * std::stod(field("fraction_neighbors")), 100 * std::stod(field("fraction_forces")),
                  100 * std::stod(field("fraction_reaction")), std::stod(field("steps_per_neighbor_build")),
