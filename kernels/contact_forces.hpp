@@ -33,11 +33,25 @@ KOKKOS_INLINE_FUNCTION Vec3 pair_force(const ContactLaws& laws, PairType type, d
   return laws.normal_force(type, m_star, overlap, overlap_rate) * normal;
 }
 
+// Force on sphere 1 (mass m1) from sphere 2 (m2) at separation d = r1 - r2, in contact:
+// |d|^2 = dist_sq < reach^2. The normal d/|d| and the reduced mass m1 m2 / (m1 + m2) share
+// one division (perf: the force loop waited on its sqrt and two divisions per contact):
+// with q = 1 / ((m1 + m2) |d|), 1/|d| = (m1 + m2) q and m1 m2 / (m1 + m2) = m1 m2 |d| q.
+KOKKOS_INLINE_FUNCTION Vec3 sphere_pair_force(const ContactLaws& laws, PairType type, double m1, double m2, Vec3 d,
+                                              double dist_sq, double reach, Vec3 relative_velocity) {
+  const double dist = kmath::sqrt(dist_sq);
+  const double total = m1 + m2;
+  const double q = 1.0 / (total * dist);
+  return pair_force(laws, type, m1 * m2 * dist * q, reach - dist, (total * q) * d, relative_velocity);
+}
+
 KOKKOS_INLINE_FUNCTION Vec3 wall_force(const ContactModel& model, PairType type, double mass, Vec3 r, Vec3 v,
                                        double a) {
   Vec3 f;
-  const WallContact side = side_contact(model.vial, r, a);
-  if (side.overlap > 0) f = f + pair_force(model.laws, type, mass, side.overlap, side.normal, v);
+  if (!clear_of_side(model.vial, r, a)) {
+    const WallContact side = side_contact(model.vial, r, a);
+    if (side.overlap > 0) f = f + pair_force(model.laws, type, mass, side.overlap, side.normal, v);
+  }
   const WallContact base = base_contact(model.vial, r, a);
   if (base.overlap > 0) f = f + pair_force(model.laws, type, mass, base.overlap, base.normal, v);
   return f;
@@ -51,10 +65,8 @@ KOKKOS_INLINE_FUNCTION Vec3 ball_on_particle(const ContactLaws& laws, const Bodi
   const double dist_sq = dot(d, d);
   const double reach = a + balls.radius(b);
   if (dist_sq >= reach * reach) return {};
-  const double dist = kmath::sqrt(dist_sq);
-  const Vec3 n = (1.0 / dist) * d;
-  return pair_force(laws, PairType::ball_particle, reduced_mass(m, balls.mass(b)), reach - dist, n,
-                    v - row(balls.velocity, b));
+  return sphere_pair_force(laws, PairType::ball_particle, m, balls.mass(b), d, dist_sq, reach,
+                           v - row(balls.velocity, b));
 }
 }  // namespace detail
 
@@ -79,9 +91,8 @@ void compute_powder_forces(const ExecSpace& exec, const SystemState<MemorySpace>
           const double reach = ai + powder.radius(j);
           const double dist_sq = dot(d, d);
           if (dist_sq >= reach * reach) continue;
-          const double dist = kmath::sqrt(dist_sq);
-          f = f + pair_force(model.laws, PairType::particle_particle, reduced_mass(mi, powder.mass(j)), reach - dist,
-                             (1.0 / dist) * d, vi - row(powder.velocity, j));
+          f = f + sphere_pair_force(model.laws, PairType::particle_particle, mi, powder.mass(j), d, dist_sq, reach,
+                                    vi - row(powder.velocity, j));
         }
         for (int b = 0; b < n_balls; ++b) f = f + ball_on_particle(model.laws, balls, b, ri, vi, ai, mi);
         powder.force(i, 0) = f.x;
@@ -139,9 +150,8 @@ void compute_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& 
           const double reach = ab + balls.radius(o);
           const double dist_sq = dot(d, d);
           if (dist_sq >= reach * reach) continue;
-          const double dist = kmath::sqrt(dist_sq);
-          f = f + pair_force(model.laws, PairType::ball_ball, reduced_mass(mb, balls.mass(o)), reach - dist,
-                             (1.0 / dist) * d, vb - row(balls.velocity, o));
+          f = f + sphere_pair_force(model.laws, PairType::ball_ball, mb, balls.mass(o), d, dist_sq, reach,
+                                    vb - row(balls.velocity, o));
         }
         for (int c = 0; c < chunks; ++c) f = f + Vec3{partial(c, b, 0), partial(c, b, 1), partial(c, b, 2)};
         balls.force(b, 0) = f.x;

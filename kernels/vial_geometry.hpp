@@ -27,6 +27,14 @@ KOKKOS_INLINE_FUNCTION WallContact side_contact(const VialGeometry& v, Vec3 r, d
   return c;
 }
 
+// True when a body is certainly clear of the side wall, told from the squares short of the
+// boundary by a relative 1e-9 so that rounding never decides: the force loop then skips
+// side_contact's sqrt and two divisions for the many grains away from the side.
+KOKKOS_INLINE_FUNCTION bool clear_of_side(const VialGeometry& v, Vec3 r, double a) {
+  const double clear = v.radius - a;
+  return clear > 0 && r.y * r.y + r.z * r.z < (1 - 1e-9) * clear * clear;
+}
+
 KOKKOS_INLINE_FUNCTION WallContact base_contact(const VialGeometry& v, Vec3 r, double a) {
   WallContact c;
   c.overlap = a - (v.half_length - kmath::fabs(r.x));
