@@ -8,9 +8,11 @@
 # places a random gas, lets it fall into a bed at rest under millfire's settling drag
 # (untimed, --settle-steps), then shakes for --steps steps (timed). Runs alternate between
 # the codes over --rounds rounds; the table gives the best round of each configuration
-# (particle-steps per second). A neighbour-skin sweep (one run each) picks the skins first.
-# Runs in about 4-5 minutes on 2 idle cores; on a loaded machine the multi-threaded and
-# multi-process figures collapse (the script warns when the load average is high).
+# (particle-steps per second), the ratio of the bests and, since the host's speed drifts,
+# the ratio round by round with its median. A neighbour-skin sweep (one run each) picks
+# the skins first. Runs in about 14 minutes on 2 idle cores with the defaults; on a loaded
+# machine the multi-threaded and multi-process figures collapse (the script warns when the
+# load average is high).
 #
 # Options:
 #   --rounds N           rounds of alternating runs (default 3)
@@ -211,7 +213,7 @@ dirty="$(git -C "$here" status --porcelain 2>/dev/null | grep -qv '^??' && echo 
 cpu="$(lscpu 2>/dev/null | sed -n 's/^Model name: *//p' | head -1)"
 lmp_version="$([ "$have_lmp" = 1 ] && lmp -h 2>/dev/null | sed -n 's/^Large-scale Atomic\/Molecular Massively Parallel Simulator - //p' | head -1 || true)"
 python3 - "$results" "$json" <<EOF
-import json, sys, collections
+import json, sys, collections, statistics
 path, out = sys.argv[1:]
 rows = [r.rstrip("\n").split("\t") for r in open(path) if r.strip()]
 def rate(r): return int(r[7]) * int(r[8]) / float(r[9])
@@ -229,6 +231,16 @@ mf2 = [t for t in table if t["code"] == "millfire" and t["variant"].startswith("
 mbest = max(mf2, key=lambda t: t["particle_steps_per_s_best"]) if mf2 else None
 ratio = mbest["particle_steps_per_s_best"] / lbest["particle_steps_per_s_best"] if (lbest and mbest) else None
 ratios = {t["variant"]: t["particle_steps_per_s_best"] / lbest["particle_steps_per_s_best"] for t in mf2} if lbest else {}
+# Round by round: the host's speed drifts over minutes, and a round's runs follow each other,
+# so each round's ratio compares the codes under nearly the same conditions.
+round_ratios = []
+if lbest and mbest:
+    for rnd in sorted({r[6] for r in rows if r[0] == "round"}, key=int):
+        same = [r for r in rows if r[0] == "round" and r[6] == rnd]
+        l = [rate(r) for r in same if r[1] == "LAMMPS"]
+        m = [rate(r) for r in same if r[1] == "millfire" and r[2] == mbest["variant"] and int(r[4]) == 2]
+        if l and m: round_ratios.append(max(m) / max(l))
+round_median = statistics.median(round_ratios) if round_ratios else None
 sweep = [{"code": r[1], "variant": r[2], "processes": int(r[3]), "threads": int(r[4]), "skin_mm": float(r[5]),
           "particle_steps_per_s": rate(r)} for r in rows if r[0] == "sweep"]
 print()
@@ -240,6 +252,9 @@ print("(best of %d rounds; each run: %d timed steps after %d settle steps, %d gr
 if ratio is not None:
     for v, x in ratios.items(): print("millfire %s, 2 threads / LAMMPS best = %.3f" % (v, x))
     print("millfire openmp 2 threads (best policy) / LAMMPS best = %.3f   (project target: >= 3)" % ratio)
+    if round_ratios:
+        print("round by round (millfire %s 2 threads / that round's LAMMPS best): %s; median %.3f"
+              % (mbest["variant"], ", ".join("%.2f" % x for x in round_ratios), round_median))
 else:
     print("no ratio: LAMMPS was not measured" if not lbest else "no ratio: millfire openmp 2 threads was not measured")
 doc = {"system": {"particles": ${particles}, "diameter_m": 6e-4, "mass_kg": 7e-7, "vial_length_m": 0.058,
@@ -254,6 +269,7 @@ doc = {"system": {"particles": ${particles}, "diameter_m": 6e-4, "mass_kg": 7e-7
        "lammps": {"version": "${lmp_version}", "mpirun": bool(${have_mpi})},
        "table": table, "lammps_best": lbest, "millfire_openmp2_best": mbest,
        "ratio_millfire_openmp2_over_lammps_best": ratio, "ratios_by_millfire_variant": ratios,
+       "ratios_by_round": round_ratios, "ratio_median_of_rounds": round_median,
        "skin_sweep": sweep}
 with open(out, "w") as f: json.dump(doc, f, indent=2)
 print("wrote", out)
