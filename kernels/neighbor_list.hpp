@@ -62,9 +62,9 @@ class NeighborList {
   template <class ExecSpace>
   void build(const ExecSpace& exec, const position_view& position);
   // Part of build() (public only because CUDA's extended lambdas cannot live in a private
-  // member): moves the rows that overflowed the pass just made, below.
+  // member): moves the `recorded` rows that overflowed the pass just made, below.
   template <class ExecSpace>
-  bool rows_moved_to_spare(const ExecSpace& exec, int total);
+  bool rows_moved_to_spare(const ExecSpace& exec, int total, int recorded);
 
   // The rebuild test when the caller has measured the displacements through watch(), as
   // the step's kick-drift kernel does. A failed test is measured again against the
@@ -128,7 +128,6 @@ class NeighborList {
     gather_rows(exec, order, count_);
   }
   double list_radius() const { return interaction_radius_ + skin_; }
-  double interaction_radius() const { return interaction_radius_; }
   int builds() const { return builds_; }
   // Rows moved to the spare places, searched again alone, since construction.
   long rows_moved() const { return rows_moved_; }
@@ -255,13 +254,11 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
       entries_ = index_view(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millfire::neighbors::entries"),
                             allocated < total ? total + total / 4 : total + total / 8);
     auto entries = entries_;
-    int overflow = 0;
     Kokkos::deep_copy(exec, overflowed_count_, 0);
     // Over the grid's slots rather than the particle index: consecutive work items are
     // neighbours in space and read the same runs of slots.
-    Kokkos::parallel_reduce(
-        "millfire::neighbors::build", grain_policy(exec, n),
-        KOKKOS_LAMBDA(int a, int& worst) {
+    Kokkos::parallel_for(
+        "millfire::neighbors::build", grain_policy(exec, n), KOKKOS_LAMBDA(int a) {
           const int i = cells.slot_particle(a);
           const Vec3 ri{cells.slot_position(a, 0), cells.slot_position(a, 1), cells.slot_position(a, 2)};
           const int first = start(i), capacity = start(i + 1) - first;
@@ -271,17 +268,18 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
             const int k = Kokkos::atomic_fetch_add(&overflowed_count(), 1);
             if (k < overflow_record) overflowed(k) = i;
           }
-          if (found + 1 - capacity > worst) worst = found + 1 - capacity;
           reference(i, 0) = static_cast<float>(ri.x);
           reference(i, 1) = static_cast<float>(ri.y);
           reference(i, 2) = static_cast<float>(ri.z);
-        },
-        Kokkos::Max<int>(overflow));
+        });
+    int overflowing = 0;  // rows too short, recorded or not
+    Kokkos::deep_copy(exec, overflowing, overflowed_count_);
+    exec.fence();
     counted_ = true;  // count now holds every grain's need, overflowing or not
     // A pass on the first guess is always followed by one on the counts just found, so
     // that the rows fit the state from the first build on (a gas needs a few places, not 16).
     if (!counted) continue;
-    if (overflow <= 0 || rows_moved_to_spare(exec, total)) break;
+    if (overflowing == 0 || rows_moved_to_spare(exec, total, overflowing)) break;
   }
   drift_ = Vec3{};
   escapes_checked_ = 0;
@@ -298,10 +296,7 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
 // or the spare places are too small.
 template <class MemorySpace>
 template <class ExecSpace>
-bool NeighborList<MemorySpace>::rows_moved_to_spare(const ExecSpace& exec, int total) {
-  int recorded = 0;
-  Kokkos::deep_copy(exec, recorded, overflowed_count_);
-  exec.fence();
+bool NeighborList<MemorySpace>::rows_moved_to_spare(const ExecSpace& exec, int total, int recorded) {
   if (recorded > static_cast<int>(overflowed_.extent(0))) return false;
   auto start = start_;
   auto count = count_;
