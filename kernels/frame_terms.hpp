@@ -11,12 +11,7 @@ struct FrameTerms {
   Vec3 angular_velocity;              // W
   Vec3 angular_acceleration;          // dW
   Vec3 gravity;                       // G = Q^T g
-
-  KOKKOS_FORCEINLINE_FUNCTION Vec3 acceleration(Vec3 r, Vec3 v) const {
-    const Vec3& W = angular_velocity;
-    return gravity - origin_acceleration - cross(angular_acceleration, r) - 2.0 * cross(W, v) -
-           cross(W, cross(W, r));
-  }
+  // The kicks take this as a0 + P r + V v, folded once per step (kernels/verlet.hpp).
 };
 
 }  // namespace millfire
