@@ -45,7 +45,6 @@ class NeighborList {
       : grid_(shape),
         interaction_radius_(interaction_radius),
         skin_(skin),
-        escaped_count_("millfire::neighbors::escaped_count"),
         overflowed_count_("millfire::neighbors::overflowed_count") {}
 
   // Rebuilds the list if some pair's separation may have changed by the skin since the
@@ -75,11 +74,12 @@ class NeighborList {
       throw std::runtime_error(std::to_string(bound.non_finite) +
                                " grain(s) reached a NaN or infinite position: the run diverged (a time step too "
                                "large for the contact stiffness, or overlapping bodies at the start)");
-    const Vec3 measured_against = drift_;
+    // The test first, while the marks are the kick's: the drift below may measure again.
+    const bool exact = still_exact(exec, position, bound, drift_);
     // When every grain escaped (a jump, not a step), the centre of all of them.
     drift_ = bound.any_stayed() ? bound.centre(drift_)
                                 : measure_displacements(exec, position, drift_, 1e300).centre(drift_);
-    if (still_exact(exec, position, bound, measured_against)) return false;
+    if (exact) return false;
     const DisplacementBound centred = measure_displacements(exec, position, drift_, escape_sq());
     if (still_exact(exec, position, centred, drift_)) return false;
     build(exec, position);
@@ -87,8 +87,7 @@ class NeighborList {
   }
 
   // Displacements since the last build, against the common shift `shift`, with the grains
-  // beyond sqrt(escape_sq) recorded as escaped (the caller passes the bound to
-  // rebuild_if_moved, which clears the record).
+  // beyond sqrt(escape_sq) marked escaped (the caller passes the bound to rebuild_if_moved).
   template <class ExecSpace>
   DisplacementBound measure_displacements(const ExecSpace& exec, const position_view& position, Vec3 shift,
                                           double escape_sq) const {
@@ -103,10 +102,8 @@ class NeighborList {
   }
 
   // What a kernel needs to measure the displacements against `shift` (by default the
-  // drift the next test expects) and record the escaped grains.
-  DisplacementWatch<MemorySpace> watch(Vec3 shift) const {
-    return {reference_position_, shift, escape_sq(), escaped_, escaped_count_};
-  }
+  // drift the next test expects) and mark the escaped grains.
+  DisplacementWatch<MemorySpace> watch(Vec3 shift) const { return {reference_position_, shift, escape_sq(), escaped_}; }
   DisplacementWatch<MemorySpace> watch() const { return watch(drift_); }
 
   // Grains farther than this from the drift have escaped: half the allowed change, m^2.
@@ -133,8 +130,7 @@ class NeighborList {
   long rows_moved() const { return rows_moved_; }
   const CellGrid<MemorySpace>& grid() const { return grid_; }
   std::size_t device_bytes() const {
-    return view_bytes(start_, count_, entries_, reference_position_, escaped_, escaped_count_, overflowed_,
-                      overflowed_count_) +
+    return view_bytes(start_, count_, entries_, reference_position_, escaped_, overflowed_, overflowed_count_) +
            grid_.device_bytes();
   }
 
@@ -148,27 +144,26 @@ class NeighborList {
 
  private:
   // Whether `bound` (measured against `shift`) proves the list still exact: by e_1 + e_2,
-  // else by checking the escaped grains' pairs. Clears the record of escapes either way.
+  // else by checking the pairs of the grains it marked escaped.
   template <class ExecSpace>
   bool still_exact(const ExecSpace& exec, const position_view& position, const DisplacementBound& bound, Vec3 shift) {
     bool exact = bound.largest_pair_separation_change() <= allowed_separation_change();
     if (!exact && can_check_escapes(bound)) {
-      exact = escaped_pairs_listed(exec, grid_.search(), rows(), position, escaped_, bound.escaped, shift,
-                                   interaction_radius_);
+      exact = escaped_pairs_listed(exec, grid_.search(), rows(), position, escaped_, shift, interaction_radius_);
       escapes_checked_ += bound.escaped;
     }
-    if (bound.escaped > 0) Kokkos::deep_copy(exec, escaped_count_, 0);
     return exact;
   }
-  // The escapes can be checked when all of them were recorded, no grain moved so far from
+  // The escapes can be checked when they are at most a quarter of the grains (more, and the
+  // powder as a whole is spreading: the rebuild is near anyway), no grain moved so far from
   // the drift that the build's cells could miss one of its pairs, and the escapes checked
   // since the build, these included, are fewer than the grains: a build searches the cells
-  // once per grain, so checking never costs much more than rebuilding would have.
+  // once per grain, so checking never costs much more than rebuilding would have. (A check
+  // also reads every grain's mark, a byte against the build's search of dozens of slots.)
   bool can_check_escapes(const DisplacementBound& b) const {
     const long grains = static_cast<long>(count_.extent(0));
     const double reach = grid_.shape().cell_size - interaction_radius_ - 2e-6;
-    return b.escaped <= static_cast<int>(escaped_.extent(0)) && std::sqrt(b.first_sq) <= reach &&
-           escapes_checked_ + b.escaped <= grains;
+    return b.escaped <= grains / 4 + 32 && std::sqrt(b.first_sq) <= reach && escapes_checked_ + b.escaped <= grains;
   }
 
   CellGrid<MemorySpace> grid_;
@@ -179,8 +174,7 @@ class NeighborList {
   Vec3 drift_;
   index_view start_, count_, entries_;
   reference_view reference_position_;
-  index_view escaped_;
-  Kokkos::View<int, MemorySpace> escaped_count_;
+  Kokkos::View<unsigned char*, MemorySpace> escaped_;  // marks of the last measurement
   index_view overflowed_;  // grains whose row overflowed in the last pass
   Kokkos::View<int, MemorySpace> overflowed_count_;
   long rows_moved_ = 0;
@@ -217,7 +211,7 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
     count_ = index_view("millfire::neighbors::count", n);
     start_ = index_view("millfire::neighbors::start", n + 1);
     reference_position_ = reference_view("millfire::neighbors::reference_position", n);
-    escaped_ = index_view("millfire::neighbors::escaped", n / 4 + 32);
+    escaped_ = Kokkos::View<unsigned char*, MemorySpace>("millfire::neighbors::escaped", n);
     overflowed_ = index_view("millfire::neighbors::overflowed", n / 8 + 32);
     counted_ = false;
   }

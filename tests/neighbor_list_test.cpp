@@ -344,7 +344,7 @@ TYPED_TEST(NeighborListTest, EscapeChecksHaveTheirLimits) {
   EXPECT_TRUE(t.list.update(t.exec, t.position)) << "beyond the cells' reach";
   EXPECT_EQ(t.list.builds(), builds + 1);
   // Grains 0.6 skin along a direction of their own, meeting no one. Every grain: more
-  // escapes than the record holds (a quarter of the grains), rebuilt.
+  // escapes than a check takes (a quarter of the grains), rebuilt.
   auto scatter = [&](int every) {
     Positions out = moved;
     const Positions dir = jittered(moved, 1.0, {0, 0, 0}, 61);
@@ -356,7 +356,7 @@ TYPED_TEST(NeighborListTest, EscapeChecksHaveTheirLimits) {
     return out;
   };
   t.upload(scatter(1));
-  EXPECT_TRUE(t.list.update(t.exec, t.position)) << "more escapes than recorded";
+  EXPECT_TRUE(t.list.update(t.exec, t.position)) << "more escapes than a check takes";
   EXPECT_EQ(t.list.builds(), builds + 2);
   // Every 8th grain (27 of 216): checked and kept, step after step, until the escapes
   // checked since the build would pass 216: after 8 checks the 9th test rebuilds.
