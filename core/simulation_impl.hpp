@@ -89,26 +89,12 @@ class SimulationOn final : public Simulation {
     return r;
   }
 
-  void step() override {
-    const FrameTerms next = frame_terms(motion_->at(time_ + dt_));
-    EndOfStep end;
-    end.time = (step_ + 1) * dt_;
-    end.reaction = reaction_active_;
-    end.model = reaction_model_;
-    end.vial = model_.vial;
-    advance(frame_now_, next, end);
-    frame_now_ = next;
-    ++step_;
-    time_ = end.time;
-    Kokkos::Timer timer;
-    if (tracking_hits_) track_hardest_ball_hits(exec_, state_, model_, hardest_hit_);
-    if (reaction_active_ && step_ % config_.reaction.check_interval_steps == 0)
-      spread_ignition(exec_, state_.reaction, neighbors_, state_.powder.position, reaction_model_, time_);
-    stage_done(timer, times_.reaction);
-    ++times_.steps;
-  }
+  void step() override { step(false); }
+  // Every step but the last leaves the powder's closing kick to the next one's kick-drift
+  // where the backend allows (kernels/fused_step.hpp): the state is whole again on return.
+  // Not while the ball's hits are tracked: they read the grains' velocities after a step.
   void steps(long count) override {
-    for (long k = 0; k < count; ++k) step();
+    for (long k = 0; k < count; ++k) step(can_defer_powder_kick<ExecSpace> && k + 1 < count && !tracking_hits_);
   }
 
   void ignite(int particle) override {
@@ -211,12 +197,34 @@ class SimulationOn final : public Simulation {
   }
 
  private:
+  // One step; with `defer_powder_kick` the powder's closing kick is left to the next step.
+  void step(bool defer_powder_kick) {
+    const FrameTerms next = frame_terms(motion_->at(time_ + dt_));
+    EndOfStep end;
+    end.time = (step_ + 1) * dt_;
+    end.reaction = reaction_active_;
+    end.model = reaction_model_;
+    end.vial = model_.vial;
+    end.powder_kick = !defer_powder_kick;
+    advance(frame_now_, next, end);
+    frame_now_ = next;
+    ++step_;
+    time_ = end.time;
+    Kokkos::Timer timer;
+    if (tracking_hits_) track_hardest_ball_hits(exec_, state_, model_, hardest_hit_);
+    if (reaction_active_ && step_ % config_.reaction.check_interval_steps == 0)
+      spread_ignition(exec_, state_.reaction, neighbors_, state_.powder.position, reaction_model_, time_);
+    stage_done(timer, times_.reaction);
+    ++times_.steps;
+  }
   // One velocity-Verlet step between frames `now` and `next` (model.md section 5); the
   // closing kick also advances Eq. (2) and the impact bookkeeping (kernels/fused_step.hpp).
+  // The powder's closing kick is done at the start when the last step left it undone.
   void advance(const FrameTerms& now, const FrameTerms& next, const EndOfStep& end) {
     Kokkos::Timer timer;
     const DisplacementBound moved =
-        begin_step(exec_, state_.powder, state_.balls, now, dt_, neighbors_.watch());
+        begin_step(exec_, state_.powder, state_.balls, now, dt_, neighbors_.watch(), powder_kick_pending_);
+    powder_kick_pending_ = !end.powder_kick;
     stage_done(timer, times_.integration);
     if (neighbors_.rebuild_if_moved(exec_, state_.powder.position, moved) && reorder_due()) renumber_in_space_order();
     stage_done(timer, times_.neighbors);
@@ -324,6 +332,7 @@ class SimulationOn final : public Simulation {
   double dt_ = 0, time_ = 0;
   long step_ = 0;
   bool reaction_active_ = false, tracking_hits_ = false, fenced_ = false;
+  bool powder_kick_pending_ = false;  // the last step left the powder's closing kick to the next
   StageTimes times_;
 };
 

@@ -8,6 +8,9 @@
 // Each body touches only its own data, so fusing changes no result. On the host (Serial,
 // OpenMP) a launch costs far less and the per-item branch costs more, so there the powder
 // and the balls get a loop each and the powder's loop compiles to a tight inlined body.
+// There, between two steps nobody looks at, the powder's closing kick also moves into the
+// next kick-drift's pass: the step's two streams over the grains' positions, velocities
+// and forces become one.
 #include <Kokkos_Core.hpp>
 
 #include "ball_impacts.hpp"
@@ -24,26 +27,40 @@ template <class ExecSpace>
 inline constexpr bool fuse_body_loops =
     !Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename ExecSpace::memory_space>::accessible;
 
-// Returns the grains' displacements since the neighbour list's build, measured (and the
-// escaped grains recorded) through `watch`.
-template <class ExecSpace, class MemorySpace>
-DisplacementBound begin_step(const ExecSpace& exec, const BodyViews<MemorySpace>& powder,
-                             const BodyViews<MemorySpace>& balls, const FrameTerms& frame, double dt,
-                             const DisplacementWatch<MemorySpace>& watch) {
+// Whether a step may leave the powder's closing kick to the next step's kick-drift (one
+// pass over the grains instead of two, on the host; see begin_step). On a GPU the balls'
+// closing kick and the impacts share the end-of-step launch anyway.
+template <class ExecSpace>
+inline constexpr bool can_defer_powder_kick = !fuse_body_loops<ExecSpace>;
+
+namespace detail {
+template <bool Rotating, class ExecSpace, class MemorySpace>
+DisplacementBound begin_step_in(const ExecSpace& exec, const BodyViews<MemorySpace>& powder,
+                                const BodyViews<MemorySpace>& balls, const KickDriftTerms& terms,
+                                const ClosingKickTerms& closing, const DisplacementWatch<MemorySpace>& watch,
+                                bool close_powder_first) {
   const int n = powder.size();
-  const KickDriftTerms terms = kick_drift_terms(frame, dt);
   DisplacementBound bound;
   if constexpr (!fuse_body_loops<ExecSpace>) {
-    Kokkos::parallel_reduce(
-        "millfire::step::kick_drift_powder", grain_policy(exec, n),
-        KOKKOS_LAMBDA(int k, DisplacementBound& moved) {
-          watch.add(moved, k, detail::kick_drift_of(powder, k, terms));
-        },
-        DisplacementBoundReducer(bound));
+    if (close_powder_first) {
+      Kokkos::parallel_reduce(
+          "millfire::step::close_kick_drift_powder", grain_policy(exec, n),
+          KOKKOS_LAMBDA(int k, DisplacementBound& moved) {
+            watch.add(moved, k, close_then_kick_drift_of<Rotating>(powder, k, closing, terms));
+          },
+          DisplacementBoundReducer(bound));
+    } else {
+      Kokkos::parallel_reduce(
+          "millfire::step::kick_drift_powder", grain_policy(exec, n),
+          KOKKOS_LAMBDA(int k, DisplacementBound& moved) {
+            watch.add(moved, k, kick_drift_of<Rotating>(powder, k, terms));
+          },
+          DisplacementBoundReducer(bound));
+    }
     if (balls.size() > 0)
       Kokkos::parallel_for(
           "millfire::step::kick_drift_balls", Kokkos::RangePolicy<ExecSpace>(exec, 0, balls.size()),
-          KOKKOS_LAMBDA(int b) { detail::kick_drift_of(balls, b, terms); });
+          KOKKOS_LAMBDA(int b) { kick_drift_of<Rotating>(balls, b, terms); });
     return bound;
   }
   Kokkos::parallel_reduce(
@@ -52,47 +69,70 @@ DisplacementBound begin_step(const ExecSpace& exec, const BodyViews<MemorySpace>
         // Two inlined copies rather than one through a reference chosen per item: the
         // grains' loop then keeps its View pointers in registers.
         if (k < n) {
-          watch.add(moved, k, detail::kick_drift_of(powder, k, terms));
+          watch.add(moved, k, kick_drift_of<Rotating>(powder, k, terms));
         } else {
-          detail::kick_drift_of(balls, k - n, terms);
+          kick_drift_of<Rotating>(balls, k - n, terms);
         }
       },
       DisplacementBoundReducer(bound));
   return bound;
 }
 
+}  // namespace detail
+
+// Returns the grains' displacements since the neighbour list's build, measured (and the
+// escaped grains marked) through `watch`. With `close_powder_first` (host backends only),
+// the previous step left the powder's closing kick undone (EndOfStep::powder_kick) and
+// this pass does it first, at the same frame `frame` (the previous step's end).
+template <class ExecSpace, class MemorySpace>
+DisplacementBound begin_step(const ExecSpace& exec, const BodyViews<MemorySpace>& powder,
+                             const BodyViews<MemorySpace>& balls, const FrameTerms& frame, double dt,
+                             const DisplacementWatch<MemorySpace>& watch, bool close_powder_first = false) {
+  const KickDriftTerms terms = kick_drift_terms(frame, dt);
+  const ClosingKickTerms closing = closing_kick_terms(frame, dt);
+  return terms.rotating
+             ? detail::begin_step_in<true>(exec, powder, balls, terms, closing, watch, close_powder_first)
+             : detail::begin_step_in<false>(exec, powder, balls, terms, closing, watch, close_powder_first);
+}
+
 struct EndOfStep {
   double time = 0;          // t + dt, the time the kick brings the bodies to
   bool reaction = false;    // advance Eq. (2) for the burning grains
   bool impacts = true;      // ball-wall impact bookkeeping (off while settling)
+  bool powder_kick = true;  // false: left to the next begin_step (can_defer_powder_kick only)
   ReactionModel model;
   VialGeometry vial;
 };
 
-template <class ExecSpace, class MemorySpace>
-void end_step(const ExecSpace& exec, const SystemState<MemorySpace>& state, const FrameTerms& frame, double dt,
-              const EndOfStep& what, const ImpactRecorder<MemorySpace>& impacts) {
+namespace detail {
+template <bool Rotating, class ExecSpace, class MemorySpace>
+void end_step_in(const ExecSpace& exec, const SystemState<MemorySpace>& state, const ClosingKickTerms& terms,
+                 const EndOfStep& what, const ImpactRecorder<MemorySpace>& impacts) {
   const auto powder = state.powder;
   const auto balls = state.balls;
   const auto reaction = state.reaction;
   const int n = powder.size();
-  const ClosingKickTerms terms = closing_kick_terms(frame, dt);
   if constexpr (!fuse_body_loops<ExecSpace>) {
-    if (what.reaction)
+    if (!what.powder_kick) {
+      if (what.reaction)
+        Kokkos::parallel_for(
+            "millfire::step::kinetics_powder", grain_policy(exec, n),
+            KOKKOS_LAMBDA(int k) { kinetics_of(reaction, what.model, what.time, k); });
+    } else if (what.reaction)
       Kokkos::parallel_for(
           "millfire::step::kick_kinetics_powder", grain_policy(exec, n), KOKKOS_LAMBDA(int k) {
-            detail::final_half_kick(powder, k, terms);
+            final_half_kick<Rotating>(powder, k, terms);
             kinetics_of(reaction, what.model, what.time, k);
           });
     else
       Kokkos::parallel_for(
           "millfire::step::kick_powder", grain_policy(exec, n),
-          KOKKOS_LAMBDA(int k) { detail::final_half_kick(powder, k, terms); });
+          KOKKOS_LAMBDA(int k) { final_half_kick<Rotating>(powder, k, terms); });
     if (balls.size() > 0)
       Kokkos::parallel_for(
           "millfire::step::kick_impacts_balls", Kokkos::RangePolicy<ExecSpace>(exec, 0, balls.size()),
           KOKKOS_LAMBDA(int b) {
-            detail::final_half_kick(balls, b, terms);
+            final_half_kick<Rotating>(balls, b, terms);
             if (what.impacts) record_impacts_of(balls, what.vial, impacts, what.time, b);
           });
     return;
@@ -101,14 +141,26 @@ void end_step(const ExecSpace& exec, const SystemState<MemorySpace>& state, cons
       "millfire::step::kick_kinetics_impacts", Kokkos::RangePolicy<ExecSpace>(exec, 0, n + balls.size()),
       KOKKOS_LAMBDA(int k) {
         if (k < n) {
-          detail::final_half_kick(powder, k, terms);
+          final_half_kick<Rotating>(powder, k, terms);
           if (what.reaction) kinetics_of(reaction, what.model, what.time, k);
         } else {
           const int b = k - n;
-          detail::final_half_kick(balls, b, terms);
+          final_half_kick<Rotating>(balls, b, terms);
           if (what.impacts) record_impacts_of(balls, what.vial, impacts, what.time, b);
         }
       });
+}
+
+}  // namespace detail
+
+template <class ExecSpace, class MemorySpace>
+void end_step(const ExecSpace& exec, const SystemState<MemorySpace>& state, const FrameTerms& frame, double dt,
+              const EndOfStep& what, const ImpactRecorder<MemorySpace>& impacts) {
+  const ClosingKickTerms terms = closing_kick_terms(frame, dt);
+  if (terms.rotating)
+    detail::end_step_in<true>(exec, state, terms, what, impacts);
+  else
+    detail::end_step_in<false>(exec, state, terms, what, impacts);
 }
 
 }  // namespace millfire

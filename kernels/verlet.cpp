@@ -20,6 +20,12 @@ Mat3 position_map(const FrameTerms& f) {
              sum(scaled(-1.0, outer(w, w)), scaled(dot(w, w), identity())));
 }
 
+// Whether the frame rotates or is spun up: W or dW not exactly zero.
+bool rotates(const FrameTerms& f) {
+  const Vec3 &w = f.angular_velocity, &dw = f.angular_acceleration;
+  return w.x != 0 || w.y != 0 || w.z != 0 || dw.x != 0 || dw.y != 0 || dw.z != 0;
+}
+
 }  // namespace
 
 KickDriftTerms kick_drift_terms(const FrameTerms& frame, double dt) {
@@ -28,6 +34,7 @@ KickDriftTerms kick_drift_terms(const FrameTerms& frame, double dt) {
   t.position = position_map(frame);
   t.velocity = scaled(-2.0, cross_matrix(frame.angular_velocity));
   t.dt = dt;
+  t.rotating = rotates(frame);
   return t;
 }
 
@@ -38,6 +45,7 @@ ClosingKickTerms closing_kick_terms(const FrameTerms& frame, double dt) {
   const Vec3 c = dt * frame.angular_velocity;
   t.solve = scaled(1.0 / (1.0 + dot(c, c)), sum(sum(identity(), scaled(-1.0, cross_matrix(c))), outer(c, c)));
   t.half_dt = 0.5 * dt;
+  t.rotating = rotates(frame);
   return t;
 }
 

@@ -19,6 +19,7 @@ struct KickDriftTerms {
   Vec3 a0;
   Mat3 position, velocity;  // P, V
   double dt = 0;
+  bool rotating = true;     // false: W = dW = 0, so P = V = 0
 };
 // The closing kick solves (I + [c]x) v(t+dt) = b, c = dt W, once for every body:
 //   v(t+dt) = S b,  S = (I - [c]x + c c^T) / (1 + c.c).
@@ -26,22 +27,29 @@ struct ClosingKickTerms {
   Vec3 a0;
   Mat3 position, solve;  // P, S
   double half_dt = 0;
+  bool rotating = true;  // false: W = dW = 0, so P = 0 and S = I
 };
 KickDriftTerms kick_drift_terms(const FrameTerms& frame, double dt);
 ClosingKickTerms closing_kick_terms(const FrameTerms& frame, double dt);
 
 namespace detail {
+// Each kick comes in two forms: Rotating = false for a frame with W = dW = 0 (a vial that
+// only translates, as in the axial shaking of the peer benchmark), where P and V are zero
+// and S the identity, so the three matrix products (half the kick's arithmetic, perf: 60 of
+// the fused kick's 100 us a step on 6000 grains) drop out. Adding the zero products would
+// change no bit of a result but the sign of an exact zero.
+
 // Half kick then drift of body i, everything read once and kept in registers; returns
 // r(t+dt).
 // (Forced inline: called in two branches of the fused kernels, it was otherwise compiled
 // as a call per grain.)
-template <class Bodies>
+template <bool Rotating = true, class Bodies>
 KOKKOS_FORCEINLINE_FUNCTION Vec3 kick_drift_of(const Bodies& b, int i, const KickDriftTerms& t) {
   const Vec3 r{b.position(i, 0), b.position(i, 1), b.position(i, 2)};
   const Vec3 v{b.velocity(i, 0), b.velocity(i, 1), b.velocity(i, 2)};
   const double inv_m = 1.0 / b.mass(i);
-  const Vec3 a = Vec3{inv_m * b.force(i, 0), inv_m * b.force(i, 1), inv_m * b.force(i, 2)} + t.a0 +
-                 t.position * r + t.velocity * v;
+  Vec3 a = Vec3{inv_m * b.force(i, 0), inv_m * b.force(i, 1), inv_m * b.force(i, 2)} + t.a0;
+  if constexpr (Rotating) a = a + t.position * r + t.velocity * v;
   const Vec3 v_half = v + (0.5 * t.dt) * a;
   const Vec3 r_new = r + t.dt * v_half;
   b.velocity(i, 0) = v_half.x;
@@ -55,16 +63,47 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 kick_drift_of(const Bodies& b, int i, const Kic
 
 // v(t+dt) = v(t+dt/2) + dt/2 a(r(t+dt), v(t+dt)). Only the Coriolis term depends on v:
 // (I + dt [W]x) v(t+dt) = b with b = v(t+dt/2) + dt/2 (a without Coriolis), solved by S.
-template <class Bodies>
+template <bool Rotating = true, class Bodies>
 KOKKOS_FORCEINLINE_FUNCTION void final_half_kick(const Bodies& b, int i, const ClosingKickTerms& t) {
   const Vec3 r{b.position(i, 0), b.position(i, 1), b.position(i, 2)};
   const Vec3 v{b.velocity(i, 0), b.velocity(i, 1), b.velocity(i, 2)};
   const double inv_m = 1.0 / b.mass(i);
-  const Vec3 a = Vec3{inv_m * b.force(i, 0), inv_m * b.force(i, 1), inv_m * b.force(i, 2)} + t.a0 + t.position * r;
-  const Vec3 v_new = t.solve * (v + t.half_dt * a);
+  Vec3 a = Vec3{inv_m * b.force(i, 0), inv_m * b.force(i, 1), inv_m * b.force(i, 2)} + t.a0;
+  if constexpr (Rotating) a = a + t.position * r;
+  Vec3 v_new = v + t.half_dt * a;
+  if constexpr (Rotating) v_new = t.solve * v_new;
   b.velocity(i, 0) = v_new.x;
   b.velocity(i, 1) = v_new.y;
   b.velocity(i, 2) = v_new.z;
+}
+
+// The closing kick of one step then the kick-drift of the next, for body i, in one pass:
+// both use the same force F(t) and terms of the same frame (at t), so a0 + P r is formed
+// once and v(t) stays in registers. The same arithmetic as final_half_kick followed by
+// kick_drift_of, in the same order: the same bits.
+template <bool Rotating = true, class Bodies>
+KOKKOS_FORCEINLINE_FUNCTION Vec3 close_then_kick_drift_of(const Bodies& b, int i, const ClosingKickTerms& close,
+                                                          const KickDriftTerms& drift) {
+  const Vec3 r{b.position(i, 0), b.position(i, 1), b.position(i, 2)};
+  const Vec3 v_half_before{b.velocity(i, 0), b.velocity(i, 1), b.velocity(i, 2)};
+  const double inv_m = 1.0 / b.mass(i);
+  Vec3 a_of_r = Vec3{inv_m * b.force(i, 0), inv_m * b.force(i, 1), inv_m * b.force(i, 2)} + drift.a0;
+  if constexpr (Rotating) a_of_r = a_of_r + drift.position * r;
+  Vec3 v = v_half_before + close.half_dt * a_of_r;
+  Vec3 a = a_of_r;
+  if constexpr (Rotating) {
+    v = close.solve * v;
+    a = a + drift.velocity * v;
+  }
+  const Vec3 v_half = v + (0.5 * drift.dt) * a;
+  const Vec3 r_new = r + drift.dt * v_half;
+  b.velocity(i, 0) = v_half.x;
+  b.velocity(i, 1) = v_half.y;
+  b.velocity(i, 2) = v_half.z;
+  b.position(i, 0) = r_new.x;
+  b.position(i, 1) = r_new.y;
+  b.position(i, 2) = r_new.z;
+  return r_new;
 }
 }  // namespace detail
 

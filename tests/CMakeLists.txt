@@ -7,6 +7,7 @@ add_executable(millfire_tests
   energy_conservation_test.cpp
   vial_motion_test.cpp
   moving_frame_test.cpp
+  kick_forms_test.cpp
   neighbor_list_test.cpp
   spatial_order_test.cpp
   backend_equivalence_test.cpp

@@ -30,6 +30,27 @@ HostState run_small_case(const std::string& backend) {
   return sim->host_state(true);
 }
 
+// steps(n) leaves each step's closing kick of the powder to the next kick-drift on the host
+// (kernels/fused_step.hpp); one step at a time does every kick apart. Same bits, reaction
+// included.
+TEST(BackendEquivalence, StepsInOneCallGiveTheBitsOfOneStepAtATime) {
+  const RunConfig config = load_config_file(MILLFIRE_SOURCE_DIR "/configs/small_test.toml");
+  auto batched = make_simulation(config, "serial");
+  auto single = make_simulation(config, "serial");
+  for (auto* sim : {batched.get(), single.get()}) {
+    sim->settle();
+    sim->steps(300);
+    sim->ignite(0);
+  }
+  batched->steps(1500);
+  for (int k = 0; k < 1500; ++k) single->step();
+  const HostState b = batched->host_state(true), s = single->host_state(true);
+  EXPECT_TRUE(b.powder_position == s.powder_position);
+  EXPECT_TRUE(b.powder_velocity == s.powder_velocity);
+  EXPECT_TRUE(b.ball_velocity == s.ball_velocity);
+  EXPECT_TRUE(b.temperature == s.temperature);
+}
+
 #ifdef KOKKOS_ENABLE_OPENMP
 TEST(BackendEquivalence, SerialAndOpenMPGiveTheSameTrajectory) {
   ASSERT_GE(Kokkos::OpenMP::concurrency(), 2) << "run with OMP_NUM_THREADS >= 2 to exercise threads";
