@@ -39,6 +39,22 @@ namespace detail {
 // the fused kick's 100 us a step on 6000 grains) drop out. Adding the zero products would
 // change no bit of a result but the sign of an exact zero.
 
+// The half kick with acceleration a and the drift of body i from (r, v); stores and
+// returns r(t+dt).
+template <class Bodies>
+KOKKOS_FORCEINLINE_FUNCTION Vec3 drift_from(const Bodies& b, int i, const Vec3& r, const Vec3& v, const Vec3& a,
+                                            double dt) {
+  const Vec3 v_half = v + (0.5 * dt) * a;
+  const Vec3 r_new = r + dt * v_half;
+  b.velocity(i, 0) = v_half.x;
+  b.velocity(i, 1) = v_half.y;
+  b.velocity(i, 2) = v_half.z;
+  b.position(i, 0) = r_new.x;
+  b.position(i, 1) = r_new.y;
+  b.position(i, 2) = r_new.z;
+  return r_new;
+}
+
 // Half kick then drift of body i, everything read once and kept in registers; returns
 // r(t+dt).
 // (Forced inline: called in two branches of the fused kernels, it was otherwise compiled
@@ -50,15 +66,7 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 kick_drift_of(const Bodies& b, int i, const Kic
   const double inv_m = 1.0 / b.mass(i);
   Vec3 a = Vec3{inv_m * b.force(i, 0), inv_m * b.force(i, 1), inv_m * b.force(i, 2)} + t.a0;
   if constexpr (Rotating) a = a + t.position * r + t.velocity * v;
-  const Vec3 v_half = v + (0.5 * t.dt) * a;
-  const Vec3 r_new = r + t.dt * v_half;
-  b.velocity(i, 0) = v_half.x;
-  b.velocity(i, 1) = v_half.y;
-  b.velocity(i, 2) = v_half.z;
-  b.position(i, 0) = r_new.x;
-  b.position(i, 1) = r_new.y;
-  b.position(i, 2) = r_new.z;
-  return r_new;
+  return drift_from(b, i, r, v, a, t.dt);
 }
 
 // v(t+dt) = v(t+dt/2) + dt/2 a(r(t+dt), v(t+dt)). Only the Coriolis term depends on v:
@@ -95,15 +103,7 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 close_then_kick_drift_of(const Bodies& b, int i
     v = close.solve * v;
     a = a + drift.velocity * v;
   }
-  const Vec3 v_half = v + (0.5 * drift.dt) * a;
-  const Vec3 r_new = r + drift.dt * v_half;
-  b.velocity(i, 0) = v_half.x;
-  b.velocity(i, 1) = v_half.y;
-  b.velocity(i, 2) = v_half.z;
-  b.position(i, 0) = r_new.x;
-  b.position(i, 1) = r_new.y;
-  b.position(i, 2) = r_new.z;
-  return r_new;
+  return drift_from(b, i, r, v, a, drift.dt);
 }
 }  // namespace detail
 
