@@ -27,7 +27,8 @@
 #   --no-sweep           skip the neighbour-skin sweep; use --lammps-skin / --millfire-skin
 #   --lammps-skin M      LAMMPS neighbor skin in m (default: the sweep's fastest, else 0.0003)
 #   --millfire-skin MM   millfire neighbors.skin_mm (default: the sweep's fastest, else 0.1)
-#   --skins "A B ..."    skins swept, in mm (default "0.1 0.2 0.3")
+#   --skins "A B ..."    skins swept, in mm (default "0.2 0.3 0.4 0.5": 0.4 was the fastest for
+#                        both codes in the fifth session, 0.1 the slowest for both before)
 #   --no-mpi             skip LAMMPS on 2 MPI processes
 #   --lab                also run LAMMPS in the lab frame (moving region) in every round
 #                        (the sweep always runs it once per skin)
@@ -38,7 +39,7 @@ set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 rounds=3 steps=20000 settle=24000 particles=6000 json="./peer_benchmark.json"
-millfire="${MILLFIRE:-}" sweep=1 lammps_skin="" millfire_skin="" skins="0.1 0.2 0.3"
+millfire="${MILLFIRE:-}" sweep=1 lammps_skin="" millfire_skin="" skins="0.2 0.3 0.4 0.5"
 use_mpi=1 use_lab=0 workdir="" keep=0
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -169,14 +170,14 @@ EOF
 }
 
 if [ "$sweep" = 1 ]; then
-  echo "neighbour-skin sweep (1 run each; LAMMPS on 1 process, millfire openmp 2 threads, OMP_WAIT_POLICY=passive):"
+  echo "neighbour-skin sweep (1 run each; LAMMPS on 1 process, millfire openmp 2 threads):"
   for s in $skins; do
     m="$(python3 -c "print(repr($s*1e-3))")"
     if [ "$have_lmp" = 1 ]; then
       lammps_run sweep 0 vial 1 "$m"
       lammps_run sweep 0 lab 1 "$m"
     fi
-    millfire_run sweep 0 openmp 2 "$s" passive
+    millfire_run sweep 0 openmp 2 "$s"
   done
   if [ -z "$lammps_skin" ] && [ "$have_lmp" = 1 ]; then
     ls_mm="$(best_of sweep LAMMPS "gran/hooke, vial frame" 1 1)"
@@ -184,7 +185,7 @@ if [ "$sweep" = 1 ]; then
     lab_mm="$(best_of sweep LAMMPS "gran/hooke, lab frame" 1 1)"
     [ -n "$lab_mm" ] && lammps_lab_skin="$(python3 -c "print(repr($lab_mm*1e-3))")"
   fi
-  [ -z "$millfire_skin" ] && millfire_skin="$(best_of sweep millfire "openmp, OMP_WAIT_POLICY=passive" 1 2)"
+  [ -z "$millfire_skin" ] && millfire_skin="$(best_of sweep millfire "openmp" 1 2)"
 fi
 lammps_skin="${lammps_skin:-0.0003}"
 lammps_lab_skin="${lammps_lab_skin:-$lammps_skin}"
