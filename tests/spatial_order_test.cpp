@@ -12,6 +12,7 @@
 #include <random>
 #include <vector>
 
+#include "../kernels/counting_sort.hpp"
 #include "../kernels/spatial_order.hpp"
 #include "test_support.hpp"
 
@@ -77,6 +78,37 @@ TYPED_TEST_SUITE(SpatialOrderOnBackend, Backends);
 
 // 20,000 grains at random in a 40 mm box with 0.9 mm cells: the order is a permutation,
 // the same as Serial's, and consecutive grains in it lie far closer than in index order.
+// The counting sort's one pass on the host (small sorts) and its parallel kernels give the
+// same starts and the same members, each bin in increasing item order.
+TYPED_TEST(SpatialOrderOnBackend, CountingSortInOnePassMatchesTheParallelSort) {
+  const int n = 5000, bins = 700;
+  Kokkos::View<int*, typename TypeParam::memory_space> bin("bin", n);
+  auto h = Kokkos::create_mirror_view(bin);
+  std::mt19937 rng(5);
+  for (int i = 0; i < n; ++i) h(i) = static_cast<int>(rng() % (i % 3 == 0 ? 40 : bins));  // crowded bins too
+  Kokkos::deep_copy(bin, h);
+  auto sorted = [&](int one_pass_up_to) {
+    Kokkos::View<int*, typename TypeParam::memory_space> start("start", bins + 1), members("members", n);
+    sort_into_bins(TypeParam(), "millfire::test::sort", n, KOKKOS_LAMBDA(int i) { return bin(i); }, start, members,
+                   one_pass_up_to);
+    return std::make_pair(Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), start),
+                          Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), members));
+  };
+  const auto one = sorted(n), parallel = sorted(0);
+  int differing = 0;
+  for (int b = 0; b <= bins; ++b) differing += one.first(b) != parallel.first(b);
+  for (int a = 0; a < n; ++a) differing += one.second(a) != parallel.second(a);
+  EXPECT_EQ(differing, 0);
+  EXPECT_EQ(one.first(bins), n);
+  for (int b = 0; b < bins; ++b)
+    for (int a = one.first(b); a < one.first(b + 1); ++a) {
+      EXPECT_EQ(h(one.second(a)), b);
+      if (a > one.first(b)) {
+        EXPECT_LT(one.second(a - 1), one.second(a));
+      }
+    }
+}
+
 TYPED_TEST(SpatialOrderOnBackend, MortonOrderIsAPermutationThatKeepsNeighboursNear) {
   using memory_space = typename TypeParam::memory_space;
   const int n = 20000;
