@@ -39,6 +39,13 @@ namespace detail {
 // the fused kick's 100 us a step on 6000 grains) drop out. Adding the zero products would
 // change no bit of a result but the sign of an exact zero.
 
+// F_i / m_i + a0: the part of body i's acceleration every kick form shares.
+template <class Bodies>
+KOKKOS_FORCEINLINE_FUNCTION Vec3 force_per_mass_plus(const Bodies& b, int i, const Vec3& a0) {
+  const double inv_m = 1.0 / b.mass(i);
+  return Vec3{inv_m * b.force(i, 0), inv_m * b.force(i, 1), inv_m * b.force(i, 2)} + a0;
+}
+
 // The half kick with acceleration a and the drift of body i from (r, v); stores and
 // returns r(t+dt).
 template <class Bodies>
@@ -63,8 +70,7 @@ template <bool Rotating = true, class Bodies>
 KOKKOS_FORCEINLINE_FUNCTION Vec3 kick_drift_of(const Bodies& b, int i, const KickDriftTerms& t) {
   const Vec3 r{b.position(i, 0), b.position(i, 1), b.position(i, 2)};
   const Vec3 v{b.velocity(i, 0), b.velocity(i, 1), b.velocity(i, 2)};
-  const double inv_m = 1.0 / b.mass(i);
-  Vec3 a = Vec3{inv_m * b.force(i, 0), inv_m * b.force(i, 1), inv_m * b.force(i, 2)} + t.a0;
+  Vec3 a = force_per_mass_plus(b, i, t.a0);
   if constexpr (Rotating) a = a + t.position * r + t.velocity * v;
   return drift_from(b, i, r, v, a, t.dt);
 }
@@ -75,8 +81,7 @@ template <bool Rotating = true, class Bodies>
 KOKKOS_FORCEINLINE_FUNCTION void final_half_kick(const Bodies& b, int i, const ClosingKickTerms& t) {
   const Vec3 r{b.position(i, 0), b.position(i, 1), b.position(i, 2)};
   const Vec3 v{b.velocity(i, 0), b.velocity(i, 1), b.velocity(i, 2)};
-  const double inv_m = 1.0 / b.mass(i);
-  Vec3 a = Vec3{inv_m * b.force(i, 0), inv_m * b.force(i, 1), inv_m * b.force(i, 2)} + t.a0;
+  Vec3 a = force_per_mass_plus(b, i, t.a0);
   if constexpr (Rotating) a = a + t.position * r;
   Vec3 v_new = v + t.half_dt * a;
   if constexpr (Rotating) v_new = t.solve * v_new;
@@ -94,8 +99,7 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 close_then_kick_drift_of(const Bodies& b, int i
                                                           const KickDriftTerms& drift) {
   const Vec3 r{b.position(i, 0), b.position(i, 1), b.position(i, 2)};
   const Vec3 v_half_before{b.velocity(i, 0), b.velocity(i, 1), b.velocity(i, 2)};
-  const double inv_m = 1.0 / b.mass(i);
-  Vec3 a_of_r = Vec3{inv_m * b.force(i, 0), inv_m * b.force(i, 1), inv_m * b.force(i, 2)} + drift.a0;
+  Vec3 a_of_r = force_per_mass_plus(b, i, drift.a0);
   if constexpr (Rotating) a_of_r = a_of_r + drift.position * r;
   Vec3 v = v_half_before + close.half_dt * a_of_r;
   Vec3 a = a_of_r;
