@@ -37,7 +37,10 @@ Outcome run_small_case(int reorder_every_builds) {
   sim->track_ball_hits(true);
   sim->steps(500);
   sim->ignite(17);
-  sim->steps(2000);
+  // Not much longer: the last bits the order changes grow 30-500x every 200 steps in this bed
+  // (a ball hitting it), and past 2000 steps one contact's onset had moved them to 2e-7 m
+  // in a build with fused multiply-adds (1200 steps: 2e-18 m generic, 1e-15 m with them).
+  sim->steps(1200);
   Outcome o;
   o.hardest_hit = sim->hardest_hit_particle();
   o.state = sim->host_state(true);
