@@ -37,6 +37,23 @@ set(MILLFIRE_WARNINGS -Wall -Wextra)  # nvcc_wrapper hands these to the host com
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   add_compile_options(-fno-math-errno)
 endif()
+# Host code for the CPU that builds it (docs/performance.md): on the project's AMD EPYC the
+# peer benchmark ran 6 % faster with -march=native, all of it from fused multiply-adds
+# (with -ffp-contract=off it gained nothing). Results then differ from a generic build's in
+# the last bits (and so, over a chaotic run, in its details), never between the backends
+# of one build. Empty: the compiler's default target; x86-64-v3: any AVX2/FMA CPU, for a
+# binary run on other machines (scripts/build_cuda.sh builds the device bundle so).
+set(MILLFIRE_HOST_ARCH "native" CACHE STRING "-march for host code (empty: the compiler's default)")
+if(MILLFIRE_HOST_ARCH AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag("-march=${MILLFIRE_HOST_ARCH}" MILLFIRE_HOST_ARCH_WORKS_${MILLFIRE_HOST_ARCH})
+  if(MILLFIRE_HOST_ARCH_WORKS_${MILLFIRE_HOST_ARCH})
+    add_compile_options(-march=${MILLFIRE_HOST_ARCH})
+  else()
+    message(WARNING "millfire: the compiler rejects -march=${MILLFIRE_HOST_ARCH}; building for its default target")
+  endif()
+endif()
+message(STATUS "millfire: host code for -march=${MILLFIRE_HOST_ARCH}")
 
 add_subdirectory(kernels)
 # render/ reads plain host snapshots and knows nothing of Kokkos; core/ links it when present.
