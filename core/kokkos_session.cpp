@@ -5,7 +5,7 @@
 
 namespace millfire {
 
-KokkosSession::KokkosSession(int threads) {
+void set_openmp_defaults() {
   // Unless the user chose otherwise: bound threads (and no OpenMP warning at start-up), and
   // threads that spin a few microseconds, then sleep, while they wait. A step is a handful
   // of short kernels: on a machine shared with other work, threads spinning without end
@@ -17,6 +17,10 @@ KokkosSession::KokkosSession(int threads) {
   setenv("OMP_PLACES", "threads", 0);
   setenv("OMP_WAIT_POLICY", "passive", 0);
   setenv("GOMP_SPINCOUNT", "10000", 0);
+}
+
+KokkosSession::KokkosSession(int threads) {
+  set_openmp_defaults();
 #if KOKKOS_VERSION >= 40000
   Kokkos::InitializationSettings settings;
   if (threads > 0) settings.set_num_threads(threads);

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <sstream>
 #include <thread>
@@ -16,12 +17,56 @@
 #include "run.hpp"
 #include "sweep.hpp"
 
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
+#if defined(__linux__)
+#include <unistd.h>
+#endif
+
 namespace {
+
+// libgomp reads OMP_PROC_BIND and the rest once, in its own constructor, before main: a
+// setenv in the process comes too late (the threads ran unbound whatever KokkosSession set;
+// one from the executable's .preinit_array is lost when libc sets up the environment after
+// it). So a run whose environment lacks one of the defaults starts itself again with them
+// set, once (MILLFIRE_OPENMP_DEFAULTS marks the second start); if that fails it goes on.
+// Not when the environment binds the threads already: libgomp has then pinned this first
+// start's thread to one place, and a new start would inherit that mask (one thread).
+void start_again_with_openmp_defaults(char** argv) {
+#if defined(_OPENMP) && defined(__linux__)
+  if (std::getenv("MILLFIRE_OPENMP_DEFAULTS")) return;
+  for (const char* binding : {"OMP_PROC_BIND", "OMP_PLACES", "GOMP_CPU_AFFINITY"})
+    if (std::getenv(binding)) return;
+  setenv("MILLFIRE_OPENMP_DEFAULTS", "1", 1);
+  bool missing = false;
+  for (const char* name : {"OMP_PROC_BIND", "OMP_PLACES", "OMP_WAIT_POLICY", "GOMP_SPINCOUNT"})
+    missing = missing || !std::getenv(name);
+  if (!missing) return;
+  millfire::set_openmp_defaults();
+  execv("/proc/self/exe", argv);
+#else
+  (void)argv;
+#endif
+}
 
 std::string backend_list() {
   std::string list;
   for (auto& b : millfire::available_backends()) list += (list.empty() ? "" : ", ") + b;
   return list;
+}
+
+// The OpenMP runtime's settings in effect (the defaults of set_openmp_defaults unless the
+// environment named others).
+std::string openmp_settings() {
+#if defined(_OPENMP)
+  const char* bind[] = {"false", "true", "primary", "close", "spread"};
+  const int b = static_cast<int>(omp_get_proc_bind());
+  return fmt::format("openmp: up to {} threads, proc_bind {}", omp_get_max_threads(),
+                     b >= 0 && b < 5 ? bind[b] : std::to_string(b));
+#else
+  return "";
+#endif
 }
 
 // CONFIG may be a path or "paper" (or empty) for the embedded paper's case.
@@ -65,6 +110,7 @@ std::vector<unsigned long long> parse_seeds(const std::string& text) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  start_again_with_openmp_defaults(argv);
   CLI::App app{"millfire: DEM of mechanically induced self-propagating reactions in a SPEX 8000 shaker mill"};
   app.require_subcommand(1);
   app.fallthrough();  // --threads and --backend also after the subcommand
@@ -124,6 +170,7 @@ int main(int argc, char** argv) {
     }
     if (backends->parsed()) {
       fmt::print("{}\n", backend_list());
+      if (const std::string omp = openmp_settings(); !omp.empty()) fmt::print("{}\n", omp);
       return 0;
     }
     if (report->parsed()) return millfire::run_report(report_dir, {report_seeds, report_value, report_notes});

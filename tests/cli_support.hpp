@@ -58,10 +58,12 @@ inline std::string quoted(const std::string& s) {
 }
 
 // Runs MILLFIRE_CLI with `arguments` (already quoted as needed).
-inline CommandResult run_cli(const std::string& arguments, const fs::path& scratch) {
+// `environment`: a prefix for the shell, e.g. "env -u OMP_PROC_BIND".
+inline CommandResult run_cli(const std::string& arguments, const fs::path& scratch,
+                             const std::string& environment = "") {
   const fs::path out = scratch / "cli.stdout", err = scratch / "cli.stderr";
-  const std::string command =
-      quoted(MILLFIRE_CLI) + " " + arguments + " >" + quoted(out.string()) + " 2>" + quoted(err.string());
+  const std::string command = environment + " " + quoted(MILLFIRE_CLI) + " " + arguments + " >" +
+                              quoted(out.string()) + " 2>" + quoted(err.string());
   const int status = std::system(command.c_str());
   CommandResult r;
   r.exit_code = (status != -1 && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
