@@ -3,7 +3,7 @@
 // Kokkos 3.x (InitArguments) and 4.x/5.x (InitializationSettings).
 namespace millfire {
 
-// The OpenMP settings millfire runs with unless the environment names others: bound
+// The OpenMP settings millfire runs with unless the environment names others: unbound
 // threads that spin a few microseconds, then sleep, while they wait (kokkos_session.cpp).
 // libgomp reads its environment before main, so the millfire executable starts itself
 // again with these set (core/main.cpp); KokkosSession sets them for runtimes that read

@@ -26,23 +26,21 @@
 
 namespace {
 
-// libgomp reads OMP_PROC_BIND and the rest once, in its own constructor, before main: a
-// setenv in the process comes too late (the threads ran unbound whatever KokkosSession set;
+// libgomp reads OMP_WAIT_POLICY, GOMP_SPINCOUNT and the rest once, in its own constructor,
+// before main: a setenv in the process comes too late (KokkosSession's never reached it;
 // one from the executable's .preinit_array is lost when libc sets up the environment after
 // it). So a run whose environment lacks one of the defaults starts itself again with them
 // set, once (MILLFIRE_OPENMP_DEFAULTS marks the second start); if that fails it goes on.
-// Not when the environment binds the threads already: libgomp has then pinned this first
-// start's thread to one place, and a new start would inherit that mask (one thread).
+// Not when the environment binds the threads: libgomp has then pinned this first start's
+// thread to one place, and a new start would inherit that mask (one thread).
+constexpr const char* openmp_default_names[] = {"OMP_PROC_BIND", "OMP_WAIT_POLICY", "GOMP_SPINCOUNT"};
+
 void start_again_with_openmp_defaults(char** argv) {
 #if defined(_OPENMP) && defined(__linux__)
   if (std::getenv("MILLFIRE_OPENMP_DEFAULTS")) return;
   for (const char* binding : {"OMP_PROC_BIND", "OMP_PLACES", "GOMP_CPU_AFFINITY"})
     if (std::getenv(binding)) return;
   setenv("MILLFIRE_OPENMP_DEFAULTS", "1", 1);
-  bool missing = false;
-  for (const char* name : {"OMP_PROC_BIND", "OMP_PLACES", "OMP_WAIT_POLICY", "GOMP_SPINCOUNT"})
-    missing = missing || !std::getenv(name);
-  if (!missing) return;
   millfire::set_openmp_defaults();
   execv("/proc/self/exe", argv);
 #else
@@ -56,14 +54,19 @@ std::string backend_list() {
   return list;
 }
 
-// The OpenMP runtime's settings in effect (the defaults of set_openmp_defaults unless the
-// environment named others).
+// The OpenMP settings in effect: the runtime's binding, and the environment this process
+// started with (what libgomp read: the defaults of set_openmp_defaults unless the user's).
 std::string openmp_settings() {
 #if defined(_OPENMP)
   const char* bind[] = {"false", "true", "primary", "close", "spread"};
   const int b = static_cast<int>(omp_get_proc_bind());
-  return fmt::format("openmp: up to {} threads, proc_bind {}", omp_get_max_threads(),
-                     b >= 0 && b < 5 ? bind[b] : std::to_string(b));
+  std::string text = fmt::format("openmp: up to {} threads, proc_bind {}", omp_get_max_threads(),
+                                 b >= 0 && b < 5 ? bind[b] : std::to_string(b));
+  for (const char* name : openmp_default_names) {
+    const char* value = std::getenv(name);
+    if (std::string(name) != "OMP_PROC_BIND") text += fmt::format(", {}={}", name, value ? value : "(unset)");
+  }
+  return text;
 #else
   return "";
 #endif

@@ -53,18 +53,21 @@ TEST(Cli, UnknownBackendIsRefused) {
   EXPECT_NE(r.err.find("nosuch"), std::string::npos) << r.err;
 }
 
-// libgomp reads OMP_PROC_BIND before main: the binary's defaults (bound threads, a
-// bounded spin) hold only because it starts itself again with them set; a binding the
-// environment names wins.
-TEST(Cli, OpenmpThreadsAreBoundUnlessTheEnvironmentSaysOtherwise) {
+// libgomp reads its environment before main: the binary's defaults (a bounded spin, then
+// sleep; unbound threads) hold only because it starts itself again with them set; a
+// binding the environment names wins, and is not undone by a second start.
+TEST(Cli, OpenmpDefaultsReachTheRuntimeUnlessTheEnvironmentSaysOtherwise) {
   ScratchDir scratch;
   const std::string bare = "env -u OMP_PROC_BIND -u OMP_PLACES -u GOMP_CPU_AFFINITY -u OMP_WAIT_POLICY -u GOMP_SPINCOUNT";
   const CommandResult defaults = run_cli("backends", scratch.path(), bare);
   ASSERT_EQ(defaults.exit_code, 0) << defaults.err;
   if (defaults.out.find("openmp:") == std::string::npos) GTEST_SKIP() << "no OpenMP backend: " << defaults.out;
-  EXPECT_NE(defaults.out.find("proc_bind spread"), std::string::npos) << defaults.out;
-  const CommandResult chosen = run_cli("backends", scratch.path(), bare + " OMP_PROC_BIND=close");
+  EXPECT_NE(defaults.out.find("proc_bind false"), std::string::npos) << defaults.out;
+  EXPECT_NE(defaults.out.find("OMP_WAIT_POLICY=passive"), std::string::npos) << defaults.out;
+  EXPECT_NE(defaults.out.find("GOMP_SPINCOUNT=10000"), std::string::npos) << defaults.out;
+  const CommandResult chosen = run_cli("backends --threads 2", scratch.path(), bare + " OMP_PROC_BIND=close");
   EXPECT_NE(chosen.out.find("proc_bind close"), std::string::npos) << chosen.out;
+  EXPECT_NE(chosen.out.find("up to 2 threads"), std::string::npos) << chosen.out;
 }
 
 // docs/config.md is `millfire keys` verbatim: a changed default or a new key without the
