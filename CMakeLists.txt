@@ -49,17 +49,17 @@ if(MILLFIRE_HOST_ARCH AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   check_cxx_compiler_flag("-march=${MILLFIRE_HOST_ARCH}" MILLFIRE_HOST_ARCH_WORKS_${MILLFIRE_HOST_ARCH})
   if(MILLFIRE_HOST_ARCH_WORKS_${MILLFIRE_HOST_ARCH})
     add_compile_options(-march=${MILLFIRE_HOST_ARCH})
+    # GCC 12 flags Eigen's AVX-512 transposes (inlined into our geometry code) as "may be
+    # used uninitialized" in its own intrinsics headers, 43 times a build with -march=native
+    # on an AVX-512 CPU: a known false positive that drowned the log.
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      list(APPEND MILLFIRE_WARNINGS -Wno-maybe-uninitialized)
+    endif()
   else()
     message(WARNING "millfire: the compiler rejects -march=${MILLFIRE_HOST_ARCH}; building for its default target")
   endif()
 endif()
 message(STATUS "millfire: host code for -march=${MILLFIRE_HOST_ARCH}")
-# GCC 12 flags Eigen's AVX-512 transposes (inlined into our geometry code) as "may be used
-# uninitialized" in its own intrinsics headers, 43 times a build with -march=native on an
-# AVX-512 CPU: a known false positive that drowned the log.
-if(MILLFIRE_HOST_ARCH AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  list(APPEND MILLFIRE_WARNINGS -Wno-maybe-uninitialized)
-endif()
 
 add_subdirectory(kernels)
 # render/ reads plain host snapshots and knows nothing of Kokkos; core/ links it when present.

@@ -33,8 +33,6 @@ namespace {
 // set, once (MILLFIRE_OPENMP_DEFAULTS marks the second start); if that fails it goes on.
 // Not when the environment binds the threads: libgomp has then pinned this first start's
 // thread to one place, and a new start would inherit that mask (one thread).
-constexpr const char* openmp_default_names[] = {"OMP_PROC_BIND", "OMP_WAIT_POLICY", "GOMP_SPINCOUNT"};
-
 void start_again_with_openmp_defaults(char** argv) {
 #if defined(_OPENMP) && defined(__linux__)
   if (std::getenv("MILLFIRE_OPENMP_DEFAULTS")) return;
@@ -62,9 +60,9 @@ std::string openmp_settings() {
   const int b = static_cast<int>(omp_get_proc_bind());
   std::string text = fmt::format("openmp: up to {} threads, proc_bind {}", omp_get_max_threads(),
                                  b >= 0 && b < 5 ? bind[b] : std::to_string(b));
-  for (const char* name : openmp_default_names) {
+  for (const char* name : {"OMP_WAIT_POLICY", "GOMP_SPINCOUNT"}) {
     const char* value = std::getenv(name);
-    if (std::string(name) != "OMP_PROC_BIND") text += fmt::format(", {}={}", name, value ? value : "(unset)");
+    text += fmt::format(", {}={}", name, value ? value : "(unset)");
   }
   return text;
 #else
