@@ -65,9 +65,12 @@ TEST(Cli, OpenmpDefaultsReachTheRuntimeUnlessTheEnvironmentSaysOtherwise) {
   EXPECT_NE(defaults.out.find("proc_bind false"), std::string::npos) << defaults.out;
   EXPECT_NE(defaults.out.find("OMP_WAIT_POLICY=passive"), std::string::npos) << defaults.out;
   EXPECT_NE(defaults.out.find("GOMP_SPINCOUNT=10000"), std::string::npos) << defaults.out;
-  const CommandResult chosen = run_cli("backends --threads 2", scratch.path(), bare + " OMP_PROC_BIND=close");
+  const CommandResult chosen = run_cli("backends", scratch.path(), bare + " OMP_PROC_BIND=close");
   EXPECT_NE(chosen.out.find("proc_bind close"), std::string::npos) << chosen.out;
-  EXPECT_NE(chosen.out.find("up to 2 threads"), std::string::npos) << chosen.out;
+  // As many threads as with the defaults: no second start inherited a pinned mask.
+  const size_t at = defaults.out.find("up to ");
+  const std::string threads = defaults.out.substr(at, defaults.out.find(" threads", at) - at);
+  EXPECT_NE(chosen.out.find(threads + " threads"), std::string::npos) << chosen.out;
 }
 
 // docs/config.md is `millfire keys` verbatim: a changed default or a new key without the
