@@ -14,7 +14,7 @@ option(MILLFIRE_ENABLE_BENCHMARKS "Build the benchmarks" ON)
 option(MILLFIRE_ENABLE_RENDER "Build the OSMesa renderer" ON)
 set(MILLFIRE_CACHE "/opt/millfire" CACHE PATH "Where scripts/bootstrap.sh caches Kokkos")
 set(MILLFIRE_KOKKOS_VARIANT "serial-openmp" CACHE STRING
-    "Bootstrapped Kokkos to fall back to: serial-openmp or serial-openmp-cuda-ampere80")
+    "Bootstrapped Kokkos to fall back to: serial-openmp or serial-openmp-cuda-sm80-sm90")
 
 # A user's own Kokkos (Kokkos_ROOT / CMAKE_PREFIX_PATH) wins; the bootstrapped one is the fallback.
 find_package(Kokkos QUIET CONFIG)
@@ -23,6 +23,21 @@ if(NOT Kokkos_FOUND)
     PATHS "${MILLFIRE_CACHE}/kokkos-3.4.01-${MILLFIRE_KOKKOS_VARIANT}" NO_DEFAULT_PATH)
 endif()
 message(STATUS "millfire: Kokkos ${Kokkos_VERSION} from ${Kokkos_DIR}, devices: ${Kokkos_DEVICES}")
+
+# GPU machine code beyond the architecture Kokkos was configured for. Kokkos::Cuda::initialize
+# aborts when its own kernels run code compiled for another major compute capability than
+# the device's (the bootstrapped Kokkos carries sm_90 code for that); millfire's kernels need
+# machine code for each GPU generation too, or the driver compiles their PTX at every first
+# start. Default: sm_90 (H100, H200) assembled from the compute_80 PTX that Kokkos' AMPERE80
+# gives, which costs an assembler pass, not a second compilation of every kernel.
+set(MILLFIRE_CUDA_GENCODE "arch=compute_80,code=sm_90" CACHE STRING
+    "extra nvcc -gencode values for a CUDA build, ;-separated (empty: only Kokkos' architecture)")
+if(Kokkos_ENABLE_CUDA OR "CUDA" IN_LIST Kokkos_DEVICES)
+  foreach(gencode IN LISTS MILLFIRE_CUDA_GENCODE)
+    add_compile_options("-gencode=${gencode}")
+  endforeach()
+  message(STATUS "millfire: extra CUDA code: ${MILLFIRE_CUDA_GENCODE}")
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)

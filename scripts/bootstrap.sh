@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs everything millfire needs on a fresh Debian 12 machine (run as root).
 #   scripts/bootstrap.sh            Debian packages + host Kokkos (Serial+OpenMP)
-#   scripts/bootstrap.sh --cuda     also the CUDA Kokkos (Serial+OpenMP+CUDA, AMPERE80)
+#   scripts/bootstrap.sh --cuda     also the CUDA Kokkos (Serial+OpenMP+CUDA: sm_80 and sm_90
+#                                   machine code, compute_80 PTX for newer GPUs)
 # Kokkos is built from the packages/kokkos tree of Debian's trilinos source package
 # and cached under $MILLFIRE_CACHE (default /opt/millfire), keyed by version and
 # backend set; whatever is already there is skipped.
@@ -85,7 +86,12 @@ build_kokkos serial-openmp -DCMAKE_CXX_COMPILER=g++
 if ((WITH_CUDA)); then
   [[ -x /usr/local/cuda/bin/nvcc ]] || { echo "bootstrap: --cuda needs nvcc at /usr/local/cuda/bin" >&2; exit 1; }
   export PATH=/usr/local/cuda/bin:$PATH
-  build_kokkos serial-openmp-cuda-ampere80 -DKokkos_ENABLE_CUDA=ON -DKokkos_ARCH_AMPERE80=ON \
+  # Kokkos 3.4 knows no Hopper: AMPERE80 gives sm_80 code and compute_80 PTX, and sm_90
+  # code is added beside them. Kokkos::Cuda::initialize aborts when the code a kernel runs
+  # was compiled for another major compute capability than the device's, so an H100
+  # (9.0) must find sm_90 code, in Kokkos' own kernels too.
+  build_kokkos serial-openmp-cuda-sm80-sm90 -DKokkos_ENABLE_CUDA=ON -DKokkos_ARCH_AMPERE80=ON \
+     -DCMAKE_CXX_FLAGS="-gencode=arch=compute_90,code=sm_90" \
      -DKokkos_ENABLE_CUDA_LAMBDA=ON -DCMAKE_CXX_COMPILER="$src/bin/nvcc_wrapper"
 fi
 log "done"

@@ -5,6 +5,9 @@
 #  2. Kokkos_CudaSpace.cpp: CUDA 13's cudaMemPrefetchAsync takes a cudaMemLocation and flags.
 #  3. bin/nvcc_wrapper: its default sm_35 is rejected by nvcc 13; default to sm_80
 #     (Kokkos passes its own -arch for AMPERE80 anyway).
+#  4. bin/nvcc_wrapper: it refuses a second architecture flag ("ARCH is being set twice"),
+#     so Kokkos' -arch=sm_80 and millfire's -gencode=arch=compute_90,code=sm_90 could not
+#     both reach nvcc; each -gencode=... now goes through beside the -arch.
 set -euo pipefail
 k=${1:?usage: patch_kokkos_cuda13.sh KOKKOS_SOURCE_DIR}
 half="$k/core/src/Cuda/Kokkos_Cuda_Half.hpp"
@@ -36,3 +39,19 @@ open(p, "w").write(s.replace(old, new))
 PY
 fi
 sed -i 's/^default_arch="sm_35"/default_arch="sm_80"/' "$wrap"
+if ! grep -q MILLFIRE_PATCHED "$wrap"; then
+  python3 - "$wrap" <<'PY'
+import sys
+p = sys.argv[1]
+s = open(p).read()
+old = """  -arch=*|-gencode=*)
+    if [ "$arch_set" -eq 0 ]; then"""
+new = """  -gencode=*)  # MILLFIRE_PATCHED: several code generations, beside one -arch
+    cuda_args="$cuda_args $1"
+    ;;
+  -arch=*)
+    if [ "$arch_set" -eq 0 ]; then"""
+assert old in s, "nvcc_wrapper's -arch case not found"
+open(p, "w").write(s.replace(old, new))
+PY
+fi
