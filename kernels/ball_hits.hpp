@@ -4,6 +4,7 @@
 #include <Kokkos_Core.hpp>
 
 #include "contact_forces.hpp"
+#include "grain_policy.hpp"
 
 namespace millfire {
 
@@ -14,7 +15,7 @@ void track_hardest_ball_hits(const ExecSpace& exec, const SystemState<MemorySpac
   const auto balls = state.balls;
   const int n_balls = balls.size();
   Kokkos::parallel_for(
-      "millfire::reaction::track_ball_hits", Kokkos::RangePolicy<ExecSpace>(exec, 0, powder.size()),
+      "millfire::reaction::track_ball_hits", light_policy(exec, powder.size()),
       KOKKOS_LAMBDA(int i) {
         using namespace detail;
         for (int b = 0; b < n_balls; ++b) {
@@ -26,21 +27,56 @@ void track_hardest_ball_hits(const ExecSpace& exec, const SystemState<MemorySpac
       });
 }
 
+// The largest value and, among equal values, the lowest index: a reduction whose result
+// does not depend on how the backend splits the range. (Kokkos::MaxLoc keeps whichever of
+// two equal values its join sees first, so the index of a tie followed the threads.)
+struct FirstMaximum {
+  double value;
+  int index;
+};
+
+template <class Into, class From>
+KOKKOS_INLINE_FUNCTION void keep_first_maximum(Into& into, const From& from) {
+  if (from.value > into.value || (from.value == into.value && from.index < into.index)) {
+    into.value = from.value;
+    into.index = from.index;
+  }
+}
+
+struct FirstMaximumReducer {
+  using reducer = FirstMaximumReducer;
+  using value_type = FirstMaximum;
+  using result_view_type = Kokkos::View<value_type, Kokkos::HostSpace, Kokkos::MemoryUnmanaged>;
+
+  KOKKOS_INLINE_FUNCTION explicit FirstMaximumReducer(value_type& result) : result_(&result) {}
+
+  KOKKOS_INLINE_FUNCTION void join(value_type& into, const value_type& from) const { keep_first_maximum(into, from); }
+#if KOKKOS_VERSION < 30700
+  KOKKOS_INLINE_FUNCTION void join(volatile value_type& into, const volatile value_type& from) const {
+    keep_first_maximum(into, from);
+  }
+#endif
+  KOKKOS_INLINE_FUNCTION void init(value_type& v) const {
+    v.value = -1.0;  // below every force magnitude
+    v.index = 2147483647;
+  }
+  KOKKOS_INLINE_FUNCTION value_type& reference() const { return *result_.data(); }
+  KOKKOS_INLINE_FUNCTION result_view_type view() const { return result_; }
+  KOKKOS_INLINE_FUNCTION bool references_scalar() const { return true; }
+
+ private:
+  result_view_type result_;
+};
+
 // Index of the largest entry (the lowest index among equals), or -1 if all are zero.
 template <class ExecSpace, class MemorySpace>
 int strongest_hit(const ExecSpace& exec, const Kokkos::View<double*, MemorySpace>& max_force) {
-  using reducer = Kokkos::MaxLoc<double, int>;
-  typename reducer::value_type best;
+  FirstMaximum best{};
   Kokkos::parallel_reduce(
-      "millfire::reaction::strongest_hit", Kokkos::RangePolicy<ExecSpace>(exec, 0, max_force.extent(0)),
-      KOKKOS_LAMBDA(int i, typename reducer::value_type& b) {
-        if (max_force(i) > b.val || (max_force(i) == b.val && i < b.loc)) {
-          b.val = max_force(i);
-          b.loc = i;
-        }
-      },
-      reducer(best));
-  return best.val > 0 ? best.loc : -1;
+      "millfire::reaction::strongest_hit", light_policy(exec, max_force.extent(0)),
+      KOKKOS_LAMBDA(int i, FirstMaximum& b) { keep_first_maximum(b, FirstMaximum{max_force(i), i}); },
+      FirstMaximumReducer(best));
+  return best.value > 0 ? best.index : -1;
 }
 
 }  // namespace millfire

@@ -10,6 +10,7 @@ add_executable(millfire_tests
   kick_forms_test.cpp
   neighbor_list_test.cpp
   spatial_order_test.cpp
+  strongest_hit_test.cpp
   backend_equivalence_test.cpp
   config_errors_test.cpp
   reaction_test.cpp
