@@ -7,6 +7,7 @@
 
 #include "particle_state.hpp"
 #include "vial_geometry.hpp"
+#include "grain_policy.hpp"
 
 namespace millfire {
 
@@ -71,7 +72,7 @@ KOKKOS_INLINE_FUNCTION void record_impacts_of(const Bodies& balls, const VialGeo
 template <class ExecSpace, class MemorySpace>
 void record_ball_impacts(const ExecSpace& exec, const BodyViews<MemorySpace>& balls, const VialGeometry& vial,
                          const ImpactRecorder<MemorySpace>& rec, double time) {
-  Kokkos::parallel_for("millfire::measure::ball_wall_impacts", Kokkos::RangePolicy<ExecSpace>(exec, 0, balls.size()),
+  Kokkos::parallel_for("millfire::measure::ball_wall_impacts", light_policy(exec, balls.size()),
                        KOKKOS_LAMBDA(int b) { record_impacts_of(balls, vial, rec, time, b); });
 }
 

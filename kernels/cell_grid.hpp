@@ -18,6 +18,7 @@
 #include "kernel_math.hpp"
 #include "vec3.hpp"
 #include "view_bytes.hpp"
+#include "grain_policy.hpp"
 
 namespace millfire {
 
@@ -148,7 +149,7 @@ void CellGrid<MemorySpace>::rebuild(const ExecSpace& exec, const PositionView& p
       bucket_start_, slot_particle_);
   // Every slot gets its particle's cell and position.
   Kokkos::parallel_for(
-      "millfire::cells::slots", Kokkos::RangePolicy<ExecSpace>(exec, 0, n), KOKKOS_LAMBDA(int a) {
+      "millfire::cells::slots", light_policy(exec, n), KOKKOS_LAMBDA(int a) {
         const int i = members(a);
         const Vec3 r{position(i, 0), position(i, 1), position(i, 2)};
         int ix, iy, iz;

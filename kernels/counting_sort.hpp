@@ -7,6 +7,7 @@
 // depends only on bin_of, the same on every backend and thread count.
 #include <Kokkos_Core.hpp>
 #include <string>
+#include "grain_policy.hpp"
 
 namespace millfire {
 
@@ -31,7 +32,7 @@ void sort_into_bins(const ExecSpace& exec, const std::string& label, int n, cons
       // Count, turn the counts into ends, then place the items from the last to the first,
       // each taking one from its bin's end: bins in increasing item order, starts left.
       Kokkos::parallel_for(
-          label + "::one_pass", Kokkos::RangePolicy<ExecSpace>(exec, 0, 1), KOKKOS_LAMBDA(int) {
+          label + "::one_pass", light_policy(exec, 1), KOKKOS_LAMBDA(int) {
             for (int b = 0; b <= bins; ++b) bin_start(b) = 0;
             for (int i = 0; i < n; ++i) ++bin_start(bin_of(i));
             int running = 0;
@@ -46,19 +47,19 @@ void sort_into_bins(const ExecSpace& exec, const std::string& label, int n, cons
   }
   Kokkos::deep_copy(exec, bin_start, 0);
   Kokkos::parallel_for(
-      label + "::count", Kokkos::RangePolicy<ExecSpace>(exec, 0, n),
-      KOKKOS_LAMBDA(int i) { Kokkos::atomic_increment(&bin_start(bin_of(i))); });
+      label + "::count", light_policy(exec, n),
+      KOKKOS_LAMBDA(int i) { Kokkos::atomic_add(&bin_start(bin_of(i)), 1); });
   Kokkos::parallel_scan(
-      label + "::ends", Kokkos::RangePolicy<ExecSpace>(exec, 0, bins + 1),
+      label + "::ends", light_policy(exec, bins + 1),
       KOKKOS_LAMBDA(int b, int& running, bool final_pass) {
         running += b < bins ? bin_start(b) : 0;
         if (final_pass) bin_start(b) = running;
       });
   Kokkos::parallel_for(
-      label + "::fill", Kokkos::RangePolicy<ExecSpace>(exec, 0, n),
+      label + "::fill", light_policy(exec, n),
       KOKKOS_LAMBDA(int i) { members(Kokkos::atomic_fetch_sub(&bin_start(bin_of(i)), 1) - 1) = i; });
   Kokkos::parallel_for(
-      label + "::order", Kokkos::RangePolicy<ExecSpace>(exec, 0, bins), KOKKOS_LAMBDA(int b) {
+      label + "::order", light_policy(exec, bins), KOKKOS_LAMBDA(int b) {
         const int begin = bin_start(b), end = bin_start(b + 1);
         for (int a = begin + 1; a < end; ++a) {
           const int id = members(a);

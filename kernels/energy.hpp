@@ -4,6 +4,7 @@
 #include <Kokkos_Core.hpp>
 
 #include "contact_forces.hpp"
+#include "grain_policy.hpp"
 
 namespace millfire {
 
@@ -16,7 +17,7 @@ template <class ExecSpace, class MemorySpace>
 double kinetic_energy(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies) {
   double sum = 0;
   Kokkos::parallel_reduce(
-      "millfire::energy::kinetic", Kokkos::RangePolicy<ExecSpace>(exec, 0, bodies.size()),
+      "millfire::energy::kinetic", light_policy(exec, bodies.size()),
       KOKKOS_LAMBDA(int i, double& e) {
         const Vec3 v = detail::row(bodies.velocity, i);
         e += 0.5 * bodies.mass(i) * dot(v, v);
@@ -41,7 +42,7 @@ EnergyTally energy(const ExecSpace& exec, const SystemState<MemorySpace>& state,
   EnergyTally tally;
   double gravitational = 0, elastic = 0;
   Kokkos::parallel_reduce(
-      "millfire::energy::powder", Kokkos::RangePolicy<ExecSpace>(exec, 0, powder.size()),
+      "millfire::energy::powder", light_policy(exec, powder.size()),
       KOKKOS_LAMBDA(int i, double& g, double& el) {
         using namespace detail;
         const Vec3 ri = row(powder.position, i);
@@ -64,7 +65,7 @@ EnergyTally energy(const ExecSpace& exec, const SystemState<MemorySpace>& state,
       gravitational, elastic);
   double ball_g = 0, ball_el = 0;
   Kokkos::parallel_reduce(
-      "millfire::energy::balls", Kokkos::RangePolicy<ExecSpace>(exec, 0, n_balls),
+      "millfire::energy::balls", light_policy(exec, n_balls),
       KOKKOS_LAMBDA(int b, double& g, double& el) {
         using namespace detail;
         const Vec3 rb = row(balls.position, b);

@@ -59,12 +59,12 @@ DisplacementBound begin_step_in(const ExecSpace& exec, const BodyViews<MemorySpa
     }
     if (balls.size() > 0)
       Kokkos::parallel_for(
-          "millfire::step::kick_drift_balls", Kokkos::RangePolicy<ExecSpace>(exec, 0, balls.size()),
+          "millfire::step::kick_drift_balls", light_policy(exec, balls.size()),
           KOKKOS_LAMBDA(int b) { kick_drift_of<Rotating>(balls, b, terms); });
     return bound;
   }
   Kokkos::parallel_reduce(
-      "millfire::step::kick_drift", Kokkos::RangePolicy<ExecSpace>(exec, 0, n + balls.size()),
+      "millfire::step::kick_drift", light_policy(exec, n + balls.size()),
       KOKKOS_LAMBDA(int k, DisplacementBound& moved) {
         // Two inlined copies rather than one through a reference chosen per item: the
         // grains' loop then keeps its View pointers in registers.
@@ -130,7 +130,7 @@ void end_step_in(const ExecSpace& exec, const SystemState<MemorySpace>& state, c
           KOKKOS_LAMBDA(int k) { final_half_kick<Rotating>(powder, k, terms); });
     if (balls.size() > 0)
       Kokkos::parallel_for(
-          "millfire::step::kick_impacts_balls", Kokkos::RangePolicy<ExecSpace>(exec, 0, balls.size()),
+          "millfire::step::kick_impacts_balls", light_policy(exec, balls.size()),
           KOKKOS_LAMBDA(int b) {
             final_half_kick<Rotating>(balls, b, terms);
             if (what.impacts) record_impacts_of(balls, what.vial, impacts, what.time, b);
@@ -138,7 +138,7 @@ void end_step_in(const ExecSpace& exec, const SystemState<MemorySpace>& state, c
     return;
   }
   Kokkos::parallel_for(
-      "millfire::step::kick_kinetics_impacts", Kokkos::RangePolicy<ExecSpace>(exec, 0, n + balls.size()),
+      "millfire::step::kick_kinetics_impacts", light_policy(exec, n + balls.size()),
       KOKKOS_LAMBDA(int k) {
         if (k < n) {
           final_half_kick<Rotating>(powder, k, terms);

@@ -12,6 +12,7 @@
 
 #include "neighbor_list.hpp"
 #include "particle_state.hpp"
+#include "grain_policy.hpp"
 
 namespace millfire {
 
@@ -48,7 +49,7 @@ template <class ExecSpace, class MemorySpace>
 void advance_kinetics(const ExecSpace& exec, const ReactionViews<MemorySpace>& reaction, const ReactionModel& model,
                       double time) {
   Kokkos::parallel_for("millfire::reaction::kinetics",
-                       Kokkos::RangePolicy<ExecSpace>(exec, 0, reaction.ignition_time.extent(0)),
+                       light_policy(exec, reaction.ignition_time.extent(0)),
                        KOKKOS_LAMBDA(int i) { kinetics_of(reaction, model, time, i); });
 }
 
@@ -63,7 +64,7 @@ void spread_ignition(const ExecSpace& exec, const ReactionViews<MemorySpace>& re
   const double reach_sq = model.ignition_distance * model.ignition_distance;
   const double ignition_temperature = model.ignition_temperature;
   Kokkos::parallel_for(
-      "millfire::reaction::ignite", Kokkos::RangePolicy<ExecSpace>(exec, 0, ignition_time.extent(0)),
+      "millfire::reaction::ignite", light_policy(exec, ignition_time.extent(0)),
       KOKKOS_LAMBDA(int i) {
         if (ignition_time(i) >= 0) return;
         for (int k = 0; k < list.size(i); ++k) {

@@ -7,6 +7,7 @@
 
 #include "frame_terms.hpp"
 #include "particle_state.hpp"
+#include "grain_policy.hpp"
 
 namespace millfire {
 
@@ -116,7 +117,7 @@ template <class ExecSpace, class MemorySpace>
 void kick_drift(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies, const FrameTerms& frame, double dt,
                 const char* label) {
   const KickDriftTerms terms = kick_drift_terms(frame, dt);
-  Kokkos::parallel_for(label, Kokkos::RangePolicy<ExecSpace>(exec, 0, bodies.size()),
+  Kokkos::parallel_for(label, light_policy(exec, bodies.size()),
                        KOKKOS_LAMBDA(int i) { detail::kick_drift_of(bodies, i, terms); });
 }
 
@@ -125,7 +126,7 @@ template <class ExecSpace, class MemorySpace>
 void kick(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies, const FrameTerms& frame, double dt,
           const char* label) {
   const ClosingKickTerms terms = closing_kick_terms(frame, dt);
-  Kokkos::parallel_for(label, Kokkos::RangePolicy<ExecSpace>(exec, 0, bodies.size()),
+  Kokkos::parallel_for(label, light_policy(exec, bodies.size()),
                        KOKKOS_LAMBDA(int i) { detail::final_half_kick(bodies, i, terms); });
 }
 
@@ -133,7 +134,7 @@ void kick(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies, const Fra
 // frictionless model otherwise sloshes for seconds before it comes to rest).
 template <class ExecSpace, class MemorySpace>
 void damp_velocities(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies, double factor) {
-  Kokkos::parallel_for("millfire::settling::damp", Kokkos::RangePolicy<ExecSpace>(exec, 0, bodies.size()),
+  Kokkos::parallel_for("millfire::settling::damp", light_policy(exec, bodies.size()),
                        KOKKOS_LAMBDA(int i) {
                          for (int d = 0; d < 3; ++d) bodies.velocity(i, d) *= factor;
                        });
