@@ -189,7 +189,7 @@ class SimulationOn final : public Simulation {
   }
   void set_stage_timing(bool fenced) override { fenced_ = fenced; }
   size_t device_bytes() const override {
-    size_t bytes = neighbors_.device_bytes() + view_bytes(hardest_hit_, ball_buffer_.partial);
+    size_t bytes = neighbors_.device_bytes() + ordering_.device_bytes() + view_bytes(hardest_hit_, ball_buffer_.partial);
     for (const auto* b : {&state_.powder, &state_.balls})
       bytes += view_bytes(b->position, b->velocity, b->force, b->radius, b->mass);
     const auto& r = state_.reaction;
@@ -249,12 +249,12 @@ class SimulationOn final : public Simulation {
     return every > 0 && neighbors_.builds() - builds_at_reorder_ >= every;
   }
   void renumber_in_space_order() {
-    const auto order = space_filling_order(exec_, state_.powder.position, neighbors_.grid().shape());
+    ordering_.order(exec_, state_.powder.position, neighbors_.grid().shape());
     const auto& p = state_.powder;
     const auto& r = state_.reaction;
-    gather_rows(exec_, order, p.position, p.velocity, p.radius, p.mass, r.ignition_time, r.conversion, r.temperature,
-                hardest_hit_, original_id_);
-    neighbors_.follow_renumbering(exec_, order);
+    ordering_.gather(exec_, p.position, p.velocity, p.radius, p.mass, r.ignition_time, r.conversion, r.temperature,
+                     hardest_hit_, original_id_);
+    neighbors_.follow_renumbering(exec_, ordering_);
     neighbors_.build(exec_, p.position);
     builds_at_reorder_ = neighbors_.builds();
   }
@@ -327,6 +327,7 @@ class SimulationOn final : public Simulation {
   ImpactRecorder<memory_space> impacts_;
   Kokkos::View<double*, memory_space> hardest_hit_;
   Kokkos::View<int*, memory_space> original_id_;  // the grain's own number, by current index
+  SpaceOrdering<memory_space> ordering_;
   int builds_at_reorder_ = 0;
   FrameTerms frame_now_;
   double dt_ = 0, time_ = 0;

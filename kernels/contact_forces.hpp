@@ -102,14 +102,25 @@ void compute_powder_forces(const ExecSpace& exec, const SystemState<MemorySpace>
 }
 
 // Scratch for the ball's share of the ball-particle forces: summed per fixed chunk of
-// particles, then over chunks in order, so the total is the same on every backend.
+// particles, then over chunks in order, so the total is the same run after run and the
+// same on every host backend. On the host a chunk is 512 grains (ten at N = 5e3: few work
+// items, each a tight loop); on a GPU a work item per 512 grains would leave all but ten
+// threads idle, so there the chunks are 32 grains, or as many as keep them at most 4096
+// (a block's worth of partial sums for the ball kernel to add up).
 template <class MemorySpace>
 struct BallReductionBuffer {
-  static constexpr int chunk = 512;
+  static constexpr bool on_host = Kokkos::SpaceAccessibility<Kokkos::HostSpace, MemorySpace>::accessible;
+  static int chunk_for(int particles) {
+    if (on_host) return 512;
+    const int spread = (particles + 4095) / 4096;
+    return spread > 32 ? spread : 32;
+  }
+  int chunk = 512;
   Kokkos::View<double***, Kokkos::LayoutRight, MemorySpace> partial;  // (chunk, ball, xyz)
   BallReductionBuffer() = default;
   BallReductionBuffer(int particles, int balls)
-      : partial("millfire::forces::ball_partial", (particles + chunk - 1) / chunk, balls, 3) {}
+      : chunk(chunk_for(particles)),
+        partial("millfire::forces::ball_partial", (particles + chunk - 1) / chunk, balls, 3) {}
 };
 
 // Contact force on every ball: from the vial, the other balls and the powder.
@@ -121,10 +132,10 @@ void compute_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& 
   const auto partial = buffer.partial;
   const int n_powder = powder.size(), n_balls = balls.size();
   const int chunks = static_cast<int>(partial.extent(0));
-  constexpr int chunk = BallReductionBuffer<MemorySpace>::chunk;
+  const int chunk = buffer.chunk;
   if (n_balls == 0) return;
   Kokkos::parallel_for(
-      "millfire::forces::ball_powder_chunks", Kokkos::RangePolicy<ExecSpace>(exec, 0, chunks),
+      "millfire::forces::ball_powder_chunks", light_policy(exec, chunks),
       KOKKOS_LAMBDA(int c) {
         using namespace detail;
         for (int b = 0; b < n_balls; ++b) {
@@ -139,7 +150,7 @@ void compute_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& 
         }
       });
   Kokkos::parallel_for(
-      "millfire::forces::balls", Kokkos::RangePolicy<ExecSpace>(exec, 0, n_balls), KOKKOS_LAMBDA(int b) {
+      "millfire::forces::balls", light_policy(exec, n_balls), KOKKOS_LAMBDA(int b) {
         using namespace detail;
         const Vec3 rb = row(balls.position, b), vb = row(balls.velocity, b);
         const double ab = balls.radius(b), mb = balls.mass(b);

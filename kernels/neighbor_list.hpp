@@ -95,7 +95,7 @@ class NeighborList {
     w.escape_sq = escape_sq;
     DisplacementBound bound;
     Kokkos::parallel_reduce(
-        "millfire::neighbors::displacement", Kokkos::RangePolicy<ExecSpace>(exec, 0, position.extent(0)),
+        "millfire::neighbors::displacement", light_policy(exec, position.extent(0)),
         KOKKOS_LAMBDA(int i, DisplacementBound& b) { w.add(b, i, {position(i, 0), position(i, 1), position(i, 2)}); },
         DisplacementBoundReducer(bound));
     return bound;
@@ -118,11 +118,16 @@ class NeighborList {
   NeighborRows<MemorySpace> rows() const { return {start_, count_, entries_}; }
   std::size_t capacity() const { return entries_.extent(0); }  // places in all rows
 
-  // The grains were renumbered (new index k holds old grain order(k)): the rows' sizes for
-  // the next build follow them. The list itself is rebuilt by the caller.
+  // The grains were renumbered (new index k holds old grain order(k), or the ordering's
+  // last order): the rows' sizes for the next build follow them. The list itself is
+  // rebuilt by the caller.
   template <class ExecSpace>
   void follow_renumbering(const ExecSpace& exec, const index_view& order) {
     gather_rows(exec, order, count_);
+  }
+  template <class ExecSpace>
+  void follow_renumbering(const ExecSpace& exec, SpaceOrdering<MemorySpace>& ordering) {
+    ordering.gather(exec, count_);
   }
   double list_radius() const { return interaction_radius_ + skin_; }
   int builds() const { return builds_; }
@@ -228,7 +233,7 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
     // that a grain gaining a neighbour or two between builds still fits.
     const bool counted = counted_;
     Kokkos::parallel_scan(
-        "millfire::neighbors::row_starts", Kokkos::RangePolicy<ExecSpace>(exec, 0, n + 1),
+        "millfire::neighbors::row_starts", light_policy(exec, n + 1),
         KOKKOS_LAMBDA(int i, int& running, bool final_pass) {
           if (final_pass) start(i) = running;
           if (i < n) {
@@ -297,7 +302,7 @@ bool NeighborList<MemorySpace>::rows_moved_to_spare(const ExecSpace& exec, int t
   auto overflowed = overflowed_;
   int moved_places = 0;
   Kokkos::parallel_scan(
-      "millfire::neighbors::spare_rows", Kokkos::RangePolicy<ExecSpace>(exec, 0, recorded),
+      "millfire::neighbors::spare_rows", light_policy(exec, recorded),
       KOKKOS_LAMBDA(int k, int& running, bool final_pass) {
         const int i = overflowed(k);
         if (final_pass) start(i) = total + running;
@@ -310,7 +315,7 @@ bool NeighborList<MemorySpace>::rows_moved_to_spare(const ExecSpace& exec, int t
   auto entries = entries_;
   auto reference = reference_position_;
   Kokkos::parallel_for(
-      "millfire::neighbors::search_moved_rows", Kokkos::RangePolicy<ExecSpace>(exec, 0, recorded),
+      "millfire::neighbors::search_moved_rows", light_policy(exec, recorded),
       KOKKOS_LAMBDA(int k) {
         const int i = overflowed(k);
         const Vec3 ri{reference(i, 0), reference(i, 1), reference(i, 2)};  // its slot position
