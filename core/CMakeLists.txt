@@ -28,12 +28,14 @@ set(MILLFIRE_HOST_SOURCES
   vtp_writer.cpp)
 # Code that includes Kokkos (kernels, the driver, whatever sees the device state).
 set(MILLFIRE_DEVICE_SOURCES
+  backend_probe.cpp
   contact_calibration.cpp
   kokkos_session.cpp
   measurements.cpp
   run.cpp
   run_outputs.cpp
   simulation.cpp
+  stirred_gas.cpp
   sweep.cpp
   vial_motion.cpp)
 add_library(millfire_core STATIC ${MILLFIRE_HOST_SOURCES} ${MILLFIRE_DEVICE_SOURCES})

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <thread>
 
+#include "backend_probe.hpp"
 #include "config.hpp"
 #include "config_override.hpp"
 #include "default_config.hpp"
@@ -161,6 +162,8 @@ int main(int argc, char** argv) {
 
   auto* keys = app.add_subcommand("keys", "print the reference of every config key (Markdown)");
   auto* backends = app.add_subcommand("backends", "list the backends compiled into this binary");
+  bool probe = false;
+  backends->add_flag("--probe", probe, "start every backend and run a small kernel on each (a GPU's name too)");
 
   CLI11_PARSE(app, argc, argv);
 
@@ -172,7 +175,20 @@ int main(int argc, char** argv) {
     if (backends->parsed()) {
       fmt::print("{}\n", backend_list());
       if (const std::string omp = openmp_settings(); !omp.empty()) fmt::print("{}\n", omp);
-      return 0;
+      if (!probe) return 0;
+      // Kokkos starts every backend compiled in: a GPU that cannot run this binary's code
+      // aborts here, and this line says what was being tried.
+      fmt::print("probe: starting Kokkos with {}\n", backend_list());
+      std::fflush(stdout);
+      if (threads == 0) threads = static_cast<int>(std::thread::hardware_concurrency());
+      millfire::KokkosSession kokkos(threads);
+      bool all_passed = true;
+      for (const auto& p : millfire::probe_backends()) {
+        fmt::print("probe: {:<7} {:<6} {}; a small kernel and its fence take {:.2f} us\n", p.backend,
+                   p.passed ? "ok" : "FAILED", p.device, p.launch_us);
+        all_passed = all_passed && p.passed;
+      }
+      return all_passed ? 0 : 1;
     }
     if (report->parsed()) return millfire::run_report(report_dir, {report_seeds, report_value, report_notes});
     if (rerender->parsed()) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "cli_support.hpp"
+#include "test_paths.hpp"
 
 namespace millfire::test {
 namespace {
@@ -11,7 +12,7 @@ TEST(Cli, RunWritesACompleteRunDirectoryAndTheResolvedConfigRoundTrips) {
   ScratchDir scratch;
   const fs::path out = scratch.path() / "run";
   const CommandResult r =
-      run_cli("run " + quoted(MILLFIRE_SOURCE_DIR "/configs/small_test.toml") + " --out " + quoted(out.string()) +
+      run_cli("run " + quoted(source_file("configs/small_test.toml")) + " --out " + quoted(out.string()) +
                   " --threads 2 --quiet",
               scratch.path());
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
@@ -46,7 +47,7 @@ TEST(Cli, RunWritesACompleteRunDirectoryAndTheResolvedConfigRoundTrips) {
 
 TEST(Cli, UnknownBackendIsRefused) {
   ScratchDir scratch;
-  const CommandResult r = run_cli("run " + quoted(MILLFIRE_SOURCE_DIR "/configs/small_test.toml") + " --out " +
+  const CommandResult r = run_cli("run " + quoted(source_file("configs/small_test.toml")) + " --out " +
                                       quoted((scratch.path() / "run").string()) + " --backend nosuch --quiet",
                                   scratch.path());
   EXPECT_NE(r.exit_code, 0);
@@ -73,13 +74,28 @@ TEST(Cli, OpenmpDefaultsReachTheRuntimeUnlessTheEnvironmentSaysOtherwise) {
   EXPECT_NE(chosen.out.find(threads + " threads"), std::string::npos) << chosen.out;
 }
 
+// The probe starts every backend compiled in and runs a kernel whose answer it checks.
+TEST(Cli, ProbeRunsAKernelOnEveryBackend) {
+  ScratchDir scratch;
+  const CommandResult r = run_cli("backends --probe --threads 2", scratch.path());
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const std::string list = r.out.substr(0, r.out.find('\n'));
+  for (const char* backend : {"serial", "openmp", "cuda"}) {
+    if (list.find(backend) == std::string::npos) continue;
+    const std::string line = std::string("probe: ") + backend;
+    const size_t at = r.out.find(line);
+    ASSERT_NE(at, std::string::npos) << r.out;
+    EXPECT_NE(r.out.substr(at, r.out.find('\n', at) - at).find(" ok "), std::string::npos) << r.out;
+  }
+}
+
 // docs/config.md is `millfire keys` verbatim: a changed default or a new key without the
 // regenerated reference fails here (regenerate: build/core/millfire keys > docs/config.md).
 TEST(Cli, ConfigReferenceInDocsIsCurrent) {
   ScratchDir scratch;
   const CommandResult r = run_cli("keys", scratch.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(r.out, read_text(MILLFIRE_SOURCE_DIR "/docs/config.md"))
+  EXPECT_EQ(r.out, read_text(source_file("docs/config.md")))
       << "docs/config.md is stale: regenerate it with `millfire keys > docs/config.md`";
 }
 
