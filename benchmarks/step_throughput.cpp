@@ -7,7 +7,7 @@
 // their spread): see stirred_gas and Window below.
 //
 //   millfire_step_benchmark [--sizes 5e3,5e4,5e5,2e6] [--threads-list 1,2] [--steps 400]
-//                           [--work 5e7] [--stir-speed 1] [--json FILE]
+//                           [--work 5e7] [--stir-speed 1] [--backends cuda,openmp] [--json FILE]
 //
 // OpenMP's thread count is fixed when Kokkos starts, so each thread count runs in a child
 // process of this binary (--worker); the parent prints one table and writes the JSON.
@@ -31,6 +31,8 @@
 #include "default_config.hpp"
 #include "kokkos_session.hpp"
 #include "simulation.hpp"
+#include "stirred_gas.hpp"
+#include "launch_count.hpp"
 
 namespace {
 
@@ -61,21 +63,11 @@ millfire::RunConfig bench_config(long n, const std::string& dir) {
                                 fmt::format("bench N={}", n));
 }
 
-// The state every case starts from: the config's random placement with every grain given an
-// isotropic random velocity of RMS `stir_speed` (seeded by run.seed), burning from grain 0.
-// A gas stirred alike at every N: from rest, the first hundred steps of a large system
-// would have no contact and no rebuild, while the 5e3 run would be timed into its flight.
-// 1 m/s is the order of the paper's grain speeds (the vial wall peaks at 2 pi f A = 2.3 m/s).
+// Every case starts from the stirred gas (core/stirred_gas.hpp). 1 m/s is the order of the
+// paper's grain speeds (the vial wall peaks at 2 pi f A = 2.3 m/s).
 std::unique_ptr<millfire::Simulation> stirred_gas(const millfire::RunConfig& c, const std::string& backend,
                                                   double stir_speed) {
-  auto sim = millfire::make_simulation(c, backend);
-  millfire::HostState s = sim->host_state(true);
-  std::mt19937_64 rng(static_cast<unsigned long>(c.run.seed));
-  std::normal_distribution<double> component(0.0, stir_speed / std::sqrt(3.0));
-  for (double& v : s.powder_velocity) v = component(rng);
-  sim->restore(s, 0);
-  sim->ignite(0);
-  return sim;
+  return millfire::make_stirred_gas(c, backend, stir_speed);
 }
 
 std::vector<double> final_positions(const millfire::RunConfig& c, const std::string& backend, long steps,
@@ -206,9 +198,12 @@ int main(int argc, char** argv) {
   app.add_option("--check-steps", check_steps, "steps of the check against Serial (N <= 5e4; 0 = off)");
   app.add_option("--json", json, "where to write the table as JSON");
   app.add_option("--config-dir", config_dir, "where configs/scaling_*.toml are");
+  bool count_launches = false;
+  app.add_flag("--count-launches", count_launches,
+               "count each backend's kernel launches and host synchronisations per step at N = 5e3 (no timing)");
   app.add_flag("--worker", worker, "(internal) measure in this process");
   app.add_option("--threads", threads, "(internal) threads of this process");
-  app.add_option("--backends", worker_backends, "(internal) backends to measure here");
+  app.add_option("--backends", worker_backends, "backends to measure, e.g. cuda,openmp (default: every one compiled in)");
   CLI11_PARSE(app, argc, argv);
 
   if (worker) {
@@ -229,7 +224,31 @@ int main(int argc, char** argv) {
 
   // Parent: one child per OpenMP thread count (Serial and CUDA run in the first child).
   std::vector<std::string> rows;
-  const auto all = millfire::available_backends();
+  auto all = millfire::available_backends();
+  if (!worker_backends.empty()) {
+    std::vector<std::string> chosen;
+    std::stringstream bs(worker_backends);
+    for (std::string b; std::getline(bs, b, ',');) {
+      if (std::find(all.begin(), all.end(), b) == all.end()) {
+        fmt::print(stderr, "--backends: {} is not compiled into this binary (it has {})\n", b, fmt::join(all, ", "));
+        return 2;
+      }
+      chosen.push_back(b);
+    }
+    all = chosen;
+  }
+  if (count_launches) {
+    millfire::KokkosSession kokkos(threads);
+    fmt::print("{:<8} {:<13} {:>6} {:>8} {:>11} {:>13} {:>12}\n", "backend", "step", "steps", "kernels",
+               "reductions", "copies->host", "all copies");
+    for (const auto& b : all) {
+      for (const auto& r : launch_count::count(bench_config(5000, config_dir), b, steps))
+        fmt::print("{:<8} {:<13} {:>6} {:>8} {:>11} {:>13} {:>12}\n", r.backend, r.kind, r.steps, r.kernels,
+                   r.reductions, r.to_host, r.copies);
+    }
+    return 0;
+  }
+
   bool first = true;
   fmt::print("millfire step throughput on {} ({})\n", cpu_model(), fmt::format("backends: {}", fmt::join(all, ", ")));
   fmt::print("{:<8} {:>7} {:>9} {:>14} {:>10} {:>7} {:>9}  {:>6} {:>6} {:>6} {:>6} {:>11}  {}\n", "backend",
