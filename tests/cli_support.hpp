@@ -11,6 +11,8 @@
 #include <sstream>
 #include <string>
 
+#include "test_paths.hpp"
+
 namespace millfire::test {
 
 namespace fs = std::filesystem;
@@ -57,12 +59,12 @@ inline std::string quoted(const std::string& s) {
   return q + "'";
 }
 
-// Runs MILLFIRE_CLI with `arguments` (already quoted as needed).
+// Runs the millfire binary (cli_binary()) with `arguments` (already quoted as needed).
 // `environment`: a prefix for the shell, e.g. "env -u OMP_PROC_BIND".
 inline CommandResult run_cli(const std::string& arguments, const fs::path& scratch,
                              const std::string& environment = "") {
   const fs::path out = scratch / "cli.stdout", err = scratch / "cli.stderr";
-  const std::string command = environment + " " + quoted(MILLFIRE_CLI) + " " + arguments + " >" +
+  const std::string command = environment + " " + quoted(cli_binary()) + " " + arguments + " >" +
                               quoted(out.string()) + " 2>" + quoted(err.string());
   const int status = std::system(command.c_str());
   CommandResult r;

@@ -9,6 +9,7 @@
 
 #include "cli_support.hpp"
 #include "config.hpp"
+#include "test_paths.hpp"
 
 namespace millfire::test {
 namespace {
@@ -57,8 +58,8 @@ TEST(ConfigErrorsBaseline, EmptyAndSmallConfigsAreValid) {
   EXPECT_NO_THROW(parse_config("", "empty.toml"));  // the paper's case
   EXPECT_NO_THROW(parse_config("[run]\ntime_step_s = 5e-6\n[contact.particle_particle]\ncontact_duration_us = 26\n",
                                "limit.toml"));  // dt <= t_c/5
-  EXPECT_NO_THROW(load_config_file(MILLFIRE_SOURCE_DIR "/configs/small_test.toml"));
-  EXPECT_NO_THROW(load_config_file(MILLFIRE_SOURCE_DIR "/configs/paper_case.toml"));
+  EXPECT_NO_THROW(load_config_file(source_file("configs/small_test.toml")));
+  EXPECT_NO_THROW(load_config_file(source_file("configs/paper_case.toml")));
 }
 
 TEST_P(ConfigErrors, ParseConfigNamesTheKey) {
@@ -119,7 +120,7 @@ TEST(ConfigErrorsFiles, TableMotionWithoutItsFileIsRefused) {
 
 TEST(ConfigErrorsFiles, CliCheckAcceptsAGoodConfig) {
   ScratchDir scratch;
-  const CommandResult r = run_cli("check " + quoted(MILLFIRE_SOURCE_DIR "/configs/small_test.toml"), scratch.path());
+  const CommandResult r = run_cli("check " + quoted(source_file("configs/small_test.toml")), scratch.path());
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;
   EXPECT_NE(r.out.find("length_mm = 20"), std::string::npos) << r.out;

@@ -72,6 +72,38 @@ void expect_same_state(const Bodies& a, const Bodies& b, bool bits, const char* 
   EXPECT_EQ(differing, 0) << what;
 }
 
+// The kernels under comparison, each a named function: CUDA's extended lambdas cannot live
+// in a test body (gtest makes it a private member function).
+template <class ExecSpace, class Bodies>
+void closing_kick_then_kick_drift(const Bodies& b, const ClosingKickTerms& closing, const KickDriftTerms& drift) {
+  Kokkos::parallel_for(
+      "millfire::test::two_passes", Kokkos::RangePolicy<ExecSpace>(0, bodies), KOKKOS_LAMBDA(int i) {
+        detail::final_half_kick(b, i, closing);
+        detail::kick_drift_of(b, i, drift);
+      });
+}
+template <bool Rotating, class ExecSpace, class Bodies>
+void close_then_kick_drift_in_one_pass(const Bodies& b, const ClosingKickTerms& closing, const KickDriftTerms& drift) {
+  Kokkos::parallel_for(
+      "millfire::test::one_pass", Kokkos::RangePolicy<ExecSpace>(0, bodies),
+      KOKKOS_LAMBDA(int i) { detail::close_then_kick_drift_of<Rotating>(b, i, closing, drift); });
+}
+template <bool Rotating, class ExecSpace, class Bodies>
+void kick_drift_then_closing_kick(const Bodies& b, const KickDriftTerms& drift, const ClosingKickTerms& closing) {
+  Kokkos::parallel_for(
+      "millfire::test::kick_drift_then_closing_kick", Kokkos::RangePolicy<ExecSpace>(0, bodies),
+      KOKKOS_LAMBDA(int i) {
+        detail::kick_drift_of<Rotating>(b, i, drift);
+        detail::final_half_kick<Rotating>(b, i, closing);
+      });
+}
+template <bool Rotating, class ExecSpace, class Bodies>
+void kick_drift_only(const Bodies& b, const KickDriftTerms& drift) {
+  Kokkos::parallel_for(
+      "millfire::test::kick_drift", Kokkos::RangePolicy<ExecSpace>(0, bodies),
+      KOKKOS_LAMBDA(int i) { detail::kick_drift_of<Rotating>(b, i, drift); });
+}
+
 template <class ExecSpace>
 class KickForms : public ::testing::Test {};
 TYPED_TEST_SUITE(KickForms, Backends);
@@ -81,19 +113,11 @@ TYPED_TEST(KickForms, ClosingKickFusedWithTheNextKickDriftGivesTheSameBits) {
     const auto closing = closing_kick_terms(frame, dt);
     const auto drift = kick_drift_terms(frame, dt);
     const auto two_passes = random_bodies<TypeParam>(7), one_pass = random_bodies<TypeParam>(7);
-    Kokkos::parallel_for(
-        "millfire::test::two_passes", Kokkos::RangePolicy<TypeParam>(0, bodies), KOKKOS_LAMBDA(int i) {
-          detail::final_half_kick(two_passes, i, closing);
-          detail::kick_drift_of(two_passes, i, drift);
-        });
+    closing_kick_then_kick_drift<TypeParam>(two_passes, closing, drift);
     if (drift.rotating)
-      Kokkos::parallel_for(
-          "millfire::test::one_pass", Kokkos::RangePolicy<TypeParam>(0, bodies),
-          KOKKOS_LAMBDA(int i) { detail::close_then_kick_drift_of<true>(one_pass, i, closing, drift); });
+      close_then_kick_drift_in_one_pass<true, TypeParam>(one_pass, closing, drift);
     else
-      Kokkos::parallel_for(
-          "millfire::test::one_pass", Kokkos::RangePolicy<TypeParam>(0, bodies),
-          KOKKOS_LAMBDA(int i) { detail::close_then_kick_drift_of<false>(one_pass, i, closing, drift); });
+      close_then_kick_drift_in_one_pass<false, TypeParam>(one_pass, closing, drift);
     expect_same_state(two_passes, one_pass, drift.rotating, drift.rotating ? "rotating frame" : "translating frame");
   }
 }
@@ -109,26 +133,14 @@ TYPED_TEST(KickForms, TranslationOnlyFormMatchesTheFullFormWhenTheFrameDoesNotRo
   ASSERT_FALSE(drift.rotating);
   ASSERT_FALSE(closing.rotating);
   const auto full = random_bodies<TypeParam>(11), short_form = random_bodies<TypeParam>(11);
-  Kokkos::parallel_for(
-      "millfire::test::full_form", Kokkos::RangePolicy<TypeParam>(0, bodies), KOKKOS_LAMBDA(int i) {
-        detail::kick_drift_of<true>(full, i, drift);
-        detail::final_half_kick<true>(full, i, closing);
-      });
-  Kokkos::parallel_for(
-      "millfire::test::short_form", Kokkos::RangePolicy<TypeParam>(0, bodies), KOKKOS_LAMBDA(int i) {
-        detail::kick_drift_of<false>(short_form, i, drift);
-        detail::final_half_kick<false>(short_form, i, closing);
-      });
+  kick_drift_then_closing_kick<true, TypeParam>(full, drift, closing);
+  kick_drift_then_closing_kick<false, TypeParam>(short_form, drift, closing);
   expect_same_state(full, short_form, false, "kick-drift then closing kick");
   // And the short form is not the full one in a rotating frame (the test can fail).
   const auto spin_drift = kick_drift_terms(rotating_frame(), dt);
   const auto spin_full = random_bodies<TypeParam>(11), spin_short = random_bodies<TypeParam>(11);
-  Kokkos::parallel_for(
-      "millfire::test::spin_full", Kokkos::RangePolicy<TypeParam>(0, bodies),
-      KOKKOS_LAMBDA(int i) { detail::kick_drift_of<true>(spin_full, i, spin_drift); });
-  Kokkos::parallel_for(
-      "millfire::test::spin_short", Kokkos::RangePolicy<TypeParam>(0, bodies),
-      KOKKOS_LAMBDA(int i) { detail::kick_drift_of<false>(spin_short, i, spin_drift); });
+  kick_drift_only<true, TypeParam>(spin_full, spin_drift);
+  kick_drift_only<false, TypeParam>(spin_short, spin_drift);
   const auto a = on_host(spin_full.velocity), b = on_host(spin_short.velocity);
   EXPECT_NE(a(0, 0), b(0, 0));
 }

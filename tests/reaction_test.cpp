@@ -172,7 +172,7 @@ std::vector<double> burn_random_pack() {
 
 #ifdef KOKKOS_ENABLE_OPENMP
 TEST(ReactionBackends, DenseRandomPackIgnitesIdenticallyOnSerialAndOpenMP) {
-  ASSERT_GE(Kokkos::OpenMP::concurrency(), 2);
+  ASSERT_GE(Kokkos::OpenMP().concurrency(), 2);
   const auto serial = burn_random_pack<Kokkos::Serial>();
   const auto openmp = burn_random_pack<Kokkos::OpenMP>();
   const auto openmp_again = burn_random_pack<Kokkos::OpenMP>();

@@ -19,6 +19,7 @@
 #include "config.hpp"
 #include "config_override.hpp"
 #include "simulation.hpp"
+#include "test_paths.hpp"
 
 namespace millfire::test {
 namespace {
@@ -29,7 +30,7 @@ struct Outcome {
 };
 
 Outcome run_small_case(int reorder_every_builds) {
-  const std::string text = apply_overrides(read_text_file(MILLFIRE_SOURCE_DIR "/configs/small_test.toml"),
+  const std::string text = apply_overrides(read_text_file(source_file("configs/small_test.toml")),
                                            {"neighbors.reorder_every_builds=" + std::to_string(reorder_every_builds)});
   const RunConfig config = parse_config(text, "small_test.toml");
   auto sim = make_simulation(config, "serial");
@@ -75,6 +76,17 @@ TEST(SpatialOrder, MortonCodesInterleaveTheAxes) {
   EXPECT_EQ(morton_code((1 << 21) - 1, 0, 0), 0x1249249249249249ull);
 }
 
+// Items sorted by bin(i) into `bins` bins: (bin starts, members) on the host.
+template <class ExecSpace, class Bins>
+auto sorted_into_bins(const Bins& bin, int bins, int one_pass_up_to) {
+  const int n = static_cast<int>(bin.extent(0));
+  Kokkos::View<int*, typename ExecSpace::memory_space> start("start", bins + 1), members("members", n);
+  sort_into_bins(ExecSpace(), "millfire::test::sort", n, KOKKOS_LAMBDA(int i) { return bin(i); }, start, members,
+                 one_pass_up_to);
+  return std::make_pair(Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), start),
+                        Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), members));
+}
+
 template <class ExecSpace>
 class SpatialOrderOnBackend : public ::testing::Test {};
 TYPED_TEST_SUITE(SpatialOrderOnBackend, Backends);
@@ -90,14 +102,7 @@ TYPED_TEST(SpatialOrderOnBackend, CountingSortInOnePassMatchesTheParallelSort) {
   std::mt19937 rng(5);
   for (int i = 0; i < n; ++i) h(i) = static_cast<int>(rng() % (i % 3 == 0 ? 40 : bins));  // crowded bins too
   Kokkos::deep_copy(bin, h);
-  auto sorted = [&](int one_pass_up_to) {
-    Kokkos::View<int*, typename TypeParam::memory_space> start("start", bins + 1), members("members", n);
-    sort_into_bins(TypeParam(), "millfire::test::sort", n, KOKKOS_LAMBDA(int i) { return bin(i); }, start, members,
-                   one_pass_up_to);
-    return std::make_pair(Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), start),
-                          Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), members));
-  };
-  const auto one = sorted(n), parallel = sorted(0);
+  const auto one = sorted_into_bins<TypeParam>(bin, bins, n), parallel = sorted_into_bins<TypeParam>(bin, bins, 0);
   int differing = 0;
   for (int b = 0; b <= bins; ++b) differing += one.first(b) != parallel.first(b);
   for (int a = 0; a < n; ++a) differing += one.second(a) != parallel.second(a);

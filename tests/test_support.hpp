@@ -14,7 +14,11 @@
 
 namespace millfire::test {
 
+// Every backend compiled in: a CUDA build runs each kernel test on the GPU as well.
 using Backends = ::testing::Types<
+#ifdef KOKKOS_ENABLE_CUDA
+    Kokkos::Cuda,
+#endif
 #ifdef KOKKOS_ENABLE_OPENMP
     Kokkos::OpenMP,
 #endif

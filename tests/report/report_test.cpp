@@ -18,6 +18,7 @@
 #include "report/csv_table.hpp"
 #include "report/figures.hpp"
 #include "report/report.hpp"
+#include "../test_paths.hpp"
 
 namespace millfire {
 namespace {
@@ -51,7 +52,7 @@ const char tiny_png[] = "\x89PNG\r\n\x1a\n\0\0\0\rIHDR\0\0\0\x01\0\0\0\x01\x08\0
 // A complete run directory of the small test case, written by hand and by the observers
 // themselves, with ignition bursts just after the vial reversals.
 void prepare_run(const fs::path& dir) {
-  const RunConfig config = load_config_file(MILLFIRE_SOURCE_DIR "/configs/small_test.toml");
+  const RunConfig config = load_config_file(test::source_file("configs/small_test.toml"));
   write(dir / "config.resolved.toml", resolved_config_toml(config));
   const auto motion = make_vial_motion(config.motion);
   const double T = motion->period();
@@ -202,8 +203,8 @@ TEST(Report, OnARealSmallRun) {
   if (!have_gnuplot()) GTEST_SKIP() << "gnuplot not on the PATH";
   Scratch scratch;
   const fs::path dir = scratch.path() / "run";
-  const std::string command = std::string("'") + MILLFIRE_CLI + "' run '" MILLFIRE_SOURCE_DIR
-                              "/configs/small_test.toml' --threads 1 --quiet --set run.end_time_s=0.16 --out '" +
+  const std::string command = "'" + test::cli_binary() + "' run '" + test::source_file("configs/small_test.toml") +
+                              "' --threads 1 --quiet --set run.end_time_s=0.16 --out '" +
                               dir.string() + "' > '" + (scratch.path() / "cli.log").string() + "' 2>&1";
   const int status = std::system(command.c_str());
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << read_text(scratch.path() / "cli.log");
