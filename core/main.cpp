@@ -5,8 +5,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <fstream>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "backend_probe.hpp"
 #include "config.hpp"
@@ -41,7 +43,16 @@ void start_again_with_openmp_defaults(char** argv) {
     if (std::getenv(binding)) return;
   setenv("MILLFIRE_OPENMP_DEFAULTS", "1", 1);
   millfire::set_openmp_defaults();
-  execv("/proc/self/exe", argv);
+  // The command line as the kernel started it: main's argv less a loader's own arguments
+  // when the binary was started through one (ld-linux.so --library-path ... millfire ...),
+  // which /proc/self/exe then names.
+  std::ifstream cmdline("/proc/self/cmdline", std::ios::binary);
+  std::vector<std::string> words;
+  for (std::string word; std::getline(cmdline, word, '\0');) words.push_back(word);
+  std::vector<char*> again;
+  for (auto& w : words) again.push_back(w.data());
+  again.push_back(nullptr);
+  execv("/proc/self/exe", words.empty() ? argv : again.data());
 #else
   (void)argv;
 #endif

@@ -1,22 +1,31 @@
 #!/usr/bin/env bash
-# Packs the CUDA variant for a bare GPU machine (NVIDIA driver, no Debian packages):
-# the millfire and benchmark binaries, the shared libraries they need beyond glibc
-# (toml++, fmt, libstdc++, libgomp, cudart), the configs, and the run script.
+# Packs the CUDA variant for a bare GPU machine (an NVIDIA driver, no Debian packages, a
+# glibc of unknown age): the millfire, test and benchmark binaries, the shared libraries
+# they need beyond glibc (libstdc++, libgomp, fmt, ...), and this machine's glibc with its
+# loader apart in lib/glibc, which scripts/gpu_check.sh uses when the machine's own glibc
+# is older than the one the binaries were linked against. The source tree (configs/,
+# docs/) travels beside it.
 #   scripts/device_bundle.sh [BUILD_DIR] [BUNDLE_DIR]   (defaults: build-cuda, device-bundle)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build-cuda}
 bundle=${2:-$root/device-bundle}
-rm -rf "$bundle"; mkdir -p "$bundle/bin" "$bundle/lib" "$bundle/configs"
-for exe in core/millfire benchmarks/millfire_step_benchmark; do
+rm -rf "$bundle"; mkdir -p "$bundle/bin" "$bundle/lib/glibc"
+for exe in core/millfire tests/millfire_tests benchmarks/millfire_step_benchmark; do
+  [[ -x "$build/$exe" ]] || { echo "device_bundle: $build/$exe missing (run scripts/build_cuda.sh first)" >&2; exit 1; }
   cp "$build/$exe" "$bundle/bin/"
+  strip --strip-unneeded "$bundle/bin/$(basename "$exe")"
   ldd "$build/$exe" | awk '/=> \// {print $3}' | while read -r lib; do
     case "$(basename "$lib")" in
-      libc.so*|libm.so*|libdl.so*|libpthread.so*|librt.so*|ld-linux*) ;;  # glibc: the machine's own
-      *) cp -n "$lib" "$bundle/lib/" ;;
+      libc.so*|libm.so*|libdl.so*|libpthread.so*|librt.so*|libresolv.so*) cp -nL "$lib" "$bundle/lib/glibc/" ;;
+      *) cp -nL "$lib" "$bundle/lib/" ;;
     esac
   done
 done
-cp "$root"/configs/*.toml "$bundle/configs/"
-cp "$root/scripts/device_run.sh" "$bundle/"
-echo "bundle: $bundle ($(du -sh "$bundle" | cut -f1))"
+loader=$(ldd "$build/core/millfire" | awk '/ld-linux/ {print $1}')
+cp -L "$loader" "$bundle/lib/glibc/"
+ldd --version | head -n 1 > "$bundle/lib/glibc/VERSION"
+# The newest glibc symbol version any binary asks for: the machine's glibc must have it.
+objdump -T "$bundle"/bin/* "$bundle"/lib/*.so* 2>/dev/null | grep -o 'GLIBC_[0-9.]*' | sort -uV | tail -n 1 \
+  > "$bundle/lib/glibc/NEEDED"
+echo "bundle: $bundle ($(du -sh "$bundle" | cut -f1); needs $(cat "$bundle/lib/glibc/NEEDED") or the bundled $(cat "$bundle/lib/glibc/VERSION"))"

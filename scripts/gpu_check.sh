@@ -1,0 +1,98 @@
+#!/usr/bin/env bash
+# The GPU check: run on a GPU machine from the repository root, with a bundle made by
+# scripts/device_bundle.sh, it writes everything under OUT (five files):
+#   check.log            every stage's output and its verdict (the probe, the kernel launches
+#                        and host copies per step), and a closing summary
+#   equivalence.xml      CUDA run twice, and CUDA against Serial (gtest XML)
+#   tests.xml            the rest of the CUDA build's test suite, every backend (gtest XML)
+#   step_benchmark.json  the step benchmark: CUDA and OpenMP on all cores, N = 5e3 to 2e6
+#   paper_summary.json   the paper's case on CUDA for 0.1 s
+# Each stage runs under its own time limit (550 s in all, inside the device's 10-minute
+# command) and the next runs whatever the last gave; the summary names the stages that
+# failed, and the exit code is their count.
+#   scripts/gpu_check.sh [--dry-run] BUNDLE_DIR OUT_DIR
+# --dry-run: for a machine without a GPU. With a bundle of the CPU build (device_bundle.sh
+# build BUNDLE) every stage runs with OpenMP in CUDA's place on small sizes; with a CUDA
+# bundle only the stages that need no GPU run.
+set -uo pipefail
+dry=0
+if [[ "${1:-}" == "--dry-run" ]]; then dry=1; shift; fi
+bundle=$(cd "${1:?usage: gpu_check.sh [--dry-run] BUNDLE_DIR OUT_DIR}" && pwd)
+out=${2:?usage: gpu_check.sh [--dry-run] BUNDLE_DIR OUT_DIR}
+mkdir -p "$out"; out=$(cd "$out" && pwd)
+root=$(cd "$(dirname "$0")/.." && pwd)
+log="$out/check.log"
+: > "$log"
+failed=()
+say() { echo "$*" | tee -a "$log"; }
+
+# stage NAME LIMIT_S COMMAND...: runs COMMAND with its output in the log, and its verdict.
+stage() {
+  local name=$1 limit=$2; shift 2
+  say "== $name (limit ${limit} s): $*"
+  local start=$SECONDS
+  timeout --kill-after=10 "$limit" "$@" >> "$log" 2>&1
+  local rc=$?
+  if ((rc == 0)); then
+    say "== $name: passed in $((SECONDS - start)) s"
+  else
+    ((rc == 124 || rc == 137)) && say "== $name: ran past its ${limit} s"
+    say "== $name: FAILED (exit code $rc) after $((SECONDS - start)) s"
+    failed+=("$name")
+  fi
+}
+
+# The binaries start with the machine's glibc when it is new enough, else (or with
+# MILLFIRE_BUNDLED_GLIBC=1) through the bundled loader and glibc.
+export LD_LIBRARY_PATH="$bundle/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
+launcher=()
+if [[ "${MILLFIRE_BUNDLED_GLIBC:-0}" == 1 ]] || ! "$bundle/bin/millfire" --help > /dev/null 2>> "$log"; then
+  say "the machine's glibc cannot start the bundle (it needs $(cat "$bundle/lib/glibc/NEEDED")): using the bundled $(cat "$bundle/lib/glibc/VERSION")"
+  launcher=("$bundle/lib/glibc/$(ls "$bundle/lib/glibc" | grep '^ld-linux' | head -n 1)" --library-path "$bundle/lib/glibc:$bundle/lib")
+fi
+# A wrapper per binary that starts it the same way (the CLI tests start millfire too).
+bin=$(mktemp -d)
+trap 'rm -rf "$bin"' EXIT
+for exe in millfire millfire_tests millfire_step_benchmark; do
+  printf '#!/usr/bin/env bash\nexec %s "%s" "$@"\n' "${launcher[*]}" "$bundle/bin/$exe" > "$bin/$exe"
+  chmod +x "$bin/$exe"
+done
+export PATH="$bin:$PATH"
+export MILLFIRE_CLI="$bin/millfire" MILLFIRE_SOURCE_DIR="$root" OMP_PROC_BIND=false
+
+has_cuda=0
+millfire backends 2>> "$log" | head -n 1 | grep -q cuda && has_cuda=1
+gpu=cuda sizes=5e3,5e4,5e5,2e6 until=0.1 settling=() threads=$(nproc)
+if ((dry)); then
+  gpu=openmp sizes=5e3,5e4 until=0.002 settling=(--set settling.max_time_s=0.005)
+fi
+
+say "millfire GPU check, $(date -u '+%Y-%m-%d %H:%M UTC'), commit $(git -C "$root" rev-parse --short HEAD 2> /dev/null || echo unknown)"
+stage machine 30 bash -c 'uname -a; nproc; free -g | head -n 2; ldd --version | head -n 1; nvidia-smi || echo "no nvidia-smi"'
+stage bundle 30 bash -o pipefail -c "millfire backends && millfire_tests --gtest_list_tests | tail -n 3 &&
+  millfire_step_benchmark --help | head -n 3"
+if ((dry && has_cuda)); then
+  say "dry run with a CUDA bundle: the stages that need a GPU are left out"
+else
+  stage probe 60 millfire backends --probe
+  stage equivalence 90 millfire_tests --gtest_filter='BackendEquivalence.*' --gtest_output="xml:$out/equivalence.xml"
+  stage tests 140 millfire_tests --gtest_filter='-BackendEquivalence.*' --gtest_output="xml:$out/tests.xml"
+  if ((dry)); then
+    stage step_benchmark 300 millfire_step_benchmark --backends "$gpu" --sizes "$sizes" --threads-list "$threads" --steps 40 \
+      --work 1e5 --config-dir "$root/configs" --json "$out/step_benchmark.json"
+  else
+    stage step_benchmark 120 millfire_step_benchmark --backends cuda,openmp --sizes "$sizes" --threads-list "$threads" \
+      --config-dir "$root/configs" --json "$out/step_benchmark.json"
+  fi
+  stage launches 30 millfire_step_benchmark --count-launches --backends "$gpu" --steps 400 --config-dir "$root/configs"
+  stage paper_case 50 millfire run paper --backend "$gpu" --until "$until" --out "$out/paper" --quiet \
+    --set render.enabled=false "${settling[@]}"
+  [[ -f "$out/paper/summary.json" ]] && cp "$out/paper/summary.json" "$out/paper_summary.json"
+  rm -rf "$out/paper"
+fi
+if ((${#failed[@]})); then
+  say "GPU check: ${#failed[@]} stage(s) failed: ${failed[*]}"
+else
+  say "GPU check: every stage passed"
+fi
+exit "${#failed[@]}"
