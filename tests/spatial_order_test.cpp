@@ -77,8 +77,9 @@ TEST(SpatialOrder, MortonCodesInterleaveTheAxes) {
 }
 
 // Items sorted by bin(i) into `bins` bins: (bin starts, members) on the host.
+using HostIndices = Kokkos::View<int*, Kokkos::HostSpace>;
 template <class ExecSpace, class Bins>
-auto sorted_into_bins(const Bins& bin, int bins, int one_pass_up_to) {
+std::pair<HostIndices, HostIndices> sorted_into_bins(const Bins& bin, int bins, int one_pass_up_to) {
   const int n = static_cast<int>(bin.extent(0));
   Kokkos::View<int*, typename ExecSpace::memory_space> start("start", bins + 1), members("members", n);
   sort_into_bins(ExecSpace(), "millfire::test::sort", n, KOKKOS_LAMBDA(int i) { return bin(i); }, start, members,
