@@ -3,6 +3,12 @@
 // a contact opens when a ball's overlap with a wall becomes positive and closes when it
 // returns to zero; the closed contact is appended to an event buffer that the host drains
 // now and then (a rare event, not a per-step copy).
+// The speeds are those of free flight on either side of the contact: the approach speed is
+// the ball's normal velocity at the end of the last step without overlap, the separation
+// speed that at the end of the first step without overlap again. (At the end of the first
+// step with overlap, half a step of spring and dashpot has already acted: with a contact
+// of ten steps the approach read there was 0.87 of the true one, and the restitution 15 %
+// high.)
 #include <Kokkos_Core.hpp>
 
 #include "particle_state.hpp"
@@ -13,8 +19,8 @@ namespace millfire {
 
 struct ImpactEvent {
   double time_in = 0, time_out = 0;   // s
-  double normal_speed_in = 0;         // approach speed at first touch, m/s (> 0)
-  double normal_speed_out = 0;        // separation speed at release, m/s
+  double normal_speed_in = 0;         // approach speed before the touch, m/s (> 0)
+  double normal_speed_out = 0;        // separation speed after the release, m/s
   int ball = 0, wall = 0;             // wall: see Wall
 };
 
@@ -22,6 +28,7 @@ template <class MemorySpace>
 struct ImpactRecorder {
   Kokkos::View<int**, MemorySpace> in_contact;            // (ball, wall)
   Kokkos::View<double**, MemorySpace> time_in, speed_in;  // (ball, wall)
+  Kokkos::View<double**, MemorySpace> free_approach;      // (ball, wall): at the last step without overlap
   Kokkos::View<ImpactEvent*, MemorySpace> events;
   Kokkos::View<int, MemorySpace> event_count;             // may exceed capacity: then events were lost
 
@@ -30,6 +37,7 @@ struct ImpactRecorder {
       : in_contact("millfire::impacts::in_contact", balls, wall_count),
         time_in("millfire::impacts::time_in", balls, wall_count),
         speed_in("millfire::impacts::speed_in", balls, wall_count),
+        free_approach("millfire::impacts::free_approach", balls, wall_count),
         events("millfire::impacts::events", capacity),
         event_count("millfire::impacts::event_count") {}
 };
@@ -48,10 +56,11 @@ KOKKOS_INLINE_FUNCTION void record_impacts_of(const Bodies& balls, const VialGeo
     const int base_wall = r.x < 0 ? static_cast<int>(Wall::base_minus_x) : static_cast<int>(Wall::base_plus_x);
     const bool touching = c.overlap > 0 && (w == 0 || w == base_wall);
     const double approach = -dot(v, c.normal);
+    if (!touching) rec.free_approach(b, w) = approach;
     if (touching && !rec.in_contact(b, w)) {
       rec.in_contact(b, w) = 1;
       rec.time_in(b, w) = time;
-      rec.speed_in(b, w) = approach;
+      rec.speed_in(b, w) = rec.free_approach(b, w);
     } else if (!touching && rec.in_contact(b, w)) {
       rec.in_contact(b, w) = 0;
       const int slot = Kokkos::atomic_fetch_add(&rec.event_count(), 1);

@@ -58,7 +58,7 @@ for exe in millfire millfire_tests millfire_step_benchmark; do
   chmod +x "$bin/$exe"
 done
 export PATH="$bin:$PATH"
-export MILLFIRE_CLI="$bin/millfire" MILLFIRE_SOURCE_DIR="$root" OMP_PROC_BIND=false
+export MILLFIRE_CLI="$bin/millfire" MILLFIRE_SOURCE_DIR="$root"
 
 has_cuda=0
 millfire backends 2>> "$log" | head -n 1 | grep -q cuda && has_cuda=1

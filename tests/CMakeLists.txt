@@ -11,6 +11,7 @@ add_executable(millfire_tests
   neighbor_list_test.cpp
   spatial_order_test.cpp
   strongest_hit_test.cpp
+  impact_recorder_test.cpp
   backend_equivalence_test.cpp
   config_errors_test.cpp
   reaction_test.cpp

@@ -1,0 +1,90 @@
+// The ball-wall impact recorder (kernels/ball_impacts.hpp) at the production time step
+// (dt = 5 us, t_c = 50 us: ten steps a contact): a free ball sent at a base of the resting
+// vial records its true approach speed, and the restitution its trajectory has, which the
+// velocity-Verlet step keeps within a few per cent of the clamped oscillator's exact one.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "config.hpp"
+#include "config_override.hpp"
+#include "contact_calibration.hpp"
+#include "simulation.hpp"
+#include "test_paths.hpp"
+
+namespace millfire::test {
+namespace {
+
+constexpr double speed = 4.9;  // m/s, the paper's mean impact speed
+constexpr double dt = 5e-6;
+
+// The clamped oscillator x'' = -max(0, w0^2 x + 2 beta w0 x') from x = 0, x' = v0 until x
+// returns to 0, integrated with RK4 at t_c/1e5: -x'/v0 at release.
+double exact_clamped_restitution(const PairLaw& law) {
+  const double k = law.stiffness_per_mass, g = law.damping_per_mass;
+  const double h = 1e-5 * M_PI / std::sqrt(k);
+  auto acc = [&](double x, double v) { return x > 0 ? -std::max(0.0, k * x + g * v) : 0.0; };
+  double x = 0, v = speed;
+  for (long n = 0;; ++n) {
+    const double k1x = v, k1v = acc(x, v);
+    const double k2x = v + 0.5 * h * k1v, k2v = acc(x + 0.5 * h * k1x, v + 0.5 * h * k1v);
+    const double k3x = v + 0.5 * h * k2v, k3v = acc(x + 0.5 * h * k2x, v + 0.5 * h * k2v);
+    const double k4x = v + h * k3v, k4v = acc(x + h * k3x, v + h * k3v);
+    x += h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
+    v += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+    if (n > 10 && x <= 0) return -v / speed;
+  }
+}
+
+RunConfig resting_vial() {
+  return parse_config(apply_overrides(read_text_file(source_file("configs/small_test.toml")),
+                                      {"powder.count=1", "motion.stroke_amplitude_mm=0", "reaction.enabled=false",
+                                       "run.time_step_s=5e-6",
+                                       "contact.ball_vial={ restitution = 0.4, contact_duration_us = 50 }"}),
+                      "resting vial");
+}
+
+// The ball on the axis, `gap` from the -x base, at `speed` towards it; the one grain at rest
+// at the other end. Returns the recorded events.
+std::vector<ImpactEvent> ball_sent_at_the_base(const RunConfig& c, double gap) {
+  auto sim = make_simulation(c, "serial");
+  HostState s = sim->host_state(true);
+  const double half_length = 0.5 * c.vial.length, radius = 0.5 * c.balls[0].diameter;
+  s.powder_position = {half_length - c.powder.diameter, 0, -0.5 * c.vial.diameter + c.powder.diameter};
+  s.powder_velocity = {0, 0, 0};
+  s.ball_position = {-half_length + radius + gap, 0, 0};
+  s.ball_velocity = {-speed, 0, 0};
+  sim->restore(s, 0);
+  sim->steps(100);  // 0.5 ms: the approach and the contact
+  long lost = 0;
+  return sim->drain_impacts(lost);
+}
+
+TEST(ImpactRecorder, RecordsTheTrueApproachSpeedAndTheTrajectorysRestitution) {
+  const RunConfig c = resting_vial();
+  const double exact = exact_clamped_restitution(contact_laws_from(c.contact)[PairType::ball_vial]);
+  EXPECT_NEAR(exact, 0.4720, 5e-4) << "the clamped oscillator of e = 0.4 restitutes more than 0.4";
+  // Sixteen contact phases: the touch falls anywhere inside a step.
+  double sum = 0;
+  const int phases = 16;
+  for (int p = 0; p < phases; ++p) {
+    const double gap = (3.0 + p / static_cast<double>(phases)) * speed * dt;
+    const auto events = ball_sent_at_the_base(c, gap);
+    ASSERT_EQ(events.size(), 1u) << "phase " << p;
+    const ImpactEvent& e = events[0];
+    EXPECT_EQ(e.wall, static_cast<int>(Wall::base_minus_x));
+    EXPECT_NEAR(e.normal_speed_in, speed, 0.01 * speed) << "phase " << p << ": the approach speed of free flight";
+    const double restitution = e.normal_speed_out / e.normal_speed_in;
+    // One contact of ten steps: the touch's place inside a step moves e by up to 11 %.
+    EXPECT_NEAR(restitution, exact, 0.12 * exact) << "phase " << p;
+    EXPECT_NEAR(e.time_out - e.time_in, 50e-6, 15e-6) << "phase " << p << ": about t_c";
+    sum += restitution;
+  }
+  // Over the phases the step's restitution is 2.3 % below the exact one (docs/model.md).
+  EXPECT_NEAR(sum / phases / exact, 1.0, 0.035);
+}
+
+}  // namespace
+}  // namespace millfire::test
