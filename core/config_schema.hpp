@@ -76,7 +76,7 @@ void visit(Visitor& v, RunConfig& c) {
   v.real("impact_speed_threshold_m_per_s", c.output.impact_speed_threshold, 1, Bound::non_negative,
          "slower ball-wall contacts are rests, not impacts (m/s)");
   v.real("steady_state_start_s", c.output.steady_state_start, 1, Bound::non_negative,
-         "impacts after this time count towards the means (s)");
+         "without a steady flow found, impacts after this time count towards the means (s)");
   v.real("progress_interval_s", c.output.progress_interval, 1, Bound::positive, "wall time between progress lines (s)");
 
   v.section("render", "high-speed-camera footage (render/, model.md section 11)");

@@ -5,11 +5,11 @@
 
 namespace millfire {
 
-ImpactStatistics impact_statistics(const std::vector<ImpactEvent>& events, const OutputParams& output) {
+ImpactStatistics impact_statistics(const std::vector<ImpactEvent>& events, double from_time, double speed_threshold) {
   ImpactStatistics s;
   double sum_v = 0, sum_v2 = 0, sum_e = 0, sum_e2 = 0;
   for (const auto& e : events) {
-    if (e.time_in < output.steady_state_start || e.normal_speed_in < output.impact_speed_threshold) continue;
+    if (e.time_in < from_time || e.normal_speed_in < speed_threshold) continue;
     const double restitution = e.normal_speed_out / e.normal_speed_in;
     ++s.impacts;
     (e.wall == static_cast<int>(Wall::side) ? s.side_impacts : s.base_impacts)++;

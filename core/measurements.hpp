@@ -10,12 +10,14 @@
 namespace millfire {
 
 struct ImpactStatistics {
-  long impacts = 0;                  // counted ones: t_in >= steady_state_start, speed >= threshold
+  long impacts = 0;                  // counted ones: t_in >= from_time, speed >= speed_threshold
   double mean_speed = 0, mean_restitution = 0;
   double speed_spread = 0, restitution_spread = 0;  // standard deviations
   long side_impacts = 0, base_impacts = 0;
 };
-ImpactStatistics impact_statistics(const std::vector<ImpactEvent>& events, const OutputParams& output);
+// Over the impacts that open at or after `from_time` (the steady flow's start) at
+// `speed_threshold` or faster.
+ImpactStatistics impact_statistics(const std::vector<ImpactEvent>& events, double from_time, double speed_threshold);
 
 // Times at which the vial's axial velocity changes sign, in [begin, end].
 std::vector<double> vial_reversals(const VialMotion& motion, double begin, double end, double resolution);

@@ -97,7 +97,11 @@ RunSummary run_case(const RunConfig& config, const RunOptions& options) {
   auto last = sim->drain_impacts(lost);
   impacts.insert(impacts.end(), last.begin(), last.end());
   s.impacts_lost = lost + outputs.impacts_lost();
-  s.impacts = impact_statistics(impacts, config.output);
+  // The impact means over the steady flow the criterion found, else from
+  // output.steady_state_start_s.
+  s.steady_flow_time = outputs.steady_flow_time();
+  s.impacts_from = s.steady_flow_time >= 0 ? s.steady_flow_time : config.output.steady_state_start;
+  s.impacts = impact_statistics(impacts, s.impacts_from, config.output.impact_speed_threshold);
   const HostState final_state = sim->host_state(options.state_out != nullptr);
   if (options.state_out) *options.state_out = final_state;
   s.reaction = reaction_figures(final_state.ignition_time, config.motion.frequency);
@@ -118,8 +122,13 @@ std::string summary_text(const RunConfig& c, const RunSummary& s) {
   out += fmt::format("  wall time          {:.1f} s ({:.0f} steps/s, {:.3g} particle-steps/s); settling {:.1f} s\n",
                      s.wall_seconds, s.steps_per_second, s.steps_per_second * std::max(1, s.particles),
                      s.settle_wall_seconds);
-  out += fmt::format("  ball impacts       {} counted (>= {:g} m/s, after {:g} s): {} base, {} side{}\n", s.impacts.impacts,
-                     c.output.impact_speed_threshold, c.output.steady_state_start, s.impacts.base_impacts,
+  out += fmt::format("  steady flow        {}\n", s.steady_flow_time >= 0
+                                                      ? fmt::format("from {:.3f} s", s.steady_flow_time)
+                                                      : std::string("not found"));
+  out += fmt::format("  ball impacts       {} counted (>= {:g} m/s, after {:.3f} s{}): {} base, {} side{}\n",
+                     s.impacts.impacts, c.output.impact_speed_threshold, s.impacts_from,
+                     s.steady_flow_time >= 0 ? ", the steady flow" : ", output.steady_state_start_s",
+                     s.impacts.base_impacts,
                      s.impacts.side_impacts, s.impacts_lost ? fmt::format(" ({} lost)", s.impacts_lost) : "");
   out += fmt::format("  mean impact speed  {:.3f} m/s (sd {:.3f})   [paper: about 4.9 m/s]\n", s.impacts.mean_speed,
                      s.impacts.speed_spread);
@@ -146,14 +155,14 @@ std::string summary_json(const RunConfig& c, const RunSummary& s) {
       "{{\n  \"config\": \"{}\",\n  \"backend\": \"{}\",\n  \"threads\": {},\n  \"particles\": {},\n"
       "  \"end_time_s\": {:.6g},\n  \"steps\": {},\n  \"wall_seconds\": {:.6g},\n  \"steps_per_second\": {:.6g},\n"
       "  \"settling_time_s\": {:.6g},\n  \"settled\": {},\n"
-      "  \"impacts_counted\": {},\n  \"impacts_lost\": {},\n  \"mean_impact_speed_m_per_s\": {:.6g},\n"
+      "  \"steady_flow_s\": {:.7g},\n  \"impacts_from_s\": {:.7g},\n  \"impacts_counted\": {},\n  \"impacts_lost\": {},\n  \"mean_impact_speed_m_per_s\": {:.6g},\n"
       "  \"impact_speed_sd_m_per_s\": {:.6g},\n  \"mean_restitution\": {:.6g},\n  \"restitution_sd\": {:.6g},\n"
       "  \"ignited\": {},\n  \"first_ignition_s\": {:.9g},\n  \"time_to_50_s\": {:.9g},\n  \"time_to_95_s\": {:.9g},\n"
       "  \"cycles_to_95\": {:.6g},\n  \"vial_reversals_s\": [{}],\n"
       "  \"stage_seconds\": {{\"integration\": {:.6g}, \"neighbors\": {:.6g}, \"forces\": {:.6g}, \"reaction\": {:.6g}, "
       "\"measurement\": {:.6g}}},\n  \"neighbor_builds\": {},\n  \"complete\": true\n}}\n",
       c.source, s.backend, s.threads, s.particles, s.end_time, s.steps, s.wall_seconds, s.steps_per_second,
-      s.settling.settling_time, s.settling.converged, s.impacts.impacts, s.impacts_lost, s.impacts.mean_speed,
+      s.settling.settling_time, s.settling.converged, s.steady_flow_time, s.impacts_from, s.impacts.impacts, s.impacts_lost, s.impacts.mean_speed,
       s.impacts.speed_spread, s.impacts.mean_restitution, s.impacts.restitution_spread, r.ignited, r.first_ignition,
       r.time_to_50, r.time_to_95, r.cycles_to_95, rev, s.stages.integration, s.stages.neighbors, s.stages.forces,
       s.stages.reaction, s.stages.measurement, s.stages.neighbor_builds);

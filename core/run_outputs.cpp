@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "config.hpp"
+#include "measure/steady_flow.hpp"
 #include "measure/stroke_axis.hpp"
 #include "vtp_writer.hpp"
 
@@ -42,6 +43,12 @@ RunOutputs::RunOutputs(const RunConfig& config, const RunOptions& options, const
 }
 
 RunOutputs::~RunOutputs() = default;
+
+double RunOutputs::steady_flow_time() const {
+  for (const auto& o : observers_)
+    if (const auto* flow = dynamic_cast<const SteadyFlow*>(o.get())) return flow->analysis().time;
+  return -1;
+}
 
 void RunOutputs::begin(Simulation& sim) {
   if (!writing_) return;

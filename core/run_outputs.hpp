@@ -22,6 +22,8 @@ class RunOutputs {
   void after_steps(Simulation& sim, std::vector<ImpactEvent>& impacts);
   void finish(Simulation& sim, const HostState& final_state, const RunSummary& summary);
   long impacts_lost() const { return impacts_lost_; }
+  // When the steady flow began (measure/steady_flow.hpp); -1 if not found or not measured.
+  double steady_flow_time() const;
 
  private:
   void write_trajectory_row(const Simulation& sim);

@@ -20,7 +20,7 @@ struct Target {
 };
 
 const Target targets[] = {
-    {"steady_flow", "the settled initial state and the motion (motion.*); the criterion's own resolution is half the run",
+    {"steady_flow", "the settled initial state and the motion (motion.*); the criterion compares 3-cycle averages with the last 3 cycles, so a run must outlast the flow's settling by 6 cycles",
      "time to steady periodic flow", "about 1 s", "s", 0.5, 1.5, &SeedFigures::time_to_steady_flow},
     {"restitution", "contact.ball_vial.restitution and contact_duration_us, contact.clamp_attraction (a clamped "
      "dashpot dissipates less than the input e says)", "mean ball restitution at the vial", "about 0.5", "", 0.45, 0.55, &SeedFigures::restitution},

@@ -166,21 +166,21 @@ bool distribution_plot(const std::string& id, const std::string& title, const st
 
 bool steady_flow_plot(const RunDirectory& run, std::string& script) {
   const auto time = run.steady_flow.numbers("time_s"), change = run.steady_flow.numbers("change_from_previous"),
-             distance = run.steady_flow.numbers("distance_to_final"), limit = run.steady_flow.numbers("limit");
-  if (time.size() < 2 || change.size() != time.size()) return false;
+             drift = run.steady_flow.numbers("drift"), limit = run.steady_flow.numbers("limit");
+  if (time.size() < 2 || change.size() != time.size() || drift.size() != time.size()) return false;
   std::string rows;
   for (size_t i = 0; i < time.size(); ++i)
-    rows += fmt::format("{:.6f} {:.6g} {:.6g} {:.6g}\n", time[i], change[i], distance[i], limit[i]);
+    rows += fmt::format("{:.6f} {:.6g} {:.6g} {:.6g}\n", time[i], change[i], drift[i], limit[i]);
   script += block("steady", rows);
   script += output("steady_flow");
   script += "set title 'Steady flow: axial distribution at one phase, cycle by cycle'\n"
-            "set xlabel 'time (s)'\nset ylabel 'L1 distance'\nset key top right\n";
+            "set xlabel 'time (s)'\nset ylabel 'L1 change; drift (1: the limit)'\nset key top right\n";
   const double t = json_number(run.steady_flow_json, "time_to_steady_flow_s");
   if (t >= 0)
     script += fmt::format("set arrow 1 from {0:.6f}, graph 0 to {0:.6f}, graph 1 nohead lw 2 lc rgb '#008000'\n", t);
-  script += "plot $steady using 1:2 with linespoints pt 7 ps 0.4 lc rgb '#aaaaaa' title 'change from the previous "
-            "cycle', $steady using 1:3 with linespoints pt 7 ps 0.5 lc rgb '#3060a0' title 'window average to the "
-            "final state', $steady using 1:4 with lines dt 2 lc rgb '#c00000' title 'limit'\n"
+  script += "plot $steady using 1:2 with linespoints pt 7 ps 0.4 lc rgb '#aaaaaa' title 'L1 change from the previous "
+            "cycle', $steady using 1:3 with linespoints pt 7 ps 0.5 lc rgb '#3060a0' title 'drift of the window from "
+            "here to the last cycles', $steady using 1:4 with lines dt 2 lc rgb '#c00000' title 'limit'\n"
             "unset arrow 1\nset key default\n";
   return true;
 }
@@ -191,8 +191,11 @@ CountedImpacts counted_impacts(const RunDirectory& run) {
   CountedImpacts c;
   const auto t = run.impacts.numbers("time_in_s"), v = run.impacts.numbers("normal_speed_in_m_per_s"),
              e = run.impacts.numbers("restitution");
+  // From where the run's own means start: the steady flow it found, else the configured start.
+  const double from = json_number(run.summary_json, "impacts_from_s");
+  const double start = std::isfinite(from) ? from : run.config.output.steady_state_start;
   for (size_t i = 0; i < t.size(); ++i)
-    if (t[i] >= run.config.output.steady_state_start && v[i] >= run.config.output.impact_speed_threshold) {
+    if (t[i] >= start && v[i] >= run.config.output.impact_speed_threshold) {
       c.speed.push_back(v[i]);
       c.restitution.push_back(e[i]);
     }
@@ -224,13 +227,15 @@ std::vector<Figure> make_figures(const RunDirectory& run, const IgnitionPeakAnal
        "ms averaged over 1 ms (orange); dashed lines: vial reversals; dots: ignition peaks (green: within a quarter "
        "cycle after a reversal).", "", "", false},
       {"impact_speeds", "Ball impact speeds", "Normal speed of the ball at first touch with the vial, for the counted "
-       "impacts (after output.steady_state_start_s, above output.impact_speed_threshold_m_per_s); red: the mean.",
+       "impacts (from the steady flow's start, else output.steady_state_start_s; above "
+       "output.impact_speed_threshold_m_per_s); red: the mean.",
        "", "", false},
       {"restitution", "Ball restitution", "Restitution (speed out / speed in) of the counted ball-vial impacts; red: "
        "the mean.", "", "", false},
-      {"steady_flow", "Steady periodic flow", "L1 distance of the axial histogram at one phase: grey, from one "
-       "cycle to the next; blue, of a window average of cycles to the final state (the mean over the second half of "
-       "the run); dashed, the final state's own band; green, the time of steady flow.", "", "", false},
+      {"steady_flow", "Steady periodic flow", "The axial histogram at one phase of each cycle: grey, its L1 change "
+       "from the previous cycle; blue, how far the average of three cycles from there lies from the last three "
+       "cycles' (chi-square of the run's cycle-to-cycle scatter over its 99.9 % point: above 1, it differs); dashed, "
+       "the limit; green, the time of steady flow (every later window agrees).", "", "", false},
   };
   const CountedImpacts impacts = counted_impacts(run);
   std::string script = "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"

@@ -18,7 +18,7 @@ struct Figure {
   bool made = false;
 };
 
-// The impacts counted by the run's own statistics: time_in >= output.steady_state_start
+// The impacts counted by the run's own statistics: time_in >= the summary's impacts_from_s
 // and normal speed in >= output.impact_speed_threshold.
 struct CountedImpacts {
   std::vector<double> speed, restitution;

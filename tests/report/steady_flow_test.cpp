@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <random>
 
 #include "measure/steady_flow.hpp"
@@ -30,26 +31,78 @@ TEST(SteadyFlow, SamplingNoiseMatchesMonteCarlo) {
   EXPECT_NEAR(sampling_noise_l1(p, n), mean, 0.05 * mean);
 }
 
-// Three transient cycles (all grains spread evenly), then a steady state that fluctuates
-// between two distributions: steady from the first window of 4 cycles past the transient.
-TEST(SteadyFlow, TimeIsTheFirstCycleFromWhichWindowsStayInTheFinalBand) {
+// Synthetic runs at the paper's 14.58 Hz, sampled once a cycle at phase 0.25: each cycle's
+// histogram is that of 500 grains drawn from p(t) = (1 - f(t)) from + f(t) to, so that the
+// scatter is about three times the sampling noise of the paper's 5000 grains, as the
+// collective motion makes it.
+struct Synthetic {
   std::vector<double> times;
   std::vector<std::vector<double>> h;
-  for (int k = 0; k < 20; ++k) {
-    times.push_back(0.1 * k + 0.02);
-    if (k < 3) h.push_back({0.25, 0.25, 0.25, 0.25});
-    else h.push_back(k % 2 ? std::vector<double>{0.45, 0.05, 0.05, 0.45} : std::vector<double>{0.40, 0.05, 0.05, 0.50});
+};
+const std::vector<double> loose{0.30, 0.20, 0.10, 0.10, 0.10, 0.20}, settled{0.10, 0.15, 0.25, 0.25, 0.15, 0.10};
+template <class Mix>
+Synthetic synthetic_run(double duration, const Mix& f, unsigned seed, const std::vector<double>& from = loose,
+                        const std::vector<double>& to = settled) {
+  const double period = 1 / 14.58;
+  std::mt19937_64 rng(seed);
+  Synthetic s;
+  for (double t = 0.25 * period; t < duration; t += period) {
+    std::vector<double> p(from.size());
+    for (size_t b = 0; b < p.size(); ++b) p[b] = (1 - f(t)) * from[b] + f(t) * to[b];
+    std::discrete_distribution<int> pick(p.begin(), p.end());
+    std::vector<double> h(p.size(), 0.0);
+    for (int i = 0; i < 500; ++i) h[pick(rng)] += 1.0 / 500;
+    s.times.push_back(t);
+    s.h.push_back(h);
   }
-  const SteadyFlowAnalysis a = steady_flow_analysis(times, h, SteadyFlowParams{});
-  EXPECT_EQ(a.first_steady_cycle, 3);
-  EXPECT_DOUBLE_EQ(a.time, 0.32);
-  EXPECT_DOUBLE_EQ(a.limit, 0.05);  // the steady windows differ by less than the threshold
-  EXPECT_NEAR(a.change[1], 0, 1e-15);
-  EXPECT_NEAR(a.change[4], 0.1, 1e-12);
-  // Too short a run has no verdict.
-  times.resize(10);
-  h.resize(10);
-  EXPECT_EQ(steady_flow_analysis(times, h, SteadyFlowParams{}).time, -1);
+  return s;
+}
+
+// A transient that relaxes slowly, then ends at 0.8 s: steady from the first cycle after.
+TEST(SteadyFlow, AFlowSettlingAt08sOfA12sRunIsFoundThere) {
+  const auto relaxing = [](double t) { return t < 0.8 ? 0.5 * t / 0.8 : 1.0; };
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const Synthetic s = synthetic_run(1.2, relaxing, seed);
+    const SteadyFlowAnalysis a = steady_flow_analysis(s.times, s.h, SteadyFlowParams{});
+    EXPECT_TRUE(a.judged);
+    ASSERT_TRUE(a.reached) << "seed " << seed;
+    EXPECT_NEAR(a.time, 0.8, 0.1) << "seed " << seed << ": within a cycle or so";
+  }
+}
+
+// The powder migrates from one end of the vial to the other through the whole run: never
+// steady. (A drift smaller than the scatter over the last six cycles cannot be told from
+// none in a run this short.)
+TEST(SteadyFlow, AFlowThatNeverSettlesIsNotReached) {
+  const std::vector<double> at_one_end{0.5, 0.3, 0.1, 0.05, 0.03, 0.02}, at_the_other{0.02, 0.03, 0.05, 0.1, 0.3, 0.5};
+  const auto migrating = [](double t) { return t / 1.2; };
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const Synthetic s = synthetic_run(1.2, migrating, seed, at_one_end, at_the_other);
+    const SteadyFlowAnalysis a = steady_flow_analysis(s.times, s.h, SteadyFlowParams{});
+    EXPECT_TRUE(a.judged);
+    EXPECT_FALSE(a.reached) << "seed " << seed << ": steady from " << a.time << " s";
+    EXPECT_EQ(a.time, -1);
+    EXPECT_GT(a.end_drift, 1) << "seed " << seed;
+  }
+}
+
+TEST(SteadyFlow, AFlowSteadyFromTheStartIsSteadyAtTheFirstCycles) {
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const Synthetic s = synthetic_run(1.2, [](double) { return 1.0; }, seed);
+    const SteadyFlowAnalysis a = steady_flow_analysis(s.times, s.h, SteadyFlowParams{});
+    ASSERT_TRUE(a.reached) << "seed " << seed;
+    EXPECT_LT(a.time, 0.25) << "seed " << seed;
+  }
+}
+
+TEST(SteadyFlow, TooFewCyclesGiveNoVerdict) {
+  Synthetic s = synthetic_run(1.2, [](double) { return 1.0; }, 1);
+  s.times.resize(7);
+  s.h.resize(7);
+  const SteadyFlowAnalysis a = steady_flow_analysis(s.times, s.h, SteadyFlowParams{});
+  EXPECT_FALSE(a.judged);
+  EXPECT_FALSE(a.reached);
+  EXPECT_EQ(a.time, -1);
 }
 
 TEST(SteadyFlow, ObserverSamplesOncePerCycleAtItsPhase) {
