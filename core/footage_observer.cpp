@@ -67,6 +67,7 @@ std::vector<render::CameraSpec> cameras_of(const RunConfig& c, const VialMotion&
 
 class FootageObserver final : public RunObserver {
  public:
+  bool renders() const override { return true; }
   FootageObserver(const RunConfig& c, const VialMotion& motion, const std::filesystem::path& dir)
       : config_(c), cameras_(cameras_of(c, motion)), recorder_(cameras_, dir, c.render.movies) {}
   double next_time() const override {

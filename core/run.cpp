@@ -61,6 +61,9 @@ RunSummary run_case(const RunConfig& config, const RunOptions& options) {
   const long ignition_step = static_cast<long>(std::llround(config.reaction.ignition_start_time / dt));
   const long tracking_step =
       ignition_step - static_cast<long>(std::llround(sim->motion().period() / dt));  // hardest_hit: last cycle
+  // Where the time goes (summary.json's stage_seconds): each stage fenced on the host
+  // backends, where a fence costs next to nothing; not on a GPU, where it would cost a wait.
+  sim->set_stage_timing(s.backend != "Cuda");
   const auto start = clock_type::now();
   const long first_step = sim->step_index();
   auto last_progress = start;
@@ -100,6 +103,7 @@ RunSummary run_case(const RunConfig& config, const RunOptions& options) {
   // The impact means over the steady flow the criterion found, else from
   // output.steady_state_start_s.
   s.steady_flow_time = outputs.steady_flow_time();
+  s.steady_flow_judged = outputs.steady_flow_judged();
   s.impacts_from = s.steady_flow_time >= 0 ? s.steady_flow_time : config.output.steady_state_start;
   s.impacts = impact_statistics(impacts, s.impacts_from, config.output.impact_speed_threshold);
   const HostState final_state = sim->host_state(options.state_out != nullptr);
@@ -122,9 +126,16 @@ std::string summary_text(const RunConfig& c, const RunSummary& s) {
   out += fmt::format("  wall time          {:.1f} s ({:.0f} steps/s, {:.3g} particle-steps/s); settling {:.1f} s\n",
                      s.wall_seconds, s.steps_per_second, s.steps_per_second * std::max(1, s.particles),
                      s.settle_wall_seconds);
+  const auto& st = s.stages;
+  if (st.fenced)
+    out += fmt::format("  where the time went  integration {:.1f} s, neighbours {:.1f} s, forces {:.1f} s, reaction "
+                       "{:.1f} s, outputs {:.1f} s, footage {:.1f} s\n",
+                       st.integration, st.neighbors, st.forces, st.reaction, st.measurement, st.render);
   out += fmt::format("  steady flow        {}\n", s.steady_flow_time >= 0
                                                       ? fmt::format("from {:.3f} s", s.steady_flow_time)
-                                                      : std::string("not found"));
+                                                      : std::string(s.steady_flow_judged ? "not reached"
+                                                                                         : "not judged (a run of fewer "
+                                                                                           "than 8 cycles)"));
   out += fmt::format("  ball impacts       {} counted (>= {:g} m/s, after {:.3f} s{}): {} base, {} side{}\n",
                      s.impacts.impacts, c.output.impact_speed_threshold, s.impacts_from,
                      s.steady_flow_time >= 0 ? ", the steady flow" : ", output.steady_state_start_s",
@@ -160,12 +171,12 @@ std::string summary_json(const RunConfig& c, const RunSummary& s) {
       "  \"ignited\": {},\n  \"first_ignition_s\": {:.9g},\n  \"time_to_50_s\": {:.9g},\n  \"time_to_95_s\": {:.9g},\n"
       "  \"cycles_to_95\": {:.6g},\n  \"vial_reversals_s\": [{}],\n"
       "  \"stage_seconds\": {{\"integration\": {:.6g}, \"neighbors\": {:.6g}, \"forces\": {:.6g}, \"reaction\": {:.6g}, "
-      "\"measurement\": {:.6g}}},\n  \"neighbor_builds\": {},\n  \"complete\": true\n}}\n",
+      "\"measurement\": {:.6g}, \"render\": {:.6g}, \"step_stages_fenced\": {}}},\n  \"neighbor_builds\": {},\n  \"complete\": true\n}}\n",
       c.source, s.backend, s.threads, s.particles, s.end_time, s.steps, s.wall_seconds, s.steps_per_second,
       s.settling.settling_time, s.settling.converged, s.steady_flow_time, s.impacts_from, s.impacts.impacts, s.impacts_lost, s.impacts.mean_speed,
       s.impacts.speed_spread, s.impacts.mean_restitution, s.impacts.restitution_spread, r.ignited, r.first_ignition,
       r.time_to_50, r.time_to_95, r.cycles_to_95, rev, s.stages.integration, s.stages.neighbors, s.stages.forces,
-      s.stages.reaction, s.stages.measurement, s.stages.neighbor_builds);
+      s.stages.reaction, s.stages.measurement, s.stages.render, s.stages.fenced, s.stages.neighbor_builds);
 }
 
 }  // namespace millfire

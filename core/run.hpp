@@ -29,6 +29,7 @@ struct RunSummary {
   double end_time = 0, wall_seconds = 0, steps_per_second = 0, settle_wall_seconds = 0;
   SettlingResult settling;
   double steady_flow_time = -1;  // s; -1: not found (or not measured: no run directory)
+  bool steady_flow_judged = false;  // the run had cycles enough for a verdict
   double impacts_from = 0;       // s: the impact means are over impacts from here on
   ImpactStatistics impacts;
   long impacts_lost = 0;

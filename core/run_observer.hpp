@@ -17,6 +17,7 @@ class RunObserver {
   virtual double next_time() const = 0;  // s; +inf when done
   virtual void observe(const HostState& state, const RigidKinematics& vial) = 0;
   virtual void finish(const std::filesystem::path& run_dir) = 0;  // write outputs (atomically)
+  virtual bool renders() const { return false; }                  // its time is the renderer's share
 };
 
 // The observers a config asks for (measurements of model.md section 8, footage of section 11).

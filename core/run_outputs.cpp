@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 
@@ -11,6 +12,13 @@
 #include "vtp_writer.hpp"
 
 namespace millfire {
+namespace {
+struct Stopwatch {
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+  double seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); }
+  void reset() { start = std::chrono::steady_clock::now(); }
+};
+}  // namespace
 
 namespace fs = std::filesystem;
 
@@ -43,6 +51,12 @@ RunOutputs::RunOutputs(const RunConfig& config, const RunOptions& options, const
 }
 
 RunOutputs::~RunOutputs() = default;
+
+bool RunOutputs::steady_flow_judged() const {
+  for (const auto& o : observers_)
+    if (const auto* flow = dynamic_cast<const SteadyFlow*>(o.get())) return flow->analysis().judged;
+  return false;
+}
 
 double RunOutputs::steady_flow_time() const {
   for (const auto& o : observers_)
@@ -78,6 +92,7 @@ long RunOutputs::steps_until_due(const Simulation& sim) const {
 }
 
 void RunOutputs::after_steps(Simulation& sim, std::vector<ImpactEvent>& impacts) {
+  const Stopwatch timer;
   const long k = sim.step_index();
   if (k >= next_drain_) {
     long lost = 0;
@@ -100,6 +115,7 @@ void RunOutputs::after_steps(Simulation& sim, std::vector<ImpactEvent>& impacts)
     write_snapshot(sim);
     next_snapshot_ = k + snapshot_every_;
   }
+  output_seconds_ += timer.seconds();
   notify_observers(sim);
 }
 
@@ -107,10 +123,16 @@ void RunOutputs::notify_observers(const Simulation& sim) {
   bool due = false;
   for (const auto& o : observers_) due = due || o->next_time() <= sim.time() + 1e-12;
   if (!due) return;
+  Stopwatch timer;
   const HostState state = sim.host_state(false);  // one copy for every observer due now
   const RigidKinematics vial = sim.motion().at(sim.time());
+  output_seconds_ += timer.seconds();
   for (const auto& o : observers_)
-    if (o->next_time() <= sim.time() + 1e-12) o->observe(state, vial);
+    if (o->next_time() <= sim.time() + 1e-12) {
+      timer.reset();
+      o->observe(state, vial);
+      (o->renders() ? render_seconds_ : output_seconds_) += timer.seconds();
+    }
 }
 
 void RunOutputs::write_trajectory_row(const Simulation& sim) {
@@ -158,7 +180,7 @@ void RunOutputs::write_reaction_table(const Simulation& sim, const HostState& s,
   f.commit();
 }
 
-void RunOutputs::finish(Simulation& sim, const HostState& final_state, const RunSummary& summary) {
+void RunOutputs::finish(Simulation& sim, const HostState& final_state, RunSummary& summary) {
   if (!writing_) return;
   if (snapshot_every_ && (snapshots_.empty() || snapshots_.back().first < sim.time())) write_snapshot(sim);
   trajectory_->commit();
@@ -170,7 +192,13 @@ void RunOutputs::finish(Simulation& sim, const HostState& final_state, const Run
     for (double t : summary.reversals) rev += fmt::format("{:.7f}\n", t);
     write_file_atomically(options_.out_dir / "reversals.csv", rev);
   }
-  for (const auto& o : observers_) o->finish(options_.out_dir);
+  for (const auto& o : observers_) {
+    const Stopwatch timer;
+    o->finish(options_.out_dir);
+    (o->renders() ? render_seconds_ : output_seconds_) += timer.seconds();
+  }
+  summary.stages.measurement = output_seconds_;
+  summary.stages.render = render_seconds_;
   write_file_atomically(options_.out_dir / "summary.txt", summary_text(config_, summary));
   write_file_atomically(options_.out_dir / "summary.json", summary_json(config_, summary));  // last: "complete"
 }

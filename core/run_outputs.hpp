@@ -20,10 +20,16 @@ class RunOutputs {
   void begin(Simulation& sim);
   long steps_until_due(const Simulation& sim) const;  // steps to the next output that is due
   void after_steps(Simulation& sim, std::vector<ImpactEvent>& impacts);
-  void finish(Simulation& sim, const HostState& final_state, const RunSummary& summary);
+  // Writes the rest and the summary, with the outputs' and the footage's time in its stages.
+  void finish(Simulation& sim, const HostState& final_state, RunSummary& summary);
   long impacts_lost() const { return impacts_lost_; }
+  // Wall seconds spent in the observers that render (footage) and in the rest (measurements,
+  // trajectory, snapshots), copies from the device included.
+  double render_seconds() const { return render_seconds_; }
+  double output_seconds() const { return output_seconds_; }
   // When the steady flow began (measure/steady_flow.hpp); -1 if not found or not measured.
   double steady_flow_time() const;
+  bool steady_flow_judged() const;  // enough cycles for a verdict
 
  private:
   void write_trajectory_row(const Simulation& sim);
@@ -37,6 +43,7 @@ class RunOutputs {
   long trajectory_every_ = 1, snapshot_every_ = 0, drain_every_ = 1000;
   long next_trajectory_ = 0, next_snapshot_ = 0, next_drain_ = 0;
   long impacts_lost_ = 0;
+  double render_seconds_ = 0, output_seconds_ = 0;
   std::unique_ptr<AtomicFile> trajectory_, impacts_;
   std::vector<std::pair<double, std::string>> snapshots_;
   std::vector<double> ball_position_, ball_velocity_;

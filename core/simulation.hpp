@@ -15,7 +15,9 @@ namespace millfire {
 
 // Where a step's time goes, in seconds of wall time (fenced per stage).
 struct StageTimes {
-  double integration = 0, neighbors = 0, forces = 0, reaction = 0, measurement = 0;
+  double integration = 0, neighbors = 0, forces = 0, reaction = 0;
+  double measurement = 0, render = 0;  // the run's outputs and its footage (filled in by the run)
+  bool fenced = false;                 // the step's stages timed apart (a fence after each)
   long steps = 0, neighbor_builds = 0;
 };
 

@@ -185,6 +185,7 @@ class SimulationOn final : public Simulation {
   StageTimes stage_times() const override {
     StageTimes t = times_;
     t.neighbor_builds = neighbors_.builds();
+    t.fenced = fenced_;
     return t;
   }
   void set_stage_timing(bool fenced) override { fenced_ = fenced; }
