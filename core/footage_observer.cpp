@@ -57,11 +57,11 @@ std::vector<render::CameraSpec> cameras_of(const RunConfig& c, const VialMotion&
   } catch (const std::invalid_argument& e) {
     throw ConfigError(std::string("config error: render.") + e.what());
   }
-  const StrokeAxis mean = stroke_axis(motion);
-  Eigen::Isometry3d mean_pose = Eigen::Isometry3d::Identity();
-  mean_pose.linear() = mean.mean_orientation;
-  mean_pose.translation() = mean.mean_position;
-  for (auto& camera : cameras) camera = render::resolve_preset(camera, mean_pose);
+  // The presets frame the box the vial sweeps over one cycle.
+  std::vector<Eigen::Isometry3d> cycle;
+  constexpr int samples = 128;
+  for (int k = 0; k < samples; ++k) cycle.push_back(motion.at(motion.period() * k / samples).pose());
+  for (auto& camera : cameras) camera = render::resolve_preset(camera, cycle);
   return cameras;
 }
 
@@ -81,14 +81,16 @@ class FootageObserver final : public RunObserver {
     for (size_t k = 0; k < cameras_.size(); ++k) before.push_back(recorder_.frames_written(k));
     recorder_.record(scene_of(s, vial, config_));
     for (size_t k = 0; k < cameras_.size(); ++k)
-      for (long f = before[k] + 1; f <= recorder_.frames_written(k); ++f)
-        times_[cameras_[k].name] += fmt::format("{},{:.7f}\n", f, s.time);
+      for (long f = before[k] + 1; f <= recorder_.frames_written(k); ++f) {
+        const render::FrameBrightness& b = recorder_.frame_brightness(k).at(static_cast<size_t>(f - 1));
+        times_[cameras_[k].name] += fmt::format("{},{:.7f},{:.5f},{:.5f}\n", f, s.time, b.mean, b.p99);
+      }
   }
   void finish(const std::filesystem::path& dir) override {
     recorder_.finish();
     for (const auto& cam : cameras_)
       if (std::filesystem::exists(dir / "frames" / cam.name))
-        write_file_atomically(dir / "frames" / cam.name / "times.csv", "frame,time_s\n" + times_[cam.name]);
+        write_file_atomically(dir / "frames" / cam.name / "times.csv", "frame,time_s,mean_brightness,p99_brightness\n" + times_[cam.name]);
   }
 
  private:

@@ -12,13 +12,14 @@ namespace {
 
 const char* const kAllowedKeys =
     "name, preset, frame, position_m, target_m, up, fov_deg, width_px, height_px, fps, "
-    "exposure_s, gain, ambient, colour, motion_blur_subframes";
+    "exposure_s, gain, ambient, diffuse, colour, motion_blur_subframes";
 
 const std::set<std::string>& allowed_keys() {
   static const std::set<std::string> keys = {
       "name",       "preset",  "frame",    "position_m", "target_m",
       "up",         "fov_deg", "width_px", "height_px",  "fps",
-      "exposure_s", "gain",    "ambient",  "colour",     "motion_blur_subframes"};
+      "exposure_s", "gain",    "ambient",  "diffuse",    "colour",
+      "motion_blur_subframes"};
   return keys;
 }
 
@@ -176,6 +177,10 @@ CameraSpec parse_camera(const CameraTable& table, std::size_t index) {
   camera.ambient = table.number("ambient", camera.ambient);
   if (!(camera.ambient >= 0 && camera.ambient <= 1))
     table.fail("ambient", "must be in [0, 1] of full scale (got " + std::to_string(camera.ambient) + ")");
+
+  camera.diffuse = table.number("diffuse", camera.diffuse);
+  if (!(camera.diffuse >= 0 && camera.diffuse <= 1))
+    table.fail("diffuse", "must be in [0, 1] of full scale (got " + std::to_string(camera.diffuse) + ")");
 
   camera.colour = table.boolean("colour", camera.colour);
 

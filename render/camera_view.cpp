@@ -76,6 +76,51 @@ CameraSpec resolve_preset(const CameraSpec& camera, const Eigen::Isometry3d& via
   return resolved;
 }
 
+CameraSpec resolve_preset(const CameraSpec& camera, const std::vector<Eigen::Isometry3d>& cycle_poses) {
+  if (camera.preset == CameraPreset::none || cycle_poses.empty()) return camera;
+  const Eigen::Vector3d lab_up = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+  for (const auto& pose : cycle_poses) axis += pose.linear().col(0);
+  axis -= lab_up * lab_up.dot(axis);  // the mean axis as seen from above
+  axis = axis.norm() > 1e-6 ? axis.normalized() : Eigen::Vector3d::UnitX();
+  // The camera's axes: image right, image up, and the direction it looks in.
+  Eigen::Vector3d right, up, forward;
+  if (camera.preset == CameraPreset::top) {
+    forward = -lab_up;
+    right = axis;  // image right = the vial axis
+  } else {
+    forward = lab_up.cross(axis).normalized();  // horizontal, perpendicular to the axis
+    right = forward.cross(lab_up).normalized();
+  }
+  up = right.cross(forward);  // as look_at makes it
+  // The vial's box corners at every pose, in those axes.
+  const double r = camera.vial_radius_m, h = camera.vial_half_length_m;
+  Eigen::Vector3d low = Eigen::Vector3d::Constant(1e300), high = Eigen::Vector3d::Constant(-1e300);
+  for (const auto& pose : cycle_poses)
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector3d local((corner & 1) ? h : -h, (corner & 2) ? r : -r, (corner & 4) ? r : -r);
+      const Eigen::Vector3d p = pose * local;
+      const Eigen::Vector3d in_camera(p.dot(right), p.dot(up), p.dot(forward));
+      low = low.cwiseMin(in_camera);
+      high = high.cwiseMax(in_camera);
+    }
+  const Eigen::Vector3d middle = 0.5 * (low + high);
+  const double half_width = kFramingMargin * 0.5 * (high.x() - low.x());
+  const double half_height = kFramingMargin * 0.5 * (high.y() - low.y());
+  const double tan_y = std::tan(0.5 * camera.fov_deg * kPi / 180.0);
+  const double tan_x = tan_y * camera.width_px / camera.height_px;
+  // From the box's middle to its near face, then the distance that fits both extents there.
+  const double distance = 0.5 * (high.z() - low.z()) + std::max({half_width / tan_x, half_height / tan_y, 1e-3});
+
+  CameraSpec resolved = camera;
+  resolved.preset = CameraPreset::none;
+  resolved.frame = CameraFrame::lab;
+  resolved.target_m = middle.x() * right + middle.y() * up + middle.z() * forward;
+  resolved.position_m = resolved.target_m - distance * forward;
+  resolved.up = up;
+  return resolved;
+}
+
 CameraView camera_view(const CameraSpec& camera, const SceneSnapshot& snapshot) {
   if (camera.preset != CameraPreset::none)
     throw std::logic_error("camera_view: camera " + camera.name + " still has a preset; call resolve_preset first");

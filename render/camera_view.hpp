@@ -11,6 +11,9 @@ namespace millfire::render {
 // A camera's preset turned into an explicit lab-frame camera for the vial
 // pose of the first snapshot. Cameras without a preset come back unchanged.
 CameraSpec resolve_preset(const CameraSpec& camera, const Eigen::Isometry3d& vial_pose);
+// The same from the vial's poses over one cycle of its motion: the camera is centred on the
+// box the vial sweeps, as seen from its direction, and fits it with the framing margin.
+CameraSpec resolve_preset(const CameraSpec& camera, const std::vector<Eigen::Isometry3d>& cycle_poses);
 
 // World -> camera transform of a camera at eye looking at target.
 Eigen::Isometry3d look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Eigen::Vector3d& up);

@@ -50,7 +50,8 @@ struct CameraSpec {
   double fps = 1000;
   double exposure_s = 1e-3;       // <= 1/fps; parse_cameras sets 1/fps unless given
   double gain = 1;                // 1: a particle at 2183 K gives exactly full scale
-  double ambient = 0.08;          // fraction of full scale lighting a face-on surface
+  double ambient = 0.12;          // fraction of full scale lighting a face-on surface from the camera
+  double diffuse = 0.30;          // a key light from the image's upper left: what shows the cold powder
   bool colour = false;            // false: monochrome 8-bit; true: RGB 8-bit per channel
   int motion_blur_subframes = 1;  // sub-frames averaged over the exposure; 1 = off
   // What presets need to frame the vial over its whole stroke.
@@ -62,6 +63,12 @@ struct CameraSpec {
 // naming camera[i].key and what is allowed.
 std::vector<CameraSpec> parse_cameras(const toml::array* cameras_or_null, double vial_radius_m,
                                       double vial_half_length_m, double stroke_amplitude_m);
+
+// The brightness of one frame as the camera saw it (before the time stamp is burnt in),
+// in fractions of full scale: the mean over the pixels, and the 99th percentile.
+struct FrameBrightness {
+  double mean = 0, p99 = 0;
+};
 
 class FootageRecorder {
  public:
@@ -87,6 +94,8 @@ class FootageRecorder {
 
   // Frames written so far for camera i (in the order given).
   long frames_written(std::size_t camera_index) const;
+  // The brightness of each frame written so far for camera i, in order.
+  const std::vector<FrameBrightness>& frame_brightness(std::size_t camera_index) const;
 
  private:
   struct Impl;

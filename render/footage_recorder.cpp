@@ -28,6 +28,27 @@ std::string frame_file_name(long number) {
   return name;
 }
 
+// Mean and 99th percentile of the pixels' values (every channel counts), 0-1.
+FrameBrightness brightness_of(const Image& image) {
+  long histogram[256] = {};
+  for (std::uint8_t v : image.pixels) ++histogram[v];
+  const long total = static_cast<long>(image.pixels.size());
+  FrameBrightness b;
+  if (total == 0) return b;
+  double sum = 0;
+  for (int v = 0; v < 256; ++v) sum += static_cast<double>(v) * histogram[v];
+  b.mean = sum / total / 255.0;
+  long below = 0;
+  for (int v = 0; v < 256; ++v) {
+    below += histogram[v];
+    if (below >= 0.99 * total) {
+      b.p99 = v / 255.0;
+      break;
+    }
+  }
+  return b;
+}
+
 }  // namespace
 
 // One camera: its settings, framebuffers and frame clock. Slot (frame, sub)
@@ -42,6 +63,7 @@ struct CameraChannel {
   int subframe = 0;
   double frame_time_s = 0;  // snapshot time of the frame's first sub-frame (the stamp)
   long frames_written = 0, slots_skipped = 0;
+  std::vector<FrameBrightness> brightness;  // per frame written
 
   double slot_time() const {
     const double exposure = spec.exposure_s > 0 ? spec.exposure_s : 1.0 / spec.fps;
@@ -102,6 +124,7 @@ void FootageRecorder::Impl::finish_frame(CameraChannel& channel) {
   if (channel.film->subframes_exposed == 0) return;  // every sub-frame skipped: no frame
   Image image = encoder->take_image();
   renderer->read_frame(*channel.film, image);
+  channel.brightness.push_back(brightness_of(image));
   burn_time_stamp(image, channel.frame_time_s, channel.spec.fps);
   if (movies_possible && !channel.movie) {
     try {
@@ -176,6 +199,10 @@ void FootageRecorder::finish() {
 
 long FootageRecorder::frames_written(std::size_t camera_index) const {
   return impl_->channels.at(camera_index).frames_written;
+}
+
+const std::vector<FrameBrightness>& FootageRecorder::frame_brightness(std::size_t camera_index) const {
+  return impl_->channels.at(camera_index).brightness;
 }
 
 }  // namespace millfire::render

@@ -81,7 +81,10 @@ flat in vec3 emitted;
 uniform mat4 clip_from_camera;
 uniform vec2 viewport_px;
 uniform float ambient;
+uniform float diffuse;
 out vec4 signal;
+// The key light, in camera space: from the image's upper left, towards the viewer.
+const vec3 key_light = vec3(-0.5, 0.7, 0.5) / length(vec3(-0.5, 0.7, 0.5));
 void main() {
   vec2 ndc = gl_FragCoord.xy / viewport_px * 2.0 - 1.0;
   vec3 dir = normalize(vec3(ndc.x / clip_from_camera[0][0], ndc.y / clip_from_camera[1][1], -1.0));
@@ -92,9 +95,12 @@ void main() {
   vec3 hit = (along - sqrt(discriminant)) * dir;
   // Window depth of the hit: the projection's z row over its w = -z.
   gl_FragDepth = 0.5 - 0.5 * (clip_from_camera[2][2] * hit.z + clip_from_camera[3][2]) / hit.z;
-  // Ambient light from the camera's direction, Lambert: 1 where face-on.
-  float lambert = max(dot(hit - centre, -dir), 0.0) / sphere_radius;
-  signal = vec4(min(emitted + ambient * lambert, vec3(1.0)), 1.0);
+  // Ambient light from the camera's direction, Lambert: 1 where face-on; and the key light,
+  // Lambert on the normal.
+  vec3 normal = (hit - centre) / sphere_radius;
+  float lambert = max(dot(normal, -dir), 0.0);
+  float key = max(dot(normal, key_light), 0.0);
+  signal = vec4(min(emitted + ambient * lambert + diffuse * key, vec3(1.0)), 1.0);
 }
 )";
 

@@ -29,6 +29,7 @@ SpherePass::ImpostorProgram::ImpostorProgram(const char* name, const char* verte
       table_scale(program.uniform("table_scale")),
       gain(program.uniform("gain")),
       ambient(program.uniform("ambient")),
+      diffuse(program.uniform("diffuse")),
       colour_camera(program.uniform("colour_camera")),
       emission_table(program.uniform("emission_table")) {}
 
@@ -150,6 +151,7 @@ void SpherePass::use(const ImpostorProgram& impostor, const CameraView& view, co
   glUniform2f(impostor.table_scale, table_scale_x_, table_scale_y_);
   glUniform1f(impostor.gain, static_cast<float>(camera.gain));
   glUniform1f(impostor.ambient, static_cast<float>(camera.ambient));
+  glUniform1f(impostor.diffuse, static_cast<float>(camera.diffuse));
   glUniform1i(impostor.colour_camera, camera.colour ? 1 : 0);
   glUniform1i(impostor.emission_table, kEmissionTextureUnit);
 }

@@ -44,7 +44,8 @@ class SpherePass {
   struct ImpostorProgram {
     ImpostorProgram(const char* name, const char* vertex_source);
     ShaderProgram program;
-    GLint camera_from_vial, clip_from_camera, viewport_px, table_scale, gain, ambient, colour_camera, emission_table;
+    GLint camera_from_vial, clip_from_camera, viewport_px, table_scale, gain, ambient, diffuse, colour_camera,
+        emission_table;
   };
   void create(SphereBuffers& buffers, bool with_temperature);
   void reserve(SphereBuffers& buffers, std::size_t count);

@@ -185,6 +185,40 @@ bool steady_flow_plot(const RunDirectory& run, std::string& script) {
   return true;
 }
 
+// The camera's brightness beside the reacting grains: the paper saw "a considerable increase
+// of brightness" through the quartz vial after ignition.
+bool brightness_plot(const RunDirectory& run, std::string& script) {
+  std::string plot;
+  int curves = 0;
+  for (size_t c = 0; c < run.cameras.size(); ++c) {
+    std::string rows;
+    for (const auto& f : run.cameras[c].frames)
+      if (f.brightness >= 0) rows += fmt::format("{:.6f} {:.5f} {:.5f}\n", f.time, f.brightness, f.brightness_p99);
+    if (rows.empty()) continue;
+    const std::string id = fmt::format("bright{}", c);
+    script += block(id, rows);
+    plot += fmt::format("{}${} using 1:2 with lines lw 2 title '{}: mean', ${} using 1:3 with lines dt 2 title '{}: "
+                        "99th percentile'",
+                        plot.empty() ? "plot " : ", ", id, run.cameras[c].camera, id, run.cameras[c].camera);
+    ++curves;
+  }
+  if (curves == 0) return false;
+  const auto t = run.reaction.numbers("time_s"), reacting = run.reaction.numbers("reacting");
+  if (!t.empty() && reacting.size() == t.size()) {
+    std::string rows;
+    const double n = std::max(1, run.config.powder.count);
+    for (size_t i = 0; i < t.size(); ++i) rows += fmt::format("{:.6f} {:.5f}\n", t[i], reacting[i] / n);
+    script += block("burning", rows);
+    plot += ", $burning using 1:2 axes x1y2 with lines lw 2 lc rgb '#cc5500' title 'reacting grains (fraction)'";
+  }
+  script += output("brightness");
+  script += "set title 'Camera brightness and reacting grains'\nset xlabel 'time (s)'\n"
+            "set ylabel 'pixel brightness (fraction of full scale)'\nset y2label 'reacting grains (fraction)'\n"
+            "set y2tics\nset yrange [0:*]\nset y2range [0:1.05]\nset key top left\n" +
+            plot + "\nunset y2tics\nunset y2label\nset yrange [*:*]\nset y2range [*:*]\nset key default\n";
+  return true;
+}
+
 }  // namespace
 
 CountedImpacts counted_impacts(const RunDirectory& run) {
@@ -234,8 +268,11 @@ std::vector<Figure> make_figures(const RunDirectory& run, const IgnitionPeakAnal
        "the mean.", "", "", false},
       {"steady_flow", "Steady periodic flow", "The axial histogram at one phase of each cycle: grey, its L1 change "
        "from the previous cycle; blue, how far the average of three cycles from there lies from the last three "
-       "cycles' (chi-square of the run's cycle-to-cycle scatter over its 99.9 % point: above 1, it differs); dashed, "
-       "the limit; green, the time of steady flow (every later window agrees).", "", "", false},
+       "cycles' (chi-square of the run's cycle-to-cycle scatter over its point of probability 1e-5: above 1, it "
+       "differs); dashed, the limit; green, the time of steady flow (every later window agrees).", "", "", false},
+      {"brightness", "Camera brightness", "Each camera's mean (solid) and 99th-percentile (dashed) pixel brightness "
+       "per frame, measured on the frames before the time stamp is burnt in, beside the fraction of reacting grains "
+       "(orange, right axis).", "", "", false},
   };
   const CountedImpacts impacts = counted_impacts(run);
   std::string script = "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
@@ -248,13 +285,15 @@ std::vector<Figure> make_figures(const RunDirectory& run, const IgnitionPeakAnal
       distribution_plot("impact_speeds", "Ball impact speed", "normal impact speed (m/s)", impacts.speed, 0.25, script),
       distribution_plot("restitution", "Ball restitution", "restitution", impacts.restitution, 0.02, script),
       steady_flow_plot(run, script),
+      brightness_plot(run, script),
   };
   const char* missing[] = {"no pyrometers.csv (no reaction in this run?)",
                            "no axial_histograms.csv",
                            "no reaction.csv (no ignition in this run?)",
                            "no counted impacts in impacts.csv",
                            "no counted impacts in impacts.csv",
-                           "fewer than two cycles in steady_flow.csv"};
+                           "fewer than two cycles in steady_flow.csv",
+                           "no frames with a brightness column in times.csv (render.enabled = false?)"};
   script += "set output\n";
   const fs::path folder = run.dir / "report";
   fs::create_directories(folder);

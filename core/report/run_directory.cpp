@@ -13,22 +13,27 @@ namespace fs = std::filesystem;
 namespace {
 
 // times.csv: a column whose name has "time" (s), optionally "frame"/"file" (index or file
-// name) and "bright" (mean brightness); without a frame column row k is frame_k.
+// name), "bright" (mean brightness) and "p99" (its 99th percentile); without a frame
+// column row k is frame_k.
 CameraFrames read_camera(const fs::path& run_dir, const fs::path& folder) {
   CameraFrames c;
   c.camera = folder.filename().string();
   const CsvTable t = read_csv(folder / "times.csv");
-  std::string time_col, frame_col, bright_col;
+  std::string time_col, frame_col, bright_col, p99_col;
   for (const auto& h : t.header) {
     if (time_col.empty() && h.find("time") != std::string::npos) time_col = h;
     if (frame_col.empty() && (h.find("frame") != std::string::npos || h.find("file") != std::string::npos))
       frame_col = h;
-    if (bright_col.empty() && h.find("bright") != std::string::npos) bright_col = h;
+    if (h.find("p99") != std::string::npos) {
+      if (p99_col.empty()) p99_col = h;
+    } else if (bright_col.empty() && h.find("bright") != std::string::npos) {
+      bright_col = h;
+    }
   }
   if (time_col.empty()) return c;
   const auto times = t.numbers(time_col);
   const auto names = t.text(frame_col);
-  const auto bright = t.numbers(bright_col);
+  const auto bright = t.numbers(bright_col), p99 = t.numbers(p99_col);
   for (size_t k = 0; k < times.size(); ++k) {
     std::string name = fmt::format("frame_{:06d}.png", k);
     if (!names.empty() && !names[k].empty()) {
@@ -39,7 +44,7 @@ CameraFrames read_camera(const fs::path& run_dir, const fs::path& folder) {
     const fs::path file = folder / name;
     if (!std::isfinite(times[k]) || !fs::exists(file)) continue;
     c.frames.push_back({times[k], bright.empty() || !std::isfinite(bright[k]) ? -1 : bright[k],
-                        fs::relative(file, run_dir).generic_string()});
+                        p99.empty() || !std::isfinite(p99[k]) ? -1 : p99[k], fs::relative(file, run_dir).generic_string()});
   }
   std::sort(c.frames.begin(), c.frames.end(), [](const auto& a, const auto& b) { return a.time < b.time; });
   return c;

@@ -143,6 +143,52 @@ TEST(CameraPresets, FrameTheWholeStroke) {
   }
 }
 
+// Over a cycle on an arc (a SPEX-like yaw of +-0.3 rad about a fulcrum 0.1 m away, the
+// vial's centre swinging from x = 0.05 to 0.15 with its axis tangent), the presets frame the
+// swept box centred: the vial's ends at the two extremes of the swing lie symmetric about
+// the image centre, inside the frame, and fill most of it.
+TEST(CameraPresets, FrameTheBoxTheVialSweepsOverACycle) {
+  std::vector<Eigen::Isometry3d> cycle;
+  for (int k = 0; k < 64; ++k) {
+    const double psi = 0.3 * std::sin(2 * M_PI * k / 64);
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translate(Eigen::Vector3d(0.10 + 0.1 * std::sin(psi), 0.1 * (1 - std::cos(psi)), 0.002));
+    pose.rotate(Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()));
+    cycle.push_back(pose);
+  }
+  for (CameraPreset preset : {CameraPreset::top, CameraPreset::lateral}) {
+    CameraSpec camera;
+    camera.name = "preset";
+    camera.preset = preset;
+    camera.vial_radius_m = kVialRadius;
+    camera.vial_half_length_m = kVialHalfLength;
+    const CameraSpec resolved = resolve_preset(camera, cycle);
+    ASSERT_EQ(resolved.preset, CameraPreset::none);
+    double lowest = 1, highest = -1;
+    for (const auto& pose : cycle) {
+      SceneSnapshot scene;
+      scene.vial_radius_m = kVialRadius;
+      scene.vial_half_length_m = kVialHalfLength;
+      scene.vial_pose = pose;
+      const CameraView view = camera_view(resolved, scene);
+      for (double x : {-kVialHalfLength, kVialHalfLength})
+        for (double y : {-kVialRadius, kVialRadius})
+          for (double z : {-kVialRadius, kVialRadius}) {
+            const Eigen::Vector4f clip =
+                view.clip_from_camera * view.camera_from_vial * Eigen::Vector4f(float(x), float(y), float(z), 1);
+            const double ndc_x = clip.x() / clip.w();
+            EXPECT_LT(std::abs(clip.y() / clip.w()), 1.0) << "preset " << static_cast<int>(preset);
+            lowest = std::min(lowest, ndc_x);
+            highest = std::max(highest, ndc_x);
+          }
+    }
+    EXPECT_GT(lowest, -1.0);
+    EXPECT_LT(highest, 1.0);
+    EXPECT_NEAR(lowest + highest, 0.0, 0.1) << "centred (preset " << static_cast<int>(preset) << ")";
+    EXPECT_GT(highest - lowest, 1.4) << "fills most of the frame's width";
+  }
+}
+
 TEST(CameraPresets, TopLooksDownAndLateralLooksAcross) {
   CameraSpec camera;
   camera.name = "preset";

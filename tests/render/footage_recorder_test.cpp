@@ -99,13 +99,37 @@ TEST(FootageRecorder, SkipsSlotsMissedBetweenCalls) {
   std::filesystem::remove_all(out);
 }
 
+// Each frame's brightness is measured on what the camera saw: a frame with a grain at 2183 K
+// is brighter than one with the same grain cold, the 99th percentile at least the mean.
+TEST(FootageRecorder, MeasuresEachFramesBrightness) {
+  const auto out = fresh_folder("recorder_brightness");
+  CameraSpec camera = small_camera("cam");
+  {
+    FootageRecorder recorder({camera}, out, false);
+    SceneSnapshot cold = moving_grain_scene(0), hot = moving_grain_scene(1e-3);
+    cold.powder_temperature[0] = 298;
+    recorder.record(cold);
+    recorder.record(hot);
+    recorder.finish();
+    ASSERT_EQ(recorder.frame_brightness(0).size(), 2u);
+    const FrameBrightness a = recorder.frame_brightness(0)[0], b = recorder.frame_brightness(0)[1];
+    EXPECT_GT(b.mean, a.mean);
+    EXPECT_GE(b.p99, b.mean);
+    EXPECT_LE(b.p99, 1.0);
+    EXPECT_GT(a.mean, 0.0) << "the lit cold grain and the ball";
+  }
+  std::filesystem::remove_all(out);
+}
+
 TEST(FootageRecorder, MotionBlurSmearsAMovingGrain) {
   const auto out = fresh_folder("recorder_blur");
   CameraSpec blurred = small_camera("blurred");
   blurred.motion_blur_subframes = 4;
   blurred.ambient = 0;
+  blurred.diffuse = 0;
   CameraSpec sharp = small_camera("sharp");
   sharp.ambient = 0;
+  sharp.diffuse = 0;
   {
     FootageRecorder recorder({sharp, blurred}, out, false);
     for (int step = 0; step < 8; ++step) {

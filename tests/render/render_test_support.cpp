@@ -46,6 +46,7 @@ CameraSpec test_camera(const Eigen::Vector3d& eye, const Eigen::Vector3d& target
   camera.width_px = size_px;
   camera.height_px = size_px;
   camera.ambient = 0;
+  camera.diffuse = 0;
   return camera;
 }
 

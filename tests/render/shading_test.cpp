@@ -73,6 +73,23 @@ TEST(Shading, AmbientLightsAnUnreactedGrainAtItsLevel) {
   EXPECT_NEAR(render_frame(camera, scene).at(128, 128), 0.3 * 255, 1.0);
 }
 
+// The key light comes from the image's upper left: a cold grain is lit there, dark at its
+// lower right limb.
+TEST(Shading, KeyLightShowsAColdGrainFromTheUpperLeft) {
+  CameraSpec camera = overhead_camera();
+  camera.diffuse = 0.3;
+  SceneSnapshot scene = empty_scene();
+  add_grain(scene, {0, 0, 0}, 0.003f, 298);
+  const Image image = render_frame(camera, scene);
+  // Where the normal points at the light (it faces the camera there too: the light's z is
+  // 0.5) the grain shows the full diffuse level; the gradient runs from upper left to lower
+  // right.
+  EXPECT_NEAR(brightest_pixel(image), 0.3 * 255, 2.0);
+  EXPECT_GT(image.at(128 - 4, 128 - 4), image.at(128 + 2, 128 + 2)) << "(image rows grow downwards)";
+  EXPECT_GT(image.at(128 + 2, 128 + 2), image.at(128 + 4, 128 + 4));
+  EXPECT_EQ(image.at(5, 250), 0) << "background stays black";
+}
+
 TEST(Shading, ColourCameraGivesRgbAndWarmColours) {
   CameraSpec camera = overhead_camera();
   camera.colour = true;
