@@ -24,7 +24,7 @@ for exe in core/millfire tests/millfire_tests benchmarks/millfire_step_benchmark
 done
 loader=$(ldd "$build/core/millfire" | awk '/ld-linux/ {print $1}')
 cp -L "$loader" "$bundle/lib/glibc/"
-ldd --version | head -n 1 > "$bundle/lib/glibc/VERSION"
+ldd --version | sed -n 1p > "$bundle/lib/glibc/VERSION"
 # The newest glibc symbol version any binary asks for: the machine's glibc must have it.
 objdump -T "$bundle"/bin/* "$bundle"/lib/*.so* 2>/dev/null | grep -o 'GLIBC_[0-9.]*' | sort -uV | tail -n 1 \
   > "$bundle/lib/glibc/NEEDED"

@@ -48,7 +48,7 @@ export LD_LIBRARY_PATH="$bundle/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 launcher=()
 if [[ "${MILLFIRE_BUNDLED_GLIBC:-0}" == 1 ]] || ! "$bundle/bin/millfire" --help > /dev/null 2>> "$log"; then
   say "the machine's glibc cannot start the bundle (it needs $(cat "$bundle/lib/glibc/NEEDED")): using the bundled $(cat "$bundle/lib/glibc/VERSION")"
-  launcher=("$bundle/lib/glibc/$(ls "$bundle/lib/glibc" | grep '^ld-linux' | head -n 1)" --library-path "$bundle/lib/glibc:$bundle/lib")
+  launcher=("$bundle/lib/glibc/$(ls "$bundle/lib/glibc" | grep '^ld-linux' | sed -n 1p)" --library-path "$bundle/lib/glibc:$bundle/lib")
 fi
 # A wrapper per binary that starts it the same way (the CLI tests start millfire too).
 bin=$(mktemp -d)
@@ -61,16 +61,16 @@ export PATH="$bin:$PATH"
 export MILLFIRE_CLI="$bin/millfire" MILLFIRE_SOURCE_DIR="$root"
 
 has_cuda=0
-millfire backends 2>> "$log" | head -n 1 | grep -q cuda && has_cuda=1
+millfire backends 2>> "$log" | sed -n 1p | grep cuda > /dev/null && has_cuda=1
 gpu=cuda sizes=5e3,5e4,5e5,2e6 until=0.1 settling=() threads=$(nproc)
 if ((dry)); then
   gpu=openmp sizes=5e3,5e4 until=0.002 settling=(--set settling.max_time_s=0.005)
 fi
 
 say "millfire GPU check, $(date -u '+%Y-%m-%d %H:%M UTC'), commit $(git -C "$root" rev-parse --short HEAD 2> /dev/null || echo unknown)"
-stage machine 30 bash -c 'uname -a; nproc; free -g | head -n 2; ldd --version | head -n 1; nvidia-smi || echo "no nvidia-smi"'
+stage machine 30 bash -c 'uname -a; nproc; free -g | sed -n 1,2p; ldd --version | sed -n 1p; nvidia-smi || echo "no nvidia-smi"'
 stage bundle 30 bash -o pipefail -c "millfire backends && millfire_tests --gtest_list_tests | tail -n 3 &&
-  millfire_step_benchmark --help | head -n 3"
+  millfire_step_benchmark --help | sed -n 1,3p"
 if ((dry && has_cuda)); then
   say "dry run with a CUDA bundle: the stages that need a GPU are left out"
 else
