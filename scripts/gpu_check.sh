@@ -46,7 +46,10 @@ stage() {
 # MILLFIRE_BUNDLED_GLIBC=1) through the bundled loader and glibc.
 export LD_LIBRARY_PATH="$bundle/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 launcher=()
-if [[ "${MILLFIRE_BUNDLED_GLIBC:-0}" == 1 ]] || ! "$bundle/bin/millfire" --help > /dev/null 2>> "$log"; then
+if [[ "${MILLFIRE_BUNDLED_GLIBC:-0}" == 1 ]]; then
+  say "MILLFIRE_BUNDLED_GLIBC=1: using the bundled $(cat "$bundle/lib/glibc/VERSION")"
+  launcher=("$bundle/lib/glibc/$(ls "$bundle/lib/glibc" | grep '^ld-linux' | sed -n 1p)" --library-path "$bundle/lib/glibc:$bundle/lib")
+elif ! "$bundle/bin/millfire" --help > /dev/null 2>> "$log"; then
   say "the machine's glibc cannot start the bundle (it needs $(cat "$bundle/lib/glibc/NEEDED")): using the bundled $(cat "$bundle/lib/glibc/VERSION")"
   launcher=("$bundle/lib/glibc/$(ls "$bundle/lib/glibc" | grep '^ld-linux' | sed -n 1p)" --library-path "$bundle/lib/glibc:$bundle/lib")
 fi

@@ -63,12 +63,17 @@ std::vector<CalibrationRow> calibration_table(const std::vector<SeedFigures>& se
     for (const auto& s : seeds)
       if (std::isfinite(s.*t.value)) v.push_back(s.*t.value);
     r.seeds = static_cast<int>(v.size());
-    r.mean = r.min = r.max = NAN;
+    r.mean = r.sd = r.min = r.max = NAN;
     if (!v.empty()) {
       r.min = *std::min_element(v.begin(), v.end());
       r.max = *std::max_element(v.begin(), v.end());
       r.mean = 0;
       for (double x : v) r.mean += x / v.size();
+      if (v.size() > 1) {
+        double squares = 0;
+        for (double x : v) squares += (x - r.mean) * (x - r.mean);
+        r.sd = std::sqrt(squares / (v.size() - 1));
+      }
     }
     r.pass = r.seeds > 0 && r.mean >= r.band_low && r.mean <= r.band_high;
     if (!r.pass) {
@@ -101,7 +106,7 @@ std::string value_cell(const CalibrationRow& r) {
   if (r.seeds == 0) return fmt::format("not reached (0 of {} seeds)", r.seeds_total);
   const std::string unit = r.unit.empty() || r.unit == "cycles" ? "" : " " + r.unit;
   std::string s = fmt::format("{:.3g}{}", r.mean, unit);
-  if (r.seeds > 1) s += fmt::format(" [{:.3g}, {:.3g}]", r.min, r.max);
+  if (r.seeds > 1) s += fmt::format(" ± {:.2g} [{:.3g}, {:.3g}]", r.sd, r.min, r.max);
   s += fmt::format(" ({} of {} seeds)", r.seeds, r.seeds_total);
   return s;
 }

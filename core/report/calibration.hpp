@@ -22,7 +22,7 @@ struct CalibrationRow {
   std::string target, paper, unit;
   double band_low = 0, band_high = 0;
   int seeds = 0, seeds_total = 0;  // with a value / all
-  double mean = 0, min = 0, max = 0;  // NaN without any value
+  double mean = 0, sd = 0, min = 0, max = 0;  // NaN without any value (sd: over the seeds, n - 1)
   bool pass = false;
   std::string note;  // what was tried, for a miss
 };

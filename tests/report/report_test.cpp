@@ -184,11 +184,11 @@ TEST(Report, SweepSeedsGiveMeanAndRange) {
   o.gnuplot = "/nonexistent/gnuplot";
   EXPECT_EQ(run_report(scratch.path(), o), 1);  // no gnuplot: page without figures
   const std::string md = read_text(scratch.path() / "report.md");
-  EXPECT_NE(md.find("| mean ball impact speed | about 4.9 m/s | 4.2-5.6 m/s | 3.83 m/s [2.1, 5] (3 of 3 seeds) | "
+  EXPECT_NE(md.find("| mean ball impact speed | about 4.9 m/s | 4.2-5.6 m/s | 3.83 m/s ± 1.5 [2.1, 5] (3 of 3 seeds) | "
                     "**miss** |"),
             std::string::npos)
       << md;
-  EXPECT_NE(md.find("0.13 s [0.1, 0.16] (2 of 3 seeds) | pass |"), std::string::npos) << md;
+  EXPECT_NE(md.find("0.13 s ± 0.042 [0.1, 0.16] (2 of 3 seeds) | pass |"), std::string::npos) << md;
   EXPECT_NE(md.find("Not drawn: gnuplot not found"), std::string::npos);
   expect_page_references_exist(scratch.path());
 }
