@@ -35,7 +35,12 @@ RunOutputs::RunOutputs(const RunConfig& config, const RunOptions& options, const
   const double dt = config.run.time_step;
   trajectory_every_ = steps_of(config.output.trajectory_interval, dt);
   snapshot_every_ = config.output.snapshot_interval > 0 ? steps_of(config.output.snapshot_interval, dt) : 0;
-  if (!writing_) return;
+  if (!writing_) {
+    // Without a run directory (a sweep's runs) the steady flow is still measured: the impact
+    // means start there, and the sweep reports its time.
+    observers_.push_back(std::make_unique<SteadyFlow>(SteadyFlowParams{}, config.vial.length, sim.motion().period()));
+    return;
+  }
   fs::create_directories(options.out_dir);
   for (const char* stale : {"summary.json", "summary.txt"}) fs::remove(options.out_dir / stale);  // a rerun
   if (snapshot_every_) fs::create_directories(options.out_dir / "snapshots");
@@ -65,7 +70,10 @@ double RunOutputs::steady_flow_time() const {
 }
 
 void RunOutputs::begin(Simulation& sim) {
-  if (!writing_) return;
+  if (!writing_) {
+    notify_observers(sim);
+    return;
+  }
   write_trajectory_row(sim);
   next_trajectory_ = trajectory_every_;
   notify_observers(sim);
@@ -82,11 +90,11 @@ long RunOutputs::steps_until_due(const Simulation& sim) const {
   if (writing_) {
     next = std::min(next, next_trajectory_);
     if (snapshot_every_) next = std::min(next, next_snapshot_);
-    const double dt = config_.run.time_step;
-    for (const auto& o : observers_) {
-      const double t = o->next_time();
-      if (std::isfinite(t)) next = std::min(next, std::max(k + 1, static_cast<long>(std::ceil(t / dt - 1e-9))));
-    }
+  }
+  const double dt = config_.run.time_step;
+  for (const auto& o : observers_) {
+    const double t = o->next_time();
+    if (std::isfinite(t)) next = std::min(next, std::max(k + 1, static_cast<long>(std::ceil(t / dt - 1e-9))));
   }
   return std::max(1L, next - k);
 }
@@ -106,7 +114,10 @@ void RunOutputs::after_steps(Simulation& sim, std::vector<ImpactEvent>& impacts)
     impacts.insert(impacts.end(), fresh.begin(), fresh.end());
     next_drain_ = k + drain_every_;
   }
-  if (!writing_) return;
+  if (!writing_) {
+    notify_observers(sim);
+    return;
+  }
   if (k >= next_trajectory_) {
     write_trajectory_row(sim);
     next_trajectory_ = k + trajectory_every_;

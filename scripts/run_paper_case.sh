@@ -3,8 +3,9 @@
 # (embedded default config) to t = 1.2 s on all cores with its footage, and end with the
 # report page (figures, calibration table) in the run directory.
 #   scripts/run_paper_case.sh [RUN_DIR]       (default: ./paper-case)
-# MILLFIRE_REPORT_SEEDS=2-5 also runs those seeds (a sweep) so that the calibration table
-# gives the mean and range over seeds (each seed costs about as much as the main run).
+# Seeds 2-5 run too (a sweep without footage) so that the calibration table gives the mean,
+# sd and range over five seeds (each seed costs about as much as the main run without its
+# footage); MILLFIRE_REPORT_SEEDS chooses others, and MILLFIRE_REPORT_SEEDS= (empty) none.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 out=${1:-paper-case}
@@ -16,8 +17,9 @@ cmake --build "$build" --target millfire
 millfire="$build/core/millfire"
 "$millfire" run paper --out "$out" --threads "$(nproc)"
 seeds_dir=()
-if [[ -n "${MILLFIRE_REPORT_SEEDS:-}" ]]; then
-  "$millfire" sweep paper --seeds "$MILLFIRE_REPORT_SEEDS" --out "$out/seeds" --threads "$(nproc)"
+seeds=${MILLFIRE_REPORT_SEEDS-2-5}
+if [[ -n "$seeds" ]]; then
+  "$millfire" sweep paper --seeds "$seeds" --out "$out/seeds" --threads "$(nproc)"
   seeds_dir=(--seeds-dir "$out/seeds")
 fi
 "$millfire" report "$out" "${seeds_dir[@]}" --notes "$root/configs/paper_case_report_notes.txt" || echo "report: see the message above (the run itself is complete)"
