@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "render/camera_view.hpp"
 #include "render/footage.hpp"
@@ -100,6 +101,24 @@ TEST(CameraParsing, BadValuesAreNamed) {
             std::string::npos);
 }
 
+// The vial's eight box corners at `pose`, in normalised device coordinates of `camera`.
+std::vector<Eigen::Vector2d> vial_corners_on_screen(const CameraSpec& camera, const Eigen::Isometry3d& pose) {
+  SceneSnapshot scene;
+  scene.vial_radius_m = kVialRadius;
+  scene.vial_half_length_m = kVialHalfLength;
+  scene.vial_pose = pose;
+  const CameraView view = camera_view(camera, scene);
+  std::vector<Eigen::Vector2d> corners;
+  for (double x : {-kVialHalfLength, kVialHalfLength})
+    for (double y : {-kVialRadius, kVialRadius})
+      for (double z : {-kVialRadius, kVialRadius}) {
+        const Eigen::Vector4f clip =
+            view.clip_from_camera * view.camera_from_vial * Eigen::Vector4f(float(x), float(y), float(z), 1);
+        corners.emplace_back(clip.x() / clip.w(), clip.y() / clip.w());
+      }
+  return corners;
+}
+
 // A preset must keep the vial in frame over its whole stroke, for both the
 // harmonic motion (axis along lab x at the origin) and the SPEX rest pose
 // (centre at lab (0.1, 0, 0), axis along lab y).
@@ -112,24 +131,13 @@ void expect_stroke_in_frame(CameraPreset preset, const Eigen::Isometry3d& rest_p
   camera.stroke_amplitude_m = kStroke;
   const CameraSpec resolved = resolve_preset(camera, rest_pose);
   ASSERT_EQ(resolved.preset, CameraPreset::none);
-  SceneSnapshot scene;
-  scene.vial_radius_m = kVialRadius;
-  scene.vial_half_length_m = kVialHalfLength;
   double widest = 0;
-  for (double shift : {-kStroke, kStroke}) {
-    scene.vial_pose = rest_pose * Eigen::Translation3d(shift, 0, 0);  // along the vial axis
-    const CameraView view = camera_view(resolved, scene);
-    for (double x : {-kVialHalfLength, kVialHalfLength})
-      for (double y : {-kVialRadius, kVialRadius})
-        for (double z : {-kVialRadius, kVialRadius}) {
-          const Eigen::Vector4f clip =
-              view.clip_from_camera * view.camera_from_vial * Eigen::Vector4f(float(x), float(y), float(z), 1);
-          const float ndc_x = clip.x() / clip.w(), ndc_y = clip.y() / clip.w();
-          EXPECT_LT(std::abs(ndc_x), 1.0f) << "shift " << shift;
-          EXPECT_LT(std::abs(ndc_y), 1.0f) << "shift " << shift;
-          widest = std::max(widest, double(std::abs(ndc_x)));
-        }
-  }
+  for (double shift : {-kStroke, kStroke})  // along the vial axis
+    for (const Eigen::Vector2d& ndc : vial_corners_on_screen(resolved, rest_pose * Eigen::Translation3d(shift, 0, 0))) {
+      EXPECT_LT(std::abs(ndc.x()), 1.0) << "shift " << shift;
+      EXPECT_LT(std::abs(ndc.y()), 1.0) << "shift " << shift;
+      widest = std::max(widest, std::abs(ndc.x()));
+    }
   EXPECT_GT(widest, 0.7) << "the stroke should fill most of the frame's width";
 }
 
@@ -165,23 +173,12 @@ TEST(CameraPresets, FrameTheBoxTheVialSweepsOverACycle) {
     const CameraSpec resolved = resolve_preset(camera, cycle);
     ASSERT_EQ(resolved.preset, CameraPreset::none);
     double lowest = 1, highest = -1;
-    for (const auto& pose : cycle) {
-      SceneSnapshot scene;
-      scene.vial_radius_m = kVialRadius;
-      scene.vial_half_length_m = kVialHalfLength;
-      scene.vial_pose = pose;
-      const CameraView view = camera_view(resolved, scene);
-      for (double x : {-kVialHalfLength, kVialHalfLength})
-        for (double y : {-kVialRadius, kVialRadius})
-          for (double z : {-kVialRadius, kVialRadius}) {
-            const Eigen::Vector4f clip =
-                view.clip_from_camera * view.camera_from_vial * Eigen::Vector4f(float(x), float(y), float(z), 1);
-            const double ndc_x = clip.x() / clip.w();
-            EXPECT_LT(std::abs(clip.y() / clip.w()), 1.0) << "preset " << static_cast<int>(preset);
-            lowest = std::min(lowest, ndc_x);
-            highest = std::max(highest, ndc_x);
-          }
-    }
+    for (const auto& pose : cycle)
+      for (const Eigen::Vector2d& ndc : vial_corners_on_screen(resolved, pose)) {
+        EXPECT_LT(std::abs(ndc.y()), 1.0) << "preset " << static_cast<int>(preset);
+        lowest = std::min(lowest, ndc.x());
+        highest = std::max(highest, ndc.x());
+      }
     EXPECT_GT(lowest, -1.0);
     EXPECT_LT(highest, 1.0);
     EXPECT_NEAR(lowest + highest, 0.0, 0.1) << "centred (preset " << static_cast<int>(preset) << ")";

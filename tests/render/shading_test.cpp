@@ -57,11 +57,17 @@ TEST(Shading, GainScalesEmission) {
   EXPECT_NEAR(triple_gain, std::min(255, 3 * default_gain), 3);
 }
 
+// One cold grain (298 K) at the origin, 3 mm in radius (7.2 px), seen from overhead.
+SceneSnapshot one_cold_grain() {
+  SceneSnapshot scene = empty_scene();
+  add_grain(scene, {0, 0, 0}, 0.003f, 298);
+  return scene;
+}
+
 TEST(Shading, AmbientLightsAnUnreactedGrainAtItsLevel) {
   CameraSpec camera = overhead_camera();
   camera.ambient = 0.08;
-  SceneSnapshot scene = empty_scene();
-  add_grain(scene, {0, 0, 0}, 0.003f, 298);
+  const SceneSnapshot scene = one_cold_grain();
   const Image image = render_frame(camera, scene);
   EXPECT_NEAR(image.at(128, 128), 0.08 * 255, 1.0) << "face-on: the full ambient level";
   const int rim = image.at(128 + 6, 128);  // radius 7.2 px: near the limb, Lambert dims it
@@ -78,9 +84,7 @@ TEST(Shading, AmbientLightsAnUnreactedGrainAtItsLevel) {
 TEST(Shading, KeyLightShowsAColdGrainFromTheUpperLeft) {
   CameraSpec camera = overhead_camera();
   camera.diffuse = 0.3;
-  SceneSnapshot scene = empty_scene();
-  add_grain(scene, {0, 0, 0}, 0.003f, 298);
-  const Image image = render_frame(camera, scene);
+  const Image image = render_frame(camera, one_cold_grain());
   // Where the normal points at the light (it faces the camera there too: the light's z is
   // 0.5) the grain shows the full diffuse level; the gradient runs from upper left to lower
   // right.
