@@ -260,7 +260,7 @@ std::vector<Figure> make_figures(const RunDirectory& run, const IgnitionPeakAnal
       {"fig4_reaction", "Fig. 4: reacting grains and new ignitions", "Reacting grains (black) and new ignitions per "
        "ms averaged over 1 ms (orange); dashed lines: vial reversals; dots: ignition peaks (green: within a quarter "
        "cycle after a reversal).", "", "", false},
-      {"impact_speeds", "Ball impact speeds", "Normal speed of the ball at first touch with the vial, for the counted "
+      {"impact_speeds", "Ball impact speeds", "Normal speed of the ball just before it touches the vial, for the counted "
        "impacts (from the steady flow's start, else output.steady_state_start_s; above "
        "output.impact_speed_threshold_m_per_s); red: the mean.",
        "", "", false},
