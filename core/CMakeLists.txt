@@ -35,6 +35,7 @@ set(MILLFIRE_DEVICE_SOURCES
   run.cpp
   run_outputs.cpp
   simulation.cpp
+  calibrate.cpp
   stirred_gas.cpp
   sweep.cpp
   vial_motion.cpp)

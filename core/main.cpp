@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "backend_probe.hpp"
+#include "calibrate.hpp"
 #include "config.hpp"
 #include "config_override.hpp"
 #include "default_config.hpp"
@@ -153,6 +155,22 @@ int main(int argc, char** argv) {
   sweep->add_option("--out", sweep_out, "directory for sweep.md and sweep_runs.csv (default millfire-sweep)");
   sweep->add_option("--until", until, "simulate each run to this time in s")->check(CLI::PositiveNumber);
 
+  auto* calibrate = app.add_subcommand("calibrate", "bring one figure's mean over seeds to a target by bisecting one key");
+  std::string target, bracket, calibration_out = "millfire-calibration";
+  double tolerance = 0;
+  int max_runs = 8;
+  calibrate->add_option("config", config_path, "TOML config, or 'paper' (default)");
+  calibrate->add_option("--param", parameter, "dotted key to vary, e.g. motion.stroke_amplitude_mm")->required();
+  calibrate->add_option("--target", target, "FIGURE=VALUE, e.g. mean_impact_speed_m_per_s=4.9")->required();
+  calibrate->add_option("--bracket", bracket, "LOW,HIGH: values of --param whose figures lie either side of the target")
+      ->required();
+  calibrate->add_option("--tolerance", tolerance, "|mean - target| counted as reached (default: 2 % of the target)");
+  calibrate->add_option("--max-runs", max_runs, "values to try, the bracket's ends included (default 8)")
+      ->check(CLI::Range(2, 100));
+  calibrate->add_option("--seeds", seeds, "seeds: 1-5 or 1,3,8 (default 1-5)");
+  calibrate->add_option("--until", until, "simulate each run to this time in s")->check(CLI::PositiveNumber);
+  calibrate->add_option("--out", calibration_out, "directory for calibration.md and calibration.csv");
+
   auto* rerender = app.add_subcommand("render", "re-render a finished run's snapshots with other cameras");
   std::string run_dir, cameras_file, render_out;
   bool no_movies = false;
@@ -232,6 +250,40 @@ int main(int argc, char** argv) {
       fmt::print("\n{}\nmillfire: sweep table in {}/sweep.md, runs in {}/sweep_runs.csv\n",
                  millfire::sweep_table_markdown(spec, rows), sweep_out, sweep_out);
       return 0;
+    }
+    if (calibrate->parsed()) {
+      millfire::CalibrationSpec spec;
+      spec.parameter = parameter;
+      spec.seeds = parse_seeds(seeds);
+      spec.overrides = sets;
+      spec.max_evaluations = max_runs;
+      const size_t eq = target.find('=');
+      char* end = nullptr;
+      spec.figure = target.substr(0, eq);
+      spec.target = eq == std::string::npos ? NAN : std::strtod(target.c_str() + eq + 1, &end);
+      if (eq == std::string::npos || !end || *end != '\0' || !std::isfinite(spec.target))
+        throw millfire::ConfigError("config error: --target " + target +
+                                    ": write FIGURE=VALUE, FIGURE one of " + millfire::calibration_figures());
+      millfire::figure_of(millfire::RunSummary{}, spec.figure);
+      const auto ends = split_list(bracket);
+      double low = NAN, high = NAN;
+      if (ends.size() == 2) {
+        low = std::strtod(ends[0].c_str(), &end);
+        if (*end != '\0') low = NAN;
+        high = std::strtod(ends[1].c_str(), &end);
+        if (*end != '\0') high = NAN;
+      }
+      if (!std::isfinite(low) || !std::isfinite(high) || low == high)
+        throw millfire::ConfigError("config error: --bracket " + bracket + ": give two different numbers LOW,HIGH");
+      spec.low = low;
+      spec.high = high;
+      spec.tolerance = tolerance > 0 ? tolerance : 0.02 * std::abs(spec.target);
+      if (!(spec.tolerance > 0)) throw millfire::ConfigError("config error: --tolerance: must be > 0");
+      options.out_dir = calibration_out;
+      const auto result = millfire::run_calibration(source.text, source.name, spec, options);
+      fmt::print("\n{}\nmillfire: calibration in {}/calibration.md\n",
+                 millfire::calibration_markdown(spec, result), calibration_out);
+      return result.reached ? 0 : 3;
     }
     options.out_dir = out_dir;
     options.progress = !quiet;

@@ -12,6 +12,7 @@ add_executable(millfire_tests
   spatial_order_test.cpp
   strongest_hit_test.cpp
   impact_recorder_test.cpp
+  calibrate_test.cpp
   backend_equivalence_test.cpp
   config_errors_test.cpp
   reaction_test.cpp

@@ -1,0 +1,103 @@
+// `millfire calibrate`: the bracket-and-bisect search on figures whose answer is known, and
+// the command on the small case (core/calibrate.hpp).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "calibrate.hpp"
+#include "cli_support.hpp"
+#include "test_paths.hpp"
+
+namespace millfire::test {
+namespace {
+
+CalibrationSpec spec_for(double target, double low, double high, double tolerance, int max_evaluations = 8) {
+  CalibrationSpec s;
+  s.parameter = "key";
+  s.figure = "mean_impact_speed_m_per_s";
+  s.target = target;
+  s.low = low;
+  s.high = high;
+  s.tolerance = tolerance;
+  s.max_evaluations = max_evaluations;
+  return s;
+}
+
+// A figure that follows the key exactly: f(x).
+template <class F>
+std::function<CalibrationStep(double)> exactly(F f) {
+  return [f](double x) {
+    CalibrationStep s;
+    s.value = x;
+    s.mean = f(x);
+    s.seeds = s.seeds_total = 5;
+    return s;
+  };
+}
+
+TEST(Calibrate, BisectsToTheTargetOnARisingFigure) {
+  const auto r = bisect_to_target(spec_for(4.9, 10, 60, 0.05), exactly([](double x) { return 0.1 * x + 1.0; }));
+  ASSERT_TRUE(r.reached) << r.verdict;
+  EXPECT_NEAR(r.value, 39.0, 0.5);
+  EXPECT_NEAR(0.1 * r.value + 1.0, 4.9, 0.05);
+  EXPECT_EQ(r.steps[0].value, 10);
+  EXPECT_EQ(r.steps[1].value, 60);
+  EXPECT_EQ(r.steps[2].value, 35);  // the bracket's middle
+}
+
+TEST(Calibrate, BisectsOnAFallingFigureToo) {
+  const auto r = bisect_to_target(spec_for(0.5, 0.2, 0.9, 0.01), exactly([](double x) { return 1.0 - x; }));
+  ASSERT_TRUE(r.reached) << r.verdict;
+  EXPECT_NEAR(r.value, 0.5, 0.01);
+}
+
+TEST(Calibrate, ABracketOnOneSideOfTheTargetSaysToWidenIt) {
+  const auto r = bisect_to_target(spec_for(4.9, 10, 20, 0.05), exactly([](double x) { return 0.1 * x; }));
+  EXPECT_FALSE(r.reached);
+  EXPECT_EQ(r.steps.size(), 2u);
+  EXPECT_NE(r.verdict.find("both below the target"), std::string::npos) << r.verdict;
+  EXPECT_NE(r.verdict.find("widen --bracket"), std::string::npos) << r.verdict;
+}
+
+TEST(Calibrate, StopsAfterItsEvaluationsWithTheNarrowedBracket) {
+  const auto r = bisect_to_target(spec_for(4.9, 10, 60, 1e-9, 5), exactly([](double x) { return 0.1 * x + 1.0; }));
+  EXPECT_FALSE(r.reached);
+  EXPECT_EQ(r.steps.size(), 5u);
+  EXPECT_NE(r.verdict.find("not reached in 5 evaluations"), std::string::npos) << r.verdict;
+  EXPECT_NEAR(r.value, 41.25, 1e-9) << "the closest of 10, 60, 35, 47.5, 41.25";
+}
+
+TEST(Calibrate, UnknownFigureOrBadBracketIsAOneLineError) {
+  ScratchDir scratch;
+  const std::string config = quoted(source_file("configs/small_test.toml"));
+  const CommandResult figure =
+      run_cli("calibrate " + config + " --param run.seed --target speed=4 --bracket 1,2", scratch.path());
+  EXPECT_EQ(figure.exit_code, 2);
+  EXPECT_NE(figure.err.find("--target speed: unknown figure; use one of mean_impact_speed_m_per_s"),
+            std::string::npos)
+      << figure.err;
+  const CommandResult bracket = run_cli(
+      "calibrate " + config + " --param run.seed --target mean_restitution=0.5 --bracket 1", scratch.path());
+  EXPECT_EQ(bracket.exit_code, 2);
+  EXPECT_NE(bracket.err.find("--bracket 1: give two different numbers LOW,HIGH"), std::string::npos) << bracket.err;
+}
+
+// The small case's ball restitutes at 0.39 with an input of 0.3 and 0.71 with 0.7 (seeds 1
+// and 2, 0.15 s): the bracket's middle, 0.5, gives 0.548, within 2 % of 0.55.
+TEST(Calibrate, FindsTheBallRestitutionInputOfTheSmallCase) {
+  ScratchDir scratch;
+  const auto out = scratch.path() / "calibration";
+  const CommandResult r = run_cli(
+      "calibrate " + quoted(source_file("configs/small_test.toml")) +
+          " --param contact.ball_vial.restitution --target mean_restitution=0.55 --bracket 0.3,0.7 --seeds 1-2"
+          " --max-runs 3 --until 0.15 --set output.steady_state_start_s=0 --set reaction.enabled=false --out " +
+          quoted(out.string()),
+      scratch.path());
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const std::string md = read_text(out / "calibration.md");
+  EXPECT_NE(md.find("**Reached**: reached at 0.5"), std::string::npos) << md;
+  EXPECT_NE(read_text(out / "calibration.csv").find("0.5,0.547"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace millfire::test
