@@ -102,8 +102,9 @@ RunSummary run_case(const RunConfig& config, const RunOptions& options) {
   s.impacts_lost = lost + outputs.impacts_lost();
   // The impact means over the steady flow the criterion found, else from
   // output.steady_state_start_s.
-  s.steady_flow_time = outputs.steady_flow_time();
-  s.steady_flow_judged = outputs.steady_flow_judged();
+  const SteadyFlowAnalysis flow = outputs.steady_flow();
+  s.steady_flow_time = flow.time;
+  s.steady_flow_judged = flow.judged;
   s.impacts_from = s.steady_flow_time >= 0 ? s.steady_flow_time : config.output.steady_state_start;
   s.impacts = impact_statistics(impacts, s.impacts_from, config.output.impact_speed_threshold);
   const HostState final_state = sim->host_state(options.state_out != nullptr);

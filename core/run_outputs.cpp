@@ -57,16 +57,10 @@ RunOutputs::RunOutputs(const RunConfig& config, const RunOptions& options, const
 
 RunOutputs::~RunOutputs() = default;
 
-bool RunOutputs::steady_flow_judged() const {
+SteadyFlowAnalysis RunOutputs::steady_flow() const {
   for (const auto& o : observers_)
-    if (const auto* flow = dynamic_cast<const SteadyFlow*>(o.get())) return flow->analysis().judged;
-  return false;
-}
-
-double RunOutputs::steady_flow_time() const {
-  for (const auto& o : observers_)
-    if (const auto* flow = dynamic_cast<const SteadyFlow*>(o.get())) return flow->analysis().time;
-  return -1;
+    if (const auto* flow = dynamic_cast<const SteadyFlow*>(o.get())) return flow->analysis();
+  return {};
 }
 
 void RunOutputs::begin(Simulation& sim) {

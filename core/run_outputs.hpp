@@ -8,6 +8,7 @@
 
 #include "atomic_file.hpp"
 #include "run.hpp"
+#include "measure/steady_flow.hpp"
 #include "measure/stroke_axis.hpp"
 #include "run_observer.hpp"
 
@@ -27,9 +28,9 @@ class RunOutputs {
   // trajectory, snapshots), copies from the device included.
   double render_seconds() const { return render_seconds_; }
   double output_seconds() const { return output_seconds_; }
-  // When the steady flow began (measure/steady_flow.hpp); -1 if not found or not measured.
-  double steady_flow_time() const;
-  bool steady_flow_judged() const;  // enough cycles for a verdict
+  // The steady-flow criterion's verdict on the run so far (measure/steady_flow.hpp); not
+  // judged when the run had no steady-flow observer.
+  SteadyFlowAnalysis steady_flow() const;
 
  private:
   void write_trajectory_row(const Simulation& sim);
