@@ -46,7 +46,7 @@ std::string calibration_figures() {
   return list;
 }
 
-CalibrationResult bisect_to_target(const CalibrationSpec& spec,
+CalibrationResult search_to_target(const CalibrationSpec& spec,
                                    const std::function<CalibrationStep(double)>& evaluate) {
   CalibrationResult r;
   auto step = [&](double value) {
@@ -72,15 +72,31 @@ CalibrationResult bisect_to_target(const CalibrationSpec& spec,
     return finish(fmt::format("the bracket [{:g}, {:g}] gives {:.4g} and {:.4g}, both {} the target {:g}: widen --bracket",
                               a.value, b.value, a.mean, b.mean, a.mean > spec.target ? "above" : "below",
                               spec.target));
+  // Regula falsi with the Illinois correction: the next value is where the straight line
+  // through the bracket's ends meets the target (one step for a figure linear in the key);
+  // an end kept twice in a row has its distance to the target halved, so a curved figure
+  // cannot pin the search to one side, and the bracket always shrinks.
+  double fa = a.mean - spec.target, fb = b.mean - spec.target;
+  int kept = 0;  // +1: a kept in a row, -1: b kept in a row
   while (static_cast<int>(r.steps.size()) < spec.max_evaluations) {
-    const CalibrationStep m = step(0.5 * (a.value + b.value));
+    double x = b.value - fb * (b.value - a.value) / (fb - fa);
+    if (!(std::isfinite(x) && (x - a.value) * (x - b.value) < 0)) x = 0.5 * (a.value + b.value);
+    const CalibrationStep m = step(x);
     if (done(m)) return finish(fmt::format("reached at {:g} ({:.4g}, target {:g} ± {:g})", m.value, m.mean,
                                            spec.target, spec.tolerance));
     if (m.seeds == 0) return finish(fmt::format("no seed reached the figure at {:g}", m.value));
-    if ((m.mean - spec.target) * (a.mean - spec.target) > 0)
+    const double fm = m.mean - spec.target;
+    if (fm * fa > 0) {  // m replaces a; b is kept
       a = m;
-    else
+      fa = fm;
+      kept = kept < 0 ? kept - 1 : -1;
+      if (kept <= -2) fb *= 0.5;
+    } else {  // m replaces b; a is kept
       b = m;
+      fb = fm;
+      kept = kept > 0 ? kept + 1 : 1;
+      if (kept >= 2) fa *= 0.5;
+    }
   }
   const CalibrationStep& best = r.steps[closest(r.steps, spec.target)];
   return finish(fmt::format("not reached in {} evaluations: closest {:.4g} at {:g} (target {:g} ± {:g}); the "
@@ -117,7 +133,7 @@ CalibrationResult run_calibration(const std::string& config_text, const std::str
                spec.figure, s.mean, s.sd, s.seeds, s.seeds_total);
     return s;
   };
-  const CalibrationResult result = bisect_to_target(spec, evaluate);
+  const CalibrationResult result = search_to_target(spec, evaluate);
   if (!options.out_dir.empty()) {
     std::filesystem::create_directories(options.out_dir);
     std::string csv = fmt::format("{},{}_mean,{}_sd,seeds,seeds_total\n", spec.parameter, spec.figure, spec.figure);

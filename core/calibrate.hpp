@@ -1,6 +1,6 @@
 #pragma once
 // `millfire calibrate`: the value of one config key that brings a run's figure (its mean
-// over seeds) to a target, by bracketing and bisection over runs of the sweep's machinery.
+// over seeds) to a target, by bracketing and regula falsi over runs of the sweep's machinery.
 // The figure must change monotonically with the key across the bracket; the noise of a
 // five-seed mean sets how close the target can be reached (the tolerance).
 #include <functional>
@@ -43,7 +43,7 @@ struct CalibrationResult {
 };
 
 // The search alone: evaluate(value) runs the seeds at that value.
-CalibrationResult bisect_to_target(const CalibrationSpec& spec,
+CalibrationResult search_to_target(const CalibrationSpec& spec,
                                    const std::function<CalibrationStep(double)>& evaluate);
 
 // The search over real runs (the sweep's runs, one value at a time); writes

@@ -155,7 +155,7 @@ int main(int argc, char** argv) {
   sweep->add_option("--out", sweep_out, "directory for sweep.md and sweep_runs.csv (default millfire-sweep)");
   sweep->add_option("--until", until, "simulate each run to this time in s")->check(CLI::PositiveNumber);
 
-  auto* calibrate = app.add_subcommand("calibrate", "bring one figure's mean over seeds to a target by bisecting one key");
+  auto* calibrate = app.add_subcommand("calibrate", "bring one figure's mean over seeds to a target by regula falsi on one key");
   std::string target, bracket, calibration_out = "millfire-calibration";
   double tolerance = 0;
   int max_runs = 8;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "calibrate.hpp"
 #include "cli_support.hpp"
@@ -35,36 +36,61 @@ std::function<CalibrationStep(double)> exactly(F f) {
   };
 }
 
-TEST(Calibrate, BisectsToTheTargetOnARisingFigure) {
-  const auto r = bisect_to_target(spec_for(4.9, 10, 60, 0.05), exactly([](double x) { return 0.1 * x + 1.0; }));
+// A figure linear in the key is found on the first value after the bracket's ends.
+TEST(Calibrate, FindsALinearFigureInOneStepAfterTheBracket) {
+  const auto r = search_to_target(spec_for(4.9, 10, 60, 0.05), exactly([](double x) { return 0.1 * x + 1.0; }));
   ASSERT_TRUE(r.reached) << r.verdict;
-  EXPECT_NEAR(r.value, 39.0, 0.5);
-  EXPECT_NEAR(0.1 * r.value + 1.0, 4.9, 0.05);
+  ASSERT_EQ(r.steps.size(), 3u);
   EXPECT_EQ(r.steps[0].value, 10);
   EXPECT_EQ(r.steps[1].value, 60);
-  EXPECT_EQ(r.steps[2].value, 35);  // the bracket's middle
+  EXPECT_NEAR(r.steps[2].value, 39.0, 1e-9);
+  EXPECT_NEAR(r.value, 39.0, 1e-9);
 }
 
-TEST(Calibrate, BisectsOnAFallingFigureToo) {
-  const auto r = bisect_to_target(spec_for(0.5, 0.2, 0.9, 0.01), exactly([](double x) { return 1.0 - x; }));
+TEST(Calibrate, FindsAFallingFigureToo) {
+  const auto r = search_to_target(spec_for(0.5, 0.2, 0.9, 0.01), exactly([](double x) { return 1.0 - x; }));
   ASSERT_TRUE(r.reached) << r.verdict;
   EXPECT_NEAR(r.value, 0.5, 0.01);
 }
 
+// A curved figure (x^2 on [0, 2], target 1 at x = 1): plain regula falsi would creep from one
+// side; the Illinois correction crosses over and reaches 1 % in 6 values (0, 2, 0.5, 0.8,
+// 1.032, 0.9965).
+TEST(Calibrate, ACurvedFigureConvergesFromBothSides) {
+  const auto r = search_to_target(spec_for(1.0, 0, 2, 0.01, 12), exactly([](double x) { return x * x; }));
+  ASSERT_TRUE(r.reached) << r.verdict;
+  EXPECT_NEAR(r.value, 1.0, 0.005);
+  EXPECT_EQ(r.steps.size(), 6u);
+  bool below = false, above = false;
+  for (const auto& s : r.steps) {
+    below |= s.value > 0 && s.value < 1;
+    above |= s.value > 1 && s.value < 2;
+  }
+  EXPECT_TRUE(below && above) << "values tried on both sides of the root";
+}
+
 TEST(Calibrate, ABracketOnOneSideOfTheTargetSaysToWidenIt) {
-  const auto r = bisect_to_target(spec_for(4.9, 10, 20, 0.05), exactly([](double x) { return 0.1 * x; }));
+  const auto r = search_to_target(spec_for(4.9, 10, 20, 0.05), exactly([](double x) { return 0.1 * x; }));
   EXPECT_FALSE(r.reached);
   EXPECT_EQ(r.steps.size(), 2u);
   EXPECT_NE(r.verdict.find("both below the target"), std::string::npos) << r.verdict;
   EXPECT_NE(r.verdict.find("widen --bracket"), std::string::npos) << r.verdict;
 }
 
+// A figure that jumps over the target (4.0 below 39.3, 5.8 above) cannot be reached: the
+// search stops after its evaluations with a bracket that still holds the jump.
 TEST(Calibrate, StopsAfterItsEvaluationsWithTheNarrowedBracket) {
-  const auto r = bisect_to_target(spec_for(4.9, 10, 60, 1e-9, 5), exactly([](double x) { return 0.1 * x + 1.0; }));
+  const auto r =
+      search_to_target(spec_for(4.9, 10, 60, 0.05, 6), exactly([](double x) { return x < 39.3 ? 4.0 : 5.8; }));
   EXPECT_FALSE(r.reached);
-  EXPECT_EQ(r.steps.size(), 5u);
-  EXPECT_NE(r.verdict.find("not reached in 5 evaluations"), std::string::npos) << r.verdict;
-  EXPECT_NEAR(r.value, 41.25, 1e-9) << "the closest of 10, 60, 35, 47.5, 41.25";
+  EXPECT_EQ(r.steps.size(), 6u);
+  EXPECT_NE(r.verdict.find("not reached in 6 evaluations"), std::string::npos) << r.verdict;
+  const auto bracket = r.verdict.substr(r.verdict.find("the bracket is now ["));
+  double low = 0, high = 0;
+  ASSERT_EQ(std::sscanf(bracket.c_str(), "the bracket is now [%lf, %lf]", &low, &high), 2) << r.verdict;
+  EXPECT_LT(low, 39.3);
+  EXPECT_GT(high, 39.3);
+  EXPECT_LT(high - low, 50.0 / 4) << "the bracket shrank by more than two halvings";
 }
 
 TEST(Calibrate, UnknownFigureOrBadBracketIsAOneLineError) {
@@ -82,8 +108,9 @@ TEST(Calibrate, UnknownFigureOrBadBracketIsAOneLineError) {
   EXPECT_NE(bracket.err.find("--bracket 1: give two different numbers LOW,HIGH"), std::string::npos) << bracket.err;
 }
 
-// The small case's ball restitutes at 0.39 with an input of 0.3 and 0.71 with 0.7 (seeds 1
-// and 2, 0.15 s): the bracket's middle, 0.5, gives 0.548, within 2 % of 0.55.
+// The small case's ball restitutes at 0.390 with an input of 0.3 and 0.709 with 0.7 (seeds 1
+// and 2, 0.15 s): the line through them meets 0.55 at 0.50098, which gives 0.546, within
+// 2 % of 0.55.
 TEST(Calibrate, FindsTheBallRestitutionInputOfTheSmallCase) {
   ScratchDir scratch;
   const auto out = scratch.path() / "calibration";
@@ -95,8 +122,8 @@ TEST(Calibrate, FindsTheBallRestitutionInputOfTheSmallCase) {
       scratch.path());
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   const std::string md = read_text(out / "calibration.md");
-  EXPECT_NE(md.find("**Reached**: reached at 0.5"), std::string::npos) << md;
-  EXPECT_NE(read_text(out / "calibration.csv").find("0.5,0.547"), std::string::npos);
+  EXPECT_NE(md.find("**Reached**: reached at 0.500979"), std::string::npos) << md;
+  EXPECT_NE(read_text(out / "calibration.csv").find("\n0.5009791062,0.546"), std::string::npos);
 }
 
 }  // namespace
