@@ -30,7 +30,7 @@ RunConfig gas_config() {
 }
 
 struct EnergyHistory {
-  double initial = 0, initial_kinetic = 0, max_deviation = 0;
+  double initial = 0, initial_kinetic = 0, max_deviation = 0, final_total = 0;
   double max_kinetic_change = 0;  // how much energy moved between kinds: the test is not trivial
   int samples_with_contacts = 0;
 };
@@ -70,6 +70,7 @@ EnergyHistory run_gas(double restitution, long steps) {
       h.max_deviation = std::max(h.max_deviation, std::fabs(e.total() - h.initial));
       h.max_kinetic_change = std::max(h.max_kinetic_change, std::fabs(e.kinetic - h.initial_kinetic));
       if (e.elastic > 0) ++h.samples_with_contacts;
+      h.final_total = e.total();
     }
   }
   return h;
@@ -93,11 +94,13 @@ TYPED_TEST(EnergyConservation, ElasticGasConservesTotalEnergyOver10000Steps) {
   EXPECT_GT(h.max_kinetic_change, 3e-3 * h.initial_kinetic);
 }
 
-// The same gas with e = 0.5 loses energy: the measure above can tell.
+// The same gas with e = 0.5 in the resting vial loses energy, never gains it: its total at
+// the end is below the start by a good part of the kinetic energy (the balance with its
+// dissipation term is tests/energy_balance_test.cpp).
 TYPED_TEST(EnergyConservation, DampedGasLosesEnergy) {
   const EnergyHistory h = run_gas<TypeParam>(0.5, 5000);
-  std::printf("damped gas: max |E - E0| = %.3e of the initial kinetic energy\n", h.max_deviation / h.initial_kinetic);
-  EXPECT_GT(h.max_deviation, 1e-2 * h.initial_kinetic);
+  std::printf("damped gas: E - E0 = %.3e of the initial kinetic energy\n", (h.final_total - h.initial) / h.initial_kinetic);
+  EXPECT_LT(h.final_total - h.initial, -0.05 * h.initial_kinetic);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "config.hpp"
+#include "contact_calibration.hpp"
 #include "simulation.hpp"
 #include "test_support.hpp"
 #include "frame_terms.hpp"
@@ -89,6 +90,108 @@ TYPED_TEST(MovingFrame, ErrorConvergesAtSecondOrder) {
   EXPECT_GT(coarse.velocity_error / fine.velocity_error, 3.0);
 }
 
+
+// A contact against a moving wall: a grain meets the +x base of the harmonically shaken
+// vial (x_c = a sin wt, a = 10 mm, 14.58 Hz) at the phase of the largest acceleration,
+// |A| = 84 m/s^2, with e = 0.5 and t_c = 200 us (the clamp on). In the vial frame the
+// kernels feel the wall at rest and the fictitious force -m A; in the lab the same contact
+// is the grain against a plane that accelerates through the contact. The lab reference is
+// integrated here by RK4 at t_c / 20000. Both must give the same lab velocity after the
+// contact; the wall's acceleration over the contact (A t_c = 17 mm/s against a 0.1 m/s
+// approach) moves the rebound by far more than the tolerance, so a frame term lost in the
+// contact would show.
+struct WallRebound {
+  double lab_velocity = 0;  // after the contact, m/s
+  double approach = 0;      // relative to the wall, m/s
+};
+
+constexpr double wall_t0 = 0.25 / 14.58;  // wt = pi/2: x_c = a, A = -a w^2
+constexpr double wall_tc = 200e-6, wall_e = 0.5, wall_grain_mass = 7e-7, wall_grain_radius = 0.3e-3;
+constexpr double wall_half_length = 10e-3, wall_gap = 20e-6;  // the grain starts 20 um from the base
+
+ContactLaws wall_laws() {
+  ContactParams contact;
+  for (auto& p : contact.pair) {
+    p.restitution = wall_e;
+    p.contact_duration = wall_tc;
+  }
+  contact.clamp_attraction = true;
+  return contact_laws_from(contact);
+}
+
+// The lab: grain at x, plane at c(t) + L/2, force -F(d, dd) with d = x + a_g - X_w.
+double lab_rebound(const VialMotion& motion, double x0, double v0, double duration) {
+  const ContactLaws laws = wall_laws();
+  auto accel = [&](double t, double x, double v) {
+    const RigidKinematics k = motion.at(t);
+    const double overlap = x + wall_grain_radius - (k.position.x() + wall_half_length);
+    if (overlap <= 0) return 0.0;
+    return -laws.normal_force(PairType::particle_vial, wall_grain_mass, overlap, v - k.velocity.x()) /
+           wall_grain_mass;
+  };
+  const double h = wall_tc / 20000;
+  double t = wall_t0, x = x0, v = v0;
+  for (long n = 0, steps = std::lround(duration / h); n < steps; ++n) {
+    const double k1x = v, k1v = accel(t, x, v);
+    const double k2x = v + 0.5 * h * k1v, k2v = accel(t + 0.5 * h, x + 0.5 * h * k1x, v + 0.5 * h * k1v);
+    const double k3x = v + 0.5 * h * k2v, k3v = accel(t + 0.5 * h, x + 0.5 * h * k2x, v + 0.5 * h * k2v);
+    const double k4x = v + h * k3v, k4v = accel(t + h, x + h * k3x, v + h * k3v);
+    x += h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
+    v += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+    t += h;
+  }
+  return v;
+}
+
+template <class ExecSpace>
+WallRebound wall_rebound(double dt, double& lab_reference) {
+  MotionParams p;
+  p.model = "harmonic";
+  p.stroke_amplitude = 10e-3;
+  const auto motion = make_vial_motion(p);
+  const Eigen::Vector3d no_gravity = Eigen::Vector3d::Zero();
+  const RigidKinematics k0 = motion->at(wall_t0);
+  const double r0 = wall_half_length - wall_grain_radius - wall_gap;  // vial frame
+  const double approach = 0.1;                                        // m/s towards the base
+  const double v0 = k0.velocity.x() + approach;                       // lab
+  BodySpec grain{{r0, 0, 0}, {approach, 0, 0}, wall_grain_radius, wall_grain_mass};
+  KernelSystem<ExecSpace> sys({grain}, {}, VialGeometry{5e-3, wall_half_length}, wall_laws(), dt, 0.6e-3, 0.1e-3);
+  const double duration = 4 * wall_tc;  // the gap (0.2 ms), the contact (~0.2 ms), free flight
+  const long steps = std::lround(duration / dt);
+  FrameTerms now = frame_terms(k0, no_gravity);
+  sys.compute_forces();
+  for (long n = 1; n <= steps; ++n) {
+    const FrameTerms next = frame_terms(motion->at(wall_t0 + n * dt), no_gravity);
+    sys.step(now, next);
+    now = next;
+  }
+  const double u = host_rows(sys.state.powder.velocity)[0][0];
+  lab_reference = lab_rebound(*motion, k0.position.x() + r0, v0, steps * dt);
+  return {u + motion->at(wall_t0 + steps * dt).velocity.x(), approach};
+}
+
+TYPED_TEST(MovingFrame, ContactWithTheMovingWallMatchesTheLabFrame) {
+  double lab = 0, lab_coarse = 0;
+  const WallRebound fine = wall_rebound<TypeParam>(wall_tc / 200, lab);
+  const WallRebound coarse = wall_rebound<TypeParam>(wall_tc / 50, lab_coarse);
+  // The wall at rest would send the grain back at -e * approach relative to it; the
+  // accelerating wall does not.
+  const double wall_velocity_after = make_vial_motion([] {
+                                       MotionParams p;
+                                       p.model = "harmonic";
+                                       p.stroke_amplitude = 10e-3;
+                                       return p;
+                                     }())
+                                         ->at(wall_t0 + 4 * wall_tc)
+                                         .velocity.x();
+  const double resting_wall_answer = wall_velocity_after - wall_e * fine.approach;
+  std::printf("moving wall: lab rebound %.6f m/s (RK4), vial frame %.6f (dt t_c/200), %.6f (t_c/50); a resting "
+              "wall's answer %.6f\n",
+              lab, fine.lab_velocity, coarse.lab_velocity, resting_wall_answer);
+  EXPECT_GT(std::fabs(lab - resting_wall_answer), 0.05 * fine.approach) << "the wall's motion matters here";
+  EXPECT_NEAR(fine.lab_velocity, lab, 2e-3 * fine.approach);
+  EXPECT_NEAR(coarse.lab_velocity, lab, 4e-3 * fine.approach);  // measured: 1.1e-3 and 1.7e-3 of it
+}
 
 // The same through the simulation's own step (SimulationOn, whatever kernels it fuses):
 // a ball far from every wall of a large spex8000 vial, at rest in the vial frame at t = 0,

@@ -1,0 +1,196 @@
+// The energy balance of a damped gas in the shaken, rotating vial frame (model.md sections
+// 2, 4 and 5). With E = kinetic (vial frame) + elastic (1/2 k_n d^2 per contact),
+//   dE/dt = P_frame - D,
+//   P_frame = sum_i m_i (G - A - dW x r_i - 2 W x v_i - W x (W x r_i)) . v_i
+//             (the work of gravity and of the frame's fictitious forces; the walls rest in
+//             the vial frame, so their work is this frame work seen from the lab),
+//   D = sum over contacts of (k_n d - F) dd'   with dd' = -dd the opening rate, i.e.
+//     g_n dd^2 while the force is the spring-dashpot's, and -k_n d dd (the spring's energy
+//     that leaves with the clamped force) while the clamp holds it at zero.
+// Everything on the right is evaluated here on the host, by brute force over every pair
+// and wall, from the state after each step, and integrated by the trapezoidal rule. The
+// residual (E_N - E_0) - (W_frame - D_total) is the integrator's error: first order in dt,
+// because a contact's force jumps at the touch (g_n dd != 0 at d = 0) and the dashpot reads
+// the half-step velocity, so halving dt must halve it.
+//
+// And a contact against a moving wall: a grain thrown at the +x base of the harmonically
+// shaken vial, integrated in the vial frame by the kernels, against the same contact
+// integrated in the lab frame against the moving plane.
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "contact_calibration.hpp"
+#include "frame_terms.hpp"  // core: frame_terms(RigidKinematics)
+#include "initial_placement.hpp"
+#include "test_support.hpp"
+#include "vial_motion.hpp"
+
+namespace millfire::test {
+namespace {
+
+
+struct Body {
+  Vec3 r, v;
+  double a = 0, m = 0;
+};
+
+// What the host sees of the state after a step: kinetic + elastic energy, the frame's
+// power and the contacts' dissipation rate.
+struct Balance {
+  double energy = 0, frame_power = 0, dissipation_rate = 0;
+  int contacts = 0;
+};
+
+Vec3 to_vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+
+Vec3 frame_acceleration(const FrameTerms& f, Vec3 r, Vec3 v) {
+  const Vec3& w = f.angular_velocity;
+  return f.gravity - f.origin_acceleration - cross(f.angular_acceleration, r) - 2.0 * cross(w, v) -
+         cross(w, cross(w, r));
+}
+
+// One contact's share: its spring energy and its dissipation rate (k d - F) * (-dd).
+void add_contact(Balance& b, const ContactLaws& laws, PairType type, double m_star, double overlap,
+                 double overlap_rate) {
+  if (overlap <= 0) return;
+  const double k = laws[type].k_n(m_star);
+  const double force = laws.normal_force(type, m_star, overlap, overlap_rate);
+  b.energy += 0.5 * k * overlap * overlap;
+  b.dissipation_rate += (force - k * overlap) * overlap_rate;
+  ++b.contacts;
+}
+
+void add_walls(Balance& b, const ContactModel& model, PairType type, const Body& x) {
+  for (const WallContact c : {side_contact(model.vial, x.r, x.a), base_contact(model.vial, x.r, x.a)})
+    add_contact(b, model.laws, type, x.m, c.overlap, -dot(x.v, c.normal));
+}
+
+void add_pair(Balance& b, const ContactLaws& laws, PairType type, const Body& x, const Body& y) {
+  const Vec3 d = x.r - y.r;
+  const double dist = std::sqrt(dot(d, d));
+  const double overlap = x.a + y.a - dist;
+  if (overlap <= 0) return;
+  const Vec3 n = (1.0 / dist) * d;
+  add_contact(b, laws, type, reduced_mass(x.m, y.m), overlap, -dot(x.v - y.v, n));
+}
+
+template <class ExecSpace>
+Balance balance_now(const KernelSystem<ExecSpace>& sys, const FrameTerms& frame) {
+  auto bodies_of = [](const BodyViews<typename ExecSpace::memory_space>& v) {
+    const auto r = host_rows(v.position), u = host_rows(v.velocity);
+    const auto a = host_values(v.radius), m = host_values(v.mass);
+    std::vector<Body> out(r.size());
+    for (size_t i = 0; i < r.size(); ++i) out[i] = {to_vec(r[i]), to_vec(u[i]), a[i], m[i]};
+    return out;
+  };
+  const std::vector<Body> powder = bodies_of(sys.state.powder), balls = bodies_of(sys.state.balls);
+  Balance b;
+  const ContactModel& model = sys.model;
+  for (const auto* set : {&powder, &balls})
+    for (const Body& x : *set) {
+      b.energy += 0.5 * x.m * dot(x.v, x.v);
+      b.frame_power += x.m * dot(frame_acceleration(frame, x.r, x.v), x.v);
+      add_walls(b, model, set == &powder ? PairType::particle_vial : PairType::ball_vial, x);
+    }
+  for (size_t i = 0; i < powder.size(); ++i) {
+    for (size_t j = i + 1; j < powder.size(); ++j)
+      add_pair(b, model.laws, PairType::particle_particle, powder[i], powder[j]);
+    for (const Body& ball : balls) add_pair(b, model.laws, PairType::ball_particle, powder[i], ball);
+  }
+  for (size_t i = 0; i < balls.size(); ++i)
+    for (size_t j = i + 1; j < balls.size(); ++j) add_pair(b, model.laws, PairType::ball_ball, balls[i], balls[j]);
+  return b;
+}
+
+struct BalanceRun {
+  double energy_change = 0, frame_work = 0, dissipated = 0;
+  long contact_samples = 0;
+  double residual() const { return energy_change - (frame_work - dissipated); }
+};
+
+// 300 grains and a ball in a 20 x 12 mm vial on the rotating spex8000 motion, e = 0.5 and
+// t_c = 50 us for every pair type, the clamp on, for 5 ms at time step dt.
+template <class ExecSpace>
+BalanceRun shaken_gas(double dt) {
+  RunConfig c;
+  c.vial.length = 20e-3;
+  c.vial.diameter = 12e-3;
+  c.balls.assign(1, BallParams{});
+  c.balls[0].mass = 1e-3;
+  c.balls[0].diameter = 6e-3;
+  c.powder.count = 300;
+  c.powder.mass = 7e-7;
+  c.powder.diameter = 0.6e-3;
+  c.run.seed = 11;
+  MotionParams motion;
+  motion.model = "spex8000";
+  motion.stroke_amplitude = 10e-3;
+  const auto vial_motion = make_vial_motion(motion);
+
+  ContactParams contact;
+  for (auto& p : contact.pair) {
+    p.restitution = 0.5;
+    p.contact_duration = 50e-6;
+  }
+  contact.clamp_attraction = true;
+
+  const Placement place = place_bodies(c);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> gauss(0.0, 0.3);  // m/s per component
+  std::vector<BodySpec> powder, balls;
+  for (const auto& r : place.powder_position)
+    powder.push_back({r, {gauss(rng), gauss(rng), gauss(rng)}, 0.5 * c.powder.diameter, c.powder.mass});
+  for (const auto& r : place.ball_position)
+    balls.push_back({r, {gauss(rng), gauss(rng), gauss(rng)}, 0.5 * c.balls[0].diameter, c.balls[0].mass});
+  KernelSystem<ExecSpace> sys(powder, balls, {0.5 * c.vial.diameter, 0.5 * c.vial.length},
+                              contact_laws_from(contact), dt, c.powder.diameter, 0.1e-3);
+
+  const double t0 = 0.011;  // a phase of strong acceleration
+  const long steps = std::lround(5e-3 / dt);
+  FrameTerms now = frame_terms(vial_motion->at(t0));
+  Balance before = balance_now(sys, now);
+  const double e0 = before.energy;
+  BalanceRun run;
+  for (long n = 1; n <= steps; ++n) {
+    const FrameTerms next = frame_terms(vial_motion->at(t0 + n * dt));
+    sys.step(now, next);
+    now = next;
+    const Balance after = balance_now(sys, now);
+    run.frame_work += 0.5 * dt * (before.frame_power + after.frame_power);
+    run.dissipated += 0.5 * dt * (before.dissipation_rate + after.dissipation_rate);
+    run.contact_samples += after.contacts;
+    before = after;
+  }
+  run.energy_change = before.energy - e0;
+  return run;
+}
+
+template <class ExecSpace>
+class EnergyBalance : public ::testing::Test {};
+TYPED_TEST_SUITE(EnergyBalance, Backends);
+
+TYPED_TEST(EnergyBalance, ChangeEqualsFrameWorkMinusDissipationToFirstOrderInDt) {
+  const double dts[] = {5e-6, 2.5e-6, 1.25e-6};  // t_c / 10, / 20, / 40
+  double residual[3];
+  for (int k = 0; k < 3; ++k) {
+    const BalanceRun r = shaken_gas<TypeParam>(dts[k]);
+    residual[k] = std::fabs(r.residual());
+    std::printf("dt = %.3g us: dE = %.4e J, frame work %.4e J, dissipated %.4e J, residual %.3e J (%.2e of the "
+                "dissipation)\n",
+                1e6 * dts[k], r.energy_change, r.frame_work, r.dissipated, r.residual(), residual[k] / r.dissipated);
+    // Not a trivial balance: the frame pumps energy in and the contacts take it out, each
+    // far more than the residual.
+    EXPECT_GT(r.dissipated, 0);
+    EXPECT_GT(r.contact_samples, 1000);
+    // The tolerance shrinks as dt: 12 % of the dissipation at t_c / 10 (9.4 % measured),
+    // 6 % at t_c / 20 (4.4 %), 3 % at t_c / 40 (1.8 %).
+    EXPECT_LT(residual[k], 0.12 * (dts[k] / 5e-6) * r.dissipated) << "dt = " << dts[k];
+  }
+  // First order: each halving of dt at least about halves the residual.
+  EXPECT_LT(residual[1], 0.6 * residual[0]);
+  EXPECT_LT(residual[2], 0.6 * residual[1]);
+}
+
+}  // namespace
+}  // namespace millfire::test
