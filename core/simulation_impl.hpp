@@ -189,6 +189,13 @@ class SimulationOn final : public Simulation {
     return t;
   }
   void set_stage_timing(bool fenced) override { fenced_ = fenced; }
+  // What the tests that audit the real step read between steps (not part of the engine's
+  // interface): the bodies in their current order, the neighbour list, the contact model.
+  const SystemState<memory_space>& device_state() const { return state_; }
+  const NeighborList<memory_space>& neighbor_list() const { return neighbors_; }
+  const ContactModel& contact_model() const { return model_; }
+  long renumberings() const { return renumberings_; }
+
   size_t device_bytes() const override {
     size_t bytes = neighbors_.device_bytes() + ordering_.device_bytes() + view_bytes(hardest_hit_, ball_buffer_.partial);
     for (const auto* b : {&state_.powder, &state_.balls})
@@ -258,6 +265,7 @@ class SimulationOn final : public Simulation {
     neighbors_.follow_renumbering(exec_, ordering_);
     neighbors_.build(exec_, p.position);
     builds_at_reorder_ = neighbors_.builds();
+    ++renumberings_;
   }
   // The current index of grain `particle` (a linear search: ignite is called once a run).
   int index_of(int particle) const {
@@ -330,6 +338,7 @@ class SimulationOn final : public Simulation {
   Kokkos::View<int*, memory_space> original_id_;  // the grain's own number, by current index
   SpaceOrdering<memory_space> ordering_;
   int builds_at_reorder_ = 0;
+  long renumberings_ = 0;
   FrameTerms frame_now_;
   double dt_ = 0, time_ = 0;
   long step_ = 0;

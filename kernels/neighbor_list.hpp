@@ -133,6 +133,9 @@ class NeighborList {
   int builds() const { return builds_; }
   // Rows moved to the spare places, searched again alone, since construction.
   long rows_moved() const { return rows_moved_; }
+  // Rebuild tests that failed on the displacements but kept the list because every pair
+  // of the escaped grains was listed, since construction.
+  long kept_by_escape_check() const { return kept_by_escape_check_; }
   const CellGrid<MemorySpace>& grid() const { return grid_; }
   std::size_t device_bytes() const {
     return view_bytes(start_, count_, entries_, reference_position_, escaped_, overflowed_, overflowed_count_) +
@@ -156,6 +159,7 @@ class NeighborList {
     if (!exact && can_check_escapes(bound)) {
       exact = escaped_pairs_listed(exec, grid_.search(), rows(), position, escaped_, shift, interaction_radius_);
       escapes_checked_ += bound.escaped;
+      if (exact) ++kept_by_escape_check_;
     }
     return exact;
   }
@@ -183,6 +187,7 @@ class NeighborList {
   index_view overflowed_;  // grains whose row overflowed in the last pass
   Kokkos::View<int, MemorySpace> overflowed_count_;
   long rows_moved_ = 0;
+  long kept_by_escape_check_ = 0;
 };
 
 // Grain i's row: every grain within sqrt(radius_sq) of ri (i's own slot position) written

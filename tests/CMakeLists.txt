@@ -6,6 +6,7 @@ add_executable(millfire_tests
   contact_collision_test.cpp
   energy_conservation_test.cpp
   energy_balance_test.cpp
+  run_pair_completeness_test.cpp
   vial_motion_test.cpp
   moving_frame_test.cpp
   kick_forms_test.cpp

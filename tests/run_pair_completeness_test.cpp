@@ -1,0 +1,123 @@
+// No pair missed in a real run (model.md section 5): the shaken spex8000 case with a few
+// hundred grains, the ball and the reaction on, stepped by the simulation's own step
+// (SimulationOn, with its fused kernels, the list's rebuild test, the escape check and the
+// renumbering along the Morton curve), is checked after every step against brute force:
+// every pair of grains closer than the interaction radius (overlapping, or within the
+// ignition distance) must be in both grains' rows of the neighbour list.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "config.hpp"
+#include "simulation_impl.hpp"
+#include "test_support.hpp"
+
+namespace millfire::test {
+namespace {
+
+// 800 grains and a 1 g ball in a 20 x 12 mm vial on the spex8000 motion (the paper's
+// stroke: the powder is thrown against the bases and packs there), the list renumbered
+// every second build, a grain ignited at the start so that Eq. (2) and the spreading run.
+RunConfig shaken_case() {
+  return parse_config(R"(
+[run]
+time_step_s = 5e-6
+seed = 3
+[vial]
+length_mm = 20
+diameter_mm = 12
+[motion]
+model = "spex8000"
+[[ball]]
+mass_g = 1
+diameter_mm = 6
+[powder]
+count = 800
+mass_g = 7e-4
+diameter_mm = 0.6
+[neighbors]
+reorder_every_builds = 2
+[reaction]
+ignition_distance_mm = 0.7
+[render]
+enabled = false
+)",
+                      "pair_completeness.toml");
+}
+
+struct Audit {
+  long steps = 0, near_pairs = 0, overlapping_pairs = 0, missed = 0;
+  std::string first_miss;
+};
+
+template <class ExecSpace>
+void audit_step(const SimulationOn<ExecSpace>& sim, double interaction_radius, Audit& audit) {
+  const auto& powder = sim.device_state().powder;
+  const auto r = host_rows(powder.position);
+  const auto a = host_values(powder.radius);
+  const auto rows = sim.neighbor_list().rows();
+  const auto start = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), rows.start);
+  const auto count = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), rows.count);
+  const auto entries = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), rows.entries);
+  const int n = static_cast<int>(r.size());
+  auto listed = [&](int i, int j) {
+    for (int k = 0; k < count(i); ++k)
+      if (entries(start(i) + k) == j) return true;
+    return false;
+  };
+  // Brute force, swept along x: every pair whose x-distance is below the radius is tested.
+  std::vector<int> by_x(n);
+  for (int i = 0; i < n; ++i) by_x[i] = i;
+  std::sort(by_x.begin(), by_x.end(), [&](int p, int q) { return r[p][0] < r[q][0]; });
+  for (int u = 0; u < n; ++u)
+    for (int w = u + 1; w < n && r[by_x[w]][0] - r[by_x[u]][0] < interaction_radius; ++w) {
+      const int i = by_x[u], j = by_x[w];
+      const double dx = r[i][0] - r[j][0], dy = r[i][1] - r[j][1], dz = r[i][2] - r[j][2];
+      const double dist_sq = dx * dx + dy * dy + dz * dz;
+      if (dist_sq >= interaction_radius * interaction_radius) continue;
+      ++audit.near_pairs;
+      if (dist_sq < (a[i] + a[j]) * (a[i] + a[j])) ++audit.overlapping_pairs;
+      if (!listed(i, j) || !listed(j, i)) {
+        if (audit.missed++ == 0)
+          audit.first_miss = "step " + std::to_string(sim.step_index()) + ": grains " + std::to_string(i) + " and " +
+                             std::to_string(j) + " at " + std::to_string(std::sqrt(dist_sq) * 1e3) + " mm";
+      }
+    }
+  ++audit.steps;
+}
+
+template <class ExecSpace>
+class RunPairCompleteness : public ::testing::Test {};
+TYPED_TEST_SUITE(RunPairCompleteness, Backends);
+
+TYPED_TEST(RunPairCompleteness, EveryNearPairIsListedAtEveryStepOfAShakenRun) {
+  const RunConfig config = shaken_case();
+  SimulationOn<TypeParam> sim(config);
+  sim.ignite(0);
+  const double interaction = interaction_radius_of(config);
+  ASSERT_DOUBLE_EQ(interaction, 0.7e-3);
+  Audit audit;
+  audit_step(sim, interaction, audit);
+  const long steps = 6000;  // 30 ms: the powder leaves its placement and packs against a base
+  for (long k = 0; k < steps; ++k) {
+    sim.step();
+    audit_step(sim, interaction, audit);
+  }
+  const auto& list = sim.neighbor_list();
+  std::printf("shaken run: %ld steps audited, %ld near pairs (%ld overlapping), %d builds, %ld renumberings, %ld "
+              "rebuild tests passed by the escape check\n",
+              audit.steps, audit.near_pairs, audit.overlapping_pairs, list.builds(), sim.renumberings(),
+              list.kept_by_escape_check());
+  EXPECT_EQ(audit.missed, 0) << "first: " << audit.first_miss;
+  // The audit saw what it is for: contacts and near pairs at every stage, the list rebuilt
+  // and renumbered many times, and the escape check keeping the list.
+  EXPECT_GT(audit.overlapping_pairs, 10 * steps);
+  EXPECT_GT(audit.near_pairs, 100 * steps);
+  EXPECT_GT(list.builds(), 20);
+  EXPECT_GT(sim.renumberings(), 10);
+  EXPECT_GT(list.kept_by_escape_check(), 0);
+}
+
+}  // namespace
+}  // namespace millfire::test
