@@ -195,6 +195,8 @@ class SimulationOn final : public Simulation {
   const NeighborList<memory_space>& neighbor_list() const { return neighbors_; }
   const ContactModel& contact_model() const { return model_; }
   long renumberings() const { return renumberings_; }
+  // The grain's own number of each current index (kernels/spatial_order.hpp).
+  const Kokkos::View<int*, memory_space>& original_id() const { return original_id_; }
 
   size_t device_bytes() const override {
     size_t bytes = neighbors_.device_bytes() + ordering_.device_bytes() + view_bytes(hardest_hit_, ball_buffer_.partial);

@@ -7,6 +7,8 @@ add_executable(millfire_tests
   energy_conservation_test.cpp
   energy_balance_test.cpp
   run_pair_completeness_test.cpp
+  pinned_reference_test.cpp
+  pinned_reference_io.cpp
   vial_motion_test.cpp
   moving_frame_test.cpp
   kick_forms_test.cpp
@@ -19,7 +21,11 @@ add_executable(millfire_tests
   config_errors_test.cpp
   reaction_test.cpp
   cli_test.cpp)
-target_link_libraries(millfire_tests PRIVATE millfire_core GTest::gtest Threads::Threads)
+target_link_libraries(millfire_tests PRIVATE millfire_core GTest::gtest Threads::Threads tomlplusplus::tomlplusplus)
+if(Kokkos_ENABLE_CUDA)
+  # Host code (toml++ does not get through nvcc's front end).
+  set_source_files_properties(pinned_reference_io.cpp PROPERTIES COMPILE_OPTIONS "--host-only")
+endif()
 target_compile_options(millfire_tests PRIVATE ${MILLFIRE_WARNINGS})
 # The CLI binary under test and the source tree (configs/).
 add_dependencies(millfire_tests millfire)
