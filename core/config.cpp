@@ -1,5 +1,7 @@
 #include "config.hpp"
 
+#include "config_override.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -367,6 +369,8 @@ RunConfig parse_config(const std::string& toml_text, const std::string& source_n
   reader.finish();
   config.source = source_name;
   validate(config);
+  if (config.motion.model == "table" && !std::filesystem::exists(config.motion.table_file))
+    fail(fmt::format("motion.table_file = \"{}\": file not found", config.motion.table_file));
   return config;
 }
 
@@ -375,13 +379,7 @@ RunConfig load_config_file(const std::string& path) {
   if (!in) fail(fmt::format("{}: cannot open the config file (check the path)", path));
   std::stringstream text;
   text << in.rdbuf();
-  RunConfig config = parse_config(text.str(), path);
-  if (!config.motion.table_file.empty() && std::filesystem::path(config.motion.table_file).is_relative())
-    config.motion.table_file =
-        (std::filesystem::path(path).parent_path() / config.motion.table_file).lexically_normal().string();
-  if (config.motion.model == "table" && !std::filesystem::exists(config.motion.table_file))
-    fail(fmt::format("motion.table_file = \"{}\": file not found", config.motion.table_file));
-  return config;
+  return parse_config(with_paths_from(text.str(), std::filesystem::path(path).parent_path()), path);
 }
 
 std::string resolved_config_toml(const RunConfig& config) {

@@ -18,6 +18,22 @@ std::string read_text_file(const std::string& path) {
   return text.str();
 }
 
+std::string with_paths_from(const std::string& toml_text, const std::filesystem::path& directory) {
+  toml::table root;
+  try {
+    root = toml::parse(toml_text);
+  } catch (const toml::parse_error&) {
+    return toml_text;  // parse_config reports it, with the line and column
+  }
+  toml::table* motion = root["motion"].as_table();
+  const auto file = motion ? (*motion)["table_file"].value<std::string>() : std::nullopt;
+  if (!file || file->empty() || std::filesystem::path(*file).is_absolute()) return toml_text;
+  motion->insert_or_assign("table_file", (std::filesystem::absolute(directory) / *file).lexically_normal().string());
+  std::ostringstream out;
+  out << root;
+  return out.str();
+}
+
 std::string apply_overrides(const std::string& toml_text, const std::vector<std::string>& assignments) {
   if (assignments.empty()) return toml_text;
   toml::table root;

@@ -86,17 +86,15 @@ std::string openmp_settings() {
 
 // CONFIG may be a path or "paper" (or empty) for the embedded paper's case.
 struct ConfigSource {
-  std::string text, name, directory;
+  std::string text, name;
 };
 ConfigSource config_source(const std::string& path) {
-  if (path.empty() || path == "paper") return {millfire::embedded_paper_case, "paper_case (embedded)", ""};
-  return {millfire::read_text_file(path), path, path};
+  if (path.empty() || path == "paper") return {millfire::embedded_paper_case, "paper_case (embedded)"};
+  return {millfire::with_paths_from(millfire::read_text_file(path), std::filesystem::path(path).parent_path()), path};
 }
 
 millfire::RunConfig load(const ConfigSource& source, const std::vector<std::string>& sets) {
-  millfire::RunConfig c = millfire::parse_config(millfire::apply_overrides(source.text, sets), source.name);
-  if (!source.directory.empty() && c.motion.model == "table") return millfire::load_config_file(source.directory);
-  return c;
+  return millfire::parse_config(millfire::apply_overrides(source.text, sets), source.name);
 }
 
 std::vector<std::string> split_list(const std::string& list) {

@@ -4,6 +4,7 @@
 // and that one line on stderr.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -116,6 +117,24 @@ TEST(ConfigErrorsFiles, TableMotionWithoutItsFileIsRefused) {
   const CommandResult r = run_cli("check " + quoted(file.string()), scratch.path());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("motion.table_file"), std::string::npos) << r.err;
+}
+
+// A table config's own relative table_file resolves against the config's directory, and
+// --set still applies to it (a table config used to be reloaded without the overrides).
+TEST(ConfigErrorsFiles, TableMotionKeepsOverridesAndFindsItsTableBesideTheConfig) {
+  ScratchDir scratch;
+  const fs::path dir = scratch.path() / "case";
+  fs::create_directories(dir);
+  std::string csv = "t_s,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad\n";
+  for (int i = 0; i < 16; ++i)
+    csv += std::to_string(i / (16 * 14.58)) + "," + std::to_string(0.02 * std::sin(2 * M_PI * i / 16)) + ",0,0,0,0,0\n";
+  write_text(dir / "stroke.csv", csv);
+  write_text(dir / "case.toml", "[motion]\nmodel = \"table\"\ntable_file = \"stroke.csv\"\n");
+  const CommandResult r =
+      run_cli("check " + quoted((dir / "case.toml").string()) + " --set run.seed=9", scratch.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("seed = 9"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find((fs::absolute(dir) / "stroke.csv").lexically_normal().string()), std::string::npos) << r.out;
 }
 
 TEST(ConfigErrorsFiles, CliCheckAcceptsAGoodConfig) {
