@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "render/planck_table.hpp"
 #include "render_test_support.hpp"
@@ -115,8 +116,53 @@ TEST(SensorEmissionTable, IsOneAtReferenceAndRisesWithTemperature) {
     EXPECT_GT(table.monochrome(t), previous) << t << " K";
     previous = table.monochrome(t);
   }
-  // Wien limit at 700 nm-ish: a 10 % hotter grain gives several times the signal.
-  EXPECT_GT(table.monochrome(1650) / table.monochrome(1500), 2.0);
+}
+
+// S(T) = integral over 400-1000 nm of QE(lambda) B_photon(lambda, T), computed here from
+// docs/rendering.md's QE points by Simpson's rule at 0.1 nm, independently of the table.
+double sensor_signal(double temperature_k) {
+  constexpr double h = 6.62607015e-34, c = 2.99792458e8, k = 1.380649e-23;
+  constexpr double qe_points[13] = {0.30, 0.40, 0.48, 0.53, 0.55, 0.54, 0.50, 0.45, 0.38, 0.30, 0.21, 0.12, 0.05};
+  auto integrand = [&](double nm) {
+    const double position = (nm - 400) / 50;
+    const int i = std::min(static_cast<int>(position), 11);
+    const double qe = qe_points[i] + (qe_points[i + 1] - qe_points[i]) * (position - i);
+    const double lambda = nm * 1e-9;
+    return qe / (std::pow(lambda, 4) * std::expm1(h * c / (lambda * k * temperature_k)));
+  };
+  constexpr int intervals = 6000;  // 0.1 nm, even
+  double sum = integrand(400) + integrand(1000);
+  for (int j = 1; j < intervals; ++j) sum += (j % 2 ? 4 : 2) * integrand(400 + 0.1 * j);
+  return sum * 0.1 / 3;
+}
+
+// A 10 % hotter grain, 1500 K -> 1650 K: Planck through the sensor gives S(1650)/S(1500) =
+// 2.8701 (Wien's law at 700 nm alone would give 3.5, at 900 nm 2.6). The table holds it to
+// float precision: both temperatures are entries (2 K steps), each stored as a float
+// (relative 6e-8), integrated by the trapezoid rule at 1 nm (which moves the ratio by
+// 6e-7), so 1e-5 of the ratio is ample.
+TEST(SensorEmissionTable, TenPercentHotterFollowsPlanck) {
+  const double expected = sensor_signal(1650) / sensor_signal(1500);
+  EXPECT_NEAR(expected, 2.8701, 1e-4) << "the independent integral";
+  const SensorEmissionTable table;
+  EXPECT_NEAR(table.monochrome(1650) / table.monochrome(1500), expected, 1e-5 * expected);
+  EXPECT_NEAR(table.monochrome(1500), sensor_signal(1500) / sensor_signal(2183), 1e-5 * table.monochrome(1500));
+}
+
+// The same ratio in rendered pixels, lit by emission alone: the gain puts the 1650 K grain
+// at 0.98 of full scale (pixel 250), the 1500 K grain then at 87. Each pixel is rounded to
+// the nearest 8-bit level, so the ratio of the two is within expected * (0.5/87 + 0.5/250)
+// = 0.022 of Planck's.
+TEST(Shading, TenPercentHotterGrainFollowsPlanckInPixels) {
+  const double expected = sensor_signal(1650) / sensor_signal(1500);
+  CameraSpec camera = overhead_camera();
+  camera.ambient = 0;
+  camera.diffuse = 0;
+  camera.gain = 0.98 / SensorEmissionTable().monochrome(1650);
+  const int hot = centre_of_grain(camera, 1650), warm = centre_of_grain(camera, 1500);
+  EXPECT_EQ(hot, 250);
+  EXPECT_NEAR(warm, 255 * 0.98 / expected, 0.5 + 1e-9);
+  EXPECT_NEAR(double(hot) / warm, expected, expected * (0.5 / warm + 0.5 / hot));
 }
 
 }  // namespace
