@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <utility>
+
 #include "render/bitmap_font.hpp"
 
 namespace millfire::render::testing {
@@ -32,16 +35,52 @@ TEST(TimeStamp, PixelsChangeWithTimeInTheTopLeftCorner) {
   EXPECT_EQ(lit_outside_corner, 0);
 }
 
-TEST(TimeStamp, DrawsOnColourFramesAndClipsOnTinyOnes) {
-  Image colour;
-  colour.resize(300, 300, 3);
-  burn_time_stamp(colour, 0.5, 1000);
-  EXPECT_EQ(colour.at(1 + 0, 1 + 1, 0), 0);  // inside the black box
-  long white = 0;
-  for (auto value : colour.pixels) white += value == 255;
+// A frame of one grey level with the stamp burnt in.
+Image stamped_on_grey(double time_s, int width, int height, int channels = 1) {
+  Image image;
+  image.resize(width, height, channels);
+  std::fill(image.pixels.begin(), image.pixels.end(), 90);
+  burn_time_stamp(image, time_s, 1000);
+  return image;
+}
+
+TEST(TimeStamp, DrawsTheSameStampOnEveryChannelOfAColourFrame) {
+  const Image colour = stamped_on_grey(0.5, 300, 300, 3), grey = stamped_on_grey(0.5, 300, 300);
+  ASSERT_EQ(colour.channels, 3);
+  EXPECT_EQ(colour.at(1 + 0, 1 + 1, 0), 0);  // inside the black box, beside the 't'
+  long white = 0, changed = 0;
+  for (int y = 0; y < 300; ++y)
+    for (int x = 0; x < 300; ++x) {
+      white += grey.at(x, y) == 255;
+      changed += grey.at(x, y) != 90;
+      for (int c = 0; c < 3; ++c) ASSERT_EQ(colour.at(x, y, c), grey.at(x, y)) << x << "," << y << " channel " << c;
+    }
   EXPECT_GT(white, 50);
-  const Image tiny = stamped(0.5, 8, 4);  // must not write out of bounds
-  EXPECT_EQ(tiny.pixels.size(), 32u);
+  EXPECT_EQ(changed, 74 * 9) << "the box: 12 glyphs of 6 px + 2 px margin, 7 px + 2 px margin";
+}
+
+// Frames narrower or lower than the stamp's box get its top-left corner, clipped at their
+// edges: each holds exactly the corner of the stamp on a large frame of the same scale (1
+// below 512 px), with no glyph pixel wrapped into the next row or lost.
+TEST(TimeStamp, ClipsAtTheEdgesOfSmallFrames) {
+  const Image large = stamped_on_grey(0.5, 300, 300);
+  for (const auto& [width, height] : {std::pair{8, 4}, std::pair{300, 5}, std::pair{40, 300}, std::pair{1, 1}}) {
+    const Image small = stamped_on_grey(0.5, width, height);
+    ASSERT_EQ(small.pixels.size(), static_cast<size_t>(width) * height);
+    long mismatched = 0;
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x) mismatched += small.at(x, y) != large.at(x, y);
+    EXPECT_EQ(mismatched, 0) << width << "x" << height;
+  }
+  // The 8x4 corner: the box, and the top of the 't' at columns 1-3.
+  const Image tiny = stamped_on_grey(0.5, 8, 4);
+  long white = 0, black = 0;
+  for (auto value : tiny.pixels) {
+    white += value == 255;
+    black += value == 0;
+  }
+  EXPECT_EQ(white, 5);
+  EXPECT_EQ(black, 32 - 5);
 }
 
 }  // namespace
