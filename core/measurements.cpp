@@ -1,5 +1,7 @@
 #include "measurements.hpp"
 
+#include "report/ignition_peaks.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -80,6 +82,25 @@ std::vector<int> ignited_by(const std::vector<double>& ignition_time, const std:
   for (double t : times)
     out.push_back(static_cast<int>(std::upper_bound(sorted.begin(), sorted.end(), t + 1e-12) - sorted.begin()));
   return out;
+}
+
+std::vector<double> reaction_sample_times(const RunConfig& config, double end_time) {
+  const double dt = config.run.time_step;
+  const long every = std::max(1L, static_cast<long>(std::llround(config.output.reaction_interval / dt)));
+  const long last = static_cast<long>(std::llround(end_time / dt));
+  const long first = std::max(0L, static_cast<long>(std::llround(config.reaction.ignition_start_time / dt)) - every);
+  std::vector<double> times;
+  for (long k = first; k <= last; k += every) times.push_back(k * dt);
+  return times;
+}
+
+double ignition_peak_fraction(const RunConfig& config, const std::vector<double>& ignition_time,
+                              const std::vector<double>& reversals, double end_time) {
+  const std::vector<double> times = reaction_sample_times(config, end_time);
+  const std::vector<int> reacting = ignited_by(ignition_time, times);
+  std::vector<double> fresh(times.size());
+  for (size_t k = 0; k < times.size(); ++k) fresh[k] = reacting[k] - (k ? reacting[k - 1] : 0);
+  return ignition_peaks(times, fresh, reversals, 1.0 / config.motion.frequency).fraction_after_reversal;
 }
 
 }  // namespace millfire

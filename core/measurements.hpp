@@ -33,4 +33,14 @@ ReactionFigures reaction_figures(const std::vector<double>& ignition_time, doubl
 // Number of particles ignited at or before each t in `times` (ignition_time < 0 = never).
 std::vector<int> ignited_by(const std::vector<double>& ignition_time, const std::vector<double>& times);
 
+// The times of reaction.csv's rows: every output.reaction_interval_ms, from one interval
+// before reaction.ignition_start_time_s to end_time.
+std::vector<double> reaction_sample_times(const RunConfig& config, double end_time);
+
+// The fraction of new-ignition peaks within a quarter cycle after a vial reversal
+// (core/report/ignition_peaks.hpp), from the grains' ignition times sampled as reaction.csv
+// is; NaN without a peak.
+double ignition_peak_fraction(const RunConfig& config, const std::vector<double>& ignition_time,
+                              const std::vector<double>& reversals, double end_time);
+
 }  // namespace millfire

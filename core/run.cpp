@@ -110,8 +110,10 @@ RunSummary run_case(const RunConfig& config, const RunOptions& options) {
   const HostState final_state = sim->host_state(options.state_out != nullptr);
   if (options.state_out) *options.state_out = final_state;
   s.reaction = reaction_figures(final_state.ignition_time, config.motion.frequency);
-  if (s.reaction.first_ignition >= 0)
+  if (s.reaction.first_ignition >= 0) {
     s.reversals = vial_reversals(sim->motion(), s.reaction.first_ignition, end_time, 1e-4);
+    s.ignition_peak_fraction = ignition_peak_fraction(config, final_state.ignition_time, s.reversals, end_time);
+  }
   s.stages = sim->stage_times();
   outputs.finish(*sim, final_state, s);
   return s;
@@ -170,13 +172,15 @@ std::string summary_json(const RunConfig& c, const RunSummary& s) {
       "  \"steady_flow_s\": {:.7g},\n  \"impacts_from_s\": {:.7g},\n  \"impacts_counted\": {},\n  \"impacts_lost\": {},\n  \"mean_impact_speed_m_per_s\": {:.6g},\n"
       "  \"impact_speed_sd_m_per_s\": {:.6g},\n  \"mean_restitution\": {:.6g},\n  \"restitution_sd\": {:.6g},\n"
       "  \"ignited\": {},\n  \"first_ignition_s\": {:.9g},\n  \"time_to_50_s\": {:.9g},\n  \"time_to_95_s\": {:.9g},\n"
-      "  \"cycles_to_95\": {:.6g},\n  \"vial_reversals_s\": [{}],\n"
+      "  \"cycles_to_95\": {:.6g},\n  \"vial_reversals_s\": [{}],\n  \"ignition_peak_fraction\": {},\n"
       "  \"stage_seconds\": {{\"integration\": {:.6g}, \"neighbors\": {:.6g}, \"forces\": {:.6g}, \"reaction\": {:.6g}, "
       "\"measurement\": {:.6g}, \"render\": {:.6g}, \"step_stages_fenced\": {}}},\n  \"neighbor_builds\": {},\n  \"complete\": true\n}}\n",
       c.source, s.backend, s.threads, s.particles, s.end_time, s.steps, s.wall_seconds, s.steps_per_second,
       s.settling.settling_time, s.settling.converged, s.steady_flow_time, s.impacts_from, s.impacts.impacts, s.impacts_lost, s.impacts.mean_speed,
       s.impacts.speed_spread, s.impacts.mean_restitution, s.impacts.restitution_spread, r.ignited, r.first_ignition,
-      r.time_to_50, r.time_to_95, r.cycles_to_95, rev, s.stages.integration, s.stages.neighbors, s.stages.forces,
+      r.time_to_50, r.time_to_95, r.cycles_to_95, rev,
+      std::isfinite(s.ignition_peak_fraction) ? fmt::format("{:.4g}", s.ignition_peak_fraction) : "null",
+      s.stages.integration, s.stages.neighbors, s.stages.forces,
       s.stages.reaction, s.stages.measurement, s.stages.render, s.stages.fenced, s.stages.neighbor_builds);
 }
 

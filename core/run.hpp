@@ -2,6 +2,7 @@
 // One run of the model, as a user asks for it: settle, move the vial, ignite, measure,
 // write the run directory and its summary.
 #include <filesystem>
+#include <cmath>
 #include <string>
 
 #include "measurements.hpp"
@@ -35,6 +36,7 @@ struct RunSummary {
   long impacts_lost = 0;
   ReactionFigures reaction;
   std::vector<double> reversals;   // in the combustion window
+  double ignition_peak_fraction = NAN;  // new-ignition peaks within 1/4 cycle after a reversal (NaN: no peak)
   StageTimes stages;
 };
 

@@ -160,12 +160,7 @@ void RunOutputs::write_snapshot(const Simulation& sim) {
 
 void RunOutputs::write_reaction_table(const Simulation& sim, const HostState& s, double end_time) {
   const auto& r = config_.reaction;
-  const double dt = config_.run.time_step;
-  const long every = steps_of(config_.output.reaction_interval, dt);
-  const long last = static_cast<long>(std::llround(end_time / dt));
-  const long first = std::max(0L, static_cast<long>(std::llround(r.ignition_start_time / dt)) - every);
-  std::vector<double> times;
-  for (long k = first; k <= last; k += every) times.push_back(k * dt);
+  const std::vector<double> times = reaction_sample_times(config_, end_time);
   const auto reacting = ignited_by(s.ignition_time, times);
   AtomicFile f(options_.out_dir / "reaction.csv");
   f.write("time_s,reacting,new_ignitions,mean_temperature_K,vial_stroke_position_m,vial_axial_velocity_m_per_s\n");

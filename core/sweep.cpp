@@ -47,7 +47,7 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
     std::filesystem::create_directories(options.out_dir);
     csv = std::make_unique<AtomicFile>(options.out_dir / "sweep_runs.csv");
     csv->write("parameter,value,seed,ignited,particles,first_ignition_s,time_to_50_s,time_to_95_s,cycles_to_95,"
-               "mean_impact_speed_m_per_s,mean_restitution,time_to_steady_flow_s,wall_seconds\n");
+               "mean_impact_speed_m_per_s,mean_restitution,time_to_steady_flow_s,ignition_peak_fraction,wall_seconds\n");
   }
   // The reaction does not act back on the grains' motion, so each seed's relaxation up to
   // the first ignition is simulated once and every value continues from it.
@@ -103,10 +103,12 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
                  row.summary.wall_seconds + row.summary.settle_wall_seconds);
       if (csv) {
         const auto& f = row.summary;
-        csv->write(fmt::format("{},{},{},{},{},{:.7f},{:.7f},{:.7f},{:.4f},{:.4f},{:.4f},{:.4f},{:.1f}\n", spec.parameter,
+        csv->write(fmt::format("{},{},{},{},{},{:.7f},{:.7f},{:.7f},{:.4f},{:.4f},{:.4f},{:.4f},{},{:.1f}\n", spec.parameter,
                                row.value, row.seed, f.reaction.ignited, f.reaction.particles, f.reaction.first_ignition,
                                f.reaction.time_to_50, f.reaction.time_to_95, f.reaction.cycles_to_95,
                                f.impacts.mean_speed, f.impacts.mean_restitution, f.steady_flow_time,
+                               std::isfinite(f.ignition_peak_fraction) ? fmt::format("{:.4g}", f.ignition_peak_fraction)
+                                                                       : std::string(),
                                f.wall_seconds + f.settle_wall_seconds));
         csv->flush();
       }
