@@ -28,7 +28,7 @@ namespace mr = millfire::render;
 
 namespace {
 
-constexpr double kVialRadius = 0.019, kVialHalfLength = 0.029, kStroke = 0.025;  // model.md section 1
+constexpr double kVialRadius = 0.019, kVialHalfLength = 0.029, kStroke = 0.025;  // docs/model.md section 1
 constexpr double kGrainRadius = 0.0003;                                          // 0.6 mm powder
 
 using Clock = std::chrono::steady_clock;

@@ -446,7 +446,7 @@ void validate(const RunConfig& c) {
   if (c.motion.model == "table" && c.motion.table_file.empty())
     fail("motion.table_file: the table model needs a CSV file (t_s,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad)");
 
-  // dt against the shortest contact duration of every pair type (model.md section 4).
+  // dt against the shortest contact duration of every pair type (docs/model.md section 4).
   for (const auto& check : contact_duration_checks(c)) {
     if (c.run.time_step > check.contact_duration / 5 * (1 + 1e-9))
       fail(fmt::format("run.time_step_s = {:g}: too large for contact.{} (t_c = {:.3g} s); dt must be <= t_c/5 = {:.3g} s: "
@@ -461,7 +461,7 @@ void validate(const RunConfig& c) {
       fail("reaction.ignition_temperature_K: must exceed initial_temperature_K (or a fresh particle would ignite its neighbours)");
     if (r.ignition_temperature > r.maximum_temperature)
       fail(fmt::format("reaction.ignition_temperature_K = {:g}: above maximum_temperature_K = {:g}, so no particle could "
-                       "ever ignite another; raise maximum_temperature_K (model.md section 6)",
+                       "ever ignite another; raise maximum_temperature_K (docs/model.md section 6)",
                        r.ignition_temperature, r.maximum_temperature));
     if (c.powder.count == 0) fail("reaction.enabled: there is no powder to react; set powder.count or enabled = false");
   }

@@ -19,7 +19,7 @@ void visit(Visitor& v, RunConfig& c) {
   v.real("length_mm", c.vial.length, 1e-3, Bound::positive, "inner length (mm)");
   v.real("diameter_mm", c.vial.diameter, 1e-3, Bound::positive, "inner diameter (mm)");
 
-  v.section("motion", "prescribed rigid motion of the vial (model.md section 2)");
+  v.section("motion", "prescribed rigid motion of the vial (docs/model.md section 2)");
   v.choice("model", c.motion.model, {"spex8000", "harmonic", "table"}, "motion model");
   v.real("frequency_hz", c.motion.frequency, 1, Bound::positive, "vial frequency (Hz)");
   v.real("arm_length_mm", c.motion.arm_length, 1e-3, Bound::positive, "spex8000: fulcrum to vial centre (mm, assumed)");
@@ -48,7 +48,7 @@ void visit(Visitor& v, RunConfig& c) {
             "store the grains in space order every n-th list build, for memory locality (0: never; results "
             "differ in the last bits only)");
 
-  v.section("settling", "static equilibrium before the motion starts (model.md section 7)");
+  v.section("settling", "static equilibrium before the motion starts (docs/model.md section 7)");
   v.choice("placement", c.settling.placement, {"random"}, "random sequential placement (seeded)");
   v.real("max_time_s", c.settling.max_time, 1, Bound::positive, "longest settling before a warning (s)");
   v.real("kinetic_energy_per_body_J", c.settling.kinetic_energy_per_body, 1, Bound::positive,
@@ -56,7 +56,7 @@ void visit(Visitor& v, RunConfig& c) {
   v.real("drag_per_s", c.settling.drag, 1, Bound::non_negative,
          "velocity drag while settling only, v *= exp(-drag dt) per step (1/s): frictionless grains slosh otherwise");
 
-  v.section("reaction", "JMAE kinetics and ignition spreading (model.md section 6)");
+  v.section("reaction", "JMAE kinetics and ignition spreading (docs/model.md section 6)");
   v.boolean("enabled", c.reaction.enabled, "ignite and follow the reaction");
   v.real("rate_constant", c.reaction.rate_constant, 1, Bound::positive, "k of Eq. (2)");
   v.real("avrami_exponent", c.reaction.avrami_exponent, 1, Bound::positive, "n of Eq. (2)");
@@ -79,7 +79,7 @@ void visit(Visitor& v, RunConfig& c) {
          "without a steady flow found, impacts after this time count towards the means (s)");
   v.real("progress_interval_s", c.output.progress_interval, 1, Bound::positive, "wall time between progress lines (s)");
 
-  v.section("render", "high-speed-camera footage (render/, model.md section 11)");
+  v.section("render", "high-speed-camera footage (render/, docs/model.md section 11)");
   v.boolean("enabled", c.render.enabled, "render footage while the run goes");
   v.boolean("movies", c.render.movies, "also encode an MP4 per camera where ffmpeg is on the PATH");
   v.real("start_time_s", c.render.start_time, 1, Bound::non_negative, "footage starts (s)");

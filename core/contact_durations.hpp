@@ -1,5 +1,5 @@
 #pragma once
-// The contact time scales of a config (model.md section 4), without Kokkos: the config
+// The contact time scales of a config (docs/model.md section 4), without Kokkos: the config
 // checker is host code (and is compiled by the host compiler in a CUDA build).
 #include <string>
 #include <vector>

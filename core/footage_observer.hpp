@@ -1,5 +1,5 @@
 #pragma once
-// The run's high-speed cameras (model.md section 11): frames at each camera's rate, from
+// The run's high-speed cameras (docs/model.md section 11): frames at each camera's rate, from
 // host copies made only when a frame is due. Host code only (render/ knows no Kokkos).
 #include <memory>
 

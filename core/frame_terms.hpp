@@ -1,5 +1,5 @@
 #pragma once
-// The vial motion's frame terms for the kernels (model.md section 2).
+// The vial motion's frame terms for the kernels (docs/model.md section 2).
 #include "../kernels/frame_terms.hpp"
 #include "vial_motion.hpp"
 

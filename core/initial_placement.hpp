@@ -1,6 +1,6 @@
 #pragma once
 // Overlap-free random sequential placement of balls and powder inside the vial
-// (model.md section 7), seeded: the same seed gives the same start on every backend.
+// (docs/model.md section 7), seeded: the same seed gives the same start on every backend.
 #include <array>
 #include <vector>
 

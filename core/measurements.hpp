@@ -1,5 +1,5 @@
 #pragma once
-// What a run measures (model.md section 8), computed on the host from the rare events and
+// What a run measures (docs/model.md section 8), computed on the host from the rare events and
 // the final ignition times: nothing here touches the step path.
 #include <vector>
 

@@ -1,6 +1,6 @@
 #pragma once
 // Every parameter of a run, one struct per concern, SI units inside. Defaults are the
-// paper's case (model.md section 1); where the paper is silent the default says why.
+// paper's case (docs/model.md section 1); where the paper is silent the default says why.
 #include <string>
 #include <vector>
 
@@ -17,7 +17,7 @@ struct VialParams {
   double diameter = 38e-3;  // m, inner
 };
 
-// model.md section 2. The SPEX 8000 trajectory is not in the paper: R, psi0 (through the
+// docs/model.md section 2. The SPEX 8000 trajectory is not in the paper: R, psi0 (through the
 // axial stroke amplitude), Az and phi are assumptions, calibrated against the ball's mean
 // impact speed (section 9).
 struct MotionParams {
@@ -58,7 +58,7 @@ inline constexpr const char* pair_names[] = {"ball_vial", "particle_vial", "ball
 
 struct ContactParams {
   PairParams pair[5];             // indexed by PairType
-  bool clamp_attraction = true;   // clamp Eq. (1) at >= 0 (model.md section 4)
+  bool clamp_attraction = true;   // clamp Eq. (1) at >= 0 (docs/model.md section 4)
 };
 
 struct NeighborParams {
@@ -79,7 +79,7 @@ struct ReactionParams {
   bool enabled = true;
   double rate_constant = 6.86e-2;
   double avrami_exponent = 1.65;
-  double time_unit = 1e-3;            // s (model.md section 6: the paper gives none)
+  double time_unit = 1e-3;            // s (docs/model.md section 6: the paper gives none)
   double initial_temperature = 298;   // K
   double maximum_temperature = 2183;  // K: the measured maximum (T_ad = 1991 K < T_ig)
   double ignition_temperature = 1993; // K

@@ -18,7 +18,7 @@ double seconds_since(clock_type::time_point t0) {
   return std::chrono::duration<double>(clock_type::now() - t0).count();
 }
 
-// First ignited particle at t_ign0 (model.md section 6).
+// First ignited particle at t_ign0 (docs/model.md section 6).
 int first_particle(const RunConfig& c, Simulation& sim) {
   if (c.reaction.start == IgnitionStart::hardest_hit) {
     const int hit = sim.hardest_hit_particle();

@@ -20,7 +20,7 @@ class RunObserver {
   virtual bool renders() const { return false; }                  // its time is the renderer's share
 };
 
-// The observers a config asks for (measurements of model.md section 8, footage of section 11).
+// The observers a config asks for (measurements of docs/model.md section 8, footage of section 11).
 std::vector<std::unique_ptr<RunObserver>> make_observers(const RunConfig& config, const VialMotion& motion,
                                                          const std::filesystem::path& run_dir, bool render);
 

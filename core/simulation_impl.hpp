@@ -1,5 +1,5 @@
 #pragma once
-// The step of model.md section 5 on one Kokkos execution space:
+// The step of docs/model.md section 5 on one Kokkos execution space:
 //   kick_drift -> neighbours -> forces -> kick -> impacts -> reaction
 #include <Kokkos_Core.hpp>
 #include <algorithm>
@@ -227,7 +227,7 @@ class SimulationOn final : public Simulation {
     stage_done(timer, times_.reaction);
     ++times_.steps;
   }
-  // One velocity-Verlet step between frames `now` and `next` (model.md section 5); the
+  // One velocity-Verlet step between frames `now` and `next` (docs/model.md section 5); the
   // closing kick also advances Eq. (2) and the impact bookkeeping (kernels/fused_step.hpp).
   // The powder's closing kick is done at the start when the last step left it undone.
   void advance(const FrameTerms& now, const FrameTerms& next, const EndOfStep& end) {

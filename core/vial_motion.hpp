@@ -1,5 +1,5 @@
 #pragma once
-// The vial's prescribed rigid motion (model.md section 2): its pose and the pose's first
+// The vial's prescribed rigid motion (docs/model.md section 2): its pose and the pose's first
 // two derivatives as analytic functions of time, in the lab frame (z up). The simulation
 // integrates in the vial frame and needs only the frame terms A, W, dW, G of each step
 // (frame_terms.hpp). No Kokkos here: host-only code includes this header.

@@ -1,5 +1,5 @@
 #pragma once
-// Ball-wall impacts (model.md section 8), detected on the device after each full step:
+// Ball-wall impacts (docs/model.md section 8), detected on the device after each full step:
 // a contact opens when a ball's overlap with a wall becomes positive and closes when it
 // returns to zero; the closed contact is appended to an event buffer that the host drains
 // now and then (a rare event, not a per-step copy).

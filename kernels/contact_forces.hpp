@@ -1,6 +1,6 @@
 #pragma once
 // Eq. (1) for every pair type: particle-particle (through the neighbour list),
-// particle-vial, ball-particle, ball-vial and ball-ball (model.md sections 3 and 4).
+// particle-vial, ball-particle, ball-vial and ball-ball (docs/model.md sections 3 and 4).
 // Each particle gathers its own force, so no atomics and a fixed summation order:
 // the result does not depend on the backend or the number of threads.
 #include <Kokkos_Core.hpp>

@@ -2,7 +2,7 @@
 // Eq. (1) of the paper: F_i = (k_n d + g_n dd) n, with overlap d and overlap rate dd.
 // A pair law holds either raw constants (k_n, g_n) or constants per unit reduced mass
 // (from restitution e and contact duration t_c: k_n = m* w0^2, g_n = 2 beta m* w0),
-// so that the (e, t_c) form follows each pair's reduced mass (model.md section 4).
+// so that the (e, t_c) form follows each pair's reduced mass (docs/model.md section 4).
 #include <Kokkos_Core.hpp>
 
 namespace millfire {

@@ -1,6 +1,6 @@
 #pragma once
 // The state of the powder and of the balls, as Kokkos Views named after the physics.
-// Everything is in the vial frame (model.md section 2), SI units.
+// Everything is in the vial frame (docs/model.md section 2), SI units.
 #include <Kokkos_Core.hpp>
 #include <string>
 
@@ -25,7 +25,7 @@ struct BodyViews {
   KOKKOS_INLINE_FUNCTION int size() const { return static_cast<int>(position.extent(0)); }
 };
 
-// Reaction state of model.md section 6. ignition_time < 0 means "unreacted".
+// Reaction state of docs/model.md section 6. ignition_time < 0 means "unreacted".
 template <class MemorySpace>
 struct ReactionViews {
   using scalar_view = Kokkos::View<double*, MemorySpace>;

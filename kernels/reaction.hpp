@@ -1,5 +1,5 @@
 #pragma once
-// JMAE kinetics and ignition spreading (model.md section 6, the paper's Eq. (2)).
+// JMAE kinetics and ignition spreading (docs/model.md section 6, the paper's Eq. (2)).
 //   alpha(t) = 1 - exp(-k ((t - t_i)/t_unit)^n),   T(alpha) = T0 + alpha (T_max - T0)
 // An unreacted particle ignites at t when a particle j with T_j(t) >= T_ig lies closer than
 // d_ig. The step first brings every burning particle to T(t), then ignites: the ignition
@@ -19,7 +19,7 @@ namespace millfire {
 struct ReactionModel {
   double rate_constant = 6.86e-2;      // k of Eq. (2)
   double avrami_exponent = 1.65;       // n of Eq. (2)
-  double time_unit = 1e-3;             // t_unit, s: the unit of t in Eq. (2) (model.md section 6)
+  double time_unit = 1e-3;             // t_unit, s: the unit of t in Eq. (2) (docs/model.md section 6)
   double initial_temperature = 298;    // T0, K
   double maximum_temperature = 2183;   // T_max, K
   double ignition_temperature = 1993;  // T_ig, K

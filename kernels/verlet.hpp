@@ -1,5 +1,5 @@
 #pragma once
-// Velocity Verlet in the vial frame (model.md section 5): kick-drift, forces, kick.
+// Velocity Verlet in the vial frame (docs/model.md section 5): kick-drift, forces, kick.
 // The fictitious accelerations of the moving frame are added to F/m. The second kick takes
 // the Coriolis term -2 W x v at the new velocity v(t+dt), solved in closed form: with the
 // half-step velocity there instead, the step is only first order in a rotating frame.
@@ -130,7 +130,7 @@ void kick(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies, const Fra
                        KOKKOS_LAMBDA(int i) { detail::final_half_kick(bodies, i, terms); });
 }
 
-// v *= factor: the settling drag (a numerical device of model.md section 7 only; the
+// v *= factor: the settling drag (a numerical device of docs/model.md section 7 only; the
 // frictionless model otherwise sloshes for seconds before it comes to rest).
 template <class ExecSpace, class MemorySpace>
 void damp_velocities(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies, double factor) {

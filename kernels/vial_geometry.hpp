@@ -1,5 +1,5 @@
 #pragma once
-// The inside of the flat-ended cylinder (model.md section 3), axis = vial-frame x.
+// The inside of the flat-ended cylinder (docs/model.md section 3), axis = vial-frame x.
 #include "kernel_math.hpp"
 #include "vec3.hpp"
 

@@ -11,7 +11,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kFramingMargin = 1.1;  // 10 % of free frame around the vial's swept box
 // The SPEX figure-eight adds a vertical (and sideways) motion of about a
-// fifth of the axial stroke (model.md section 2: 5 mm against 25 mm).
+// fifth of the axial stroke (docs/model.md section 2: 5 mm against 25 mm).
 constexpr double kCrossStrokeFraction = 0.25;
 
 }  // namespace

@@ -1,4 +1,4 @@
-// High-speed camera footage of the vial (model.md section 11): cameras from
+// High-speed camera footage of the vial (docs/model.md section 11): cameras from
 // TOML, a recorder that renders snapshots off-screen (OSMesa) into numbered
 // PNG frames and, where ffmpeg is on the PATH, one MP4 per camera.
 #pragma once

@@ -18,7 +18,7 @@ namespace millfire::render {
 // the frame's edge is then still drawn.
 constexpr int kGuardBandPx = 16;
 
-// Ball temperature for shading: the steel ball does not burn (model.md).
+// Ball temperature for shading: the steel ball does not burn (docs/model.md).
 constexpr float kBallTemperatureK = 298;
 
 class SpherePass {

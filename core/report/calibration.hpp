@@ -1,5 +1,5 @@
 #pragma once
-// The calibration and validation table of model.md section 9: each target, the paper's
+// The calibration and validation table of docs/model.md section 9: each target, the paper's
 // value, the band the default config must hit, and what millfire gives over the seeds
 // the report has (mean and range). A target passes when the mean over the seeds lies in
 // the band (and, for the ignition peaks, the fraction of peaks after a reversal is at

@@ -59,8 +59,8 @@ void write_report_page(const fs::path& run_dir, const ReportPage& p) {
     for (const auto& s : p.problems) md += "- " + s + "\n", html += "<li>" + escape(s) + "</li>\n";
     html += "</ul>\n";
   }
-  md += "\n## Calibration and validation (model.md section 9)\n\n" + calibration_markdown(p.calibration);
-  html += "<h2>Calibration and validation (model.md section 9)</h2>\n" + calibration_html(p.calibration);
+  md += "\n## Calibration and validation (docs/model.md section 9)\n\n" + calibration_markdown(p.calibration);
+  html += "<h2>Calibration and validation (docs/model.md section 9)</h2>\n" + calibration_html(p.calibration);
   if (!p.comparisons.empty()) {
     md += "\n## Beside the experiment (not graded)\n\n| quantity | millfire |\n|---|---|\n";
     html += "<h2>Beside the experiment (not graded)</h2>\n<table>\n<tr><th>quantity</th><th>millfire</th></tr>\n";

@@ -1,6 +1,6 @@
 #pragma once
 // `millfire report RUN_DIR`: the paper's figures (1, 3, 4), the ball's impact statistics,
-// camera frames, and the calibration table of model.md section 9, as report.html
+// camera frames, and the calibration table of docs/model.md section 9, as report.html
 // (self-contained) and report.md in the run directory; the table also on stdout.
 #include <filesystem>
 #include <string>
