@@ -25,11 +25,13 @@ set(MILLFIRE_HOST_SOURCES
   report/run_directory.cpp
   render_command.cpp
   report/report.cpp
+  vial_motion.cpp
   vtp_writer.cpp)
 # Code that includes Kokkos (kernels, the driver, whatever sees the device state).
 set(MILLFIRE_DEVICE_SOURCES
   backend_probe.cpp
   contact_calibration.cpp
+  frame_terms.cpp
   kokkos_session.cpp
   measurements.cpp
   run.cpp
@@ -37,8 +39,7 @@ set(MILLFIRE_DEVICE_SOURCES
   simulation.cpp
   calibrate.cpp
   stirred_gas.cpp
-  sweep.cpp
-  vial_motion.cpp)
+  sweep.cpp)
 add_library(millfire_core STATIC ${MILLFIRE_HOST_SOURCES} ${MILLFIRE_DEVICE_SOURCES})
 target_include_directories(millfire_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(millfire_core PUBLIC millfire_kernels Kokkos::kokkos Eigen3::Eigen fmt::fmt

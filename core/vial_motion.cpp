@@ -1,7 +1,5 @@
 #include "vial_motion.hpp"
 
-#include "frame_terms.hpp"
-
 #include <fmt/format.h>
 
 #include <Eigen/Sparse>
@@ -19,17 +17,6 @@ Eigen::Isometry3d RigidKinematics::pose() const {
   p.linear() = orientation;
   p.translation() = position;
   return p;
-}
-
-FrameTerms frame_terms(const RigidKinematics& k, const Eigen::Vector3d& gravity) {
-  const Eigen::Matrix3d Qt = k.orientation.transpose();
-  auto vec = [](const Eigen::Vector3d& v) { return Vec3{v.x(), v.y(), v.z()}; };
-  FrameTerms f;
-  f.origin_acceleration = vec(Qt * k.acceleration);
-  f.angular_velocity = vec(Qt * k.angular_velocity);
-  f.angular_acceleration = vec(Qt * k.angular_acceleration);
-  f.gravity = vec(Qt * gravity);
-  return f;
 }
 
 namespace {
