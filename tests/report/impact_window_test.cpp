@@ -2,6 +2,8 @@
 // start, at or above the speed threshold (core/measurements.hpp).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "measurements.hpp"
 
 namespace millfire {
@@ -30,6 +32,40 @@ TEST(ImpactStatistics, CountsTheImpactsOfTheWindowAboveTheThreshold) {
   EXPECT_DOUBLE_EQ(s.speed_spread, 1.0);
   EXPECT_EQ(impact_statistics(events, 0.0, 0.5).impacts, 3);
   EXPECT_EQ(impact_statistics(events, 1.0, 0.5).impacts, 0);
+}
+
+// The window's edges count: an impact opening exactly at the steady flow's start, and one
+// exactly at the threshold speed. The impacts before the start (faster, more elastic) move
+// the means when counted, so the means over the window differ from those over all.
+TEST(ImpactStatistics, ImpactsAtTheWindowsEdgesCountAndThoseBeforeItDoNot) {
+  const double start = 0.7031, threshold = 0.5;
+  const std::vector<ImpactEvent> events{
+      event(0.1, 6.0, 5.4, Wall::base_minus_x),                 // before the start: e 0.9
+      event(std::nextafter(start, 0.0), 7.0, 6.3, Wall::side),  // a hair before it
+      event(start, 3.0, 1.5, Wall::base_plus_x),                // at the start: e 0.5
+      event(0.8, 4.0, 1.6, Wall::side),                         // e 0.4
+      event(0.9, threshold, 0.4, Wall::base_minus_x),           // at the threshold: e 0.8
+      event(0.95, std::nextafter(threshold, 0.0), 0.49, Wall::base_plus_x),  // a hair below it
+      event(1.1, 5.0, 3.0, Wall::base_plus_x),                  // e 0.6
+  };
+  const ImpactStatistics s = impact_statistics(events, start, threshold);
+  EXPECT_EQ(s.impacts, 4);
+  EXPECT_EQ(s.side_impacts, 1);
+  EXPECT_EQ(s.base_impacts, 3);
+  // Speeds 3, 4, 0.5, 5: mean 3.125, sd sqrt(12.5625 - 3.125^2) = 1.672386.
+  EXPECT_DOUBLE_EQ(s.mean_speed, 3.125);
+  EXPECT_NEAR(s.speed_spread, std::sqrt(12.5625 - 3.125 * 3.125), 1e-12);
+  // Restitutions 0.5, 0.4, 0.8, 0.6: mean 0.575, sd sqrt(0.3525 - 0.575^2) = 0.147902.
+  EXPECT_NEAR(s.mean_restitution, 0.575, 1e-15);
+  EXPECT_NEAR(s.restitution_spread, std::sqrt(0.3525 - 0.575 * 0.575), 1e-12);
+  // Over every impact at or above the threshold, the two early ones included: 6 impacts,
+  // mean speed 25.5 / 6 = 4.25, mean restitution 4.1 / 6.
+  const ImpactStatistics all = impact_statistics(events, 0.0, threshold);
+  EXPECT_EQ(all.impacts, 6);
+  EXPECT_DOUBLE_EQ(all.mean_speed, 4.25);
+  EXPECT_NEAR(all.mean_restitution, 4.1 / 6, 1e-15);
+  EXPECT_EQ(impact_statistics({}, 0.0, threshold).impacts, 0);
+  EXPECT_EQ(impact_statistics({}, 0.0, threshold).mean_speed, 0);
 }
 
 }  // namespace
