@@ -7,7 +7,8 @@ add_executable(millfire_report_tests
   ignition_peaks_test.cpp
   report_test.cpp
   impact_window_test.cpp
-  summary_figures_test.cpp)
+  summary_figures_test.cpp
+  calibration_bands_test.cpp)
 target_link_libraries(millfire_report_tests PRIVATE millfire_core GTest::gtest_main)
 target_compile_options(millfire_report_tests PRIVATE ${MILLFIRE_WARNINGS})
 add_dependencies(millfire_report_tests millfire)
