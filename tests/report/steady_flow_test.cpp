@@ -3,9 +3,14 @@
 
 #include <cmath>
 #include <algorithm>
+#include <filesystem>
 #include <random>
+#include <string>
+
+#include <unistd.h>
 
 #include "measure/steady_flow.hpp"
+#include "report/csv_table.hpp"
 
 namespace millfire {
 namespace {
@@ -120,6 +125,50 @@ TEST(SteadyFlow, ObserverSamplesOncePerCycleAtItsPhase) {
   EXPECT_TRUE(std::isnan(a.change[0]));
   EXPECT_DOUBLE_EQ(a.change[1], 0);
   EXPECT_NEAR(a.time, 0.25 * T + 2e-6, 1e-12);  // identical every cycle: steady at once
+}
+
+// Through the observer: 12 grains all in the first of the 12 bins for 4 cycles, then one
+// in each bin for 16 more. The only change is at cycle 4, so every bin's scatter is
+// (A_b - B_b)^2 / (2 * 19); the window from cycle k < 4 holds (4 - k) / 3 of the first
+// state, and its Q is ((4 - k) / 3)^2 W 19 per bin: 76 in all for k = 3, above the
+// chi-square point (43.9 for 11 degrees of freedom). Steady from cycle 4, its time in
+// steady_flow.json.
+TEST(SteadyFlow, AChangeAtOneCycleIsSteadyFromThatCycle) {
+  const double T = 0.1, L = 20e-3;
+  SteadyFlow flow(SteadyFlowParams{}, L, T);
+  HostState s;
+  for (int k = 0; k < 20; ++k) {
+    s.powder_position.clear();
+    for (int b = 0; b < 12; ++b)
+      s.powder_position.insert(s.powder_position.end(), {k < 4 ? -0.475 * L : -0.5 * L + (b + 0.5) * L / 12, 0, 0});
+    s.time = flow.next_time();
+    flow.observe(s, RigidKinematics{});
+  }
+  const SteadyFlowAnalysis a = flow.analysis();
+  ASSERT_TRUE(a.judged);
+  ASSERT_TRUE(a.reached);
+  EXPECT_EQ(a.first_steady_cycle, 4);
+  EXPECT_DOUBLE_EQ(a.time, 4.25 * T);
+  EXPECT_LT(a.end_drift, 1e-20);  // zero but for rounding: the last six cycles are identical
+  EXPECT_DOUBLE_EQ(a.change[4], 22.0 / 12);  // L1 of all in one bin against one in each
+  EXPECT_NEAR(a.distance[3], 22.0 / 36, 1e-12);
+  EXPECT_NEAR(a.drift[2] / a.drift[3], 4, 1e-12);  // ((2/3) / (1/3))^2
+  EXPECT_NEAR(a.drift[3] * 43.9, 76, 0.04 * 76);   // the chi-square point to Wilson-Hilferty's 4 %
+  EXPECT_GT(a.drift[3], 1);
+  for (int k = 4; k + 6 <= 20; ++k) EXPECT_LT(a.drift[k], 1e-20) << k;
+  const auto dir = std::filesystem::temp_directory_path() / ("millfire_steady_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  flow.finish(dir);
+  const std::string json = read_text(dir / "steady_flow.json");
+  EXPECT_NEAR(json_number(json, "time_to_steady_flow_s"), 0.425, 1e-12) << json;
+  EXPECT_NE(json.find("\"reached\": true"), std::string::npos) << json;
+  EXPECT_EQ(json_number(json, "cycles_sampled"), 20);
+  const CsvTable csv = read_csv(dir / "steady_flow.csv");
+  EXPECT_EQ(csv.rows.size(), 20u);
+  EXPECT_EQ(csv.header.size(), 7u + 12u);
+  const auto steady = csv.numbers("steady");
+  for (size_t k = 0; k < steady.size(); ++k) EXPECT_EQ(steady[k], k >= 4 ? 1 : 0) << k;
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
