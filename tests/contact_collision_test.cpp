@@ -4,6 +4,7 @@
 // (time with overlap > 0, from linearly interpolated zero crossings) must match the ideal
 // damped oscillator of the pair's reduced mass. dt = t_c / 1000, so that the Verlet error
 // (and the dashpot's half-step lag, O(w0 dt)) is far below the 1 % tolerance.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -217,16 +218,78 @@ TYPED_TEST(ContactCollision, RawStiffnessAndDampingGiveThePredictedRestitutionAn
   }
 }
 
-// With the clamp (the default) the dashpot cannot pull: the body leaves faster than the
-// ideal oscillator says, but never faster than it came.
-TYPED_TEST(ContactCollision, ClampedDashpotNeverPullsSoRestitutionExceedsTheOscillators) {
+// With the clamp (the default) the dashpot cannot pull. Unclamped, the overlap is
+// x(t) = (v0 / wd) exp(-beta w0 t) sin(wd t), and the force m (w0^2 x + 2 beta w0 x') falls
+// to zero at wd t* = pi - 2 asin(beta), while the surfaces still overlap and separate at
+// -x'(t*) = v0 exp(-beta w0 t*). From there on the clamped force stays zero (x falls, x'
+// stays): free flight over the overlap x(t*) left, which takes sin(2 asin beta) / wd. So
+//   e' = exp(-beta (pi - 2 asin beta) / sqrt(1 - beta^2)) = e^(1 - 2 asin(beta) / pi),
+//   t_c' = t_c (pi - 2 asin beta + sin(2 asin beta)) / pi,
+// e' = 0.5503 and t_c' = 0.9957 t_c for e = 0.5.
+struct ClampedOscillator {
+  double restitution, contact_duration;
+};
+ClampedOscillator clamped_oscillator(double e, double t_c) {
+  const double log_e = std::log(e);
+  const double beta = -log_e / std::sqrt(M_PI * M_PI + log_e * log_e), a = std::asin(beta);
+  return {std::pow(e, 1 - 2 * a / M_PI), t_c * (M_PI - 2 * a + std::sin(2 * a)) / M_PI};
+}
+
+// The closed form against the clamped oscillator integrated by RK4 at 1e5 steps a contact
+// (x'' = -max(0, w0^2 x + 2 beta w0 x'), in units of w0 = 1 and v0 = 1).
+TEST(ContactCalibration, ClampedOscillatorClosedFormMatchesItsIntegration) {
+  const ClampedOscillator c = clamped_oscillator(0.5, 50e-6);
+  EXPECT_NEAR(c.restitution, 0.5503, 5e-5);
+  EXPECT_NEAR(c.contact_duration / 50e-6, 0.9957, 5e-5);
+  for (const Target& want : targets) {
+    const double log_e = std::log(want.e), beta = -log_e / std::sqrt(M_PI * M_PI + log_e * log_e);
+    auto acc = [&](double x, double v) { return -std::max(0.0, x + 2 * beta * v); };
+    const double h = M_PI * 1e-5;
+    double x = 0, v = 1, t = 0;
+    while (true) {
+      const double k1x = v, k1v = acc(x, v);
+      const double k2x = v + 0.5 * h * k1v, k2v = acc(x + 0.5 * h * k1x, v + 0.5 * h * k1v);
+      const double k3x = v + 0.5 * h * k2v, k3v = acc(x + 0.5 * h * k2x, v + 0.5 * h * k2v);
+      const double k4x = v + h * k3v, k4v = acc(x + h * k3x, v + h * k3v);
+      const double x_new = x + h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
+      if (t > 0 && x_new <= 0) {  // free flight at v over the last part of the step
+        t += x / -v;
+        break;
+      }
+      x = x_new;
+      v += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+      t += h;
+    }
+    const ClampedOscillator exact = clamped_oscillator(want.e, want.t_c);
+    EXPECT_NEAR(-v, exact.restitution, 1e-8) << want.e;
+    // t_c = pi / wd with w0 = 1.
+    EXPECT_NEAR(t / (M_PI / std::sqrt(1 - beta * beta)), exact.contact_duration / want.t_c, 1e-8) << want.e;
+  }
+}
+
+// The integration against that closed form. The step's error is first order in w0 dt: the
+// dashpot reads the half-step velocity, a lag of dt / 2 that raises beta by about
+// beta w0 dt / 2 and so moves e' by a relative (pi / 2) beta^2 w0 dt, 2e-5 to 4e-4 here;
+// the zero crossings are interpolated linearly, an error of order (w0 dt)^2. With
+// dt = t_c / 1000 (w0 dt = 3.1e-3 to 3.3e-3), w0 dt / 2 bounds e' and t_c' with a factor of
+// about four to spare, and is a sixth or less of the clamp's own effect, e' - e.
+TYPED_TEST(ContactCollision, ClampedDashpotGivesTheClampedOscillatorsRestitutionAndDuration) {
   const ContactLaws laws = contact_laws_from(restitution_params(true));
   for (const Collision& c : all_collisions(0.02e-3)) {
     const Target want = targets[static_cast<int>(c.type)];
-    const Measured m = collide<TypeParam>(c, laws, want.t_c / 1000, FrameTerms{});
+    const ClampedOscillator exact = clamped_oscillator(want.e, want.t_c);
+    const double dt = want.t_c / 1000;
+    const double log_e = std::log(want.e), beta = -log_e / std::sqrt(M_PI * M_PI + log_e * log_e);
+    const double w0_dt = M_PI / (want.t_c * std::sqrt(1 - beta * beta)) * dt;
+    const double tolerance = 0.5 * w0_dt * exact.restitution;
+    // The tolerance tells the clamped law from the unclamped one (e' - e = 0.008 for e = 0.8).
+    ASSERT_GT(exact.restitution - want.e, 2 * tolerance) << c.name;
+    const Measured m = collide<TypeParam>(c, laws, dt, FrameTerms{});
     ASSERT_TRUE(m.complete) << c.name;
-    EXPECT_GT(m.restitution, want.e * 1.005) << c.name;  // 1 % for e = 0.8 and more below
-    EXPECT_LT(m.restitution, 1.0) << c.name;
+    std::printf("%-20s clamped e %.6f (exact %.6f, input %.3f)  t_c %.6e s (exact %.6e)\n", c.name.c_str(),
+                m.restitution, exact.restitution, want.e, m.contact_duration, exact.contact_duration);
+    EXPECT_NEAR(m.restitution, exact.restitution, tolerance) << c.name;
+    EXPECT_NEAR(m.contact_duration, exact.contact_duration, 0.5 * w0_dt * exact.contact_duration) << c.name;
   }
 }
 
