@@ -125,8 +125,13 @@ TYPED_TEST(Reaction, IgnitionNeedsDistanceBelowDigAndTemperatureAtLeastTig) {
     EXPECT_EQ(ti[2 * c], 0.0) << cases[c].name;
     EXPECT_EQ(ti[2 * c + 1], cases[c].ignites ? t : -1.0) << cases[c].name;
   }
-  // An unreacted grain, however hot, is not an igniter: only burning grains carry T >= T_ig
-  // in the model, and the rule reads T.
+  // The rule reads T, not whether a grain burns; it is the model that keeps an unreacted
+  // grain from igniting others: only burning grains leave T0. Every grain the rule left
+  // unreacted is still at T0, and so is every grain it has just ignited, even after the
+  // kinetics of its ignition time (alpha = 0 there), so none ignites others in this step.
+  advance_kinetics(p.exec, p.reaction, m, t);
+  const auto T = host_values(p.reaction.temperature);
+  for (int c = 0; c < n_cases; ++c) EXPECT_EQ(T[2 * c + 1], m.initial_temperature) << cases[c].name;
 }
 
 // A line of grains 0.99 d_ig apart: each ignites its successor t_reach after its own
@@ -144,7 +149,17 @@ TYPED_TEST(Reaction, LineIgnitesOneByOneWithThePeriodOfEquation2) {
   for (int i = 0; i < n; ++i) r.push_back({(i - n / 2) * 0.99 * m.ignition_distance, 0, 0});
   FixedPowder<TypeParam> p(r, m, {0.5 * n * m.ignition_distance, 1e-3, 1e-3});
   p.set(0, 0.0, m.initial_temperature);
-  for (long k = 1; k <= n * period + 10; ++k) p.step(k * dt);
+  for (long k = 1; k <= n * period + 10; ++k) {
+    p.step(k * dt);
+    if (k % 97 != 0) continue;
+    // Only burning grains are ever above T0 (the rule reads T: an unreacted grain at T >= T_ig
+    // would ignite its neighbours).
+    const auto T = host_values(p.reaction.temperature), now = p.ignition_times();
+    for (int i = 0; i < n; ++i) {
+      if (now[i] >= 0) continue;
+      ASSERT_EQ(T[i], m.initial_temperature) << "grain " << i << " at step " << k;
+    }
+  }
   const auto ti = p.ignition_times();
   for (int i = 0; i < n; ++i) {
     EXPECT_EQ(ti[i], static_cast<double>(i * period) * dt) << "grain " << i;
