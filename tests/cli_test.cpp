@@ -1,32 +1,129 @@
 // The CLI end to end on configs/small_test.toml: `millfire run` writes a complete run
-// directory, and `millfire check` accepts (and reproduces) the resolved config.
+// directory whose rows, columns and values follow from the config, and `millfire check`
+// accepts (and reproduces) the resolved config.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "cli_support.hpp"
+#include "config.hpp"
+#include "report/csv_table.hpp"
 #include "test_paths.hpp"
 
 namespace millfire::test {
 namespace {
 
+// The harmonic vial of the config: stroke position A sin(w t), axial velocity A w cos(w t).
+void expect_harmonic_vial(const CsvTable& t, const MotionParams& m, const char* file) {
+  ASSERT_EQ(m.model, "harmonic");
+  const double w = 2 * M_PI * m.frequency, A = m.stroke_amplitude;
+  const auto time = t.numbers("time_s"), x = t.numbers("vial_stroke_position_m"),
+             v = t.numbers("vial_axial_velocity_m_per_s");
+  ASSERT_EQ(x.size(), time.size()) << file;
+  ASSERT_EQ(v.size(), time.size()) << file;
+  for (size_t i = 0; i < time.size(); ++i) {
+    EXPECT_NEAR(x[i], A * std::sin(w * time[i]), 1e-9) << file << " row " << i;  // 7 digits of 10 mm
+    EXPECT_NEAR(v[i], A * w * std::cos(w * time[i]), 1e-6) << file << " row " << i;
+  }
+}
+
 TEST(Cli, RunWritesACompleteRunDirectoryAndTheResolvedConfigRoundTrips) {
   ScratchDir scratch;
   const fs::path out = scratch.path() / "run";
+  const RunConfig config = load_config_file(source_file("configs/small_test.toml"));
   const CommandResult r =
       run_cli("run " + quoted(source_file("configs/small_test.toml")) + " --out " + quoted(out.string()) +
                   " --threads 2 --quiet",
               scratch.path());
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
-  for (const char* name : {"summary.json", "trajectory.csv", "impacts.csv", "config.resolved.toml", "snapshots.pvd"})
+  for (const char* name : {"summary.json", "trajectory.csv", "impacts.csv", "config.resolved.toml", "snapshots.pvd",
+                           "reaction.csv", "reversals.csv", "summary.txt"})
     EXPECT_TRUE(fs::is_regular_file(out / name)) << name;
-  const std::string summary = read_text(out / "summary.json");
-  EXPECT_NE(summary.find("\"complete\": true"), std::string::npos) << summary;
-  EXPECT_NE(summary.find("\"particles\": 300"), std::string::npos) << summary;
   for (const auto& entry : fs::recursive_directory_iterator(out))
     EXPECT_NE(entry.path().extension(), ".partial") << entry.path();
-  // Rows were written: a header and at least one row per 0.1 ms of the 20 ms run.
-  const std::string trajectory = read_text(out / "trajectory.csv");
-  EXPECT_GE(std::count(trajectory.begin(), trajectory.end(), '\n'), 200);
-  // Every snapshot the collection names exists.
+
+  // The summary: the config's grains, end time and steps; ignition at the configured start.
+  const std::string summary = read_text(out / "summary.json");
+  const double end = config.run.end_time, dt = config.run.time_step;
+  EXPECT_NE(summary.find("\"complete\": true"), std::string::npos) << summary;
+  EXPECT_EQ(json_number(summary, "particles"), config.powder.count);
+  EXPECT_EQ(json_number(summary, "end_time_s"), end);
+  EXPECT_EQ(json_number(summary, "steps"), std::llround(end / dt));
+  EXPECT_NEAR(json_number(summary, "first_ignition_s"), config.reaction.ignition_start_time, 1e-12);
+  // 0.02 s is 1.4 cycles, fewer than the steady-flow criterion needs: the impact means
+  // start at output.steady_state_start_s.
+  EXPECT_EQ(json_number(summary, "steady_flow_s"), -1);
+  EXPECT_EQ(json_number(summary, "impacts_from_s"), config.output.steady_state_start);
+  const std::string steady = read_text(out / "steady_flow.json");
+  EXPECT_NE(steady.find("\"determined\": false"), std::string::npos) << steady;
+
+  // trajectory.csv: time, the vial's position and velocity, then six columns per ball; a
+  // row every trajectory interval from 0 to the end.
+  const CsvTable trajectory = read_csv(out / "trajectory.csv");
+  EXPECT_EQ(trajectory.header.size(), 6 + 6 * config.balls.size());
+  EXPECT_TRUE(trajectory.has("ball0_vz_m_per_s"));
+  const long rows = std::llround(end / config.output.trajectory_interval) + 1;
+  ASSERT_EQ(static_cast<long>(trajectory.rows.size()), rows);
+  const auto time = trajectory.numbers("time_s");
+  for (long i = 0; i < rows; ++i) EXPECT_NEAR(time[i], i * config.output.trajectory_interval, 1e-9) << "row " << i;
+  expect_harmonic_vial(trajectory, config.motion, "trajectory.csv");
+  for (double x : trajectory.numbers("vial_x_m")) ASSERT_LE(std::fabs(x), config.motion.stroke_amplitude + 1e-9);
+
+  // reaction.csv: a row every reaction interval from one interval before the ignition to the
+  // end; the reacting count starts at 0, then 1 (the first grain), and ends at the summary's.
+  const CsvTable reaction = read_csv(out / "reaction.csv");
+  EXPECT_EQ(reaction.header.size(), 6u);
+  const double every = config.output.reaction_interval, t0 = config.reaction.ignition_start_time;
+  const long reaction_rows = std::llround((end - (t0 - every)) / every) + 1;
+  ASSERT_EQ(static_cast<long>(reaction.rows.size()), reaction_rows);
+  const auto rt = reaction.numbers("time_s"), reacting = reaction.numbers("reacting"),
+             fresh = reaction.numbers("new_ignitions"), mean_T = reaction.numbers("mean_temperature_K");
+  EXPECT_NEAR(rt.front(), t0 - every, 1e-9);
+  EXPECT_NEAR(rt.back(), end, 1e-9);
+  EXPECT_EQ(reacting[0], 0);
+  EXPECT_EQ(reacting[1], 1);
+  EXPECT_EQ(mean_T[0], config.reaction.initial_temperature);
+  EXPECT_EQ(reacting.back(), json_number(summary, "ignited"));
+  double sum = 0;
+  for (size_t i = 0; i < fresh.size(); ++i) {
+    sum += fresh[i];
+    EXPECT_EQ(reacting[i], sum) << "row " << i;
+  }
+  expect_harmonic_vial(reaction, config.motion, "reaction.csv");
+
+  // reversals.csv and the summary: the harmonic vial reverses at T/4 + k T/2, here once
+  // between the first ignition (0.01 s) and the end (0.02 s).
+  const double T = 1 / config.motion.frequency;
+  const auto reversals = read_csv(out / "reversals.csv").numbers("reversal_time_s");
+  ASSERT_EQ(reversals.size(), 1u);
+  EXPECT_NEAR(reversals[0], T / 4, 1e-7);
+  EXPECT_NE(summary.find(fmt::format("\"vial_reversals_s\": [{:.6f}]", T / 4)), std::string::npos) << summary;
+
+  // impacts.csv: seven columns; the summary counts and averages those from impacts_from_s
+  // at the threshold speed or faster.
+  const CsvTable impacts = read_csv(out / "impacts.csv");
+  EXPECT_EQ(impacts.header.size(), 7u);
+  const auto t_in = impacts.numbers("time_in_s"), t_out = impacts.numbers("time_out_s"),
+             v_in = impacts.numbers("normal_speed_in_m_per_s"), v_out = impacts.numbers("normal_speed_out_m_per_s"),
+             e = impacts.numbers("restitution");
+  const auto wall = impacts.text("wall");
+  ASSERT_FALSE(t_in.empty()) << "no impact: nothing below is compared";
+  long counted = 0;
+  double speed_sum = 0;
+  for (size_t i = 0; i < t_in.size(); ++i) {
+    EXPECT_LT(t_in[i], t_out[i]) << "impact " << i;
+    EXPECT_NEAR(e[i], v_out[i] / v_in[i], 1e-5 * e[i]) << "impact " << i;
+    EXPECT_TRUE(wall[i] == "side" || wall[i] == "base_minus_x" || wall[i] == "base_plus_x") << wall[i];
+    if (t_in[i] >= json_number(summary, "impacts_from_s") && v_in[i] >= config.output.impact_speed_threshold)
+      ++counted, speed_sum += v_in[i];
+  }
+  EXPECT_EQ(json_number(summary, "impacts_counted"), counted);
+  if (counted > 0) {
+    EXPECT_NEAR(json_number(summary, "mean_impact_speed_m_per_s"), speed_sum / counted, 1e-5 * speed_sum / counted);
+  }
+
+  // A snapshot every snapshot interval from 0 to the end, each listed with its time.
   const std::string pvd = read_text(out / "snapshots.pvd");
   size_t at = 0, named = 0;
   while ((at = pvd.find("file=\"", at)) != std::string::npos) {
@@ -35,7 +132,11 @@ TEST(Cli, RunWritesACompleteRunDirectoryAndTheResolvedConfigRoundTrips) {
     EXPECT_TRUE(fs::is_regular_file(out / file)) << file;
     ++named;
   }
-  EXPECT_GE(named, 4u);
+  const long snapshots = std::llround(end / config.output.snapshot_interval) + 1;
+  EXPECT_EQ(static_cast<long>(named), snapshots);
+  for (long k = 0; k < snapshots; ++k)
+    EXPECT_NE(pvd.find(fmt::format("timestep=\"{:.9g}\"", k * config.output.snapshot_interval)), std::string::npos)
+        << k;
 
   const fs::path resolved = out / "config.resolved.toml";
   const CommandResult check = run_cli("check " + quoted(resolved.string()), scratch.path());
