@@ -1,5 +1,6 @@
 // `millfire report` on prepared run directories: every figure and the page are written,
 // and the page shows only files that exist.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -9,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 #include "config.hpp"
 #include "measure/phase_histograms.hpp"
@@ -199,22 +201,114 @@ TEST(Report, NotARunDirectory) {
   EXPECT_FALSE(fs::exists(scratch.path() / "report.html"));
 }
 
+// The observers' files of a real run of the small case (harmonic stroke A sin(w t), 1.1 cycles
+// of 0.16 s), with the rows, columns and values its config implies, then the report on it.
 TEST(Report, OnARealSmallRun) {
-  if (!have_gnuplot()) GTEST_SKIP() << "gnuplot not on the PATH";
   Scratch scratch;
   const fs::path dir = scratch.path() / "run";
+  const double end = 0.16;
   const std::string command = "'" + test::cli_binary() + "' run '" + test::source_file("configs/small_test.toml") +
-                              "' --threads 1 --quiet --set run.end_time_s=0.16 --out '" +
+                              "' --threads 1 --quiet --set run.end_time_s=" + std::to_string(end) + " --out '" +
                               dir.string() + "' > '" + (scratch.path() / "cli.log").string() + "' 2>&1";
   const int status = std::system(command.c_str());
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << read_text(scratch.path() / "cli.log");
-  for (const char* f : {"axial_histograms.csv", "pyrometers.csv", "steady_flow.csv", "steady_flow.json"})
-    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  const RunConfig config = load_config_file((dir / "config.resolved.toml").string());
+  ASSERT_EQ(config.motion.model, "harmonic");
+  const double T = 1 / config.motion.frequency, w = 2 * M_PI / T, A = config.motion.stroke_amplitude;
+  const double dt = config.run.time_step, L = config.vial.length;
+  // Samples at phase p of each cycle from output.steady_state_start_s to the end.
+  auto cycles_at = [&](double phase) {
+    int n = 0;
+    for (int k = 0; (k + phase) * T <= end; ++k) n += (k + phase) * T >= config.output.steady_state_start;
+    return n;
+  };
+
+  // axial_histograms.csv: four phases, 1 mm bins over the vial, fractions summing to 1 per
+  // phase, the vial at A sin(2 pi phase) (the run lands at most one step late).
+  const CsvTable h = read_csv(dir / "axial_histograms.csv");
+  const int bins = static_cast<int>(std::lround(L / 1e-3));
+  ASSERT_EQ(h.rows.size(), 4u * bins);
+  const auto phase = h.numbers("phase"), cycles = h.numbers("cycles"), stroke = h.numbers("vial_stroke_position_m"),
+             low = h.numbers("bin_low_m"), fraction = h.numbers("fraction");
+  for (int j = 0; j < 4; ++j) {
+    double sum = 0;
+    for (int b = 0; b < bins; ++b) {
+      const size_t i = j * bins + b;
+      EXPECT_EQ(phase[i], 0.25 * j);
+      EXPECT_EQ(cycles[i], cycles_at(0.25 * j)) << "phase " << phase[i];
+      EXPECT_NEAR(stroke[i], A * std::sin(2 * M_PI * 0.25 * j), A * w * dt) << "phase " << phase[i];
+      EXPECT_NEAR(low[i], -0.5 * L + b * 1e-3, 1e-9);
+      sum += fraction[i];
+    }
+    EXPECT_NEAR(sum, 1, 1e-6) << "phase " << 0.25 * j;
+  }
+
+  // steady_flow.csv: one row a cycle at phase 1/4, twelve bins summing to 1; too few
+  // cycles for a verdict, which steady_flow.json says.
+  const CsvTable flow = read_csv(dir / "steady_flow.csv");
+  ASSERT_EQ(flow.header.size(), 7u + 12u);
+  ASSERT_EQ(static_cast<int>(flow.rows.size()), cycles_at(0.25));
+  const auto flow_time = flow.numbers("time_s");
+  for (size_t k = 0; k < flow.rows.size(); ++k) {
+    EXPECT_NEAR(flow_time[k], (k + 0.25) * T, dt) << k;
+    double sum = 0;
+    for (int b = 0; b < 12; ++b) sum += flow.numbers("bin" + std::to_string(b))[k];
+    EXPECT_NEAR(sum, 1, 1e-4) << k;  // 5 digits a bin
+    EXPECT_EQ(flow.numbers("steady")[k], 0) << k;
+  }
+  const std::string steady = read_text(dir / "steady_flow.json");
+  EXPECT_NE(steady.find("\"determined\": false"), std::string::npos) << steady;
+  EXPECT_EQ(json_number(steady, "time_to_steady_flow_s"), -1);
+  EXPECT_EQ(json_number(steady, "cycles_sampled"), static_cast<double>(flow.rows.size()));
+
+  // pyrometers.csv: a row every 0.1 ms from the ignition start, three columns per
+  // instrument; a reading lies within its instrument's range and at most T_max (it lies
+  // between the coldest and the hottest grain it sees).
+  const CsvTable pyro = read_csv(dir / "pyrometers.csv");
+  ASSERT_EQ(pyro.header.size(), 2u + 3u * 2u);
+  const double t0 = config.reaction.ignition_start_time;
+  ASSERT_EQ(static_cast<long>(pyro.rows.size()), std::lround((end - t0) / 1e-4) + 1);
+  const auto pyro_time = pyro.numbers("time_s"), pyro_stroke = pyro.numbers("vial_stroke_position_m");
+  for (size_t i = 0; i < pyro_time.size(); ++i) {
+    EXPECT_NEAR(pyro_time[i], t0 + i * 1e-4, 1e-9) << i;
+    EXPECT_NEAR(pyro_stroke[i], A * std::sin(w * pyro_time[i]), 1e-9) << i;
+  }
+  int readings = 0;
+  for (const auto& [name, range_low, range_high] :
+       {std::make_tuple("pyrometer_873_1873", 873.0, 1873.0), std::make_tuple("pyrometer_1273_2873", 1273.0, 2873.0)})
+    for (double reading : pyro.numbers(std::string(name) + "_temperature_K")) {
+      if (!std::isfinite(reading)) continue;
+      ++readings;
+      EXPECT_GE(reading, range_low) << name;
+      EXPECT_LE(reading, std::min(range_high, config.reaction.maximum_temperature * (1 + 1e-6))) << name;
+    }
+  EXPECT_GT(readings, 0) << "no reading: the bounds above checked nothing";
+
+  // reversals.csv: the harmonic vial's T/4 + k T/2 from the first ignition to the end.
+  const auto reversals = read_csv(dir / "reversals.csv").numbers("reversal_time_s");
+  const std::string summary = read_text(dir / "summary.json");
+  const double first = json_number(summary, "first_ignition_s");
+  std::vector<double> want;
+  for (int k = 0; T / 4 + k * T / 2 <= end; ++k)
+    if (T / 4 + k * T / 2 >= first) want.push_back(T / 4 + k * T / 2);
+  ASSERT_EQ(reversals.size(), want.size());
+  for (size_t k = 0; k < want.size(); ++k) EXPECT_NEAR(reversals[k], want[k], 1e-7) << k;
+
+  if (!have_gnuplot()) GTEST_SKIP() << "gnuplot not on the PATH";
   ASSERT_EQ(run_report(dir, quiet()), 0) << read_text(dir / "report/figures.log");
   for (const char* id : {"fig1_pyrometers", "fig3_axial_histograms", "fig4_reaction", "steady_flow"})
     EXPECT_TRUE(fs::exists(dir / "report" / (std::string(id) + ".png"))) << id;
   expect_page_references_exist(dir);
-  EXPECT_NE(read_text(dir / "report.md").find("No frames"), std::string::npos);  // render off in small_test
+  const std::string md = read_text(dir / "report.md");
+  EXPECT_NE(md.find("No frames"), std::string::npos);  // render off in small_test
+  // The table shows the summary's figures: no steady flow in 1.1 cycles, the time to 95 %
+  // as summary.json has it.
+  EXPECT_NE(md.find("| time to steady periodic flow | about 1 s | 0.5-1.5 s | not reached (0 of 1 seeds) | **miss** |"),
+            std::string::npos)
+      << md;
+  const double t95 = json_number(summary, "time_to_95_s");
+  ASSERT_GT(t95, 0) << "the small case burns out within 0.16 s";
+  EXPECT_NE(md.find(fmt::format("| 0.04-0.17 s | {:.3g} s (1 of 1 seeds) |", t95)), std::string::npos) << md;
 }
 
 }  // namespace
