@@ -2,12 +2,16 @@
 // integration, reaction) for every backend compiled in, over N = 5e3 (the paper's case),
 // 5e4, 5e5 and 2e6 grains (configs/scaling_*.toml: the same fill fraction), with where a
 // step's time goes and the device memory per grain. Before a backend's figure is reported,
-// its final state after a short run is checked against Serial's. Every case starts from
-// the same stirred gas and times the same window of steps (the median of fresh runs, with
-// their spread): see stirred_gas and Window below.
+// its final state after a short run is checked against Serial's: OpenMP must give Serial's
+// bits, any other backend must stay within --max-deviation (default 1e-11 m, the test
+// suite's bound for CUDA after 200 steps of the stirred gas); a backend beyond its
+// tolerance, or NaN, makes the benchmark exit with 3 once the table and the JSON are
+// written. Every case starts from the same stirred gas and times the same window of steps
+// (the median of fresh runs, with their spread): see stirred_gas and Window below.
 //
 //   millfire_step_benchmark [--sizes 5e3,5e4,5e5,2e6] [--threads-list 1,2] [--steps 400]
 //                           [--work 5e7] [--stir-speed 1] [--backends cuda,openmp] [--json FILE]
+//                           [--check-steps 200] [--max-deviation 1e-11]
 //
 // OpenMP's thread count is fixed when Kokkos starts, so each thread count runs in a child
 // process of this binary (--worker); the parent prints one table and writes the JSON.
@@ -170,6 +174,12 @@ std::string cpu_model() {
   return "unknown CPU";
 }
 
+// The largest |dx| from Serial a backend may show: OpenMP runs every sum in Serial's order
+// (docs/performance.md), so none; another backend rounds otherwise.
+double tolerance_for(const std::string& backend, double max_deviation) {
+  return backend == "serial" || backend == "openmp" ? 0.0 : max_deviation;
+}
+
 std::vector<long> parse_sizes(const std::string& text) {
   std::vector<long> out;
   std::stringstream s(text);
@@ -187,6 +197,7 @@ int main(int argc, char** argv) {
   double work = 5e7;
   double stir_speed = 1.0;
   long check_steps = 200;
+  double max_deviation = 1e-11;
   bool worker = false;
   int threads = 0;
   std::string worker_backends;
@@ -196,6 +207,10 @@ int main(int argc, char** argv) {
   app.add_option("--work", work, "particle-steps per case: runs = work / (N steps), 1 to 25; median reported");
   app.add_option("--stir-speed", stir_speed, "RMS speed of the grains at the start, m/s (0: at rest as placed)");
   app.add_option("--check-steps", check_steps, "steps of the check against Serial (N <= 5e4; 0 = off)");
+  app.add_option("--max-deviation", max_deviation,
+                 "largest |dx| from Serial's final state (m) a backend other than OpenMP may show; OpenMP must "
+                 "match Serial's bits; beyond it the benchmark exits with 3")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--json", json, "where to write the table as JSON");
   app.add_option("--config-dir", config_dir, "where configs/scaling_*.toml are");
   bool count_launches = false;
@@ -250,7 +265,12 @@ int main(int argc, char** argv) {
   }
 
   bool first = true;
+  std::vector<std::string> deviations;  // rows beyond their tolerance
   fmt::print("millfire step throughput on {} ({})\n", cpu_model(), fmt::format("backends: {}", fmt::join(all, ", ")));
+  if (check_steps > 0)
+    fmt::print("vs serial: final positions after {} steps (N <= 5e4); tolerance: openmp 0 (the same bits), other "
+               "backends {:g} m; NaN fails\n",
+               check_steps, max_deviation);
   fmt::print("{:<8} {:>7} {:>9} {:>14} {:>10} {:>7} {:>9}  {:>6} {:>6} {:>6} {:>6} {:>11}  {}\n", "backend",
              "threads", "N", "particle-st/s", "ns/p-step", "spread", "B/grain", "integ", "neigh", "force", "react",
              "steps/build", "vs serial");
@@ -281,6 +301,11 @@ int main(int argc, char** argv) {
         return j.substr(a, j.find_first_of(",}", a) - a);
       };
       const double dev = std::stod(field("max_deviation_from_serial_m"));
+      const std::string backend = field("backend").substr(1, field("backend").size() - 2);
+      if (dev >= 0 && !(dev <= tolerance_for(backend, max_deviation)))  // inf (a NaN) fails too
+        deviations.push_back(fmt::format("{} ({} threads, N = {}): max |dx| = {:.3g} m from Serial, tolerance {:g} m",
+                                         backend, field("threads"), field("particles"), dev,
+                                         tolerance_for(backend, max_deviation)));
       fmt::print("{:<8} {:>7} {:>9} {:>14.4g} {:>10.2f} {:>6.0f}% {:>9.0f}  {:>5.0f}% {:>5.0f}% {:>5.0f}% {:>5.0f}% "
                  "{:>11.1f}  {}\n",
                  field("backend").substr(1, field("backend").size() - 2), field("threads"), field("particles"),
@@ -300,5 +325,6 @@ int main(int argc, char** argv) {
   std::ofstream out(json);
   out << fmt::format("{{\n  \"cpu\": \"{}\",\n  \"rows\": [\n    {}\n  ]\n}}\n", cpu_model(), fmt::join(rows, ",\n    "));
   fmt::print("millfire_step_benchmark: table written to {}\n", json);
-  return 0;
+  for (const auto& d : deviations) fmt::print(stderr, "millfire_step_benchmark: beyond the tolerance: {}\n", d);
+  return deviations.empty() ? 0 : 3;
 }
