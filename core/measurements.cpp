@@ -7,24 +7,31 @@ namespace millfire {
 
 ImpactStatistics impact_statistics(const std::vector<ImpactEvent>& events, double from_time, double speed_threshold) {
   ImpactStatistics s;
-  double sum_v = 0, sum_v2 = 0, sum_e = 0, sum_e2 = 0;
+  auto counted = [&](const ImpactEvent& e) { return e.time_in >= from_time && e.normal_speed_in >= speed_threshold; };
+  auto restitution = [](const ImpactEvent& e) { return e.normal_speed_out / e.normal_speed_in; };
+  double sum_v = 0, sum_e = 0;
   for (const auto& e : events) {
-    if (e.time_in < from_time || e.normal_speed_in < speed_threshold) continue;
-    const double restitution = e.normal_speed_out / e.normal_speed_in;
+    if (!counted(e)) continue;
     ++s.impacts;
     (e.wall == static_cast<int>(Wall::side) ? s.side_impacts : s.base_impacts)++;
     sum_v += e.normal_speed_in;
-    sum_v2 += e.normal_speed_in * e.normal_speed_in;
-    sum_e += restitution;
-    sum_e2 += restitution * restitution;
+    sum_e += restitution(e);
   }
-  if (s.impacts > 0) {
-    const double n = static_cast<double>(s.impacts);
-    s.mean_speed = sum_v / n;
-    s.mean_restitution = sum_e / n;
-    s.speed_spread = std::sqrt(std::max(0.0, sum_v2 / n - s.mean_speed * s.mean_speed));
-    s.restitution_spread = std::sqrt(std::max(0.0, sum_e2 / n - s.mean_restitution * s.mean_restitution));
+  if (s.impacts == 0) return s;
+  const double n = static_cast<double>(s.impacts);
+  s.mean_speed = sum_v / n;
+  s.mean_restitution = sum_e / n;
+  // The spreads from the deviations from the means (a second pass): the mean of the squares
+  // less the square of the mean cancels to rounding, which a contracted multiply-add leaves
+  // at sqrt(ulp) ~ 1e-8 of the mean where the spread is zero.
+  double squares_v = 0, squares_e = 0;
+  for (const auto& e : events) {
+    if (!counted(e)) continue;
+    squares_v += (e.normal_speed_in - s.mean_speed) * (e.normal_speed_in - s.mean_speed);
+    squares_e += (restitution(e) - s.mean_restitution) * (restitution(e) - s.mean_restitution);
   }
+  s.speed_spread = std::sqrt(squares_v / n);
+  s.restitution_spread = std::sqrt(squares_e / n);
   return s;
 }
 

@@ -64,6 +64,19 @@ TEST(ImpactStatistics, ImpactsAtTheWindowsEdgesCountAndThoseBeforeItDoNot) {
   EXPECT_EQ(all.impacts, 6);
   EXPECT_DOUBLE_EQ(all.mean_speed, 4.25);
   EXPECT_NEAR(all.mean_restitution, 4.1 / 6, 1e-15);
+  // One impact spreads by nothing, three alike by the rounding of their mean (an ulp), for
+  // any speeds: the mean of the squares less the square of the mean left up to 1e-8 of it.
+  for (int k = 1; k <= 20; ++k) {
+    const double in = 0.5 + 0.37 * k, out = in * (0.3 + 0.031 * k);
+    const ImpactStatistics one = impact_statistics({event(0.8, in, out, Wall::side)}, start, threshold);
+    EXPECT_EQ(one.impacts, 1);
+    EXPECT_EQ(one.speed_spread, 0) << in;
+    EXPECT_EQ(one.restitution_spread, 0) << out / in;
+    const std::vector<ImpactEvent> three(3, event(0.8, in, out, Wall::side));
+    const ImpactStatistics alike = impact_statistics(three, start, threshold);
+    EXPECT_LE(alike.speed_spread, 1e-15 * in) << in;
+    EXPECT_LE(alike.restitution_spread, 1e-15) << out / in;
+  }
   EXPECT_EQ(impact_statistics({}, 0.0, threshold).impacts, 0);
   EXPECT_EQ(impact_statistics({}, 0.0, threshold).mean_speed, 0);
 }
