@@ -105,7 +105,15 @@ std::map<std::string, std::string> parse_notes(const std::string& text) {
 std::string value_cell(const CalibrationRow& r) {
   if (r.seeds == 0) return fmt::format("not reached (0 of {} seeds)", r.seeds_total);
   const std::string unit = r.unit.empty() || r.unit == "cycles" ? "" : " " + r.unit;
-  std::string s = fmt::format("{:.3g}{}", r.mean, unit);
+  // Three digits, or as many more as it takes for the mean shown to lie on its verdict's
+  // side of the band's edge (a mean of 0.4499 is a miss of 0.45-0.55, not "0.45").
+  int digits = 3;
+  auto shown_in_band = [&](int d) {
+    const double shown = std::stod(fmt::format("{:.{}g}", r.mean, d));
+    return shown >= r.band_low && shown <= r.band_high;
+  };
+  while (digits < 9 && shown_in_band(digits) != r.pass) ++digits;
+  std::string s = fmt::format("{:.{}g}{}", r.mean, digits, unit);
   if (r.seeds > 1) s += fmt::format(" ± {:.2g} [{:.3g}, {:.3g}]", r.sd, r.min, r.max);
   s += fmt::format(" ({} of {} seeds)", r.seeds, r.seeds_total);
   return s;

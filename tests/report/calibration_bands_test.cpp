@@ -98,6 +98,9 @@ TEST(CalibrationBands, EachRowPassesAtAndInsideItsEdgesAndMissesJustOutside) {
       EXPECT_EQ(r.mean, e.value) << id;
       EXPECT_EQ(r.seeds, 1) << id;
       EXPECT_EQ(r.note.empty(), e.pass) << id << " " << e.name << ": a miss says what was tried";
+      // The value shown lies on its verdict's side of the edge.
+      const double shown = std::stod(value_cell(r));
+      EXPECT_EQ(shown >= band.first && shown <= band.second, e.pass) << id << " " << e.name << ": " << value_cell(r);
     }
 }
 
@@ -314,11 +317,42 @@ TEST(CalibrationBands, TheReportGivesEachRowsVerdictAtItsEdgesFromTheRunsFiles) 
       EXPECT_EQ(v.pass, id == "ignition_peaks" ? c.peaks_pass : c.pass) << c.name << ": " << id << " = " << v.value;
     const double fraction = static_cast<double>(c.peaks_after) / (c.peaks_after + c.peaks_before);
     EXPECT_EQ(verdicts.at("ignition_peaks").value, fmt::format("{:.3g} (1 of 1 seeds)", fraction)) << c.name;
-    EXPECT_EQ(verdicts.at("steady_flow").value, fmt::format("{:.3g} s (1 of 1 seeds)", w.steady_flow)) << c.name;
-    EXPECT_EQ(verdicts.at("time_to_95").value, fmt::format("{:.3g} s (1 of 1 seeds)", w.time_to_95)) << c.name;
-    EXPECT_EQ(verdicts.at("cycles_to_95").value, fmt::format("{:.3g} (1 of 1 seeds)", w.cycles_to_95)) << c.name;
-    EXPECT_EQ(verdicts.at("impact_speed").value, fmt::format("{:.3g} m/s (1 of 1 seeds)", w.impact_speed)) << c.name;
-    EXPECT_EQ(verdicts.at("restitution").value, fmt::format("{:.3g} (1 of 1 seeds)", w.restitution)) << c.name;
+    // Each value as the run's files give it, shown on its verdict's side of the edge.
+    for (const auto& [id, want] : std::map<std::string, double>{{"steady_flow", w.steady_flow},
+                                                                {"restitution", w.restitution},
+                                                                {"impact_speed", w.impact_speed},
+                                                                {"time_to_95", w.time_to_95},
+                                                                {"cycles_to_95", w.cycles_to_95}}) {
+      const double shown = std::stod(verdicts.at(id).value);
+      EXPECT_NEAR(shown, want, 5e-3 * want) << c.name << ": " << id;
+      EXPECT_EQ(shown >= bands.at(id).first && shown <= bands.at(id).second, c.pass)
+          << c.name << ": " << id << " shown as " << verdicts.at(id).value;
+    }
+  }
+}
+
+// Just outside a band, three digits would show its edge: the table shows as many more as
+// it takes to tell the mean from the edge.
+TEST(CalibrationBands, AMeanJustOutsideIsNotShownAsTheEdge) {
+  Wanted w;
+  w.steady_flow = 1.5004;
+  w.restitution = 0.4499;
+  w.impact_speed = 4.1986;
+  w.time_to_95 = 0.17013;
+  w.cycles_to_95 = 0.9996;
+  w.peaks_after = 5;
+  w.peaks_before = 2;
+  test::ScratchDir scratch;
+  const auto verdicts = run_report_on(scratch.path() / "run", w);
+  const std::map<std::string, std::string> want = {{"steady_flow", "1.5004 s (1 of 1 seeds)"},
+                                                   {"restitution", "0.4499 (1 of 1 seeds)"},
+                                                   {"impact_speed", "4.199 m/s (1 of 1 seeds)"},
+                                                   {"time_to_95", "0.1701 s (1 of 1 seeds)"},
+                                                   {"cycles_to_95", "0.9996 (1 of 1 seeds)"},
+                                                   {"ignition_peaks", "0.714 (1 of 1 seeds)"}};
+  for (const auto& [id, text] : want) {
+    EXPECT_FALSE(verdicts.at(id).pass) << id;
+    EXPECT_EQ(verdicts.at(id).value, text) << id;
   }
 }
 
