@@ -51,7 +51,7 @@ TEST(Cli, RunWritesACompleteRunDirectoryAndTheResolvedConfigRoundTrips) {
   EXPECT_EQ(json_number(summary, "end_time_s"), end);
   EXPECT_EQ(json_number(summary, "steps"), std::llround(end / dt));
   EXPECT_NEAR(json_number(summary, "first_ignition_s"), config.reaction.ignition_start_time, 1e-12);
-  // 0.02 s is 1.4 cycles, fewer than the steady-flow criterion needs: the impact means
+  // 0.02 s is 0.3 cycles, far fewer than the steady-flow criterion needs: the impact means
   // start at output.steady_state_start_s.
   EXPECT_EQ(json_number(summary, "steady_flow_s"), -1);
   EXPECT_EQ(json_number(summary, "impacts_from_s"), config.output.steady_state_start);

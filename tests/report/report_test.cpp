@@ -201,8 +201,8 @@ TEST(Report, NotARunDirectory) {
   EXPECT_FALSE(fs::exists(scratch.path() / "report.html"));
 }
 
-// The observers' files of a real run of the small case (harmonic stroke A sin(w t), 1.1 cycles
-// of 0.16 s), with the rows, columns and values its config implies, then the report on it.
+// The observers' files of a real run of the small case (harmonic stroke A sin(w t); 0.16 s,
+// 2.3 cycles), with the rows, columns and values its config implies, then the report on it.
 TEST(Report, OnARealSmallRun) {
   Scratch scratch;
   const fs::path dir = scratch.path() / "run";
@@ -301,7 +301,7 @@ TEST(Report, OnARealSmallRun) {
   expect_page_references_exist(dir);
   const std::string md = read_text(dir / "report.md");
   EXPECT_NE(md.find("No frames"), std::string::npos);  // render off in small_test
-  // The table shows the summary's figures: no steady flow in 1.1 cycles, the time to 95 %
+  // The table shows the summary's figures: no steady flow in 2.3 cycles, the time to 95 %
   // as summary.json has it.
   EXPECT_NE(md.find("| time to steady periodic flow | about 1 s | 0.5-1.5 s | not reached (0 of 1 seeds) | **miss** |"),
             std::string::npos)
