@@ -65,7 +65,8 @@ TEST(ImpactStatistics, ImpactsAtTheWindowsEdgesCountAndThoseBeforeItDoNot) {
   EXPECT_DOUBLE_EQ(all.mean_speed, 4.25);
   EXPECT_NEAR(all.mean_restitution, 4.1 / 6, 1e-15);
   // One impact spreads by nothing, three alike by the rounding of their mean (an ulp), for
-  // any speeds: the mean of the squares less the square of the mean left up to 1e-8 of it.
+  // any speeds (the mean of the squares less the square of the mean would leave up to 1e-8
+  // of the mean).
   for (int k = 1; k <= 20; ++k) {
     const double in = 0.5 + 0.37 * k, out = in * (0.3 + 0.031 * k);
     const ImpactStatistics one = impact_statistics({event(0.8, in, out, Wall::side)}, start, threshold);
