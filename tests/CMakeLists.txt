@@ -1,4 +1,4 @@
-# The physics test suite (model.md sections 2-8; style.md: "tests are physics").
+# The physics test suite (docs/model.md sections 2-8).
 # One executable, several translation units so that the Kokkos templates compile in
 # parallel; a custom main initialises Kokkos once for the whole process.
 add_executable(millfire_tests

@@ -1,7 +1,7 @@
-// Serial and OpenMP run the same step (model.md section 5; style.md: "Serial equal to
-// OpenMP"): every kernel gathers per particle in a fixed order, so the trajectories agree
-// to the last bit, reaction included. CUDA gathers in the same order but rounds otherwise
-// (nvcc fuses multiply-adds, and its exp and pow differ from glibc's in the last bits):
+// Serial and OpenMP run the same step (docs/model.md section 5): every kernel gathers per
+// particle in a fixed order, so the trajectories agree to the last bit, reaction included.
+// CUDA gathers in the same order but rounds otherwise (nvcc fuses multiply-adds, and its exp
+// and pow differ from glibc's in the last bits):
 // it must give the same bits run after run, and follow Serial within a stated tolerance.
 #include <gtest/gtest.h>
 

@@ -1,7 +1,6 @@
-// Config validation (style.md: "validated in one place with messages that name the key"):
-// each bad config is refused by parse_config with a ConfigError whose one-line message
-// names the key (and the fix, for a wrong unit), and by `millfire check` with exit code 2
-// and that one line on stderr.
+// Config validation, in one place: each bad config is refused by parse_config with a
+// ConfigError whose one-line message names the key (and the fix, for a wrong unit), and by
+// `millfire check` with exit code 2 and that one line on stderr.
 #include <gtest/gtest.h>
 
 #include <cmath>

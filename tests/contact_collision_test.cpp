@@ -1,4 +1,4 @@
-// Eq. (1) on two bodies (model.md section 4): head-on collisions for every pair type, in
+// Eq. (1) on two bodies (docs/model.md section 4): head-on collisions for every pair type, in
 // the (e, t_c) form and the raw (k_n, g_n) form, and a sphere dropped on a wall under
 // gravity. The measured restitution (separation / approach speed) and contact duration
 // (time with overlap > 0, from linearly interpolated zero crossings) must match the ideal
@@ -335,7 +335,7 @@ TYPED_TEST(ContactCollision, SphereDroppedOnAWallReboundsWithRatioE) {
   }
 }
 
-// The calibration of model.md section 4 in numbers: the defaults (e = 0.5, t_c = 50 us)
+// The calibration of docs/model.md section 4 in numbers: the defaults (e = 0.5, t_c = 50 us)
 // with the paper's masses give the stiffnesses and dampings the model quotes.
 TEST(ContactCalibration, DefaultsGiveModelMdStiffnessesForThePapersMasses) {
   const ContactLaws laws = contact_laws_from(ContactParams{});

@@ -1,4 +1,4 @@
-// The energy balance of a damped gas in the shaken, rotating vial frame (model.md sections
+// The energy balance of a damped gas in the shaken, rotating vial frame (docs/model.md sections
 // 2, 4 and 5). With E = kinetic (vial frame) + elastic (1/2 k_n d^2 per contact),
 //   dE/dt = P_frame - D,
 //   P_frame = sum_i m_i (G - A - dW x r_i - 2 W x v_i - W x (W x r_i)) . v_i

@@ -1,4 +1,4 @@
-// Energy conservation without damping (model.md sections 4-5): with e = 1 for every pair
+// Energy conservation without damping (docs/model.md sections 4-5): with e = 1 for every pair
 // type (g_n = 0) the step is symplectic velocity Verlet, so kinetic + gravitational +
 // spring energy stays within O((w0 dt)^2) of its initial value over any number of steps.
 // A dilute elastic gas of 300 grains and a ball in a vial at rest under gravity.

@@ -1,5 +1,5 @@
 #pragma once
-// The model's step written once more, plainly, on the host (model.md sections 2-5): Eq. (1)
+// The model's step written once more, plainly, on the host (docs/model.md sections 2-5): Eq. (1)
 // by brute force over every pair and wall, and velocity Verlet in the vial frame with the
 // closing kick's Coriolis term solved by a 3x3 linear solve. It shares no code with the
 // kernels but the pair laws' constants and the wall geometry's definition, so it is the

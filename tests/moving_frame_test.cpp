@@ -1,4 +1,4 @@
-// The fictitious-force formulation (model.md section 2): a free body integrated in the
+// The fictitious-force formulation (docs/model.md section 2): a free body integrated in the
 // vial frame of the rotating spex8000 motion, with
 //   dv/dt = G - A - dW x r - 2 W x v - W x (W x r),
 // mapped back to the lab (Q r + c), must follow the lab's straight line x0 + v0 t.

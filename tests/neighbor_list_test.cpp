@@ -1,4 +1,4 @@
-// Contact detection (model.md section 5): the Verlet list built through the cell grid holds
+// Contact detection (docs/model.md section 5): the Verlet list built through the cell grid holds
 // exactly the brute-force set of pairs closer than list_radius = interaction + skin, on
 // dense and sparse random configurations (including grains slightly outside the grid's
 // box, which the grid clamps into its boundary cells); until the two largest displacements

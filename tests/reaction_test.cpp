@@ -1,4 +1,4 @@
-// JMAE kinetics and ignition spreading (model.md section 6, the paper's Eq. (2)):
+// JMAE kinetics and ignition spreading (docs/model.md section 6, the paper's Eq. (2)):
 //   alpha(t) = 1 - exp(-k ((t - t_i)/t_unit)^n),  T = T0 + alpha (T_max - T0),
 // and an unreacted grain ignites when a grain at T >= T_ig lies closer than d_ig; a grain
 // ignited in a step ignites others from the next step on, whatever the backend.
@@ -79,7 +79,7 @@ TYPED_TEST(Reaction, KineticsOfOneGrainFollowEquation2) {
     EXPECT_EQ(alpha[1], 0.0);
     EXPECT_EQ(T[1], m.initial_temperature);
   }
-  // The threshold of model.md section 6: T_ig at alpha = 0.899, reached about 8 ms on.
+  // The threshold of docs/model.md section 6: T_ig at alpha = 0.899, reached about 8 ms on.
   const double t_reach = time_to_ignite_others(m);
   EXPECT_NEAR(host_conversion(m, t_reach), 0.899, 5e-4);
   EXPECT_NEAR(t_reach, 8.4e-3, 0.1e-3);

@@ -1,4 +1,4 @@
-// No pair missed in a real run (model.md section 5): the shaken spex8000 case with a few
+// No pair missed in a real run (docs/model.md section 5): the shaken spex8000 case with a few
 // hundred grains, the ball and the reaction on, stepped by the simulation's own step
 // (SimulationOn, with its fused kernels, the list's rebuild test, the escape check and the
 // renumbering along the Morton curve), is checked after every step against brute force:

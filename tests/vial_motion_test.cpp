@@ -1,4 +1,4 @@
-// The vial's prescribed motion (model.md section 2): for every model, the analytic
+// The vial's prescribed motion (docs/model.md section 2): for every model, the analytic
 // velocity, acceleration, angular velocity and angular acceleration equal central finite
 // differences of the pose (position c(t), orientation Q(t), with dQ/dt = [w]x Q).
 #include <gtest/gtest.h>
@@ -151,7 +151,7 @@ TEST(VialMotion, TableInterpolatesItsSamplesAndIsPeriodic) {
   }
 }
 
-// model.md section 2's amplitudes: the axial stroke R psi0 = stroke_amplitude (spex8000)
+// docs/model.md section 2's amplitudes: the axial stroke R psi0 = stroke_amplitude (spex8000)
 // and a (harmonic), so the peak axial speed is stroke * w; spex8000's vertical motion
 // is Az sin(2wt + phi), at twice the frequency.
 TEST(VialMotion, StrokeAmplitudesAreTheConfiguredOnes) {

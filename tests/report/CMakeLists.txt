@@ -1,4 +1,4 @@
-# The measurements of model.md section 8 (axial histograms, pyrometers, steady flow) and
+# The measurements of docs/model.md section 8 (axial histograms, pyrometers, steady flow) and
 # `millfire report`. Host code only: no Kokkos session is needed.
 add_executable(millfire_report_tests
   axial_histogram_test.cpp

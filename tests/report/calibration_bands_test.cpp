@@ -31,7 +31,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The bands of model.md section 9 (docs/report.md).
+// The bands of docs/model.md section 9 (docs/report.md).
 const std::map<std::string, std::pair<double, double>> bands = {
     {"steady_flow", {0.5, 1.5}},   {"restitution", {0.45, 0.55}}, {"impact_speed", {4.2, 5.6}},
     {"time_to_95", {0.04, 0.17}},  {"cycles_to_95", {1, 3}},      {"ignition_peaks", {0.75, 1.0}},
