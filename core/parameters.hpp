@@ -79,7 +79,7 @@ struct ReactionParams {
   bool enabled = true;
   double rate_constant = 6.86e-2;
   double avrami_exponent = 1.65;
-  double time_unit = 1e-3;            // s (docs/model.md section 6: the paper gives none)
+  double time_unit = 1e-3;            // s (docs/model.md section 6: calibrated; t in s is far too slow)
   double initial_temperature = 298;   // K
   double maximum_temperature = 2183;  // K: the measured maximum (T_ad = 1991 K < T_ig)
   double ignition_temperature = 1993; // K
