@@ -7,16 +7,21 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_
 # compiler (toml++ does not get through nvcc's front end, and g++ is faster).
 set(MILLFIRE_HOST_SOURCES
   atomic_file.cpp
+  calibrate.cpp
   config.cpp
   config_override.cpp
   contact_durations.cpp
   footage_observer.cpp
   initial_placement.cpp
+  measurements.cpp
   measure/phase_histograms.cpp
   measure/pyrometers.cpp
   measure/steady_flow.cpp
   measure/stroke_axis.cpp
   observers.cpp
+  run.cpp
+  run_outputs.cpp
+  run_summary.cpp
   report/calibration.cpp
   report/csv_table.cpp
   report/figures.cpp
@@ -25,6 +30,8 @@ set(MILLFIRE_HOST_SOURCES
   report/run_directory.cpp
   render_command.cpp
   report/report.cpp
+  stirred_gas.cpp
+  sweep.cpp
   vial_motion.cpp
   vtp_writer.cpp)
 # Code that includes Kokkos (kernels, the driver, whatever sees the device state).
@@ -33,13 +40,7 @@ set(MILLFIRE_DEVICE_SOURCES
   contact_calibration.cpp
   frame_terms.cpp
   kokkos_session.cpp
-  measurements.cpp
-  run.cpp
-  run_outputs.cpp
-  simulation.cpp
-  calibrate.cpp
-  stirred_gas.cpp
-  sweep.cpp)
+  simulation.cpp)
 add_library(millfire_core STATIC ${MILLFIRE_HOST_SOURCES} ${MILLFIRE_DEVICE_SOURCES})
 target_include_directories(millfire_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(millfire_core PUBLIC millfire_kernels Kokkos::kokkos Eigen3::Eigen fmt::fmt

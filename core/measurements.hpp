@@ -3,7 +3,7 @@
 // the final ignition times: nothing here touches the step path.
 #include <vector>
 
-#include "../kernels/ball_impacts.hpp"
+#include "../kernels/impact_event.hpp"
 #include "parameters.hpp"
 #include "vial_motion.hpp"
 

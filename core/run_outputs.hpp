@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "atomic_file.hpp"
-#include "run.hpp"
+#include "run_summary.hpp"
 #include "measure/steady_flow.hpp"
 #include "measure/stroke_axis.hpp"
 #include "run_observer.hpp"

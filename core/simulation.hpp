@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "../kernels/ball_impacts.hpp"
+#include "../kernels/impact_event.hpp"
 #include "host_state.hpp"
 #include "parameters.hpp"
 #include "vial_motion.hpp"

@@ -11,18 +11,12 @@
 // high.)
 #include <Kokkos_Core.hpp>
 
+#include "impact_event.hpp"
 #include "particle_state.hpp"
 #include "vial_geometry.hpp"
 #include "grain_policy.hpp"
 
 namespace millfire {
-
-struct ImpactEvent {
-  double time_in = 0, time_out = 0;   // s
-  double normal_speed_in = 0;         // approach speed before the touch, m/s (> 0)
-  double normal_speed_out = 0;        // separation speed after the release, m/s
-  int ball = 0, wall = 0;             // wall: see Wall
-};
 
 template <class MemorySpace>
 struct ImpactRecorder {

@@ -1,12 +1,10 @@
 #pragma once
 // The inside of the flat-ended cylinder (docs/model.md section 3), axis = vial-frame x.
+#include "impact_event.hpp"  // Wall
 #include "kernel_math.hpp"
 #include "vec3.hpp"
 
 namespace millfire {
-
-enum class Wall : int { side = 0, base_minus_x = 1, base_plus_x = 2 };
-constexpr int wall_count = 3;
 
 struct VialGeometry {
   double radius = 0;       // Rv, m

@@ -1,0 +1,17 @@
+#pragma once
+// One ball-wall impact, as the kernels record it (kernels/ball_impacts.hpp) and the host
+// reads it: a plain struct, so that host code needs no Kokkos header to use it.
+namespace millfire {
+
+// The vial's walls (kernels/vial_geometry.hpp): the cylinder's side and its two bases.
+enum class Wall : int { side = 0, base_minus_x = 1, base_plus_x = 2 };
+constexpr int wall_count = 3;
+
+struct ImpactEvent {
+  double time_in = 0, time_out = 0;   // s
+  double normal_speed_in = 0;         // approach speed before the touch, m/s (> 0)
+  double normal_speed_out = 0;        // separation speed after the release, m/s
+  int ball = 0, wall = 0;             // wall: a Wall
+};
+
+}  // namespace millfire
