@@ -16,14 +16,16 @@
 
 namespace millfire {
 
+// The kernels' copy of the reaction's constants; their values, defaults included, come from
+// ReactionParams (core/parameters.hpp) through reaction_model_from.
 struct ReactionModel {
-  double rate_constant = 6.86e-2;      // k of Eq. (2)
-  double avrami_exponent = 1.65;       // n of Eq. (2)
-  double time_unit = 1e-3;             // t_unit, s: the unit of t in Eq. (2) (docs/model.md section 6)
-  double initial_temperature = 298;    // T0, K
-  double maximum_temperature = 2183;   // T_max, K
-  double ignition_temperature = 1993;  // T_ig, K
-  double ignition_distance = 0.7e-3;   // d_ig, m (centre distance)
+  double rate_constant = 0;         // k of Eq. (2)
+  double avrami_exponent = 0;       // n of Eq. (2)
+  double time_unit = 0;             // t_unit, s: the unit of t in Eq. (2) (docs/model.md section 6)
+  double initial_temperature = 0;   // T0, K
+  double maximum_temperature = 0;   // T_max, K
+  double ignition_temperature = 0;  // T_ig, K
+  double ignition_distance = 0;     // d_ig, m (centre distance)
 
   KOKKOS_INLINE_FUNCTION double conversion(double time_since_ignition) const {
     if (time_since_ignition <= 0) return 0.0;

@@ -18,11 +18,10 @@
 // integrated in the lab frame against the moving plane.
 #include <cmath>
 #include <cstdio>
-#include <random>
 
 #include "contact_calibration.hpp"
 #include "frame_terms.hpp"  // core: frame_terms(RigidKinematics)
-#include "initial_placement.hpp"
+#include "small_gas.hpp"
 #include "test_support.hpp"
 #include "vial_motion.hpp"
 
@@ -113,36 +112,13 @@ struct BalanceRun {
 // t_c = 50 us for every pair type, the clamp on, for 5 ms at time step dt.
 template <class ExecSpace>
 BalanceRun shaken_gas(double dt) {
-  RunConfig c;
-  c.vial.length = 20e-3;
-  c.vial.diameter = 12e-3;
-  c.balls.assign(1, BallParams{});
-  c.balls[0].mass = 1e-3;
-  c.balls[0].diameter = 6e-3;
-  c.powder.count = 300;
-  c.powder.mass = 7e-7;
-  c.powder.diameter = 0.6e-3;
-  c.run.seed = 11;
+  const RunConfig c = small_gas_config();
   MotionParams motion;
   motion.model = "spex8000";
   motion.stroke_amplitude = 10e-3;
   const auto vial_motion = make_vial_motion(motion);
-
-  ContactParams contact;
-  for (auto& p : contact.pair) {
-    p.restitution = 0.5;
-    p.contact_duration = 50e-6;
-  }
-  contact.clamp_attraction = true;
-
-  const Placement place = place_bodies(c);
-  std::mt19937_64 rng(5);
-  std::normal_distribution<double> gauss(0.0, 0.3);  // m/s per component
-  std::vector<BodySpec> powder, balls;
-  for (const auto& r : place.powder_position)
-    powder.push_back({r, {gauss(rng), gauss(rng), gauss(rng)}, 0.5 * c.powder.diameter, c.powder.mass});
-  for (const auto& r : place.ball_position)
-    balls.push_back({r, {gauss(rng), gauss(rng), gauss(rng)}, 0.5 * c.balls[0].diameter, c.balls[0].mass});
+  const ContactParams contact = small_gas_contacts(0.5, true);
+  const auto [powder, balls] = small_gas_bodies(c);
   KernelSystem<ExecSpace> sys(powder, balls, {0.5 * c.vial.diameter, 0.5 * c.vial.length},
                               contact_laws_from(contact), dt, c.powder.diameter, 0.1e-3);
 

@@ -4,30 +4,15 @@
 // A dilute elastic gas of 300 grains and a ball in a vial at rest under gravity.
 #include <cmath>
 #include <cstdio>
-#include <random>
 
 #include "contact_calibration.hpp"
-#include "initial_placement.hpp"
+#include "small_gas.hpp"
 #include "test_support.hpp"
 #include "frame_terms.hpp"  // core: frame_terms(RigidKinematics)
 #include "vial_motion.hpp"
 
 namespace millfire::test {
 namespace {
-
-RunConfig gas_config() {
-  RunConfig c;
-  c.vial.length = 20e-3;
-  c.vial.diameter = 12e-3;
-  c.balls.assign(1, BallParams{});
-  c.balls[0].mass = 1e-3;
-  c.balls[0].diameter = 6e-3;
-  c.powder.count = 300;
-  c.powder.mass = 7e-7;
-  c.powder.diameter = 0.6e-3;
-  c.run.seed = 11;
-  return c;
-}
 
 struct EnergyHistory {
   double initial = 0, initial_kinetic = 0, max_deviation = 0, final_total = 0;
@@ -37,23 +22,10 @@ struct EnergyHistory {
 
 template <class ExecSpace>
 EnergyHistory run_gas(double restitution, long steps) {
-  const RunConfig c = gas_config();
-  ContactParams contact;
-  for (auto& p : contact.pair) {
-    p.restitution = restitution;
-    p.contact_duration = 50e-6;
-  }
-  contact.clamp_attraction = false;
+  const RunConfig c = small_gas_config();
+  const ContactParams contact = small_gas_contacts(restitution, false);
   const double dt = 50e-6 / 50;  // t_c / 50
-
-  const Placement place = place_bodies(c);
-  std::mt19937_64 rng(5);
-  std::normal_distribution<double> gauss(0.0, 0.3);  // m/s per component
-  std::vector<BodySpec> powder, balls;
-  for (const auto& r : place.powder_position)
-    powder.push_back({r, {gauss(rng), gauss(rng), gauss(rng)}, 0.5 * c.powder.diameter, c.powder.mass});
-  for (const auto& r : place.ball_position)
-    balls.push_back({r, {gauss(rng), gauss(rng), gauss(rng)}, 0.5 * c.balls[0].diameter, c.balls[0].mass});
+  const auto [powder, balls] = small_gas_bodies(c);
 
   const RigidKinematics rest = make_resting_motion(make_vial_motion(MotionParams{})->at(0))->at(0);
   const FrameTerms frame = frame_terms(rest);  // gravity only
