@@ -8,6 +8,7 @@ add_executable(millfire_tests
   energy_balance_test.cpp
   run_pair_completeness_test.cpp
   pinned_reference_test.cpp
+  fused_step_test.cpp
   pinned_reference_io.cpp
   vial_motion_test.cpp
   moving_frame_test.cpp

@@ -1,7 +1,8 @@
 #pragma once
 // Shared by the kernel tests: the compiled backends (tests are written once and run on
-// each, as in Cabana) and a small system driven through the kernels exactly as
-// SimulationOn::step drives them (kick_drift -> neighbours -> forces -> kick).
+// each, as in Cabana) and a small system driven through the step's kernels in their plain
+// sequence (kick_drift -> neighbours -> forces -> kick). SimulationOn runs their fused forms
+// (kernels/fused_step.hpp); tests/fused_step_test.cpp compares the two.
 #include <gtest/gtest.h>
 
 #include <Kokkos_Core.hpp>
