@@ -12,6 +12,7 @@ set(MILLFIRE_HOST_SOURCES
   config_override.cpp
   contact_durations.cpp
   footage_observer.cpp
+  ignition_schedule.cpp
   initial_placement.cpp
   measurements.cpp
   measure/phase_histograms.cpp
