@@ -31,9 +31,8 @@ struct SettlingResult {
 class Simulation {
  public:
   virtual ~Simulation() = default;
-  virtual std::string backend() const = 0;
-  virtual int concurrency() const = 0;
 
+  // Stepping.
   virtual SettlingResult settle() = 0;  // vial at rest until the kinetic energy is small
   virtual void step() = 0;              // t -> t + dt
   virtual void steps(long count) = 0;
@@ -41,18 +40,22 @@ class Simulation {
   virtual long step_index() const = 0;
   virtual const VialMotion& motion() const = 0;
 
+  // The reaction's start (core/ignition_schedule.hpp).
   virtual void ignite(int particle) = 0;             // at the current time
   virtual void track_ball_hits(bool on) = 0;        // max ball-particle force per particle
   virtual int hardest_hit_particle() = 0;           // -1 if none was hit while tracking
-  virtual void set_reaction_active(bool on) = 0;
 
+  // Copies out, and a restart from one.
   virtual HostState host_state(bool with_velocities = false) const = 0;
-  // Continues from a state saved by host_state(true) at step `step` (a restart: the
-  // reaction state, impact contacts and neighbour list start afresh).
-  virtual void restore(const HostState& state, long step) = 0;
   virtual void ball_state(std::vector<double>& position, std::vector<double>& velocity) const = 0;  // xyz interleaved
   virtual std::vector<ImpactEvent> drain_impacts(long& lost) = 0;
-  virtual double total_energy() = 0;                 // kinetic + gravitational + elastic, J (vial at rest)
+  // Continues from a state saved by host_state(true) at step `step` (the reaction state,
+  // impact contacts and neighbour list start afresh).
+  virtual void restore(const HostState& state, long step) = 0;
+
+  // The backend and what the steps cost.
+  virtual std::string backend() const = 0;
+  virtual int concurrency() const = 0;
   virtual StageTimes stage_times() const = 0;
   virtual void set_stage_timing(bool fenced) = 0;   // fence after each stage to attribute time
   virtual size_t device_bytes() const = 0;          // memory held in Views

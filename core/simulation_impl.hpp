@@ -103,7 +103,6 @@ class SimulationOn final : public Simulation {
     exec_.fence();
     reaction_active_ = true;
   }
-  void set_reaction_active(bool on) override { reaction_active_ = on; }
   void track_ball_hits(bool on) override {
     if (on && hardest_hit_.extent(0) != static_cast<size_t>(state_.powder.size()))
       hardest_hit_ = Kokkos::View<double*, memory_space>("millfire::reaction::ball_hit_force", state_.powder.size());
@@ -178,10 +177,6 @@ class SimulationOn final : public Simulation {
     return events;
   }
 
-  double total_energy() override {
-    const Vec3 g = frame_now_.gravity;
-    return energy(exec_, state_, neighbors_, model_, g).total();
-  }
   StageTimes stage_times() const override {
     StageTimes t = times_;
     t.neighbor_builds = neighbors_.builds();
