@@ -33,12 +33,6 @@ std::vector<double> flat(const std::vector<std::array<double, 3>>& rows) {
   return out;
 }
 
-double max_difference(const std::vector<double>& a, const std::vector<double>& b) {
-  if (a.size() != b.size()) return INFINITY;
-  double m = 0;
-  for (size_t k = 0; k < a.size(); ++k) m = std::max(m, std::fabs(a[k] - b[k]));
-  return m;
-}
 
 size_t differing(const std::vector<double>& a, const std::vector<double>& b) {
   if (a.size() != b.size()) return a.size() + b.size();

@@ -234,12 +234,6 @@ double max_abs(const std::vector<double>& v) {
   for (double x : v) m = std::max(m, std::fabs(x));
   return m;
 }
-double max_difference(const std::vector<double>& a, const std::vector<double>& b) {
-  if (a.size() != b.size()) return INFINITY;
-  double m = 0;
-  for (size_t k = 0; k < a.size(); ++k) m = std::max(m, std::fabs(a[k] - b[k]));
-  return m;
-}
 std::vector<double> joined(const std::vector<double>& a, const std::vector<double>& b) {
   std::vector<double> out = a;
   out.insert(out.end(), b.begin(), b.end());

@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <Kokkos_Core.hpp>
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <vector>
 
 #include "../kernels/contact_forces.hpp"
@@ -110,6 +112,14 @@ template <class View>
 std::vector<double> host_values(const View& v) {
   auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
   return std::vector<double>(h.data(), h.data() + h.extent(0));
+}
+
+// The largest |a_k - b_k| (infinite when the sizes differ).
+inline double max_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size()) return INFINITY;
+  double m = 0;
+  for (size_t k = 0; k < a.size(); ++k) m = std::max(m, std::fabs(a[k] - b[k]));
+  return m;
 }
 
 }  // namespace millfire::test
