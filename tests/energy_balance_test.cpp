@@ -21,6 +21,7 @@
 
 #include "contact_calibration.hpp"
 #include "frame_terms.hpp"  // core: frame_terms(RigidKinematics)
+#include "host_reference_step.hpp"
 #include "small_gas.hpp"
 #include "test_support.hpp"
 #include "vial_motion.hpp"
@@ -28,77 +29,46 @@
 namespace millfire::test {
 namespace {
 
-
-struct Body {
-  Vec3 r, v;
-  double a = 0, m = 0;
-};
-
 // What the host sees of the state after a step: kinetic + elastic energy, the frame's
-// power and the contacts' dissipation rate.
+// power and the contacts' dissipation rate (tests/host_reference_step.hpp's brute-force
+// contacts and frame acceleration).
 struct Balance {
   double energy = 0, frame_power = 0, dissipation_rate = 0;
   int contacts = 0;
 };
-
-Vec3 to_vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
-
-Vec3 frame_acceleration(const FrameTerms& f, Vec3 r, Vec3 v) {
-  const Vec3& w = f.angular_velocity;
-  return f.gravity - f.origin_acceleration - cross(f.angular_acceleration, r) - 2.0 * cross(w, v) -
-         cross(w, cross(w, r));
-}
-
-// One contact's share: its spring energy and its dissipation rate (k d - F) * (-dd).
-void add_contact(Balance& b, const ContactLaws& laws, PairType type, double m_star, double overlap,
-                 double overlap_rate) {
-  if (overlap <= 0) return;
-  const double k = laws[type].k_n(m_star);
-  const double force = laws.normal_force(type, m_star, overlap, overlap_rate);
-  b.energy += 0.5 * k * overlap * overlap;
-  b.dissipation_rate += (force - k * overlap) * overlap_rate;
-  ++b.contacts;
-}
-
-void add_walls(Balance& b, const ContactModel& model, PairType type, const Body& x) {
-  for (const WallContact c : {side_contact(model.vial, x.r, x.a), base_contact(model.vial, x.r, x.a)})
-    add_contact(b, model.laws, type, x.m, c.overlap, -dot(x.v, c.normal));
-}
-
-void add_pair(Balance& b, const ContactLaws& laws, PairType type, const Body& x, const Body& y) {
-  const Vec3 d = x.r - y.r;
-  const double dist = std::sqrt(dot(d, d));
-  const double overlap = x.a + y.a - dist;
-  if (overlap <= 0) return;
-  const Vec3 n = (1.0 / dist) * d;
-  add_contact(b, laws, type, reduced_mass(x.m, y.m), overlap, -dot(x.v - y.v, n));
-}
 
 template <class ExecSpace>
 Balance balance_now(const KernelSystem<ExecSpace>& sys, const FrameTerms& frame) {
   auto bodies_of = [](const BodyViews<typename ExecSpace::memory_space>& v) {
     const auto r = host_rows(v.position), u = host_rows(v.velocity);
     const auto a = host_values(v.radius), m = host_values(v.mass);
-    std::vector<Body> out(r.size());
-    for (size_t i = 0; i < r.size(); ++i) out[i] = {to_vec(r[i]), to_vec(u[i]), a[i], m[i]};
+    std::vector<HostBody> out(r.size());
+    for (size_t i = 0; i < r.size(); ++i) {
+      out[i].r = {r[i][0], r[i][1], r[i][2]};
+      out[i].v = {u[i][0], u[i][1], u[i][2]};
+      out[i].radius = a[i];
+      out[i].mass = m[i];
+    }
     return out;
   };
-  const std::vector<Body> powder = bodies_of(sys.state.powder), balls = bodies_of(sys.state.balls);
+  std::vector<HostBody> powder = bodies_of(sys.state.powder), balls = bodies_of(sys.state.balls);
   Balance b;
-  const ContactModel& model = sys.model;
   for (const auto* set : {&powder, &balls})
-    for (const Body& x : *set) {
-      b.energy += 0.5 * x.m * dot(x.v, x.v);
-      b.frame_power += x.m * dot(frame_acceleration(frame, x.r, x.v), x.v);
-      add_walls(b, model, set == &powder ? PairType::particle_vial : PairType::ball_vial, x);
+    for (const HostBody& x : *set) {
+      b.energy += 0.5 * x.mass * x.v.squaredNorm();
+      b.frame_power += x.mass * frame_acceleration(frame, x.r, x.v).dot(x.v);
     }
-  for (size_t i = 0; i < powder.size(); ++i) {
-    for (size_t j = i + 1; j < powder.size(); ++j)
-      add_pair(b, model.laws, PairType::particle_particle, powder[i], powder[j]);
-    for (const Body& ball : balls) add_pair(b, model.laws, PairType::ball_particle, powder[i], ball);
-  }
-  for (size_t i = 0; i < balls.size(); ++i)
-    for (size_t j = i + 1; j < balls.size(); ++j) add_pair(b, model.laws, PairType::ball_ball, balls[i], balls[j]);
+  // Each contact's spring energy and its dissipation rate (k d - F) * (-dd).
+  const ContactLaws& laws = sys.model.laws;
+  visit_contacts(powder, balls, sys.model.vial,
+                 [&](PairType type, double m_star, double overlap, double overlap_rate, const Eigen::Vector3d&,
+                     HostBody*, HostBody*) {
+                   const double k = laws[type].k_n(m_star);
+                   const double force = laws.normal_force(type, m_star, overlap, overlap_rate);
+                   b.energy += 0.5 * k * overlap * overlap;
+                   b.dissipation_rate += (force - k * overlap) * overlap_rate;
+                   ++b.contacts;
+                 });
   return b;
 }
 

@@ -23,6 +23,52 @@ struct HostEnergy {
   double kinetic = 0, gravitational = 0, elastic = 0;
 };
 
+// G - A - dW x r - 2 W x v - W x (W x r), vial-frame components.
+inline Eigen::Vector3d frame_acceleration(const FrameTerms& f, const Eigen::Vector3d& r, const Eigen::Vector3d& v) {
+  auto vec = [](const Vec3& a) { return Eigen::Vector3d(a.x, a.y, a.z); };
+  const Eigen::Vector3d w = vec(f.angular_velocity);
+  return vec(f.gravity) - vec(f.origin_acceleration) - vec(f.angular_acceleration).cross(r) - 2 * w.cross(v) -
+         w.cross(w.cross(r));
+}
+
+// Calls visit(type, m*, overlap, overlap rate, normal on the first body, first, second or
+// null for a wall) for every contact with overlap > 0, by brute force over every pair and
+// wall.
+template <class Visit>
+void visit_contacts(std::vector<HostBody>& powder, std::vector<HostBody>& balls, const VialGeometry& vial,
+                    Visit&& visit) {
+  auto walls = [&](PairType type, HostBody& b) {
+    const double rho = std::hypot(b.r.y(), b.r.z());
+    const double side = b.radius - (vial.radius - rho);
+    if (side > 0 && rho > 0) {
+      const Eigen::Vector3d n(0, -b.r.y() / rho, -b.r.z() / rho);
+      visit(type, b.mass, side, -b.v.dot(n), n, &b, nullptr);
+    }
+    const double base = b.radius - (vial.half_length - std::fabs(b.r.x()));
+    if (base > 0) {
+      const Eigen::Vector3d n(b.r.x() > 0 ? -1.0 : 1.0, 0, 0);
+      visit(type, b.mass, base, -b.v.dot(n), n, &b, nullptr);
+    }
+  };
+  auto pair = [&](PairType type, HostBody& a, HostBody& b) {
+    const Eigen::Vector3d d = a.r - b.r;
+    const double dist = d.norm();
+    const double overlap = a.radius + b.radius - dist;
+    if (overlap <= 0) return;
+    const Eigen::Vector3d n = d / dist;
+    visit(type, a.mass * b.mass / (a.mass + b.mass), overlap, -(a.v - b.v).dot(n), n, &a, &b);
+  };
+  for (size_t i = 0; i < powder.size(); ++i) {
+    walls(PairType::particle_vial, powder[i]);
+    for (size_t j = i + 1; j < powder.size(); ++j) pair(PairType::particle_particle, powder[i], powder[j]);
+    for (HostBody& ball : balls) pair(PairType::ball_particle, powder[i], ball);
+  }
+  for (size_t i = 0; i < balls.size(); ++i) {
+    walls(PairType::ball_vial, balls[i]);
+    for (size_t j = i + 1; j < balls.size(); ++j) pair(PairType::ball_ball, balls[i], balls[j]);
+  }
+}
+
 class HostReferenceStep {
  public:
   HostReferenceStep(std::vector<HostBody> powder, std::vector<HostBody> balls, VialGeometry vial, ContactLaws laws)
@@ -61,63 +107,22 @@ class HostReferenceStep {
         e.kinetic += 0.5 * b.mass * b.v.squaredNorm();
         e.gravitational -= b.mass * g.dot(b.r);
       }
-    visit_contacts([&](PairType type, double m_star, double overlap, double, const Eigen::Vector3d&, HostBody*,
+    auto powder = powder_;
+    auto balls = balls_;
+    visit_contacts(powder, balls, vial_,
+                   [&](PairType type, double m_star, double overlap, double, const Eigen::Vector3d&, HostBody*,
                        HostBody*) { e.elastic += 0.5 * laws_[type].k_n(m_star) * overlap * overlap; });
     return e;
   }
 
  private:
   static Eigen::Vector3d vec(const Vec3& v) { return {v.x, v.y, v.z}; }
-  // G - A - dW x r - 2 W x v - W x (W x r), vial-frame components.
-  static Eigen::Vector3d frame_acceleration(const FrameTerms& f, const Eigen::Vector3d& r, const Eigen::Vector3d& v) {
-    const Eigen::Vector3d w = vec(f.angular_velocity);
-    return vec(f.gravity) - vec(f.origin_acceleration) - vec(f.angular_acceleration).cross(r) - 2 * w.cross(v) -
-           w.cross(w.cross(r));
-  }
-
-  // Calls visit(type, m*, overlap, overlap rate, normal on the first body, first, second or
-  // null for a wall) for every contact with overlap > 0.
-  template <class Visit>
-  void visit_contacts(Visit&& visit) const {
-    auto* self = const_cast<HostReferenceStep*>(this);
-    auto walls = [&](PairType type, HostBody& b) {
-      const double rho = std::hypot(b.r.y(), b.r.z());
-      const double side = b.radius - (vial_.radius - rho);
-      if (side > 0 && rho > 0) {
-        const Eigen::Vector3d n(0, -b.r.y() / rho, -b.r.z() / rho);
-        visit(type, b.mass, side, -b.v.dot(n), n, &b, nullptr);
-      }
-      const double base = b.radius - (vial_.half_length - std::fabs(b.r.x()));
-      if (base > 0) {
-        const Eigen::Vector3d n(b.r.x() > 0 ? -1.0 : 1.0, 0, 0);
-        visit(type, b.mass, base, -b.v.dot(n), n, &b, nullptr);
-      }
-    };
-    auto pair = [&](PairType type, HostBody& a, HostBody& b) {
-      const Eigen::Vector3d d = a.r - b.r;
-      const double dist = d.norm();
-      const double overlap = a.radius + b.radius - dist;
-      if (overlap <= 0) return;
-      const Eigen::Vector3d n = d / dist;
-      visit(type, a.mass * b.mass / (a.mass + b.mass), overlap, -(a.v - b.v).dot(n), n, &a, &b);
-    };
-    auto& powder = self->powder_;
-    auto& balls = self->balls_;
-    for (size_t i = 0; i < powder.size(); ++i) {
-      walls(PairType::particle_vial, powder[i]);
-      for (size_t j = i + 1; j < powder.size(); ++j) pair(PairType::particle_particle, powder[i], powder[j]);
-      for (HostBody& ball : balls) pair(PairType::ball_particle, powder[i], ball);
-    }
-    for (size_t i = 0; i < balls.size(); ++i) {
-      walls(PairType::ball_vial, balls[i]);
-      for (size_t j = i + 1; j < balls.size(); ++j) pair(PairType::ball_ball, balls[i], balls[j]);
-    }
-  }
 
   void forces() {
     for (auto* set : {&powder_, &balls_})
       for (HostBody& b : *set) b.f.setZero();
-    visit_contacts([&](PairType type, double m_star, double overlap, double rate, const Eigen::Vector3d& n,
+    visit_contacts(powder_, balls_, vial_,
+                   [&](PairType type, double m_star, double overlap, double rate, const Eigen::Vector3d& n,
                        HostBody* a, HostBody* b) {
       const Eigen::Vector3d f = laws_.normal_force(type, m_star, overlap, rate) * n;
       a->f += f;
