@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "simulation.hpp"
-#include "stirred_gas.hpp"
+#include "engine/simulation.hpp"
+#include "engine/stirred_gas.hpp"
 
 namespace launch_count {
 

@@ -30,13 +30,13 @@
 #include <string>
 #include <vector>
 
-#include "config.hpp"
-#include "config_override.hpp"
-#include "default_config.hpp"
-#include "kokkos_session.hpp"
-#include "simulation.hpp"
-#include "stirred_gas.hpp"
+#include "engine/kokkos_session.hpp"
+#include "engine/simulation.hpp"
+#include "engine/stirred_gas.hpp"
 #include "launch_count.hpp"
+#include "model/config.hpp"
+#include "model/config_override.hpp"
+#include "model/default_config.hpp"
 
 namespace {
 
@@ -67,7 +67,7 @@ millfire::RunConfig bench_config(long n, const std::string& dir) {
                                 fmt::format("bench N={}", n));
 }
 
-// Every case starts from the stirred gas (core/stirred_gas.hpp). 1 m/s is the order of the
+// Every case starts from the stirred gas (core/engine/stirred_gas.hpp). 1 m/s is the order of the
 // paper's grain speeds (the vial wall peaks at 2 pi f A = 2.3 m/s).
 std::unique_ptr<millfire::Simulation> stirred_gas(const millfire::RunConfig& c, const std::string& backend,
                                                   double stir_speed) {

@@ -17,7 +17,7 @@
 namespace millfire {
 
 // The kernels' copy of the reaction's constants; their values, defaults included, come from
-// ReactionParams (core/parameters.hpp) through reaction_model_from.
+// ReactionParams (core/model/parameters.hpp) through reaction_model_from.
 struct ReactionModel {
   double rate_constant = 0;         // k of Eq. (2)
   double avrami_exponent = 0;       // n of Eq. (2)

@@ -22,7 +22,7 @@ add_executable(millfire_tests
   config_errors_test.cpp
   reaction_test.cpp
   cli_test.cpp)
-target_link_libraries(millfire_tests PRIVATE millfire_core GTest::gtest Threads::Threads tomlplusplus::tomlplusplus)
+target_link_libraries(millfire_tests PRIVATE millfire_run millfire_report millfire_kernels GTest::gtest Threads::Threads tomlplusplus::tomlplusplus)
 if(Kokkos_ENABLE_CUDA)
   # Host code (toml++ does not get through nvcc's front end).
   set_source_files_properties(pinned_reference_io.cpp PROPERTIES COMPILE_OPTIONS "--host-only")
@@ -47,4 +47,11 @@ add_subdirectory(report)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt AND TARGET millfire_render)
   add_subdirectory(render)
+endif()
+
+# The libraries' arrows point one way and no header is named by a ../ path.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME library_layers COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(library_layers PROPERTIES LABELS structure)
 endif()

@@ -12,11 +12,11 @@
 #include <cstdlib>
 #include <string>
 
-#include "config.hpp"
-#include "default_config.hpp"
-#include "config_override.hpp"
-#include "simulation.hpp"
-#include "stirred_gas.hpp"
+#include "engine/simulation.hpp"
+#include "engine/stirred_gas.hpp"
+#include "model/config.hpp"
+#include "model/config_override.hpp"
+#include "model/default_config.hpp"
 #include "test_paths.hpp"
 
 namespace millfire::test {

@@ -1,12 +1,12 @@
 // `millfire calibrate`: the bracket-and-bisect search on figures whose answer is known, and
-// the command on the small case (core/calibrate.hpp).
+// the command on the small case (core/run/calibrate.hpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 
-#include "calibrate.hpp"
 #include "cli_support.hpp"
+#include "run/calibrate.hpp"
 #include "test_paths.hpp"
 
 namespace millfire::test {

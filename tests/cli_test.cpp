@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "cli_support.hpp"
-#include "config.hpp"
+#include "model/config.hpp"
 #include "report/csv_table.hpp"
 #include "test_paths.hpp"
 

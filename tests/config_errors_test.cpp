@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "cli_support.hpp"
-#include "config.hpp"
+#include "model/config.hpp"
 #include "test_paths.hpp"
 
 namespace millfire::test {

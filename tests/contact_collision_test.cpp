@@ -10,9 +10,9 @@
 #include <functional>
 #include <string>
 
-#include "contact_calibration.hpp"
+#include "engine/contact_calibration.hpp"
+#include "engine/frame_terms.hpp"
 #include "test_support.hpp"
-#include "frame_terms.hpp"
 
 namespace millfire::test {
 namespace {

@@ -19,12 +19,12 @@
 #include <cmath>
 #include <cstdio>
 
-#include "contact_calibration.hpp"
-#include "frame_terms.hpp"  // core: frame_terms(RigidKinematics)
+#include "engine/contact_calibration.hpp"
+#include "engine/frame_terms.hpp"  // core: frame_terms(RigidKinematics)
 #include "host_reference_step.hpp"
+#include "model/vial_motion.hpp"
 #include "small_gas.hpp"
 #include "test_support.hpp"
-#include "vial_motion.hpp"
 
 namespace millfire::test {
 namespace {

@@ -5,11 +5,11 @@
 #include <cmath>
 #include <cstdio>
 
-#include "contact_calibration.hpp"
+#include "engine/contact_calibration.hpp"
+#include "engine/frame_terms.hpp"  // core: frame_terms(RigidKinematics)
+#include "model/vial_motion.hpp"
 #include "small_gas.hpp"
 #include "test_support.hpp"
-#include "frame_terms.hpp"  // core: frame_terms(RigidKinematics)
-#include "vial_motion.hpp"
 
 namespace millfire::test {
 namespace {

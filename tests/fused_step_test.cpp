@@ -15,8 +15,8 @@
 #include <cstdio>
 #include <cstring>
 
-#include "contact_calibration.hpp"
-#include "simulation_impl.hpp"
+#include "engine/contact_calibration.hpp"
+#include "engine/simulation_impl.hpp"
 #include "small_gas.hpp"
 #include "test_support.hpp"
 

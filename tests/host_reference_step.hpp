@@ -8,9 +8,9 @@
 
 #include <vector>
 
-#include "../kernels/contact_law.hpp"
-#include "../kernels/frame_terms.hpp"
-#include "../kernels/vial_geometry.hpp"
+#include "kernels/contact_law.hpp"
+#include "kernels/frame_terms.hpp"
+#include "kernels/vial_geometry.hpp"
 
 namespace millfire::test {
 

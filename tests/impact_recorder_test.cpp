@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "config.hpp"
-#include "config_override.hpp"
-#include "contact_calibration.hpp"
-#include "simulation.hpp"
+#include "engine/contact_calibration.hpp"
+#include "engine/simulation.hpp"
+#include "model/config.hpp"
+#include "model/config_override.hpp"
 #include "test_paths.hpp"
 
 namespace millfire::test {

@@ -6,11 +6,11 @@
 #include <cmath>
 #include <string>
 
-#include "config.hpp"
-#include "contact_calibration.hpp"
-#include "simulation.hpp"
+#include "engine/contact_calibration.hpp"
+#include "engine/frame_terms.hpp"
+#include "engine/simulation.hpp"
+#include "model/config.hpp"
 #include "test_support.hpp"
-#include "frame_terms.hpp"
 
 namespace millfire::test {
 namespace {

@@ -30,11 +30,11 @@
 #include <random>
 #include <unistd.h>
 
-#include "config.hpp"
-#include "contact_calibration.hpp"
+#include "engine/contact_calibration.hpp"
+#include "engine/simulation_impl.hpp"
 #include "host_reference_step.hpp"
+#include "model/config.hpp"
 #include "pinned_reference_io.hpp"
-#include "simulation_impl.hpp"
 #include "test_paths.hpp"
 #include "test_support.hpp"
 

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <random>
 
-#include "simulation_impl.hpp"  // reaction_model_from
+#include "engine/simulation_impl.hpp"  // reaction_model_from
+#include "kernels/reaction.hpp"
 #include "test_support.hpp"
-#include "../kernels/reaction.hpp"
 
 namespace millfire::test {
 namespace {

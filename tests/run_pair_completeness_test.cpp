@@ -9,8 +9,8 @@
 #include <cstdio>
 #include <vector>
 
-#include "config.hpp"
-#include "simulation_impl.hpp"
+#include "engine/simulation_impl.hpp"
+#include "model/config.hpp"
 #include "test_support.hpp"
 
 namespace millfire::test {

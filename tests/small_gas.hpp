@@ -5,8 +5,8 @@
 #include <random>
 #include <vector>
 
-#include "initial_placement.hpp"
-#include "parameters.hpp"
+#include "model/initial_placement.hpp"
+#include "model/parameters.hpp"
 #include "test_support.hpp"
 
 namespace millfire::test {

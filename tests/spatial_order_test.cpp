@@ -12,13 +12,13 @@
 #include <random>
 #include <vector>
 
-#include "../kernels/counting_sort.hpp"
-#include "../kernels/spatial_order.hpp"
+#include "kernels/counting_sort.hpp"
+#include "kernels/spatial_order.hpp"
 #include "test_support.hpp"
 
-#include "config.hpp"
-#include "config_override.hpp"
-#include "simulation.hpp"
+#include "engine/simulation.hpp"
+#include "model/config.hpp"
+#include "model/config_override.hpp"
 #include "test_paths.hpp"
 
 namespace millfire::test {

@@ -1,8 +1,8 @@
 // The "hardest_hit" ignition start picks the grain that felt the largest ball force; among
 // equal forces, the lowest index, on every backend however it splits the range
 // (kernels/ball_hits.hpp).
+#include "kernels/ball_hits.hpp"
 #include "test_support.hpp"
-#include "../kernels/ball_hits.hpp"
 
 namespace millfire::test {
 namespace {

@@ -11,9 +11,9 @@
 #include <cmath>
 #include <vector>
 
-#include "../kernels/contact_forces.hpp"
-#include "../kernels/energy.hpp"
-#include "../kernels/verlet.hpp"
+#include "kernels/contact_forces.hpp"
+#include "kernels/energy.hpp"
+#include "kernels/verlet.hpp"
 
 namespace millfire::test {
 

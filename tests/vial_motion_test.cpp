@@ -9,8 +9,8 @@
 #include <random>
 #include <unistd.h>
 
-#include "config.hpp"
-#include "frame_terms.hpp"
+#include "engine/frame_terms.hpp"
+#include "model/config.hpp"
 
 namespace millfire::test {
 namespace {

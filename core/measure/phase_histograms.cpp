@@ -1,11 +1,11 @@
-#include "phase_histograms.hpp"
+#include "measure/phase_histograms.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "../atomic_file.hpp"
+#include "io/atomic_file.hpp"
 
 namespace millfire {
 

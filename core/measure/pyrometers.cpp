@@ -1,10 +1,10 @@
-#include "pyrometers.hpp"
+#include "measure/pyrometers.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
 
-#include "../atomic_file.hpp"
+#include "io/atomic_file.hpp"
 
 namespace millfire {
 namespace {

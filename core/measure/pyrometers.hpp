@@ -24,8 +24,8 @@
 #include <string>
 #include <vector>
 
-#include "../run_observer.hpp"
-#include "stroke_axis.hpp"
+#include "measure/run_observer.hpp"
+#include "measure/stroke_axis.hpp"
 
 namespace millfire {
 

@@ -1,12 +1,12 @@
-#include "steady_flow.hpp"
+#include "measure/steady_flow.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "../atomic_file.hpp"
-#include "phase_histograms.hpp"
+#include "io/atomic_file.hpp"
+#include "measure/phase_histograms.hpp"
 
 namespace millfire {
 namespace {

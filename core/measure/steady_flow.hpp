@@ -23,7 +23,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "../run_observer.hpp"
+#include "measure/run_observer.hpp"
 
 namespace millfire {
 

@@ -1,4 +1,4 @@
-#include "stroke_axis.hpp"
+#include "measure/stroke_axis.hpp"
 
 namespace millfire {
 

@@ -5,7 +5,7 @@
 // axis, from the centre's mean position over one cycle.
 #include <Eigen/Dense>
 
-#include "../vial_motion.hpp"
+#include "model/vial_motion.hpp"
 
 namespace millfire {
 

@@ -1,4 +1,4 @@
-#include "calibration.hpp"
+#include "report/calibration.hpp"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "csv_table.hpp"
+#include "report/csv_table.hpp"
 
 #include <cmath>
 #include <cstdlib>

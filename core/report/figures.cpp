@@ -1,4 +1,4 @@
-#include "figures.hpp"
+#include "report/figures.hpp"
 
 #include <fmt/format.h>
 
@@ -9,7 +9,7 @@
 #include <map>
 #include <sstream>
 
-#include "../atomic_file.hpp"
+#include "io/atomic_file.hpp"
 
 namespace millfire {
 namespace fs = std::filesystem;

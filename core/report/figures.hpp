@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "ignition_peaks.hpp"
-#include "run_directory.hpp"
+#include "measure/ignition_peaks.hpp"
+#include "report/run_directory.hpp"
 
 namespace millfire {
 

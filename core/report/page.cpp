@@ -1,9 +1,9 @@
-#include "page.hpp"
+#include "report/page.hpp"
 
 #include <fmt/format.h>
 
-#include "../atomic_file.hpp"
-#include "csv_table.hpp"
+#include "io/atomic_file.hpp"
+#include "report/csv_table.hpp"
 
 namespace millfire {
 namespace fs = std::filesystem;

@@ -6,8 +6,8 @@
 #include <utility>
 #include <vector>
 
-#include "calibration.hpp"
-#include "figures.hpp"
+#include "report/calibration.hpp"
+#include "report/figures.hpp"
 
 namespace millfire {
 

@@ -1,4 +1,4 @@
-#include "report.hpp"
+#include "report/report.hpp"
 
 #include <fmt/format.h>
 
@@ -8,14 +8,14 @@
 #include <map>
 #include <sstream>
 
-#include "../config.hpp"
-#include "../vial_motion.hpp"
-#include "default_config.hpp"
-#include "calibration.hpp"
-#include "figures.hpp"
-#include "ignition_peaks.hpp"
-#include "page.hpp"
-#include "run_directory.hpp"
+#include "measure/ignition_peaks.hpp"
+#include "model/config.hpp"
+#include "model/default_config.hpp"
+#include "model/vial_motion.hpp"
+#include "report/calibration.hpp"
+#include "report/figures.hpp"
+#include "report/page.hpp"
+#include "report/run_directory.hpp"
 
 namespace millfire {
 namespace fs = std::filesystem;

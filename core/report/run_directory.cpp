@@ -1,4 +1,4 @@
-#include "run_directory.hpp"
+#include "report/run_directory.hpp"
 
 #include <fmt/format.h>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "../config.hpp"
+#include "model/config.hpp"
 
 namespace millfire {
 namespace fs = std::filesystem;

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "../parameters.hpp"
-#include "csv_table.hpp"
+#include "model/parameters.hpp"
+#include "report/csv_table.hpp"
 
 namespace millfire {
 

@@ -13,10 +13,10 @@
 #include <utility>
 #include <vector>
 
-#include "png_test_support.hpp"
 #include "render/bitmap_font.hpp"
 #include "render/footage.hpp"
 #include "render/movie_writer.hpp"
+#include "render/png_test_support.hpp"
 
 namespace millfire::render::testing {
 namespace {

@@ -1,4 +1,4 @@
-#include "png_test_support.hpp"
+#include "render/png_test_support.hpp"
 
 #include <png.h>
 

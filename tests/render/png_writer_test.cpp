@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "png_test_support.hpp"
+#include "render/png_test_support.hpp"
 
 namespace millfire::render::testing {
 namespace {

@@ -1,4 +1,4 @@
-#include "render_test_support.hpp"
+#include "render/render_test_support.hpp"
 
 #include <memory>
 

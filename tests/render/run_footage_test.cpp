@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "cli_support.hpp"
-#include "png_test_support.hpp"
 #include "render/bitmap_font.hpp"
+#include "render/png_test_support.hpp"
 #include "test_paths.hpp"
 
 namespace millfire::render::testing {

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "render/planck_table.hpp"
-#include "render_test_support.hpp"
+#include "render/render_test_support.hpp"
 
 namespace millfire::render::testing {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "render_test_support.hpp"
+#include "render/render_test_support.hpp"
 
 namespace millfire::render::testing {
 namespace {

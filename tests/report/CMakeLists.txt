@@ -9,7 +9,8 @@ add_executable(millfire_report_tests
   impact_window_test.cpp
   summary_figures_test.cpp
   calibration_bands_test.cpp)
-target_link_libraries(millfire_report_tests PRIVATE millfire_core GTest::gtest_main)
+target_link_libraries(millfire_report_tests PRIVATE millfire_report millfire_run GTest::gtest_main)
+target_include_directories(millfire_report_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_options(millfire_report_tests PRIVATE ${MILLFIRE_WARNINGS})
 add_dependencies(millfire_report_tests millfire)
 target_compile_definitions(millfire_report_tests PRIVATE

@@ -15,16 +15,16 @@
 #include <string>
 #include <vector>
 
-#include "config.hpp"
+#include "cli_support.hpp"
+#include "measure/measurements.hpp"
 #include "measure/steady_flow.hpp"
-#include "measurements.hpp"
+#include "model/config.hpp"
 #include "report/calibration.hpp"
 #include "report/csv_table.hpp"
 #include "report/figures.hpp"
 #include "report/report.hpp"
 #include "report/run_directory.hpp"
-#include "run.hpp"
-#include "../cli_support.hpp"
+#include "run/run.hpp"
 
 namespace millfire {
 namespace {

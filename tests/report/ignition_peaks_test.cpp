@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "report/ignition_peaks.hpp"
+#include "measure/ignition_peaks.hpp"
 
 namespace millfire {
 namespace {

@@ -1,10 +1,10 @@
 // The impact means are taken over the steady flow's window: impacts that open at or after its
-// start, at or above the speed threshold (core/measurements.hpp).
+// start, at or above the speed threshold (core/measure/measurements.hpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "measurements.hpp"
+#include "measure/measurements.hpp"
 
 namespace millfire {
 namespace {

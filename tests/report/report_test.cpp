@@ -12,15 +12,15 @@
 #include <sstream>
 #include <tuple>
 
-#include "config.hpp"
 #include "measure/phase_histograms.hpp"
 #include "measure/pyrometers.hpp"
 #include "measure/steady_flow.hpp"
+#include "model/config.hpp"
 #include "report/calibration.hpp"
 #include "report/csv_table.hpp"
 #include "report/figures.hpp"
 #include "report/report.hpp"
-#include "../test_paths.hpp"
+#include "test_paths.hpp"
 
 namespace millfire {
 namespace {

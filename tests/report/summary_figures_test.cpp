@@ -1,4 +1,4 @@
-// The run summary's figures (core/measurements.hpp, core/run.hpp) on inputs whose answers
+// The run summary's figures (core/measure/measurements.hpp, core/run/run.hpp) on inputs whose answers
 // are known: the times to 50 % and 95 % ignited and the cycles to 95 % from the grains'
 // ignition times, the reacting count per row of reaction.csv, the vial's reversals, and
 // summary.json carrying each figure as the report reads it back.
@@ -8,11 +8,11 @@
 #include <cmath>
 #include <vector>
 
-#include "config.hpp"
-#include "measurements.hpp"
+#include "measure/measurements.hpp"
+#include "model/config.hpp"
 #include "report/csv_table.hpp"
-#include "run.hpp"
-#include "../test_paths.hpp"
+#include "run/run.hpp"
+#include "test_paths.hpp"
 
 namespace millfire {
 namespace {

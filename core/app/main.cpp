@@ -1,0 +1,299 @@
+// millfire: command-line entry point.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <fstream>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include "app/render_command.hpp"
+#include "engine/backend_probe.hpp"
+#include "engine/kokkos_session.hpp"
+#include "model/config.hpp"
+#include "model/config_override.hpp"
+#include "model/default_config.hpp"
+#include "report/report.hpp"
+#include "run/calibrate.hpp"
+#include "run/run.hpp"
+#include "run/sweep.hpp"
+
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
+#if defined(__linux__)
+#include <unistd.h>
+#endif
+
+namespace {
+
+// libgomp reads OMP_WAIT_POLICY, GOMP_SPINCOUNT and the rest once, in its own constructor,
+// before main: a setenv in the process comes too late (KokkosSession's never reached it;
+// one from the executable's .preinit_array is lost when libc sets up the environment after
+// it). So a run whose environment lacks one of the defaults starts itself again with them
+// set, once (MILLFIRE_OPENMP_DEFAULTS marks the second start); if that fails it goes on.
+// Not when the environment binds the threads: libgomp has then pinned this first start's
+// thread to one place, and a new start would inherit that mask (one thread).
+void start_again_with_openmp_defaults(char** argv) {
+#if defined(_OPENMP) && defined(__linux__)
+  if (std::getenv("MILLFIRE_OPENMP_DEFAULTS")) return;
+  for (const char* binding : {"OMP_PROC_BIND", "OMP_PLACES", "GOMP_CPU_AFFINITY"})
+    if (std::getenv(binding)) return;
+  setenv("MILLFIRE_OPENMP_DEFAULTS", "1", 1);
+  millfire::set_openmp_defaults();
+  // The command line as the kernel started it: main's argv less a loader's own arguments
+  // when the binary was started through one (ld-linux.so --library-path ... millfire ...),
+  // which /proc/self/exe then names.
+  std::ifstream cmdline("/proc/self/cmdline", std::ios::binary);
+  std::vector<std::string> words;
+  for (std::string word; std::getline(cmdline, word, '\0');) words.push_back(word);
+  std::vector<char*> again;
+  for (auto& w : words) again.push_back(w.data());
+  again.push_back(nullptr);
+  execv("/proc/self/exe", words.empty() ? argv : again.data());
+#else
+  (void)argv;
+#endif
+}
+
+std::string backend_list() {
+  std::string list;
+  for (auto& b : millfire::available_backends()) list += (list.empty() ? "" : ", ") + b;
+  return list;
+}
+
+// The OpenMP settings in effect: the runtime's binding, and the environment this process
+// started with (what libgomp read: the defaults of set_openmp_defaults unless the user's).
+std::string openmp_settings() {
+#if defined(_OPENMP)
+  const char* bind[] = {"false", "true", "primary", "close", "spread"};
+  const int b = static_cast<int>(omp_get_proc_bind());
+  std::string text = fmt::format("openmp: up to {} threads, proc_bind {}", omp_get_max_threads(),
+                                 b >= 0 && b < 5 ? bind[b] : std::to_string(b));
+  for (const char* name : {"OMP_WAIT_POLICY", "GOMP_SPINCOUNT"}) {
+    const char* value = std::getenv(name);
+    text += fmt::format(", {}={}", name, value ? value : "(unset)");
+  }
+  return text;
+#else
+  return "";
+#endif
+}
+
+// CONFIG may be a path or "paper" (or empty) for the embedded paper's case.
+struct ConfigSource {
+  std::string text, name;
+};
+ConfigSource config_source(const std::string& path) {
+  if (path.empty() || path == "paper") return {millfire::embedded_paper_case, "paper_case (embedded)"};
+  return {millfire::with_paths_from(millfire::read_text_file(path), std::filesystem::path(path).parent_path()), path};
+}
+
+millfire::RunConfig load(const ConfigSource& source, const std::vector<std::string>& sets) {
+  return millfire::parse_config(millfire::apply_overrides(source.text, sets), source.name);
+}
+
+std::vector<std::string> split_list(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream s(list);
+  for (std::string item; std::getline(s, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+// "1-5" or "1,2,7"
+std::vector<unsigned long long> parse_seeds(const std::string& text) {
+  std::vector<unsigned long long> seeds;
+  for (const auto& part : split_list(text)) {
+    const size_t dash = part.find('-');
+    if (dash == std::string::npos) {
+      seeds.push_back(std::stoull(part));
+    } else {
+      for (auto s = std::stoull(part.substr(0, dash)); s <= std::stoull(part.substr(dash + 1)); ++s) seeds.push_back(s);
+    }
+  }
+  if (seeds.empty()) throw millfire::ConfigError("config error: --seeds: give a list like 1-5 or 1,4,9");
+  return seeds;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  start_again_with_openmp_defaults(argv);
+  CLI::App app{"millfire: DEM of mechanically induced self-propagating reactions in a SPEX 8000 shaker mill"};
+  app.require_subcommand(1);
+  app.fallthrough();  // --threads and --backend also after the subcommand
+  int threads = 0;
+  std::string backend;
+  std::vector<std::string> sets;
+  app.add_option("--threads", threads, "host threads for the OpenMP backend (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--backend", backend, "backend: " + backend_list() + " (default: the first)");
+  app.add_option("--set", sets, "override a config key: section.key=value (repeatable)");
+
+  auto* run = app.add_subcommand("run", "run a config: settle, shake, ignite; write the run directory");
+  std::string config_path, out_dir = "millfire-run";
+  double until = -1;
+  bool quiet = false;
+  run->add_option("config", config_path, "TOML config, or 'paper' (default) for the embedded paper's case");
+  run->add_option("--out", out_dir, "run directory (created; default millfire-run)");
+  run->add_option("--until", until, "simulate to this time in s instead of run.end_time_s")->check(CLI::PositiveNumber);
+  run->add_flag("--quiet", quiet, "no progress lines");
+
+  auto* sweep = app.add_subcommand("sweep", "one config over several seeds and values of one parameter");
+  std::string parameter, values, seeds = "1-5", sweep_out = "millfire-sweep";
+  sweep->add_option("config", config_path, "TOML config, or 'paper' (default)");
+  sweep->add_option("--param", parameter, "dotted key to vary, e.g. reaction.time_unit_s");
+  sweep->add_option("--values", values, "comma-separated TOML values for --param, e.g. 0.5e-3,1e-3,2e-3");
+  sweep->add_option("--seeds", seeds, "seeds: 1-5 or 1,3,8 (default 1-5)");
+  sweep->add_option("--out", sweep_out, "directory for sweep.md and sweep_runs.csv (default millfire-sweep)");
+  sweep->add_option("--until", until, "simulate each run to this time in s")->check(CLI::PositiveNumber);
+
+  auto* calibrate = app.add_subcommand("calibrate", "bring one figure's mean over seeds to a target by regula falsi on one key");
+  std::string target, bracket, calibration_out = "millfire-calibration";
+  double tolerance = 0;
+  int max_runs = 8;
+  calibrate->add_option("config", config_path, "TOML config, or 'paper' (default)");
+  calibrate->add_option("--param", parameter, "dotted key to vary, e.g. motion.stroke_amplitude_mm")->required();
+  calibrate->add_option("--target", target, "FIGURE=VALUE, e.g. mean_impact_speed_m_per_s=4.9")->required();
+  calibrate->add_option("--bracket", bracket, "LOW,HIGH: values of --param whose figures lie either side of the target")
+      ->required();
+  calibrate->add_option("--tolerance", tolerance, "|mean - target| counted as reached (default: 2 % of the target)");
+  calibrate->add_option("--max-runs", max_runs, "values to try, the bracket's ends included (default 8)")
+      ->check(CLI::Range(2, 100));
+  calibrate->add_option("--seeds", seeds, "seeds: 1-5 or 1,3,8 (default 1-5)");
+  calibrate->add_option("--until", until, "simulate each run to this time in s")->check(CLI::PositiveNumber);
+  calibrate->add_option("--out", calibration_out, "directory for calibration.md and calibration.csv");
+
+  auto* rerender = app.add_subcommand("render", "re-render a finished run's snapshots with other cameras");
+  std::string run_dir, cameras_file, render_out;
+  bool no_movies = false;
+  rerender->add_option("run_dir", run_dir, "run directory (with snapshots.pvd)")->required();
+  rerender->add_option("--cameras", cameras_file, "TOML file with [[camera]] entries (default: the run's cameras)");
+  rerender->add_option("--out", render_out, "where the frames go (default RUN_DIR/rerender)");
+  rerender->add_flag("--no-movies", no_movies, "PNG frames only");
+
+  auto* report = app.add_subcommand("report", "figures, calibration table and report.html for a finished run");
+  std::string report_dir, report_seeds, report_value, report_notes;
+  report->add_option("run_dir", report_dir, "run directory written by `millfire run`")->required();
+  report->add_option("--seeds-dir", report_seeds, "a `millfire sweep --out` directory: its seeds join the table");
+  report->add_option("--sweep-value", report_value, "the value of the sweep's --param to take, if it has several");
+  report->add_option("--notes", report_notes, "'target_id: what was tried' lines (default RUN_DIR/report_notes.txt)");
+
+  auto* check = app.add_subcommand("check", "validate a config and print it resolved, without running");
+  check->add_option("config", config_path, "TOML config, or 'paper'");
+
+  auto* keys = app.add_subcommand("keys", "print the reference of every config key (Markdown)");
+  auto* backends = app.add_subcommand("backends", "list the backends compiled into this binary");
+  bool probe = false;
+  backends->add_flag("--probe", probe, "start every backend and run a small kernel on each (a GPU's name too)");
+
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (keys->parsed()) {
+      fmt::print("{}", millfire::config_reference_markdown());
+      return 0;
+    }
+    if (backends->parsed()) {
+      fmt::print("{}\n", backend_list());
+      if (const std::string omp = openmp_settings(); !omp.empty()) fmt::print("{}\n", omp);
+      if (!probe) return 0;
+      // Kokkos starts every backend compiled in: a GPU that cannot run this binary's code
+      // aborts here, and this line says what was being tried.
+      fmt::print("probe: starting Kokkos with {}\n", backend_list());
+      std::fflush(stdout);
+      if (threads == 0) threads = static_cast<int>(std::thread::hardware_concurrency());
+      millfire::KokkosSession kokkos(threads);
+      bool all_passed = true;
+      for (const auto& p : millfire::probe_backends()) {
+        fmt::print("probe: {:<7} {:<6} {}; a small kernel and its fence take {:.2f} us\n", p.backend,
+                   p.passed ? "ok" : "FAILED", p.device, p.launch_us);
+        all_passed = all_passed && p.passed;
+      }
+      return all_passed ? 0 : 1;
+    }
+    if (report->parsed()) return millfire::run_report(report_dir, {report_seeds, report_value, report_notes});
+    if (rerender->parsed()) {
+      const int n = millfire::rerender_run({run_dir, cameras_file, render_out, !no_movies});
+      fmt::print("millfire: rendered {} snapshots into {}\n", n, render_out.empty() ? run_dir + "/rerender" : render_out);
+      return 0;
+    }
+    const ConfigSource source = config_source(config_path);
+    const millfire::RunConfig config = load(source, sets);
+    for (const auto& w : millfire::config_warnings(config)) fmt::print(stderr, "millfire: warning: {}\n", w);
+    if (check->parsed()) {
+      fmt::print("{}", millfire::resolved_config_toml(config));
+      return 0;
+    }
+    if (threads == 0) threads = static_cast<int>(std::thread::hardware_concurrency());
+    millfire::KokkosSession kokkos(threads);
+    millfire::RunOptions options;
+    options.backend = backend;
+    options.until = until;
+    if (sweep->parsed()) {
+      millfire::SweepSpec spec;
+      spec.parameter = parameter;
+      spec.values = split_list(values);
+      spec.seeds = parse_seeds(seeds);
+      spec.overrides = sets;
+      if (!parameter.empty() && spec.values.empty())
+        throw millfire::ConfigError("config error: --param " + parameter + ": give its values with --values a,b,c");
+      options.out_dir = sweep_out;
+      const auto rows = millfire::run_sweep(source.text, source.name, spec, options);
+      fmt::print("\n{}\nmillfire: sweep table in {}/sweep.md, runs in {}/sweep_runs.csv\n",
+                 millfire::sweep_table_markdown(spec, rows), sweep_out, sweep_out);
+      return 0;
+    }
+    if (calibrate->parsed()) {
+      millfire::CalibrationSpec spec;
+      spec.parameter = parameter;
+      spec.seeds = parse_seeds(seeds);
+      spec.overrides = sets;
+      spec.max_evaluations = max_runs;
+      const size_t eq = target.find('=');
+      char* end = nullptr;
+      spec.figure = target.substr(0, eq);
+      spec.target = eq == std::string::npos ? NAN : std::strtod(target.c_str() + eq + 1, &end);
+      if (eq == std::string::npos || !end || *end != '\0' || !std::isfinite(spec.target))
+        throw millfire::ConfigError("config error: --target " + target +
+                                    ": write FIGURE=VALUE, FIGURE one of " + millfire::calibration_figures());
+      millfire::figure_of(millfire::RunSummary{}, spec.figure);
+      const auto ends = split_list(bracket);
+      double low = NAN, high = NAN;
+      if (ends.size() == 2) {
+        low = std::strtod(ends[0].c_str(), &end);
+        if (*end != '\0') low = NAN;
+        high = std::strtod(ends[1].c_str(), &end);
+        if (*end != '\0') high = NAN;
+      }
+      if (!std::isfinite(low) || !std::isfinite(high) || low == high)
+        throw millfire::ConfigError("config error: --bracket " + bracket + ": give two different numbers LOW,HIGH");
+      spec.low = low;
+      spec.high = high;
+      spec.tolerance = tolerance > 0 ? tolerance : 0.02 * std::abs(spec.target);
+      if (!(spec.tolerance > 0)) throw millfire::ConfigError("config error: --tolerance: must be > 0");
+      options.out_dir = calibration_out;
+      const auto result = millfire::run_calibration(source.text, source.name, spec, options);
+      fmt::print("\n{}\nmillfire: calibration in {}/calibration.md\n",
+                 millfire::calibration_markdown(spec, result), calibration_out);
+      return result.reached ? 0 : 3;
+    }
+    options.out_dir = out_dir;
+    options.progress = !quiet;
+    const millfire::RunSummary summary = millfire::run_case(config, options);
+    fmt::print("{}", millfire::summary_text(config, summary));
+    fmt::print("millfire: outputs in {}/\n", out_dir);
+    return 0;
+  } catch (const millfire::ConfigError& e) {
+    fmt::print(stderr, "millfire: {}\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "millfire: error: {}\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,72 @@
+#include "app/render_command.hpp"
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+#include <toml++/toml.h>
+
+#include "io/vtp_writer.hpp"
+#include "model/config.hpp"
+#include "model/config_override.hpp"
+#include "model/vial_motion.hpp"
+#include "run/footage_observer.hpp"
+
+namespace millfire {
+
+namespace fs = std::filesystem;
+
+int rerender_run(const RerenderOptions& o) {
+  if (!footage_available()) throw std::runtime_error("this build has no renderer (configure with MILLFIRE_ENABLE_RENDER=ON)");
+  const fs::path config_file = o.run_dir / "config.resolved.toml";
+  if (!fs::exists(config_file))
+    throw std::runtime_error(fmt::format("{}: not a millfire run directory (no config.resolved.toml)", o.run_dir.string()));
+  const fs::path collection = o.run_dir / "snapshots.pvd";
+  if (!fs::exists(collection))
+    throw std::runtime_error(fmt::format("{}: the run saved no snapshots (output.snapshot_interval_ms = 0, or it did "
+                                         "not finish)", o.run_dir.string()));
+  std::string text = read_text_file(config_file.string());
+  if (!o.cameras_file.empty()) {  // replace the run's cameras
+    toml::table cams;
+    try {
+      cams = toml::parse_file(o.cameras_file.string());
+    } catch (const toml::parse_error& e) {
+      throw ConfigError(fmt::format("config error: {}: not valid TOML: {}", o.cameras_file.string(), e.description()));
+    } catch (const std::exception&) {
+      throw ConfigError(fmt::format("config error: {}: cannot open the cameras file", o.cameras_file.string()));
+    }
+    const toml::array* list = cams["camera"].as_array();
+    if (!list) list = cams["render"]["camera"].as_array();
+    if (!list) throw ConfigError(fmt::format("config error: {}: needs [[camera]] entries", o.cameras_file.string()));
+    toml::table root = toml::parse(text);
+    root["render"].as_table()->insert_or_assign("camera", *list);
+    std::ostringstream out;
+    out << root;
+    text = out.str();
+  }
+  RunConfig config = parse_config(text, config_file.string());
+  config.render.enabled = true;
+  config.render.movies = o.movies;
+  config.render.start_time = 0;
+  config.render.end_time = 1e30;
+  const fs::path out = o.out_dir.empty() ? o.run_dir / "rerender" : o.out_dir;
+  fs::create_directories(out);
+  const auto motion = make_vial_motion(config.motion);
+  auto footage = make_footage_observer(config, *motion, out);
+  std::ifstream pvd(collection);
+  const std::regex entry("file=\"([^\"]+)\"");
+  int rendered = 0;
+  for (std::string line; std::getline(pvd, line);) {
+    std::smatch m;
+    if (!std::regex_search(line, m, entry)) continue;
+    const HostState state = read_vtp_snapshot(o.run_dir / m[1].str());
+    footage->observe(state, motion->at(state.time));
+    ++rendered;
+  }
+  footage->finish(out);
+  return rendered;
+}
+
+}  // namespace millfire

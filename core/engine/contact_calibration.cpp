@@ -1,0 +1,30 @@
+#include "engine/contact_calibration.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace millfire {
+
+PairLaw pair_law_from(const PairParams& p) {
+  PairLaw law;
+  if (p.form == PairForm::stiffness_damping) {
+    law.stiffness = p.stiffness;
+    law.damping = p.damping;
+    return law;
+  }
+  const double log_e = std::log(p.restitution);
+  const double beta = -log_e / std::sqrt(M_PI * M_PI + log_e * log_e);
+  const double w0 = M_PI / (p.contact_duration * std::sqrt(1 - beta * beta));
+  law.stiffness_per_mass = w0 * w0;
+  law.damping_per_mass = 2 * beta * w0;
+  return law;
+}
+
+ContactLaws contact_laws_from(const ContactParams& p) {
+  ContactLaws laws;
+  for (int t = 0; t < static_cast<int>(PairType::count); ++t) laws.law[t] = pair_law_from(p.pair[t]);
+  laws.clamp_attraction = p.clamp_attraction;
+  return laws;
+}
+
+}  // namespace millfire

@@ -1,0 +1,61 @@
+#include "engine/simulation.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "engine/simulation_impl.hpp"
+
+namespace millfire {
+
+ReactionModel reaction_model_from(const ReactionParams& p) {
+  ReactionModel m;
+  m.rate_constant = p.rate_constant;
+  m.avrami_exponent = p.avrami_exponent;
+  m.time_unit = p.time_unit;
+  m.initial_temperature = p.initial_temperature;
+  m.maximum_temperature = p.maximum_temperature;
+  m.ignition_temperature = p.ignition_temperature;
+  m.ignition_distance = p.ignition_distance;
+  return m;
+}
+
+// The neighbour list must see every contact (centre distance < 2a) and, with the reaction
+// on, every pair within d_ig.
+double interaction_radius_of(const RunConfig& c) {
+  double r = c.powder.diameter;
+  if (c.reaction.enabled) r = std::max(r, c.reaction.ignition_distance);
+  return r;
+}
+
+std::vector<std::string> available_backends() {
+  std::vector<std::string> names;
+#ifdef KOKKOS_ENABLE_CUDA
+  names.push_back("cuda");
+#endif
+#ifdef KOKKOS_ENABLE_OPENMP
+  names.push_back("openmp");
+#endif
+#ifdef KOKKOS_ENABLE_SERIAL
+  names.push_back("serial");
+#endif
+  return names;
+}
+
+std::unique_ptr<Simulation> make_simulation(const RunConfig& config, const std::string& requested) {
+  const auto names = available_backends();
+  const std::string backend = requested.empty() ? names.front() : requested;
+#ifdef KOKKOS_ENABLE_CUDA
+  if (backend == "cuda") return std::make_unique<SimulationOn<Kokkos::Cuda>>(config);
+#endif
+#ifdef KOKKOS_ENABLE_OPENMP
+  if (backend == "openmp") return std::make_unique<SimulationOn<Kokkos::OpenMP>>(config);
+#endif
+#ifdef KOKKOS_ENABLE_SERIAL
+  if (backend == "serial") return std::make_unique<SimulationOn<Kokkos::Serial>>(config);
+#endif
+  std::string list;
+  for (auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("--backend " + backend + ": not compiled into this binary; use one of " + list);
+}
+
+}  // namespace millfire

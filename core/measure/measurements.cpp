@@ -1,0 +1,113 @@
+#include "measure/measurements.hpp"
+
+#include "measure/ignition_peaks.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace millfire {
+
+ImpactStatistics impact_statistics(const std::vector<ImpactEvent>& events, double from_time, double speed_threshold) {
+  ImpactStatistics s;
+  auto counted = [&](const ImpactEvent& e) { return e.time_in >= from_time && e.normal_speed_in >= speed_threshold; };
+  auto restitution = [](const ImpactEvent& e) { return e.normal_speed_out / e.normal_speed_in; };
+  double sum_v = 0, sum_e = 0;
+  for (const auto& e : events) {
+    if (!counted(e)) continue;
+    ++s.impacts;
+    (e.wall == static_cast<int>(Wall::side) ? s.side_impacts : s.base_impacts)++;
+    sum_v += e.normal_speed_in;
+    sum_e += restitution(e);
+  }
+  if (s.impacts == 0) return s;
+  const double n = static_cast<double>(s.impacts);
+  s.mean_speed = sum_v / n;
+  s.mean_restitution = sum_e / n;
+  // The spreads from the deviations from the means (a second pass): the mean of the squares
+  // less the square of the mean cancels to rounding, which a contracted multiply-add leaves
+  // at sqrt(ulp) ~ 1e-8 of the mean where the spread is zero.
+  double squares_v = 0, squares_e = 0;
+  for (const auto& e : events) {
+    if (!counted(e)) continue;
+    squares_v += (e.normal_speed_in - s.mean_speed) * (e.normal_speed_in - s.mean_speed);
+    squares_e += (restitution(e) - s.mean_restitution) * (restitution(e) - s.mean_restitution);
+  }
+  s.speed_spread = std::sqrt(squares_v / n);
+  s.restitution_spread = std::sqrt(squares_e / n);
+  return s;
+}
+
+std::vector<double> vial_reversals(const VialMotion& motion, double begin, double end, double resolution) {
+  std::vector<double> out;
+  double t0 = begin, v0 = motion.at(begin).axial_velocity();
+  for (double t1 = begin + resolution; t0 < end; t1 += resolution) {
+    t1 = std::min(t1, end);
+    const double v1 = motion.at(t1).axial_velocity();
+    if ((v0 < 0) != (v1 < 0)) {  // bisect the sign change
+      double a = t0, b = t1, va = v0;
+      for (int k = 0; k < 60; ++k) {
+        const double m = 0.5 * (a + b), vm = motion.at(m).axial_velocity();
+        if ((vm < 0) == (va < 0)) a = m, va = vm;
+        else b = m;
+      }
+      out.push_back(0.5 * (a + b));
+    }
+    t0 = t1;
+    v0 = v1;
+    if (t1 >= end) break;
+  }
+  return out;
+}
+
+ReactionFigures reaction_figures(const std::vector<double>& ignition_time, double frequency) {
+  ReactionFigures f;
+  f.particles = static_cast<int>(ignition_time.size());
+  std::vector<double> times;
+  for (double t : ignition_time)
+    if (t >= 0) times.push_back(t);
+  std::sort(times.begin(), times.end());
+  f.ignited = static_cast<int>(times.size());
+  if (times.empty()) return f;
+  f.first_ignition = times.front();
+  auto reach = [&](double fraction) {
+    const auto needed = static_cast<size_t>(std::ceil(fraction * f.particles));
+    return needed >= 1 && needed <= times.size() ? times[needed - 1] - f.first_ignition : -1.0;
+  };
+  f.time_to_50 = reach(0.5);
+  f.time_to_95 = reach(0.95);
+  if (f.time_to_95 >= 0) f.cycles_to_95 = f.time_to_95 * frequency;
+  return f;
+}
+
+std::vector<int> ignited_by(const std::vector<double>& ignition_time, const std::vector<double>& times) {
+  std::vector<double> sorted;
+  for (double t : ignition_time)
+    if (t >= 0) sorted.push_back(t);
+  std::sort(sorted.begin(), sorted.end());
+  std::vector<int> out;
+  out.reserve(times.size());
+  for (double t : times)
+    out.push_back(static_cast<int>(std::upper_bound(sorted.begin(), sorted.end(), t + 1e-12) - sorted.begin()));
+  return out;
+}
+
+std::vector<double> reaction_sample_times(const RunConfig& config, double end_time) {
+  const double dt = config.run.time_step;
+  const long every = std::max(1L, static_cast<long>(std::llround(config.output.reaction_interval / dt)));
+  const long last = static_cast<long>(std::llround(end_time / dt));
+  const long first = std::max(0L, static_cast<long>(std::llround(config.reaction.ignition_start_time / dt)) - every);
+  std::vector<double> times;
+  for (long k = first; k <= last; k += every) times.push_back(k * dt);
+  return times;
+}
+
+double ignition_peak_fraction(const RunConfig& config, const std::vector<double>& ignition_time,
+                              const std::vector<double>& reversals, double end_time) {
+  const std::vector<double> times = reaction_sample_times(config, end_time);
+  const std::vector<int> reacting = ignited_by(ignition_time, times);
+  std::vector<double> fresh(times.size());
+  for (size_t k = 0; k < times.size(); ++k) fresh[k] = reacting[k] - (k ? reacting[k - 1] : 0);
+  return ignition_peaks(times, fresh, reversals, 1.0 / config.motion.frequency).fraction_after_reversal;
+}
+
+}  // namespace millfire

@@ -1,0 +1,46 @@
+#pragma once
+// What a run measures (docs/model.md section 8), computed on the host from the rare events and
+// the final ignition times: nothing here touches the step path.
+#include <vector>
+
+#include "kernels/impact_event.hpp"
+#include "model/parameters.hpp"
+#include "model/vial_motion.hpp"
+
+namespace millfire {
+
+struct ImpactStatistics {
+  long impacts = 0;                  // counted ones: t_in >= from_time, speed >= speed_threshold
+  double mean_speed = 0, mean_restitution = 0;
+  double speed_spread = 0, restitution_spread = 0;  // standard deviations
+  long side_impacts = 0, base_impacts = 0;
+};
+// Over the impacts that open at or after `from_time` (the steady flow's start) at
+// `speed_threshold` or faster.
+ImpactStatistics impact_statistics(const std::vector<ImpactEvent>& events, double from_time, double speed_threshold);
+
+// Times at which the vial's axial velocity changes sign, in [begin, end].
+std::vector<double> vial_reversals(const VialMotion& motion, double begin, double end, double resolution);
+
+struct ReactionFigures {
+  int particles = 0, ignited = 0;
+  double first_ignition = -1;        // s
+  double time_to_50 = -1, time_to_95 = -1;  // s after the first ignition (-1: not reached)
+  double cycles_to_95 = -1;          // time_to_95 * frequency
+};
+ReactionFigures reaction_figures(const std::vector<double>& ignition_time, double frequency);
+
+// Number of particles ignited at or before each t in `times` (ignition_time < 0 = never).
+std::vector<int> ignited_by(const std::vector<double>& ignition_time, const std::vector<double>& times);
+
+// The times of reaction.csv's rows: every output.reaction_interval_ms, from one interval
+// before reaction.ignition_start_time_s to end_time.
+std::vector<double> reaction_sample_times(const RunConfig& config, double end_time);
+
+// The fraction of new-ignition peaks within a quarter cycle after a vial reversal
+// (core/measure/ignition_peaks.hpp), from the grains' ignition times sampled as reaction.csv
+// is; NaN without a peak.
+double ignition_peak_fraction(const RunConfig& config, const std::vector<double>& ignition_time,
+                              const std::vector<double>& reversals, double end_time);
+
+}  // namespace millfire

@@ -1,0 +1,20 @@
+#pragma once
+// Something that watches a run at times of its own choosing (a camera, a pyrometer, the
+// phase histograms): the run copies the state to the host only when one is due.
+#include <filesystem>
+
+#include "model/host_state.hpp"
+#include "model/vial_motion.hpp"
+
+namespace millfire {
+
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  virtual double next_time() const = 0;  // s; +inf when done
+  virtual void observe(const HostState& state, const RigidKinematics& vial) = 0;
+  virtual void finish(const std::filesystem::path& run_dir) = 0;  // write outputs (atomically)
+  virtual bool renders() const { return false; }                  // its time is the renderer's share
+};
+
+}  // namespace millfire

@@ -1,0 +1,471 @@
+#include "model/config.hpp"
+
+#include "model/config_override.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "model/config_schema.hpp"
+#include "model/contact_durations.hpp"
+
+namespace millfire {
+namespace {
+
+using config_schema::Bound;
+
+[[noreturn]] void fail(const std::string& message) { throw ConfigError("config error: " + message); }
+
+std::string bound_text(Bound b) {
+  switch (b) {
+    case Bound::positive: return "must be > 0";
+    case Bound::non_negative: return "must be >= 0";
+    case Bound::fraction: return "must be in (0, 1]";
+    default: return "";
+  }
+}
+
+bool within(Bound b, double x) {
+  switch (b) {
+    case Bound::positive: return x > 0;
+    case Bound::non_negative: return x >= 0;
+    case Bound::fraction: return x > 0 && x <= 1;
+    default: return std::isfinite(x);
+  }
+}
+
+// The part of a key before its unit suffix ("length_mm" -> "length"), to recognise a
+// quantity written in the wrong unit.
+std::string quantity_of(const std::string& key) {
+  static const char* units[] = {"_mm", "_m", "_um", "_g", "_kg", "_s", "_ms", "_us", "_hz", "_rad", "_deg",
+                                "_K", "_C", "_J", "_m_per_s", "_N_per_m", "_kg_per_s"};
+  for (const char* u : units) {
+    const std::string suffix(u);
+    if (key.size() > suffix.size() && key.compare(key.size() - suffix.size(), suffix.size(), suffix) == 0)
+      return key.substr(0, key.size() - suffix.size());
+  }
+  return key;
+}
+
+// ---- reading -----------------------------------------------------------------------
+class Reader {
+ public:
+  explicit Reader(const toml::table& root) : root_(root) {}
+
+  void section(const std::string& name, const char*) {
+    path_ = name;
+    sections_.insert(name);
+    table_ = root_[name].as_table();
+    if (!table_ && root_.contains(name)) fail(name + ": must be a table ([" + name + "])");
+    known_[path_];
+  }
+  template <class T>
+  const toml::node* lookup(const std::string& key) {
+    known_[path_].insert(key);
+    return table_ ? table_->get(key) : nullptr;
+  }
+  void real(const std::string& key, double& field, double scale, Bound bound, const char* doc) {
+    const toml::node* n = lookup<double>(key);
+    if (!n) return;
+    auto value = n->value<double>();
+    if (!value || n->is_boolean()) fail(fmt::format("{}.{}: must be a number ({})", path_, key, doc));
+    if (!within(bound, *value)) fail(fmt::format("{}.{} = {}: {} ({})", path_, key, *value, bound_text(bound), doc));
+    field = *value * scale;
+  }
+  void integer(const std::string& key, int& field, int minimum, const char* doc) {
+    const toml::node* n = lookup<int>(key);
+    if (!n) return;
+    auto value = n->value<int64_t>();
+    if (!n->is_integer() || !value) fail(fmt::format("{}.{}: must be an integer ({})", path_, key, doc));
+    if (*value < minimum || *value > 2000000000)
+      fail(fmt::format("{}.{} = {}: must be >= {} ({})", path_, key, *value, minimum, doc));
+    field = static_cast<int>(*value);
+  }
+  void integer_u64(const std::string& key, unsigned long long& field, const char* doc) {
+    const toml::node* n = lookup<int>(key);
+    if (!n) return;
+    auto value = n->value<int64_t>();
+    if (!n->is_integer() || !value || *value < 0)
+      fail(fmt::format("{}.{}: must be a non-negative integer ({})", path_, key, doc));
+    field = static_cast<unsigned long long>(*value);
+  }
+  void boolean(const std::string& key, bool& field, const char* doc) {
+    const toml::node* n = lookup<bool>(key);
+    if (!n) return;
+    if (!n->is_boolean()) fail(fmt::format("{}.{}: must be true or false ({})", path_, key, doc));
+    field = *n->value<bool>();
+  }
+  void text(const std::string& key, std::string& field, const char* doc) {
+    const toml::node* n = lookup<std::string>(key);
+    if (!n) return;
+    if (!n->is_string()) fail(fmt::format("{}.{}: must be a string ({})", path_, key, doc));
+    field = *n->value<std::string>();
+  }
+  void choice(const std::string& key, std::string& field, std::initializer_list<const char*> allowed,
+              const char* doc) {
+    std::string value = field;
+    text(key, value, doc);
+    for (const char* a : allowed)
+      if (value == a) {
+        field = value;
+        return;
+      }
+    std::string list;
+    for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+    fail(fmt::format("{}.{} = \"{}\": unknown value; use one of {}", path_, key, value, list));
+  }
+  void ignition_start(const std::string& key, IgnitionStart& field, const char* doc) {
+    std::string value = field == IgnitionStart::hardest_hit ? "hardest_hit" : "random";
+    choice(key, value, {"random", "hardest_hit"}, doc);
+    field = value == "random" ? IgnitionStart::random_particle : IgnitionStart::hardest_hit;
+  }
+  void pair(const std::string& name, PairParams& p) {
+    const std::string outer = path_;
+    const toml::table* outer_table = table_;
+    const std::string where = outer + "." + name;
+    known_[outer].insert(name);
+    const toml::node* n = outer_table ? outer_table->get(name) : nullptr;
+    if (n && !n->is_table()) fail(where + ": must be a table ([" + where + "])");
+    const toml::table* t = n ? n->as_table() : nullptr;
+    path_ = where;
+    table_ = t;
+    known_[path_];
+    sections_.insert(path_);
+    const bool has_e = t && (t->contains("restitution") || t->contains("contact_duration_us"));
+    const bool has_k = t && (t->contains("stiffness_N_per_m") || t->contains("damping_kg_per_s"));
+    if (has_e && has_k)
+      fail(where + ": give either restitution + contact_duration_us or stiffness_N_per_m + damping_kg_per_s, not both");
+    if (has_k) {
+      p.form = PairForm::stiffness_damping;
+      if (!t->contains("stiffness_N_per_m") || !t->contains("damping_kg_per_s"))
+        fail(where + ": the raw form needs both stiffness_N_per_m and damping_kg_per_s");
+    }
+    real("restitution", p.restitution, 1, Bound::fraction, "coefficient of restitution e");
+    real("contact_duration_us", p.contact_duration, 1e-6, Bound::positive, "contact duration t_c (us)");
+    real("stiffness_N_per_m", p.stiffness, 1, Bound::positive, "k_n (N/m)");
+    real("damping_kg_per_s", p.damping, 1, Bound::non_negative, "g_n (kg/s)");
+    path_ = outer;
+    table_ = outer_table;
+  }
+  void balls(std::vector<BallParams>& balls) {
+    sections_.insert("ball");
+    const toml::node* n = root_.get("ball");
+    if (!n) return;
+    const toml::array* a = n->as_array();
+    if (!a || (!a->empty() && !a->is_array_of_tables())) fail("ball: must be an array of tables ([[ball]] entries)");
+    balls.assign(a->size(), BallParams{});
+    for (size_t i = 0; i < a->size(); ++i) {
+      path_ = fmt::format("ball[{}]", i);
+      table_ = a->get(i)->as_table();
+      known_[path_];
+      real("mass_g", balls[i].mass, 1e-3, Bound::positive, "mass of the ball (g)");
+      real("diameter_mm", balls[i].diameter, 1e-3, Bound::positive, "diameter of the ball (mm)");
+      const toml::node* pos = lookup<double>("position_mm");
+      if (pos) {
+        const toml::array* a3 = pos->as_array();
+        if (!a3 || a3->size() != 3 ||
+            !std::all_of(a3->begin(), a3->end(), [](const toml::node& x) { return x.is_number(); }))
+          fail(path_ + ".position_mm: must be [x, y, z] in mm (vial frame)");
+        balls[i].placed = true;
+        for (int d = 0; d < 3; ++d) balls[i].position[d] = a3->get(d)->value<double>().value() * 1e-3;
+      }
+    }
+  }
+  void cameras(std::string& cameras_toml) {
+    known_[path_].insert("camera");
+    const toml::node* n = table_ ? table_->get("camera") : nullptr;
+    if (!n) return;
+    if (!n->is_array_of_tables()) fail("render.camera: must be an array of tables ([[render.camera]] entries)");
+    toml::table holder;
+    holder.insert("camera", *n->as_array());
+    std::ostringstream out;
+    out << holder;
+    cameras_toml = out.str();  // checked key by key by render/ when the run starts
+  }
+
+  // Unknown keys and sections, with a hint when only the unit differs.
+  void finish() {
+    check_table("", root_);
+  }
+
+ private:
+  void check_table(const std::string& prefix, const toml::table& t) {
+    for (auto&& [k, node] : t) {
+      const std::string key(k.str());
+      const std::string path = prefix.empty() ? key : prefix + "." + key;
+      if (prefix.empty()) {
+        if (key == "ball") {
+          if (auto* a = node.as_array())
+            for (size_t i = 0; i < a->size(); ++i)
+              if (auto* bt = a->get(i)->as_table()) check_keys(fmt::format("ball[{}]", i), *bt);
+          continue;
+        }
+        if (!sections_.count(key)) {
+          std::string list;
+          for (auto& s : sections_)
+            if (s.find('.') == std::string::npos) list += (list.empty() ? "" : ", ") + s;
+          fail(fmt::format("[{}]: unknown section; known sections are {}", key, list));
+        }
+        if (auto* sub = node.as_table()) check_keys(key, *sub);
+      }
+    }
+  }
+  void check_keys(const std::string& path, const toml::table& t) {
+    const auto& known = known_[path];
+    for (auto&& [k, node] : t) {
+      const std::string key(k.str());
+      if (known.count(key)) {
+        if (auto* sub = node.as_table(); sub && sections_.count(path + "." + key)) check_keys(path + "." + key, *sub);
+        continue;
+      }
+      for (const auto& candidate : known)
+        if (quantity_of(candidate) == quantity_of(key))
+          fail(fmt::format("{}.{}: unknown key (wrong unit?); write it as {}.{}", path, key, path, candidate));
+      std::string list;
+      for (const auto& candidate : known) list += (list.empty() ? "" : ", ") + candidate;
+      fail(fmt::format("{}.{}: unknown key; keys of [{}] are {}", path, key, path, list));
+    }
+  }
+
+  const toml::table& root_;
+  const toml::table* table_ = nullptr;
+  std::string path_;
+  std::set<std::string> sections_;
+  std::map<std::string, std::set<std::string>> known_;
+};
+
+// ---- writing -----------------------------------------------------------------------
+class Writer {
+ public:
+  void section(const std::string& name, const char*) {
+    path_ = name;
+    current_ = &ensure(root_, name);
+  }
+  void real(const std::string& key, double& field, double scale, Bound, const char*) {
+    current_->insert_or_assign(key, field / scale);
+  }
+  void integer(const std::string& key, int& field, int, const char*) { current_->insert_or_assign(key, field); }
+  void integer_u64(const std::string& key, unsigned long long& field, const char*) {
+    current_->insert_or_assign(key, static_cast<int64_t>(field));
+  }
+  void boolean(const std::string& key, bool& field, const char*) { current_->insert_or_assign(key, field); }
+  void text(const std::string& key, std::string& field, const char*) {
+    if (!field.empty()) current_->insert_or_assign(key, field);
+  }
+  void choice(const std::string& key, std::string& field, std::initializer_list<const char*>, const char*) {
+    current_->insert_or_assign(key, field);
+  }
+  void ignition_start(const std::string& key, IgnitionStart& field, const char*) {
+    current_->insert_or_assign(key, field == IgnitionStart::hardest_hit ? "hardest_hit" : "random");
+  }
+  void pair(const std::string& name, PairParams& p) {
+    toml::table t;
+    if (p.form == PairForm::restitution_duration) {
+      t.insert("restitution", p.restitution);
+      t.insert("contact_duration_us", p.contact_duration / 1e-6);
+    } else {
+      t.insert("stiffness_N_per_m", p.stiffness);
+      t.insert("damping_kg_per_s", p.damping);
+    }
+    current_->insert_or_assign(name, std::move(t));
+  }
+  void balls(std::vector<BallParams>& balls) {
+    toml::array a;
+    for (auto& b : balls) {
+      toml::table t{{"mass_g", b.mass / 1e-3}, {"diameter_mm", b.diameter / 1e-3}};
+      if (b.placed) t.insert("position_mm", toml::array{b.position[0] * 1e3, b.position[1] * 1e3, b.position[2] * 1e3});
+      a.push_back(std::move(t));
+    }
+    root_.insert_or_assign("ball", std::move(a));
+  }
+  void cameras(std::string& cameras_toml) {
+    if (cameras_toml.empty()) return;
+    toml::table parsed = toml::parse(cameras_toml);
+    current_->insert_or_assign("camera", *parsed["camera"].as_array());
+  }
+  std::string text() const {
+    std::ostringstream out;
+    out << "# millfire resolved config: every key, defaults filled in\n" << root_ << "\n";
+    return out.str();
+  }
+
+ private:
+  static toml::table& ensure(toml::table& t, const std::string& name) {
+    if (!t.contains(name)) t.insert(name, toml::table{});
+    return *t[name].as_table();
+  }
+  toml::table root_;
+  toml::table* current_ = &root_;
+  std::string path_;
+};
+
+// ---- documenting -------------------------------------------------------------------
+class Documenter {
+ public:
+  void section(const std::string& name, const char* doc) {
+    path_ = name;
+    out_ << fmt::format("\n### [{}]\n{}\n\n| key | default | meaning |\n|---|---|---|\n", name, doc);
+  }
+  void row(const std::string& key, const std::string& value, const std::string& doc) {
+    out_ << fmt::format("| `{}` | {} | {} |\n", key, value, doc);
+  }
+  void real(const std::string& key, double& f, double scale, Bound b, const char* doc) {
+    row(key, fmt::format("{:g}", f / scale), std::string(doc) + (b == Bound::any ? "" : "; " + bound_text(b)));
+  }
+  void integer(const std::string& key, int& f, int minimum, const char* doc) {
+    row(key, std::to_string(f), fmt::format("{}; >= {}", doc, minimum));
+  }
+  void integer_u64(const std::string& key, unsigned long long& f, const char* doc) { row(key, std::to_string(f), doc); }
+  void boolean(const std::string& key, bool& f, const char* doc) { row(key, f ? "true" : "false", doc); }
+  void text(const std::string& key, std::string& f, const char* doc) { row(key, "\"" + f + "\"", doc); }
+  void choice(const std::string& key, std::string& f, std::initializer_list<const char*> allowed, const char* doc) {
+    std::string list;
+    for (const char* a : allowed) list += std::string(list.empty() ? "" : " \\| ") + a;
+    row(key, "\"" + f + "\"", std::string(doc) + ": " + list);
+  }
+  void ignition_start(const std::string& key, IgnitionStart&, const char* doc) { row(key, "\"random\"", doc); }
+  void pair(const std::string& name, PairParams& p) {
+    row(name + ".restitution", fmt::format("{:g}", p.restitution), "e for this pair type; in (0, 1]");
+    row(name + ".contact_duration_us", fmt::format("{:g}", p.contact_duration / 1e-6), "t_c for this pair type (us)");
+    row(name + ".stiffness_N_per_m", "-", "raw form: k_n (N/m), instead of e and t_c");
+    row(name + ".damping_kg_per_s", "-", "raw form: g_n (kg/s), with stiffness_N_per_m");
+  }
+  void balls(std::vector<BallParams>& b) {
+    section("ball", "array of tables, one [[ball]] per milling ball (default: one)");
+    row("mass_g", fmt::format("{:g}", b[0].mass / 1e-3), "mass (g); > 0");
+    row("diameter_mm", fmt::format("{:g}", b[0].diameter / 1e-3), "diameter (mm); > 0");
+    row("position_mm", "random", "optional start [x, y, z] (mm, vial frame); must lie inside the vial, clear of other balls");
+  }
+  void cameras(std::string&) {
+    row("camera", "top, lateral", "array of tables [[render.camera]]: see docs/rendering.md");
+  }
+  std::string text() const { return out_.str(); }
+
+ private:
+  std::ostringstream out_;
+  std::string path_;
+};
+
+}  // namespace
+
+RunConfig parse_config(const std::string& toml_text, const std::string& source_name) {
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, source_name);
+  } catch (const toml::parse_error& e) {
+    const auto& where = e.source().begin;
+    fail(fmt::format("{}:{}:{}: not valid TOML: {}", source_name, where.line, where.column, e.description()));
+  }
+  RunConfig config;
+  Reader reader(root);
+  config_schema::visit(reader, config);
+  reader.finish();
+  config.source = source_name;
+  validate(config);
+  if (config.motion.model == "table" && !std::filesystem::exists(config.motion.table_file))
+    fail(fmt::format("motion.table_file = \"{}\": file not found", config.motion.table_file));
+  return config;
+}
+
+RunConfig load_config_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) fail(fmt::format("{}: cannot open the config file (check the path)", path));
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_config(with_paths_from(text.str(), std::filesystem::path(path).parent_path()), path);
+}
+
+std::string resolved_config_toml(const RunConfig& config) {
+  RunConfig copy = config;
+  Writer writer;
+  config_schema::visit(writer, copy);
+  return writer.text();
+}
+
+std::string config_reference_markdown() {
+  RunConfig defaults;
+  Documenter doc;
+  config_schema::visit(doc, defaults);
+  return "# Config reference\n\nGenerated by `millfire keys` from the one list of keys in `core/model/config_schema.hpp`. Units "
+         "are in the key names; every key is optional (the default is the paper's case).\n" +
+         doc.text();
+}
+
+std::vector<std::string> config_warnings(const RunConfig& c) {
+  std::vector<std::string> out;
+  for (const auto& check : contact_duration_checks(c))
+    if (c.run.time_step > check.contact_duration / 10 * (1 + 1e-9))  // t_c = 10 dt exactly is fine
+      out.push_back(fmt::format("run.time_step_s = {:g} is above t_c/10 = {:.3g} s for contact.{}: expect a few % error "
+                                "in its restitution and duration",
+                                c.run.time_step, check.contact_duration / 10, check.pair_name));
+  return out;
+}
+
+void validate(const RunConfig& c) {
+  const double Rv = 0.5 * c.vial.diameter, Lh = 0.5 * c.vial.length;
+  if (c.balls.empty() && c.powder.count == 0) fail("ball, powder.count: nothing to simulate; add a [[ball]] or powder");
+  for (size_t i = 0; i < c.balls.size(); ++i)
+    if (0.5 * c.balls[i].diameter >= std::min(Rv, Lh))
+      fail(fmt::format("ball[{}].diameter_mm = {:g}: the ball does not fit in the vial (diameter {:g} mm, length {:g} mm)",
+                       i, c.balls[i].diameter * 1e3, c.vial.diameter * 1e3, c.vial.length * 1e3));
+  for (size_t i = 0; i < c.balls.size(); ++i) {
+    const auto& b = c.balls[i];
+    if (!b.placed) continue;
+    const double a = 0.5 * b.diameter;
+    if (std::hypot(b.position[1], b.position[2]) + a > Rv || std::fabs(b.position[0]) + a > Lh)
+      fail(fmt::format("ball[{}].position_mm: the ball overlaps the vial wall; move it inside (radius {:g} mm, "
+                       "half-length {:g} mm)", i, Rv * 1e3, Lh * 1e3));
+    for (size_t j = 0; j < i; ++j) {
+      const auto& o = c.balls[j];
+      if (!o.placed) continue;
+      const double d = std::hypot(b.position[0] - o.position[0], b.position[1] - o.position[1],
+                                  b.position[2] - o.position[2]);
+      if (d < a + 0.5 * o.diameter)
+        fail(fmt::format("ball[{}].position_mm: overlaps ball[{}] (centres {:g} mm apart, radii sum {:g} mm); "
+                         "move them apart", i, j, d * 1e3, (a + 0.5 * o.diameter) * 1e3));
+    }
+  }
+  if (c.powder.count > 0 && 0.5 * c.powder.diameter >= std::min(Rv, Lh))
+    fail("powder.diameter_mm: a grain does not fit in the vial");
+  // Rough capacity check: random placement cannot exceed ~30 % volume fraction.
+  double solid = 0;
+  for (auto& b : c.balls) solid += M_PI / 6 * std::pow(b.diameter, 3);
+  solid += c.powder.count * M_PI / 6 * std::pow(c.powder.diameter, 3);
+  const double vial_volume = M_PI * Rv * Rv * c.vial.length;
+  if (solid > 0.3 * vial_volume)
+    fail(fmt::format("powder.count = {}: bodies fill {:.0f} % of the vial, too much for an overlap-free start "
+                     "(at most 30 %); use fewer or smaller grains or a larger vial",
+                     c.powder.count, 100 * solid / vial_volume));
+  if (c.motion.model == "table" && c.motion.table_file.empty())
+    fail("motion.table_file: the table model needs a CSV file (t_s,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad)");
+
+  // dt against the shortest contact duration of every pair type (docs/model.md section 4).
+  for (const auto& check : contact_duration_checks(c)) {
+    if (c.run.time_step > check.contact_duration / 5 * (1 + 1e-9))
+      fail(fmt::format("run.time_step_s = {:g}: too large for contact.{} (t_c = {:.3g} s); dt must be <= t_c/5 = {:.3g} s: "
+                       "lower time_step_s or raise contact_duration_us",
+                       c.run.time_step, check.pair_name, check.contact_duration, check.contact_duration / 5));
+  }
+  if (c.reaction.enabled) {
+    const auto& r = c.reaction;
+    if (r.maximum_temperature <= r.initial_temperature)
+      fail("reaction.maximum_temperature_K: must exceed initial_temperature_K");
+    if (r.ignition_temperature <= r.initial_temperature)
+      fail("reaction.ignition_temperature_K: must exceed initial_temperature_K (or a fresh particle would ignite its neighbours)");
+    if (r.ignition_temperature > r.maximum_temperature)
+      fail(fmt::format("reaction.ignition_temperature_K = {:g}: above maximum_temperature_K = {:g}, so no particle could "
+                       "ever ignite another; raise maximum_temperature_K (docs/model.md section 6)",
+                       r.ignition_temperature, r.maximum_temperature));
+    if (c.powder.count == 0) fail("reaction.enabled: there is no powder to react; set powder.count or enabled = false");
+  }
+  if (c.render.end_time <= c.render.start_time) fail("render.end_time_s: must be after render.start_time_s");
+}
+
+}  // namespace millfire

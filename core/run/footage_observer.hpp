@@ -1,0 +1,18 @@
+#pragma once
+// The run's high-speed cameras (docs/model.md section 11): frames at each camera's rate, from
+// host copies made only when a frame is due. Host code only (render/ knows no Kokkos).
+#include <memory>
+
+#include "measure/run_observer.hpp"
+
+namespace millfire {
+
+// Null when the config disables footage or the renderer is not built in.
+// Preset cameras (top, lateral) frame the vial's mean pose over a cycle, so that the whole
+// stroke stays in the picture wherever the footage starts.
+std::unique_ptr<RunObserver> make_footage_observer(const RunConfig& config, const VialMotion& motion,
+                                                   const std::filesystem::path& run_dir);
+
+bool footage_available();  // render/ compiled in
+
+}  // namespace millfire

@@ -1,0 +1,129 @@
+#include "run/run.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "io/atomic_file.hpp"
+#include "model/config.hpp"
+#include "run/ignition_schedule.hpp"
+#include "run/run_outputs.hpp"
+
+namespace millfire {
+namespace {
+
+using clock_type = std::chrono::steady_clock;
+double seconds_since(clock_type::time_point t0) {
+  return std::chrono::duration<double>(clock_type::now() - t0).count();
+}
+
+// The progress line, every output.progress_interval_s of wall time.
+class ProgressLine {
+ public:
+  ProgressLine(const RunConfig& c, const Simulation& sim, double end_time, bool on)
+      : on_(on), interval_(c.output.progress_interval), end_time_(end_time),
+        total_steps_(static_cast<long>(std::llround(end_time / c.run.time_step))), grains_(std::max(1, c.powder.count)),
+        first_step_(sim.step_index()), start_(clock_type::now()), last_(start_) {}
+  void maybe_print(const Simulation& sim) {
+    if (!on_ || seconds_since(last_) < interval_) return;
+    last_ = clock_type::now();
+    const double wall = seconds_since(start_), rate = (sim.step_index() - first_step_) / wall;
+    fmt::print("millfire: t = {:.4f} / {:.4f} s | {:.0f} steps/s | {:.2e} particle-steps/s | ETA {:.0f} s\n",
+               sim.time(), end_time_, rate, rate * grains_, (total_steps_ - sim.step_index()) / std::max(rate, 1e-9));
+    std::fflush(stdout);
+  }
+
+ private:
+  bool on_;
+  double interval_, end_time_;
+  long total_steps_;
+  int grains_;
+  long first_step_;
+  clock_type::time_point start_, last_;
+};
+
+// The static start: settled from the placement, or a saved state restored.
+void settle_or_restore(Simulation& sim, const RunOptions& options, RunSummary& s) {
+  const auto settle_start = clock_type::now();
+  if (options.start_state) {
+    sim.restore(*options.start_state, options.start_step);
+    s.settling.converged = true;
+  } else {
+    s.settling = sim.settle();
+  }
+  s.settle_wall_seconds = seconds_since(settle_start);
+  if (options.progress)
+    fmt::print("millfire: settled in {:.3f} s of simulated time ({} steps, {:.1f} s wall), mean KE {:.2e} J{}\n",
+               s.settling.settling_time, s.settling.steps, s.settle_wall_seconds, s.settling.kinetic_energy_per_body,
+               s.settling.converged ? "" : " (NOT converged: raise settling.max_time_s)");
+  std::fflush(stdout);
+}
+
+// The run's figures from its impacts and its final state (docs/model.md section 8).
+void measure(const RunConfig& config, Simulation& sim, const RunOutputs& outputs,
+             const std::vector<ImpactEvent>& impacts, const HostState& final_state, RunSummary& s) {
+  // The impact means over the steady flow the criterion found, else from
+  // output.steady_state_start_s.
+  const SteadyFlowAnalysis flow = outputs.steady_flow();
+  s.steady_flow_time = flow.time;
+  s.steady_flow_judged = flow.judged;
+  s.impacts_from = s.steady_flow_time >= 0 ? s.steady_flow_time : config.output.steady_state_start;
+  s.impacts = impact_statistics(impacts, s.impacts_from, config.output.impact_speed_threshold);
+  s.reaction = reaction_figures(final_state.ignition_time, config.motion.frequency);
+  if (s.reaction.first_ignition >= 0) {
+    s.reversals = vial_reversals(sim.motion(), s.reaction.first_ignition, s.end_time, 1e-4);
+    s.ignition_peak_fraction = ignition_peak_fraction(config, final_state.ignition_time, s.reversals, s.end_time);
+  }
+  s.stages = sim.stage_times();
+}
+
+}  // namespace
+
+// Settle; then, until the end time: the ignition's events, the steps up to the next
+// output or event, the outputs; then the run's figures and its directory.
+RunSummary run_case(const RunConfig& config, const RunOptions& options) {
+  auto sim = make_simulation(config, options.backend);
+  RunSummary s;
+  s.backend = sim->backend();
+  s.threads = sim->concurrency();
+  s.particles = config.powder.count;
+  s.end_time = options.until >= 0 ? options.until : config.run.end_time;
+
+  RunOutputs outputs(config, options, *sim);
+  settle_or_restore(*sim, options, s);
+
+  const long total_steps = static_cast<long>(std::llround(s.end_time / config.run.time_step));
+  const IgnitionSchedule ignition(config, *sim);
+  // Where the time goes (summary.json's stage_seconds): each stage fenced on the host
+  // backends, where a fence costs next to nothing; not on a GPU, where it would cost a wait.
+  sim->set_stage_timing(s.backend != "Cuda");
+  const auto start = clock_type::now();
+  const long first_step = sim->step_index();
+  ProgressLine progress(config, *sim, s.end_time, options.progress);
+  std::vector<ImpactEvent> impacts;
+  outputs.begin(*sim);
+  while (sim->step_index() < total_steps) {
+    ignition.act(*sim);
+    // Run up to the next output or event, so output costs nothing between them.
+    const long k = sim->step_index();
+    const long stride = ignition.steps_until_next(k, std::min(total_steps - k, outputs.steps_until_due(*sim)));
+    sim->steps(std::max(1L, std::min(stride, 2000L)));
+    outputs.after_steps(*sim, impacts);
+    progress.maybe_print(*sim);
+  }
+  s.wall_seconds = seconds_since(start);
+  s.steps = sim->step_index();
+  s.steps_per_second = (s.steps - first_step) / std::max(s.wall_seconds, 1e-9);
+  long lost = 0;
+  const auto last = sim->drain_impacts(lost);
+  impacts.insert(impacts.end(), last.begin(), last.end());
+  s.impacts_lost = lost + outputs.impacts_lost();
+  const HostState final_state = sim->host_state(options.state_out != nullptr);
+  if (options.state_out) *options.state_out = final_state;
+  measure(config, *sim, outputs, impacts, final_state, s);
+  outputs.finish(*sim, final_state, s);
+  return s;
+}
+
+}  // namespace millfire

@@ -1,0 +1,207 @@
+#include "run/run_outputs.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "io/vtp_writer.hpp"
+#include "measure/steady_flow.hpp"
+#include "measure/stroke_axis.hpp"
+#include "model/config.hpp"
+#include "run/observers.hpp"
+
+namespace millfire {
+namespace {
+struct Stopwatch {
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+  double seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); }
+  void reset() { start = std::chrono::steady_clock::now(); }
+};
+}  // namespace
+
+namespace fs = std::filesystem;
+
+namespace {
+long steps_of(double interval, double dt) { return std::max(1L, static_cast<long>(std::llround(interval / dt))); }
+const char* wall_name(int w) {
+  static const char* names[] = {"side", "base_minus_x", "base_plus_x"};
+  return names[w];
+}
+}  // namespace
+
+RunOutputs::RunOutputs(const RunConfig& config, const RunOptions& options, const Simulation& sim)
+    : config_(config), options_(options), writing_(!options.out_dir.empty()), stroke_(stroke_axis(sim.motion())) {
+  const double dt = config.run.time_step;
+  trajectory_every_ = steps_of(config.output.trajectory_interval, dt);
+  snapshot_every_ = config.output.snapshot_interval > 0 ? steps_of(config.output.snapshot_interval, dt) : 0;
+  if (!writing_) {
+    // Without a run directory (a sweep's runs) the steady flow is still measured: the impact
+    // means start there, and the sweep reports its time.
+    observers_.push_back(std::make_unique<SteadyFlow>(SteadyFlowParams{}, config.vial.length, sim.motion().period()));
+    return;
+  }
+  fs::create_directories(options.out_dir);
+  for (const char* stale : {"summary.json", "summary.txt"}) fs::remove(options.out_dir / stale);  // a rerun
+  if (snapshot_every_) fs::create_directories(options.out_dir / "snapshots");
+  write_file_atomically(options.out_dir / "config.resolved.toml", resolved_config_toml(config));
+  trajectory_ = std::make_unique<AtomicFile>(options.out_dir / "trajectory.csv");
+  std::string header = "time_s,vial_x_m,vial_y_m,vial_z_m,vial_stroke_position_m,vial_axial_velocity_m_per_s";
+  for (size_t b = 0; b < config.balls.size(); ++b)
+    header += fmt::format(",ball{0}_x_m,ball{0}_y_m,ball{0}_z_m,ball{0}_vx_m_per_s,ball{0}_vy_m_per_s,ball{0}_vz_m_per_s", b);
+  trajectory_->write(header + "\n");
+  impacts_ = std::make_unique<AtomicFile>(options.out_dir / "impacts.csv");
+  impacts_->write("time_in_s,time_out_s,ball,wall,normal_speed_in_m_per_s,normal_speed_out_m_per_s,restitution\n");
+  observers_ = make_observers(config, sim.motion(), options.out_dir, options.render);
+}
+
+RunOutputs::~RunOutputs() = default;
+
+SteadyFlowAnalysis RunOutputs::steady_flow() const {
+  for (const auto& o : observers_)
+    if (const auto* flow = dynamic_cast<const SteadyFlow*>(o.get())) return flow->analysis();
+  return {};
+}
+
+void RunOutputs::begin(Simulation& sim) {
+  if (!writing_) {
+    notify_observers(sim);
+    return;
+  }
+  write_trajectory_row(sim);
+  next_trajectory_ = trajectory_every_;
+  notify_observers(sim);
+  if (snapshot_every_) {
+    write_snapshot(sim);
+    next_snapshot_ = snapshot_every_;
+  }
+  next_drain_ = drain_every_;
+}
+
+long RunOutputs::steps_until_due(const Simulation& sim) const {
+  const long k = sim.step_index();
+  long next = next_drain_;
+  if (writing_) {
+    next = std::min(next, next_trajectory_);
+    if (snapshot_every_) next = std::min(next, next_snapshot_);
+  }
+  const double dt = config_.run.time_step;
+  for (const auto& o : observers_) {
+    const double t = o->next_time();
+    if (std::isfinite(t)) next = std::min(next, std::max(k + 1, static_cast<long>(std::ceil(t / dt - 1e-9))));
+  }
+  return std::max(1L, next - k);
+}
+
+void RunOutputs::after_steps(Simulation& sim, std::vector<ImpactEvent>& impacts) {
+  const Stopwatch timer;
+  const long k = sim.step_index();
+  if (k >= next_drain_) {
+    long lost = 0;
+    auto fresh = sim.drain_impacts(lost);
+    impacts_lost_ += lost;
+    if (writing_)
+      for (const auto& e : fresh)
+        impacts_->write(fmt::format("{:.7f},{:.7f},{},{},{:.6g},{:.6g},{:.6g}\n", e.time_in, e.time_out, e.ball,
+                                    wall_name(e.wall), e.normal_speed_in, e.normal_speed_out,
+                                    e.normal_speed_in > 0 ? e.normal_speed_out / e.normal_speed_in : 0.0));
+    impacts.insert(impacts.end(), fresh.begin(), fresh.end());
+    next_drain_ = k + drain_every_;
+  }
+  if (!writing_) {
+    notify_observers(sim);
+    return;
+  }
+  if (k >= next_trajectory_) {
+    write_trajectory_row(sim);
+    next_trajectory_ = k + trajectory_every_;
+  }
+  if (snapshot_every_ && k >= next_snapshot_) {
+    write_snapshot(sim);
+    next_snapshot_ = k + snapshot_every_;
+  }
+  output_seconds_ += timer.seconds();
+  notify_observers(sim);
+}
+
+void RunOutputs::notify_observers(const Simulation& sim) {
+  bool due = false;
+  for (const auto& o : observers_) due = due || o->next_time() <= sim.time() + 1e-12;
+  if (!due) return;
+  Stopwatch timer;
+  const HostState state = sim.host_state(false);  // one copy for every observer due now
+  const RigidKinematics vial = sim.motion().at(sim.time());
+  output_seconds_ += timer.seconds();
+  for (const auto& o : observers_)
+    if (o->next_time() <= sim.time() + 1e-12) {
+      timer.reset();
+      o->observe(state, vial);
+      (o->renders() ? render_seconds_ : output_seconds_) += timer.seconds();
+    }
+}
+
+void RunOutputs::write_trajectory_row(const Simulation& sim) {
+  const RigidKinematics vial = sim.motion().at(sim.time());
+  sim.ball_state(ball_position_, ball_velocity_);
+  std::string row = fmt::format("{:.7f},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g}", sim.time(), vial.position.x(),
+                                vial.position.y(), vial.position.z(), stroke_.stroke_position(vial), vial.axial_velocity());
+  for (size_t b = 0; b < ball_position_.size() / 3; ++b)
+    row += fmt::format(",{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g}", ball_position_[3 * b], ball_position_[3 * b + 1],
+                       ball_position_[3 * b + 2], ball_velocity_[3 * b], ball_velocity_[3 * b + 1],
+                       ball_velocity_[3 * b + 2]);
+  trajectory_->write(row + "\n");
+}
+
+void RunOutputs::write_snapshot(const Simulation& sim) {
+  const std::string name = fmt::format("snapshot_{:06d}.vtp", snapshots_.size());
+  write_vtp_snapshot(options_.out_dir / "snapshots" / name, sim.host_state(false));
+  snapshots_.emplace_back(sim.time(), "snapshots/" + name);
+}
+
+void RunOutputs::write_reaction_table(const Simulation& sim, const HostState& s, double end_time) {
+  const auto& r = config_.reaction;
+  const std::vector<double> times = reaction_sample_times(config_, end_time);
+  const auto reacting = ignited_by(s.ignition_time, times);
+  AtomicFile f(options_.out_dir / "reaction.csv");
+  f.write("time_s,reacting,new_ignitions,mean_temperature_K,vial_stroke_position_m,vial_axial_velocity_m_per_s\n");
+  const double T0 = r.initial_temperature, dT = r.maximum_temperature - r.initial_temperature;
+  const double n = std::max<size_t>(1, s.ignition_time.size());
+  for (size_t row = 0; row < times.size(); ++row) {
+    const double t = times[row];
+    double sum = 0;  // mean temperature, from Eq. (2) and the ignition times (exact, no per-step copy)
+    for (double ti : s.ignition_time)
+      if (ti >= 0 && ti <= t + 1e-12)
+        sum += dT * (1 - std::exp(-r.rate_constant * std::pow((t - ti) / r.time_unit, r.avrami_exponent)));
+    const RigidKinematics vial = sim.motion().at(t);
+    f.write(fmt::format("{:.7f},{},{},{:.6g},{:.7g},{:.7g}\n", t, reacting[row],
+                        reacting[row] - (row ? reacting[row - 1] : 0), T0 + sum / n, stroke_.stroke_position(vial),
+                        vial.axial_velocity()));
+  }
+  f.commit();
+}
+
+void RunOutputs::finish(Simulation& sim, const HostState& final_state, RunSummary& summary) {
+  if (!writing_) return;
+  if (snapshot_every_ && (snapshots_.empty() || snapshots_.back().first < sim.time())) write_snapshot(sim);
+  trajectory_->commit();
+  impacts_->commit();
+  if (snapshot_every_) write_pvd_collection(options_.out_dir / "snapshots.pvd", snapshots_);
+  if (config_.reaction.enabled && summary.reaction.first_ignition >= 0) {
+    write_reaction_table(sim, final_state, summary.end_time);
+    std::string rev = "reversal_time_s\n";
+    for (double t : summary.reversals) rev += fmt::format("{:.7f}\n", t);
+    write_file_atomically(options_.out_dir / "reversals.csv", rev);
+  }
+  for (const auto& o : observers_) {
+    const Stopwatch timer;
+    o->finish(options_.out_dir);
+    (o->renders() ? render_seconds_ : output_seconds_) += timer.seconds();
+  }
+  summary.stages.measurement = output_seconds_;
+  summary.stages.render = render_seconds_;
+  write_file_atomically(options_.out_dir / "summary.txt", summary_text(config_, summary));
+  write_file_atomically(options_.out_dir / "summary.json", summary_json(config_, summary));  // last: "complete"
+}
+
+}  // namespace millfire

@@ -1,0 +1,55 @@
+#pragma once
+// The run directory: resolved config, trajectory.csv, impacts.csv, reaction.csv,
+// reversals.csv, snapshots/*.vtp + snapshots.pvd, summary.txt and summary.json.
+// Streams are written as .partial and renamed at the end; summary.json comes last.
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "io/atomic_file.hpp"
+#include "measure/run_observer.hpp"
+#include "measure/steady_flow.hpp"
+#include "measure/stroke_axis.hpp"
+#include "run/run_summary.hpp"
+
+namespace millfire {
+
+class RunOutputs {
+ public:
+  RunOutputs(const RunConfig& config, const RunOptions& options, const Simulation& sim);
+  ~RunOutputs();
+  void begin(Simulation& sim);
+  long steps_until_due(const Simulation& sim) const;  // steps to the next output that is due
+  void after_steps(Simulation& sim, std::vector<ImpactEvent>& impacts);
+  // Writes the rest and the summary, with the outputs' and the footage's time in its stages.
+  void finish(Simulation& sim, const HostState& final_state, RunSummary& summary);
+  long impacts_lost() const { return impacts_lost_; }
+  // Wall seconds spent in the observers that render (footage) and in the rest (measurements,
+  // trajectory, snapshots), copies from the device included.
+  double render_seconds() const { return render_seconds_; }
+  double output_seconds() const { return output_seconds_; }
+  // The steady-flow criterion's verdict on the run so far (measure/steady_flow.hpp); not
+  // judged when the run had no steady-flow observer.
+  SteadyFlowAnalysis steady_flow() const;
+
+ private:
+  void write_trajectory_row(const Simulation& sim);
+  void write_snapshot(const Simulation& sim);
+  void notify_observers(const Simulation& sim);
+  void write_reaction_table(const Simulation& sim, const HostState& final_state, double end_time);
+
+  const RunConfig& config_;
+  RunOptions options_;
+  bool writing_ = false;
+  long trajectory_every_ = 1, snapshot_every_ = 0, drain_every_ = 1000;
+  long next_trajectory_ = 0, next_snapshot_ = 0, next_drain_ = 0;
+  long impacts_lost_ = 0;
+  double render_seconds_ = 0, output_seconds_ = 0;
+  std::unique_ptr<AtomicFile> trajectory_, impacts_;
+  std::vector<std::pair<double, std::string>> snapshots_;
+  std::vector<double> ball_position_, ball_velocity_;
+  std::vector<std::unique_ptr<RunObserver>> observers_;
+  StrokeAxis stroke_;  // the vial's position along its stroke, for the CSVs
+};
+
+}  // namespace millfire

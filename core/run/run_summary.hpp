@@ -1,0 +1,48 @@
+#pragma once
+// What a run is asked to do (RunOptions) and what it found (RunSummary): the plain types
+// that the driver (run.cpp), its outputs (run_outputs.hpp), sweeps and calibrations share.
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "engine/simulation.hpp"
+#include "measure/measurements.hpp"
+#include "model/host_state.hpp"
+
+namespace millfire {
+
+struct RunOptions {
+  std::filesystem::path out_dir;   // empty: write nothing (sweeps)
+  std::string backend;             // empty: fastest available
+  double until = -1;               // s; < 0: the config's end time
+  bool progress = true;
+  bool render = true;              // footage, where the config enables it and render/ is built
+  const HostState* start_state = nullptr;  // continue from this state (no settling) ...
+  long start_step = 0;                     // ... saved at this step
+  HostState* state_out = nullptr;          // the final state with velocities, if wanted
+};
+
+struct RunSummary {
+  std::string backend;
+  int threads = 0;
+  int particles = 0;
+  long steps = 0;
+  double end_time = 0, wall_seconds = 0, steps_per_second = 0, settle_wall_seconds = 0;
+  SettlingResult settling;
+  double steady_flow_time = -1;  // s; -1: not found (or not measured: no run directory)
+  bool steady_flow_judged = false;  // the run had cycles enough for a verdict
+  double impacts_from = 0;       // s: the impact means are over impacts from here on
+  ImpactStatistics impacts;
+  long impacts_lost = 0;
+  ReactionFigures reaction;
+  std::vector<double> reversals;   // in the combustion window
+  double ignition_peak_fraction = NAN;  // new-ignition peaks within 1/4 cycle after a reversal (NaN: no peak)
+  StageTimes stages;
+};
+
+// summary.txt and summary.json.
+std::string summary_text(const RunConfig& config, const RunSummary& s);
+std::string summary_json(const RunConfig& config, const RunSummary& s);
+
+}  // namespace millfire
