@@ -78,7 +78,7 @@ std::vector<double> final_positions(const millfire::RunConfig& c, const std::str
                                     double stir_speed) {
   auto sim = stirred_gas(c, backend, stir_speed);
   sim->steps(steps);
-  return sim->host_state(false).powder_position;
+  return sim->copy_state().powder_position;
 }
 
 // Every backend, every N and every run times the same window of its case: steps warm-up
@@ -119,7 +119,7 @@ Row measure(const millfire::RunConfig& c, const std::string& backend, long steps
   std::sort(walls.begin(), walls.end());
   const double median = walls[walls.size() / 2];
   r.backend = backend;
-  r.threads = sim->concurrency();
+  r.threads = sim->backend().concurrency;
   r.particles = c.powder.count;
   r.steps = w.steps;
   r.runs = w.runs;
@@ -127,7 +127,7 @@ Row measure(const millfire::RunConfig& c, const std::string& backend, long steps
   r.ns_per_particle_step = 1e9 / r.particle_steps_per_s;
   r.spread = (walls.back() - walls.front()) / median;
   // Memory after the timed run: the neighbour list's width follows the state it has seen.
-  r.bytes_per_particle = static_cast<double>(sim->device_bytes()) / std::max(1, c.powder.count);
+  r.bytes_per_particle = static_cast<double>(sim->backend().device_bytes) / std::max(1, c.powder.count);
   // Where the time goes: a shorter fenced run (fences cost a little; fractions only).
   const auto before = sim->stage_times();
   sim->set_stage_timing(true);

@@ -1,6 +1,7 @@
 #pragma once
-// The step's per-body kernels fused into two launches (a launch costs microseconds on a
-// CPU and more on a GPU, comparable to the work of a few thousand grains):
+// The fused form of the step's per-body stages (kernels/step.hpp): two launches where the
+// plain form has up to six (a launch costs microseconds on a CPU and more on a GPU,
+// comparable to the work of a few thousand grains):
 //   begin_step: kick-drift of powder and balls, and the grains' displacements since the
 //               neighbour list was built (the rebuild test's DisplacementBound);
 //   end_step:   the closing kick of powder and balls, then, per grain, Eq. (2) at the new
@@ -100,6 +101,8 @@ struct EndOfStep {
   bool reaction = false;    // advance Eq. (2) for the burning grains
   bool impacts = true;      // ball-wall impact bookkeeping (off while settling)
   bool powder_kick = true;  // false: left to the next begin_step (can_defer_powder_kick only)
+  bool track_hits = false;       // the ball's hardest hit per grain (StepSystem::hardest_hit)
+  bool spread_ignition = false;  // the ignition stage's spread (kernels/step.hpp)
   ReactionModel model;
   VialGeometry vial;
 };

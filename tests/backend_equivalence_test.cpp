@@ -36,7 +36,7 @@ HostState run_small_case(const std::string& backend) {
   sim->steps(500);
   sim->ignite(0);  // the reaction too: ignition times must agree (T_ig is reached 8.4 ms on)
   sim->steps(2000);
-  return sim->host_state(true);
+  return sim->copy_state(StateParts::bodies_and_velocities);
 }
 
 // steps(n) leaves each step's closing kick of the powder to the next kick-drift on the host
@@ -53,7 +53,7 @@ TEST(BackendEquivalence, StepsInOneCallGiveTheBitsOfOneStepAtATime) {
   }
   batched->steps(1500);
   for (int k = 0; k < 1500; ++k) single->step();
-  const HostState b = batched->host_state(true), s = single->host_state(true);
+  const HostState b = batched->copy_state(StateParts::bodies_and_velocities), s = single->copy_state(StateParts::bodies_and_velocities);
   EXPECT_TRUE(b.powder_position == s.powder_position);
   EXPECT_TRUE(b.powder_velocity == s.powder_velocity);
   EXPECT_TRUE(b.ball_velocity == s.ball_velocity);
@@ -79,7 +79,7 @@ TEST(BackendEquivalence, SerialAndOpenMPGiveTheSameTrajectory) {
   // Not a trivial case: the vial moved and the ball with it.
   const HostState start = [] {
     auto sim = make_simulation(load_config_file(source_file("configs/small_test.toml")), "serial");
-    return sim->host_state(true);
+    return sim->copy_state(StateParts::bodies_and_velocities);
   }();
   EXPECT_GT(max_abs_difference(start.ball_position, s.ball_position), 1e-4);
 }
@@ -100,7 +100,7 @@ struct Outcome {
 };
 Outcome outcome_of(Simulation& sim, std::vector<ImpactEvent> impacts) {
   Outcome r;
-  r.state = sim.host_state(true);
+  r.state = sim.copy_state(StateParts::bodies_and_velocities);
   r.impacts = std::move(impacts);
   r.ignited = std::count_if(r.state.ignition_time.begin(), r.state.ignition_time.end(), [](double t) { return t >= 0; });
   return r;
@@ -121,7 +121,7 @@ Outcome stirred_gas_after_200_steps(const std::string& backend, int ulps = 0) {
   const RunConfig c = parse_config(
       apply_overrides(embedded_paper_case, {"reaction.ignition_start_time_s=0", "render.enabled=false"}), "gas");
   auto sim = make_simulation(c, backend);
-  HostState s = sim->host_state(true);
+  HostState s = sim->copy_state(StateParts::bodies_and_velocities);
   nudge(s, ulps);
   sim->restore(s, 0);
   start_stirred(*sim, stirred_velocities(c, 1.0));
@@ -140,7 +140,7 @@ Outcome shaken_small_case(const std::string& backend, int ulps = 0) {
   static const HostState settled = [&] {
     auto serial = make_simulation(config, "serial");
     serial->settle();
-    return serial->host_state(true);
+    return serial->copy_state(StateParts::bodies_and_velocities);
   }();
   auto sim = make_simulation(config, backend);
   HostState s = settled;

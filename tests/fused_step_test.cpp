@@ -1,38 +1,39 @@
-// The simulation's step (SimulationOn: the fused kick-drift with its displacement bound,
-// the closing kick left to the next step's pass inside steps(n), the list kept or rebuilt
-// on that bound) against the plain sequence of kernels it stands in for (KernelSystem:
-// kick_drift, the list's own update, forces, kick; tests/test_support.hpp), on the small gas
-// in the rotating spex8000 frame for 400 steps: as many list builds, and
-// the same state but for the last bits that the compiler's fused multiply-adds round
-// otherwise in the two inlined forms (with -march=native a velocity first differs by one
-// ulp after 31 steps; after 400, 54 of 900 velocity components differ, by at most 1.1e-14
-// m/s of 1.02 m/s, and 11 coordinates by 3.5e-18 m): below 1e-13 of the largest velocity and
-// 1e-16 m.
-// (The Morton renumbering is off here: it changes the summation order, so it is compared
-// with tolerances in tests/pinned_reference_test.cpp instead.)
-#include <algorithm>
-#include <cmath>
-#include <cstdio>
+// The step's two forms (kernels/step.hpp) give the same bits: the simulation stepped with
+// the fused kernels (one launch per kind of pass on a GPU; on the host the closing kick
+// with Eq. (2) or the impacts, and inside steps(n) a step's closing kick with the next
+// kick-drift) against the same simulation stepped with the plain ones (one kernel per stage
+// and kind of body). The shaken spex8000 case with the ball, a burning grain, the ignition
+// spreading, the impact bookkeeping and the Morton renumbering on, 3000 steps in calls of
+// 50: every coordinate, velocity, ignition time and temperature, and every impact, equal
+// to the bit.
+#include <cstdint>
 #include <cstring>
+#include <set>
+#include <string>
+#include <vector>
 
-#include "engine/contact_calibration.hpp"
 #include "engine/simulation_impl.hpp"
-#include "small_gas.hpp"
+#include "shaken_case.hpp"
 #include "test_support.hpp"
 
 namespace millfire::test {
 namespace {
 
 template <class ExecSpace>
-class FusedStep : public ::testing::Test {};
-TYPED_TEST_SUITE(FusedStep, Backends);
+class StepForms : public ::testing::Test {};
+TYPED_TEST_SUITE(StepForms, Backends);
 
-std::vector<double> flat(const std::vector<std::array<double, 3>>& rows) {
-  std::vector<double> out;
-  for (const auto& r : rows) out.insert(out.end(), r.begin(), r.end());
-  return out;
+// The shaken case with 400 grains, a shorter stroke and a faster Eq. (2), so that in 15 ms
+// the ball hits a wall and the fire spreads.
+RunConfig step_forms_case() {
+  RunConfig c = shaken_case();
+  c.run.seed = 5;
+  c.powder.count = 400;
+  c.motion.stroke_amplitude = 10e-3;
+  c.reaction.time_unit = 1e-4;
+  c.reaction.check_interval_steps = 5;
+  return c;
 }
-
 
 size_t differing(const std::vector<double>& a, const std::vector<double>& b) {
   if (a.size() != b.size()) return a.size() + b.size();
@@ -41,58 +42,94 @@ size_t differing(const std::vector<double>& a, const std::vector<double>& b) {
   return n;
 }
 
-TYPED_TEST(FusedStep, TheSimulationsStepFollowsThePlainKernelsToTheLastBits) {
-  RunConfig c = small_gas_config();
-  c.motion.model = "spex8000";
-  c.motion.stroke_amplitude = 10e-3;
-  c.contact = small_gas_contacts(0.5, true);
-  c.reaction.enabled = false;
-  c.neighbors.reorder_every_builds = 0;
-  const SmallGasBodies bodies = small_gas_bodies(c);
-  const long start = 2200;  // t = 11 ms
-  const long steps = 400;
+struct Stepped {
+  HostState state;
+  std::vector<ImpactEvent> impacts;
+  long builds = 0, renumberings = 0;
+  std::set<std::string> step_kernels;  // the millfire::step:: kernels launched
+};
 
-  SimulationOn<TypeParam> sim(c);
-  HostState s;
-  for (const auto* set : {&bodies.powder, &bodies.balls})
-    for (const BodySpec& b : *set) {
-      auto& pos = set == &bodies.powder ? s.powder_position : s.ball_position;
-      auto& vel = set == &bodies.powder ? s.powder_velocity : s.ball_velocity;
-      pos.insert(pos.end(), b.position.begin(), b.position.end());
-      vel.insert(vel.end(), b.velocity.begin(), b.velocity.end());
-    }
-  sim.restore(s, start);
-  sim.steps(steps);
-  const HostState fused = sim.host_state(true);
-
-  const double dt = c.run.time_step;
-  KernelSystem<TypeParam> plain(bodies.powder, bodies.balls, {0.5 * c.vial.diameter, 0.5 * c.vial.length},
-                                contact_laws_from(c.contact), dt, interaction_radius_of(c), c.neighbors.skin);
-  const auto motion = make_vial_motion(c.motion);
-  // The frames as the simulation forms them: the next one at (start + n) dt + dt, and it
-  // becomes the current one of the step after.
-  FrameTerms now = frame_terms(motion->at(start * dt));
-  for (long n = 0; n < steps; ++n) {
-    const FrameTerms next = frame_terms(motion->at((start + n) * dt + dt));
-    plain.step(now, next);
-    now = next;
+// The names of the kernels launched while it is alive (Kokkos' tool callbacks).
+class KernelNames {
+ public:
+  KernelNames() {
+    namespace tools = Kokkos::Tools::Experimental;
+    seen().clear();
+    tools::set_begin_parallel_for_callback(record);
+    tools::set_begin_parallel_reduce_callback(record);
+  }
+  ~KernelNames() {
+    namespace tools = Kokkos::Tools::Experimental;
+    tools::set_begin_parallel_for_callback(nullptr);
+    tools::set_begin_parallel_reduce_callback(nullptr);
+  }
+  static std::set<std::string>& seen() {
+    static std::set<std::string> names;
+    return names;
   }
 
-  // The simulation built its list once more: at construction, before the restart.
-  EXPECT_GT(plain.neighbors.builds(), 3) << "the list was rebuilt along the way";
-  EXPECT_EQ(sim.neighbor_list().builds(), plain.neighbors.builds() + 1);
-  const auto r = flat(host_rows(plain.state.powder.position)), v = flat(host_rows(plain.state.powder.velocity));
-  const auto rb = flat(host_rows(plain.state.balls.position)), vb = flat(host_rows(plain.state.balls.velocity));
-  double v_scale = 0;
-  for (double x : v) v_scale = std::max(v_scale, std::fabs(x));
-  const double dr = std::max(max_difference(fused.powder_position, r), max_difference(fused.ball_position, rb));
-  const double dv = std::max(max_difference(fused.powder_velocity, v), max_difference(fused.ball_velocity, vb));
-  std::printf("fused vs plain step: %zu of %zu coordinates and %zu of %zu velocity components differ; max %.1e m, "
-              "%.1e m/s of %.2f m/s\n",
-              differing(fused.powder_position, r), r.size(), differing(fused.powder_velocity, v), v.size(), dr, dv,
-              v_scale);
-  EXPECT_LE(dr, 1e-16);
-  EXPECT_LE(dv, 1e-13 * v_scale);
+ private:
+  static void record(const char* name, std::uint32_t, std::uint64_t*) {
+    if (std::strncmp(name, "millfire::step::", 16) == 0) seen().insert(name);
+  }
+};
+
+template <class ExecSpace>
+Stepped step_in_form(const RunConfig& c, StepForm form) {
+  SimulationOn<ExecSpace> sim(c);
+  sim.use_step_form(form);
+  sim.ignite(17);
+  Stepped out;
+  KernelNames names;
+  for (int call = 0; call < 60; ++call) {
+    sim.steps(50);
+    long lost = 0;
+    for (const ImpactEvent& e : sim.drain_impacts(lost)) out.impacts.push_back(e);
+    EXPECT_EQ(lost, 0);
+  }
+  out.state = sim.copy_state(StateParts::bodies_and_velocities);
+  out.builds = sim.neighbor_list().builds();
+  out.renumberings = sim.renumberings();
+  out.step_kernels = KernelNames::seen();
+  return out;
+}
+
+TYPED_TEST(StepForms, FusedAndPlainGiveTheSameBits) {
+  const RunConfig c = step_forms_case();
+  const Stepped fused = step_in_form<TypeParam>(c, StepForm::fused);
+  const Stepped plain = step_in_form<TypeParam>(c, StepForm::plain);
+
+  const HostState &f = fused.state, &p = plain.state;
+  size_t burning = 0;
+  for (double t : f.ignition_time) burning += t >= 0;
+  std::printf("%s: %ld list builds, %ld renumberings, %zu impacts, %zu of %zu grains burning\n", TypeParam::name(),
+              fused.builds, fused.renumberings, fused.impacts.size(), burning, f.ignition_time.size());
+  // Each form ran its own kernels, and the case exercises what the fused one fuses.
+  auto launched = [](const Stepped& s, const std::string& name) { return s.step_kernels.count(name) > 0; };
+  for (const std::string& k : plain.step_kernels) EXPECT_EQ(k.rfind("millfire::step::plain::", 0), 0u) << k;
+  for (const std::string& k : fused.step_kernels) EXPECT_NE(k.rfind("millfire::step::plain::", 0), 0u) << k;
+  EXPECT_TRUE(launched(plain, "millfire::step::plain::kinetics_powder"));
+  EXPECT_TRUE(launched(plain, "millfire::step::plain::impacts_balls"));
+  if (can_defer_powder_kick<TypeParam>)
+    EXPECT_TRUE(launched(fused, "millfire::step::close_kick_drift_powder"));
+  else
+    EXPECT_TRUE(launched(fused, "millfire::step::kick_kinetics_impacts"));
+  EXPECT_GT(fused.builds, 10);
+  EXPECT_GT(fused.renumberings, 3);
+  EXPECT_GT(fused.impacts.size(), 0u);
+  EXPECT_GT(burning, 1u) << "the ignition spread";
+
+  EXPECT_EQ(fused.builds, plain.builds);
+  EXPECT_EQ(fused.renumberings, plain.renumberings);
+  EXPECT_EQ(differing(f.powder_position, p.powder_position), 0u);
+  EXPECT_EQ(differing(f.powder_velocity, p.powder_velocity), 0u);
+  EXPECT_EQ(differing(f.ball_position, p.ball_position), 0u);
+  EXPECT_EQ(differing(f.ball_velocity, p.ball_velocity), 0u);
+  EXPECT_EQ(differing(f.ignition_time, p.ignition_time), 0u);
+  EXPECT_EQ(differing(f.temperature, p.temperature), 0u);
+  ASSERT_EQ(fused.impacts.size(), plain.impacts.size());
+  for (size_t k = 0; k < fused.impacts.size(); ++k)
+    EXPECT_EQ(std::memcmp(&fused.impacts[k], &plain.impacts[k], sizeof(ImpactEvent)), 0) << "impact " << k;
 }
 
 }  // namespace

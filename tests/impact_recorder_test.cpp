@@ -50,7 +50,7 @@ RunConfig resting_vial() {
 // at the other end. Returns the recorded events.
 std::vector<ImpactEvent> ball_sent_at_the_base(const RunConfig& c, double gap) {
   auto sim = make_simulation(c, "serial");
-  HostState s = sim->host_state(true);
+  HostState s = sim->copy_state(StateParts::bodies_and_velocities);
   const double half_length = 0.5 * c.vial.length, radius = 0.5 * c.balls[0].diameter;
   s.powder_position = {half_length - c.powder.diameter, 0, -0.5 * c.vial.diameter + c.powder.diameter};
   s.powder_velocity = {0, 0, 0};

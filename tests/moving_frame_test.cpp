@@ -211,12 +211,11 @@ double simulated_fall_error(const std::string& backend, double dt, double durati
   const Eigen::Vector3d v0 = k0.velocity + k0.angular_velocity.cross(k0.orientation * r0);
   const long steps = std::lround(duration / dt);
   double error = 0;
-  std::vector<double> r, v;
   for (long done = 0; done < steps;) {
     const long chunk = std::min(500L, steps - done);
     sim->steps(chunk);
     done += chunk;
-    sim->ball_state(r, v);
+    const std::vector<double> r = sim->copy_state(StateParts::balls).ball_position;
     const double t = sim->time();
     const RigidKinematics k = sim->motion().at(t);
     const Eigen::Vector3d x = k.orientation * Eigen::Vector3d(r[0], r[1], r[2]) + k.position;

@@ -175,7 +175,7 @@ Outcome run_case(const PinnedReference& r) {
   o.start = energy_now();
   sim.steps(r.steps);
   o.end = energy_now();
-  const HostState h = sim.host_state(true);
+  const HostState h = sim.copy_state(StateParts::bodies_and_velocities);
   o.end_state = {h.powder_position, h.powder_velocity, h.ball_position, h.ball_velocity};
   return o;
 }

@@ -10,41 +10,11 @@
 #include <vector>
 
 #include "engine/simulation_impl.hpp"
-#include "model/config.hpp"
+#include "shaken_case.hpp"
 #include "test_support.hpp"
 
 namespace millfire::test {
 namespace {
-
-// 800 grains and a 1 g ball in a 20 x 12 mm vial on the spex8000 motion (the paper's
-// stroke: the powder is thrown against the bases and packs there), the list renumbered
-// every second build, a grain ignited at the start so that Eq. (2) and the spreading run.
-RunConfig shaken_case() {
-  return parse_config(R"(
-[run]
-time_step_s = 5e-6
-seed = 3
-[vial]
-length_mm = 20
-diameter_mm = 12
-[motion]
-model = "spex8000"
-[[ball]]
-mass_g = 1
-diameter_mm = 6
-[powder]
-count = 800
-mass_g = 7e-4
-diameter_mm = 0.6
-[neighbors]
-reorder_every_builds = 2
-[reaction]
-ignition_distance_mm = 0.7
-[render]
-enabled = false
-)",
-                      "pair_completeness.toml");
-}
 
 struct Audit {
   long steps = 0, near_pairs = 0, overlapping_pairs = 0, missed = 0;

@@ -44,7 +44,7 @@ Outcome run_small_case(int reorder_every_builds) {
   sim->steps(1200);
   Outcome o;
   o.hardest_hit = sim->hardest_hit_particle();
-  o.state = sim->host_state(true);
+  o.state = sim->copy_state(StateParts::bodies_and_velocities);
   return o;
 }
 

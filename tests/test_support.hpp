@@ -1,8 +1,8 @@
 #pragma once
 // Shared by the kernel tests: the compiled backends (tests are written once and run on
-// each, as in Cabana) and a small system driven through the step's kernels in their plain
-// sequence (kick_drift -> neighbours -> forces -> kick). SimulationOn runs their fused forms
-// (kernels/fused_step.hpp); tests/fused_step_test.cpp compares the two.
+// each, as in Cabana) and a small system of given bodies driven by the step of
+// kernels/step.hpp in its plain form, without the simulation's placement, settling and
+// renumbering around it.
 #include <gtest/gtest.h>
 
 #include <Kokkos_Core.hpp>
@@ -11,9 +11,8 @@
 #include <cmath>
 #include <vector>
 
-#include "kernels/contact_forces.hpp"
 #include "kernels/energy.hpp"
-#include "kernels/verlet.hpp"
+#include "kernels/step.hpp"
 
 namespace millfire::test {
 
@@ -33,13 +32,13 @@ struct BodySpec {
 };
 
 template <class ExecSpace>
-struct KernelSystem {
+struct KernelSystem : StepSystem<typename ExecSpace::memory_space> {
   using memory_space = typename ExecSpace::memory_space;
+  using StepSystem<memory_space>::state;
+  using StepSystem<memory_space>::neighbors;
+  using StepSystem<memory_space>::model;
+  using StepSystem<memory_space>::ball_buffer;
   ExecSpace exec;
-  SystemState<memory_space> state;
-  NeighborList<memory_space> neighbors;
-  BallReductionBuffer<memory_space> ball_buffer;
-  ContactModel model;
   double dt = 0;
 
   // interaction_radius must cover every particle-particle contact distance (a_i + a_j).
@@ -80,19 +79,15 @@ struct KernelSystem {
     return b;
   }
 
-  void compute_forces() {
-    compute_powder_forces(exec, state, neighbors, model);
-    compute_ball_forces(exec, state, model, ball_buffer);
-  }
+  void compute_forces() { millfire::compute_forces(exec, *this); }
 
-  // One velocity-Verlet step from frame `now` (at t) to frame `next` (at t + dt).
+  // One velocity-Verlet step from frame `now` (at t) to frame `next` (at t + dt): no
+  // reaction, no impact bookkeeping.
   void step(const FrameTerms& now, const FrameTerms& next) {
-    kick_drift(exec, state.powder, now, dt, "millfire::test::kick_drift_powder");
-    kick_drift(exec, state.balls, now, dt, "millfire::test::kick_drift_balls");
-    neighbors.update(exec, state.powder.position);
-    compute_forces();
-    kick(exec, state.powder, next, dt, "millfire::test::kick_powder");
-    kick(exec, state.balls, next, dt, "millfire::test::kick_balls");
+    EndOfStep end;
+    end.time = state.time + dt;
+    end.impacts = false;
+    verlet_step(exec, *this, now, next, dt, end, StepForm::plain);
     state.time += dt;
   }
   void step(const FrameTerms& frame) { step(frame, frame); }

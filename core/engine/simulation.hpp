@@ -28,37 +28,50 @@ struct SettlingResult {
   bool converged = false;
 };
 
+// Which parts of the state a copy to the host holds (the grains' arrays are what costs).
+enum class StateParts {
+  bodies,                 // positions and radii of grains and balls, the grains' ignition times and temperatures
+  bodies_and_velocities,  // and every velocity: what restore() takes
+  balls,                  // the balls' positions and velocities only
+};
+
+// The backend a simulation runs on.
+struct BackendInfo {
+  std::string name;         // Kokkos' name of the execution space
+  int concurrency = 0;      // threads, or a GPU's concurrent work items
+  size_t device_bytes = 0;  // memory held in Views
+};
+
+// The engine's boundary: no Kokkos type crosses it, only the plain host structs above and
+// in model/host_state.hpp and kernels/impact_event.hpp.
 class Simulation {
  public:
   virtual ~Simulation() = default;
 
   // Stepping.
   virtual SettlingResult settle() = 0;  // vial at rest until the kinetic energy is small
-  virtual void step() = 0;              // t -> t + dt
-  virtual void steps(long count) = 0;
+  virtual void steps(long count) = 0;   // t -> t + count dt
+  void step() { steps(1); }
   virtual double time() const = 0;
   virtual long step_index() const = 0;
   virtual const VialMotion& motion() const = 0;
 
-  // The reaction's start (core/run/ignition_schedule.hpp).
+  // The reaction's start (run/ignition_schedule.hpp).
   virtual void ignite(int particle) = 0;             // at the current time
   virtual void track_ball_hits(bool on) = 0;        // max ball-particle force per particle
   virtual int hardest_hit_particle() = 0;           // -1 if none was hit while tracking
 
-  // Copies out, and a restart from one.
-  virtual HostState host_state(bool with_velocities = false) const = 0;
-  virtual void ball_state(std::vector<double>& position, std::vector<double>& velocity) const = 0;  // xyz interleaved
-  virtual std::vector<ImpactEvent> drain_impacts(long& lost) = 0;
-  // Continues from a state saved by host_state(true) at step `step` (the reaction state,
-  // impact contacts and neighbour list start afresh).
+  // Copies out, in the grains' own numbering, and a restart from one.
+  virtual HostState copy_state(StateParts parts = StateParts::bodies) const = 0;
+  virtual std::vector<ImpactEvent> drain_impacts(long& lost) = 0;  // the impacts closed since the last drain
+  // Continues from a state copied with StateParts::bodies_and_velocities at step `step`
+  // (the reaction state, impact contacts and neighbour list start afresh).
   virtual void restore(const HostState& state, long step) = 0;
 
   // The backend and what the steps cost.
-  virtual std::string backend() const = 0;
-  virtual int concurrency() const = 0;
+  virtual BackendInfo backend() const = 0;
   virtual StageTimes stage_times() const = 0;
   virtual void set_stage_timing(bool fenced) = 0;   // fence after each stage to attribute time
-  virtual size_t device_bytes() const = 0;          // memory held in Views
 };
 
 // "serial" | "openmp" | "cuda" (those compiled in); empty = the fastest available.

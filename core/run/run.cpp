@@ -85,8 +85,9 @@ void measure(const RunConfig& config, Simulation& sim, const RunOutputs& outputs
 RunSummary run_case(const RunConfig& config, const RunOptions& options) {
   auto sim = make_simulation(config, options.backend);
   RunSummary s;
-  s.backend = sim->backend();
-  s.threads = sim->concurrency();
+  const BackendInfo backend = sim->backend();
+  s.backend = backend.name;
+  s.threads = backend.concurrency;
   s.particles = config.powder.count;
   s.end_time = options.until >= 0 ? options.until : config.run.end_time;
 
@@ -119,7 +120,7 @@ RunSummary run_case(const RunConfig& config, const RunOptions& options) {
   const auto last = sim->drain_impacts(lost);
   impacts.insert(impacts.end(), last.begin(), last.end());
   s.impacts_lost = lost + outputs.impacts_lost();
-  const HostState final_state = sim->host_state(options.state_out != nullptr);
+  const HostState final_state = sim->copy_state(options.state_out ? StateParts::bodies_and_velocities : StateParts::bodies);
   if (options.state_out) *options.state_out = final_state;
   measure(config, *sim, outputs, impacts, final_state, s);
   outputs.finish(*sim, final_state, s);

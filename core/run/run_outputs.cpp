@@ -130,7 +130,7 @@ void RunOutputs::notify_observers(const Simulation& sim) {
   for (const auto& o : observers_) due = due || o->next_time() <= sim.time() + 1e-12;
   if (!due) return;
   Stopwatch timer;
-  const HostState state = sim.host_state(false);  // one copy for every observer due now
+  const HostState state = sim.copy_state();  // one copy for every observer due now
   const RigidKinematics vial = sim.motion().at(sim.time());
   output_seconds_ += timer.seconds();
   for (const auto& o : observers_)
@@ -143,19 +143,19 @@ void RunOutputs::notify_observers(const Simulation& sim) {
 
 void RunOutputs::write_trajectory_row(const Simulation& sim) {
   const RigidKinematics vial = sim.motion().at(sim.time());
-  sim.ball_state(ball_position_, ball_velocity_);
+  const HostState balls = sim.copy_state(StateParts::balls);
+  const std::vector<double>&r = balls.ball_position, &v = balls.ball_velocity;
   std::string row = fmt::format("{:.7f},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g}", sim.time(), vial.position.x(),
                                 vial.position.y(), vial.position.z(), stroke_.stroke_position(vial), vial.axial_velocity());
-  for (size_t b = 0; b < ball_position_.size() / 3; ++b)
-    row += fmt::format(",{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g}", ball_position_[3 * b], ball_position_[3 * b + 1],
-                       ball_position_[3 * b + 2], ball_velocity_[3 * b], ball_velocity_[3 * b + 1],
-                       ball_velocity_[3 * b + 2]);
+  for (size_t b = 0; b < r.size() / 3; ++b)
+    row += fmt::format(",{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g}", r[3 * b], r[3 * b + 1], r[3 * b + 2], v[3 * b],
+                       v[3 * b + 1], v[3 * b + 2]);
   trajectory_->write(row + "\n");
 }
 
 void RunOutputs::write_snapshot(const Simulation& sim) {
   const std::string name = fmt::format("snapshot_{:06d}.vtp", snapshots_.size());
-  write_vtp_snapshot(options_.out_dir / "snapshots" / name, sim.host_state(false));
+  write_vtp_snapshot(options_.out_dir / "snapshots" / name, sim.copy_state());
   snapshots_.emplace_back(sim.time(), "snapshots/" + name);
 }
 

@@ -47,7 +47,6 @@ class RunOutputs {
   double render_seconds_ = 0, output_seconds_ = 0;
   std::unique_ptr<AtomicFile> trajectory_, impacts_;
   std::vector<std::pair<double, std::string>> snapshots_;
-  std::vector<double> ball_position_, ball_velocity_;
   std::vector<std::unique_ptr<RunObserver>> observers_;
   StrokeAxis stroke_;  // the vial's position along its stroke, for the CSVs
 };

@@ -1,0 +1,152 @@
+#pragma once
+// One step of the model (docs/model.md section 5), t -> t + dt, as its stages in order:
+//   kick_drift    v(t+dt/2) = v + dt/2 a(t), r(t+dt) = r + dt v(t+dt/2), for grains and
+//                 balls; the grains' displacements since the neighbour list's build
+//   neighbours    the list built again when some pair may have come within reach unlisted
+//   forces        Eq. (1) on every contact: grain-grain, grain-ball, ball-wall, grain-wall
+//   closing_kick  v(t+dt) = v(t+dt/2) + dt/2 a(t+dt), Coriolis at v(t+dt); with it Eq. (2)
+//                 for the burning grains at t + dt
+//   impacts       the balls' wall contacts opened and closed at t + dt
+//   ignition      the grains within reach of a hot one ignited (every few steps), and the
+//                 ball's hardest hits tracked while the reaction waits to be started
+// The StepForm says how the per-body stages are launched. `plain` runs one kernel per stage
+// and kind of body, in the order above. `fused` (kernels/fused_step.hpp) merges what touches
+// the same body: the kick-drift and the closing kick of grains and balls in one launch each
+// on a GPU; on the host, the closing kick with Eq. (2) or the impacts, and, between two
+// steps nobody looks at, a step's closing kick with the next one's kick-drift. Each body
+// touches only its own data, so the two forms give the same bits (tests/fused_step_test.cpp).
+#include <Kokkos_Core.hpp>
+#include <stdexcept>
+
+#include "ball_hits.hpp"
+#include "ball_impacts.hpp"
+#include "contact_forces.hpp"
+#include "fused_step.hpp"
+#include "neighbor_list.hpp"
+#include "reaction.hpp"
+
+namespace millfire {
+
+enum class StepForm { plain, fused };
+
+// Everything a step reads and writes.
+template <class MemorySpace>
+struct StepSystem {
+  SystemState<MemorySpace> state;
+  NeighborList<MemorySpace> neighbors;
+  ContactModel model;
+  BallReductionBuffer<MemorySpace> ball_buffer;
+  ImpactRecorder<MemorySpace> impacts;
+  Kokkos::View<double*, MemorySpace> hardest_hit;  // per grain, while EndOfStep::track_hits
+  bool powder_kick_pending = false;  // the grains' velocities are v(t-dt/2): the last closing kick was left undone
+};
+
+enum class StepStage { kick_drift, neighbours, forces, closing_kick, ignition };
+
+// What the caller does between stages: time them, renumber the grains after a rebuild.
+struct NoStepHooks {
+  void done(StepStage) {}
+  void rebuilt() {}
+};
+
+// Forces at the current positions: the grains' contacts through the list, the balls'
+// through a reduction over the grains.
+template <class ExecSpace, class MemorySpace>
+void compute_forces(const ExecSpace& exec, StepSystem<MemorySpace>& s) {
+  compute_powder_forces(exec, s.state, s.neighbors, s.model);
+  compute_ball_forces(exec, s.state, s.model, s.ball_buffer);
+}
+
+namespace plain {
+// (nvcc's extended lambdas need their enclosing function's parameters to be of types it
+// can name in its stub file: the Views' holders, not StepSystem.)
+
+template <bool Rotating, class ExecSpace, class MemorySpace>
+DisplacementBound kick_drift_in(const ExecSpace& exec, const BodyViews<MemorySpace>& powder,
+                                const BodyViews<MemorySpace>& balls, const DisplacementWatch<MemorySpace>& watch,
+                                const KickDriftTerms& terms) {
+  DisplacementBound bound;
+  Kokkos::parallel_reduce(
+      "millfire::step::plain::kick_drift_powder", grain_policy(exec, powder.size()),
+      KOKKOS_LAMBDA(int k, DisplacementBound& moved) { watch.add(moved, k, detail::kick_drift_of<Rotating>(powder, k, terms)); },
+      DisplacementBoundReducer(bound));
+  if (balls.size() > 0)
+    Kokkos::parallel_for(
+        "millfire::step::plain::kick_drift_balls", light_policy(exec, balls.size()),
+        KOKKOS_LAMBDA(int b) { detail::kick_drift_of<Rotating>(balls, b, terms); });
+  return bound;
+}
+
+template <bool Rotating, class ExecSpace, class MemorySpace>
+void closing_kick_in(const ExecSpace& exec, const SystemState<MemorySpace>& state,
+                     const ImpactRecorder<MemorySpace>& impacts, const ClosingKickTerms& terms, const EndOfStep& end) {
+  const auto powder = state.powder;
+  const auto balls = state.balls;
+  const auto reaction = state.reaction;
+  Kokkos::parallel_for(
+      "millfire::step::plain::kick_powder", grain_policy(exec, powder.size()),
+      KOKKOS_LAMBDA(int k) { detail::final_half_kick<Rotating>(powder, k, terms); });
+  if (end.reaction)
+    Kokkos::parallel_for(
+        "millfire::step::plain::kinetics_powder", grain_policy(exec, powder.size()),
+        KOKKOS_LAMBDA(int k) { kinetics_of(reaction, end.model, end.time, k); });
+  if (balls.size() == 0) return;
+  Kokkos::parallel_for(
+      "millfire::step::plain::kick_balls", light_policy(exec, balls.size()),
+      KOKKOS_LAMBDA(int b) { detail::final_half_kick<Rotating>(balls, b, terms); });
+  if (end.impacts)
+    Kokkos::parallel_for(
+        "millfire::step::plain::impacts_balls", light_policy(exec, balls.size()),
+        KOKKOS_LAMBDA(int b) { record_impacts_of(balls, end.vial, impacts, end.time, b); });
+}
+
+}  // namespace plain
+
+// The kick-drift stage; returns the grains' displacements since the list's build.
+template <class ExecSpace, class MemorySpace>
+DisplacementBound kick_drift_stage(const ExecSpace& exec, StepSystem<MemorySpace>& s, const FrameTerms& now,
+                                   double dt, StepForm form) {
+  if (form == StepForm::fused)
+    return begin_step(exec, s.state.powder, s.state.balls, now, dt, s.neighbors.watch(), s.powder_kick_pending);
+  if (s.powder_kick_pending)
+    throw std::logic_error("the plain step began with a closing kick left undone by a fused one");
+  const KickDriftTerms terms = kick_drift_terms(now, dt);
+  const auto& b = s.state;
+  return terms.rotating ? plain::kick_drift_in<true>(exec, b.powder, b.balls, s.neighbors.watch(), terms)
+                        : plain::kick_drift_in<false>(exec, b.powder, b.balls, s.neighbors.watch(), terms);
+}
+
+// The closing kick with Eq. (2), and the impacts.
+template <class ExecSpace, class MemorySpace>
+void closing_kick_stage(const ExecSpace& exec, StepSystem<MemorySpace>& s, const FrameTerms& next, double dt,
+                        const EndOfStep& end, StepForm form) {
+  if (form == StepForm::fused) return end_step(exec, s.state, next, dt, end, s.impacts);
+  const ClosingKickTerms terms = closing_kick_terms(next, dt);
+  if (terms.rotating)
+    plain::closing_kick_in<true>(exec, s.state, s.impacts, terms, end);
+  else
+    plain::closing_kick_in<false>(exec, s.state, s.impacts, terms, end);
+}
+
+// The step: frames `now` at t and `next` at t + dt. The plain form always closes the kick
+// (EndOfStep::powder_kick is the fused form's choice).
+template <class ExecSpace, class MemorySpace, class Hooks = NoStepHooks>
+void verlet_step(const ExecSpace& exec, StepSystem<MemorySpace>& s, const FrameTerms& now, const FrameTerms& next,
+                 double dt, EndOfStep end, StepForm form, Hooks&& hooks = {}) {
+  if (form == StepForm::plain || !can_defer_powder_kick<ExecSpace>) end.powder_kick = true;
+  const DisplacementBound moved = kick_drift_stage(exec, s, now, dt, form);
+  s.powder_kick_pending = !end.powder_kick;
+  hooks.done(StepStage::kick_drift);
+  if (s.neighbors.rebuild_if_moved(exec, s.state.powder.position, moved)) hooks.rebuilt();
+  hooks.done(StepStage::neighbours);
+  compute_forces(exec, s);
+  hooks.done(StepStage::forces);
+  closing_kick_stage(exec, s, next, dt, end, form);
+  hooks.done(StepStage::closing_kick);
+  if (end.track_hits) track_hardest_ball_hits(exec, s.state, s.model, s.hardest_hit);
+  if (end.spread_ignition)
+    spread_ignition(exec, s.state.reaction, s.neighbors, s.state.powder.position, end.model, end.time);
+  hooks.done(StepStage::ignition);
+}
+
+}  // namespace millfire
