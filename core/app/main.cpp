@@ -6,11 +6,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
-#include <fstream>
-#include <sstream>
 #include <thread>
 #include <vector>
 
+#include "app/arguments.hpp"
+#include "app/openmp_environment.hpp"
 #include "app/render_command.hpp"
 #include "engine/backend_probe.hpp"
 #include "engine/kokkos_session.hpp"
@@ -22,43 +22,7 @@
 #include "run/run.hpp"
 #include "run/sweep.hpp"
 
-#if defined(_OPENMP)
-#include <omp.h>
-#endif
-#if defined(__linux__)
-#include <unistd.h>
-#endif
-
 namespace {
-
-// libgomp reads OMP_WAIT_POLICY, GOMP_SPINCOUNT and the rest once, in its own constructor,
-// before main: a setenv in the process comes too late (KokkosSession's never reached it;
-// one from the executable's .preinit_array is lost when libc sets up the environment after
-// it). So a run whose environment lacks one of the defaults starts itself again with them
-// set, once (MILLFIRE_OPENMP_DEFAULTS marks the second start); if that fails it goes on.
-// Not when the environment binds the threads: libgomp has then pinned this first start's
-// thread to one place, and a new start would inherit that mask (one thread).
-void start_again_with_openmp_defaults(char** argv) {
-#if defined(_OPENMP) && defined(__linux__)
-  if (std::getenv("MILLFIRE_OPENMP_DEFAULTS")) return;
-  for (const char* binding : {"OMP_PROC_BIND", "OMP_PLACES", "GOMP_CPU_AFFINITY"})
-    if (std::getenv(binding)) return;
-  setenv("MILLFIRE_OPENMP_DEFAULTS", "1", 1);
-  millfire::set_openmp_defaults();
-  // The command line as the kernel started it: main's argv less a loader's own arguments
-  // when the binary was started through one (ld-linux.so --library-path ... millfire ...),
-  // which /proc/self/exe then names.
-  std::ifstream cmdline("/proc/self/cmdline", std::ios::binary);
-  std::vector<std::string> words;
-  for (std::string word; std::getline(cmdline, word, '\0');) words.push_back(word);
-  std::vector<char*> again;
-  for (auto& w : words) again.push_back(w.data());
-  again.push_back(nullptr);
-  execv("/proc/self/exe", words.empty() ? argv : again.data());
-#else
-  (void)argv;
-#endif
-}
 
 std::string backend_list() {
   std::string list;
@@ -66,64 +30,10 @@ std::string backend_list() {
   return list;
 }
 
-// The OpenMP settings in effect: the runtime's binding, and the environment this process
-// started with (what libgomp read: the defaults of set_openmp_defaults unless the user's).
-std::string openmp_settings() {
-#if defined(_OPENMP)
-  const char* bind[] = {"false", "true", "primary", "close", "spread"};
-  const int b = static_cast<int>(omp_get_proc_bind());
-  std::string text = fmt::format("openmp: up to {} threads, proc_bind {}", omp_get_max_threads(),
-                                 b >= 0 && b < 5 ? bind[b] : std::to_string(b));
-  for (const char* name : {"OMP_WAIT_POLICY", "GOMP_SPINCOUNT"}) {
-    const char* value = std::getenv(name);
-    text += fmt::format(", {}={}", name, value ? value : "(unset)");
-  }
-  return text;
-#else
-  return "";
-#endif
-}
-
-// CONFIG may be a path or "paper" (or empty) for the embedded paper's case.
-struct ConfigSource {
-  std::string text, name;
-};
-ConfigSource config_source(const std::string& path) {
-  if (path.empty() || path == "paper") return {millfire::embedded_paper_case, "paper_case (embedded)"};
-  return {millfire::with_paths_from(millfire::read_text_file(path), std::filesystem::path(path).parent_path()), path};
-}
-
-millfire::RunConfig load(const ConfigSource& source, const std::vector<std::string>& sets) {
-  return millfire::parse_config(millfire::apply_overrides(source.text, sets), source.name);
-}
-
-std::vector<std::string> split_list(const std::string& list) {
-  std::vector<std::string> out;
-  std::stringstream s(list);
-  for (std::string item; std::getline(s, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
-// "1-5" or "1,2,7"
-std::vector<unsigned long long> parse_seeds(const std::string& text) {
-  std::vector<unsigned long long> seeds;
-  for (const auto& part : split_list(text)) {
-    const size_t dash = part.find('-');
-    if (dash == std::string::npos) {
-      seeds.push_back(std::stoull(part));
-    } else {
-      for (auto s = std::stoull(part.substr(0, dash)); s <= std::stoull(part.substr(dash + 1)); ++s) seeds.push_back(s);
-    }
-  }
-  if (seeds.empty()) throw millfire::ConfigError("config error: --seeds: give a list like 1-5 or 1,4,9");
-  return seeds;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  start_again_with_openmp_defaults(argv);
+  millfire::start_again_with_openmp_defaults(argv);
   CLI::App app{"millfire: DEM of mechanically induced self-propagating reactions in a SPEX 8000 shaker mill"};
   app.require_subcommand(1);
   app.fallthrough();  // --threads and --backend also after the subcommand
@@ -201,7 +111,7 @@ int main(int argc, char** argv) {
     }
     if (backends->parsed()) {
       fmt::print("{}\n", backend_list());
-      if (const std::string omp = openmp_settings(); !omp.empty()) fmt::print("{}\n", omp);
+      if (const std::string omp = millfire::openmp_settings(); !omp.empty()) fmt::print("{}\n", omp);
       if (!probe) return 0;
       // Kokkos starts every backend compiled in: a GPU that cannot run this binary's code
       // aborts here, and this line says what was being tried.
@@ -223,8 +133,8 @@ int main(int argc, char** argv) {
       fmt::print("millfire: rendered {} snapshots into {}\n", n, render_out.empty() ? run_dir + "/rerender" : render_out);
       return 0;
     }
-    const ConfigSource source = config_source(config_path);
-    const millfire::RunConfig config = load(source, sets);
+    const millfire::ConfigSource source = millfire::config_source(config_path);
+    const millfire::RunConfig config = millfire::load(source, sets);
     for (const auto& w : millfire::config_warnings(config)) fmt::print(stderr, "millfire: warning: {}\n", w);
     if (check->parsed()) {
       fmt::print("{}", millfire::resolved_config_toml(config));
@@ -238,8 +148,8 @@ int main(int argc, char** argv) {
     if (sweep->parsed()) {
       millfire::SweepSpec spec;
       spec.parameter = parameter;
-      spec.values = split_list(values);
-      spec.seeds = parse_seeds(seeds);
+      spec.values = millfire::split_list(values);
+      spec.seeds = millfire::parse_seeds(seeds);
       spec.overrides = sets;
       if (!parameter.empty() && spec.values.empty())
         throw millfire::ConfigError("config error: --param " + parameter + ": give its values with --values a,b,c");
@@ -252,7 +162,7 @@ int main(int argc, char** argv) {
     if (calibrate->parsed()) {
       millfire::CalibrationSpec spec;
       spec.parameter = parameter;
-      spec.seeds = parse_seeds(seeds);
+      spec.seeds = millfire::parse_seeds(seeds);
       spec.overrides = sets;
       spec.max_evaluations = max_runs;
       const size_t eq = target.find('=');
@@ -263,7 +173,7 @@ int main(int argc, char** argv) {
         throw millfire::ConfigError("config error: --target " + target +
                                     ": write FIGURE=VALUE, FIGURE one of " + millfire::calibration_figures());
       millfire::figure_of(millfire::RunSummary{}, spec.figure);
-      const auto ends = split_list(bracket);
+      const auto ends = millfire::split_list(bracket);
       double low = NAN, high = NAN;
       if (ends.size() == 2) {
         low = std::strtod(ends[0].c_str(), &end);
