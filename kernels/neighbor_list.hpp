@@ -31,6 +31,11 @@ struct NeighborRows {
   KOKKOS_INLINE_FUNCTION int operator()(int i, int k) const { return entries(start(i) + k); }
 };
 
+// Thrown by the rebuild test when a grain's position is NaN or infinite.
+struct NonFinitePositions : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 template <class MemorySpace>
 class NeighborList {
  public:
@@ -71,7 +76,7 @@ class NeighborList {
   template <class ExecSpace>
   bool rebuild_if_moved(const ExecSpace& exec, const position_view& position, const DisplacementBound& bound) {
     if (bound.non_finite > 0)
-      throw std::runtime_error(std::to_string(bound.non_finite) +
+      throw NonFinitePositions(std::to_string(bound.non_finite) +
                                " grain(s) reached a NaN or infinite position: the run diverged (a time step too "
                                "large for the contact stiffness, or overlapping bodies at the start)");
     // The test first, while the marks are the kick's: the drift below may measure again.

@@ -9,6 +9,8 @@ add_executable(millfire_tests
   run_pair_completeness_test.cpp
   pinned_reference_test.cpp
   fused_step_test.cpp
+  run_divergence_test.cpp
+  run_directory_test.cpp
   pinned_reference_io.cpp
   vial_motion_test.cpp
   moving_frame_test.cpp

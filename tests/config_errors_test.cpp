@@ -47,6 +47,12 @@ const BadConfig bad_configs[] = {
     {"time_step_above_tc_over_5_raw_form",
      "[contact.ball_vial]\nstiffness_N_per_m = 1e10\ndamping_kg_per_s = 0\n",  // t_c = pi sqrt(m/k) = 2.8 us
      {"run.time_step_s", "contact.ball_vial"}},
+    // Contacts that the validator passed on t_c alone and that exploded in the run.
+    {"damping_beyond_the_explicit_dashpot_raw_form",
+     "[contact.particle_particle]\nstiffness_N_per_m = 5e3\ndamping_kg_per_s = 1\n",
+     {"run.time_step_s", "damping of contact.particle_particle", "m*/g_n"}},
+    {"damping_beyond_the_explicit_dashpot_restitution_form",
+     "[contact.particle_particle]\nrestitution = 1e-300\n", {"run.time_step_s", "damping of contact.particle_particle"}},
     {"ignition_above_maximum_temperature", "[reaction]\nignition_temperature_K = 2500\n",
      {"reaction.ignition_temperature_K"}},
     {"invalid_toml", "[vial\nlength_mm = 20\n", {"not valid TOML", "bad.toml:1:"}},

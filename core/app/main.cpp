@@ -13,6 +13,8 @@
 #include "app/openmp_environment.hpp"
 #include "app/render_command.hpp"
 #include "engine/backend_probe.hpp"
+#include "engine/divergence.hpp"
+#include "io/staged_directory.hpp"
 #include "engine/kokkos_session.hpp"
 #include "model/config.hpp"
 #include "model/config_override.hpp"
@@ -153,6 +155,7 @@ int main(int argc, char** argv) {
       spec.overrides = sets;
       if (!parameter.empty() && spec.values.empty())
         throw millfire::ConfigError("config error: --param " + parameter + ": give its values with --values a,b,c");
+      if (sweep_out.empty()) throw millfire::ConfigError("config error: --out: give the sweep's directory a name");
       options.out_dir = sweep_out;
       const auto rows = millfire::run_sweep(source.text, source.name, spec, options);
       fmt::print("\n{}\nmillfire: sweep table in {}/sweep.md, runs in {}/sweep_runs.csv\n",
@@ -187,12 +190,15 @@ int main(int argc, char** argv) {
       spec.high = high;
       spec.tolerance = tolerance > 0 ? tolerance : 0.02 * std::abs(spec.target);
       if (!(spec.tolerance > 0)) throw millfire::ConfigError("config error: --tolerance: must be > 0");
+      if (calibration_out.empty())
+        throw millfire::ConfigError("config error: --out: give the calibration's directory a name");
       options.out_dir = calibration_out;
       const auto result = millfire::run_calibration(source.text, source.name, spec, options);
       fmt::print("\n{}\nmillfire: calibration in {}/calibration.md\n",
                  millfire::calibration_markdown(spec, result), calibration_out);
       return result.reached ? 0 : 3;
     }
+    if (out_dir.empty()) throw millfire::ConfigError("config error: --out: give the run directory a name");
     options.out_dir = out_dir;
     options.progress = !quiet;
     const millfire::RunSummary summary = millfire::run_case(config, options);
@@ -202,6 +208,12 @@ int main(int argc, char** argv) {
   } catch (const millfire::ConfigError& e) {
     fmt::print(stderr, "millfire: {}\n", e.what());
     return 2;
+  } catch (const millfire::RunDirectoryRefused& e) {
+    fmt::print(stderr, "millfire: {}\n", e.what());
+    return 2;
+  } catch (const millfire::RunDiverged& e) {
+    fmt::print(stderr, "millfire: {}\n", e.what());
+    return 4;
   } catch (const std::exception& e) {
     fmt::print(stderr, "millfire: error: {}\n", e.what());
     return 1;

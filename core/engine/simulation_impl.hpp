@@ -5,11 +5,14 @@
 #include <Kokkos_Core.hpp>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "engine/contact_calibration.hpp"
+#include "engine/divergence.hpp"
 #include "engine/frame_terms.hpp"
 #include "engine/simulation.hpp"
 #include "kernels/energy.hpp"
+#include "kernels/health.hpp"
 #include "kernels/spatial_order.hpp"
 #include "kernels/step.hpp"
 #include "model/initial_placement.hpp"
@@ -47,6 +50,7 @@ class SimulationOn final : public Simulation {
     if (config.reaction.start == IgnitionStart::hardest_hit)
       sys_.hardest_hit = Kokkos::View<double*, memory_space>("millfire::reaction::ball_hit_force", n);
     frame_now_ = frame_terms(motion_->at(0));
+    speed_limit_ = speed_limit_of(config);
     build_neighbors();
     compute_forces();
   }
@@ -68,10 +72,18 @@ class SimulationOn final : public Simulation {
     while (r.steps < max_steps) {
       EndOfStep end;
       end.impacts = false;
-      for (long k = 0; k < check_every; ++k) {
-        advance(rest, rest, end);
-        damp_velocities(exec_, sys_.state.powder, drag_factor);
-        damp_velocities(exec_, sys_.state.balls, drag_factor);
+      try {
+        for (long k = 0; k < check_every; ++k) {
+          advance(rest, rest, end);
+          damp_velocities(exec_, sys_.state.powder, drag_factor);
+          damp_velocities(exec_, sys_.state.balls, drag_factor);
+        }
+        settling_steps_ = r.steps + check_every;
+        check_health();
+      } catch (const NonFinitePositions&) {
+        settling_steps_ = r.steps + check_every;
+        check_health();
+        throw;
       }
       r.steps += check_every;
       r.kinetic_energy_per_body =
@@ -81,6 +93,7 @@ class SimulationOn final : public Simulation {
         break;
       }
     }
+    settling_steps_ = -1;
     r.settling_time = r.steps * dt_;
     frame_now_ = frame_terms(motion_->at(time_));
     compute_forces();
@@ -90,8 +103,18 @@ class SimulationOn final : public Simulation {
   // Every step but the last leaves the powder's closing kick to the next one's kick-drift
   // where the backend allows (kernels/fused_step.hpp): the state is whole again on return.
   // Not while the ball's hits are tracked: they read the grains' velocities after a step.
+  // Every health_every steps the state is checked (kernels/health.hpp): a run that left the
+  // physical stops with RunDiverged.
   void steps(long count) override {
-    for (long k = 0; k < count; ++k) one_step(can_defer_powder_kick<ExecSpace> && k + 1 < count && !tracking_hits_);
+    try {
+      for (long k = 0; k < count; ++k) {
+        one_step(can_defer_powder_kick<ExecSpace> && k + 1 < count && !tracking_hits_);
+        if (++steps_since_health_ >= health_every) check_health();
+      }
+    } catch (const NonFinitePositions&) {  // the list's rebuild test saw them first
+      check_health();
+      throw;
+    }
   }
 
   void ignite(int particle) override {
@@ -155,6 +178,7 @@ class SimulationOn final : public Simulation {
     step_ = step;
     time_ = step * dt_;
     frame_now_ = frame_terms(motion_->at(time_));
+    check_health();  // a state that is not physical is refused before any step
     build_neighbors();
     compute_forces();
     exec_.fence();
@@ -279,6 +303,20 @@ class SimulationOn final : public Simulation {
     values.swap(own);
   }
   void compute_forces() { millfire::compute_forces(exec_, sys_); }
+  void check_health() {
+    steps_since_health_ = 0;
+    const StateHealth h = state_health(exec_, sys_.state, sys_.model.vial, speed_limit_);
+    if (h.sound()) return;
+    auto findings = [](const BodyHealth& b) {
+      return HealthFindings{b.non_finite, b.outside, b.too_fast, b.farthest_out, b.fastest};
+    };
+    char when[96];
+    if (settling_steps_ >= 0)
+      std::snprintf(when, sizeof when, "while settling, after %ld steps", settling_steps_);
+    else
+      std::snprintf(when, sizeof when, "at step %ld (t = %.6g s)", step_, time_);
+    throw RunDiverged(divergence_message(config_, findings(h.powder), findings(h.balls), when), step_, time_);
+  }
   void stage_done(Kokkos::Timer& timer, double& bucket) {
     if (!fenced_) return;
     exec_.fence();
@@ -330,6 +368,10 @@ class SimulationOn final : public Simulation {
   long renumberings_ = 0;
   FrameTerms frame_now_;
   double dt_ = 0, time_ = 0;
+  static constexpr long health_every = 100;
+  double speed_limit_ = 0;  // m/s (engine/divergence.hpp)
+  long steps_since_health_ = 0;
+  long settling_steps_ = -1;  // while settling, the steps so far
   long step_ = 0;
   bool reaction_active_ = false, tracking_hits_ = false, fenced_ = false;
   StageTimes times_;

@@ -452,6 +452,14 @@ void validate(const RunConfig& c) {
       fail(fmt::format("run.time_step_s = {:g}: too large for contact.{} (t_c = {:.3g} s); dt must be <= t_c/5 = {:.3g} s: "
                        "lower time_step_s or raise contact_duration_us",
                        c.run.time_step, check.pair_name, check.contact_duration, check.contact_duration / 5));
+    // The dashpot is explicit: a step must not take away more than the velocity it damps,
+    // dt g_n/m* <= 1 (it is unstable beyond 2).
+    const double damping_rate = check.damping / check.reduced_mass;
+    if (c.run.time_step * damping_rate > 1 + 1e-9)
+      fail(fmt::format("run.time_step_s = {:g}: too large for the damping of contact.{} (g_n/m* = {:.3g} 1/s); "
+                       "dt must be <= m*/g_n = {:.3g} s: lower time_step_s, or give contact.{} a higher restitution "
+                       "or a lower damping_kg_per_s",
+                       c.run.time_step, check.pair_name, damping_rate, 1 / damping_rate, check.pair_name));
   }
   if (c.reaction.enabled) {
     const auto& r = c.reaction;

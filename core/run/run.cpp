@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "engine/divergence.hpp"
 #include "io/atomic_file.hpp"
 #include "model/config.hpp"
 #include "run/ignition_schedule.hpp"
@@ -78,10 +79,45 @@ void measure(const RunConfig& config, Simulation& sim, const RunOutputs& outputs
   s.stages = sim.stage_times();
 }
 
+// The steps from the static start to the end time, and what the run found.
+void shake(const RunConfig& config, const RunOptions& options, Simulation& sim, RunOutputs& outputs, RunSummary& s) {
+  const long total_steps = static_cast<long>(std::llround(s.end_time / config.run.time_step));
+  const IgnitionSchedule ignition(config, sim);
+  // Where the time goes (summary.json's stage_seconds): each stage fenced on the host
+  // backends, where a fence costs next to nothing; not on a GPU, where it would cost a wait.
+  sim.set_stage_timing(s.backend != "Cuda");
+  const auto start = clock_type::now();
+  const long first_step = sim.step_index();
+  ProgressLine progress(config, sim, s.end_time, options.progress);
+  std::vector<ImpactEvent> impacts;
+  outputs.begin(sim);
+  while (sim.step_index() < total_steps) {
+    ignition.act(sim);
+    // Run up to the next output or event, so output costs nothing between them.
+    const long k = sim.step_index();
+    const long stride = ignition.steps_until_next(k, std::min(total_steps - k, outputs.steps_until_due(sim)));
+    sim.steps(std::max(1L, std::min(stride, 2000L)));
+    outputs.after_steps(sim, impacts);
+    progress.maybe_print(sim);
+  }
+  s.wall_seconds = seconds_since(start);
+  s.steps = sim.step_index();
+  s.steps_per_second = (s.steps - first_step) / std::max(s.wall_seconds, 1e-9);
+  long lost = 0;
+  const auto last = sim.drain_impacts(lost);
+  impacts.insert(impacts.end(), last.begin(), last.end());
+  s.impacts_lost = lost + outputs.impacts_lost();
+  const HostState final_state = sim.copy_state(options.state_out ? StateParts::bodies_and_velocities : StateParts::bodies);
+  if (options.state_out) *options.state_out = final_state;
+  measure(config, sim, outputs, impacts, final_state, s);
+  outputs.finish(sim, final_state, s);
+}
+
 }  // namespace
 
 // Settle; then, until the end time: the ignition's events, the steps up to the next
-// output or event, the outputs; then the run's figures and its directory.
+// output or event, the outputs; then the run's figures and its directory. A run that
+// diverges stops with RunDiverged, its summary saying so.
 RunSummary run_case(const RunConfig& config, const RunOptions& options) {
   auto sim = make_simulation(config, options.backend);
   RunSummary s;
@@ -92,38 +128,16 @@ RunSummary run_case(const RunConfig& config, const RunOptions& options) {
   s.end_time = options.until >= 0 ? options.until : config.run.end_time;
 
   RunOutputs outputs(config, options, *sim);
-  settle_or_restore(*sim, options, s);
-
-  const long total_steps = static_cast<long>(std::llround(s.end_time / config.run.time_step));
-  const IgnitionSchedule ignition(config, *sim);
-  // Where the time goes (summary.json's stage_seconds): each stage fenced on the host
-  // backends, where a fence costs next to nothing; not on a GPU, where it would cost a wait.
-  sim->set_stage_timing(s.backend != "Cuda");
-  const auto start = clock_type::now();
-  const long first_step = sim->step_index();
-  ProgressLine progress(config, *sim, s.end_time, options.progress);
-  std::vector<ImpactEvent> impacts;
-  outputs.begin(*sim);
-  while (sim->step_index() < total_steps) {
-    ignition.act(*sim);
-    // Run up to the next output or event, so output costs nothing between them.
-    const long k = sim->step_index();
-    const long stride = ignition.steps_until_next(k, std::min(total_steps - k, outputs.steps_until_due(*sim)));
-    sim->steps(std::max(1L, std::min(stride, 2000L)));
-    outputs.after_steps(*sim, impacts);
-    progress.maybe_print(*sim);
+  try {
+    settle_or_restore(*sim, options, s);
+    shake(config, options, *sim, outputs, s);
+  } catch (const RunDiverged& e) {  // summary.* say so; the streams stay .partial
+    s.complete = false;
+    s.stopped = e.what();
+    s.steps = sim->step_index();
+    outputs.abandon(s);
+    throw;
   }
-  s.wall_seconds = seconds_since(start);
-  s.steps = sim->step_index();
-  s.steps_per_second = (s.steps - first_step) / std::max(s.wall_seconds, 1e-9);
-  long lost = 0;
-  const auto last = sim->drain_impacts(lost);
-  impacts.insert(impacts.end(), last.begin(), last.end());
-  s.impacts_lost = lost + outputs.impacts_lost();
-  const HostState final_state = sim->copy_state(options.state_out ? StateParts::bodies_and_velocities : StateParts::bodies);
-  if (options.state_out) *options.state_out = final_state;
-  measure(config, *sim, outputs, impacts, final_state, s);
-  outputs.finish(*sim, final_state, s);
   return s;
 }
 

@@ -42,18 +42,19 @@ RunOutputs::RunOutputs(const RunConfig& config, const RunOptions& options, const
     observers_.push_back(std::make_unique<SteadyFlow>(SteadyFlowParams{}, config.vial.length, sim.motion().period()));
     return;
   }
-  fs::create_directories(options.out_dir);
-  for (const char* stale : {"summary.json", "summary.txt"}) fs::remove(options.out_dir / stale);  // a rerun
-  if (snapshot_every_) fs::create_directories(options.out_dir / "snapshots");
-  write_file_atomically(options.out_dir / "config.resolved.toml", resolved_config_toml(config));
-  trajectory_ = std::make_unique<AtomicFile>(options.out_dir / "trajectory.csv");
+  // Everything goes to the run's own staging, which replaces the run directory at the end.
+  directory_ = std::make_unique<StagedDirectory>(options.out_dir);
+  options_.out_dir = directory_->path();
+  if (snapshot_every_) fs::create_directories(options_.out_dir / "snapshots");
+  write_file_atomically(options_.out_dir / "config.resolved.toml", resolved_config_toml(config));
+  trajectory_ = std::make_unique<AtomicFile>(options_.out_dir / "trajectory.csv");
   std::string header = "time_s,vial_x_m,vial_y_m,vial_z_m,vial_stroke_position_m,vial_axial_velocity_m_per_s";
   for (size_t b = 0; b < config.balls.size(); ++b)
     header += fmt::format(",ball{0}_x_m,ball{0}_y_m,ball{0}_z_m,ball{0}_vx_m_per_s,ball{0}_vy_m_per_s,ball{0}_vz_m_per_s", b);
   trajectory_->write(header + "\n");
-  impacts_ = std::make_unique<AtomicFile>(options.out_dir / "impacts.csv");
+  impacts_ = std::make_unique<AtomicFile>(options_.out_dir / "impacts.csv");
   impacts_->write("time_in_s,time_out_s,ball,wall,normal_speed_in_m_per_s,normal_speed_out_m_per_s,restitution\n");
-  observers_ = make_observers(config, sim.motion(), options.out_dir, options.render);
+  observers_ = make_observers(config, sim.motion(), options_.out_dir, options.render);
 }
 
 RunOutputs::~RunOutputs() = default;
@@ -181,6 +182,13 @@ void RunOutputs::write_reaction_table(const Simulation& sim, const HostState& s,
   f.commit();
 }
 
+void RunOutputs::abandon(const RunSummary& summary) {
+  if (!writing_) return;
+  write_file_atomically(options_.out_dir / "summary.txt", summary_text(config_, summary));
+  write_file_atomically(options_.out_dir / "summary.json", summary_json(config_, summary));
+  directory_->commit();
+}
+
 void RunOutputs::finish(Simulation& sim, const HostState& final_state, RunSummary& summary) {
   if (!writing_) return;
   if (snapshot_every_ && (snapshots_.empty() || snapshots_.back().first < sim.time())) write_snapshot(sim);
@@ -202,6 +210,7 @@ void RunOutputs::finish(Simulation& sim, const HostState& final_state, RunSummar
   summary.stages.render = render_seconds_;
   write_file_atomically(options_.out_dir / "summary.txt", summary_text(config_, summary));
   write_file_atomically(options_.out_dir / "summary.json", summary_json(config_, summary));  // last: "complete"
+  directory_->commit();
 }
 
 }  // namespace millfire

@@ -1,12 +1,15 @@
 #pragma once
 // The run directory: resolved config, trajectory.csv, impacts.csv, reaction.csv,
 // reversals.csv, snapshots/*.vtp + snapshots.pvd, summary.txt and summary.json.
-// Streams are written as .partial and renamed at the end; summary.json comes last.
+// Streams are written as .partial and renamed at the end; summary.json comes last, and the
+// whole directory, written as a staging beside the target, replaces it then
+// (io/staged_directory.hpp).
 #include <memory>
 #include <utility>
 #include <vector>
 
 #include "io/atomic_file.hpp"
+#include "io/staged_directory.hpp"
 #include "measure/run_observer.hpp"
 #include "measure/steady_flow.hpp"
 #include "measure/stroke_axis.hpp"
@@ -23,6 +26,9 @@ class RunOutputs {
   void after_steps(Simulation& sim, std::vector<ImpactEvent>& impacts);
   // Writes the rest and the summary, with the outputs' and the footage's time in its stages.
   void finish(Simulation& sim, const HostState& final_state, RunSummary& summary);
+  // For a run that stopped early: summary.txt and summary.json say so ("complete": false);
+  // the streams stay .partial.
+  void abandon(const RunSummary& summary);
   long impacts_lost() const { return impacts_lost_; }
   // Wall seconds spent in the observers that render (footage) and in the rest (measurements,
   // trajectory, snapshots), copies from the device included.
@@ -45,6 +51,7 @@ class RunOutputs {
   long next_trajectory_ = 0, next_snapshot_ = 0, next_drain_ = 0;
   long impacts_lost_ = 0;
   double render_seconds_ = 0, output_seconds_ = 0;
+  std::unique_ptr<StagedDirectory> directory_;  // before the files in it: destroyed after them
   std::unique_ptr<AtomicFile> trajectory_, impacts_;
   std::vector<std::pair<double, std::string>> snapshots_;
   std::vector<std::unique_ptr<RunObserver>> observers_;

@@ -6,9 +6,24 @@
 
 namespace millfire {
 
+std::string json_string(const std::string& text) {
+  std::string out = "\"";
+  for (const char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == '"' || c == '\\')
+      out += {'\\', ch};
+    else if (c < 0x20)
+      out += fmt::format("\\u{:04x}", c);
+    else
+      out += ch;
+  }
+  return out + "\"";
+}
+
 std::string summary_text(const RunConfig& c, const RunSummary& s) {
   std::string out;
   out += fmt::format("millfire summary: {}\n", c.source);
+  if (!s.complete) out += fmt::format("  RUN STOPPED        {}\n", s.stopped);
   out += fmt::format("  backend            {} ({} threads), {} grains, {} ball(s)\n", s.backend, s.threads, s.particles,
                      c.balls.size());
   out += fmt::format("  simulated          {:.4f} s in {} steps of {:g} s, after {:.3f} s of settling\n", s.end_time,
@@ -53,7 +68,7 @@ std::string summary_json(const RunConfig& c, const RunSummary& s) {
   std::string rev;
   for (double t : s.reversals) rev += (rev.empty() ? "" : ", ") + fmt::format("{:.6f}", t);
   return fmt::format(
-      "{{\n  \"config\": \"{}\",\n  \"backend\": \"{}\",\n  \"threads\": {},\n  \"particles\": {},\n"
+      "{{\n  \"config\": {},\n  \"backend\": {},\n  \"threads\": {},\n  \"particles\": {},\n"
       "  \"end_time_s\": {:.6g},\n  \"steps\": {},\n  \"wall_seconds\": {:.6g},\n  \"steps_per_second\": {:.6g},\n"
       "  \"settling_time_s\": {:.6g},\n  \"settled\": {},\n"
       "  \"steady_flow_s\": {:.7g},\n  \"impacts_from_s\": {:.7g},\n  \"impacts_counted\": {},\n  \"impacts_lost\": {},\n  \"mean_impact_speed_m_per_s\": {:.6g},\n"
@@ -61,14 +76,16 @@ std::string summary_json(const RunConfig& c, const RunSummary& s) {
       "  \"ignited\": {},\n  \"first_ignition_s\": {:.9g},\n  \"time_to_50_s\": {:.9g},\n  \"time_to_95_s\": {:.9g},\n"
       "  \"cycles_to_95\": {:.6g},\n  \"vial_reversals_s\": [{}],\n  \"ignition_peak_fraction\": {},\n"
       "  \"stage_seconds\": {{\"integration\": {:.6g}, \"neighbors\": {:.6g}, \"forces\": {:.6g}, \"reaction\": {:.6g}, "
-      "\"measurement\": {:.6g}, \"render\": {:.6g}, \"step_stages_fenced\": {}}},\n  \"neighbor_builds\": {},\n  \"complete\": true\n}}\n",
-      c.source, s.backend, s.threads, s.particles, s.end_time, s.steps, s.wall_seconds, s.steps_per_second,
+      "\"measurement\": {:.6g}, \"render\": {:.6g}, \"step_stages_fenced\": {}}},\n  \"neighbor_builds\": {},\n{}"
+      "  \"complete\": {}\n}}\n",
+      json_string(c.source), json_string(s.backend), s.threads, s.particles, s.end_time, s.steps, s.wall_seconds, s.steps_per_second,
       s.settling.settling_time, s.settling.converged, s.steady_flow_time, s.impacts_from, s.impacts.impacts, s.impacts_lost, s.impacts.mean_speed,
       s.impacts.speed_spread, s.impacts.mean_restitution, s.impacts.restitution_spread, r.ignited, r.first_ignition,
       r.time_to_50, r.time_to_95, r.cycles_to_95, rev,
       std::isfinite(s.ignition_peak_fraction) ? fmt::format("{:.4g}", s.ignition_peak_fraction) : "null",
       s.stages.integration, s.stages.neighbors, s.stages.forces,
-      s.stages.reaction, s.stages.measurement, s.stages.render, s.stages.fenced, s.stages.neighbor_builds);
+      s.stages.reaction, s.stages.measurement, s.stages.render, s.stages.fenced, s.stages.neighbor_builds,
+      s.complete ? "" : fmt::format("  \"stopped\": {},\n", json_string(s.stopped)), s.complete);
 }
 
 }  // namespace millfire

@@ -39,7 +39,12 @@ struct RunSummary {
   std::vector<double> reversals;   // in the combustion window
   double ignition_peak_fraction = NAN;  // new-ignition peaks within 1/4 cycle after a reversal (NaN: no peak)
   StageTimes stages;
+  bool complete = true;  // false: the run stopped before its end time, for the reason below
+  std::string stopped;
 };
+
+// A JSON string literal of `text`, quoted and escaped.
+std::string json_string(const std::string& text);
 
 // summary.txt and summary.json.
 std::string summary_text(const RunConfig& config, const RunSummary& s);
