@@ -53,6 +53,12 @@ const BadConfig bad_configs[] = {
      {"run.time_step_s", "damping of contact.particle_particle", "m*/g_n"}},
     {"damping_beyond_the_explicit_dashpot_restitution_form",
      "[contact.particle_particle]\nrestitution = 1e-300\n", {"run.time_step_s", "damping of contact.particle_particle"}},
+    // Values that pass "> 0" without being numbers to compute with.
+    {"infinite_end_time", "[run]\nend_time_s = inf\n", {"run.end_time_s = inf", "finite"}},
+    {"nan_vial_length", "[vial]\nlength_mm = nan\n", {"vial.length_mm", "finite"}},
+    {"subnormal_time_step", "[run]\ntime_step_s = 5e-324\n", {"run.time_step_s = 5e-324", "range"}},
+    {"steps_beyond_counting", "[run]\nend_time_s = 1e300\n", {"run.end_time_s", "1e12"}},
+    {"nan_ball_position", "[[ball]]\nposition_mm = [nan, nan, nan]\n", {"ball[0].position_mm", "finite"}},
     {"ignition_above_maximum_temperature", "[reaction]\nignition_temperature_K = 2500\n",
      {"reaction.ignition_temperature_K"}},
     {"invalid_toml", "[vial\nlength_mm = 20\n", {"not valid TOML", "bad.toml:1:"}},

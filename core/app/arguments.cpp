@@ -1,5 +1,7 @@
 #include "app/arguments.hpp"
 
+#include <cerrno>
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
@@ -26,17 +28,41 @@ std::vector<std::string> split_list(const std::string& list) {
   return out;
 }
 
+namespace {
+
+// A seed: decimal digits only, within unsigned long long.
+bool parse_seed(const std::string& text, unsigned long long& seed) {
+  if (text.empty() || text.size() > 20 || text.find_first_not_of("0123456789") != std::string::npos) return false;
+  errno = 0;
+  char* end = nullptr;
+  seed = std::strtoull(text.c_str(), &end, 10);
+  return errno == 0 && end && *end == '\0';
+}
+
+}  // namespace
+
 std::vector<unsigned long long> parse_seeds(const std::string& text) {
+  constexpr unsigned long long most = 100000;  // seeds in one sweep or calibration
+  const std::string usage = "config error: --seeds " + text + ": give a list like 1-5 or 1,4,9";
   std::vector<unsigned long long> seeds;
   for (const auto& part : split_list(text)) {
     const size_t dash = part.find('-');
+    unsigned long long first = 0, last = 0;
     if (dash == std::string::npos) {
-      seeds.push_back(std::stoull(part));
-    } else {
-      for (auto s = std::stoull(part.substr(0, dash)); s <= std::stoull(part.substr(dash + 1)); ++s) seeds.push_back(s);
+      if (!parse_seed(part, first)) throw ConfigError(usage);
+      last = first;
+    } else if (!parse_seed(part.substr(0, dash), first) || !parse_seed(part.substr(dash + 1), last) || last < first) {
+      throw ConfigError(usage + " (a range is FIRST-LAST with FIRST <= LAST)");
+    }
+    if (last - first >= most - seeds.size())
+      throw ConfigError("config error: --seeds " + text + ": more than " + std::to_string(most) +
+                        " seeds; give fewer (a sweep runs every one)");
+    for (unsigned long long s = first;; ++s) {
+      seeds.push_back(s);
+      if (s == last) break;
     }
   }
-  if (seeds.empty()) throw ConfigError("config error: --seeds: give a list like 1-5 or 1,4,9");
+  if (seeds.empty()) throw ConfigError(usage);
   return seeds;
 }
 

@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
   bool quiet = false;
   run->add_option("config", config_path, "TOML config, or 'paper' (default) for the embedded paper's case");
   run->add_option("--out", out_dir, "run directory (created; default millfire-run)");
-  run->add_option("--until", until, "simulate to this time in s instead of run.end_time_s")->check(CLI::PositiveNumber);
+  run->add_option("--until", until, "simulate to this time in s instead of run.end_time_s");
   run->add_flag("--quiet", quiet, "no progress lines");
 
   auto* sweep = app.add_subcommand("sweep", "one config over several seeds and values of one parameter");
@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
   sweep->add_option("--values", values, "comma-separated TOML values for --param, e.g. 0.5e-3,1e-3,2e-3");
   sweep->add_option("--seeds", seeds, "seeds: 1-5 or 1,3,8 (default 1-5)");
   sweep->add_option("--out", sweep_out, "directory for sweep.md and sweep_runs.csv (default millfire-sweep)");
-  sweep->add_option("--until", until, "simulate each run to this time in s")->check(CLI::PositiveNumber);
+  sweep->add_option("--until", until, "simulate each run to this time in s");
 
   auto* calibrate = app.add_subcommand("calibrate", "bring one figure's mean over seeds to a target by regula falsi on one key");
   std::string target, bracket, calibration_out = "millfire-calibration";
@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
   calibrate->add_option("--max-runs", max_runs, "values to try, the bracket's ends included (default 8)")
       ->check(CLI::Range(2, 100));
   calibrate->add_option("--seeds", seeds, "seeds: 1-5 or 1,3,8 (default 1-5)");
-  calibrate->add_option("--until", until, "simulate each run to this time in s")->check(CLI::PositiveNumber);
+  calibrate->add_option("--until", until, "simulate each run to this time in s");
   calibrate->add_option("--out", calibration_out, "directory for calibration.md and calibration.csv");
 
   auto* rerender = app.add_subcommand("render", "re-render a finished run's snapshots with other cameras");
@@ -104,7 +104,14 @@ int main(int argc, char** argv) {
   bool probe = false;
   backends->add_flag("--probe", probe, "start every backend and run a small kernel on each (a GPU's name too)");
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version exit 0; a bad command line gets CLI11's line on stderr and exit 2.
+    if (e.get_exit_code() == 0) return app.exit(e);
+    fmt::print(stderr, "millfire: {} (millfire --help lists the commands and options)\n", e.what());
+    return 2;
+  }
 
   try {
     if (keys->parsed()) {
@@ -146,6 +153,8 @@ int main(int argc, char** argv) {
     millfire::KokkosSession kokkos(threads);
     millfire::RunOptions options;
     options.backend = backend;
+    if (until != -1 && !(std::isfinite(until) && until > 0 && until <= 1e6))
+      throw millfire::ConfigError(fmt::format("config error: --until {}: give a time in s, > 0 and finite", until));
     options.until = until;
     if (sweep->parsed()) {
       millfire::SweepSpec spec;

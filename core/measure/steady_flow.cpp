@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "io/atomic_file.hpp"
+#include "io/text_fields.hpp"
 #include "measure/phase_histograms.hpp"
 
 namespace millfire {
@@ -113,20 +114,21 @@ void SteadyFlow::finish(const std::filesystem::path& run_dir) {
   for (int b = 0; b < params_.bins; ++b) header += fmt::format(",bin{}", b);
   f.write(header + "\n");
   for (size_t k = 0; k < times_.size(); ++k) {
-    std::string row = fmt::format("{},{:.7f},{:.6g},{:.6g},{:.6g},{:.6g},{}", k, times_[k], a.change[k], a.distance[k],
-                                  a.drift[k], a.limit,
+    std::string row = fmt::format("{},{:.7f},{},{},{},{},{}", k, times_[k], csv_value(a.change[k], "{:.6g}"),
+                                  csv_value(a.distance[k], "{:.6g}"), csv_value(a.drift[k], "{:.6g}"),
+                                  csv_value(a.limit, "{:.6g}"),
                                   a.first_steady_cycle >= 0 && static_cast<int>(k) >= a.first_steady_cycle ? 1 : 0);
-    for (double x : histograms_[k]) row += fmt::format(",{:.5g}", x);
+    for (double x : histograms_[k]) row += "," + csv_value(x, "{:.5g}");
     f.write(row + "\n");
   }
   f.commit();
   write_file_atomically(
       run_dir / "steady_flow.json",
-      fmt::format("{{\n  \"time_to_steady_flow_s\": {:.7g},\n  \"determined\": {},\n  \"reached\": {},\n"
-                  "  \"end_drift\": {:.4g},\n  \"criterion\": \"no drift over the last {} cycles, and {}-cycle averages of the axial histogram at phase {:g} ({} bins) agree with the "
+      fmt::format("{{\n  \"time_to_steady_flow_s\": {},\n  \"determined\": {},\n  \"reached\": {},\n"
+                  "  \"end_drift\": {},\n  \"criterion\": \"no drift over the last {} cycles, and {}-cycle averages of the axial histogram at phase {:g} ({} bins) agree with the "
                   "last {} cycles from then on: within the chi-square point (probability 1e-5) of the run's "
                   "cycle-to-cycle scatter, or within {:g} in L1\",\n  \"cycles_sampled\": {},\n  \"min_cycles\": {}\n}}\n",
-                  a.time, a.judged, a.reached, a.end_drift, 2 * params_.window, params_.window, params_.phase, params_.bins, params_.window,
+                  json_value(a.time), a.judged, a.reached, json_value(a.end_drift, "{:.4g}"), 2 * params_.window, params_.window, params_.phase, params_.bins, params_.window,
                   params_.threshold, times_.size(), params_.min_cycles));
 }
 

@@ -76,8 +76,14 @@ class Reader {
     if (!n) return;
     auto value = n->value<double>();
     if (!value || n->is_boolean()) fail(fmt::format("{}.{}: must be a number ({})", path_, key, doc));
+    if (!std::isfinite(*value))
+      fail(fmt::format("{}.{} = {}: must be a finite number ({})", path_, key, *value, doc));
     if (!within(bound, *value)) fail(fmt::format("{}.{} = {}: {} ({})", path_, key, *value, bound_text(bound), doc));
     field = *value * scale;
+    // A subnormal value (or one that becomes subnormal or infinite in SI units) is no
+    // physical quantity: 5e-324 s would be a time step of zero steps.
+    if (field != 0 && !std::isnormal(field))
+      fail(fmt::format("{}.{} = {}: out of the range a double can compute with ({})", path_, key, *value, doc));
   }
   void integer(const std::string& key, int& field, int minimum, const char* doc) {
     const toml::node* n = lookup<int>(key);
@@ -170,9 +176,10 @@ class Reader {
       const toml::node* pos = lookup<double>("position_mm");
       if (pos) {
         const toml::array* a3 = pos->as_array();
-        if (!a3 || a3->size() != 3 ||
-            !std::all_of(a3->begin(), a3->end(), [](const toml::node& x) { return x.is_number(); }))
-          fail(path_ + ".position_mm: must be [x, y, z] in mm (vial frame)");
+        if (!a3 || a3->size() != 3 || !std::all_of(a3->begin(), a3->end(), [](const toml::node& x) {
+              return x.is_number() && std::isfinite(x.value<double>().value());
+            }))
+          fail(path_ + ".position_mm: must be [x, y, z], three finite numbers in mm (vial frame)");
         balls[i].placed = true;
         for (int d = 0; d < 3; ++d) balls[i].position[d] = a3->get(d)->value<double>().value() * 1e-3;
       }
@@ -375,11 +382,7 @@ RunConfig parse_config(const std::string& toml_text, const std::string& source_n
 }
 
 RunConfig load_config_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) fail(fmt::format("{}: cannot open the config file (check the path)", path));
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_config(with_paths_from(text.str(), std::filesystem::path(path).parent_path()), path);
+  return parse_config(with_paths_from(read_text_file(path), std::filesystem::path(path).parent_path()), path);
 }
 
 std::string resolved_config_toml(const RunConfig& config) {
@@ -446,6 +449,10 @@ void validate(const RunConfig& c) {
   if (c.motion.model == "table" && c.motion.table_file.empty())
     fail("motion.table_file: the table model needs a CSV file (t_s,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad)");
 
+  const double steps = c.run.end_time / c.run.time_step;
+  if (steps > 1e12)
+    fail(fmt::format("run.end_time_s = {:g}: {:.3g} steps of run.time_step_s = {:g}, more than any run can take "
+                     "(1e12); shorten the run", c.run.end_time, steps, c.run.time_step));
   // dt against the shortest contact duration of every pair type (docs/model.md section 4).
   for (const auto& check : contact_duration_checks(c)) {
     if (c.run.time_step > check.contact_duration / 5 * (1 + 1e-9))

@@ -11,6 +11,17 @@
 namespace millfire {
 
 std::string read_text_file(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (ec || !fs::exists(status))
+    throw ConfigError(fmt::format("config error: {}: cannot open the config file (check the path)", path));
+  if (!fs::is_regular_file(status))
+    throw ConfigError(fmt::format("config error: {}: not a file; give the path of a TOML config", path));
+  constexpr std::uintmax_t largest = 1 << 20;  // a config is a few kB
+  if (fs::file_size(path, ec) > largest)
+    throw ConfigError(fmt::format("config error: {}: {} bytes, larger than any config (at most 1 MiB)", path,
+                                  fs::file_size(path, ec)));
   std::ifstream in(path);
   if (!in) throw ConfigError(fmt::format("config error: {}: cannot open the config file (check the path)", path));
   std::stringstream text;
@@ -33,6 +44,40 @@ std::string with_paths_from(const std::string& toml_text, const std::filesystem:
   out << root;
   return out.str();
 }
+
+namespace {
+
+toml::table* sub_table(toml::table& t, const std::string& part, const std::string& assignment) {
+  if (!t.contains(part)) t.insert(part, toml::table{});
+  toml::table* sub = t[part].as_table();
+  if (!sub) {
+    const bool array = t[part].is_array_of_tables();
+    throw ConfigError(fmt::format("config error: --set {}: {} is {}", assignment, part,
+                                  array ? "a list of tables: name one as " + part + "[0]" : "not a table"));
+  }
+  return sub;
+}
+
+// "ball[1]": the second [[ball]] table; "ball[N]" with N the count adds one.
+toml::table* array_element(toml::table& t, const std::string& part, const std::string& assignment) {
+  const size_t open = part.find('[');
+  const std::string name = part.substr(0, open), index = part.substr(open + 1);
+  const bool digits = index.size() >= 2 && index.back() == ']' &&
+                      index.find_first_not_of("0123456789") == index.size() - 1 && index.size() <= 6;
+  if (!digits) throw ConfigError(fmt::format("config error: --set {}: write the table as {}[0]", assignment, name));
+  const size_t k = std::stoul(index.substr(0, index.size() - 1));
+  if (!t.contains(name)) t.insert(name, toml::array{});
+  toml::array* list = t[name].as_array();
+  if (!list || (!list->empty() && !list->is_array_of_tables()))
+    throw ConfigError(fmt::format("config error: --set {}: {} is not a list of tables", assignment, name));
+  if (k > list->size())
+    throw ConfigError(fmt::format("config error: --set {}: the config has {} {} table(s); name one of {}[0] to {}[{}]",
+                                  assignment, list->size(), name, name, name, list->size()));
+  if (k == list->size()) list->push_back(toml::table{});
+  return list->get(k)->as_table();
+}
+
+}  // namespace
 
 std::string apply_overrides(const std::string& toml_text, const std::vector<std::string>& assignments) {
   if (assignments.empty()) return toml_text;
@@ -61,9 +106,7 @@ std::string apply_overrides(const std::string& toml_text, const std::vector<std:
     std::string rest = path;
     for (size_t dot; (dot = rest.find('.')) != std::string::npos; rest = rest.substr(dot + 1)) {
       const std::string part = rest.substr(0, dot);
-      if (!t->contains(part)) t->insert(part, toml::table{});
-      t = (*t)[part].as_table();
-      if (!t) throw ConfigError(fmt::format("config error: --set {}: {} is not a table", a, part));
+      t = part.find('[') != std::string::npos ? array_element(*t, part, a) : sub_table(*t, part, a);
     }
     t->insert_or_assign(rest, *parsed.get("v"));
   }

@@ -245,6 +245,11 @@ int run_report(const fs::path& run_dir, const ReportOptions& options) {
   add_frames(run, ignition, bright, complete, page);
   write_report_page(run_dir, page);
   fmt::print("millfire report: {} and {}\n", (run_dir / "report.html").string(), (run_dir / "report.md").string());
+  if (!run.problems.empty()) {
+    fmt::print(stderr, "millfire report: {} is not a complete run: {}{}\n", run_dir.string(), run.problems.front(),
+               run.problems.size() > 1 ? fmt::format(" (and {} more on the page)", run.problems.size() - 1) : "");
+    return 1;
+  }
   if (!gnuplot_error.empty()) {
     fmt::print(stderr, "millfire report: {}\n", gnuplot_error);
     return 1;

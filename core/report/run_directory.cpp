@@ -60,7 +60,12 @@ RunDirectory read_run_directory(const fs::path& dir) {
     throw std::runtime_error(fmt::format("{} is not a run directory (no config.resolved.toml)", dir.string()));
   r.config = load_config_file(config.string());
   r.summary_json = read_text(dir / "summary.json");
-  if (r.summary_json.empty()) r.problems.push_back("summary.json is missing: the run did not complete");
+  if (r.summary_json.empty())
+    r.problems.push_back("summary.json is missing: the run did not complete");
+  else if (r.summary_json.find("\"complete\": false") != std::string::npos)
+    r.problems.push_back("the run stopped before its end: " + json_text(r.summary_json, "stopped"));
+  else if (r.summary_json.find("\"complete\": true") == std::string::npos)
+    r.problems.push_back("summary.json is damaged: it does not end with \"complete\": true");
   auto csv = [&](const char* name, CsvTable& t) {
     t = read_csv(dir / name);
     if (t.header.empty()) r.problems.push_back(fmt::format("{} is missing", name));

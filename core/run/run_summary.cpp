@@ -3,22 +3,12 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <utility>
+#include <vector>
+
+#include "io/text_fields.hpp"
 
 namespace millfire {
-
-std::string json_string(const std::string& text) {
-  std::string out = "\"";
-  for (const char ch : text) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (c == '"' || c == '\\')
-      out += {'\\', ch};
-    else if (c < 0x20)
-      out += fmt::format("\\u{:04x}", c);
-    else
-      out += ch;
-  }
-  return out + "\"";
-}
 
 std::string summary_text(const RunConfig& c, const RunSummary& s) {
   std::string out;
@@ -65,27 +55,49 @@ std::string summary_text(const RunConfig& c, const RunSummary& s) {
 
 std::string summary_json(const RunConfig& c, const RunSummary& s) {
   const auto& r = s.reaction;
-  std::string rev;
-  for (double t : s.reversals) rev += (rev.empty() ? "" : ", ") + fmt::format("{:.6f}", t);
-  return fmt::format(
-      "{{\n  \"config\": {},\n  \"backend\": {},\n  \"threads\": {},\n  \"particles\": {},\n"
-      "  \"end_time_s\": {:.6g},\n  \"steps\": {},\n  \"wall_seconds\": {:.6g},\n  \"steps_per_second\": {:.6g},\n"
-      "  \"settling_time_s\": {:.6g},\n  \"settled\": {},\n"
-      "  \"steady_flow_s\": {:.7g},\n  \"impacts_from_s\": {:.7g},\n  \"impacts_counted\": {},\n  \"impacts_lost\": {},\n  \"mean_impact_speed_m_per_s\": {:.6g},\n"
-      "  \"impact_speed_sd_m_per_s\": {:.6g},\n  \"mean_restitution\": {:.6g},\n  \"restitution_sd\": {:.6g},\n"
-      "  \"ignited\": {},\n  \"first_ignition_s\": {:.9g},\n  \"time_to_50_s\": {:.9g},\n  \"time_to_95_s\": {:.9g},\n"
-      "  \"cycles_to_95\": {:.6g},\n  \"vial_reversals_s\": [{}],\n  \"ignition_peak_fraction\": {},\n"
-      "  \"stage_seconds\": {{\"integration\": {:.6g}, \"neighbors\": {:.6g}, \"forces\": {:.6g}, \"reaction\": {:.6g}, "
-      "\"measurement\": {:.6g}, \"render\": {:.6g}, \"step_stages_fenced\": {}}},\n  \"neighbor_builds\": {},\n{}"
-      "  \"complete\": {}\n}}\n",
-      json_string(c.source), json_string(s.backend), s.threads, s.particles, s.end_time, s.steps, s.wall_seconds, s.steps_per_second,
-      s.settling.settling_time, s.settling.converged, s.steady_flow_time, s.impacts_from, s.impacts.impacts, s.impacts_lost, s.impacts.mean_speed,
-      s.impacts.speed_spread, s.impacts.mean_restitution, s.impacts.restitution_spread, r.ignited, r.first_ignition,
-      r.time_to_50, r.time_to_95, r.cycles_to_95, rev,
-      std::isfinite(s.ignition_peak_fraction) ? fmt::format("{:.4g}", s.ignition_peak_fraction) : "null",
-      s.stages.integration, s.stages.neighbors, s.stages.forces,
-      s.stages.reaction, s.stages.measurement, s.stages.render, s.stages.fenced, s.stages.neighbor_builds,
-      s.complete ? "" : fmt::format("  \"stopped\": {},\n", json_string(s.stopped)), s.complete);
+  const auto& st = s.stages;
+  std::string reversals;
+  for (double t : s.reversals) reversals += (reversals.empty() ? "" : ", ") + json_value(t, "{:.6f}");
+  const std::string stages = fmt::format(
+      "{{\"integration\": {}, \"neighbors\": {}, \"forces\": {}, \"reaction\": {}, \"measurement\": {}, "
+      "\"render\": {}, \"step_stages_fenced\": {}}}",
+      json_value(st.integration, "{:.6g}"), json_value(st.neighbors, "{:.6g}"), json_value(st.forces, "{:.6g}"),
+      json_value(st.reaction, "{:.6g}"), json_value(st.measurement, "{:.6g}"), json_value(st.render, "{:.6g}"),
+      st.fenced);
+  // Key and JSON text, in order; "complete" last.
+  const std::vector<std::pair<const char*, std::string>> fields = {
+      {"config", json_string(c.source)},
+      {"backend", json_string(s.backend)},
+      {"threads", std::to_string(s.threads)},
+      {"particles", std::to_string(s.particles)},
+      {"end_time_s", json_value(s.end_time, "{:.6g}")},
+      {"steps", std::to_string(s.steps)},
+      {"wall_seconds", json_value(s.wall_seconds, "{:.6g}")},
+      {"steps_per_second", json_value(s.steps_per_second, "{:.6g}")},
+      {"settling_time_s", json_value(s.settling.settling_time, "{:.6g}")},
+      {"settled", s.settling.converged ? "true" : "false"},
+      {"steady_flow_s", json_value(s.steady_flow_time)},
+      {"impacts_from_s", json_value(s.impacts_from)},
+      {"impacts_counted", std::to_string(s.impacts.impacts)},
+      {"impacts_lost", std::to_string(s.impacts_lost)},
+      {"mean_impact_speed_m_per_s", json_value(s.impacts.mean_speed, "{:.6g}")},
+      {"impact_speed_sd_m_per_s", json_value(s.impacts.speed_spread, "{:.6g}")},
+      {"mean_restitution", json_value(s.impacts.mean_restitution, "{:.6g}")},
+      {"restitution_sd", json_value(s.impacts.restitution_spread, "{:.6g}")},
+      {"ignited", std::to_string(r.ignited)},
+      {"first_ignition_s", json_value(r.first_ignition, "{:.9g}")},
+      {"time_to_50_s", json_value(r.time_to_50, "{:.9g}")},
+      {"time_to_95_s", json_value(r.time_to_95, "{:.9g}")},
+      {"cycles_to_95", json_value(r.cycles_to_95, "{:.6g}")},
+      {"vial_reversals_s", "[" + reversals + "]"},
+      {"ignition_peak_fraction", json_value(s.ignition_peak_fraction, "{:.4g}")},
+      {"stage_seconds", stages},
+      {"neighbor_builds", std::to_string(st.neighbor_builds)},
+  };
+  std::string out = "{\n";
+  for (const auto& [key, value] : fields) out += fmt::format("  \"{}\": {},\n", key, value);
+  if (!s.complete) out += fmt::format("  \"stopped\": {},\n", json_string(s.stopped));
+  return out + fmt::format("  \"complete\": {}\n}}\n", s.complete);
 }
 
 }  // namespace millfire

@@ -43,9 +43,6 @@ struct RunSummary {
   std::string stopped;
 };
 
-// A JSON string literal of `text`, quoted and escaped.
-std::string json_string(const std::string& text);
-
 // summary.txt and summary.json.
 std::string summary_text(const RunConfig& config, const RunSummary& s);
 std::string summary_json(const RunConfig& config, const RunSummary& s);

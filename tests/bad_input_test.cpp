@@ -1,0 +1,95 @@
+// Bad command lines and files get one line and exit code 2 before anything runs, and what a
+// run writes is never "nan" or "inf" (docs/reliability.md).
+#include <regex>
+
+#include "cli_support.hpp"
+
+namespace millfire::test {
+namespace {
+
+struct BadCommand {
+  const char* name;
+  std::string arguments;
+  std::string message;
+};
+
+std::ostream& operator<<(std::ostream& os, const BadCommand& b) { return os << b.name; }
+
+std::string small() { return quoted(source_file("configs/small_test.toml")); }
+
+class BadCommands : public ::testing::TestWithParam<BadCommand> {};
+
+TEST_P(BadCommands, OneLineAndExitCode2) {
+  ScratchDir scratch;
+  const BadCommand& b = GetParam();
+  const CommandResult r = run_cli(b.arguments, scratch.path());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(b.message), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(r.err.rfind("millfire", 0), 0u) << r.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cli, BadCommands,
+    ::testing::Values(
+        BadCommand{"device_as_config", "check /dev/zero", "/dev/zero: not a file"},
+        BadCommand{"directory_as_config", "check " + quoted(source_file("configs")), "not a file"},
+        BadCommand{"seed_range_too_long", "sweep " + small() + " --seeds 1-18446744073709551615 --until 0.001",
+                   "more than 100000 seeds"},
+        BadCommand{"seed_range_beyond_64_bits", "sweep " + small() + " --seeds 1-99999999999999999999 --until 0.001",
+                   "--seeds 1-99999999999999999999: give a list"},
+        BadCommand{"seeds_not_numbers", "sweep " + small() + " --seeds abc --until 0.001", "--seeds abc: give a list"},
+        BadCommand{"seed_range_backwards", "sweep " + small() + " --seeds 5-1 --until 0.001", "FIRST <= LAST"},
+        BadCommand{"until_infinite", "run " + small() + " --until inf", "--until inf"},
+        BadCommand{"until_negative", "run " + small() + " --until -3", "--until -3"},
+        BadCommand{"unknown_option", "run " + small() + " --bogus", "--bogus"},
+        BadCommand{"ball_set_without_index", "check " + small() + " --set ball.mass_g=3", "name one as ball[0]"},
+        BadCommand{"ball_set_beyond_the_list", "check " + small() + " --set ball[5].mass_g=3",
+                   "the config has 1 ball table(s)"},
+        BadCommand{"empty_sweep_out", "sweep " + small() + " --seeds 1 --until 0.001 --out ''",
+                   "--out: give the sweep's directory a name"}));
+
+TEST(BallOverrides, ABallKeyIsSetByItsIndex) {
+  ScratchDir scratch;
+  const CommandResult r = run_cli("check " + small() + " --set 'ball[0].mass_g=2.5'", scratch.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("mass_g = 2.5"), std::string::npos) << r.out;
+}
+
+// Every number a short run writes is a number: no field of its CSVs or JSONs reads "nan",
+// "-nan" or "inf" (a value that is not one is an empty field or null).
+TEST(RunFiles, NoNanOrInfInAnyCsvOrJson) {
+  ScratchDir scratch;
+  const fs::path run = scratch.path() / "run";
+  const CommandResult r = run_cli("run " + small() + " --until 0.02 --quiet --out " + quoted(run.string()), scratch.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::regex not_a_number(R"((^|[,:\[ ])-?(nan|inf)($|[,\] \n]))", std::regex::icase);
+  int files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(run)) {
+    const std::string ext = e.path().extension().string();
+    if (ext != ".csv" && ext != ".json") continue;
+    ++files;
+    std::istringstream lines(read_text(e.path()));
+    int line_number = 0;
+    for (std::string line; std::getline(lines, line);) {
+      ++line_number;
+      EXPECT_FALSE(std::regex_search(line, not_a_number)) << e.path().filename() << ":" << line_number << ": " << line;
+    }
+  }
+  EXPECT_GE(files, 8);
+}
+
+// A report of a run that did not complete writes its page but says so and exits 1.
+TEST(ReportOfAnIncompleteRun, SaysSoAndExits1) {
+  ScratchDir scratch;
+  const fs::path run = scratch.path() / "run";
+  ASSERT_EQ(run_cli("run " + small() + " --until 0.02 --quiet --out " + quoted(run.string()), scratch.path()).exit_code,
+            0);
+  fs::remove(run / "summary.json");  // as a killed run leaves it
+  const CommandResult r = run_cli("report " + quoted(run.string()), scratch.path());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("is not a complete run: summary.json is missing"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace millfire::test
