@@ -3,6 +3,7 @@
 #include <regex>
 
 #include "cli_support.hpp"
+#include "io/vtp_writer.hpp"
 
 namespace millfire::test {
 namespace {
@@ -77,6 +78,41 @@ TEST(RunFiles, NoNanOrInfInAnyCsvOrJson) {
     }
   }
   EXPECT_GE(files, 8);
+}
+
+// A snapshot cut short (fewer coordinates than bodies) or with a word for a number is
+// refused with its path, never read past its end.
+TEST(Snapshots, ADamagedSnapshotIsRefused) {
+  ScratchDir scratch;
+  HostState s;
+  s.time = 0.25;
+  s.powder_position = {0, 0, 0, 1e-3, 0, 0};
+  s.powder_radius = {3e-4, 3e-4};
+  s.temperature = {300, 300};
+  s.ignition_time = {-1, -1};
+  s.ball_position = {0, 2e-3, 0};
+  s.ball_radius = {3e-3};
+  const fs::path file = scratch.path() / "snapshot.vtp";
+  write_vtp_snapshot(file, s);
+  const HostState back = read_vtp_snapshot(file);
+  EXPECT_EQ(back.powder_position, s.powder_position);
+  EXPECT_EQ(back.ball_radius, s.ball_radius);
+  const std::string text = read_text(file);
+  auto refused = [&](const std::string& damaged, const std::string& message) {
+    write_text(file, damaged);
+    try {
+      read_vtp_snapshot(file);
+      ADD_FAILURE() << "accepted: " << message;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  };
+  const size_t coordinates = text.find("NumberOfComponents=\"3\"");
+  const size_t first_row = text.find('\n', coordinates) + 1;
+  refused(text.substr(0, first_row) + text.substr(text.find('\n', first_row) + 1), "3 bodies but 6 coordinates");
+  std::string word = text;
+  word.replace(word.find("\n0.0003\n") + 1, 6, "garbage");
+  refused(word, "damaged snapshot");
 }
 
 // A report of a run that did not complete writes its page but says so and exits 1.

@@ -59,6 +59,10 @@ const BadConfig bad_configs[] = {
     {"subnormal_time_step", "[run]\ntime_step_s = 5e-324\n", {"run.time_step_s = 5e-324", "range"}},
     {"steps_beyond_counting", "[run]\nend_time_s = 1e300\n", {"run.end_time_s", "1e12"}},
     {"nan_ball_position", "[[ball]]\nposition_mm = [nan, nan, nan]\n", {"ball[0].position_mm", "finite"}},
+    // The segfault: 1 nm grains, reach and skin make a grid of 3.6e20 cells.
+    {"neighbour_grid_beyond_an_int",
+     "[powder]\ndiameter_mm = 1e-6\n[reaction]\nignition_distance_mm = 1e-6\n[neighbors]\nskin_mm = 1e-6\n",
+     {"neighbors.skin_mm = 1e-06", "more than 2e9"}},
     {"ignition_above_maximum_temperature", "[reaction]\nignition_temperature_K = 2500\n",
      {"reaction.ignition_temperature_K"}},
     {"invalid_toml", "[vial\nlength_mm = 20\n", {"not valid TOML", "bad.toml:1:"}},

@@ -62,6 +62,11 @@ int rerender_run(const RerenderOptions& o) {
     std::smatch m;
     if (!std::regex_search(line, m, entry)) continue;
     const HostState state = read_vtp_snapshot(o.run_dir / m[1].str());
+    const size_t grains = state.powder_radius.size(), balls = state.ball_radius.size();
+    if (grains != static_cast<size_t>(config.powder.count) || balls != config.balls.size())
+      throw std::runtime_error(fmt::format("{}: {} grains and {} ball(s), where the run's config has {} and {}",
+                                           (o.run_dir / m[1].str()).string(), grains, balls, config.powder.count,
+                                           config.balls.size()));
     footage->observe(state, motion->at(state.time));
     ++rendered;
   }

@@ -19,14 +19,6 @@ ReactionModel reaction_model_from(const ReactionParams& p) {
   return m;
 }
 
-// The neighbour list must see every contact (centre distance < 2a) and, with the reaction
-// on, every pair within d_ig.
-double interaction_radius_of(const RunConfig& c) {
-  double r = c.powder.diameter;
-  if (c.reaction.enabled) r = std::max(r, c.reaction.ignition_distance);
-  return r;
-}
-
 std::vector<std::string> available_backends() {
   std::vector<std::string> names;
 #ifdef KOKKOS_ENABLE_CUDA

@@ -16,11 +16,11 @@
 #include "kernels/spatial_order.hpp"
 #include "kernels/step.hpp"
 #include "model/initial_placement.hpp"
+#include "model/neighbor_reach.hpp"
 
 namespace millfire {
 
 ReactionModel reaction_model_from(const ReactionParams& p);
-double interaction_radius_of(const RunConfig& c);
 
 template <class ExecSpace>
 class SimulationOn final : public Simulation {

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -75,11 +77,25 @@ HostState read_vtp_snapshot(const std::filesystem::path& path) {
     return values;
   };
   HostState h;
-  h.time = section("Name=\"TIME\"").at(0);
+  const auto time = section("Name=\"TIME\"");
   const auto points = section("NumberOfComponents=\"3\"");
   const auto radius = section("Name=\"radius\""), temperature = section("Name=\"temperature\""),
              ignition = section("Name=\"ignition_time\""), body = section("Name=\"body\"");
-  for (size_t i = 0; i < body.size(); ++i) {
+  // Every array as long as the bodies, every value a number: a truncated or edited file is
+  // refused here, never read past its end.
+  const size_t n = body.size();
+  auto damaged = [&](const std::string& what) {
+    return std::runtime_error(path.string() + ": damaged snapshot: " + what);
+  };
+  if (time.size() != 1 || !std::isfinite(time[0])) throw damaged("no time");
+  if (points.size() != 3 * n) throw damaged(fmt::format("{} bodies but {} coordinates", n, points.size()));
+  for (const auto* a : {&radius, &temperature, &ignition})
+    if (a->size() != n) throw damaged(fmt::format("{} bodies but an array of {} values", n, a->size()));
+  for (const auto* a : {&points, &radius, &temperature, &ignition, &body})
+    if (!std::all_of(a->begin(), a->end(), [](double x) { return std::isfinite(x); }))
+      throw damaged("a value that is not a finite number");
+  h.time = time[0];
+  for (size_t i = 0; i < n; ++i) {
     const bool ball = body[i] > 0.5;
     auto& pos = ball ? h.ball_position : h.powder_position;
     pos.insert(pos.end(), points.begin() + 3 * i, points.begin() + 3 * i + 3);

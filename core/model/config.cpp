@@ -15,6 +15,7 @@
 
 #include "model/config_schema.hpp"
 #include "model/contact_durations.hpp"
+#include "model/neighbor_reach.hpp"
 
 namespace millfire {
 namespace {
@@ -449,6 +450,18 @@ void validate(const RunConfig& c) {
   if (c.motion.model == "table" && c.motion.table_file.empty())
     fail("motion.table_file: the table model needs a CSV file (t_s,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad)");
 
+  // The neighbour list's grid numbers its cells with an int, and its rows live in memory.
+  if (c.powder.count > 0) {
+    const double cells = neighbor_grid_cells(c), entries = neighbor_list_entries(c);
+    if (cells > 2e9)
+      fail(fmt::format("neighbors.skin_mm = {:g}: the neighbour grid's cells of {:.3g} mm (interaction radius + skin) "
+                       "would number {:.3g} over the vial, more than 2e9; raise neighbors.skin_mm",
+                       c.neighbors.skin * 1e3, (interaction_radius_of(c) + c.neighbors.skin) * 1e3, cells));
+    if (entries * 4 > 32e9)
+      fail(fmt::format("neighbors.skin_mm = {:g}: each grain would list about {:.3g} neighbours, {:.3g} GB for the "
+                       "list; lower neighbors.skin_mm (or reaction.ignition_distance_mm)",
+                       c.neighbors.skin * 1e3, entries / c.powder.count, entries * 4 / 1e9));
+  }
   const double steps = c.run.end_time / c.run.time_step;
   if (steps > 1e12)
     fail(fmt::format("run.end_time_s = {:g}: {:.3g} steps of run.time_step_s = {:g}, more than any run can take "
