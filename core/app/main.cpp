@@ -21,6 +21,7 @@
 #include "model/default_config.hpp"
 #include "report/report.hpp"
 #include "run/calibrate.hpp"
+#include "run/interruption.hpp"
 #include "run/run.hpp"
 #include "run/sweep.hpp"
 
@@ -151,6 +152,7 @@ int main(int argc, char** argv) {
     }
     if (threads == 0) threads = static_cast<int>(std::thread::hardware_concurrency());
     millfire::KokkosSession kokkos(threads);
+    const millfire::InterruptionWatch interruptions;  // Ctrl-C ends a run at its current step
     millfire::RunOptions options;
     options.backend = backend;
     if (until != -1 && !(std::isfinite(until) && until > 0 && until <= 1e6))
@@ -212,11 +214,19 @@ int main(int argc, char** argv) {
     options.progress = !quiet;
     const millfire::RunSummary summary = millfire::run_case(config, options);
     fmt::print("{}", millfire::summary_text(config, summary));
+    if (const int signal = millfire::interruption_signal()) {
+      fmt::print(stderr, "millfire: {}; the run so far is in {}/ (\"complete\": false)\n", summary.stopped, out_dir);
+      return 128 + signal;
+    }
     fmt::print("millfire: outputs in {}/\n", out_dir);
     return 0;
   } catch (const millfire::ConfigError& e) {
     fmt::print(stderr, "millfire: {}\n", e.what());
     return 2;
+  } catch (const millfire::Interrupted& e) {
+    fmt::print(stderr, "millfire: interrupted by {} between runs; the runs done are in sweep_runs.csv.partial\n",
+               millfire::signal_name(e.signal));
+    return 128 + e.signal;
   } catch (const millfire::RunDirectoryRefused& e) {
     fmt::print(stderr, "millfire: {}\n", e.what());
     return 2;

@@ -9,6 +9,7 @@
 #include "io/atomic_file.hpp"
 #include "model/config.hpp"
 #include "run/ignition_schedule.hpp"
+#include "run/interruption.hpp"
 #include "run/run_outputs.hpp"
 
 namespace millfire {
@@ -92,6 +93,12 @@ void shake(const RunConfig& config, const RunOptions& options, Simulation& sim, 
   std::vector<ImpactEvent> impacts;
   outputs.begin(sim);
   while (sim.step_index() < total_steps) {
+    if (const int signal = interruption_signal()) {  // end here, every file whole
+      s.complete = false;
+      s.stopped = fmt::format("interrupted at t = {:.6g} s by {}", sim.time(), signal_name(signal));
+      s.end_time = sim.time();
+      break;
+    }
     ignition.act(sim);
     // Run up to the next output or event, so output costs nothing between them.
     const long k = sim.step_index();

@@ -7,8 +7,10 @@
 #include <memory>
 
 #include "io/atomic_file.hpp"
+#include "io/text_fields.hpp"
 #include "model/config.hpp"
 #include "model/config_override.hpp"
+#include "run/interruption.hpp"
 
 namespace millfire {
 namespace {
@@ -90,6 +92,10 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
                  spec.parameter.empty() ? "" : ", ", seed);
       std::fflush(stdout);
       SweepRow row{value, seed, run_case(config, run)};
+      if (const int signal = interruption_signal()) {  // sweep_runs.csv stays .partial, with the runs done
+        if (csv) csv->flush();
+        throw Interrupted{signal};
+      }
       if (share) {  // the ball's impacts belong to the whole run: take them from the relaxation
         row.summary.impacts = mechanics.impacts;
         row.summary.steady_flow_time = mechanics.steady_flow_time;
@@ -103,13 +109,12 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
                  row.summary.wall_seconds + row.summary.settle_wall_seconds);
       if (csv) {
         const auto& f = row.summary;
-        csv->write(fmt::format("{},{},{},{},{},{:.7f},{:.7f},{:.7f},{:.4f},{:.4f},{:.4f},{:.4f},{},{:.1f}\n", spec.parameter,
-                               row.value, row.seed, f.reaction.ignited, f.reaction.particles, f.reaction.first_ignition,
-                               f.reaction.time_to_50, f.reaction.time_to_95, f.reaction.cycles_to_95,
-                               f.impacts.mean_speed, f.impacts.mean_restitution, f.steady_flow_time,
-                               std::isfinite(f.ignition_peak_fraction) ? fmt::format("{:.4g}", f.ignition_peak_fraction)
-                                                                       : std::string(),
-                               f.wall_seconds + f.settle_wall_seconds));
+        csv->write(fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{:.1f}\n", spec.parameter, row.value, row.seed,
+                               f.reaction.ignited, f.reaction.particles, csv_value(f.reaction.first_ignition, "{:.7f}"),
+                               csv_value(f.reaction.time_to_50, "{:.7f}"), csv_value(f.reaction.time_to_95, "{:.7f}"),
+                               csv_value(f.reaction.cycles_to_95, "{:.4f}"), csv_value(f.impacts.mean_speed, "{:.4f}"),
+                               csv_value(f.impacts.mean_restitution, "{:.4f}"), csv_value(f.steady_flow_time, "{:.4f}"),
+                               csv_value(f.ignition_peak_fraction, "{:.4g}"), f.wall_seconds + f.settle_wall_seconds));
         csv->flush();
       }
       rows.push_back(std::move(row));
