@@ -13,6 +13,7 @@ add_executable(millfire_tests
   run_directory_test.cpp
   bad_input_test.cpp
   interruption_test.cpp
+  config_fuzz_test.cpp
   pinned_reference_io.cpp
   vial_motion_test.cpp
   moving_frame_test.cpp
