@@ -34,8 +34,9 @@ FreeFlight fly(const VialMotion& motion, double dt, double duration) {
   const Eigen::Vector3d u0 =
       k0.orientation.transpose() * (v0 - k0.velocity - k0.angular_velocity.cross(k0.orientation * r0));
   BodySpec body{{r0.x(), r0.y(), r0.z()}, {u0.x(), u0.y(), u0.z()}, 0.3e-3, 7e-7};
-  // A vial far larger than the flight: no wall contact.
-  KernelSystem<ExecSpace> sys({body}, {}, VialGeometry{1.0, 1.0}, ContactLaws{}, dt, 0.6e-3, 0.1e-3);
+  // A vial far larger than the flight: no wall contact. One body has no neighbours, so the
+  // list's cells may be coarse (cells of a grain's size would number 2.3e10 over the box).
+  KernelSystem<ExecSpace> sys({body}, {}, VialGeometry{1.0, 1.0}, ContactLaws{}, dt, 0.05, 0.01);
   sys.compute_forces();
   const long steps = std::lround(duration / dt);
   FreeFlight f;
