@@ -14,6 +14,7 @@ add_executable(millfire_tests
   bad_input_test.cpp
   interruption_test.cpp
   config_fuzz_test.cpp
+  config_mutator.cpp
   pinned_reference_io.cpp
   vial_motion_test.cpp
   moving_frame_test.cpp
@@ -30,7 +31,7 @@ add_executable(millfire_tests
 target_link_libraries(millfire_tests PRIVATE millfire_run millfire_report millfire_kernels GTest::gtest Threads::Threads tomlplusplus::tomlplusplus)
 if(Kokkos_ENABLE_CUDA)
   # Host code (toml++ does not get through nvcc's front end).
-  set_source_files_properties(pinned_reference_io.cpp PROPERTIES COMPILE_OPTIONS "--host-only")
+  set_source_files_properties(pinned_reference_io.cpp config_mutator.cpp PROPERTIES COMPILE_OPTIONS "--host-only")
 endif()
 target_compile_options(millfire_tests PRIVATE ${MILLFIRE_WARNINGS})
 # The CLI binary under test and the source tree (configs/).

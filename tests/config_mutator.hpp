@@ -1,0 +1,11 @@
+#pragma once
+// Mutants of config texts for the fuzz test: mutant k is a mutation of originals[k % n],
+// drawn from a generator seeded with `seed` (the same list for the same seed).
+#include <string>
+#include <vector>
+
+namespace millfire::test {
+
+std::vector<std::string> config_mutants(const std::vector<std::string>& originals, int count, unsigned seed);
+
+}  // namespace millfire::test
