@@ -5,6 +5,7 @@
 
 #include "contact_forces.hpp"
 #include "grain_policy.hpp"
+#include "merging_reducer.hpp"
 
 namespace millfire {
 
@@ -43,30 +44,17 @@ KOKKOS_INLINE_FUNCTION void keep_first_maximum(Into& into, const From& from) {
   }
 }
 
-struct FirstMaximumReducer {
-  using reducer = FirstMaximumReducer;
-  using value_type = FirstMaximum;
-  using result_view_type = Kokkos::View<value_type, Kokkos::HostSpace, Kokkos::MemoryUnmanaged>;
-
-  KOKKOS_INLINE_FUNCTION explicit FirstMaximumReducer(value_type& result) : result_(&result) {}
-
-  KOKKOS_INLINE_FUNCTION void join(value_type& into, const value_type& from) const { keep_first_maximum(into, from); }
-#if KOKKOS_VERSION < 30700
-  KOKKOS_INLINE_FUNCTION void join(volatile value_type& into, const volatile value_type& from) const {
+struct FirstMaximumMerge {
+  template <class Into, class From>
+  KOKKOS_INLINE_FUNCTION static void join(Into& into, const From& from) {
     keep_first_maximum(into, from);
   }
-#endif
-  KOKKOS_INLINE_FUNCTION void init(value_type& v) const {
+  KOKKOS_INLINE_FUNCTION static void init(FirstMaximum& v) {
     v.value = -1.0;  // below every force magnitude
     v.index = 2147483647;
   }
-  KOKKOS_INLINE_FUNCTION value_type& reference() const { return *result_.data(); }
-  KOKKOS_INLINE_FUNCTION result_view_type view() const { return result_; }
-  KOKKOS_INLINE_FUNCTION bool references_scalar() const { return true; }
-
- private:
-  result_view_type result_;
 };
+using FirstMaximumReducer = MergingReducer<FirstMaximum, FirstMaximumMerge>;
 
 // Index of the largest entry (the lowest index among equals), or -1 if all are zero.
 template <class ExecSpace, class MemorySpace>

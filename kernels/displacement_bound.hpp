@@ -16,6 +16,7 @@
 #include <Kokkos_Core.hpp>
 #include <cmath>
 
+#include "merging_reducer.hpp"
 #include "vec3.hpp"
 
 namespace millfire {
@@ -85,28 +86,13 @@ KOKKOS_INLINE_FUNCTION void merge_displacement_bounds(Into& into, const From& fr
 }
 
 // Kokkos reducer over DisplacementBound, result on the host.
-struct DisplacementBoundReducer {
-  using reducer = DisplacementBoundReducer;
-  using value_type = DisplacementBound;
-  using result_view_type = Kokkos::View<value_type, Kokkos::HostSpace, Kokkos::MemoryUnmanaged>;
-
-  KOKKOS_INLINE_FUNCTION explicit DisplacementBoundReducer(value_type& result) : result_(&result) {}
-
-  KOKKOS_INLINE_FUNCTION void join(value_type& into, const value_type& from) const {
+struct DisplacementBoundMerge {
+  template <class Into, class From>
+  KOKKOS_INLINE_FUNCTION static void join(Into& into, const From& from) {
     merge_displacement_bounds(into, from);
   }
-#if KOKKOS_VERSION < 30700
-  KOKKOS_INLINE_FUNCTION void join(volatile value_type& into, const volatile value_type& from) const {
-    merge_displacement_bounds(into, from);
-  }
-#endif
-  KOKKOS_INLINE_FUNCTION void init(value_type& v) const { v.clear(); }
-  KOKKOS_INLINE_FUNCTION value_type& reference() const { return *result_.data(); }
-  KOKKOS_INLINE_FUNCTION result_view_type view() const { return result_; }
-  KOKKOS_INLINE_FUNCTION bool references_scalar() const { return true; }
-
- private:
-  result_view_type result_;
+  KOKKOS_INLINE_FUNCTION static void init(DisplacementBound& v) { v.clear(); }
 };
+using DisplacementBoundReducer = MergingReducer<DisplacementBound, DisplacementBoundMerge>;
 
 }  // namespace millfire

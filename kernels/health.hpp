@@ -8,6 +8,7 @@
 
 #include "grain_policy.hpp"
 #include "kernel_math.hpp"
+#include "merging_reducer.hpp"
 #include "particle_state.hpp"
 #include "vial_geometry.hpp"
 
@@ -36,27 +37,14 @@ KOKKOS_INLINE_FUNCTION void merge_health(Into& into, const From& from) {
   if (from.fastest > into.fastest) into.fastest = from.fastest;
 }
 
-struct BodyHealthReducer {
-  using reducer = BodyHealthReducer;
-  using value_type = BodyHealth;
-  using result_view_type = Kokkos::View<value_type, Kokkos::HostSpace, Kokkos::MemoryUnmanaged>;
-
-  KOKKOS_INLINE_FUNCTION explicit BodyHealthReducer(value_type& result) : result_(&result) {}
-
-  KOKKOS_INLINE_FUNCTION void join(value_type& into, const value_type& from) const { merge_health(into, from); }
-#if KOKKOS_VERSION < 30700
-  KOKKOS_INLINE_FUNCTION void join(volatile value_type& into, const volatile value_type& from) const {
+struct BodyHealthMerge {
+  template <class Into, class From>
+  KOKKOS_INLINE_FUNCTION static void join(Into& into, const From& from) {
     merge_health(into, from);
   }
-#endif
-  KOKKOS_INLINE_FUNCTION void init(value_type& v) const { v.clear(); }
-  KOKKOS_INLINE_FUNCTION value_type& reference() const { return *result_.data(); }
-  KOKKOS_INLINE_FUNCTION result_view_type view() const { return result_; }
-  KOKKOS_INLINE_FUNCTION bool references_scalar() const { return true; }
-
- private:
-  result_view_type result_;
+  KOKKOS_INLINE_FUNCTION static void init(BodyHealth& v) { v.clear(); }
 };
+using BodyHealthReducer = MergingReducer<BodyHealth, BodyHealthMerge>;
 
 struct StateHealth {
   BodyHealth powder, balls;

@@ -85,7 +85,7 @@ TYPED_TEST(RunDivergence, AGrainOutsideTheVialStopsTheRun) {
 TYPED_TEST(RunDivergence, ABallFasterThanAnyContactStopsTheRun) {
   const RunConfig c = gas_config();
   HostState s = gas_state(c);
-  s.ball_velocity[2] = 2 * speed_limit_of(c);
+  s.ball_velocity[2] = 2 * speed_limit_of(*make_vial_motion(c.motion), c.vial);
   const std::string message = divergence_after<TypeParam>(c, s, 1000);
   EXPECT_NE(message.find("1 ball(s) moved faster"), std::string::npos) << message;
   EXPECT_NE(message.find("contact.ball_"), std::string::npos) << message;

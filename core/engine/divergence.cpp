@@ -6,17 +6,15 @@
 #include <cmath>
 
 #include "model/contact_durations.hpp"
-#include "model/vial_motion.hpp"
 
 namespace millfire {
 
-double speed_limit_of(const RunConfig& c) {
-  const auto motion = make_vial_motion(c.motion);
-  const double reach = std::hypot(0.5 * c.vial.length, 0.5 * c.vial.diameter);
+double speed_limit_of(const VialMotion& motion, const VialParams& vial) {
+  const double reach = std::hypot(0.5 * vial.length, 0.5 * vial.diameter);
   double fastest = 0;
   constexpr int samples = 512;
   for (int k = 0; k < samples; ++k) {
-    const RigidKinematics v = motion->at(motion->period() * k / samples);
+    const RigidKinematics v = motion.at(motion.period() * k / samples);
     fastest = std::max(fastest, v.velocity.norm() + v.angular_velocity.norm() * reach);
   }
   return 100 * std::max(1.0, fastest);

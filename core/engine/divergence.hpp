@@ -6,6 +6,7 @@
 #include <string>
 
 #include "model/parameters.hpp"
+#include "model/vial_motion.hpp"
 
 namespace millfire {
 
@@ -30,7 +31,7 @@ struct HealthFindings {
 
 // Faster than this (m/s, in the vial frame) no body of a sound run goes: 100 times the
 // fastest point of the vial over a period, and at least 100 m/s.
-double speed_limit_of(const RunConfig& config);
+double speed_limit_of(const VialMotion& motion, const VialParams& vial);
 
 // "run diverged WHEN: ...; contact.P is nearest its limits ...: lower ...", WHEN "at step N
 // (t = ... s)" or "while settling, after N steps".

@@ -50,7 +50,7 @@ class SimulationOn final : public Simulation {
     if (config.reaction.start == IgnitionStart::hardest_hit)
       sys_.hardest_hit = Kokkos::View<double*, memory_space>("millfire::reaction::ball_hit_force", n);
     frame_now_ = frame_terms(motion_->at(0));
-    speed_limit_ = speed_limit_of(config);
+    speed_limit_ = speed_limit_of(*motion_, config.vial);
     build_neighbors();
     compute_forces();
   }
