@@ -16,6 +16,7 @@
 #include "displacement_bound.hpp"
 #include "escaped_grains.hpp"
 #include "grain_policy.hpp"
+#include "neighbor_list_state.hpp"
 #include "spatial_order.hpp"
 
 namespace millfire {
@@ -143,8 +144,43 @@ class NeighborList {
   long kept_by_escape_check() const { return kept_by_escape_check_; }
   const CellGrid<MemorySpace>& grid() const { return grid_; }
   std::size_t device_bytes() const {
-    return view_bytes(start_, count_, entries_, reference_position_, escaped_, overflowed_, overflowed_count_) +
+    return view_bytes(start_, count_, entries_, reference_position_, built_from_, escaped_, overflowed_,
+                      overflowed_count_) +
            grid_.device_bytes();
+  }
+
+  // For a checkpoint: the positions of the last build and the rebuild test's state.
+  NeighborListState saved_state() const {
+    NeighborListState s;
+    auto from = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), built_from_);
+    s.built_from.assign(from.data(), from.data() + from.span());
+    auto marks = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), escaped_);
+    s.escaped.assign(marks.data(), marks.data() + marks.span());
+    s.drift[0] = drift_.x, s.drift[1] = drift_.y, s.drift[2] = drift_.z;
+    s.builds = builds_;
+    s.escapes_checked = escapes_checked_, s.rows_moved = rows_moved_, s.kept_by_escape_check = kept_by_escape_check_;
+    return s;
+  }
+  // The list of a saved state: built again from the same positions in the same order, it
+  // holds the same rows in the same order (only where they lie may differ), so the forces
+  // and the rebuild tests that follow are the ones the saved run had.
+  template <class ExecSpace>
+  void restore(const ExecSpace& exec, const NeighborListState& s) {
+    const size_t n = s.built_from.size() / 3;
+    if (s.built_from.size() != 3 * n || s.escaped.size() != n)
+      throw std::invalid_argument("neighbour list: the saved state's arrays do not match");
+    position_view from(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millfire::neighbors::saved_positions"), n);
+    auto host = Kokkos::create_mirror_view(from);
+    std::copy(s.built_from.begin(), s.built_from.end(), host.data());
+    Kokkos::deep_copy(exec, from, host);
+    build(exec, from);
+    auto marks = Kokkos::create_mirror_view(escaped_);
+    std::copy(s.escaped.begin(), s.escaped.end(), marks.data());
+    Kokkos::deep_copy(exec, escaped_, marks);
+    exec.fence();
+    drift_ = Vec3{s.drift[0], s.drift[1], s.drift[2]};
+    builds_ = s.builds;
+    escapes_checked_ = s.escapes_checked, rows_moved_ = s.rows_moved, kept_by_escape_check_ = s.kept_by_escape_check;
   }
 
   // Rebuild when two displacements (against the drift) add up to the skin, less 1 um for
@@ -188,6 +224,7 @@ class NeighborList {
   Vec3 drift_;
   index_view start_, count_, entries_;
   reference_view reference_position_;
+  position_view built_from_;  // the positions of the last build (for a checkpoint)
   Kokkos::View<unsigned char*, MemorySpace> escaped_;  // marks of the last measurement
   index_view overflowed_;  // grains whose row overflowed in the last pass
   Kokkos::View<int, MemorySpace> overflowed_count_;
@@ -226,10 +263,12 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
     count_ = index_view("millfire::neighbors::count", n);
     start_ = index_view("millfire::neighbors::start", n + 1);
     reference_position_ = reference_view("millfire::neighbors::reference_position", n);
+    built_from_ = position_view("millfire::neighbors::built_from", n);
     escaped_ = Kokkos::View<unsigned char*, MemorySpace>("millfire::neighbors::escaped", n);
     overflowed_ = index_view("millfire::neighbors::overflowed", n / 8 + 32);
     counted_ = false;
   }
+  Kokkos::deep_copy(exec, built_from_, position);
   const double radius_sq = list_radius() * list_radius();
   const CellSearch<MemorySpace> cells = grid_.search();
   auto start = start_;

@@ -25,7 +25,7 @@ ALLOWED = {
 }
 # Libraries whose headers must not include Kokkos: all but the engine's implementation.
 KOKKOS_FREE = {"render", "model", "io", "measure", "report", "run", "app"}
-KOKKOS_FREE_ENGINE_HEADERS = {"simulation.hpp", "stirred_gas.hpp", "kokkos_session.hpp",
+KOKKOS_FREE_ENGINE_HEADERS = {"simulation.hpp", "engine_checkpoint.hpp", "stirred_gas.hpp", "kokkos_session.hpp",
                               "backend_probe.hpp"}
 
 include = re.compile(r'^\s*#\s*include\s+([<"])([^">]+)[">]', re.M)

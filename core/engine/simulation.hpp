@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/engine_checkpoint.hpp"
 #include "kernels/impact_event.hpp"
 #include "model/host_state.hpp"
 #include "model/parameters.hpp"
@@ -67,6 +68,11 @@ class Simulation {
   // Continues from a state copied with StateParts::bodies_and_velocities at step `step`
   // (the reaction state, impact contacts and neighbour list start afresh).
   virtual void restore(const HostState& state, long step) = 0;
+  // The whole state between two steps (the impacts drained first), and a continuation from
+  // it that takes the same steps as the run it came from; only on the same backend are
+  // those steps the same bits.
+  virtual EngineCheckpoint checkpoint() const = 0;
+  virtual void resume(const EngineCheckpoint& state) = 0;
 
   // The backend and what the steps cost.
   virtual BackendInfo backend() const = 0;

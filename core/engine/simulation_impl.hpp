@@ -184,6 +184,80 @@ class SimulationOn final : public Simulation {
     exec_.fence();
   }
 
+  EngineCheckpoint checkpoint() const override {
+    exec_.fence();
+    if (sys_.powder_kick_pending) throw std::logic_error("checkpoint: the state is not whole between steps");
+    EngineCheckpoint c;
+    c.step = step_;
+    auto bodies = [](const BodyViews<memory_space>& b, BodiesState& out) {
+      copy_out(b.position, out.position);
+      copy_out(b.velocity, out.velocity);
+      copy_out(b.force, out.force);
+      copy_out(b.radius, out.radius);
+      copy_out(b.mass, out.mass);
+    };
+    bodies(sys_.state.powder, c.powder);
+    bodies(sys_.state.balls, c.balls);
+    copy_out(original_id_, c.original_id);
+    const auto& r = sys_.state.reaction;
+    copy_out(r.ignition_time, c.ignition_time);
+    copy_out(r.conversion, c.conversion);
+    copy_out(r.temperature, c.temperature);
+    copy_out(sys_.hardest_hit, c.hardest_hit);
+    const auto& i = sys_.impacts;
+    copy_out_by_element(i.in_contact, c.impact_in_contact);
+    copy_out_by_element(i.time_in, c.impact_time_in);
+    copy_out_by_element(i.speed_in, c.impact_speed_in);
+    copy_out_by_element(i.free_approach, c.impact_free_approach);
+    c.neighbors = sys_.neighbors.saved_state();
+    c.builds_at_reorder = builds_at_reorder_;
+    c.renumberings = renumberings_;
+    c.steps_since_health = steps_since_health_;
+    c.timed_steps = times_.steps;
+    c.reaction_active = reaction_active_;
+    c.tracking_hits = tracking_hits_;
+    return c;
+  }
+
+  void resume(const EngineCheckpoint& c) override {
+    auto bodies = [](const BodiesState& in, BodyViews<memory_space>& b) {
+      copy_in(in.position, b.position);
+      copy_in(in.velocity, b.velocity);
+      copy_in(in.force, b.force);
+      copy_in(in.radius, b.radius);
+      copy_in(in.mass, b.mass);
+    };
+    bodies(c.powder, sys_.state.powder);
+    bodies(c.balls, sys_.state.balls);
+    copy_in(c.original_id, original_id_);
+    auto& r = sys_.state.reaction;
+    copy_in(c.ignition_time, r.ignition_time);
+    copy_in(c.conversion, r.conversion);
+    copy_in(c.temperature, r.temperature);
+    if (c.hardest_hit.size() != sys_.hardest_hit.extent(0))
+      sys_.hardest_hit = Kokkos::View<double*, memory_space>("millfire::reaction::ball_hit_force", c.hardest_hit.size());
+    copy_in(c.hardest_hit, sys_.hardest_hit);
+    auto& i = sys_.impacts;
+    copy_in_by_element(c.impact_in_contact, i.in_contact);
+    copy_in_by_element(c.impact_time_in, i.time_in);
+    copy_in_by_element(c.impact_speed_in, i.speed_in);
+    copy_in_by_element(c.impact_free_approach, i.free_approach);
+    Kokkos::deep_copy(exec_, i.event_count, 0);
+    sys_.neighbors.restore(exec_, c.neighbors);
+    sys_.powder_kick_pending = false;
+    builds_at_reorder_ = c.builds_at_reorder;
+    renumberings_ = c.renumberings;
+    steps_since_health_ = c.steps_since_health;
+    times_ = StageTimes{};
+    times_.steps = c.timed_steps;
+    reaction_active_ = c.reaction_active;
+    tracking_hits_ = c.tracking_hits;
+    step_ = c.step;
+    time_ = step_ * dt_;
+    frame_now_ = frame_terms(motion_->at(time_));
+    exec_.fence();
+  }
+
   std::vector<ImpactEvent> drain_impacts(long& lost) override {
     int count = 0;
     Kokkos::deep_copy(exec_, count, sys_.impacts.event_count);
@@ -343,17 +417,35 @@ class SimulationOn final : public Simulation {
     fill(sys_.state.balls, p.ball_position, [&](size_t i) { return 0.5 * config_.balls[i].diameter; },
          [&](size_t i) { return config_.balls[i].mass; });
   }
-  template <class View>
-  static void copy_in(const std::vector<double>& in, const View& v) {
+  template <class View, class T>
+  static void copy_in(const std::vector<T>& in, const View& v) {
     if (in.size() != v.span()) throw std::invalid_argument("restore: the saved state does not match the config");
     auto host = Kokkos::create_mirror_view(v);
     std::copy(in.begin(), in.end(), host.data());
     Kokkos::deep_copy(v, host);
   }
-  template <class View>
-  static void copy_out(const View& v, std::vector<double>& out) {
+  template <class View, class T>
+  static void copy_out(const View& v, std::vector<T>& out) {
     auto host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
     out.assign(host.data(), host.data() + host.span());
+  }
+  // A (ball, wall) table element by element, whatever the backend's layout.
+  template <class View, class T>
+  static void copy_out_by_element(const View& v, std::vector<T>& out) {
+    auto host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
+    out.clear();
+    for (size_t b = 0; b < host.extent(0); ++b)
+      for (size_t w = 0; w < host.extent(1); ++w) out.push_back(host(b, w));
+  }
+  template <class View, class T>
+  static void copy_in_by_element(const std::vector<T>& in, const View& v) {
+    if (in.size() != v.extent(0) * v.extent(1))
+      throw std::invalid_argument("restore: the saved state does not match the config");
+    auto host = Kokkos::create_mirror_view(v);
+    size_t k = 0;
+    for (size_t b = 0; b < host.extent(0); ++b)
+      for (size_t w = 0; w < host.extent(1); ++w) host(b, w) = in[k++];
+    Kokkos::deep_copy(v, host);
   }
 
   RunConfig config_;

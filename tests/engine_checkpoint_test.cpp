@@ -1,0 +1,101 @@
+// The engine's checkpoint (engine/engine_checkpoint.hpp) on every backend: the shaken
+// spex8000 case with the ball hitting the walls, a burning grain, the ignition spreading and
+// the Morton renumbering on, stepped 1500 steps, checkpointed, and stepped 1500 more; a
+// fresh simulation resumed from the checkpoint and stepped 1500 steps in calls of another
+// length ends with the same bits in every coordinate, velocity, ignition time, temperature
+// and impact, after the same list builds and renumberings.
+#include <cstring>
+#include <vector>
+
+#include "engine/simulation_impl.hpp"
+#include "shaken_case.hpp"
+#include "test_support.hpp"
+
+namespace millfire::test {
+namespace {
+
+template <class ExecSpace>
+class EngineCheckpoint : public ::testing::Test {};
+TYPED_TEST_SUITE(EngineCheckpoint, Backends);
+
+RunConfig checkpoint_case() {
+  RunConfig c = shaken_case();
+  c.run.seed = 5;
+  c.powder.count = 400;
+  c.motion.stroke_amplitude = 10e-3;
+  c.reaction.time_unit = 1e-4;
+  c.reaction.check_interval_steps = 5;
+  return c;
+}
+
+size_t differing(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size()) return a.size() + b.size();
+  size_t n = 0;
+  for (size_t k = 0; k < a.size(); ++k) n += std::memcmp(&a[k], &b[k], sizeof(double)) != 0;
+  return n;
+}
+
+template <class ExecSpace>
+std::vector<ImpactEvent> step_and_drain(SimulationOn<ExecSpace>& sim, long steps, long per_call) {
+  std::vector<ImpactEvent> impacts;
+  for (long done = 0; done < steps; done += per_call) {
+    sim.steps(std::min(per_call, steps - done));
+    long lost = 0;
+    for (const ImpactEvent& e : sim.drain_impacts(lost)) impacts.push_back(e);
+    EXPECT_EQ(lost, 0);
+  }
+  return impacts;
+}
+
+TYPED_TEST(EngineCheckpoint, AResumedSimulationTakesTheSameSteps) {
+  const RunConfig c = checkpoint_case();
+  SimulationOn<TypeParam> first(c);
+  first.ignite(17);
+  const auto before = step_and_drain(first, 1500, 50);
+  const millfire::EngineCheckpoint saved = first.checkpoint();
+  const long builds_at_checkpoint = first.neighbor_list().builds();
+  const auto after = step_and_drain(first, 1500, 50);
+
+  SimulationOn<TypeParam> resumed(c);  // placed and settled differently: resume() replaces it all
+  resumed.resume(saved);
+  EXPECT_EQ(resumed.step_index(), 1500);
+  const auto resumed_impacts = step_and_drain(resumed, 1500, 75);
+
+  const HostState a = first.copy_state(StateParts::bodies_and_velocities);
+  const HostState b = resumed.copy_state(StateParts::bodies_and_velocities);
+  size_t burning = 0;
+  for (double t : a.ignition_time) burning += t >= 0;
+  std::printf("%s: %d list builds (%d after the checkpoint), %ld renumberings, %zu + %zu impacts, %zu grains burning\n",
+              TypeParam::name(), first.neighbor_list().builds(), first.neighbor_list().builds() - builds_at_checkpoint,
+              first.renumberings(), before.size(), after.size(), burning);
+  EXPECT_GT(first.neighbor_list().builds() - builds_at_checkpoint, 10);
+  EXPECT_GT(after.size(), 0u) << "the case hits a wall after the checkpoint";
+  EXPECT_GT(burning, 1u);
+
+  EXPECT_EQ(resumed.step_index(), first.step_index());
+  EXPECT_EQ(resumed.neighbor_list().builds(), first.neighbor_list().builds());
+  EXPECT_EQ(resumed.renumberings(), first.renumberings());
+  EXPECT_EQ(differing(a.powder_position, b.powder_position), 0u);
+  EXPECT_EQ(differing(a.powder_velocity, b.powder_velocity), 0u);
+  EXPECT_EQ(differing(a.ball_position, b.ball_position), 0u);
+  EXPECT_EQ(differing(a.ball_velocity, b.ball_velocity), 0u);
+  EXPECT_EQ(differing(a.ignition_time, b.ignition_time), 0u);
+  EXPECT_EQ(differing(a.temperature, b.temperature), 0u);
+  ASSERT_EQ(after.size(), resumed_impacts.size());
+  for (size_t k = 0; k < after.size(); ++k)
+    EXPECT_EQ(std::memcmp(&after[k], &resumed_impacts[k], sizeof(ImpactEvent)), 0) << "impact " << k;
+}
+
+TYPED_TEST(EngineCheckpoint, RefusesTheStateOfAnotherConfig) {
+  const RunConfig c = checkpoint_case();
+  SimulationOn<TypeParam> sim(c);
+  sim.steps(10);
+  const millfire::EngineCheckpoint saved = sim.checkpoint();
+  RunConfig other = c;
+  other.powder.count = 300;
+  SimulationOn<TypeParam> smaller(other);
+  EXPECT_THROW(smaller.resume(saved), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace millfire::test
