@@ -70,6 +70,19 @@ struct FrameBrightness {
   double mean = 0, p99 = 0;
 };
 
+// Where a recorder's cameras stand, for a run's checkpoint: taken between frames, so no
+// exposure is half done, and the frames written so far are on disk.
+struct CameraProgress {
+  double clock_origin_s = 0, frame_time_s = 0;
+  long frame = 0, frames_written = 0, slots_skipped = 0;
+  std::vector<double> brightness_mean, brightness_p99;  // per frame written
+};
+struct FootageProgress {
+  bool started = false;
+  std::vector<double> first_vial_pose;  // the first snapshot's 4x4 pose, column-major (the presets' framing)
+  std::vector<CameraProgress> cameras;
+};
+
 class FootageRecorder {
  public:
   // Creates the GL context (throws std::runtime_error when it cannot) and
@@ -96,6 +109,14 @@ class FootageRecorder {
   long frames_written(std::size_t camera_index) const;
   // The brightness of each frame written so far for camera i, in order.
   const std::vector<FrameBrightness>& frame_brightness(std::size_t camera_index) const;
+
+  // Checkpoints: whether every camera is between two frames (no exposure begun), where
+  // they stand (the frames queued are written first), and a recorder made with the same
+  // cameras and folder set to stand there again; its movies start again from the frames
+  // on disk, so they hold every frame.
+  bool between_frames() const;
+  FootageProgress progress();
+  void resume(const FootageProgress& progress);
 
  private:
   struct Impl;

@@ -12,6 +12,7 @@
 #include "frame_encoder.hpp"
 #include "gl_context.hpp"
 #include "movie_writer.hpp"
+#include "png_writer.hpp"
 #include "scene_renderer.hpp"
 
 namespace millfire::render {
@@ -80,6 +81,7 @@ struct FootageRecorder::Impl {
   std::unique_ptr<FrameEncoder> encoder;
   std::filesystem::path out_dir;
   bool make_movies = false, movies_possible = false, started = false, finished = false;
+  Eigen::Matrix4d first_vial_pose = Eigen::Matrix4d::Identity();  // of the first snapshot
 
   void finish_frame(CameraChannel& channel);
   void advance(CameraChannel& channel);
@@ -156,6 +158,7 @@ void FootageRecorder::record(const SceneSnapshot& s) {
       channel.clock_origin_s = s.time_s;
       channel.spec = resolve_preset(channel.spec, s.vial_pose);
     }
+    impl.first_vial_pose = s.vial_pose.matrix();
     impl.started = true;
   }
   bool uploaded = false;
@@ -195,6 +198,69 @@ void FootageRecorder::finish() {
   if (impl.make_movies && !ffmpeg_on_path())
     std::cerr << "millfire render: note: ffmpeg is not on the PATH, so no MP4s; the PNG frames are in "
               << (impl.out_dir / "frames").string() << "\n";
+}
+
+bool FootageRecorder::between_frames() const {
+  for (const CameraChannel& channel : impl_->channels)
+    if (channel.subframe != 0) return false;
+  return true;
+}
+
+FootageProgress FootageRecorder::progress() {
+  Impl& impl = *impl_;
+  impl.encoder->drain();
+  FootageProgress p;
+  p.started = impl.started;
+  p.first_vial_pose.assign(impl.first_vial_pose.data(), impl.first_vial_pose.data() + 16);
+  for (const CameraChannel& channel : impl.channels) {
+    CameraProgress c;
+    c.clock_origin_s = channel.clock_origin_s;
+    c.frame_time_s = channel.frame_time_s;
+    c.frame = channel.frame;
+    c.frames_written = channel.frames_written;
+    c.slots_skipped = channel.slots_skipped;
+    for (const FrameBrightness& b : channel.brightness) c.brightness_mean.push_back(b.mean), c.brightness_p99.push_back(b.p99);
+    p.cameras.push_back(std::move(c));
+  }
+  return p;
+}
+
+void FootageRecorder::resume(const FootageProgress& p) {
+  Impl& impl = *impl_;
+  if (p.cameras.size() != impl.channels.size() || p.first_vial_pose.size() != 16)
+    throw std::invalid_argument("footage: the checkpoint's cameras are not the config's");
+  impl.started = p.started;
+  std::copy(p.first_vial_pose.begin(), p.first_vial_pose.end(), impl.first_vial_pose.data());
+  for (std::size_t k = 0; k < impl.channels.size(); ++k) {
+    CameraChannel& channel = impl.channels[k];
+    const CameraProgress& c = p.cameras[k];
+    if (c.brightness_mean.size() != static_cast<std::size_t>(c.frames_written) ||
+        c.brightness_p99.size() != c.brightness_mean.size())
+      throw std::invalid_argument("footage: the checkpoint's frame list of camera " + channel.spec.name + " is damaged");
+    if (impl.started) {
+      Eigen::Isometry3d pose;
+      pose.matrix() = impl.first_vial_pose;
+      channel.spec = resolve_preset(channel.spec, pose);
+    }
+    channel.clock_origin_s = c.clock_origin_s;
+    channel.frame_time_s = c.frame_time_s;
+    channel.frame = c.frame;
+    channel.subframe = 0;
+    channel.frames_written = c.frames_written;
+    channel.slots_skipped = c.slots_skipped;
+    channel.brightness.clear();
+    for (std::size_t f = 0; f < c.brightness_mean.size(); ++f)
+      channel.brightness.push_back({c.brightness_mean[f], c.brightness_p99[f]});
+    // The killed run's ffmpeg may still be closing its movie: its file goes, a new one is begun.
+    std::filesystem::path partial_movie = channel.movie_path;
+    std::filesystem::remove(partial_movie.replace_extension(".partial.mp4"));
+    if (!impl.movies_possible || channel.frames_written == 0) continue;
+    for (long f = 1; f <= channel.frames_written; ++f) {  // the movie so far, from the frames on disk
+      const Image image = read_png(channel.frame_folder / frame_file_name(f));
+      if (!channel.movie) channel.movie = std::make_unique<MovieWriter>(channel.movie_path, image.width, image.height, image.channels);
+      channel.movie->write(image);
+    }
+  }
 }
 
 long FootageRecorder::frames_written(std::size_t camera_index) const {

@@ -80,4 +80,21 @@ void write_png_atomically(const std::filesystem::path& path, const Image& image)
     throw std::runtime_error("cannot rename " + partial.string() + " to " + path.string() + ": " + error.message());
 }
 
+Image read_png(const std::filesystem::path& path) {
+  png_image header;
+  std::memset(&header, 0, sizeof header);
+  header.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&header, path.c_str()))
+    throw std::runtime_error(path.string() + ": cannot read the PNG (" + header.message + ")");
+  const bool colour = (header.format & PNG_FORMAT_FLAG_COLOR) != 0;
+  header.format = colour ? PNG_FORMAT_RGB : PNG_FORMAT_GRAY;
+  Image image;
+  image.resize(static_cast<int>(header.width), static_cast<int>(header.height), colour ? 3 : 1);
+  if (!png_image_finish_read(&header, nullptr, image.pixels.data(), 0, nullptr)) {
+    png_image_free(&header);
+    throw std::runtime_error(path.string() + ": cannot read the PNG (" + header.message + ")");
+  }
+  return image;
+}
+
 }  // namespace millfire::render

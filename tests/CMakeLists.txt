@@ -13,6 +13,9 @@ add_executable(millfire_tests
   run_directory_test.cpp
   bad_input_test.cpp
   interruption_test.cpp
+  run_resume_test.cpp
+  engine_checkpoint_test.cpp
+  binary_archive_test.cpp
   config_fuzz_test.cpp
   config_mutator.cpp
   pinned_reference_io.cpp

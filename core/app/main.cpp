@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -21,6 +22,7 @@
 #include "model/default_config.hpp"
 #include "report/report.hpp"
 #include "run/calibrate.hpp"
+#include "run/checkpoint.hpp"
 #include "run/interruption.hpp"
 #include "run/run.hpp"
 #include "run/sweep.hpp"
@@ -49,11 +51,13 @@ int main(int argc, char** argv) {
   app.add_option("--set", sets, "override a config key: section.key=value (repeatable)");
 
   auto* run = app.add_subcommand("run", "run a config: settle, shake, ignite; write the run directory");
-  std::string config_path, out_dir = "millfire-run";
+  std::string config_path, out_dir = "millfire-run", resume_dir;
   double until = -1;
   bool quiet = false;
   run->add_option("config", config_path, "TOML config, or 'paper' (default) for the embedded paper's case");
   run->add_option("--out", out_dir, "run directory (created; default millfire-run)");
+  run->add_option("--resume", resume_dir,
+                  "go on with the unfinished run in this directory from its last checkpoint (its own config)");
   run->add_option("--until", until, "simulate to this time in s instead of run.end_time_s");
   run->add_flag("--quiet", quiet, "no progress lines");
 
@@ -143,8 +147,21 @@ int main(int argc, char** argv) {
       fmt::print("millfire: rendered {} snapshots into {}\n", n, render_out.empty() ? run_dir + "/rerender" : render_out);
       return 0;
     }
-    const millfire::ConfigSource source = millfire::config_source(config_path);
+    // A resumed run takes the config it was started with from its directory.
+    std::optional<millfire::ResumePoint> resume;
+    if (run->parsed() && !resume_dir.empty()) {
+      if (!config_path.empty() || !sets.empty() || until != -1)
+        throw millfire::ConfigError("config error: --resume: the run goes on with its own config and end time; give "
+                                    "no CONFIG, --set or --until");
+      resume = millfire::find_resume_point(resume_dir);
+      config_path = (resume->directory / "config.resolved.toml").string();
+    }
+    millfire::ConfigSource source = millfire::config_source(config_path);
+    if (resume) source.name = resume->checkpoint.config_source;
     const millfire::RunConfig config = millfire::load(source, sets);
+    if (resume && millfire::config_fingerprint(config) != resume->checkpoint.config_fingerprint)
+      throw millfire::CheckpointRefused("--resume " + resume_dir + ": its config.resolved.toml is not the config "
+                                        "the checkpoint was written with (edited?); run the config again instead");
     for (const auto& w : millfire::config_warnings(config)) fmt::print(stderr, "millfire: warning: {}\n", w);
     if (check->parsed()) {
       fmt::print("{}", millfire::resolved_config_toml(config));
@@ -212,6 +229,13 @@ int main(int argc, char** argv) {
     if (out_dir.empty()) throw millfire::ConfigError("config error: --out: give the run directory a name");
     options.out_dir = out_dir;
     options.progress = !quiet;
+    if (resume) {
+      out_dir = resume_dir;
+      options.out_dir = resume_dir;
+      options.until = resume->checkpoint.end_time;
+      options.render = resume->checkpoint.render;
+      options.resume = &*resume;
+    }
     const millfire::RunSummary summary = millfire::run_case(config, options);
     fmt::print("{}", millfire::summary_text(config, summary));
     if (const int signal = millfire::interruption_signal()) {
@@ -227,6 +251,9 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "millfire: interrupted by {} between runs; the runs done are in sweep_runs.csv.partial\n",
                millfire::signal_name(e.signal));
     return 128 + e.signal;
+  } catch (const millfire::CheckpointRefused& e) {
+    fmt::print(stderr, "millfire: {}\n", e.what());
+    return 2;
   } catch (const millfire::RunDirectoryRefused& e) {
     fmt::print(stderr, "millfire: {}\n", e.what());
     return 2;

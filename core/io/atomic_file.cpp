@@ -13,6 +13,28 @@ AtomicFile::AtomicFile(std::filesystem::path path) : path_(std::move(path)) {
   if (!file_) throw std::runtime_error(partial_.string() + ": cannot write (" + std::strerror(errno) + ")");
 }
 
+AtomicFile::AtomicFile(std::filesystem::path path, std::uintmax_t length) : path_(std::move(path)) {
+  partial_ = path_;
+  partial_ += ".partial";
+  std::error_code ec;
+  if (!std::filesystem::exists(partial_) && std::filesystem::exists(path_))
+    std::filesystem::rename(path_, partial_);  // a run stopped by a signal closed its streams
+  const std::uintmax_t found = std::filesystem::file_size(partial_, ec);
+  if (ec || found < length)
+    throw std::runtime_error(partial_.string() + ": missing or shorter than the checkpoint says; the run cannot go on");
+  std::filesystem::resize_file(partial_, length);
+  file_ = std::fopen(partial_.c_str(), "ab");
+  if (!file_) throw std::runtime_error(partial_.string() + ": cannot write (" + std::strerror(errno) + ")");
+  std::fseek(file_, 0, SEEK_END);
+}
+
+std::uintmax_t AtomicFile::length() {
+  if (std::fflush(file_) != 0) throw std::runtime_error(partial_.string() + ": write failed (disk full?)");
+  const long at = std::ftell(file_);
+  if (at < 0) throw std::runtime_error(partial_.string() + ": cannot tell its length");
+  return static_cast<std::uintmax_t>(at);
+}
+
 AtomicFile::~AtomicFile() {
   if (file_) std::fclose(file_);
 }

@@ -1,6 +1,7 @@
 #pragma once
 // Output that never looks complete unless it is: written to NAME.partial and renamed to
 // NAME by commit(). A killed run leaves only .partial files behind.
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -10,6 +11,9 @@ namespace millfire {
 class AtomicFile {
  public:
   explicit AtomicFile(std::filesystem::path path);
+  // Goes on with a NAME.partial (or a NAME closed early) that a checkpoint found `length`
+  // bytes long: what was written after it is cut off. Throws when missing or shorter.
+  AtomicFile(std::filesystem::path path, std::uintmax_t length);
   ~AtomicFile();  // without commit(): the .partial file stays, and says so by its name
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
@@ -17,6 +21,7 @@ class AtomicFile {
   std::FILE* handle() { return file_; }
   void write(const std::string& text);
   void flush();
+  std::uintmax_t length();  // bytes written so far, flushed
   void commit();
   const std::filesystem::path& path() const { return path_; }
 

@@ -22,25 +22,47 @@ fs::path staging_of(const fs::path& target, long pid) {
 
 // Stagings beside `target` whose process is gone (killed runs).
 void remove_abandoned_stagings(const fs::path& target) {
+  std::error_code ec;
+  for (const Staging& s : stagings_beside(target))
+    if (!s.running) fs::remove_all(s.path, ec);
+}
+
+fs::path normalized(fs::path target) {
+  while (!target.has_filename() && target.has_parent_path() && target != target.root_path())
+    target = target.parent_path();  // "runs/a/" is runs/a
+  return target;
+}
+
+}  // namespace
+
+std::vector<Staging> stagings_beside(const fs::path& given) {
+  const fs::path target = normalized(given);
   const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   const std::string prefix = "." + target.filename().string() + ".staging-";
+  std::vector<Staging> found;
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(parent, ec)) {
     const std::string name = entry.path().filename().string();
     if (name.rfind(prefix, 0) != 0) continue;
     const std::string pid = name.substr(prefix.size());
-    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
-    if (fs::exists("/proc/" + pid)) continue;  // a run still at work
-    fs::remove_all(entry.path(), ec);
+    if (pid.empty() || pid.size() > 9 || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    found.push_back({target.parent_path() / name, std::stol(pid), fs::exists("/proc/" + pid)});
   }
+  return found;
 }
 
-}  // namespace
+StagedDirectory::StagedDirectory(fs::path target, const fs::path& earlier) : target_(normalized(std::move(target))) {
+  staging_ = staging_of(target_, static_cast<long>(getpid()));
+  std::error_code same;
+  if (fs::equivalent(earlier, staging_, same)) return;
+  fs::remove_all(staging_);
+  fs::rename(earlier, staging_);
+  remove_abandoned_stagings(target_);
+}
 
 StagedDirectory::StagedDirectory(fs::path target) : target_(std::move(target)) {
   if (target_.empty()) throw RunDirectoryRefused("--out: give the run directory a name");
-  while (!target_.has_filename() && target_.has_parent_path() && target_ != target_.root_path())
-    target_ = target_.parent_path();  // "runs/a/" is runs/a
+  target_ = normalized(target_);
   if (fs::exists(target_) && !fs::is_directory(target_))
     throw RunDirectoryRefused("--out " + target_.string() + ": a file of that name exists; choose a directory");
   if (fs::is_directory(target_) && !fs::is_empty(target_) && !holds_millfire_run(target_))

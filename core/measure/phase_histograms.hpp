@@ -36,6 +36,20 @@ class PhaseHistograms final : public RunObserver {
   double next_time() const override { return next_; }
   void observe(const HostState& state, const RigidKinematics& vial) override;
   void finish(const std::filesystem::path& run_dir) override;  // axial_histograms.csv
+  void save(ArchiveWriter& out) override {
+    out.put(next_);
+    out.put(counts_);
+    out.put(samples_);
+    out.put(grains_);
+    out.put(stroke_sum_);
+  }
+  void load(ArchiveReader& in) override {
+    in.get(next_);
+    in.get(counts_);
+    in.get(samples_);
+    in.get(grains_);
+    in.get(stroke_sum_);
+  }
 
   int bins() const { return bins_; }
   long samples(int phase) const { return samples_[phase]; }

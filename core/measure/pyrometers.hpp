@@ -82,6 +82,14 @@ class Pyrometers final : public RunObserver {
   double next_time() const override { return next_; }
   void observe(const HostState& state, const RigidKinematics& vial) override;
   void finish(const std::filesystem::path& run_dir) override;  // pyrometers.csv
+  void save(ArchiveWriter& out) override {
+    out.put(next_);
+    out.put(rows_);
+  }
+  void load(ArchiveReader& in) override {
+    in.get(next_);
+    in.get(rows_);
+  }
 
  private:
   PyrometerParams params_;

@@ -62,6 +62,16 @@ class SteadyFlow final : public RunObserver {
   double next_time() const override { return (cycle_ + params_.phase) * period_; }
   void observe(const HostState& state, const RigidKinematics& vial) override;
   void finish(const std::filesystem::path& run_dir) override;  // steady_flow.csv, steady_flow.json
+  void save(ArchiveWriter& out) override {
+    out.put(cycle_);
+    out.put(times_);
+    out.put(histograms_);
+  }
+  void load(ArchiveReader& in) override {
+    in.get(cycle_);
+    in.get(times_);
+    in.get(histograms_);
+  }
 
   SteadyFlowAnalysis analysis() const { return steady_flow_analysis(times_, histograms_, params_); }
   size_t cycles() const { return times_.size(); }

@@ -78,6 +78,8 @@ void visit(Visitor& v, RunConfig& c) {
   v.real("steady_state_start_s", c.output.steady_state_start, 1, Bound::non_negative,
          "without a steady flow found, impacts after this time count towards the means (s)");
   v.real("progress_interval_s", c.output.progress_interval, 1, Bound::positive, "wall time between progress lines (s)");
+  v.real("checkpoint_interval_s", c.output.checkpoint_interval, 1, Bound::non_negative,
+         "simulated time between checkpoints, for `run --resume` (s); 0 = only when a signal stops the run");
 
   v.section("render", "high-speed-camera footage (render/, docs/model.md section 11)");
   v.boolean("enabled", c.render.enabled, "render footage while the run goes");

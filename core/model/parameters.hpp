@@ -96,6 +96,7 @@ struct OutputParams {
   double impact_speed_threshold = 0.5;// m/s: slower ball-wall contacts are rests, not impacts
   double steady_state_start = 0.5;    // s: impacts after this count towards the mean
   double progress_interval = 2.0;     // s of wall time between progress lines
+  double checkpoint_interval = 0.1;   // s of simulated time between checkpoints; 0 = on a signal only
 };
 
 struct RenderParams {

@@ -1,6 +1,6 @@
 # The driver: settling, the loop of events, steps and outputs, the observers and footage,
 # the summary, sweeps over seeds and parameters, and the calibration searches. No Kokkos.
-set(sources calibrate.cpp footage_observer.cpp ignition_schedule.cpp interruption.cpp observers.cpp run.cpp
+set(sources calibrate.cpp checkpoint.cpp footage_observer.cpp ignition_schedule.cpp interruption.cpp observers.cpp run.cpp
             run_outputs.cpp run_summary.cpp sweep.cpp)
 millfire_library(millfire_run ${sources})
 target_link_libraries(millfire_run PUBLIC millfire_engine millfire_measure millfire_io millfire_model
@@ -9,4 +9,5 @@ if(TARGET millfire_render)
   target_link_libraries(millfire_run PUBLIC millfire_render)
   target_compile_definitions(millfire_run PRIVATE MILLFIRE_WITH_RENDER=1)
 endif()
+target_compile_definitions(millfire_run PRIVATE MILLFIRE_VERSION="${PROJECT_VERSION}")
 millfire_host_sources(millfire_run ${sources})

@@ -92,6 +92,33 @@ class FootageObserver final : public RunObserver {
       if (std::filesystem::exists(dir / "frames" / cam.name))
         write_file_atomically(dir / "frames" / cam.name / "times.csv", "frame,time_s,mean_brightness,p99_brightness\n" + times_[cam.name]);
   }
+  bool can_save() const override { return recorder_.between_frames(); }
+  void save(ArchiveWriter& out) override {
+    const render::FootageProgress p = recorder_.progress();
+    out.put(p.started);
+    out.put(p.first_vial_pose);
+    out.put(static_cast<long>(p.cameras.size()));
+    for (const render::CameraProgress& c : p.cameras) {
+      out.put(c.clock_origin_s), out.put(c.frame_time_s);
+      out.put(c.frame), out.put(c.frames_written), out.put(c.slots_skipped);
+      out.put(c.brightness_mean), out.put(c.brightness_p99);
+    }
+    for (const auto& cam : cameras_) out.put(times_[cam.name]);
+  }
+  void load(ArchiveReader& in) override {
+    render::FootageProgress p;
+    in.get(p.started);
+    in.get(p.first_vial_pose);
+    p.cameras.resize(static_cast<size_t>(in.get<long>()));
+    if (p.cameras.size() != cameras_.size()) throw ArchiveCorrupt("the footage's cameras are not the config's");
+    for (render::CameraProgress& c : p.cameras) {
+      in.get(c.clock_origin_s), in.get(c.frame_time_s);
+      in.get(c.frame), in.get(c.frames_written), in.get(c.slots_skipped);
+      in.get(c.brightness_mean), in.get(c.brightness_p99);
+    }
+    for (const auto& cam : cameras_) in.get(times_[cam.name]);
+    recorder_.resume(p);
+  }
 
  private:
   const RunConfig& config_;

@@ -2,12 +2,15 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "engine/divergence.hpp"
 #include "io/atomic_file.hpp"
 #include "model/config.hpp"
+#include "run/checkpoint.hpp"
 #include "run/ignition_schedule.hpp"
 #include "run/interruption.hpp"
 #include "run/run_outputs.hpp"
@@ -62,6 +65,44 @@ void settle_or_restore(Simulation& sim, const RunOptions& options, RunSummary& s
   std::fflush(stdout);
 }
 
+// The checkpoints: every output.checkpoint_interval_s of simulated time from the start of
+// the shaking, taken at the first step on or after each mark where every output can save
+// its state (a camera finishes its frame's exposure first).
+class CheckpointClock {
+ public:
+  CheckpointClock(const RunConfig& c, const RunOutputs& outputs, long from_step)
+      : every_(c.output.checkpoint_interval > 0 && outputs.writes_checkpoints()
+                   ? std::max(1L, static_cast<long>(std::llround(c.output.checkpoint_interval / c.run.time_step)))
+                   : 0) {
+    next_ = every_ ? (from_step / every_ + 1) * every_ : std::numeric_limits<long>::max();
+  }
+  bool due(long step) const { return step >= next_; }
+  void taken(long step) { next_ = (step / every_ + 1) * every_; }
+  long steps_until_due(long step) const { return next_ == std::numeric_limits<long>::max() ? next_ : std::max(1L, next_ - step); }
+
+ private:
+  long every_, next_;
+};
+
+// The whole run as it stands between two steps, written whole into its directory.
+void write_checkpoint(const RunConfig& config, const RunOptions& options, Simulation& sim, RunOutputs& outputs,
+                      std::vector<ImpactEvent>& impacts, const RunSummary& s) {
+  outputs.take_impacts(sim, impacts);  // the impacts closed so far join the record first
+  RunCheckpoint c;
+  c.written_by = checkpoint_writer_id();
+  c.config_fingerprint = config_fingerprint(config);
+  c.config_source = config.source;
+  c.end_time = s.end_time;
+  c.render = options.render;
+  c.backend = s.backend;
+  c.engine = sim.checkpoint();
+  c.settling = s.settling;
+  c.settle_wall_seconds = s.settle_wall_seconds;
+  c.impacts = impacts;
+  c.outputs = outputs.saved_state();
+  outputs.write_checkpoint(checkpoint_bytes(c));
+}
+
 // The run's figures from its impacts and its final state (docs/model.md section 8).
 void measure(const RunConfig& config, Simulation& sim, const RunOutputs& outputs,
              const std::vector<ImpactEvent>& impacts, const HostState& final_state, RunSummary& s) {
@@ -81,7 +122,8 @@ void measure(const RunConfig& config, Simulation& sim, const RunOutputs& outputs
 }
 
 // The steps from the static start to the end time, and what the run found.
-void shake(const RunConfig& config, const RunOptions& options, Simulation& sim, RunOutputs& outputs, RunSummary& s) {
+void shake(const RunConfig& config, const RunOptions& options, Simulation& sim, RunOutputs& outputs,
+           std::vector<ImpactEvent>& impacts, RunSummary& s) {
   const long total_steps = static_cast<long>(std::llround(s.end_time / config.run.time_step));
   const IgnitionSchedule ignition(config, sim);
   // Where the time goes (summary.json's stage_seconds): each stage fenced on the host
@@ -90,19 +132,31 @@ void shake(const RunConfig& config, const RunOptions& options, Simulation& sim, 
   const auto start = clock_type::now();
   const long first_step = sim.step_index();
   ProgressLine progress(config, sim, s.end_time, options.progress);
-  std::vector<ImpactEvent> impacts;
-  outputs.begin(sim);
+  if (!options.resume) outputs.begin(sim);
+  CheckpointClock checkpoints(config, outputs, sim.step_index());
   while (sim.step_index() < total_steps) {
-    if (const int signal = interruption_signal()) {  // end here, every file whole
+    // On a signal: end here, every file whole and resumable (a camera in the middle of
+    // its exposure finishes the frame first: at most one frame's time).
+    const int signal = interruption_signal();
+    if (signal && (!outputs.writes_checkpoints() || outputs.can_checkpoint())) {
       s.complete = false;
       s.stopped = fmt::format("interrupted at t = {:.6g} s by {}", sim.time(), signal_name(signal));
+      if (outputs.writes_checkpoints()) {
+        write_checkpoint(config, options, sim, outputs, impacts, s);
+        s.stopped += "; `millfire run --resume` goes on from here";
+      }
       s.end_time = sim.time();
       break;
     }
+    if (checkpoints.due(sim.step_index()) && outputs.can_checkpoint()) {
+      write_checkpoint(config, options, sim, outputs, impacts, s);
+      checkpoints.taken(sim.step_index());
+    }
     ignition.act(sim);
-    // Run up to the next output or event, so output costs nothing between them.
+    // Run up to the next output, event or checkpoint, so output costs nothing between them.
     const long k = sim.step_index();
-    const long stride = ignition.steps_until_next(k, std::min(total_steps - k, outputs.steps_until_due(sim)));
+    const long stride = ignition.steps_until_next(
+        k, std::min({total_steps - k, outputs.steps_until_due(sim), checkpoints.steps_until_due(k)}));
     sim.steps(std::max(1L, std::min(stride, 2000L)));
     outputs.after_steps(sim, impacts);
     progress.maybe_print(sim);
@@ -135,9 +189,21 @@ RunSummary run_case(const RunConfig& config, const RunOptions& options) {
   s.end_time = options.until >= 0 ? options.until : config.run.end_time;
 
   RunOutputs outputs(config, options, *sim);
+  std::vector<ImpactEvent> impacts;
   try {
-    settle_or_restore(*sim, options, s);
-    shake(config, options, *sim, outputs, s);
+    if (options.resume) {
+      const RunCheckpoint& c = options.resume->checkpoint;
+      sim->resume(c.engine);
+      s.settling = c.settling;
+      s.settle_wall_seconds = c.settle_wall_seconds;
+      impacts = c.impacts;
+      if (options.progress)
+        fmt::print("millfire: resumed at t = {:.6g} s (step {}) from {}\n", sim->time(), sim->step_index(),
+                   (options.resume->directory / checkpoint_file_name).string());
+    } else {
+      settle_or_restore(*sim, options, s);
+    }
+    shake(config, options, *sim, outputs, impacts, s);
   } catch (const RunDiverged& e) {  // summary.* say so; the streams stay .partial
     s.complete = false;
     s.stopped = e.what();

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include "measure/steady_flow.hpp"
 #include "measure/stroke_axis.hpp"
 #include "model/config.hpp"
+#include "run/checkpoint.hpp"
 #include "run/observers.hpp"
 
 namespace millfire {
@@ -42,7 +44,15 @@ RunOutputs::RunOutputs(const RunConfig& config, const RunOptions& options, const
     observers_.push_back(std::make_unique<SteadyFlow>(SteadyFlowParams{}, config.vial.length, sim.motion().period()));
     return;
   }
-  // Everything goes to the run's own staging, which replaces the run directory at the end.
+  // Everything goes to the run's own staging, which replaces the run directory at the end;
+  // a resumed run takes over the unfinished run's files as its staging.
+  if (options.resume) {
+    directory_ = std::make_unique<StagedDirectory>(options.out_dir, options.resume->directory);
+    options_.out_dir = directory_->path();
+    observers_ = make_observers(config, sim.motion(), options_.out_dir, options.render);
+    load_state(options.resume->checkpoint.outputs);
+    return;
+  }
   directory_ = std::make_unique<StagedDirectory>(options.out_dir);
   options_.out_dir = directory_->path();
   if (snapshot_every_) fs::create_directories(options_.out_dir / "snapshots");
@@ -99,15 +109,7 @@ void RunOutputs::after_steps(Simulation& sim, std::vector<ImpactEvent>& impacts)
   const Stopwatch timer;
   const long k = sim.step_index();
   if (k >= next_drain_) {
-    long lost = 0;
-    auto fresh = sim.drain_impacts(lost);
-    impacts_lost_ += lost;
-    if (writing_)
-      for (const auto& e : fresh)
-        impacts_->write(fmt::format("{:.7f},{:.7f},{},{},{:.6g},{:.6g},{:.6g}\n", e.time_in, e.time_out, e.ball,
-                                    wall_name(e.wall), e.normal_speed_in, e.normal_speed_out,
-                                    e.normal_speed_in > 0 ? e.normal_speed_out / e.normal_speed_in : 0.0));
-    impacts.insert(impacts.end(), fresh.begin(), fresh.end());
+    take_impacts(sim, impacts);
     next_drain_ = k + drain_every_;
   }
   if (!writing_) {
@@ -124,6 +126,18 @@ void RunOutputs::after_steps(Simulation& sim, std::vector<ImpactEvent>& impacts)
   }
   output_seconds_ += timer.seconds();
   notify_observers(sim);
+}
+
+void RunOutputs::take_impacts(Simulation& sim, std::vector<ImpactEvent>& impacts) {
+  long lost = 0;
+  auto fresh = sim.drain_impacts(lost);
+  impacts_lost_ += lost;
+  if (writing_)
+    for (const auto& e : fresh)
+      impacts_->write(fmt::format("{:.7f},{:.7f},{},{},{:.6g},{:.6g},{:.6g}\n", e.time_in, e.time_out, e.ball,
+                                  wall_name(e.wall), e.normal_speed_in, e.normal_speed_out,
+                                  e.normal_speed_in > 0 ? e.normal_speed_out / e.normal_speed_in : 0.0));
+  impacts.insert(impacts.end(), fresh.begin(), fresh.end());
 }
 
 void RunOutputs::notify_observers(const Simulation& sim) {
@@ -182,6 +196,60 @@ void RunOutputs::write_reaction_table(const Simulation& sim, const HostState& s,
   f.commit();
 }
 
+bool RunOutputs::can_checkpoint() const {
+  if (!writing_) return false;
+  for (const auto& o : observers_)
+    if (!o->can_save()) return false;
+  return true;
+}
+
+std::string RunOutputs::saved_state() {
+  ArchiveWriter out;
+  out.put(trajectory_->length());
+  out.put(impacts_->length());
+  out.put(next_trajectory_), out.put(next_snapshot_), out.put(next_drain_), out.put(impacts_lost_);
+  out.put(render_seconds_), out.put(output_seconds_);
+  std::vector<double> times;
+  std::vector<std::string> names;
+  for (const auto& [t, name] : snapshots_) times.push_back(t), names.push_back(name);
+  out.put(times), out.put(names);
+  out.put(static_cast<long>(observers_.size()));
+  for (const auto& o : observers_) o->save(out);
+  return out.bytes();
+}
+
+void RunOutputs::load_state(const std::string& record) {
+  ArchiveReader in(record);
+  const auto trajectory_length = in.get<std::uintmax_t>();
+  const auto impacts_length = in.get<std::uintmax_t>();
+  trajectory_ = std::make_unique<AtomicFile>(options_.out_dir / "trajectory.csv", trajectory_length);
+  impacts_ = std::make_unique<AtomicFile>(options_.out_dir / "impacts.csv", impacts_length);
+  in.get(next_trajectory_), in.get(next_snapshot_), in.get(next_drain_), in.get(impacts_lost_);
+  in.get(render_seconds_), in.get(output_seconds_);
+  std::vector<double> times;
+  std::vector<std::string> names;
+  in.get(times), in.get(names);
+  if (times.size() != names.size()) throw ArchiveCorrupt("the snapshot list is damaged");
+  for (size_t k = 0; k < times.size(); ++k) snapshots_.emplace_back(times[k], names[k]);
+  // Snapshots written after the checkpoint are written again; none of them may linger.
+  if (snapshot_every_ && fs::is_directory(options_.out_dir / "snapshots")) {
+    std::vector<fs::path> stale;
+    for (const auto& e : fs::directory_iterator(options_.out_dir / "snapshots"))
+      if (std::none_of(names.begin(), names.end(),
+                       [&](const std::string& n) { return fs::path(n).filename() == e.path().filename(); }))
+        stale.push_back(e.path());
+    for (const auto& p : stale) fs::remove(p);
+  }
+  if (in.get<long>() != static_cast<long>(observers_.size()))
+    throw CheckpointRefused("the checkpoint's observers are not the config's (footage on one side only?)");
+  for (const auto& o : observers_) o->load(in);
+  if (!in.at_end()) throw ArchiveCorrupt("the outputs' record is longer than expected");
+}
+
+void RunOutputs::write_checkpoint(const std::string& bytes) {
+  write_file_atomically(options_.out_dir / checkpoint_file_name, bytes);
+}
+
 void RunOutputs::abandon(const RunSummary& summary) {
   if (!writing_) return;
   write_file_atomically(options_.out_dir / "summary.txt", summary_text(config_, summary));
@@ -210,6 +278,7 @@ void RunOutputs::finish(Simulation& sim, const HostState& final_state, RunSummar
   summary.stages.render = render_seconds_;
   write_file_atomically(options_.out_dir / "summary.txt", summary_text(config_, summary));
   write_file_atomically(options_.out_dir / "summary.json", summary_json(config_, summary));  // last: "complete"
+  if (summary.complete) std::filesystem::remove(options_.out_dir / checkpoint_file_name);  // nothing to resume
   directory_->commit();
 }
 

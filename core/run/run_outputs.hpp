@@ -24,12 +24,20 @@ class RunOutputs {
   void begin(Simulation& sim);
   long steps_until_due(const Simulation& sim) const;  // steps to the next output that is due
   void after_steps(Simulation& sim, std::vector<ImpactEvent>& impacts);
+  // The impacts closed since the last drain: into impacts.csv and onto `impacts`.
+  void take_impacts(Simulation& sim, std::vector<ImpactEvent>& impacts);
   // Writes the rest and the summary, with the outputs' and the footage's time in its stages.
   void finish(Simulation& sim, const HostState& final_state, RunSummary& summary);
   // For a run that stopped early: summary.txt and summary.json say so ("complete": false);
   // the streams stay .partial.
   void abandon(const RunSummary& summary);
   long impacts_lost() const { return impacts_lost_; }
+  // Checkpoints (run/checkpoint.hpp): whether every output can be saved now, the record
+  // of what they hold (their streams flushed), and the checkpoint written whole.
+  bool writes_checkpoints() const { return writing_; }
+  bool can_checkpoint() const;
+  std::string saved_state();
+  void write_checkpoint(const std::string& bytes);
   // Wall seconds spent in the observers that render (footage) and in the rest (measurements,
   // trajectory, snapshots), copies from the device included.
   double render_seconds() const { return render_seconds_; }
@@ -43,6 +51,7 @@ class RunOutputs {
   void write_snapshot(const Simulation& sim);
   void notify_observers(const Simulation& sim);
   void write_reaction_table(const Simulation& sim, const HostState& final_state, double end_time);
+  void load_state(const std::string& record);  // a resumed run's outputs as they were
 
   const RunConfig& config_;
   RunOptions options_;

@@ -12,6 +12,8 @@
 
 namespace millfire {
 
+struct ResumePoint;
+
 struct RunOptions {
   std::filesystem::path out_dir;   // empty: write nothing (sweeps)
   std::string backend;             // empty: fastest available
@@ -21,6 +23,7 @@ struct RunOptions {
   const HostState* start_state = nullptr;  // continue from this state (no settling) ...
   long start_step = 0;                     // ... saved at this step
   HostState* state_out = nullptr;          // the final state with velocities, if wanted
+  const ResumePoint* resume = nullptr;     // go on from this checkpoint (run/checkpoint.hpp)
 };
 
 struct RunSummary {

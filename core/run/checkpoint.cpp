@@ -1,0 +1,174 @@
+#include "run/checkpoint.hpp"
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+#include "io/binary_archive.hpp"
+#include "io/staged_directory.hpp"
+#include "model/config.hpp"
+
+namespace millfire {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int checkpoint_format = 1;
+constexpr const char* magic = "millfire checkpoint";
+
+void put(ArchiveWriter& out, const BodiesState& b) {
+  out.put(b.position), out.put(b.velocity), out.put(b.force), out.put(b.radius), out.put(b.mass);
+}
+void get(ArchiveReader& in, BodiesState& b) {
+  in.get(b.position), in.get(b.velocity), in.get(b.force), in.get(b.radius), in.get(b.mass);
+}
+
+void put(ArchiveWriter& out, const EngineCheckpoint& e) {
+  out.put(e.step);
+  put(out, e.powder);
+  put(out, e.balls);
+  out.put(e.original_id), out.put(e.ignition_time), out.put(e.conversion), out.put(e.temperature);
+  out.put(e.hardest_hit);
+  out.put(e.impact_in_contact), out.put(e.impact_time_in), out.put(e.impact_speed_in), out.put(e.impact_free_approach);
+  const NeighborListState& n = e.neighbors;
+  out.put(n.built_from), out.put(n.escaped);
+  out.put(n.drift[0]), out.put(n.drift[1]), out.put(n.drift[2]);
+  out.put(n.builds), out.put(n.escapes_checked), out.put(n.rows_moved), out.put(n.kept_by_escape_check);
+  out.put(e.builds_at_reorder), out.put(e.renumberings), out.put(e.steps_since_health), out.put(e.timed_steps);
+  out.put(e.reaction_active), out.put(e.tracking_hits);
+}
+void get(ArchiveReader& in, EngineCheckpoint& e) {
+  in.get(e.step);
+  get(in, e.powder);
+  get(in, e.balls);
+  in.get(e.original_id), in.get(e.ignition_time), in.get(e.conversion), in.get(e.temperature);
+  in.get(e.hardest_hit);
+  in.get(e.impact_in_contact), in.get(e.impact_time_in), in.get(e.impact_speed_in), in.get(e.impact_free_approach);
+  NeighborListState& n = e.neighbors;
+  in.get(n.built_from), in.get(n.escaped);
+  in.get(n.drift[0]), in.get(n.drift[1]), in.get(n.drift[2]);
+  in.get(n.builds), in.get(n.escapes_checked), in.get(n.rows_moved), in.get(n.kept_by_escape_check);
+  in.get(e.builds_at_reorder), in.get(e.renumberings), in.get(e.steps_since_health), in.get(e.timed_steps);
+  in.get(e.reaction_active), in.get(e.tracking_hits);
+}
+
+// The impacts as columns.
+void put(ArchiveWriter& out, const std::vector<ImpactEvent>& impacts) {
+  std::vector<double> times_in, times_out, speeds_in, speeds_out;
+  std::vector<int> balls, walls;
+  for (const ImpactEvent& e : impacts) {
+    times_in.push_back(e.time_in), times_out.push_back(e.time_out);
+    speeds_in.push_back(e.normal_speed_in), speeds_out.push_back(e.normal_speed_out);
+    balls.push_back(e.ball), walls.push_back(e.wall);
+  }
+  out.put(times_in), out.put(times_out), out.put(speeds_in), out.put(speeds_out), out.put(balls), out.put(walls);
+}
+void get(ArchiveReader& in, std::vector<ImpactEvent>& impacts) {
+  std::vector<double> times_in, times_out, speeds_in, speeds_out;
+  std::vector<int> balls, walls;
+  in.get(times_in), in.get(times_out), in.get(speeds_in), in.get(speeds_out), in.get(balls), in.get(walls);
+  const size_t n = times_in.size();
+  if (times_out.size() != n || speeds_in.size() != n || speeds_out.size() != n || balls.size() != n || walls.size() != n)
+    throw ArchiveCorrupt("the impacts' columns differ in length");
+  impacts.resize(n);
+  for (size_t k = 0; k < n; ++k)
+    impacts[k] = {times_in[k], times_out[k], speeds_in[k], speeds_out[k], balls[k], walls[k]};
+}
+
+// FNV-1a, 64 bits.
+std::uint64_t fnv1a(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+}  // namespace
+
+std::string checkpoint_writer_id() {
+  return fmt::format("millfire {}, checkpoint format {}", MILLFIRE_VERSION, checkpoint_format);
+}
+
+std::uint64_t config_fingerprint(const RunConfig& config) { return fnv1a(resolved_config_toml(config)); }
+
+std::string checkpoint_bytes(const RunCheckpoint& c) {
+  ArchiveWriter out;
+  out.put(std::string(magic));
+  out.put(c.written_by);
+  out.put(c.config_fingerprint);
+  out.put(c.config_source);
+  out.put(c.end_time), out.put(c.render), out.put(c.backend);
+  put(out, c.engine);
+  out.put(c.settling.steps), out.put(c.settling.settling_time), out.put(c.settling.kinetic_energy_per_body);
+  out.put(c.settling.converged), out.put(c.settle_wall_seconds);
+  put(out, c.impacts);
+  out.put(c.outputs);
+  out.put(std::string(magic));  // the end: a file cut short lacks it
+  return out.bytes();
+}
+
+RunCheckpoint read_checkpoint(const fs::path& file) {
+  std::ifstream stream(file, std::ios::binary);
+  if (!stream) throw CheckpointRefused(file.string() + ": cannot be read");
+  std::ostringstream bytes;
+  bytes << stream.rdbuf();
+  RunCheckpoint c;
+  try {
+    ArchiveReader in(bytes.str());
+    if (in.get<std::string>() != magic) throw ArchiveCorrupt("not a millfire checkpoint");
+    in.get(c.written_by);
+    if (c.written_by != checkpoint_writer_id())
+      throw CheckpointRefused(fmt::format("{}: written by {}, and this is {}: resume it with that version, or run "
+                                          "the config again",
+                                          file.string(), c.written_by, checkpoint_writer_id()));
+    in.get(c.config_fingerprint);
+    in.get(c.config_source);
+    in.get(c.end_time), in.get(c.render), in.get(c.backend);
+    get(in, c.engine);
+    in.get(c.settling.steps), in.get(c.settling.settling_time), in.get(c.settling.kinetic_energy_per_body);
+    in.get(c.settling.converged), in.get(c.settle_wall_seconds);
+    get(in, c.impacts);
+    in.get(c.outputs);
+    if (in.get<std::string>() != magic || !in.at_end()) throw ArchiveCorrupt("it does not end as a checkpoint ends");
+  } catch (const ArchiveCorrupt& e) {
+    throw CheckpointRefused(fmt::format("{}: damaged ({}); resume from an earlier copy or run the config again",
+                                        file.string(), e.what()));
+  }
+  return c;
+}
+
+ResumePoint find_resume_point(const fs::path& run_dir) {
+  std::vector<fs::path> candidates;
+  if (fs::exists(run_dir / checkpoint_file_name)) candidates.push_back(run_dir);
+  for (const Staging& s : stagings_beside(run_dir)) {
+    if (!fs::exists(s.path / checkpoint_file_name)) continue;
+    if (s.running)
+      throw CheckpointRefused(fmt::format("--resume {}: process {} is still writing it; stop that run first",
+                                          run_dir.string(), s.pid));
+    candidates.push_back(s.path);
+  }
+  if (candidates.empty()) {
+    std::ifstream summary(run_dir / "summary.json");
+    const std::string text((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());
+    const bool finished = text.find("\"complete\": true") != std::string::npos;
+    throw CheckpointRefused(
+        finished ? fmt::format("--resume {}: the run there is finished; nothing to go on with", run_dir.string())
+                 : fmt::format("--resume {}: no checkpoint there or beside it (a run writes one every "
+                               "output.checkpoint_interval_s and when Ctrl-C or SIGTERM stops it)",
+                               run_dir.string()));
+  }
+  ResumePoint best;
+  bool found = false;
+  for (const fs::path& dir : candidates) {
+    RunCheckpoint c = read_checkpoint(dir / checkpoint_file_name);
+    if (!found || c.engine.step > best.checkpoint.engine.step) {
+      best = {dir, std::move(c)};
+      found = true;
+    }
+  }
+  return best;
+}
+
+}  // namespace millfire
