@@ -15,7 +15,7 @@ variant=serial-openmp-cuda-sm80-sm90
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DMILLFIRE_KOKKOS_VARIANT=$variant \
   -DCMAKE_CXX_COMPILER="$cache/kokkos-3.4.01-$variant/bin/nvcc_wrapper" \
-  -DMILLFIRE_HOST_ARCH= -DMILLFIRE_ENABLE_RENDER=OFF -DMILLFIRE_ENABLE_TESTS=ON \
+  -DMILLFIRE_HOST_ARCH= -DMILLFIRE_ENABLE_RENDER=OFF -DMILLFIRE_ENABLE_TESTS=ON -DMILLFIRE_ENABLE_MPI=OFF \
   > "$build.configure.log" 2>&1 || { cat "$build.configure.log"; exit 1; }
 # nvcc repeats Eigen's host/device warnings for every instantiation: keep them in the log.
 if ! cmake --build "$build" -j"$(nproc)" > "$build.build.log" 2>&1; then

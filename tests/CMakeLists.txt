@@ -60,6 +60,13 @@ endif()
 
 # The libraries' arrows point one way and no header is named by a ../ path.
 find_package(Python3 COMPONENTS Interpreter)
+# A sweep's runs shared by a job array's tasks and by MPI ranks give the sweep's tables.
+if(Python3_Interpreter_FOUND)
+  add_test(NAME ensemble_sweeps COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/ensemble_test.py
+           $<TARGET_FILE:millfire> ${PROJECT_SOURCE_DIR} "${MILLFIRE_MPIEXEC}")
+  set_tests_properties(ensemble_sweeps PROPERTIES LABELS ensemble TIMEOUT 900
+                       ENVIRONMENT "OMP_PROC_BIND=false;OMP_WAIT_POLICY=passive")
+endif()
 if(Python3_Interpreter_FOUND)
   add_test(NAME library_layers COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.py ${PROJECT_SOURCE_DIR})
   set_tests_properties(library_layers PROPERTIES LABELS structure)

@@ -1,8 +1,22 @@
 # The command line: run, sweep, calibrate, report, render, check, backends.
-set(sources arguments.cpp main.cpp openmp_environment.cpp render_command.cpp)
+set(sources arguments.cpp main.cpp mpi_session.cpp openmp_environment.cpp render_command.cpp)
 add_executable(millfire ${sources})
 target_include_directories(millfire PRIVATE ${PROJECT_SOURCE_DIR}/core)
 target_link_libraries(millfire PRIVATE millfire_run millfire_report CLI11::CLI11 tomlplusplus::tomlplusplus)
+# MPI (a sweep's runs shared among the ranks of `mpirun -np K millfire sweep`), where found.
+option(MILLFIRE_ENABLE_MPI "share a sweep's runs among MPI ranks" ON)
+if(MILLFIRE_ENABLE_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
+if(MILLFIRE_ENABLE_MPI AND MPI_CXX_FOUND)
+  target_link_libraries(millfire PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(millfire PRIVATE MILLFIRE_WITH_MPI=1)
+  message(STATUS "millfire: MPI sweeps on (${MPI_CXX_LIBRARIES})")
+  set(MILLFIRE_MPIEXEC "${MPIEXEC_EXECUTABLE}" CACHE INTERNAL "mpirun for the ensemble test")
+else()
+  target_compile_definitions(millfire PRIVATE MILLFIRE_WITH_MPI=0)
+  set(MILLFIRE_MPIEXEC "" CACHE INTERNAL "mpirun for the ensemble test")
+endif()
 millfire_host_sources(millfire ${sources})
 # build/core/millfire, where the README and the scripts look for it.
 set_target_properties(millfire PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/core)

@@ -66,4 +66,22 @@ std::vector<unsigned long long> parse_seeds(const std::string& text) {
   return seeds;
 }
 
+EnsembleShare parse_task(const std::string& text) {
+  const size_t slash = text.find('/');
+  auto number = [](const std::string& digits) -> long {
+    if (digits.empty() || digits.size() > 6 || digits.find_first_not_of("0123456789") != std::string::npos) return -1;
+    return std::stol(digits);
+  };
+  const long i = slash == std::string::npos ? -1 : number(text.substr(0, slash));
+  const long n = slash == std::string::npos ? -1 : number(text.substr(slash + 1));
+  if (i < 1 || n < 1 || i > n || n > 100000)
+    throw ConfigError("config error: --task " + text + ": write I/N with 1 <= I <= N <= 100000, e.g. " +
+                      "--task ${SLURM_ARRAY_TASK_ID}/${SLURM_ARRAY_TASK_COUNT} for an array numbered from 1");
+  EnsembleShare share;
+  share.index = static_cast<int>(i - 1);
+  share.count = static_cast<int>(n);
+  share.name = "task " + std::to_string(i) + " of " + std::to_string(n);
+  return share;
+}
+
 }  // namespace millfire

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "model/parameters.hpp"
+#include "run/ensemble.hpp"
 
 namespace millfire {
 
@@ -21,5 +22,8 @@ std::vector<std::string> split_list(const std::string& list);
 
 // "1-5" or "1,2,7".
 std::vector<unsigned long long> parse_seeds(const std::string& text);
+
+// --task "I/N", 1 <= I <= N <= 100000: the I-th of N shares of a sweep's runs.
+EnsembleShare parse_task(const std::string& text);
 
 }  // namespace millfire

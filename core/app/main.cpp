@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "app/arguments.hpp"
+#include "app/mpi_session.hpp"
 #include "app/openmp_environment.hpp"
 #include "app/render_command.hpp"
 #include "engine/backend_probe.hpp"
@@ -39,6 +40,7 @@ std::string backend_list() {
 
 int main(int argc, char** argv) {
   millfire::start_again_with_openmp_defaults(argv);
+  millfire::MpiSession mpi(argc, argv);
   CLI::App app{"millfire: DEM of mechanically induced self-propagating reactions in a SPEX 8000 shaker mill"};
   app.require_subcommand(1);
   app.fallthrough();  // --threads and --backend also after the subcommand
@@ -62,13 +64,14 @@ int main(int argc, char** argv) {
   run->add_flag("--quiet", quiet, "no progress lines");
 
   auto* sweep = app.add_subcommand("sweep", "one config over several seeds and values of one parameter");
-  std::string parameter, values, seeds = "1-5", sweep_out = "millfire-sweep";
+  std::string parameter, values, seeds = "1-5", sweep_out = "millfire-sweep", task;
   sweep->add_option("config", config_path, "TOML config, or 'paper' (default)");
   sweep->add_option("--param", parameter, "dotted key to vary, e.g. reaction.time_unit_s");
   sweep->add_option("--values", values, "comma-separated TOML values for --param, e.g. 0.5e-3,1e-3,2e-3");
   sweep->add_option("--seeds", seeds, "seeds: 1-5 or 1,3,8 (default 1-5)");
   sweep->add_option("--out", sweep_out, "directory for sweep.md and sweep_runs.csv (default millfire-sweep)");
   sweep->add_option("--until", until, "simulate each run to this time in s");
+  sweep->add_option("--task", task, "I/N: run only the I-th of N shares of the runs (a job array's task; see docs/ensembles.md)");
 
   auto* calibrate = app.add_subcommand("calibrate", "bring one figure's mean over seeds to a target by regula falsi on one key");
   std::string target, bracket, calibration_out = "millfire-calibration";
@@ -167,8 +170,15 @@ int main(int argc, char** argv) {
       fmt::print("{}", millfire::resolved_config_toml(config));
       return 0;
     }
-    if (threads == 0) threads = static_cast<int>(std::thread::hardware_concurrency());
-    millfire::KokkosSession kokkos(threads);
+    if (mpi.active() && !sweep->parsed() && !calibrate->parsed())
+      throw millfire::ConfigError(fmt::format(
+          "config error: {} under MPI ({}): one run is one process; share runs among ranks with `mpirun -np K "
+          "millfire sweep ...`",
+          run->parsed() ? "run" : "this command", mpi.share().name));
+    // Under MPI each rank takes its share of its node's cores, and its own GPU.
+    if (threads == 0)
+      threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / (mpi.active() ? mpi.local_size() : 1));
+    millfire::KokkosSession kokkos(threads, mpi.active() ? mpi.local_rank() : -1);
     const millfire::InterruptionWatch interruptions;  // Ctrl-C ends a run at its current step
     millfire::RunOptions options;
     options.backend = backend;
@@ -185,7 +195,18 @@ int main(int argc, char** argv) {
         throw millfire::ConfigError("config error: --param " + parameter + ": give its values with --values a,b,c");
       if (sweep_out.empty()) throw millfire::ConfigError("config error: --out: give the sweep's directory a name");
       options.out_dir = sweep_out;
+      millfire::EnsembleShare task_share;
+      if (!task.empty()) {
+        if (mpi.active()) throw millfire::ConfigError("config error: --task: not under MPI, whose ranks share the runs already");
+        task_share = millfire::parse_task(task);
+        options.ensemble = &task_share;
+      } else if (mpi.active()) {
+        options.ensemble = &mpi.share();
+      }
       const auto rows = millfire::run_sweep(source.text, source.name, spec, options);
+      const size_t total = spec.seeds.size() * std::max<size_t>(1, spec.parameter.empty() ? 1 : spec.values.size());
+      if (options.ensemble && !options.ensemble->writes_tables()) return 0;  // the first rank reports
+      if (rows.size() < total) return 0;  // a task's share: the tables come with the last
       fmt::print("\n{}\nmillfire: sweep table in {}/sweep.md, runs in {}/sweep_runs.csv\n",
                  millfire::sweep_table_markdown(spec, rows), sweep_out, sweep_out);
       return 0;
@@ -221,7 +242,9 @@ int main(int argc, char** argv) {
       if (calibration_out.empty())
         throw millfire::ConfigError("config error: --out: give the calibration's directory a name");
       options.out_dir = calibration_out;
+      if (mpi.active()) options.ensemble = &mpi.share();
       const auto result = millfire::run_calibration(source.text, source.name, spec, options);
+      if (mpi.active() && mpi.share().index != 0) return result.reached ? 0 : 3;
       fmt::print("\n{}\nmillfire: calibration in {}/calibration.md\n",
                  millfire::calibration_markdown(spec, result), calibration_out);
       return result.reached ? 0 : 3;
@@ -248,8 +271,12 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "millfire: {}\n", e.what());
     return 2;
   } catch (const millfire::Interrupted& e) {
-    fmt::print(stderr, "millfire: interrupted by {} between runs; the runs done are in sweep_runs.csv.partial\n",
-               millfire::signal_name(e.signal));
+    if (sweep->parsed())
+      fmt::print(stderr, "millfire: interrupted by {} between runs; the runs done are kept in {}/runs/, and the same "
+                 "sweep run again goes on from them\n",
+                 millfire::signal_name(e.signal), sweep_out);
+    else
+      fmt::print(stderr, "millfire: interrupted by {} between runs\n", millfire::signal_name(e.signal));
     return 128 + e.signal;
   } catch (const millfire::CheckpointRefused& e) {
     fmt::print(stderr, "millfire: {}\n", e.what());

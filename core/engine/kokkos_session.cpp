@@ -2,6 +2,9 @@
 
 #include <Kokkos_Core.hpp>
 #include <cstdlib>
+#ifdef KOKKOS_ENABLE_CUDA
+#include <cuda_runtime_api.h>
+#endif
 
 namespace millfire {
 
@@ -19,15 +22,30 @@ void set_openmp_defaults() {
   setenv("GOMP_SPINCOUNT", "10000", 0);
 }
 
-KokkosSession::KokkosSession(int threads) {
+namespace {
+// The GPU for `device`: its number modulo the GPUs present; -1 without a GPU backend or GPU.
+int gpu_for(int device) {
+#ifdef KOKKOS_ENABLE_CUDA
+  int gpus = 0;
+  if (device >= 0 && cudaGetDeviceCount(&gpus) == cudaSuccess && gpus > 0) return device % gpus;
+#endif
+  (void)device;
+  return -1;
+}
+}  // namespace
+
+KokkosSession::KokkosSession(int threads, int device) {
   set_openmp_defaults();
+  const int gpu = gpu_for(device);
 #if KOKKOS_VERSION >= 40000
   Kokkos::InitializationSettings settings;
   if (threads > 0) settings.set_num_threads(threads);
+  if (gpu >= 0) settings.set_device_id(gpu);
   Kokkos::initialize(settings);
 #else
   Kokkos::InitArguments arguments;
   if (threads > 0) arguments.num_threads = threads;
+  if (gpu >= 0) arguments.device_id = gpu;
   Kokkos::initialize(arguments);
 #endif
 }

@@ -12,7 +12,9 @@ void set_openmp_defaults();
 
 class KokkosSession {
  public:
-  explicit KokkosSession(int threads = 0);  // 0: Kokkos' default
+  // threads 0: Kokkos' default. device >= 0: the GPU of that number modulo the GPUs present
+  // (an MPI rank's local rank); < 0: Kokkos' default.
+  explicit KokkosSession(int threads = 0, int device = -1);
   ~KokkosSession();
   KokkosSession(const KokkosSession&) = delete;
   KokkosSession& operator=(const KokkosSession&) = delete;

@@ -1,7 +1,7 @@
 # The driver: settling, the loop of events, steps and outputs, the observers and footage,
 # the summary, sweeps over seeds and parameters, and the calibration searches. No Kokkos.
 set(sources calibrate.cpp checkpoint.cpp footage_observer.cpp ignition_schedule.cpp interruption.cpp observers.cpp run.cpp
-            run_outputs.cpp run_summary.cpp sweep.cpp)
+            run_outputs.cpp run_summary.cpp summary_record.cpp sweep.cpp)
 millfire_library(millfire_run ${sources})
 target_link_libraries(millfire_run PUBLIC millfire_engine millfire_measure millfire_io millfire_model
                       PRIVATE tomlplusplus::tomlplusplus)

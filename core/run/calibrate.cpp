@@ -7,6 +7,7 @@
 
 #include "io/atomic_file.hpp"
 #include "model/config.hpp"
+#include "run/ensemble.hpp"
 
 namespace millfire {
 namespace {
@@ -134,7 +135,7 @@ CalibrationResult run_calibration(const std::string& config_text, const std::str
     return s;
   };
   const CalibrationResult result = search_to_target(spec, evaluate);
-  if (!options.out_dir.empty()) {
+  if (!options.out_dir.empty() && (!options.ensemble || options.ensemble->index == 0)) {  // one writer
     std::filesystem::create_directories(options.out_dir);
     std::string csv = fmt::format("{},{}_mean,{}_sd,seeds,seeds_total\n", spec.parameter, spec.figure, spec.figure);
     for (const auto& s : result.steps)

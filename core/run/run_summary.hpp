@@ -13,6 +13,7 @@
 namespace millfire {
 
 struct ResumePoint;
+struct EnsembleShare;
 
 struct RunOptions {
   std::filesystem::path out_dir;   // empty: write nothing (sweeps)
@@ -24,6 +25,7 @@ struct RunOptions {
   long start_step = 0;                     // ... saved at this step
   HostState* state_out = nullptr;          // the final state with velocities, if wanted
   const ResumePoint* resume = nullptr;     // go on from this checkpoint (run/checkpoint.hpp)
+  const EnsembleShare* ensemble = nullptr; // a sweep's share of the runs (run/ensemble.hpp); null: all
 };
 
 struct RunSummary {

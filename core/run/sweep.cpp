@@ -3,14 +3,22 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdint>
+#include <fstream>
 #include <memory>
+#include <optional>
+#include <sstream>
 
 #include "io/atomic_file.hpp"
 #include "io/text_fields.hpp"
 #include "model/config.hpp"
 #include "model/config_override.hpp"
+#include "run/checkpoint.hpp"
+#include "run/ensemble.hpp"
 #include "run/interruption.hpp"
+#include "run/summary_record.hpp"
 
 namespace millfire {
 namespace {
@@ -38,26 +46,144 @@ std::string cell(const Spread& s, int total, const char* unit) {
 
 }  // namespace
 
+namespace {
+
+namespace fs = std::filesystem;
+
+// Runs that share one relaxation: a seed's values of a reaction parameter, else one run.
+struct WorkItem {
+  unsigned long long seed = 0;
+  std::vector<size_t> values;  // indices into the sweep's values
+};
+
+std::string csv_row(const SweepSpec& spec, const SweepRow& row) {
+  const auto& f = row.summary;
+  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{:.1f}\n", spec.parameter, row.value, row.seed,
+                     f.reaction.ignited, f.reaction.particles, csv_value(f.reaction.first_ignition, "{:.7f}"),
+                     csv_value(f.reaction.time_to_50, "{:.7f}"), csv_value(f.reaction.time_to_95, "{:.7f}"),
+                     csv_value(f.reaction.cycles_to_95, "{:.4f}"), csv_value(f.impacts.mean_speed, "{:.4f}"),
+                     csv_value(f.impacts.mean_restitution, "{:.4f}"), csv_value(f.steady_flow_time, "{:.4f}"),
+                     csv_value(f.ignition_peak_fraction, "{:.4g}"), f.wall_seconds + f.settle_wall_seconds);
+}
+
+// OUT/runs/<name>.run: one finished run, with the fingerprint of its config and end time.
+fs::path record_path(const fs::path& out, const SweepSpec& spec, const std::string& value, unsigned long long seed) {
+  std::string name = spec.parameter.empty() ? "" : spec.parameter + "=" + value + "_";
+  name += fmt::format("seed-{}", seed);
+  for (char& c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '-' && c != '=' && c != '_') c = '_';
+  return out / "runs" / (name + ".run");
+}
+
+constexpr const char* record_kind = "millfire sweep run 1";
+
+std::uint64_t run_fingerprint(const RunConfig& config, const RunOptions& options) {
+  return config_fingerprint(config) ^ (std::hash<double>{}(options.until) * 0x9e3779b97f4a7c15ull);
+}
+
+void put_row(ArchiveWriter& out, size_t order, const SweepRow& row) {
+  out.put(static_cast<std::uint64_t>(order));
+  out.put(row.value);
+  out.put(row.seed);
+  put_summary(out, row.summary);
+}
+std::pair<size_t, SweepRow> get_row(ArchiveReader& in) {
+  const auto order = static_cast<size_t>(in.get<std::uint64_t>());
+  SweepRow row;
+  in.get(row.value);
+  in.get(row.seed);
+  row.summary = get_summary(in);
+  return {order, std::move(row)};
+}
+
+// A run finished before (by this process, another task, or a sweep stopped and started
+// again) with the same config and end time, or nothing.
+std::optional<SweepRow> finished_run(const fs::path& file, std::uint64_t fingerprint) {
+  std::ifstream stream(file, std::ios::binary);
+  if (!stream) return std::nullopt;
+  std::ostringstream bytes;
+  bytes << stream.rdbuf();
+  try {
+    ArchiveReader in(bytes.str());
+    if (in.get<std::string>() != record_kind || in.get<std::uint64_t>() != fingerprint) return std::nullopt;
+    SweepRow row = get_row(in).second;
+    return in.at_end() ? std::optional<SweepRow>(std::move(row)) : std::nullopt;
+  } catch (const ArchiveCorrupt&) {
+    return std::nullopt;  // a damaged record: the run is done again
+  }
+}
+
+void write_record(const fs::path& file, std::uint64_t fingerprint, size_t order, const SweepRow& row) {
+  ArchiveWriter out;
+  out.put(std::string(record_kind));
+  out.put(fingerprint);
+  put_row(out, order, row);
+  write_file_atomically(file, out.bytes());
+}
+
+}  // namespace
+
 std::vector<SweepRow> run_sweep(const std::string& text, const std::string& source, const SweepSpec& spec,
                                 const RunOptions& options) {
+  const EnsembleShare alone;
+  const EnsembleShare& share = options.ensemble ? *options.ensemble : alone;
+  const std::string who = share.name.empty() ? "" : " [" + share.name + "]";
   std::vector<std::string> values = spec.values;
   if (spec.parameter.empty()) values = {""};
-  std::vector<SweepRow> rows;
-  // Rows are appended as runs finish: a killed sweep leaves sweep_runs.csv.partial with them.
-  std::unique_ptr<AtomicFile> csv;
-  if (!options.out_dir.empty()) {
-    std::filesystem::create_directories(options.out_dir);
-    csv = std::make_unique<AtomicFile>(options.out_dir / "sweep_runs.csv");
-    csv->write("parameter,value,seed,ignited,particles,first_ignition_s,time_to_50_s,time_to_95_s,cycles_to_95,"
-               "mean_impact_speed_m_per_s,mean_restitution,time_to_steady_flow_s,ignition_peak_fraction,wall_seconds\n");
-  }
+  const bool keeps_records = !options.out_dir.empty();
+  if (keeps_records) fs::create_directories(options.out_dir / "runs");
+
   // The reaction does not act back on the grains' motion, so each seed's relaxation up to
   // the first ignition is simulated once and every value continues from it.
+  auto config_of = [&](unsigned long long seed, const std::string* value) {
+    std::vector<std::string> sets = spec.overrides;
+    sets.push_back(fmt::format("run.seed={}", seed));
+    sets.push_back("render.enabled=false");
+    if (value && !spec.parameter.empty()) sets.push_back(spec.parameter + "=" + *value);
+    const std::string name = value ? fmt::format("{} [{} seed={}]", source,
+                                                 spec.parameter.empty() ? "" : spec.parameter + "=" + *value, seed)
+                                   : fmt::format("{} [seed={}]", source, seed);
+    return parse_config(apply_overrides(text, sets), name);
+  };
+  std::vector<WorkItem> items;
   for (auto seed : spec.seeds) {
-    std::vector<std::string> common = spec.overrides;
-    common.push_back(fmt::format("run.seed={}", seed));
-    common.push_back("render.enabled=false");
-    const RunConfig base = parse_config(apply_overrides(text, common), fmt::format("{} [seed={}]", source, seed));
+    const RunConfig base = config_of(seed, nullptr);
+    const bool share_relaxation = base.reaction.enabled && spec.parameter.rfind("reaction.", 0) == 0 &&
+                                  spec.parameter != "reaction.enabled" && base.reaction.ignition_start_time > 0;
+    if (share_relaxation) {
+      WorkItem item{seed, {}};
+      for (size_t v = 0; v < values.size(); ++v) item.values.push_back(v);
+      items.push_back(item);
+    } else {
+      for (size_t v = 0; v < values.size(); ++v) items.push_back({seed, {v}});
+    }
+  }
+  auto order_of = [&](size_t seed_index, size_t value) { return seed_index * values.size() + value; };
+
+  std::vector<std::pair<size_t, SweepRow>> mine;
+  for (size_t k = 0, seed_index = 0; k < items.size(); ++k) {
+    const WorkItem& item = items[k];
+    while (spec.seeds[seed_index] != item.seed) ++seed_index;
+    if (!share.takes(k)) continue;
+    // The runs of this item not finished before.
+    std::vector<size_t> to_run;
+    for (size_t v : item.values) {
+      const RunConfig config = config_of(item.seed, &values[v]);
+      const auto done = keeps_records ? finished_run(record_path(options.out_dir, spec, values[v], item.seed),
+                                                     run_fingerprint(config, options))
+                                      : std::nullopt;
+      if (done) {
+        fmt::print("millfire sweep{}: {}{}seed {}: finished before ({})\n", who,
+                   spec.parameter.empty() ? "" : spec.parameter + " = " + values[v], spec.parameter.empty() ? "" : ", ",
+                   item.seed, record_path(options.out_dir, spec, values[v], item.seed).lexically_relative(options.out_dir).string());
+        mine.emplace_back(order_of(seed_index, v), *done);
+      } else {
+        to_run.push_back(v);
+      }
+    }
+    if (to_run.empty()) continue;
+    const bool relaxed_once = item.values.size() > 1;
+    const RunConfig base = config_of(item.seed, nullptr);
     RunOptions relax = options;
     relax.out_dir.clear();
     relax.progress = false;
@@ -65,64 +191,95 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
     HostState relaxed;
     relax.state_out = &relaxed;
     RunSummary mechanics;
-    const bool share = base.reaction.enabled && spec.parameter.rfind("reaction.", 0) == 0 &&
-                       spec.parameter != "reaction.enabled" && base.reaction.ignition_start_time > 0;
-    if (share) {
-      fmt::print("millfire sweep: seed {}: relaxation to t = {:g} s ...", seed, relax.until);
+    // Alone, a run's line is begun before it and ended after; shared, each line is whole.
+    const char* const pending = share.alone() ? " ..." : "";
+    if (relaxed_once) {
+      if (share.alone()) fmt::print("millfire sweep: seed {}: relaxation to t = {:g} s{}", item.seed, relax.until, pending);
       std::fflush(stdout);
-      std::vector<std::string> no_fire = common;
+      std::vector<std::string> no_fire = spec.overrides;
+      no_fire.push_back(fmt::format("run.seed={}", item.seed));
+      no_fire.push_back("render.enabled=false");
       no_fire.push_back(fmt::format("reaction.ignition_start_time_s={}", 2 * base.run.end_time + 1));
       mechanics = run_case(parse_config(apply_overrides(text, no_fire), base.source), relax);
-      fmt::print(" {:.0f} s wall\n", mechanics.wall_seconds + mechanics.settle_wall_seconds);
+      fmt::print("{} {:.0f} s wall\n", share.alone() ? "" : fmt::format("millfire sweep{}: seed {}: relaxation to t = {:g} s:", who, item.seed, relax.until),
+                 mechanics.wall_seconds + mechanics.settle_wall_seconds);
     }
-    for (const auto& value : values) {
-      std::vector<std::string> sets = common;
-      if (!spec.parameter.empty()) sets.push_back(spec.parameter + "=" + value);
-      const RunConfig config = parse_config(
-          apply_overrides(text, sets),
-          fmt::format("{} [{} seed={}]", source, spec.parameter.empty() ? "" : spec.parameter + "=" + value, seed));
+    for (size_t v : to_run) {
+      const std::string& value = values[v];
+      const RunConfig config = config_of(item.seed, &value);
       RunOptions run = options;
       run.out_dir.clear();
       run.progress = false;
-      if (share) {
+      if (relaxed_once) {
         run.start_state = &relaxed;
         run.start_step = static_cast<long>(std::llround(relax.until / config.run.time_step));
       }
-      fmt::print("millfire sweep: {}{}seed {} ...", spec.parameter.empty() ? "" : spec.parameter + " = " + value,
-                 spec.parameter.empty() ? "" : ", ", seed);
+      const std::string line = fmt::format("millfire sweep{}: {}{}seed {}", who,
+                                           spec.parameter.empty() ? "" : spec.parameter + " = " + value,
+                                           spec.parameter.empty() ? "" : ", ", item.seed);
+      if (share.alone()) fmt::print("{}{}", line, pending);
       std::fflush(stdout);
-      SweepRow row{value, seed, run_case(config, run)};
-      if (const int signal = interruption_signal()) {  // sweep_runs.csv stays .partial, with the runs done
-        if (csv) csv->flush();
-        throw Interrupted{signal};
-      }
-      if (share) {  // the ball's impacts belong to the whole run: take them from the relaxation
+      SweepRow row{value, item.seed, run_case(config, run)};
+      if (const int signal = interruption_signal()) throw Interrupted{signal};  // the runs done are kept
+      if (relaxed_once) {  // the ball's impacts belong to the whole run: take them from the relaxation
         row.summary.impacts = mechanics.impacts;
         row.summary.steady_flow_time = mechanics.steady_flow_time;
         row.summary.settling = mechanics.settling;
         row.summary.wall_seconds += mechanics.wall_seconds / values.size();
       }
       const auto& r = row.summary.reaction;
-      fmt::print(" t95 = {}, cycles = {}, impact speed {:.2f} m/s ({:.0f} s wall)\n",
+      fmt::print("{} t95 = {}, cycles = {}, impact speed {:.2f} m/s ({:.0f} s wall)\n", share.alone() ? "" : line + ":",
                  r.time_to_95 >= 0 ? fmt::format("{:.4f} s", r.time_to_95) : "not reached",
                  r.cycles_to_95 >= 0 ? fmt::format("{:.2f}", r.cycles_to_95) : "-", row.summary.impacts.mean_speed,
                  row.summary.wall_seconds + row.summary.settle_wall_seconds);
-      if (csv) {
-        const auto& f = row.summary;
-        csv->write(fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{:.1f}\n", spec.parameter, row.value, row.seed,
-                               f.reaction.ignited, f.reaction.particles, csv_value(f.reaction.first_ignition, "{:.7f}"),
-                               csv_value(f.reaction.time_to_50, "{:.7f}"), csv_value(f.reaction.time_to_95, "{:.7f}"),
-                               csv_value(f.reaction.cycles_to_95, "{:.4f}"), csv_value(f.impacts.mean_speed, "{:.4f}"),
-                               csv_value(f.impacts.mean_restitution, "{:.4f}"), csv_value(f.steady_flow_time, "{:.4f}"),
-                               csv_value(f.ignition_peak_fraction, "{:.4g}"), f.wall_seconds + f.settle_wall_seconds));
-        csv->flush();
-      }
-      rows.push_back(std::move(row));
+      if (keeps_records)
+        write_record(record_path(options.out_dir, spec, value, item.seed), run_fingerprint(config, options),
+                     order_of(seed_index, v), row);
+      mine.emplace_back(order_of(seed_index, v), std::move(row));
     }
   }
-  if (csv) {
-    csv->commit();
-    write_file_atomically(options.out_dir / "sweep.md", sweep_table_markdown(spec, rows));
+
+  // Every process's runs: gathered over MPI, or, for a job array's task, read from the
+  // records that all tasks keep in the sweep's directory.
+  std::vector<std::pair<size_t, SweepRow>> all;
+  if (share.all_gather) {
+    ArchiveWriter out;
+    out.put(static_cast<std::uint64_t>(mine.size()));
+    for (const auto& [order, row] : mine) put_row(out, order, row);
+    for (const std::string& bytes : share.all_gather(out.bytes())) {
+      ArchiveReader in(bytes);
+      const auto n = in.get<std::uint64_t>();
+      for (std::uint64_t k = 0; k < n; ++k) all.push_back(get_row(in));
+    }
+  } else if (!share.alone() && keeps_records) {
+    for (size_t s = 0; s < spec.seeds.size(); ++s)
+      for (size_t v = 0; v < values.size(); ++v) {
+        const RunConfig config = config_of(spec.seeds[s], &values[v]);
+        if (auto row = finished_run(record_path(options.out_dir, spec, values[v], spec.seeds[s]),
+                                    run_fingerprint(config, options)))
+          all.emplace_back(order_of(s, v), std::move(*row));
+      }
+  } else {
+    all = std::move(mine);
+  }
+  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<SweepRow> rows;
+  for (auto& [order, row] : all) rows.push_back(std::move(row));
+
+  const size_t total = spec.seeds.size() * values.size();
+  if (keeps_records && share.writes_tables()) {
+    if (rows.size() == total) {
+      std::string csv = "parameter,value,seed,ignited,particles,first_ignition_s,time_to_50_s,time_to_95_s,"
+                        "cycles_to_95,mean_impact_speed_m_per_s,mean_restitution,time_to_steady_flow_s,"
+                        "ignition_peak_fraction,wall_seconds\n";
+      for (const auto& row : rows) csv += csv_row(spec, row);
+      write_file_atomically(options.out_dir / "sweep_runs.csv", csv);
+      write_file_atomically(options.out_dir / "sweep.md", sweep_table_markdown(spec, rows));
+    } else {
+      fmt::print("millfire sweep{}: {} of {} runs are done; the tables are written by the task that finds them all "
+                 "(or by the same sweep run again without --task)\n",
+                 who, rows.size(), total);
+    }
   }
   return rows;
 }

@@ -1,0 +1,39 @@
+#include "run/summary_record.hpp"
+
+namespace millfire {
+
+void put_summary(ArchiveWriter& out, const RunSummary& s) {
+  out.put(s.backend), out.put(s.threads), out.put(s.particles), out.put(s.steps);
+  out.put(s.end_time), out.put(s.wall_seconds), out.put(s.steps_per_second), out.put(s.settle_wall_seconds);
+  out.put(s.settling.steps), out.put(s.settling.settling_time), out.put(s.settling.kinetic_energy_per_body);
+  out.put(s.settling.converged);
+  out.put(s.steady_flow_time), out.put(s.steady_flow_judged), out.put(s.impacts_from);
+  const ImpactStatistics& i = s.impacts;
+  out.put(i.impacts), out.put(i.mean_speed), out.put(i.mean_restitution), out.put(i.speed_spread);
+  out.put(i.restitution_spread), out.put(i.side_impacts), out.put(i.base_impacts);
+  out.put(s.impacts_lost);
+  const ReactionFigures& r = s.reaction;
+  out.put(r.particles), out.put(r.ignited), out.put(r.first_ignition), out.put(r.time_to_50);
+  out.put(r.time_to_95), out.put(r.cycles_to_95);
+  out.put(s.reversals), out.put(s.ignition_peak_fraction), out.put(s.complete), out.put(s.stopped);
+}
+
+RunSummary get_summary(ArchiveReader& in) {
+  RunSummary s;
+  in.get(s.backend), in.get(s.threads), in.get(s.particles), in.get(s.steps);
+  in.get(s.end_time), in.get(s.wall_seconds), in.get(s.steps_per_second), in.get(s.settle_wall_seconds);
+  in.get(s.settling.steps), in.get(s.settling.settling_time), in.get(s.settling.kinetic_energy_per_body);
+  in.get(s.settling.converged);
+  in.get(s.steady_flow_time), in.get(s.steady_flow_judged), in.get(s.impacts_from);
+  ImpactStatistics& i = s.impacts;
+  in.get(i.impacts), in.get(i.mean_speed), in.get(i.mean_restitution), in.get(i.speed_spread);
+  in.get(i.restitution_spread), in.get(i.side_impacts), in.get(i.base_impacts);
+  in.get(s.impacts_lost);
+  ReactionFigures& r = s.reaction;
+  in.get(r.particles), in.get(r.ignited), in.get(r.first_ignition), in.get(r.time_to_50);
+  in.get(r.time_to_95), in.get(r.cycles_to_95);
+  in.get(s.reversals), in.get(s.ignition_peak_fraction), in.get(s.complete), in.get(s.stopped);
+  return s;
+}
+
+}  // namespace millfire
