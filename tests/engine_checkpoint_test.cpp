@@ -18,23 +18,6 @@ template <class ExecSpace>
 class EngineCheckpoint : public ::testing::Test {};
 TYPED_TEST_SUITE(EngineCheckpoint, Backends);
 
-RunConfig checkpoint_case() {
-  RunConfig c = shaken_case();
-  c.run.seed = 5;
-  c.powder.count = 400;
-  c.motion.stroke_amplitude = 10e-3;
-  c.reaction.time_unit = 1e-4;
-  c.reaction.check_interval_steps = 5;
-  return c;
-}
-
-size_t differing(const std::vector<double>& a, const std::vector<double>& b) {
-  if (a.size() != b.size()) return a.size() + b.size();
-  size_t n = 0;
-  for (size_t k = 0; k < a.size(); ++k) n += std::memcmp(&a[k], &b[k], sizeof(double)) != 0;
-  return n;
-}
-
 template <class ExecSpace>
 std::vector<ImpactEvent> step_and_drain(SimulationOn<ExecSpace>& sim, long steps, long per_call) {
   std::vector<ImpactEvent> impacts;
@@ -48,7 +31,7 @@ std::vector<ImpactEvent> step_and_drain(SimulationOn<ExecSpace>& sim, long steps
 }
 
 TYPED_TEST(EngineCheckpoint, AResumedSimulationTakesTheSameSteps) {
-  const RunConfig c = checkpoint_case();
+  const RunConfig c = burning_shaken_case();
   SimulationOn<TypeParam> first(c);
   first.ignite(17);
   const auto before = step_and_drain(first, 1500, 50);
@@ -65,7 +48,7 @@ TYPED_TEST(EngineCheckpoint, AResumedSimulationTakesTheSameSteps) {
   const HostState b = resumed.copy_state(StateParts::bodies_and_velocities);
   size_t burning = 0;
   for (double t : a.ignition_time) burning += t >= 0;
-  std::printf("%s: %d list builds (%d after the checkpoint), %ld renumberings, %zu + %zu impacts, %zu grains burning\n",
+  std::printf("%s: %d list builds (%ld after the checkpoint), %ld renumberings, %zu + %zu impacts, %zu grains burning\n",
               TypeParam::name(), first.neighbor_list().builds(), first.neighbor_list().builds() - builds_at_checkpoint,
               first.renumberings(), before.size(), after.size(), burning);
   EXPECT_GT(first.neighbor_list().builds() - builds_at_checkpoint, 10);
@@ -87,7 +70,7 @@ TYPED_TEST(EngineCheckpoint, AResumedSimulationTakesTheSameSteps) {
 }
 
 TYPED_TEST(EngineCheckpoint, RefusesTheStateOfAnotherConfig) {
-  const RunConfig c = checkpoint_case();
+  const RunConfig c = burning_shaken_case();
   SimulationOn<TypeParam> sim(c);
   sim.steps(10);
   const millfire::EngineCheckpoint saved = sim.checkpoint();

@@ -23,25 +23,6 @@ template <class ExecSpace>
 class StepForms : public ::testing::Test {};
 TYPED_TEST_SUITE(StepForms, Backends);
 
-// The shaken case with 400 grains, a shorter stroke and a faster Eq. (2), so that in 15 ms
-// the ball hits a wall and the fire spreads.
-RunConfig step_forms_case() {
-  RunConfig c = shaken_case();
-  c.run.seed = 5;
-  c.powder.count = 400;
-  c.motion.stroke_amplitude = 10e-3;
-  c.reaction.time_unit = 1e-4;
-  c.reaction.check_interval_steps = 5;
-  return c;
-}
-
-size_t differing(const std::vector<double>& a, const std::vector<double>& b) {
-  if (a.size() != b.size()) return a.size() + b.size();
-  size_t n = 0;
-  for (size_t k = 0; k < a.size(); ++k) n += std::memcmp(&a[k], &b[k], sizeof(double)) != 0;
-  return n;
-}
-
 struct Stepped {
   HostState state;
   std::vector<ImpactEvent> impacts;
@@ -95,7 +76,7 @@ Stepped step_in_form(const RunConfig& c, StepForm form) {
 }
 
 TYPED_TEST(StepForms, FusedAndPlainGiveTheSameBits) {
-  const RunConfig c = step_forms_case();
+  const RunConfig c = burning_shaken_case();
   const Stepped fused = step_in_form<TypeParam>(c, StepForm::fused);
   const Stepped plain = step_in_form<TypeParam>(c, StepForm::plain);
 
