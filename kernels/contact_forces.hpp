@@ -26,23 +26,34 @@ KOKKOS_INLINE_FUNCTION Vec3 row(const V& v, int i) {
   return {v(i, 0), v(i, 1), v(i, 2)};
 }
 
-// Force on body 1 from a contact with overlap d > 0 along n (pointing from 2 to 1).
+// Force on body 1 from a contact with overlap d > 0 along n (pointing from 2 to 1);
+// effective_radius() gives R* for Hertz's law.
+template <class EffectiveRadius>
 KOKKOS_INLINE_FUNCTION Vec3 pair_force(const ContactLaws& laws, PairType type, double m_star, double overlap,
-                                       Vec3 normal, Vec3 relative_velocity) {
+                                       Vec3 normal, Vec3 relative_velocity, const EffectiveRadius& effective_radius) {
   const double overlap_rate = -dot(relative_velocity, normal);
-  return laws.normal_force(type, m_star, overlap, overlap_rate) * normal;
+  return laws.normal_force(type, m_star, overlap, overlap_rate, effective_radius) * normal;
+}
+
+// R* of a sphere of radius a against the vial's side of radius R (concave): the geometric
+// mean of its principal relative radii a and a R / (R - a). Against a base, R* = a.
+KOKKOS_INLINE_FUNCTION double side_wall_radius(double a, double vial_radius) {
+  return a / kmath::sqrt(1 - a / vial_radius);
 }
 
 // Force on sphere 1 (mass m1) from sphere 2 (m2) at separation d = r1 - r2, in contact:
 // |d|^2 = dist_sq < reach^2. The normal d/|d| and the reduced mass m1 m2 / (m1 + m2) share
 // one division (perf: the force loop waited on its sqrt and two divisions per contact):
 // with q = 1 / ((m1 + m2) |d|), 1/|d| = (m1 + m2) q and m1 m2 / (m1 + m2) = m1 m2 |d| q.
+// reach = a1 + a2, the radii's sum.
 KOKKOS_INLINE_FUNCTION Vec3 sphere_pair_force(const ContactLaws& laws, PairType type, double m1, double m2, Vec3 d,
-                                              double dist_sq, double reach, Vec3 relative_velocity) {
+                                              double dist_sq, double a1, double a2, double reach,
+                                              Vec3 relative_velocity) {
   const double dist = kmath::sqrt(dist_sq);
   const double total = m1 + m2;
   const double q = 1.0 / (total * dist);
-  return pair_force(laws, type, m1 * m2 * dist * q, reach - dist, (total * q) * d, relative_velocity);
+  return pair_force(laws, type, m1 * m2 * dist * q, reach - dist, (total * q) * d, relative_velocity,
+                    [=] { return a1 * a2 / reach; });
 }
 
 KOKKOS_INLINE_FUNCTION Vec3 wall_force(const ContactModel& model, PairType type, double mass, Vec3 r, Vec3 v,
@@ -50,10 +61,14 @@ KOKKOS_INLINE_FUNCTION Vec3 wall_force(const ContactModel& model, PairType type,
   Vec3 f;
   if (!clear_of_side(model.vial, r, a)) {
     const WallContact side = side_contact(model.vial, r, a);
-    if (side.overlap > 0) f = f + pair_force(model.laws, type, mass, side.overlap, side.normal, v);
+    if (side.overlap > 0) {
+      const double vial_radius = model.vial.radius;
+      f = f + pair_force(model.laws, type, mass, side.overlap, side.normal, v,
+                         [=] { return side_wall_radius(a, vial_radius); });
+    }
   }
   const WallContact base = base_contact(model.vial, r, a);
-  if (base.overlap > 0) f = f + pair_force(model.laws, type, mass, base.overlap, base.normal, v);
+  if (base.overlap > 0) f = f + pair_force(model.laws, type, mass, base.overlap, base.normal, v, [=] { return a; });
   return f;
 }
 
@@ -65,7 +80,7 @@ KOKKOS_INLINE_FUNCTION Vec3 ball_on_particle(const ContactLaws& laws, const Bodi
   const double dist_sq = dot(d, d);
   const double reach = a + balls.radius(b);
   if (dist_sq >= reach * reach) return {};
-  return sphere_pair_force(laws, PairType::ball_particle, m, balls.mass(b), d, dist_sq, reach,
+  return sphere_pair_force(laws, PairType::ball_particle, m, balls.mass(b), d, dist_sq, a, balls.radius(b), reach,
                            v - row(balls.velocity, b));
 }
 }  // namespace detail
@@ -88,11 +103,12 @@ void compute_powder_forces(const ExecSpace& exec, const SystemState<MemorySpace>
         for (int k = 0; k < nn; ++k) {
           const int j = list(i, k);
           const Vec3 d = ri - row(powder.position, j);
-          const double reach = ai + powder.radius(j);
+          const double aj = powder.radius(j);
+          const double reach = ai + aj;
           const double dist_sq = dot(d, d);
           if (dist_sq >= reach * reach) continue;
-          f = f + sphere_pair_force(model.laws, PairType::particle_particle, mi, powder.mass(j), d, dist_sq, reach,
-                                    vi - row(powder.velocity, j));
+          f = f + sphere_pair_force(model.laws, PairType::particle_particle, mi, powder.mass(j), d, dist_sq, ai, aj,
+                                    reach, vi - row(powder.velocity, j));
         }
         for (int b = 0; b < n_balls; ++b) f = f + ball_on_particle(model.laws, balls, b, ri, vi, ai, mi);
         powder.force(i, 0) = f.x;
@@ -158,10 +174,11 @@ void compute_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& 
         for (int o = 0; o < n_balls; ++o) {
           if (o == b) continue;
           const Vec3 d = rb - row(balls.position, o);
-          const double reach = ab + balls.radius(o);
+          const double ao = balls.radius(o);
+          const double reach = ab + ao;
           const double dist_sq = dot(d, d);
           if (dist_sq >= reach * reach) continue;
-          f = f + sphere_pair_force(model.laws, PairType::ball_ball, mb, balls.mass(o), d, dist_sq, reach,
+          f = f + sphere_pair_force(model.laws, PairType::ball_ball, mb, balls.mass(o), d, dist_sq, ab, ao, reach,
                                     vb - row(balls.velocity, o));
         }
         for (int c = 0; c < chunks; ++c) f = f + Vec3{partial(c, b, 0), partial(c, b, 1), partial(c, b, 2)};

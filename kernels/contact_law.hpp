@@ -3,7 +3,11 @@
 // A pair law holds either raw constants (k_n, g_n) or constants per unit reduced mass
 // (from restitution e and contact duration t_c: k_n = m* w0^2, g_n = 2 beta m* w0),
 // so that the (e, t_c) form follows each pair's reduced mass (docs/model.md section 4).
+// Or Hertz's law, F = (4/3) E* s d + c sqrt(2 E* s m*) dd with s = sqrt(R* d), from the
+// effective modulus E* of the two materials and the restitution (c = 2 sqrt(5/6) |beta(e)|).
 #include <Kokkos_Core.hpp>
+
+#include "kernel_math.hpp"
 
 namespace millfire {
 
@@ -12,6 +16,8 @@ struct PairLaw {
   double damping = 0;             // g_n, kg/s (raw form)
   double stiffness_per_mass = 0;  // w0^2, 1/s^2 ((e, t_c) form)
   double damping_per_mass = 0;    // 2 beta w0, 1/s ((e, t_c) form)
+  double hertz_stiffness = 0;     // (4/3) E*, Pa (Hertz; > 0 selects it)
+  double hertz_damping = 0;       // c sqrt(2 E*), sqrt(Pa) (Hertz)
 
   KOKKOS_INLINE_FUNCTION double k_n(double reduced_mass) const {
     return stiffness + reduced_mass * stiffness_per_mass;
@@ -30,12 +36,28 @@ struct ContactLaws {
   KOKKOS_INLINE_FUNCTION const PairLaw& operator[](PairType t) const { return law[static_cast<int>(t)]; }
   KOKKOS_INLINE_FUNCTION PairLaw& operator[](PairType t) { return law[static_cast<int>(t)]; }
 
-  // Magnitude of the normal force along n (positive = repulsive).
-  KOKKOS_INLINE_FUNCTION double normal_force(PairType t, double reduced_mass, double overlap,
-                                             double overlap_rate) const {
+  // Magnitude of the normal force along n (positive = repulsive). effective_radius() gives
+  // the contact's R*, which only Hertz's law needs (it costs a division).
+  template <class EffectiveRadius>
+  KOKKOS_INLINE_FUNCTION double normal_force(PairType t, double reduced_mass, double overlap, double overlap_rate,
+                                             const EffectiveRadius& effective_radius) const {
     const PairLaw& p = (*this)[t];
-    const double f = p.k_n(reduced_mass) * overlap + p.g_n(reduced_mass) * overlap_rate;
+    double f;
+    if (p.hertz_stiffness > 0) {
+      const double s = kmath::sqrt(effective_radius() * overlap);
+      f = p.hertz_stiffness * s * overlap + p.hertz_damping * kmath::sqrt(s * reduced_mass) * overlap_rate;
+    } else {
+      f = p.k_n(reduced_mass) * overlap + p.g_n(reduced_mass) * overlap_rate;
+    }
     return (clamp_attraction && f < 0) ? 0.0 : f;
+  }
+  // The elastic energy stored at overlap d: 1/2 k_n d^2, or (2/5) (4/3) E* s d^2 (Hertz).
+  template <class EffectiveRadius>
+  KOKKOS_INLINE_FUNCTION double elastic_energy(PairType t, double reduced_mass, double overlap,
+                                               const EffectiveRadius& effective_radius) const {
+    const PairLaw& p = (*this)[t];
+    if (p.hertz_stiffness > 0) return 0.4 * p.hertz_stiffness * kmath::sqrt(effective_radius() * overlap) * overlap * overlap;
+    return 0.5 * p.k_n(reduced_mass) * overlap * overlap;
   }
 };
 

@@ -1,6 +1,6 @@
 #pragma once
 // Energy bookkeeping for tests and settling: kinetic energy (vial frame), potential energy
-// in the frame's gravity, and the elastic energy stored in the contact springs, 1/2 k_n d^2.
+// in the frame's gravity, and the elastic energy stored in the contacts (1/2 k_n d^2, or Hertz's).
 #include <Kokkos_Core.hpp>
 
 #include "contact_forces.hpp"
@@ -27,8 +27,10 @@ double kinetic_energy(const ExecSpace& exec, const BodyViews<MemorySpace>& bodie
 }
 
 namespace detail {
-KOKKOS_INLINE_FUNCTION double spring(const ContactLaws& laws, PairType t, double m_star, double overlap) {
-  return overlap > 0 ? 0.5 * laws[t].k_n(m_star) * overlap * overlap : 0.0;
+// R* = a1 a2 / (a1 + a2) of two spheres; a wall's (side_wall_radius, or a for a base).
+KOKKOS_INLINE_FUNCTION double spring(const ContactLaws& laws, PairType t, double m_star, double overlap,
+                                     double effective_radius) {
+  return overlap > 0 ? laws.elastic_energy(t, m_star, overlap, [=] { return effective_radius; }) : 0.0;
 }
 }  // namespace detail
 
@@ -48,18 +50,22 @@ EnergyTally energy(const ExecSpace& exec, const SystemState<MemorySpace>& state,
         const Vec3 ri = row(powder.position, i);
         const double ai = powder.radius(i), mi = powder.mass(i);
         g -= mi * dot(gravity, ri);
-        el += spring(model.laws, PairType::particle_vial, mi, side_contact(model.vial, ri, ai).overlap);
-        el += spring(model.laws, PairType::particle_vial, mi, base_contact(model.vial, ri, ai).overlap);
+        el += spring(model.laws, PairType::particle_vial, mi, side_contact(model.vial, ri, ai).overlap,
+                     side_wall_radius(ai, model.vial.radius));
+        el += spring(model.laws, PairType::particle_vial, mi, base_contact(model.vial, ri, ai).overlap, ai);
         for (int k = 0; k < list.size(i); ++k) {  // each pair seen twice: half each time
           const int j = list(i, k);
           const Vec3 d = ri - row(powder.position, j);
-          const double overlap = ai + powder.radius(j) - kmath::sqrt(dot(d, d));
-          el += 0.5 * spring(model.laws, PairType::particle_particle, reduced_mass(mi, powder.mass(j)), overlap);
+          const double aj = powder.radius(j);
+          const double overlap = ai + aj - kmath::sqrt(dot(d, d));
+          el += 0.5 * spring(model.laws, PairType::particle_particle, reduced_mass(mi, powder.mass(j)), overlap,
+                             ai * aj / (ai + aj));
         }
         for (int b = 0; b < n_balls; ++b) {
           const Vec3 d = ri - row(balls.position, b);
-          const double overlap = ai + balls.radius(b) - kmath::sqrt(dot(d, d));
-          el += spring(model.laws, PairType::ball_particle, reduced_mass(mi, balls.mass(b)), overlap);
+          const double ab = balls.radius(b);
+          const double overlap = ai + ab - kmath::sqrt(dot(d, d));
+          el += spring(model.laws, PairType::ball_particle, reduced_mass(mi, balls.mass(b)), overlap, ai * ab / (ai + ab));
         }
       },
       gravitational, elastic);
@@ -71,13 +77,15 @@ EnergyTally energy(const ExecSpace& exec, const SystemState<MemorySpace>& state,
         const Vec3 rb = row(balls.position, b);
         const double ab = balls.radius(b), mb = balls.mass(b);
         g -= mb * dot(gravity, rb);
-        el += spring(model.laws, PairType::ball_vial, mb, side_contact(model.vial, rb, ab).overlap);
-        el += spring(model.laws, PairType::ball_vial, mb, base_contact(model.vial, rb, ab).overlap);
+        el += spring(model.laws, PairType::ball_vial, mb, side_contact(model.vial, rb, ab).overlap,
+                     side_wall_radius(ab, model.vial.radius));
+        el += spring(model.laws, PairType::ball_vial, mb, base_contact(model.vial, rb, ab).overlap, ab);
         for (int o = 0; o < n_balls; ++o) {
           if (o == b) continue;
           const Vec3 d = rb - row(balls.position, o);
-          const double overlap = ab + balls.radius(o) - kmath::sqrt(dot(d, d));
-          el += 0.5 * spring(model.laws, PairType::ball_ball, reduced_mass(mb, balls.mass(o)), overlap);
+          const double ao = balls.radius(o);
+          const double overlap = ab + ao - kmath::sqrt(dot(d, d));
+          el += 0.5 * spring(model.laws, PairType::ball_ball, reduced_mass(mb, balls.mass(o)), overlap, ab * ao / (ab + ao));
         }
       },
       ball_g, ball_el);

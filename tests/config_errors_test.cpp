@@ -66,7 +66,28 @@ const BadConfig bad_configs[] = {
     {"ignition_above_maximum_temperature", "[reaction]\nignition_temperature_K = 2500\n",
      {"reaction.ignition_temperature_K"}},
     {"invalid_toml", "[vial\nlength_mm = 20\n", {"not valid TOML", "bad.toml:1:"}},
+    // Hertz contacts and their materials.
+    {"hertz_titanium_grains_too_stiff_for_the_step", "[contact.particle_particle]\nmodel = \"hertz\"\n",
+     {"run.time_step_s", "contact.particle_particle", "10 m/s Hertz impact", "youngs_modulus_GPa"}},
+    {"hertz_with_a_contact_duration", "[contact.ball_vial]\nmodel = \"hertz\"\ncontact_duration_us = 50\n",
+     {"contact.ball_vial", "restitution only"}},
+    {"unknown_pair_model", "[contact.ball_vial]\nmodel = \"jkr\"\n", {"contact.ball_vial.model", "linear, hertz"}},
+    {"unknown_material", "[vial]\nmaterial = \"glass\"\n", {"vial.material = \"glass\"", "[materials.glass]"}},
+    {"incompressible_material", "[materials.rubber]\nyoungs_modulus_GPa = 0.01\npoisson_ratio = 0.5\n",
+     {"materials.rubber.poisson_ratio"}},
+    {"new_material_without_modulus", "[materials.clay]\npoisson_ratio = 0.3\n", {"materials.clay", "youngs_modulus_GPa"}},
+    {"material_modulus_in_pascal", "[materials.steel]\nyoungs_modulus_Pa = 2e11\n",
+     {"materials.steel.youngs_modulus_Pa", "youngs_modulus_GPa"}},
+    {"hertz_balls_of_two_materials",
+     "[materials.soft]\nyoungs_modulus_GPa = 1e-4\npoisson_ratio = 0.3\n[[ball]]\nmaterial = \"soft\"\n"
+     "diameter_mm = 8\n[[ball]]\nmaterial = \"steel\"\ndiameter_mm = 8\n[contact.ball_ball]\nmodel = \"hertz\"\n",
+     {"contact.ball_ball", "one material for every ball", "ball[1]"}},
 };
+
+// Soft grains (10 MPa) with Hertz contacts among themselves and with the steel vial.
+constexpr const char* soft_hertz_grains =
+    "[materials.soft]\nyoungs_modulus_GPa = 0.01\npoisson_ratio = 0.3\n[powder]\nmaterial = \"soft\"\n"
+    "[contact.particle_particle]\nmodel = \"hertz\"\nrestitution = 0.6\n[contact.particle_vial]\nmodel = \"hertz\"\n";
 
 class ConfigErrors : public ::testing::TestWithParam<BadConfig> {};
 
@@ -76,6 +97,25 @@ TEST(ConfigErrorsBaseline, EmptyAndSmallConfigsAreValid) {
                                "limit.toml"));  // dt <= t_c/5
   EXPECT_NO_THROW(load_config_file(source_file("configs/small_test.toml")));
   EXPECT_NO_THROW(load_config_file(source_file("configs/paper_case.toml")));
+  EXPECT_NO_THROW(parse_config(soft_hertz_grains, "soft.toml"));
+}
+
+// E* from the two materials, and the same config again from the resolved one.
+TEST(ConfigErrorsBaseline, HertzModuliFollowTheMaterialsAndSurviveTheResolvedConfig) {
+  const RunConfig c = parse_config(soft_hertz_grains, "soft.toml");
+  const auto& pp = c.contact.pair[3];  // particle_particle
+  const auto& pv = c.contact.pair[1];  // particle_vial: soft grain on steel
+  ASSERT_EQ(pp.form, PairForm::hertz);
+  EXPECT_NEAR(pp.effective_modulus, 1 / (2 * (1 - 0.09) / 0.01e9), 1e-6 * pp.effective_modulus);
+  EXPECT_NEAR(pv.effective_modulus, 1 / ((1 - 0.09) / 0.01e9 + (1 - 0.09) / 200e9), 1e-6 * pv.effective_modulus);
+  EXPECT_EQ(c.contact.pair[0].form, PairForm::restitution_duration);  // ball_vial stays Eq. (1)
+  const RunConfig again = parse_config(resolved_config_toml(c), "resolved.toml");
+  for (int t = 0; t < 5; ++t) {
+    EXPECT_EQ(again.contact.pair[t].form, c.contact.pair[t].form) << t;
+    EXPECT_EQ(again.contact.pair[t].effective_modulus, c.contact.pair[t].effective_modulus) << t;
+    EXPECT_EQ(again.contact.pair[t].restitution, c.contact.pair[t].restitution) << t;
+  }
+  EXPECT_EQ(resolved_config_toml(again), resolved_config_toml(c));
 }
 
 TEST_P(ConfigErrors, ParseConfigNamesTheKey) {

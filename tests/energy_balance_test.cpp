@@ -64,7 +64,7 @@ Balance balance_now(const KernelSystem<ExecSpace>& sys, const FrameTerms& frame)
                  [&](PairType type, double m_star, double overlap, double overlap_rate, const Eigen::Vector3d&,
                      HostBody*, HostBody*) {
                    const double k = laws[type].k_n(m_star);
-                   const double force = laws.normal_force(type, m_star, overlap, overlap_rate);
+                   const double force = laws.normal_force(type, m_star, overlap, overlap_rate, [] { return 0.0; });  // linear laws
                    b.energy += 0.5 * k * overlap * overlap;
                    b.dissipation_rate += (force - k * overlap) * overlap_rate;
                    ++b.contacts;

@@ -21,10 +21,8 @@ struct EnergyHistory {
 };
 
 template <class ExecSpace>
-EnergyHistory run_gas(double restitution, long steps) {
+EnergyHistory run_gas(const ContactParams& contact, double dt, long steps) {
   const RunConfig c = small_gas_config();
-  const ContactParams contact = small_gas_contacts(restitution, false);
-  const double dt = 50e-6 / 50;  // t_c / 50
   const auto [powder, balls] = small_gas_bodies(c);
 
   const RigidKinematics rest = make_resting_motion(make_vial_motion(MotionParams{})->at(0))->at(0);
@@ -55,7 +53,7 @@ TYPED_TEST_SUITE(EnergyConservation, Backends);
 // The scale is the initial kinetic energy: the gravitational energy's zero (the vial
 // centre) is arbitrary, so the total alone could be near zero.
 TYPED_TEST(EnergyConservation, ElasticGasConservesTotalEnergyOver10000Steps) {
-  const EnergyHistory h = run_gas<TypeParam>(1.0, 10000);
+  const EnergyHistory h = run_gas<TypeParam>(small_gas_contacts(1.0, false), 50e-6 / 50, 10000);  // dt = t_c / 50
   ASSERT_GT(h.initial_kinetic, 0);
   std::printf("elastic gas: max |E - E0| = %.3e of the initial kinetic energy %.3e J; max kinetic change %.3e\n",
               h.max_deviation / h.initial_kinetic, h.initial_kinetic, h.max_kinetic_change / h.initial_kinetic);
@@ -70,9 +68,26 @@ TYPED_TEST(EnergyConservation, ElasticGasConservesTotalEnergyOver10000Steps) {
 // the end is below the start by a good part of the kinetic energy (the balance with its
 // dissipation term is tests/energy_balance_test.cpp).
 TYPED_TEST(EnergyConservation, DampedGasLosesEnergy) {
-  const EnergyHistory h = run_gas<TypeParam>(0.5, 5000);
+  const EnergyHistory h = run_gas<TypeParam>(small_gas_contacts(0.5, false), 50e-6 / 50, 5000);
   std::printf("damped gas: E - E0 = %.3e of the initial kinetic energy\n", (h.final_total - h.initial) / h.initial_kinetic);
   EXPECT_LT(h.final_total - h.initial, -0.05 * h.initial_kinetic);
+}
+
+// Hertz's law without damping is as conservative: its elastic energy is (2/5) K d^(5/2).
+// E* = 3e7 Pa gives the grains' contacts at 0.5 m/s t_c = 55 us, stepped at 1 us.
+TYPED_TEST(EnergyConservation, ElasticHertzGasConservesTotalEnergyOver10000Steps) {
+  ContactParams hertz = small_gas_contacts(1.0, false);
+  for (auto& p : hertz.pair) {
+    p.form = PairForm::hertz;
+    p.effective_modulus = 3e7;
+  }
+  const EnergyHistory h = run_gas<TypeParam>(hertz, 1e-6, 10000);
+  ASSERT_GT(h.initial_kinetic, 0);
+  std::printf("elastic Hertz gas: max |E - E0| = %.3e of the initial kinetic energy; max kinetic change %.3e\n",
+              h.max_deviation / h.initial_kinetic, h.max_kinetic_change / h.initial_kinetic);
+  EXPECT_LT(h.max_deviation, 1e-3 * h.initial_kinetic);
+  EXPECT_GT(h.samples_with_contacts, 10);
+  EXPECT_GT(h.max_kinetic_change, 3e-3 * h.initial_kinetic);
 }
 
 }  // namespace

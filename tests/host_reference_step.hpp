@@ -117,6 +117,8 @@ class HostReferenceStep {
 
  private:
   static Eigen::Vector3d vec(const Vec3& v) { return {v.x, v.y, v.z}; }
+  // The reference cases use the linear law of Eq. (1), which needs no R*.
+  static double linear_only() { return 0.0; }
 
   void forces() {
     for (auto* set : {&powder_, &balls_})
@@ -124,7 +126,7 @@ class HostReferenceStep {
     visit_contacts(powder_, balls_, vial_,
                    [&](PairType type, double m_star, double overlap, double rate, const Eigen::Vector3d& n,
                        HostBody* a, HostBody* b) {
-      const Eigen::Vector3d f = laws_.normal_force(type, m_star, overlap, rate) * n;
+      const Eigen::Vector3d f = laws_.normal_force(type, m_star, overlap, rate, linear_only) * n;
       a->f += f;
       if (b) b->f -= f;
     });

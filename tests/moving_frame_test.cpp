@@ -127,7 +127,7 @@ double lab_rebound(const VialMotion& motion, double x0, double v0, double durati
     const RigidKinematics k = motion.at(t);
     const double overlap = x + wall_grain_radius - (k.position.x() + wall_half_length);
     if (overlap <= 0) return 0.0;
-    return -laws.normal_force(PairType::particle_vial, wall_grain_mass, overlap, v - k.velocity.x()) /
+    return -laws.normal_force(PairType::particle_vial, wall_grain_mass, overlap, v - k.velocity.x(), [] { return 0.0; }) /
            wall_grain_mass;
   };
   const double h = wall_tc / 20000;

@@ -119,7 +119,9 @@ TEST_P(RunResume, AKilledRunGoesOnToTheSameBits) {
   // From a checkpoint at k x 10 ms, or at the end of the frame exposed then.
   EXPECT_NE(resumed.out.find("millfire: resumed at t = 0.0"), std::string::npos) << resumed.out;
   expect_same_files(whole, killed);
-  if (footage_available()) EXPECT_TRUE(fs::exists(killed / "frames" / "top" / "frame_000030.png"));
+  if (footage_available()) {
+    EXPECT_TRUE(fs::exists(killed / "frames" / "top" / "frame_000030.png"));
+  }
   for (const auto& e : fs::directory_iterator(scratch.path()))
     EXPECT_EQ(e.path().filename().string().find(".killed.staging"), std::string::npos) << "a staging is left";
 }

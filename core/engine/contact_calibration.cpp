@@ -12,6 +12,11 @@ PairLaw pair_law_from(const PairParams& p) {
     law.damping = p.damping;
     return law;
   }
+  if (p.form == PairForm::hertz) {
+    law.hertz_stiffness = 4.0 / 3.0 * p.effective_modulus;
+    law.hertz_damping = hertz_damping_factor(p.restitution) * std::sqrt(2 * p.effective_modulus);
+    return law;
+  }
   const double log_e = std::log(p.restitution);
   const double beta = -log_e / std::sqrt(M_PI * M_PI + log_e * log_e);
   const double w0 = M_PI / (p.contact_duration * std::sqrt(1 - beta * beta));

@@ -145,8 +145,19 @@ class Reader {
     table_ = t;
     known_[path_];
     sections_.insert(path_);
+    std::string model = p.form == PairForm::hertz ? "hertz" : "linear";
+    choice("model", model, {"linear", "hertz"}, "normal force law");
     const bool has_e = t && (t->contains("restitution") || t->contains("contact_duration_us"));
     const bool has_k = t && (t->contains("stiffness_N_per_m") || t->contains("damping_kg_per_s"));
+    if (model == "hertz") {
+      if (has_k || (t && t->contains("contact_duration_us")))
+        fail(where + ": model = \"hertz\" takes restitution only (its stiffness and contact duration follow from "
+                     "the bodies' materials); remove contact_duration_us, stiffness_N_per_m and damping_kg_per_s, or "
+                     "replace the whole table: --set '" + where + "={ model = \"hertz\", restitution = 0.5 }'");
+      p.form = PairForm::hertz;
+    } else if (p.form == PairForm::hertz) {
+      p.form = PairForm::restitution_duration;
+    }
     if (has_e && has_k)
       fail(where + ": give either restitution + contact_duration_us or stiffness_N_per_m + damping_kg_per_s, not both");
     if (has_k) {
@@ -161,6 +172,30 @@ class Reader {
     path_ = outer;
     table_ = outer_table;
   }
+  void materials(std::map<std::string, Material>& materials) {
+    sections_.insert("materials");
+    known_["materials"];
+    const toml::node* n = root_.get("materials");
+    if (!n) return;
+    if (!n->is_table()) fail("materials: must be a table of [materials.NAME] tables");
+    for (auto&& [k, node] : *n->as_table()) {
+      const std::string name(k.str());
+      known_["materials"].insert(name);
+      path_ = "materials." + name;
+      sections_.insert(path_);
+      known_[path_];
+      table_ = node.as_table();
+      if (!table_) fail(path_ + ": must be a table with youngs_modulus_GPa and poisson_ratio");
+      Material m = materials.count(name) ? materials[name] : Material{};
+      real("youngs_modulus_GPa", m.youngs_modulus, 1e9, Bound::positive, "Young's modulus E (GPa)");
+      real("poisson_ratio", m.poisson_ratio, 1, Bound::non_negative, "Poisson's ratio nu");
+      if (m.youngs_modulus == 0) fail(path_ + ": a new material needs youngs_modulus_GPa (and poisson_ratio)");
+      if (m.poisson_ratio >= 0.5)
+        fail(fmt::format("{}.poisson_ratio = {:g}: must be below 0.5 (an incompressible solid has no Hertz "
+                         "modulus)", path_, m.poisson_ratio));
+      materials[name] = m;
+    }
+  }
   void balls(std::vector<BallParams>& balls) {
     sections_.insert("ball");
     const toml::node* n = root_.get("ball");
@@ -174,6 +209,7 @@ class Reader {
       known_[path_];
       real("mass_g", balls[i].mass, 1e-3, Bound::positive, "mass of the ball (g)");
       real("diameter_mm", balls[i].diameter, 1e-3, Bound::positive, "diameter of the ball (mm)");
+      text("material", balls[i].material, "material of the ball, for Hertz contacts");
       const toml::node* pos = lookup<double>("position_mm");
       if (pos) {
         const toml::array* a3 = pos->as_array();
@@ -278,16 +314,25 @@ class Writer {
     if (p.form == PairForm::restitution_duration) {
       t.insert("restitution", p.restitution);
       t.insert("contact_duration_us", p.contact_duration / 1e-6);
+    } else if (p.form == PairForm::hertz) {
+      t.insert("model", "hertz");
+      t.insert("restitution", p.restitution);
     } else {
       t.insert("stiffness_N_per_m", p.stiffness);
       t.insert("damping_kg_per_s", p.damping);
     }
     current_->insert_or_assign(name, std::move(t));
   }
+  void materials(std::map<std::string, Material>& materials) {
+    toml::table all;
+    for (const auto& [name, m] : materials)
+      all.insert(name, toml::table{{"youngs_modulus_GPa", m.youngs_modulus / 1e9}, {"poisson_ratio", m.poisson_ratio}});
+    root_.insert_or_assign("materials", std::move(all));
+  }
   void balls(std::vector<BallParams>& balls) {
     toml::array a;
     for (auto& b : balls) {
-      toml::table t{{"mass_g", b.mass / 1e-3}, {"diameter_mm", b.diameter / 1e-3}};
+      toml::table t{{"mass_g", b.mass / 1e-3}, {"diameter_mm", b.diameter / 1e-3}, {"material", b.material}};
       if (b.placed) t.insert("position_mm", toml::array{b.position[0] * 1e3, b.position[1] * 1e3, b.position[2] * 1e3});
       a.push_back(std::move(t));
     }
@@ -344,11 +389,22 @@ class Documenter {
     row(name + ".contact_duration_us", fmt::format("{:g}", p.contact_duration / 1e-6), "t_c for this pair type (us)");
     row(name + ".stiffness_N_per_m", "-", "raw form: k_n (N/m), instead of e and t_c");
     row(name + ".damping_kg_per_s", "-", "raw form: g_n (kg/s), with stiffness_N_per_m");
+    row(name + ".model", "\"linear\"", "linear \\| hertz: Hertz's law from the two bodies' materials and e, "
+                                          "with restitution only");
+  }
+  void materials(std::map<std::string, Material>& materials) {
+    section("materials.NAME", "elastic constants of a material that vial.material, ball.material or powder.material "
+                              "names (Hertz contacts only); built in:");
+    for (const auto& [name, m] : materials)
+      row(name, fmt::format("E = {:g} GPa, nu = {:g}", m.youngs_modulus / 1e9, m.poisson_ratio), "built in");
+    row("youngs_modulus_GPa", "-", "Young's modulus E (GPa); > 0");
+    row("poisson_ratio", "-", "Poisson's ratio nu; in [0, 0.5)");
   }
   void balls(std::vector<BallParams>& b) {
     section("ball", "array of tables, one [[ball]] per milling ball (default: one)");
     row("mass_g", fmt::format("{:g}", b[0].mass / 1e-3), "mass (g); > 0");
     row("diameter_mm", fmt::format("{:g}", b[0].diameter / 1e-3), "diameter (mm); > 0");
+    row("material", "\"" + b[0].material + "\"", "material, for Hertz contacts (a name in [materials])");
     row("position_mm", "random", "optional start [x, y, z] (mm, vial frame); must lie inside the vial, clear of other balls");
   }
   void cameras(std::string&) {
@@ -360,6 +416,37 @@ class Documenter {
   std::ostringstream out_;
   std::string path_;
 };
+
+// E* of every Hertz pair type, from the materials of its two bodies.
+void resolve_hertz_moduli(RunConfig& c) {
+  auto material = [&](const std::string& key, const std::string& name) -> const Material& {
+    const auto it = c.materials.find(name);
+    if (it != c.materials.end()) return it->second;
+    std::string list;
+    for (const auto& [known, m] : c.materials) list += (list.empty() ? "" : ", ") + known;
+    fail(fmt::format("{} = \"{}\": unknown material; use one of {}, or add [materials.{}] with youngs_modulus_GPa "
+                     "and poisson_ratio", key, name, list, name));
+  };
+  const Material& vial = material("vial.material", c.vial.material);
+  const Material& powder = material("powder.material", c.powder.material);
+  const BallParams first_ball = c.balls.empty() ? BallParams{} : c.balls[0];
+  for (size_t i = 0; i < c.balls.size(); ++i) material(fmt::format("ball[{}].material", i), c.balls[i].material);
+  const Material& ball = material("ball[0].material", first_ball.material);
+  for (int t = 0; t < 5; ++t) {
+    PairParams& p = c.contact.pair[t];
+    if (p.form != PairForm::hertz) continue;
+    const bool with_ball = t == 0 || t == 2 || t == 4;  // ball_vial, ball_particle, ball_ball
+    for (size_t i = 1; with_ball && i < c.balls.size(); ++i)
+      if (c.balls[i].material != first_ball.material)
+        fail(fmt::format("contact.{}: model = \"hertz\" needs one material for every ball (ball[0] is \"{}\", "
+                         "ball[{}] \"{}\"); give the balls one material", pair_names[t], first_ball.material, i,
+                         c.balls[i].material));
+    const Material* body[5][2] = {{&ball, &vial}, {&powder, &vial}, {&ball, &powder}, {&powder, &powder}, {&ball, &ball}};
+    const Material &a = *body[t][0], &b = *body[t][1];
+    p.effective_modulus = 1 / ((1 - a.poisson_ratio * a.poisson_ratio) / a.youngs_modulus +
+                               (1 - b.poisson_ratio * b.poisson_ratio) / b.youngs_modulus);
+  }
+}
 
 }  // namespace
 
@@ -375,6 +462,7 @@ RunConfig parse_config(const std::string& toml_text, const std::string& source_n
   Reader reader(root);
   config_schema::visit(reader, config);
   reader.finish();
+  resolve_hertz_moduli(config);
   config.source = source_name;
   validate(config);
   if (config.motion.model == "table" && !std::filesystem::exists(config.motion.table_file))
@@ -469,9 +557,13 @@ void validate(const RunConfig& c) {
   // dt against the shortest contact duration of every pair type (docs/model.md section 4).
   for (const auto& check : contact_duration_checks(c)) {
     if (c.run.time_step > check.contact_duration / 5 * (1 + 1e-9))
-      fail(fmt::format("run.time_step_s = {:g}: too large for contact.{} (t_c = {:.3g} s); dt must be <= t_c/5 = {:.3g} s: "
-                       "lower time_step_s or raise contact_duration_us",
-                       c.run.time_step, check.pair_name, check.contact_duration, check.contact_duration / 5));
+      fail(fmt::format("run.time_step_s = {:g}: too large for contact.{} (t_c = {:.3g} s{}); dt must be <= t_c/5 = {:.3g} "
+                       "s: lower time_step_s or {}",
+                       c.run.time_step, check.pair_name, check.contact_duration,
+                       check.hertz ? fmt::format(" for a {:g} m/s Hertz impact", hertz_check_speed) : "",
+                       check.contact_duration / 5,
+                       check.hertz ? "give the bodies softer materials (a lower youngs_modulus_GPa)"
+                                   : "raise contact_duration_us"));
     // The dashpot is explicit: a step must not take away more than the velocity it damps,
     // dt g_n/m* <= 1 (it is unstable beyond 2).
     const double damping_rate = check.damping / check.reduced_mass;

@@ -18,6 +18,7 @@ void visit(Visitor& v, RunConfig& c) {
   v.section("vial", "inner geometry of the flat-ended cylinder");
   v.real("length_mm", c.vial.length, 1e-3, Bound::positive, "inner length (mm)");
   v.real("diameter_mm", c.vial.diameter, 1e-3, Bound::positive, "inner diameter (mm)");
+  v.text("material", c.vial.material, "material of the vial, for Hertz contacts (a name in [materials])");
 
   v.section("motion", "prescribed rigid motion of the vial (docs/model.md section 2)");
   v.choice("model", c.motion.model, {"spex8000", "harmonic", "table"}, "motion model");
@@ -37,10 +38,12 @@ void visit(Visitor& v, RunConfig& c) {
   v.integer("count", c.powder.count, 0, "number of grains");
   v.real("mass_g", c.powder.mass, 1e-3, Bound::positive, "mass of one grain (g)");
   v.real("diameter_mm", c.powder.diameter, 1e-3, Bound::positive, "diameter of one grain (mm)");
+  v.text("material", c.powder.material, "material of the grains, for Hertz contacts (a name in [materials])");
 
-  v.section("contact", "Eq. (1): linear spring-dashpot normal force, per pair type");
+  v.section("contact", "the normal force per pair type: Eq. (1), linear spring-dashpot, or Hertz (docs/model.md section 4)");
   v.boolean("clamp_attraction", c.contact.clamp_attraction, "clamp the normal force at >= 0 (no dashpot pull)");
   for (int p = 0; p < 5; ++p) v.pair(pair_names[p], c.contact.pair[p]);
+  v.materials(c.materials);
 
   v.section("neighbors", "Verlet list built through the cell grid");
   v.real("skin_mm", c.neighbors.skin, 1e-3, Bound::positive, "list radius beyond max(2a, d_ig) (mm)");

@@ -1,5 +1,6 @@
 #include "model/contact_durations.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -32,6 +33,25 @@ double contact_duration_of(double k_n, double g_n, double m) {
   return M_PI / (w0 * std::sqrt(1 - beta * beta));
 }
 
+HertzImpact hertz_impact(double effective_modulus, double effective_radius, double reduced_mass, double speed) {
+  // m* d'' = -K d^(3/2), K = (4/3) E* sqrt(R*): the energy gives the deepest overlap, and the
+  // time in contact is 2 (d_max / v) integral_0^1 dx / sqrt(1 - x^(5/2)).
+  const double K = 4.0 / 3.0 * effective_modulus * std::sqrt(effective_radius);
+  HertzImpact h;
+  h.max_overlap = std::pow(5 * reduced_mass * speed * speed / (4 * K), 0.4);
+  const double integral = std::sqrt(M_PI) * std::tgamma(1.4) / std::tgamma(0.9);
+  h.duration = 2 * integral * h.max_overlap / speed;
+  h.peak_force = K * std::pow(h.max_overlap, 1.5);
+  return h;
+}
+
+double hertz_damping_factor(double restitution) {
+  const double log_e = std::log(restitution);
+  return 2 * std::sqrt(5.0 / 6.0) * -log_e / std::sqrt(M_PI * M_PI + log_e * log_e);
+}
+
+double vial_side_radius(double a, double vial_radius) { return a / std::sqrt(1 - a / vial_radius); }
+
 std::vector<DurationCheck> contact_duration_checks(const RunConfig& c) {
   // Reduced masses that occur, per pair type; the smallest gives the shortest contact.
   const double wall = std::numeric_limits<double>::infinity();
@@ -47,13 +67,20 @@ std::vector<DurationCheck> contact_duration_checks(const RunConfig& c) {
   }
   const bool powder = c.powder.count > 0;
   const double grain = c.powder.mass;
-  struct Case { int type; bool present; double m; };  // type: index into pair_names
+  // Radii for Hertz pairs: the largest effective radius of each pair type, which gives its
+  // shortest contact (t_c ~ (m*^2 / (R* E*^2 v))^(1/5)); the side wall's, above the base's.
+  double largest_ball = 0;
+  for (auto& b : c.balls) largest_ball = std::max(largest_ball, 0.5 * b.diameter);
+  const double a_grain = 0.5 * c.powder.diameter, vial_radius = 0.5 * c.vial.diameter;
+  auto r_star = [](double a, double b) { return a * b / (a + b); };
+  struct Case { int type; bool present; double m, R; };  // type: index into pair_names
   const Case cases[] = {
-      {0 /* ball_vial */, !c.balls.empty(), lightest_ball},
-      {1 /* particle_vial */, powder, grain},
-      {2 /* ball_particle */, powder && !c.balls.empty(), m_star(grain, lightest_ball)},
-      {3 /* particle_particle */, c.powder.count > 1, m_star(grain, grain)},
-      {4 /* ball_ball */, c.balls.size() > 1, m_star(lightest_ball, second_lightest_ball)},
+      {0 /* ball_vial */, !c.balls.empty(), lightest_ball, vial_side_radius(largest_ball, vial_radius)},
+      {1 /* particle_vial */, powder, grain, vial_side_radius(a_grain, vial_radius)},
+      {2 /* ball_particle */, powder && !c.balls.empty(), m_star(grain, lightest_ball), r_star(a_grain, largest_ball)},
+      {3 /* particle_particle */, c.powder.count > 1, m_star(grain, grain), r_star(a_grain, a_grain)},
+      {4 /* ball_ball */, c.balls.size() > 1, m_star(lightest_ball, second_lightest_ball),
+       r_star(largest_ball, largest_ball)},
   };
   std::vector<DurationCheck> checks;
   for (const Case& k : cases) {
@@ -61,6 +88,16 @@ std::vector<DurationCheck> contact_duration_checks(const RunConfig& c) {
     DurationCheck d;
     d.pair_name = pair_names[k.type];
     d.reduced_mass = k.m;
+    const PairParams& p = c.contact.pair[k.type];
+    if (p.form == PairForm::hertz) {
+      const HertzImpact h = hertz_impact(p.effective_modulus, k.R, k.m, hertz_check_speed);
+      d.hertz = true;
+      d.contact_duration = h.duration;
+      d.stiffness = 1.5 * h.peak_force / h.max_overlap;  // S_n = dF/dd at the deepest overlap
+      d.damping = hertz_damping_factor(p.restitution) * std::sqrt(d.stiffness * k.m);
+      checks.push_back(d);
+      continue;
+    }
     pair_constants(c.contact.pair[k.type], k.m, d.stiffness, d.damping);
     d.contact_duration = contact_duration_of(d.stiffness, d.damping, k.m);
     // An overdamped raw law still needs dt well below the spring's own time scale.

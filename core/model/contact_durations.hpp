@@ -13,10 +13,25 @@ double contact_duration_of(double k_n, double g_n, double reduced_mass);  // t_c
 // k_n and g_n of one pair type for a pair of reduced mass m*.
 void pair_constants(const PairParams& p, double reduced_mass, double& k_n, double& g_n);
 
+// Hertz's law F = (4/3) E* sqrt(R* d) d: an undamped impact of reduced mass m* at speed v.
+struct HertzImpact {
+  double max_overlap = 0, duration = 0, peak_force = 0;  // m, s, N
+};
+HertzImpact hertz_impact(double effective_modulus, double effective_radius, double reduced_mass, double speed);
+// The Hertz dashpot's factor 2 sqrt(5/6) |beta(e)|: F_d = factor sqrt(S_n m*) dd, S_n = 2 E* sqrt(R* d).
+double hertz_damping_factor(double restitution);
+// The radius of curvature that a sphere of radius a sees against the vial's side (radius
+// R, concave): the geometric mean of its two principal relative radii, a and a R/(R - a).
+double vial_side_radius(double a, double vial_radius);
+// A Hertz contact is shorter the faster the impact (t_c ~ v^(-1/5)): dt is checked against
+// an impact at this speed, above the fastest impacts of a shaker mill.
+inline constexpr double hertz_check_speed = 10;  // m/s
+
 struct DurationCheck {
   std::string pair_name;
   double contact_duration = 0;  // shortest t_c of this pair type among the bodies of the config, s
-  double stiffness = 0, damping = 0, reduced_mass = 0;  // of that shortest pair
+  double stiffness = 0, damping = 0, reduced_mass = 0;  // of that shortest pair (Hertz: at its deepest overlap)
+  bool hertz = false;
 };
 // One entry per pair type that occurs in the config.
 std::vector<DurationCheck> contact_duration_checks(const RunConfig& config);

@@ -1,6 +1,7 @@
 #pragma once
 // Every parameter of a run, one struct per concern, SI units inside. Defaults are the
 // paper's case (docs/model.md section 1); where the paper is silent the default says why.
+#include <map>
 #include <string>
 #include <vector>
 
@@ -15,7 +16,19 @@ struct RunParams {
 struct VialParams {
   double length = 58e-3;    // m, inner (paper section 2)
   double diameter = 38e-3;  // m, inner
+  std::string material = "steel";  // for Hertz contacts (docs/model.md section 4)
 };
+
+// Elastic constants of a named material, for Hertz contacts.
+struct Material {
+  double youngs_modulus = 0;  // E, Pa
+  double poisson_ratio = 0;   // nu
+};
+
+// The materials every config knows; [materials.NAME] adds to them or replaces one.
+inline std::map<std::string, Material> builtin_materials() {
+  return {{"steel", {200e9, 0.30}}, {"quartz", {72e9, 0.17}}, {"titanium", {116e9, 0.32}}};
+}
 
 // docs/model.md section 2. The SPEX 8000 trajectory is not in the paper: R, psi0 (through the
 // axial stroke amplitude), Az and phi are assumptions, calibrated against the ball's mean
@@ -35,15 +48,19 @@ struct BallParams {
   double diameter = 12.4e-3; // m
   bool placed = false;       // true: start at `position` instead of a random spot
   double position[3] = {0, 0, 0};  // m, vial frame
+  std::string material = "steel";  // for Hertz contacts
 };
 
 struct PowderParams {
   int count = 5000;
   double mass = 7e-7;        // kg (7e-4 g)
   double diameter = 0.6e-3;  // m
+  std::string material = "titanium";  // for Hertz contacts (the paper's powder is Ti + C)
 };
 
-enum class PairForm { restitution_duration, stiffness_damping };
+// Eq. (1) from (e, t_c) or from (k_n, g_n); or the Hertz law from the two bodies' materials
+// and e (docs/model.md section 4).
+enum class PairForm { restitution_duration, stiffness_damping, hertz };
 
 struct PairParams {
   PairForm form = PairForm::restitution_duration;
@@ -51,6 +68,7 @@ struct PairParams {
   double contact_duration = 50e-6;// t_c, s (10 dt)
   double stiffness = 0;           // k_n, N/m
   double damping = 0;             // g_n, kg/s
+  double effective_modulus = 0;   // hertz: E* = 1 / ((1 - nu1^2)/E1 + (1 - nu2^2)/E2), Pa (from the materials)
 };
 
 inline constexpr const char* pair_names[] = {"ball_vial", "particle_vial", "ball_particle", "particle_particle",
@@ -119,6 +137,7 @@ struct RunConfig {
   ReactionParams reaction;
   OutputParams output;
   RenderParams render;
+  std::map<std::string, Material> materials = builtin_materials();
   std::string source;  // where the config came from
 };
 

@@ -1,0 +1,111 @@
+// Hertz's law on two bodies (docs/model.md section 4), every pair type, on every backend:
+// an elastic impact lasts, and presses as hard as, Hertz's solution for F = (4/3) E* sqrt(R*) d^(3/2)
+// says (the time in contact 2.9432 d_max / v, the peak force K d_max^(3/2)), and gives all its
+// speed back; with the dashpot c sqrt(S_n m*) the restitution is e at any speed.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "engine/contact_calibration.hpp"
+#include "model/contact_durations.hpp"
+#include "test_support.hpp"
+#include "two_body_collision.hpp"
+
+namespace millfire::test {
+namespace {
+
+// E* per pair type (Pa), all different, so that a pair type using another's law fails.
+constexpr double moduli[] = {2e9, 3e8, 5e8, 1e8, 1e9};
+
+ContactLaws hertz_laws(double restitution, bool clamp = false) {
+  ContactParams p;
+  for (int t = 0; t < 5; ++t) {
+    p.pair[t].form = PairForm::hertz;
+    p.pair[t].restitution = restitution;
+    p.pair[t].effective_modulus = moduli[t];
+  }
+  p.clamp_attraction = clamp;
+  return contact_laws_from(p);
+}
+
+template <class ExecSpace>
+class HertzContact : public ::testing::Test {};
+TYPED_TEST_SUITE(HertzContact, Backends);
+
+// dt = t_c / 1000: Verlet's error and the peak's sampling, (pi dt / t_c)^2 ~ 1e-5, are far
+// below the tolerance.
+TYPED_TEST(HertzContact, ElasticImpactsMatchHertzsDurationAndPeakForce) {
+  const ContactLaws laws = hertz_laws(1.0);
+  for (const Collision& c : all_collisions(0.02e-3)) {
+    const double E = moduli[static_cast<int>(c.type)];
+    const HertzImpact want = hertz_impact(E, c.effective_radius, c.reduced_mass, approach_speed);
+    const Measured m = collide<TypeParam>(c, laws, want.duration / 1000, FrameTerms{});
+    ASSERT_TRUE(m.complete) << c.name;
+    std::printf("%-20s t_c %.6e s (Hertz %.6e, %+.2e)  peak %.6e N (Hertz %.6e, %+.2e)  e %.6f\n", c.name.c_str(),
+                m.contact_duration, want.duration, m.contact_duration / want.duration - 1, m.peak_force,
+                want.peak_force, m.peak_force / want.peak_force - 1, m.restitution);
+    EXPECT_NEAR(m.contact_duration, want.duration, 2e-3 * want.duration) << c.name;
+    EXPECT_NEAR(m.peak_force, want.peak_force, 2e-3 * want.peak_force) << c.name;
+    EXPECT_NEAR(m.restitution, 1.0, 1e-3) << c.name;
+  }
+}
+
+// The dashpot grows with the contact's stiffness S_n = 2 E* sqrt(R* d), which makes the
+// restitution independent of the impact speed (Tsuji's form), and the factor
+// 2 sqrt(5/6) |beta(e)| makes it the input e.
+TYPED_TEST(HertzContact, DampedImpactsRestituteEAtAnySpeed) {
+  for (const double e : {0.2, 0.5, 0.9}) {
+    const ContactLaws laws = hertz_laws(e);
+    for (const double speed : {0.3, 3.0}) {  // m/s
+      for (const Collision& c : all_collisions(0.02e-3, speed)) {
+        const double E = moduli[static_cast<int>(c.type)];
+        const double t_c = hertz_impact(E, c.effective_radius, c.reduced_mass, speed).duration;
+        const Measured m = collide<TypeParam>(c, laws, t_c / 1000, FrameTerms{});
+        ASSERT_TRUE(m.complete) << c.name;
+        std::printf("%-20s e = %.1f at %.1f m/s: restitution %.5f\n", c.name.c_str(), e, speed, m.restitution);
+        EXPECT_NEAR(m.restitution, e, 1e-2 * e) << c.name << " at " << speed << " m/s";
+      }
+    }
+  }
+}
+
+// With the clamp (the default) the dashpot cannot pull: the restitution is that of
+//   x'' = -max(0, x^(3/2) + c sqrt(3/2) x^(1/4) x'),  x(0) = 0, x'(0) = 1
+// (Hertz's contact in units in which K = m* = v0 = 1; the restitution has no scale), here
+// integrated by RK4 at 1e-5 of the contact: e' = 0.550 for e = 0.5.
+double clamped_hertz_restitution(double e) {
+  const double c = hertz_damping_factor(e);
+  auto acc = [&](double x, double v) {
+    return x <= 0 ? 0.0 : -std::max(0.0, x * std::sqrt(x) + c * std::sqrt(1.5 * std::sqrt(x)) * v);
+  };
+  const double h = 1e-5;
+  double x = 0, v = 1;
+  for (long k = 0;; ++k) {
+    const double k1x = v, k1v = acc(x, v);
+    const double k2x = v + 0.5 * h * k1v, k2v = acc(x + 0.5 * h * k1x, v + 0.5 * h * k1v);
+    const double k3x = v + 0.5 * h * k2v, k3v = acc(x + 0.5 * h * k2x, v + 0.5 * h * k2v);
+    const double k4x = v + h * k3v, k4v = acc(x + h * k3x, v + h * k3v);
+    const double x_new = x + h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
+    v += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+    x = x_new;
+    if (k > 0 && x <= 0) return -v;
+  }
+}
+
+TYPED_TEST(HertzContact, ClampedDashpotGivesTheClampedOscillatorsRestitution) {
+  for (const double e : {0.2, 0.5, 0.9}) {
+    const double want = clamped_hertz_restitution(e);
+    const ContactLaws laws = hertz_laws(e, true);
+    for (const Collision& c : all_collisions(0.02e-3)) {
+      const double E = moduli[static_cast<int>(c.type)];
+      const double t_c = hertz_impact(E, c.effective_radius, c.reduced_mass, approach_speed).duration;
+      const Measured m = collide<TypeParam>(c, laws, t_c / 1000, FrameTerms{});
+      ASSERT_TRUE(m.complete) << c.name;
+      std::printf("%-20s clamped e = %.1f: restitution %.5f (RK4 %.5f)\n", c.name.c_str(), e, m.restitution, want);
+      EXPECT_NEAR(m.restitution, want, 2e-3 * want) << c.name;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace millfire::test
