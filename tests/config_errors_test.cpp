@@ -82,6 +82,25 @@ const BadConfig bad_configs[] = {
      "[materials.soft]\nyoungs_modulus_GPa = 1e-4\npoisson_ratio = 0.3\n[[ball]]\nmaterial = \"soft\"\n"
      "diameter_mm = 8\n[[ball]]\nmaterial = \"steel\"\ndiameter_mm = 8\n[contact.ball_ball]\nmodel = \"hertz\"\n",
      {"contact.ball_ball", "one material for every ball", "ball[1]"}},
+    // Grain size distributions.
+    {"normal_without_sd", "[powder]\nsize_distribution = \"normal\"\n", {"powder.diameter_sd_mm", "> 0"}},
+    {"sd_for_monodisperse", "[powder]\ndiameter_sd_mm = 0.1\n", {"powder.diameter_sd_mm", "only for"}},
+    {"normal_reaching_zero", "[powder]\nsize_distribution = \"normal\"\ndiameter_sd_mm = 0.3\n",
+     {"powder.min_diameter_mm", "> 0"}},
+    {"truncation_without_draws",
+     "[powder]\nsize_distribution = \"normal\"\ndiameter_sd_mm = 0.01\nmin_diameter_mm = 1\nmax_diameter_mm = 1.2\n",
+     {"powder.min_diameter_mm, max_diameter_mm", "widen"}},
+    {"lognormal_gsd_one", "[powder]\nsize_distribution = \"lognormal\"\ngeometric_sd = 1\n", {"powder.geometric_sd"}},
+    {"table_lengths_differ",
+     "[powder]\nsize_distribution = \"table\"\ntable_diameters_mm = [0.3, 0.9]\ntable_number_fractions = [1]\n",
+     {"powder.table_diameters_mm", "as many"}},
+    {"table_not_numbers", "[powder]\nsize_distribution = \"table\"\ntable_diameters_mm = [\"a\"]\n",
+     {"powder.table_diameters_mm", "list of numbers"}},
+    {"grain_mass_and_density_disagree", "[powder]\nmass_g = 7e-4\ndensity_g_per_cm3 = 3\n",
+     {"powder.mass_g", "density_g_per_cm3", "disagree"}},
+    {"largest_grain_does_not_fit",
+     "[powder]\nsize_distribution = \"table\"\ntable_diameters_mm = [0.3, 40]\ntable_number_fractions = [1, 1]\n",
+     {"powder.diameter_mm", "40 mm"}},
 };
 
 // Soft grains (10 MPa) with Hertz contacts among themselves and with the steel vial.

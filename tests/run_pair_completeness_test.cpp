@@ -89,5 +89,39 @@ TYPED_TEST(RunPairCompleteness, EveryNearPairIsListedAtEveryStepOfAShakenRun) {
   EXPECT_GT(list.kept_by_escape_check(), 0);
 }
 
+// The same with a polydisperse powder of diameters 0.3 and 0.9 mm (1:3, half of each by
+// number): the list reaches over the largest pair, 0.9 mm, and misses no pair of any sizes.
+TYPED_TEST(RunPairCompleteness, EveryNearPairIsListedWithGrainsOfOneToThreeDiameters) {
+  RunConfig config = shaken_case();
+  config.powder.count = 600;
+  config.powder.distribution = SizeDistribution::table;
+  config.powder.table_diameters = {0.3e-3, 0.9e-3};
+  config.powder.table_number_fractions = {1, 1};
+  validate(config);
+  SimulationOn<TypeParam> sim(config);
+  sim.ignite(0);
+  const double interaction = interaction_radius_of(config);
+  ASSERT_DOUBLE_EQ(interaction, 0.9e-3);
+  const auto radii = host_values(sim.device_state().powder.radius);
+  const long big = std::count(radii.begin(), radii.end(), 0.45e-3), small = std::count(radii.begin(), radii.end(), 0.15e-3);
+  EXPECT_EQ(big + small, 600);
+  EXPECT_GT(big, 250);
+  EXPECT_GT(small, 250);
+  Audit audit;
+  audit_step(sim, interaction, audit);
+  const long steps = 3000;
+  for (long k = 0; k < steps; ++k) {
+    sim.step();
+    audit_step(sim, interaction, audit);
+  }
+  const auto& list = sim.neighbor_list();
+  std::printf("polydisperse shaken run: %ld big and %ld small grains, %ld steps audited, %ld near pairs (%ld "
+              "overlapping), %d builds, %ld renumberings\n",
+              big, small, audit.steps, audit.near_pairs, audit.overlapping_pairs, list.builds(), sim.renumberings());
+  EXPECT_EQ(audit.missed, 0) << "first: " << audit.first_miss;
+  EXPECT_GT(audit.overlapping_pairs, 10 * steps);
+  EXPECT_GT(list.builds(), 10);
+}
+
 }  // namespace
 }  // namespace millfire::test

@@ -15,6 +15,7 @@
 #include "kernels/health.hpp"
 #include "kernels/spatial_order.hpp"
 #include "kernels/step.hpp"
+#include "model/grain_sizes.hpp"
 #include "model/initial_placement.hpp"
 #include "model/neighbor_reach.hpp"
 
@@ -412,8 +413,8 @@ class SimulationOn final : public Simulation {
       Kokkos::deep_copy(b.radius, rad);
       Kokkos::deep_copy(b.mass, mass);
     };
-    fill(sys_.state.powder, p.powder_position, [&](size_t) { return 0.5 * config_.powder.diameter; },
-         [&](size_t) { return config_.powder.mass; });
+    fill(sys_.state.powder, p.powder_position, [&](size_t i) { return p.powder_radius[i]; },
+         [&](size_t i) { return grain_mass(config_.powder, 2 * p.powder_radius[i]); });
     fill(sys_.state.balls, p.ball_position, [&](size_t i) { return 0.5 * config_.balls[i].diameter; },
          [&](size_t i) { return config_.balls[i].mass; });
   }

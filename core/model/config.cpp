@@ -15,6 +15,7 @@
 
 #include "model/config_schema.hpp"
 #include "model/contact_durations.hpp"
+#include "model/grain_sizes.hpp"
 #include "model/neighbor_reach.hpp"
 
 namespace millfire {
@@ -85,6 +86,21 @@ class Reader {
     // physical quantity: 5e-324 s would be a time step of zero steps.
     if (field != 0 && !std::isnormal(field))
       fail(fmt::format("{}.{} = {}: out of the range a double can compute with ({})", path_, key, *value, doc));
+  }
+  void reals(const std::string& key, std::vector<double>& field, double scale, const char* doc) {
+    const toml::node* n = lookup<double>(key);
+    if (!n) return;
+    const toml::array* a = n->as_array();
+    if (!a || !std::all_of(a->begin(), a->end(), [](const toml::node& x) { return x.is_number(); }))
+      fail(fmt::format("{}.{}: must be a list of numbers ({})", path_, key, doc));
+    if (a->size() > 1000) fail(fmt::format("{}.{}: at most 1000 values ({})", path_, key, doc));
+    field.clear();
+    for (const toml::node& x : *a) {
+      const double value = x.value<double>().value();
+      if (!std::isfinite(value) || value < 0 || (value != 0 && !std::isnormal(value * scale)))
+        fail(fmt::format("{}.{}: {} is not a finite number >= 0 ({})", path_, key, value, doc));
+      field.push_back(value * scale);
+    }
   }
   void integer(const std::string& key, int& field, int minimum, const char* doc) {
     const toml::node* n = lookup<int>(key);
@@ -295,6 +311,12 @@ class Writer {
   void real(const std::string& key, double& field, double scale, Bound, const char*) {
     current_->insert_or_assign(key, field / scale);
   }
+  void reals(const std::string& key, std::vector<double>& field, double scale, const char*) {
+    if (field.empty()) return;
+    toml::array a;
+    for (double x : field) a.push_back(x / scale);
+    current_->insert_or_assign(key, std::move(a));
+  }
   void integer(const std::string& key, int& field, int, const char*) { current_->insert_or_assign(key, field); }
   void integer_u64(const std::string& key, unsigned long long& field, const char*) {
     current_->insert_or_assign(key, static_cast<int64_t>(field));
@@ -375,6 +397,7 @@ class Documenter {
   void integer(const std::string& key, int& f, int minimum, const char* doc) {
     row(key, std::to_string(f), fmt::format("{}; >= {}", doc, minimum));
   }
+  void reals(const std::string& key, std::vector<double>&, double, const char* doc) { row(key, "[]", doc); }
   void integer_u64(const std::string& key, unsigned long long& f, const char* doc) { row(key, std::to_string(f), doc); }
   void boolean(const std::string& key, bool& f, const char* doc) { row(key, f ? "true" : "false", doc); }
   void text(const std::string& key, std::string& f, const char* doc) { row(key, "\"" + f + "\"", doc); }
@@ -448,6 +471,73 @@ void resolve_hertz_moduli(RunConfig& c) {
   }
 }
 
+// With a density, every grain's mass follows from it, powder.mass_g included.
+void resolve_grain_mass(RunConfig& c, const toml::table& root) {
+  PowderParams& p = c.powder;
+  if (p.density == 0) return;
+  const double implied = p.density * M_PI / 6 * p.diameter * p.diameter * p.diameter;
+  const bool mass_given = root["powder"]["mass_g"].is_value();
+  if (mass_given && std::fabs(p.mass - implied) > 1e-6 * implied)
+    fail(fmt::format("powder.mass_g = {:g} and powder.density_g_per_cm3 = {:g} disagree (a grain of diameter_mm = {:g} "
+                     "at that density weighs {:.6g} g); give one of them",
+                     p.mass * 1e3, p.density * 1e-3, p.diameter * 1e3, implied * 1e3));
+  p.mass = implied;
+}
+
+// Probability that a draw of the distribution lies within its truncation bounds.
+double kept_fraction(const PowderParams& p, const GrainSizeRange& r) {
+  auto phi = [](double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); };
+  if (p.distribution == SizeDistribution::normal)
+    return phi((r.largest - p.diameter) / p.diameter_sd) - phi((r.smallest - p.diameter) / p.diameter_sd);
+  const double s = std::log(p.geometric_sd), m = std::log(p.diameter);
+  return phi((std::log(r.largest) - m) / s) - phi((std::log(r.smallest) - m) / s);
+}
+
+void validate_grain_sizes(const PowderParams& p) {
+  const std::string name = size_distribution_name(p.distribution);
+  auto only_for = [&](bool given, const char* key, SizeDistribution d1, SizeDistribution d2) {
+    if (given && p.distribution != d1 && p.distribution != d2)
+      fail(fmt::format("powder.{}: only for size_distribution = \"{}\"{} (it is \"{}\")", key,
+                       size_distribution_name(d1), d1 == d2 ? "" : fmt::format(" or \"{}\"", size_distribution_name(d2)),
+                       name));
+  };
+  using SD = SizeDistribution;
+  only_for(p.diameter_sd > 0, "diameter_sd_mm", SD::normal, SD::normal);
+  only_for(p.geometric_sd > 0, "geometric_sd", SD::lognormal, SD::lognormal);
+  only_for(p.min_diameter > 0, "min_diameter_mm", SD::normal, SD::lognormal);
+  only_for(p.max_diameter > 0, "max_diameter_mm", SD::normal, SD::lognormal);
+  only_for(!p.table_diameters.empty(), "table_diameters_mm", SD::table, SD::table);
+  only_for(!p.table_number_fractions.empty(), "table_number_fractions", SD::table, SD::table);
+  if (p.distribution == SD::normal && p.diameter_sd == 0)
+    fail("powder.diameter_sd_mm: size_distribution = \"normal\" needs a standard deviation > 0");
+  if (p.distribution == SD::lognormal && !(p.geometric_sd > 1))
+    fail("powder.geometric_sd: size_distribution = \"lognormal\" needs a geometric standard deviation > 1");
+  if (p.distribution == SD::table) {
+    if (p.table_diameters.empty() || p.table_diameters.size() != p.table_number_fractions.size())
+      fail(fmt::format("powder.table_diameters_mm: size_distribution = \"table\" needs as many diameters as "
+                       "table_number_fractions ({} and {})", p.table_diameters.size(), p.table_number_fractions.size()));
+    double sum = 0;
+    for (size_t k = 0; k < p.table_diameters.size(); ++k) {
+      if (p.table_diameters[k] == 0) fail("powder.table_diameters_mm: every diameter must be > 0");
+      sum += p.table_number_fractions[k];
+    }
+    if (!(sum > 0)) fail("powder.table_number_fractions: must not all be 0");
+    return;
+  }
+  if (p.distribution == SD::monodisperse) return;
+  const GrainSizeRange r = grain_size_range(p);
+  if (!(r.smallest > 0))
+    fail(fmt::format("powder.min_diameter_mm: the distribution reaches {:g} mm; give min_diameter_mm > 0", r.smallest * 1e3));
+  if (!(r.largest > r.smallest))
+    fail(fmt::format("powder.max_diameter_mm = {:g}: must be above min_diameter_mm = {:g}", r.largest * 1e3,
+                     r.smallest * 1e3));
+  const double kept = kept_fraction(p, r);
+  if (!(kept >= 1e-3))
+    fail(fmt::format("powder.min_diameter_mm, max_diameter_mm: only {:.2g} of the {} distribution's draws fall between "
+                     "{:g} and {:g} mm; widen them or move diameter_mm between them",
+                     kept, name, r.smallest * 1e3, r.largest * 1e3));
+}
+
 }  // namespace
 
 RunConfig parse_config(const std::string& toml_text, const std::string& source_name) {
@@ -462,6 +552,7 @@ RunConfig parse_config(const std::string& toml_text, const std::string& source_n
   Reader reader(root);
   config_schema::visit(reader, config);
   reader.finish();
+  resolve_grain_mass(config, root);
   resolve_hertz_moduli(config);
   config.source = source_name;
   validate(config);
@@ -492,6 +583,11 @@ std::string config_reference_markdown() {
 
 std::vector<std::string> config_warnings(const RunConfig& c) {
   std::vector<std::string> out;
+  const double largest_grain = grain_size_range(c.powder).largest;
+  if (c.reaction.enabled && c.powder.count > 1 && c.reaction.ignition_distance < largest_grain)
+    out.push_back(fmt::format("reaction.ignition_distance_mm = {:g} is below the largest grain's diameter ({:g} mm): "
+                              "touching grains whose radii add up to more never ignite each other",
+                              c.reaction.ignition_distance * 1e3, largest_grain * 1e3));
   for (const auto& check : contact_duration_checks(c))
     if (c.run.time_step > check.contact_duration / 10 * (1 + 1e-9))  // t_c = 10 dt exactly is fine
       out.push_back(fmt::format("run.time_step_s = {:g} is above t_c/10 = {:.3g} s for contact.{}: expect a few % error "
@@ -524,12 +620,23 @@ void validate(const RunConfig& c) {
                          "move them apart", i, j, d * 1e3, (a + 0.5 * o.diameter) * 1e3));
     }
   }
-  if (c.powder.count > 0 && 0.5 * c.powder.diameter >= std::min(Rv, Lh))
-    fail("powder.diameter_mm: a grain does not fit in the vial");
+  validate_grain_sizes(c.powder);
+  const GrainSizeRange grains = grain_size_range(c.powder);
+  if (c.powder.count > 0 && 0.5 * grains.largest >= std::min(Rv, Lh))
+    fail(fmt::format("powder.diameter_mm: a grain of {:g} mm does not fit in the vial", grains.largest * 1e3));
   // Rough capacity check: random placement cannot exceed ~30 % volume fraction.
   double solid = 0;
   for (auto& b : c.balls) solid += M_PI / 6 * std::pow(b.diameter, 3);
-  solid += c.powder.count * M_PI / 6 * std::pow(c.powder.diameter, 3);
+  if (c.powder.distribution == SizeDistribution::monodisperse) {
+    solid += c.powder.count * M_PI / 6 * std::pow(c.powder.diameter, 3);
+  } else if (c.powder.count > 0) {
+    // The grains' volume from their draws (from a million of them, scaled, for more).
+    PowderParams sample = c.powder;
+    sample.count = std::min(c.powder.count, 1000000);
+    double drawn = 0;
+    for (double d : grain_diameters(sample, c.run.seed)) drawn += M_PI / 6 * d * d * d;
+    solid += drawn * (static_cast<double>(c.powder.count) / sample.count);
+  }
   const double vial_volume = M_PI * Rv * Rv * c.vial.length;
   if (solid > 0.3 * vial_volume)
     fail(fmt::format("powder.count = {}: bodies fill {:.0f} % of the vial, too much for an overlap-free start "

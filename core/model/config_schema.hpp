@@ -34,10 +34,29 @@ void visit(Visitor& v, RunConfig& c) {
 
   v.balls(c.balls);
 
-  v.section("powder", "the reactive grains (monodisperse)");
+  v.section("powder", "the reactive grains: one size, or a size distribution (docs/model.md section 3)");
   v.integer("count", c.powder.count, 0, "number of grains");
-  v.real("mass_g", c.powder.mass, 1e-3, Bound::positive, "mass of one grain (g)");
-  v.real("diameter_mm", c.powder.diameter, 1e-3, Bound::positive, "diameter of one grain (mm)");
+  v.real("mass_g", c.powder.mass, 1e-3, Bound::positive, "mass of a grain of diameter_mm (g)");
+  v.real("diameter_mm", c.powder.diameter, 1e-3, Bound::positive,
+         "diameter of the grains (mm); normal: the mean; lognormal: the median");
+  {
+    std::string sizes = size_distribution_name(c.powder.distribution);
+    v.choice("size_distribution", sizes, {"monodisperse", "normal", "lognormal", "table"},
+             "grain sizes: one diameter, or drawn per grain (seeded by run.seed)");
+    c.powder.distribution = size_distribution_from(sizes);
+  }
+  v.real("diameter_sd_mm", c.powder.diameter_sd, 1e-3, Bound::non_negative, "normal: standard deviation (mm)");
+  v.real("geometric_sd", c.powder.geometric_sd, 1, Bound::non_negative, "lognormal: geometric standard deviation (> 1)");
+  v.real("min_diameter_mm", c.powder.min_diameter, 1e-3, Bound::non_negative,
+         "normal, lognormal: smallest diameter drawn (mm); 0: mean - 3 sd, or median / gsd^3");
+  v.real("max_diameter_mm", c.powder.max_diameter, 1e-3, Bound::non_negative,
+         "normal, lognormal: largest diameter drawn (mm); 0: mean + 3 sd, or median * gsd^3");
+  v.reals("table_diameters_mm", c.powder.table_diameters, 1e-3, "table: the diameters (mm)");
+  v.reals("table_number_fractions", c.powder.table_number_fractions, 1,
+          "table: how many grains of each diameter, relative (number fractions)");
+  v.real("density_g_per_cm3", c.powder.density, 1e3, Bound::non_negative,
+         "density of the grains (g/cm^3), which gives every grain's mass; 0: that of a grain of mass_g and "
+         "diameter_mm");
   v.text("material", c.powder.material, "material of the grains, for Hertz contacts (a name in [materials])");
 
   v.section("contact", "the normal force per pair type: Eq. (1), linear spring-dashpot, or Hertz (docs/model.md section 4)");
@@ -46,7 +65,7 @@ void visit(Visitor& v, RunConfig& c) {
   v.materials(c.materials);
 
   v.section("neighbors", "Verlet list built through the cell grid");
-  v.real("skin_mm", c.neighbors.skin, 1e-3, Bound::positive, "list radius beyond max(2a, d_ig) (mm)");
+  v.real("skin_mm", c.neighbors.skin, 1e-3, Bound::positive, "list radius beyond max(2 a_max, d_ig) (mm), a_max the largest grain radius");
   v.integer("reorder_every_builds", c.neighbors.reorder_every_builds, 0,
             "store the grains in space order every n-th list build, for memory locality (0: never; results "
             "differ in the last bits only)");

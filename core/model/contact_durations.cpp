@@ -1,5 +1,7 @@
 #include "model/contact_durations.hpp"
 
+#include "model/grain_sizes.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -66,12 +68,14 @@ std::vector<DurationCheck> contact_duration_checks(const RunConfig& c) {
     }
   }
   const bool powder = c.powder.count > 0;
-  const double grain = c.powder.mass;
+  // The smallest grain: the lightest, with the shortest contacts.
+  const double smallest_grain = grain_size_range(c.powder).smallest;
+  const double grain = grain_mass(c.powder, smallest_grain);
   // Radii for Hertz pairs: the largest effective radius of each pair type, which gives its
   // shortest contact (t_c ~ (m*^2 / (R* E*^2 v))^(1/5)); the side wall's, above the base's.
   double largest_ball = 0;
   for (auto& b : c.balls) largest_ball = std::max(largest_ball, 0.5 * b.diameter);
-  const double a_grain = 0.5 * c.powder.diameter, vial_radius = 0.5 * c.vial.diameter;
+  const double a_grain = 0.5 * smallest_grain, vial_radius = 0.5 * c.vial.diameter;
   auto r_star = [](double a, double b) { return a * b / (a + b); };
   struct Case { int type; bool present; double m, R; };  // type: index into pair_names
   const Case cases[] = {

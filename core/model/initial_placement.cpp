@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "model/config.hpp"
+#include "model/grain_sizes.hpp"
 
 namespace millfire {
 namespace {
@@ -57,7 +58,7 @@ Placement place_bodies(const RunConfig& c) {
   const double Rv = 0.5 * c.vial.diameter, Lh = 0.5 * c.vial.length;
   std::mt19937_64 rng(c.run.seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  OccupancyGrid grid(std::max(c.powder.diameter, 1e-6));
+  OccupancyGrid grid(std::max(grain_size_range(c.powder).largest, 1e-6));
   Placement out;
   auto random_spot = [&](double a) {
     for (;;) {  // uniform in the cylinder shrunk by a
@@ -86,7 +87,8 @@ Placement place_bodies(const RunConfig& c) {
                                          : place(0.5 * b.diameter, "ball", i));
   }
   out.powder_position.reserve(c.powder.count);
-  for (int i = 0; i < c.powder.count; ++i) out.powder_position.push_back(place(0.5 * c.powder.diameter, "grain", i));
+  for (double d : grain_diameters(c.powder, c.run.seed)) out.powder_radius.push_back(0.5 * d);  // largest first
+  for (int i = 0; i < c.powder.count; ++i) out.powder_position.push_back(place(out.powder_radius[i], "grain", i));
   return out;
 }
 

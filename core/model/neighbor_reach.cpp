@@ -1,12 +1,14 @@
 #include "model/neighbor_reach.hpp"
 
+#include "model/grain_sizes.hpp"
+
 #include <algorithm>
 #include <cmath>
 
 namespace millfire {
 
 double interaction_radius_of(const RunConfig& c) {
-  double r = c.powder.diameter;
+  double r = grain_size_range(c.powder).largest;  // 2 a_max: the largest pair of grains touches within it
   if (c.reaction.enabled) r = std::max(r, c.reaction.ignition_distance);
   return r;
 }

@@ -51,10 +51,36 @@ struct BallParams {
   std::string material = "steel";  // for Hertz contacts
 };
 
+// Grain sizes (docs/model.md section 3): one diameter, or drawn per grain (seeded by
+// run.seed) from a truncated normal or lognormal distribution or a table of diameters.
+enum class SizeDistribution { monodisperse, normal, lognormal, table };
+inline const char* size_distribution_name(SizeDistribution d) {
+  switch (d) {
+    case SizeDistribution::normal: return "normal";
+    case SizeDistribution::lognormal: return "lognormal";
+    case SizeDistribution::table: return "table";
+    default: return "monodisperse";
+  }
+}
+inline SizeDistribution size_distribution_from(const std::string& name) {
+  if (name == "normal") return SizeDistribution::normal;
+  if (name == "lognormal") return SizeDistribution::lognormal;
+  if (name == "table") return SizeDistribution::table;
+  return SizeDistribution::monodisperse;
+}
+
 struct PowderParams {
   int count = 5000;
-  double mass = 7e-7;        // kg (7e-4 g)
-  double diameter = 0.6e-3;  // m
+  double mass = 7e-7;        // kg (7e-4 g): of a grain of `diameter`
+  double diameter = 0.6e-3;  // m: the diameter; normal: the mean; lognormal: the median
+  SizeDistribution distribution = SizeDistribution::monodisperse;
+  double diameter_sd = 0;      // m, normal: standard deviation
+  double geometric_sd = 0;     // lognormal: geometric standard deviation (> 1)
+  double min_diameter = 0;     // m: truncation (0: mean - 3 sd, or median / gsd^3)
+  double max_diameter = 0;     // m: truncation (0: mean + 3 sd, or median * gsd^3)
+  std::vector<double> table_diameters;         // m, table
+  std::vector<double> table_number_fractions;  // table: relative numbers of grains
+  double density = 0;          // kg/m^3 (0: that of a grain of `mass` and `diameter`)
   std::string material = "titanium";  // for Hertz contacts (the paper's powder is Ti + C)
 };
 
