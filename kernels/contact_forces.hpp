@@ -28,11 +28,11 @@ KOKKOS_INLINE_FUNCTION Vec3 row(const V& v, int i) {
 
 // Force on body 1 from a contact with overlap d > 0 along n (pointing from 2 to 1);
 // effective_radius() gives R* for Hertz's law.
-template <class EffectiveRadius>
+template <LawSet Laws, class EffectiveRadius>
 KOKKOS_INLINE_FUNCTION Vec3 pair_force(const ContactLaws& laws, PairType type, double m_star, double overlap,
                                        Vec3 normal, Vec3 relative_velocity, const EffectiveRadius& effective_radius) {
   const double overlap_rate = -dot(relative_velocity, normal);
-  return laws.normal_force(type, m_star, overlap, overlap_rate, effective_radius) * normal;
+  return laws.normal_force<Laws>(type, m_star, overlap, overlap_rate, effective_radius) * normal;
 }
 
 // R* of a sphere of radius a against the vial's side of radius R (concave): the geometric
@@ -46,16 +46,18 @@ KOKKOS_INLINE_FUNCTION double side_wall_radius(double a, double vial_radius) {
 // one division (perf: the force loop waited on its sqrt and two divisions per contact):
 // with q = 1 / ((m1 + m2) |d|), 1/|d| = (m1 + m2) q and m1 m2 / (m1 + m2) = m1 m2 |d| q.
 // reach = a1 + a2, the radii's sum.
+template <LawSet Laws>
 KOKKOS_INLINE_FUNCTION Vec3 sphere_pair_force(const ContactLaws& laws, PairType type, double m1, double m2, Vec3 d,
                                               double dist_sq, double a1, double a2, double reach,
                                               Vec3 relative_velocity) {
   const double dist = kmath::sqrt(dist_sq);
   const double total = m1 + m2;
   const double q = 1.0 / (total * dist);
-  return pair_force(laws, type, m1 * m2 * dist * q, reach - dist, (total * q) * d, relative_velocity,
-                    [=] { return a1 * a2 / reach; });
+  return pair_force<Laws>(laws, type, m1 * m2 * dist * q, reach - dist, (total * q) * d, relative_velocity,
+                          [=] { return a1 * a2 / reach; });
 }
 
+template <LawSet Laws>
 KOKKOS_INLINE_FUNCTION Vec3 wall_force(const ContactModel& model, PairType type, double mass, Vec3 r, Vec3 v,
                                        double a) {
   Vec3 f;
@@ -63,32 +65,33 @@ KOKKOS_INLINE_FUNCTION Vec3 wall_force(const ContactModel& model, PairType type,
     const WallContact side = side_contact(model.vial, r, a);
     if (side.overlap > 0) {
       const double vial_radius = model.vial.radius;
-      f = f + pair_force(model.laws, type, mass, side.overlap, side.normal, v,
-                         [=] { return side_wall_radius(a, vial_radius); });
+      f = f + pair_force<Laws>(model.laws, type, mass, side.overlap, side.normal, v,
+                               [=] { return side_wall_radius(a, vial_radius); });
     }
   }
   const WallContact base = base_contact(model.vial, r, a);
-  if (base.overlap > 0) f = f + pair_force(model.laws, type, mass, base.overlap, base.normal, v, [=] { return a; });
+  if (base.overlap > 0)
+    f = f + pair_force<Laws>(model.laws, type, mass, base.overlap, base.normal, v, [=] { return a; });
   return f;
 }
 
 // Ball-particle force on the particle (the ball gets its negative).
-template <class Bodies>
+template <LawSet Laws = LawSet::any, class Bodies>
 KOKKOS_INLINE_FUNCTION Vec3 ball_on_particle(const ContactLaws& laws, const Bodies& balls, int b, Vec3 r, Vec3 v,
                                              double a, double m) {
   const Vec3 d = r - row(balls.position, b);
   const double dist_sq = dot(d, d);
   const double reach = a + balls.radius(b);
   if (dist_sq >= reach * reach) return {};
-  return sphere_pair_force(laws, PairType::ball_particle, m, balls.mass(b), d, dist_sq, a, balls.radius(b), reach,
+  return sphere_pair_force<Laws>(laws, PairType::ball_particle, m, balls.mass(b), d, dist_sq, a, balls.radius(b), reach,
                            v - row(balls.velocity, b));
 }
 }  // namespace detail
 
-// Contact force on every powder particle.
-template <class ExecSpace, class MemorySpace>
-void compute_powder_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state,
-                           const NeighborList<MemorySpace>& neighbors, const ContactModel& model) {
+namespace detail {
+template <LawSet Laws, class ExecSpace, class MemorySpace>
+void powder_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state,
+                   const NeighborList<MemorySpace>& neighbors, const ContactModel& model) {
   const auto powder = state.powder;
   const auto balls = state.balls;
   const auto list = neighbors.rows();
@@ -98,7 +101,7 @@ void compute_powder_forces(const ExecSpace& exec, const SystemState<MemorySpace>
         using namespace detail;
         const Vec3 ri = row(powder.position, i), vi = row(powder.velocity, i);
         const double ai = powder.radius(i), mi = powder.mass(i);
-        Vec3 f = wall_force(model, PairType::particle_vial, mi, ri, vi, ai);
+        Vec3 f = wall_force<Laws>(model, PairType::particle_vial, mi, ri, vi, ai);
         const int nn = list.size(i);
         for (int k = 0; k < nn; ++k) {
           const int j = list(i, k);
@@ -107,14 +110,24 @@ void compute_powder_forces(const ExecSpace& exec, const SystemState<MemorySpace>
           const double reach = ai + aj;
           const double dist_sq = dot(d, d);
           if (dist_sq >= reach * reach) continue;
-          f = f + sphere_pair_force(model.laws, PairType::particle_particle, mi, powder.mass(j), d, dist_sq, ai, aj,
-                                    reach, vi - row(powder.velocity, j));
+          f = f + sphere_pair_force<Laws>(model.laws, PairType::particle_particle, mi, powder.mass(j), d, dist_sq, ai,
+                                          aj, reach, vi - row(powder.velocity, j));
         }
-        for (int b = 0; b < n_balls; ++b) f = f + ball_on_particle(model.laws, balls, b, ri, vi, ai, mi);
+        for (int b = 0; b < n_balls; ++b) f = f + ball_on_particle<Laws>(model.laws, balls, b, ri, vi, ai, mi);
         powder.force(i, 0) = f.x;
         powder.force(i, 1) = f.y;
         powder.force(i, 2) = f.z;
       });
+}
+}  // namespace detail
+
+// Contact force on every powder particle (compiled without the Hertz branch when every law
+// is linear).
+template <class ExecSpace, class MemorySpace>
+void compute_powder_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state,
+                           const NeighborList<MemorySpace>& neighbors, const ContactModel& model) {
+  if (model.laws.all_linear()) detail::powder_forces<LawSet::linear>(exec, state, neighbors, model);
+  else detail::powder_forces<LawSet::any>(exec, state, neighbors, model);
 }
 
 // Scratch for the ball's share of the ball-particle forces: summed per fixed chunk of
@@ -139,10 +152,10 @@ struct BallReductionBuffer {
         partial("millfire::forces::ball_partial", (particles + chunk - 1) / chunk, balls, 3) {}
 };
 
-// Contact force on every ball: from the vial, the other balls and the powder.
-template <class ExecSpace, class MemorySpace>
-void compute_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state, const ContactModel& model,
-                         const BallReductionBuffer<MemorySpace>& buffer) {
+namespace detail {
+template <LawSet Laws, class ExecSpace, class MemorySpace>
+void ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state, const ContactModel& model,
+                 const BallReductionBuffer<MemorySpace>& buffer) {
   const auto powder = state.powder;
   const auto balls = state.balls;
   const auto partial = buffer.partial;
@@ -158,7 +171,7 @@ void compute_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& 
           Vec3 sum;
           const int end = kmath::min(n_powder, (c + 1) * chunk);
           for (int i = c * chunk; i < end; ++i)
-            sum = sum - ball_on_particle(model.laws, balls, b, row(powder.position, i), row(powder.velocity, i),
+            sum = sum - ball_on_particle<Laws>(model.laws, balls, b, row(powder.position, i), row(powder.velocity, i),
                                          powder.radius(i), powder.mass(i));
           partial(c, b, 0) = sum.x;
           partial(c, b, 1) = sum.y;
@@ -170,7 +183,7 @@ void compute_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& 
         using namespace detail;
         const Vec3 rb = row(balls.position, b), vb = row(balls.velocity, b);
         const double ab = balls.radius(b), mb = balls.mass(b);
-        Vec3 f = wall_force(model, PairType::ball_vial, mb, rb, vb, ab);
+        Vec3 f = wall_force<Laws>(model, PairType::ball_vial, mb, rb, vb, ab);
         for (int o = 0; o < n_balls; ++o) {
           if (o == b) continue;
           const Vec3 d = rb - row(balls.position, o);
@@ -178,7 +191,7 @@ void compute_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& 
           const double reach = ab + ao;
           const double dist_sq = dot(d, d);
           if (dist_sq >= reach * reach) continue;
-          f = f + sphere_pair_force(model.laws, PairType::ball_ball, mb, balls.mass(o), d, dist_sq, ab, ao, reach,
+          f = f + sphere_pair_force<Laws>(model.laws, PairType::ball_ball, mb, balls.mass(o), d, dist_sq, ab, ao, reach,
                                     vb - row(balls.velocity, o));
         }
         for (int c = 0; c < chunks; ++c) f = f + Vec3{partial(c, b, 0), partial(c, b, 1), partial(c, b, 2)};
@@ -186,6 +199,15 @@ void compute_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& 
         balls.force(b, 1) = f.y;
         balls.force(b, 2) = f.z;
       });
+}
+}  // namespace detail
+
+// Contact force on every ball: from the vial, the other balls and the powder.
+template <class ExecSpace, class MemorySpace>
+void compute_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state, const ContactModel& model,
+                         const BallReductionBuffer<MemorySpace>& buffer) {
+  if (model.laws.all_linear()) detail::ball_forces<LawSet::linear>(exec, state, model, buffer);
+  else detail::ball_forces<LawSet::any>(exec, state, model, buffer);
 }
 
 }  // namespace millfire

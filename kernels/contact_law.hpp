@@ -29,6 +29,10 @@ struct PairLaw {
 
 enum class PairType : int { ball_vial = 0, particle_vial, ball_particle, particle_particle, ball_ball, count };
 
+// The laws a force kernel is compiled for: the linear law alone (Eq. (1) everywhere, the
+// paper's case: no test of the law inside the contact loops), or any.
+enum class LawSet { linear, any };
+
 struct ContactLaws {
   PairLaw law[static_cast<int>(PairType::count)];
   bool clamp_attraction = true;  // a dashpot must not pull surfaces together
@@ -38,18 +42,23 @@ struct ContactLaws {
 
   // Magnitude of the normal force along n (positive = repulsive). effective_radius() gives
   // the contact's R*, which only Hertz's law needs (it costs a division).
-  template <class EffectiveRadius>
+  template <LawSet Laws = LawSet::any, class EffectiveRadius>
   KOKKOS_INLINE_FUNCTION double normal_force(PairType t, double reduced_mass, double overlap, double overlap_rate,
                                              const EffectiveRadius& effective_radius) const {
     const PairLaw& p = (*this)[t];
     double f;
-    if (p.hertz_stiffness > 0) {
+    if (Laws == LawSet::any && p.hertz_stiffness > 0) {
       const double s = kmath::sqrt(effective_radius() * overlap);
       f = p.hertz_stiffness * s * overlap + p.hertz_damping * kmath::sqrt(s * reduced_mass) * overlap_rate;
     } else {
       f = p.k_n(reduced_mass) * overlap + p.g_n(reduced_mass) * overlap_rate;
     }
     return (clamp_attraction && f < 0) ? 0.0 : f;
+  }
+  bool all_linear() const {
+    for (const PairLaw& p : law)
+      if (p.hertz_stiffness > 0) return false;
+    return true;
   }
   // The elastic energy stored at overlap d: 1/2 k_n d^2, or (2/5) (4/3) E* s d^2 (Hertz).
   template <class EffectiveRadius>
