@@ -9,5 +9,7 @@ if(TARGET millfire_render)
   target_link_libraries(millfire_run PUBLIC millfire_render)
   target_compile_definitions(millfire_run PRIVATE MILLFIRE_WITH_RENDER=1)
 endif()
-target_compile_definitions(millfire_run PRIVATE MILLFIRE_VERSION="${PROJECT_VERSION}")
+# Numbers, not a quoted string: nvcc_wrapper passes a string definition on mangled.
+target_compile_definitions(millfire_run PRIVATE MILLFIRE_VERSION_MAJOR=${PROJECT_VERSION_MAJOR}
+                           MILLFIRE_VERSION_MINOR=${PROJECT_VERSION_MINOR} MILLFIRE_VERSION_PATCH=${PROJECT_VERSION_PATCH})
 millfire_host_sources(millfire_run ${sources})

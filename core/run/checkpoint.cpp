@@ -88,7 +88,8 @@ std::uint64_t fnv1a(const std::string& text) {
 }  // namespace
 
 std::string checkpoint_writer_id() {
-  return fmt::format("millfire {}, checkpoint format {}", MILLFIRE_VERSION, checkpoint_format);
+  return fmt::format("millfire {}.{}.{}, checkpoint format {}", MILLFIRE_VERSION_MAJOR, MILLFIRE_VERSION_MINOR,
+                     MILLFIRE_VERSION_PATCH, checkpoint_format);
 }
 
 std::uint64_t config_fingerprint(const RunConfig& config) { return fnv1a(resolved_config_toml(config)); }
