@@ -57,6 +57,18 @@ void audit_step(const SimulationOn<ExecSpace>& sim, double interaction_radius, A
   ++audit.steps;
 }
 
+// The audit of the state as it is and after each of `steps` steps.
+template <class ExecSpace>
+Audit audit_run(SimulationOn<ExecSpace>& sim, double interaction_radius, long steps) {
+  Audit audit;
+  audit_step(sim, interaction_radius, audit);
+  for (long k = 0; k < steps; ++k) {
+    sim.step();
+    audit_step(sim, interaction_radius, audit);
+  }
+  return audit;
+}
+
 template <class ExecSpace>
 class RunPairCompleteness : public ::testing::Test {};
 TYPED_TEST_SUITE(RunPairCompleteness, Backends);
@@ -67,13 +79,8 @@ TYPED_TEST(RunPairCompleteness, EveryNearPairIsListedAtEveryStepOfAShakenRun) {
   sim.ignite(0);
   const double interaction = interaction_radius_of(config);
   ASSERT_DOUBLE_EQ(interaction, 0.7e-3);
-  Audit audit;
-  audit_step(sim, interaction, audit);
   const long steps = 6000;  // 30 ms: the powder leaves its placement and packs against a base
-  for (long k = 0; k < steps; ++k) {
-    sim.step();
-    audit_step(sim, interaction, audit);
-  }
+  const Audit audit = audit_run(sim, interaction, steps);
   const auto& list = sim.neighbor_list();
   std::printf("shaken run: %ld steps audited, %ld near pairs (%ld overlapping), %d builds, %ld renumberings, %ld "
               "rebuild tests passed by the escape check\n",
@@ -107,13 +114,8 @@ TYPED_TEST(RunPairCompleteness, EveryNearPairIsListedWithGrainsOfOneToThreeDiame
   EXPECT_EQ(big + small, 600);
   EXPECT_GT(big, 250);
   EXPECT_GT(small, 250);
-  Audit audit;
-  audit_step(sim, interaction, audit);
   const long steps = 3000;
-  for (long k = 0; k < steps; ++k) {
-    sim.step();
-    audit_step(sim, interaction, audit);
-  }
+  const Audit audit = audit_run(sim, interaction, steps);
   const auto& list = sim.neighbor_list();
   std::printf("polydisperse shaken run: %ld big and %ld small grains, %ld steps audited, %ld near pairs (%ld "
               "overlapping), %d builds, %ld renumberings\n",
