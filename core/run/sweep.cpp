@@ -135,11 +135,12 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
 
   // The reaction does not act back on the grains' motion, so each seed's relaxation up to
   // the first ignition is simulated once and every value continues from it.
-  auto config_of = [&](unsigned long long seed, const std::string* value) {
+  auto config_of = [&](unsigned long long seed, const std::string* value, const std::string& extra = "") {
     std::vector<std::string> sets = spec.overrides;
     sets.push_back(fmt::format("run.seed={}", seed));
     sets.push_back("render.enabled=false");
     if (value && !spec.parameter.empty()) sets.push_back(spec.parameter + "=" + *value);
+    if (!extra.empty()) sets.push_back(extra);
     const std::string name = value ? fmt::format("{} [{} seed={}]", source,
                                                  spec.parameter.empty() ? "" : spec.parameter + "=" + *value, seed)
                                    : fmt::format("{} [seed={}]", source, seed);
@@ -196,11 +197,9 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
     if (relaxed_once) {
       if (share.alone()) fmt::print("millfire sweep: seed {}: relaxation to t = {:g} s{}", item.seed, relax.until, pending);
       std::fflush(stdout);
-      std::vector<std::string> no_fire = spec.overrides;
-      no_fire.push_back(fmt::format("run.seed={}", item.seed));
-      no_fire.push_back("render.enabled=false");
-      no_fire.push_back(fmt::format("reaction.ignition_start_time_s={}", 2 * base.run.end_time + 1));
-      mechanics = run_case(parse_config(apply_overrides(text, no_fire), base.source), relax);
+      mechanics = run_case(
+          config_of(item.seed, nullptr, fmt::format("reaction.ignition_start_time_s={}", 2 * base.run.end_time + 1)),
+          relax);
       fmt::print("{} {:.0f} s wall\n", share.alone() ? "" : fmt::format("millfire sweep{}: seed {}: relaxation to t = {:g} s:", who, item.seed, relax.until),
                  mechanics.wall_seconds + mechanics.settle_wall_seconds);
     }
