@@ -145,11 +145,12 @@ struct BallReductionBuffer {
     return spread > 32 ? spread : 32;
   }
   int chunk = 512;
-  Kokkos::View<double***, Kokkos::LayoutRight, MemorySpace> partial;  // (chunk, ball, xyz)
+  // (chunk, ball, xyz), and the torque's xyz after them with friction (kernels/frictional_forces.hpp)
+  Kokkos::View<double***, Kokkos::LayoutRight, MemorySpace> partial;
   BallReductionBuffer() = default;
-  BallReductionBuffer(int particles, int balls)
+  BallReductionBuffer(int particles, int balls, int components = 3)
       : chunk(chunk_for(particles)),
-        partial("millfire::forces::ball_partial", (particles + chunk - 1) / chunk, balls, 3) {}
+        partial("millfire::forces::ball_partial", (particles + chunk - 1) / chunk, balls, components) {}
 };
 
 namespace detail {

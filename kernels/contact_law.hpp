@@ -18,6 +18,14 @@ struct PairLaw {
   double damping_per_mass = 0;    // 2 beta w0, 1/s ((e, t_c) form)
   double hertz_stiffness = 0;     // (4/3) E*, Pa (Hertz; > 0 selects it)
   double hertz_damping = 0;       // c sqrt(2 E*), sqrt(Pa) (Hertz)
+  // Tangential force and rolling resistance (kernels/tangential_law.hpp); friction = 0 and
+  // rolling_friction = 0 leave the contact frictionless, Eq. (1) alone.
+  double friction = 0;                  // Coulomb coefficient mu
+  double tangential_stiffness_ratio = 0;// k_t / k_n (linear laws)
+  double tangential_damping_ratio = 0;  // g_t / g_n (linear laws)
+  double mindlin_stiffness = 0;         // 8 G*, Pa (Hertz: k_t = 8 G* sqrt(R* d))
+  double mindlin_damping = 0;           // c sqrt(8 G*), sqrt(Pa) (Hertz)
+  double rolling_friction = 0;          // mu_r: rolling torque mu_r R* F_n (constant, type A)
 
   KOKKOS_INLINE_FUNCTION double k_n(double reduced_mass) const {
     return stiffness + reduced_mass * stiffness_per_mass;
@@ -45,10 +53,18 @@ struct ContactLaws {
   template <LawSet Laws = LawSet::any, class EffectiveRadius>
   KOKKOS_INLINE_FUNCTION double normal_force(PairType t, double reduced_mass, double overlap, double overlap_rate,
                                              const EffectiveRadius& effective_radius) const {
+    double s = 0;
+    return normal_force<Laws>(t, reduced_mass, overlap, overlap_rate, effective_radius, s);
+  }
+  // The same, also giving Hertz's s = sqrt(R* d) (0 for a linear law), which Mindlin's
+  // tangential stiffness takes.
+  template <LawSet Laws = LawSet::any, class EffectiveRadius>
+  KOKKOS_INLINE_FUNCTION double normal_force(PairType t, double reduced_mass, double overlap, double overlap_rate,
+                                             const EffectiveRadius& effective_radius, double& s) const {
     const PairLaw& p = (*this)[t];
     double f;
     if (Laws == LawSet::any && p.hertz_stiffness > 0) {
-      const double s = kmath::sqrt(effective_radius() * overlap);
+      s = kmath::sqrt(effective_radius() * overlap);
       f = p.hertz_stiffness * s * overlap + p.hertz_damping * kmath::sqrt(s * reduced_mass) * overlap_rate;
     } else {
       f = p.k_n(reduced_mass) * overlap + p.g_n(reduced_mass) * overlap_rate;
@@ -59,6 +75,13 @@ struct ContactLaws {
     for (const PairLaw& p : law)
       if (p.hertz_stiffness > 0) return false;
     return true;
+  }
+  // Whether some pair type has friction or rolling resistance: the bodies then rotate and
+  // the contacts keep a tangential history (kernels/contact_history.hpp).
+  bool frictional() const {
+    for (const PairLaw& p : law)
+      if (p.friction > 0 || p.rolling_friction > 0) return true;
+    return false;
   }
   // The elastic energy stored at overlap d: 1/2 k_n d^2, or (2/5) (4/3) E* s d^2 (Hertz).
   template <class EffectiveRadius>

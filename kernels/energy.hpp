@@ -1,10 +1,12 @@
 #pragma once
-// Energy bookkeeping for tests and settling: kinetic energy (vial frame), potential energy
+// Energy bookkeeping for tests and settling: kinetic energy (vial frame; with the spins'
+// when the bodies rotate), potential energy
 // in the frame's gravity, and the elastic energy stored in the contacts (1/2 k_n d^2, or Hertz's).
 #include <Kokkos_Core.hpp>
 
 #include "contact_forces.hpp"
 #include "grain_policy.hpp"
+#include "spin.hpp"
 
 namespace millfire {
 
@@ -90,6 +92,8 @@ EnergyTally energy(const ExecSpace& exec, const SystemState<MemorySpace>& state,
       },
       ball_g, ball_el);
   tally.kinetic = kinetic_energy(exec, powder) + kinetic_energy(exec, balls);
+  if (powder.spin.extent(0) > 0 || balls.spin.extent(0) > 0)
+    tally.kinetic += rotational_energy(exec, powder) + rotational_energy(exec, balls);
   tally.gravitational = gravitational + ball_g;
   tally.elastic = elastic + ball_el;
   return tally;

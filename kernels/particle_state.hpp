@@ -13,6 +13,9 @@ struct BodyViews {
 
   vector_view position, velocity, force;
   scalar_view radius, mass;
+  // Angular velocity relative to the vial and torque, vial-frame components: allocated
+  // only when some contact has friction (empty otherwise: the bodies do not rotate).
+  vector_view spin, torque;
 
   BodyViews() = default;
   BodyViews(const std::string& prefix, int count)
@@ -23,6 +26,10 @@ struct BodyViews {
         mass(prefix + "::mass", count) {}
 
   KOKKOS_INLINE_FUNCTION int size() const { return static_cast<int>(position.extent(0)); }
+  void allocate_rotation(const std::string& prefix) {
+    spin = vector_view(prefix + "::spin", size());
+    torque = vector_view(prefix + "::torque", size());
+  }
 };
 
 // Reaction state of docs/model.md section 6. ignition_time < 0 means "unreacted".

@@ -95,8 +95,7 @@ template <class ExecSpace, class View>
 void gather_rows_of(const ExecSpace& exec, const Kokkos::View<int*, typename View::memory_space>& order,
                     const View& v, Kokkos::View<double*, typename View::memory_space>* scratch = nullptr) {
   if (v.extent(0) == 0) return;
-  // data_type is T* or T*[n]: the pointer is one dimension more than std::rank counts.
-  using rank = std::integral_constant<int, static_cast<int>(std::rank<typename View::data_type>::value) + 1>;
+  using rank = std::integral_constant<int, static_cast<int>(View::rank)>;
   using value_type = typename View::value_type;
   using unmanaged = Kokkos::View<typename View::data_type, typename View::array_layout, typename View::memory_space,
                                  Kokkos::MemoryTraits<Kokkos::Unmanaged>>;
@@ -145,6 +144,7 @@ class SpaceOrdering {
   void gather(const ExecSpace& exec, const Views&... views) {
     (gather_rows_of(exec, order_, views, keeps_scratch ? &scratch_ : nullptr), ...);
   }
+  const index_view& last_order() const { return order_; }
   std::size_t device_bytes() const { return view_bytes(order_, block_start_, scratch_); }
 
  private:

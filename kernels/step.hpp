@@ -21,9 +21,12 @@
 #include "ball_hits.hpp"
 #include "ball_impacts.hpp"
 #include "contact_forces.hpp"
+#include "contact_history.hpp"
+#include "frictional_forces.hpp"
 #include "fused_step.hpp"
 #include "neighbor_list.hpp"
 #include "reaction.hpp"
+#include "spin.hpp"
 
 namespace millfire {
 
@@ -38,8 +41,22 @@ struct StepSystem {
   BallReductionBuffer<MemorySpace> ball_buffer;
   ImpactRecorder<MemorySpace> impacts;
   Kokkos::View<double*, MemorySpace> hardest_hit;  // per grain, while EndOfStep::track_hits
+  ContactHistory<MemorySpace> history;  // the tangential springs, with friction (else off)
   bool powder_kick_pending = false;  // the grains' velocities are v(t-dt/2): the last closing kick was left undone
 };
+
+// With friction or rolling resistance in some pair law, the bodies get spins and torques and
+// the contacts their springs (kernels/contact_history.hpp), laid out as the current list;
+// call after the list's first build. Frictionless laws leave the system as it is.
+template <class ExecSpace, class MemorySpace>
+void prepare_rotation(const ExecSpace& exec, StepSystem<MemorySpace>& s, double dt) {
+  if (!s.model.laws.frictional()) return;
+  s.state.powder.allocate_rotation("millfire::powder");
+  s.state.balls.allocate_rotation("millfire::balls");
+  s.history = ContactHistory<MemorySpace>(s.state.powder.size(), s.state.balls.size(), dt);
+  s.history.clear(exec, s.neighbors.rows());
+  s.ball_buffer = BallReductionBuffer<MemorySpace>(s.state.powder.size(), s.state.balls.size(), 6);
+}
 
 enum class StepStage { kick_drift, neighbours, forces, closing_kick, ignition };
 
@@ -51,8 +68,12 @@ struct NoStepHooks {
 
 // Forces at the current positions: the grains' contacts through the list, the balls'
 // through a reduction over the grains.
+// With friction, `update` says whether the springs are stretched over a step (inside one)
+// or only read (a force evaluation between steps).
 template <class ExecSpace, class MemorySpace>
-void compute_forces(const ExecSpace& exec, StepSystem<MemorySpace>& s) {
+void compute_forces(const ExecSpace& exec, StepSystem<MemorySpace>& s, HistoryUpdate update = HistoryUpdate::hold) {
+  if (s.history.on)
+    return compute_frictional_forces(exec, s.state, s.neighbors, s.model, s.history, s.ball_buffer, update);
   compute_powder_forces(exec, s.state, s.neighbors, s.model);
   compute_ball_forces(exec, s.state, s.model, s.ball_buffer);
 }
@@ -136,12 +157,23 @@ void verlet_step(const ExecSpace& exec, StepSystem<MemorySpace>& s, const FrameT
   if (form == StepForm::plain || !can_defer_powder_kick<ExecSpace>) end.powder_kick = true;
   const DisplacementBound moved = kick_drift_stage(exec, s, now, dt, form);
   s.powder_kick_pending = !end.powder_kick;
+  if (s.history.on) {
+    spin_half_kick(exec, s.state.powder, now, dt);
+    spin_half_kick(exec, s.state.balls, now, dt);
+  }
   hooks.done(StepStage::kick_drift);
-  if (s.neighbors.rebuild_if_moved(exec, s.state.powder.position, moved)) hooks.rebuilt();
+  if (s.neighbors.rebuild_if_moved(exec, s.state.powder.position, moved)) {
+    if (s.history.on) s.history.follow_rebuild(exec, s.neighbors.rows());
+    hooks.rebuilt();
+  }
   hooks.done(StepStage::neighbours);
-  compute_forces(exec, s);
+  compute_forces(exec, s, HistoryUpdate::advance);
   hooks.done(StepStage::forces);
   closing_kick_stage(exec, s, next, dt, end, form);
+  if (s.history.on) {
+    spin_closing_kick(exec, s.state.powder, next, dt);
+    spin_closing_kick(exec, s.state.balls, next, dt);
+  }
   hooks.done(StepStage::closing_kick);
   if (end.track_hits) track_hardest_ball_hits(exec, s.state, s.model, s.hardest_hit);
   if (end.spread_ignition)

@@ -130,7 +130,7 @@ void kick(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies, const Fra
                        KOKKOS_LAMBDA(int i) { detail::final_half_kick(bodies, i, terms); });
 }
 
-// v *= factor: the settling drag (a numerical device of docs/model.md section 7 only; the
+// v *= factor (and the spins): the settling drag (a numerical device of docs/model.md section 7 only; the
 // frictionless model otherwise sloshes for seconds before it comes to rest).
 template <class ExecSpace, class MemorySpace>
 void damp_velocities(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies, double factor) {
@@ -138,6 +138,11 @@ void damp_velocities(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies
                        KOKKOS_LAMBDA(int i) {
                          for (int d = 0; d < 3; ++d) bodies.velocity(i, d) *= factor;
                        });
+  if (bodies.spin.extent(0) > 0)
+    Kokkos::parallel_for("millfire::settling::damp_spin", light_policy(exec, bodies.size()),
+                         KOKKOS_LAMBDA(int i) {
+                           for (int d = 0; d < 3; ++d) bodies.spin(i, d) *= factor;
+                         });
 }
 
 }  // namespace millfire

@@ -5,6 +5,7 @@ add_executable(millfire_tests
   test_main.cpp
   contact_collision_test.cpp
   hertz_contact_test.cpp
+  friction_contact_test.cpp
   grain_sizes_test.cpp
   energy_conservation_test.cpp
   energy_balance_test.cpp

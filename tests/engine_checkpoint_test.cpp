@@ -3,7 +3,8 @@
 // the Morton renumbering on, stepped 1500 steps, checkpointed, and stepped 1500 more; a
 // fresh simulation resumed from the checkpoint and stepped 1500 steps in calls of another
 // length ends with the same bits in every coordinate, velocity, ignition time, temperature
-// and impact, after the same list builds and renumberings.
+// and impact, after the same list builds and renumberings; with friction on, also through
+// every spin and tangential spring.
 #include <cstring>
 #include <vector>
 
@@ -30,8 +31,9 @@ std::vector<ImpactEvent> step_and_drain(SimulationOn<ExecSpace>& sim, long steps
   return impacts;
 }
 
-TYPED_TEST(EngineCheckpoint, AResumedSimulationTakesTheSameSteps) {
-  const RunConfig c = burning_shaken_case();
+template <class ExecSpace>
+void expect_the_same_steps_after_resume(const RunConfig& c, bool hits_a_wall_after = true) {
+  using TypeParam = ExecSpace;
   SimulationOn<TypeParam> first(c);
   first.ignite(17);
   const auto before = step_and_drain(first, 1500, 50);
@@ -52,7 +54,7 @@ TYPED_TEST(EngineCheckpoint, AResumedSimulationTakesTheSameSteps) {
               TypeParam::name(), first.neighbor_list().builds(), first.neighbor_list().builds() - builds_at_checkpoint,
               first.renumberings(), before.size(), after.size(), burning);
   EXPECT_GT(first.neighbor_list().builds() - builds_at_checkpoint, 10);
-  EXPECT_GT(after.size(), 0u) << "the case hits a wall after the checkpoint";
+  if (hits_a_wall_after) EXPECT_GT(after.size(), 0u) << "the case hits a wall after the checkpoint";
   EXPECT_GT(burning, 1u);
 
   EXPECT_EQ(resumed.step_index(), first.step_index());
@@ -67,6 +69,21 @@ TYPED_TEST(EngineCheckpoint, AResumedSimulationTakesTheSameSteps) {
   ASSERT_EQ(after.size(), resumed_impacts.size());
   for (size_t k = 0; k < after.size(); ++k)
     EXPECT_EQ(std::memcmp(&after[k], &resumed_impacts[k], sizeof(ImpactEvent)), 0) << "impact " << k;
+}
+
+TYPED_TEST(EngineCheckpoint, AResumedSimulationTakesTheSameSteps) {
+  expect_the_same_steps_after_resume<TypeParam>(burning_shaken_case());
+}
+
+// With friction and rolling resistance on every pair type: the spins and every contact's
+// spring come back too (the positions part from the first run's within a few steps else).
+TYPED_TEST(EngineCheckpoint, AResumedFrictionalSimulationTakesTheSameSteps) {
+  RunConfig c = burning_shaken_case();
+  for (PairParams& p : c.contact.pair) {
+    p.friction = 0.4;
+    p.rolling_friction = 0.01;
+  }
+  expect_the_same_steps_after_resume<TypeParam>(c, false);
 }
 
 TYPED_TEST(EngineCheckpoint, RefusesTheStateOfAnotherConfig) {

@@ -55,6 +55,7 @@ struct KernelSystem : StepSystem<typename ExecSpace::memory_space> {
         skin);
     ball_buffer = BallReductionBuffer<memory_space>(static_cast<int>(powder.size()), static_cast<int>(balls.size()));
     neighbors.build(exec, state.powder.position);
+    prepare_rotation(exec, *this, dt);
     compute_forces();
   }
 

@@ -5,7 +5,26 @@
 
 namespace millfire {
 
-PairLaw pair_law_from(const PairParams& p) {
+namespace {
+// The tangential half and the rolling resistance (kernels/tangential_law.hpp).
+PairLaw with_friction(PairLaw law, const PairParams& p) {
+  law.friction = p.friction;
+  law.rolling_friction = p.rolling_friction;
+  law.tangential_stiffness_ratio = p.tangential_stiffness_ratio;
+  law.tangential_damping_ratio = p.tangential_damping_ratio;
+  if (p.form == PairForm::hertz) {
+    law.mindlin_stiffness = 8 * p.effective_shear_modulus;
+    law.mindlin_damping = hertz_damping_factor(p.restitution) * std::sqrt(8 * p.effective_shear_modulus);
+  }
+  return law;
+}
+PairLaw normal_law_from(const PairParams& p);
+}  // namespace
+
+PairLaw pair_law_from(const PairParams& p) { return with_friction(normal_law_from(p), p); }
+
+namespace {
+PairLaw normal_law_from(const PairParams& p) {
   PairLaw law;
   if (p.form == PairForm::stiffness_damping) {
     law.stiffness = p.stiffness;
@@ -24,6 +43,7 @@ PairLaw pair_law_from(const PairParams& p) {
   law.damping_per_mass = 2 * beta * w0;
   return law;
 }
+}  // namespace
 
 ContactLaws contact_laws_from(const ContactParams& p) {
   ContactLaws laws;

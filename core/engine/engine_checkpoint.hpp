@@ -13,6 +13,13 @@ namespace millfire {
 struct BodiesState {
   std::vector<double> position, velocity, force;  // xyz interleaved
   std::vector<double> radius, mass;
+  std::vector<double> spin, torque;  // xyz interleaved, with friction (else empty)
+};
+
+// The tangential springs of the frictional contacts (kernels/contact_history.hpp), empty
+// without friction: the grain pairs' in the list's row order, the other tables as they are.
+struct ContactSpringsState {
+  std::vector<double> pairs, wall, ball_particle, ball_wall, ball_ball;
 };
 
 struct EngineCheckpoint {
@@ -25,6 +32,7 @@ struct EngineCheckpoint {
   std::vector<int> impact_in_contact;
   std::vector<double> impact_time_in, impact_speed_in, impact_free_approach;
   NeighborListState neighbors;
+  ContactSpringsState springs;
   int builds_at_reorder = 0;
   long renumberings = 0, steps_since_health = 0, timed_steps = 0;
   bool reaction_active = false, tracking_hits = false;

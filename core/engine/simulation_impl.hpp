@@ -53,6 +53,7 @@ class SimulationOn final : public Simulation {
     frame_now_ = frame_terms(motion_->at(0));
     speed_limit_ = speed_limit_of(*motion_, config.vial);
     build_neighbors();
+    prepare_rotation(exec_, sys_, dt_);
     compute_forces();
   }
 
@@ -87,8 +88,10 @@ class SimulationOn final : public Simulation {
         throw;
       }
       r.steps += check_every;
-      r.kinetic_energy_per_body =
-          (kinetic_energy(exec_, sys_.state.powder) + kinetic_energy(exec_, sys_.state.balls)) / bodies;
+      r.kinetic_energy_per_body = (kinetic_energy(exec_, sys_.state.powder) + kinetic_energy(exec_, sys_.state.balls) +
+                                   rotational_energy(exec_, sys_.state.powder) +
+                                   rotational_energy(exec_, sys_.state.balls)) /
+                                  bodies;
       if (r.kinetic_energy_per_body < config_.settling.kinetic_energy_per_body && r.steps >= 2 * check_every) {
         r.converged = true;
         break;
@@ -181,6 +184,11 @@ class SimulationOn final : public Simulation {
     frame_now_ = frame_terms(motion_->at(time_));
     check_health();  // a state that is not physical is refused before any step
     build_neighbors();
+    if (sys_.history.on) {  // the saved state holds no spins or springs: they start at rest
+      Kokkos::deep_copy(exec_, sys_.state.powder.spin, 0.0);
+      Kokkos::deep_copy(exec_, sys_.state.balls.spin, 0.0);
+      sys_.history.clear(exec_, sys_.neighbors.rows());
+    }
     compute_forces();
     exec_.fence();
   }
@@ -196,6 +204,8 @@ class SimulationOn final : public Simulation {
       copy_out(b.force, out.force);
       copy_out(b.radius, out.radius);
       copy_out(b.mass, out.mass);
+      copy_out(b.spin, out.spin);
+      copy_out(b.torque, out.torque);
     };
     bodies(sys_.state.powder, c.powder);
     bodies(sys_.state.balls, c.balls);
@@ -211,6 +221,14 @@ class SimulationOn final : public Simulation {
     copy_out_by_element(i.speed_in, c.impact_speed_in);
     copy_out_by_element(i.free_approach, c.impact_free_approach);
     c.neighbors = sys_.neighbors.saved_state();
+    if (sys_.history.on) {
+      const auto& h = sys_.history;
+      c.springs.pairs = h.pairs_in_row_order();
+      copy_out(h.wall, c.springs.wall);
+      copy_out(h.ball_particle, c.springs.ball_particle);
+      copy_out(h.ball_wall, c.springs.ball_wall);
+      copy_out(h.ball_ball, c.springs.ball_ball);
+    }
     c.builds_at_reorder = builds_at_reorder_;
     c.renumberings = renumberings_;
     c.steps_since_health = steps_since_health_;
@@ -227,6 +245,8 @@ class SimulationOn final : public Simulation {
       copy_in(in.force, b.force);
       copy_in(in.radius, b.radius);
       copy_in(in.mass, b.mass);
+      copy_in(in.spin, b.spin);
+      copy_in(in.torque, b.torque);
     };
     bodies(c.powder, sys_.state.powder);
     bodies(c.balls, sys_.state.balls);
@@ -245,6 +265,16 @@ class SimulationOn final : public Simulation {
     copy_in_by_element(c.impact_free_approach, i.free_approach);
     Kokkos::deep_copy(exec_, i.event_count, 0);
     sys_.neighbors.restore(exec_, c.neighbors);
+    if (sys_.history.on) {
+      auto& h = sys_.history;
+      h.restore_pairs(exec_, sys_.neighbors.rows(), c.springs.pairs);
+      copy_in(c.springs.wall, h.wall);
+      copy_in(c.springs.ball_particle, h.ball_particle);
+      copy_in(c.springs.ball_wall, h.ball_wall);
+      copy_in(c.springs.ball_ball, h.ball_ball);
+    } else if (!c.springs.pairs.empty() || !c.springs.wall.empty()) {
+      throw std::invalid_argument("restore: the saved state has contact springs and the config no friction");
+    }
     sys_.powder_kick_pending = false;
     builds_at_reorder_ = c.builds_at_reorder;
     renumberings_ = c.renumberings;
@@ -296,7 +326,8 @@ class SimulationOn final : public Simulation {
     size_t bytes = sys_.neighbors.device_bytes() + ordering_.device_bytes() +
                    view_bytes(sys_.hardest_hit, sys_.ball_buffer.partial);
     for (const auto* b : {&sys_.state.powder, &sys_.state.balls})
-      bytes += view_bytes(b->position, b->velocity, b->force, b->radius, b->mass);
+      bytes += view_bytes(b->position, b->velocity, b->force, b->radius, b->mass, b->spin, b->torque);
+    bytes += sys_.history.device_bytes();
     const auto& r = sys_.state.reaction;
     return bytes + view_bytes(r.ignition_time, r.conversion, r.temperature, original_id_);
   }
@@ -356,9 +387,11 @@ class SimulationOn final : public Simulation {
     const auto& p = sys_.state.powder;
     const auto& r = sys_.state.reaction;
     ordering_.gather(exec_, p.position, p.velocity, p.radius, p.mass, r.ignition_time, r.conversion, r.temperature,
-                     sys_.hardest_hit, original_id_);
+                     sys_.hardest_hit, original_id_, p.spin);
+    sys_.history.gather_per_grain(exec_, ordering_);
     sys_.neighbors.follow_renumbering(exec_, ordering_);
     sys_.neighbors.build(exec_, p.position);
+    if (sys_.history.on) sys_.history.follow_renumbering(exec_, sys_.neighbors.rows(), ordering_.last_order());
     builds_at_reorder_ = sys_.neighbors.builds();
     ++renumberings_;
   }

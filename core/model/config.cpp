@@ -185,6 +185,18 @@ class Reader {
     real("contact_duration_us", p.contact_duration, 1e-6, Bound::positive, "contact duration t_c (us)");
     real("stiffness_N_per_m", p.stiffness, 1, Bound::positive, "k_n (N/m)");
     real("damping_kg_per_s", p.damping, 1, Bound::non_negative, "g_n (kg/s)");
+    const bool has_ratio = t && (t->contains("tangential_stiffness_ratio") || t->contains("tangential_damping_ratio"));
+    if (model == "hertz" && has_ratio)
+      fail(where + ": model = \"hertz\" takes Mindlin's tangential stiffness and damping from the materials and "
+                   "restitution; remove tangential_stiffness_ratio and tangential_damping_ratio");
+    real("friction", p.friction, 1, Bound::non_negative, "Coulomb friction coefficient mu");
+    real("tangential_stiffness_ratio", p.tangential_stiffness_ratio, 1, Bound::non_negative, "k_t / k_n");
+    real("tangential_damping_ratio", p.tangential_damping_ratio, 1, Bound::non_negative, "g_t / g_n");
+    real("rolling_friction", p.rolling_friction, 1, Bound::non_negative, "rolling friction coefficient mu_r");
+    if (p.tangential_stiffness_ratio > 1)
+      fail(fmt::format("{}.tangential_stiffness_ratio = {:g}: must be <= 1 (the tangential spring would oscillate "
+                       "faster than the time step allows for; 2/7 gives the normal period)",
+                       where, p.tangential_stiffness_ratio));
     path_ = outer;
     table_ = outer_table;
   }
@@ -343,6 +355,12 @@ class Writer {
       t.insert("stiffness_N_per_m", p.stiffness);
       t.insert("damping_kg_per_s", p.damping);
     }
+    t.insert("friction", p.friction);
+    if (p.form != PairForm::hertz) {
+      t.insert("tangential_stiffness_ratio", p.tangential_stiffness_ratio);
+      t.insert("tangential_damping_ratio", p.tangential_damping_ratio);
+    }
+    t.insert("rolling_friction", p.rolling_friction);
     current_->insert_or_assign(name, std::move(t));
   }
   void materials(std::map<std::string, Material>& materials) {
@@ -413,7 +431,15 @@ class Documenter {
     row(name + ".stiffness_N_per_m", "-", "raw form: k_n (N/m), instead of e and t_c");
     row(name + ".damping_kg_per_s", "-", "raw form: g_n (kg/s), with stiffness_N_per_m");
     row(name + ".model", "\"linear\"", "linear \\| hertz: Hertz's law from the two bodies' materials and e, "
-                                          "with restitution only");
+                                          "with restitution only (and Mindlin's tangential spring with friction)");
+    row(name + ".friction", fmt::format("{:g}", p.friction),
+        "Coulomb coefficient mu of the tangential force; 0 = frictionless (the paper's model); >= 0");
+    row(name + ".tangential_stiffness_ratio", fmt::format("{:.4g}", p.tangential_stiffness_ratio),
+        "k_t / k_n of the tangential spring (linear law); in [0, 1]");
+    row(name + ".tangential_damping_ratio", fmt::format("{:g}", p.tangential_damping_ratio),
+        "g_t / g_n of the tangential dashpot (linear law); >= 0");
+    row(name + ".rolling_friction", fmt::format("{:g}", p.rolling_friction),
+        "rolling resistance mu_r: a torque mu_r R* F_n against the relative spin; >= 0");
   }
   void materials(std::map<std::string, Material>& materials) {
     section("materials.NAME", "elastic constants of a material that vial.material, ball.material or powder.material "
@@ -468,6 +494,8 @@ void resolve_hertz_moduli(RunConfig& c) {
     const Material &a = *body[t][0], &b = *body[t][1];
     p.effective_modulus = 1 / ((1 - a.poisson_ratio * a.poisson_ratio) / a.youngs_modulus +
                                (1 - b.poisson_ratio * b.poisson_ratio) / b.youngs_modulus);
+    auto shear = [](const Material& m) { return m.youngs_modulus / (2 * (1 + m.poisson_ratio)); };
+    p.effective_shear_modulus = 1 / ((2 - a.poisson_ratio) / shear(a) + (2 - b.poisson_ratio) / shear(b));
   }
 }
 

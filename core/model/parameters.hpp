@@ -95,6 +95,12 @@ struct PairParams {
   double stiffness = 0;           // k_n, N/m
   double damping = 0;             // g_n, kg/s
   double effective_modulus = 0;   // hertz: E* = 1 / ((1 - nu1^2)/E1 + (1 - nu2^2)/E2), Pa (from the materials)
+  // Friction and rotation (docs/model.md section 4): off at mu = mu_r = 0, the paper's model.
+  double friction = 0;                        // Coulomb mu
+  double tangential_stiffness_ratio = 2.0 / 7; // k_t / k_n, linear laws (2/7: the tangential period is the normal one)
+  double tangential_damping_ratio = 0.5;       // g_t / g_n, linear laws
+  double rolling_friction = 0;                 // mu_r, constant rolling torque mu_r R* F_n
+  double effective_shear_modulus = 0;  // hertz: G* = 1 / ((2 - nu1)/G1 + (2 - nu2)/G2), Pa (from the materials)
 };
 
 inline constexpr const char* pair_names[] = {"ball_vial", "particle_vial", "ball_particle", "particle_particle",

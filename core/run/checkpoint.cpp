@@ -16,14 +16,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int checkpoint_format = 1;
+constexpr int checkpoint_format = 2;
 constexpr const char* magic = "millfire checkpoint";
 
 void put(ArchiveWriter& out, const BodiesState& b) {
   out.put(b.position), out.put(b.velocity), out.put(b.force), out.put(b.radius), out.put(b.mass);
+  out.put(b.spin), out.put(b.torque);
 }
 void get(ArchiveReader& in, BodiesState& b) {
   in.get(b.position), in.get(b.velocity), in.get(b.force), in.get(b.radius), in.get(b.mass);
+  in.get(b.spin), in.get(b.torque);
 }
 
 void put(ArchiveWriter& out, const EngineCheckpoint& e) {
@@ -37,6 +39,8 @@ void put(ArchiveWriter& out, const EngineCheckpoint& e) {
   out.put(n.built_from), out.put(n.escaped);
   out.put(n.drift[0]), out.put(n.drift[1]), out.put(n.drift[2]);
   out.put(n.builds), out.put(n.escapes_checked), out.put(n.rows_moved), out.put(n.kept_by_escape_check);
+  const ContactSpringsState& s = e.springs;
+  out.put(s.pairs), out.put(s.wall), out.put(s.ball_particle), out.put(s.ball_wall), out.put(s.ball_ball);
   out.put(e.builds_at_reorder), out.put(e.renumberings), out.put(e.steps_since_health), out.put(e.timed_steps);
   out.put(e.reaction_active), out.put(e.tracking_hits);
 }
@@ -51,6 +55,8 @@ void get(ArchiveReader& in, EngineCheckpoint& e) {
   in.get(n.built_from), in.get(n.escaped);
   in.get(n.drift[0]), in.get(n.drift[1]), in.get(n.drift[2]);
   in.get(n.builds), in.get(n.escapes_checked), in.get(n.rows_moved), in.get(n.kept_by_escape_check);
+  ContactSpringsState& s = e.springs;
+  in.get(s.pairs), in.get(s.wall), in.get(s.ball_particle), in.get(s.ball_wall), in.get(s.ball_ball);
   in.get(e.builds_at_reorder), in.get(e.renumberings), in.get(e.steps_since_health), in.get(e.timed_steps);
   in.get(e.reaction_active), in.get(e.tracking_hits);
 }

@@ -1,0 +1,164 @@
+#pragma once
+// The tangential springs of the frictional contacts (kernels/tangential_law.hpp): one
+// displacement xi per contact, kept from step to step on the device.
+//   grain-grain  one per place of the neighbour list, laid out as the list was when the
+//                springs were last written (its starts, counts and partners kept here);
+//                after a build the springs follow their pairs into the new rows (matched
+//                by partner), and after a renumbering in space order by the permutation
+//   grain-wall   per grain: the side wall's, then the base's
+//   grain-ball   per grain and ball; with the force and torque each grain put on each
+//                ball (the balls' kernel sums them, so a contact is evaluated once)
+//   ball-wall, ball-ball  per ball
+// A contact that opens has xi = 0. Each grain's row of the list holds both members of a
+// pair, so each keeps its own spring: the two are exact negatives (the same arithmetic on
+// negated vectors).
+#include <Kokkos_Core.hpp>
+#include <vector>
+
+#include "grain_policy.hpp"
+#include "neighbor_list.hpp"
+#include "view_bytes.hpp"
+
+namespace millfire {
+
+template <class MemorySpace>
+struct ContactHistory {
+  using vector_view = Kokkos::View<double* [3], Kokkos::LayoutRight, MemorySpace>;
+  using table_view = Kokkos::View<double**, Kokkos::LayoutRight, MemorySpace>;
+  using index_view = Kokkos::View<int*, MemorySpace>;
+
+  bool on = false;  // some contact has friction or rolling resistance
+  double dt = 0;    // s: the step the springs are stretched over
+  vector_view pair;
+  index_view start, count, partner;  // the list's layout when `pair` was last written
+  table_view wall;                   // (grains, 6)
+  table_view ball_particle;          // (grains, 3 balls)
+  table_view ball_share;             // (grains, 6 balls): force xyz, torque xyz on ball b
+  table_view ball_wall;              // (balls, 6)
+  table_view ball_ball;              // (balls, 3 balls)
+
+  ContactHistory() = default;
+  ContactHistory(int grains, int balls, double time_step)
+      : on(true),
+        dt(time_step),
+        wall("millfire::history::wall", grains, 6),
+        ball_particle("millfire::history::ball_particle", grains, 3 * balls),
+        ball_share("millfire::history::ball_share", grains, 6 * balls),
+        ball_wall("millfire::history::ball_wall", balls, 6),
+        ball_ball("millfire::history::ball_ball", balls, 3 * balls) {}
+
+  // Every spring released, laid out as `rows`.
+  template <class ExecSpace>
+  void clear(const ExecSpace& exec, const NeighborRows<MemorySpace>& rows) {
+    for (const table_view* t : {&wall, &ball_particle, &ball_share, &ball_wall, &ball_ball})
+      Kokkos::deep_copy(exec, *t, 0.0);
+    start = index_view();
+    follow(exec, rows, index_view());
+  }
+
+  // The list was built again over the same grains: each spring moves to its pair's place.
+  template <class ExecSpace>
+  void follow_rebuild(const ExecSpace& exec, const NeighborRows<MemorySpace>& rows) {
+    follow(exec, rows, index_view());
+  }
+  // The grains were renumbered (new index k holds old grain order(k)) and the list built
+  // again: the per-grain springs have been gathered with the bodies; the pairs' follow.
+  template <class ExecSpace>
+  void follow_renumbering(const ExecSpace& exec, const NeighborRows<MemorySpace>& rows, const index_view& order) {
+    follow(exec, rows, order);
+  }
+  // The per-grain tables that a renumbering gathers with the bodies.
+  template <class Ordering, class ExecSpace>
+  void gather_per_grain(const ExecSpace& exec, Ordering& ordering) const {
+    ordering.gather(exec, wall, ball_particle);
+  }
+
+  // For a checkpoint: the pair springs in row order (grain by grain, each row in its
+  // order), three values each; every other table as it is.
+  std::vector<double> pairs_in_row_order() const;
+  // The saved springs back into the places of `rows`, the same rows in the same order.
+  template <class ExecSpace>
+  void restore_pairs(const ExecSpace& exec, const NeighborRows<MemorySpace>& rows, const std::vector<double>& saved);
+
+  std::size_t device_bytes() const {
+    return view_bytes(pair, start, count, partner, wall, ball_particle, ball_share, ball_wall, ball_ball);
+  }
+
+  // Part of follow() (public for CUDA's extended lambdas).
+  template <class ExecSpace>
+  void follow(const ExecSpace& exec, const NeighborRows<MemorySpace>& rows, const index_view& order);
+};
+
+template <class MemorySpace>
+template <class ExecSpace>
+void ContactHistory<MemorySpace>::follow(const ExecSpace& exec, const NeighborRows<MemorySpace>& rows,
+                                         const index_view& order) {
+  const int n = static_cast<int>(rows.count.extent(0));
+  vector_view next("millfire::history::pair", rows.entries.extent(0));
+  if (static_cast<int>(start.extent(0)) == n + 1) {
+    const auto old_start = start, old_count = count, old_partner = partner;
+    const auto old = pair;
+    const bool renumbered = order.extent(0) > 0;
+    Kokkos::parallel_for(
+        "millfire::history::follow", light_policy(exec, n), KOKKOS_LAMBDA(int i) {
+          const int was = renumbered ? order(i) : i;
+          const int first = old_start(was), places = old_count(was);
+          const int count_i = rows.count(i), start_i = rows.start(i);
+          int from = 0;  // rows keep their order mostly: search on from the last match
+          for (int k = 0; k < count_i; ++k) {
+            const int j = rows.entries(start_i + k);
+            const int j_was = renumbered ? order(j) : j;
+            for (int q = 0; q < places; ++q) {
+              const int at = first + (from + q) % places;
+              if (old_partner(at) == j_was) {
+                for (int c = 0; c < 3; ++c) next(start_i + k, c) = old(at, c);
+                from = (from + q + 1) % places;
+                break;
+              }
+            }
+          }
+        });
+  }
+  pair = next;
+  start = index_view(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millfire::history::start"), n + 1);
+  count = index_view(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millfire::history::count"), n);
+  partner = index_view(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millfire::history::partner"),
+                       rows.entries.extent(0));
+  Kokkos::deep_copy(exec, start, rows.start);
+  Kokkos::deep_copy(exec, count, rows.count);
+  Kokkos::deep_copy(exec, partner, rows.entries);
+}
+
+template <class MemorySpace>
+std::vector<double> ContactHistory<MemorySpace>::pairs_in_row_order() const {
+  const auto s = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), start);
+  const auto c = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), count);
+  const auto xi = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pair);
+  std::vector<double> out;
+  for (size_t i = 0; i < c.extent(0); ++i)
+    for (int k = 0; k < c(i); ++k)
+      for (int d = 0; d < 3; ++d) out.push_back(xi(s(i) + k, d));
+  return out;
+}
+
+template <class MemorySpace>
+template <class ExecSpace>
+void ContactHistory<MemorySpace>::restore_pairs(const ExecSpace& exec, const NeighborRows<MemorySpace>& rows,
+                                                const std::vector<double>& saved) {
+  follow(exec, rows, index_view());
+  const auto s = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), rows.start);
+  const auto c = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), rows.count);
+  auto xi = Kokkos::create_mirror_view(pair);
+  Kokkos::deep_copy(xi, 0.0);
+  size_t at = 0;
+  for (size_t i = 0; i < c.extent(0); ++i)
+    for (int k = 0; k < c(i); ++k)
+      for (int d = 0; d < 3; ++d) {
+        if (at >= saved.size()) throw std::invalid_argument("restore: the saved contact springs do not match the list");
+        xi(s(i) + k, d) = saved[at++];
+      }
+  if (at != saved.size()) throw std::invalid_argument("restore: the saved contact springs do not match the list");
+  Kokkos::deep_copy(exec, pair, xi);
+}
+
+}  // namespace millfire

@@ -1,0 +1,214 @@
+#pragma once
+// The contact forces and torques when some contact has friction or rolling resistance
+// (kernels/tangential_law.hpp), with the tangential springs of kernels/contact_history.hpp:
+// the same contacts and gathering order as kernels/contact_forces.hpp, each body summing
+// its own force and torque. A grain-ball contact is evaluated once, by the grain, which
+// leaves the ball's share for the balls' kernel to sum in fixed chunks.
+#include <Kokkos_Core.hpp>
+
+#include "contact_forces.hpp"
+#include "contact_history.hpp"
+#include "tangential_law.hpp"
+
+namespace millfire {
+
+// Whether a force evaluation stretches and stores the springs (a step) or only reads them.
+enum class HistoryUpdate { advance, hold };
+
+namespace detail {
+template <class V>
+KOKKOS_INLINE_FUNCTION Vec3 row_at(const V& v, int i, int first) {
+  return {v(i, first), v(i, first + 1), v(i, first + 2)};
+}
+template <class V>
+KOKKOS_INLINE_FUNCTION void store_at(const V& v, int i, int first, Vec3 x) {
+  v(i, first) = x.x;
+  v(i, first + 1) = x.y;
+  v(i, first + 2) = x.z;
+}
+KOKKOS_INLINE_FUNCTION Vec3 spin_or_zero(bool rotates, Vec3 w) { return rotates ? w : Vec3{}; }
+
+// A sphere (mass m, radius a, inertia I, at r with v and spin w) against the vial's side and
+// base, with the springs in `springs` (i, 0..2 side, 3..5 base). Adds to f and torque.
+template <LawSet Laws, class Springs>
+KOKKOS_INLINE_FUNCTION void frictional_wall_contacts(const ContactModel& model, PairType type, double m, double a,
+                                                     Vec3 r, Vec3 v, Vec3 w, const Springs& springs, int i,
+                                                     double dt, bool advance, Vec3& f, Vec3& torque) {
+  const double inertia = sphere_inertia(m, a);
+  auto one = [&](const WallContact& c, int slot, double effective_radius) {
+    if (c.overlap <= 0) {
+      if (advance) store_at(springs, i, slot, Vec3{});
+      return;
+    }
+    Vec3 xi = row_at(springs, i, slot);
+    const ContactKinematics k{c.normal, v, a * w, w, inertia};
+    const FrictionalForce out =
+        frictional_contact<Laws>(model.laws, type, m, c.overlap, k, [=] { return effective_radius; }, xi, dt, advance);
+    if (advance) store_at(springs, i, slot, xi);
+    f = f + out.force;
+    torque = torque + out.rolling_torque - a * out.n_cross_ft;
+  };
+  WallContact side;  // clear of the side: no contact
+  if (!clear_of_side(model.vial, r, a)) side = side_contact(model.vial, r, a);
+  one(side, 0, side_wall_radius(a, model.vial.radius));
+  one(base_contact(model.vial, r, a), 3, a);
+}
+}  // namespace detail
+
+template <LawSet Laws, class ExecSpace, class MemorySpace>
+void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state,
+                              const NeighborList<MemorySpace>& neighbors, const ContactModel& model,
+                              const ContactHistory<MemorySpace>& history, bool advance) {
+  const auto powder = state.powder;
+  const auto balls = state.balls;
+  const auto list = neighbors.rows();
+  const auto pair = history.pair;
+  const auto wall = history.wall;
+  const auto ball_springs = history.ball_particle;
+  const auto share = history.ball_share;
+  const double dt = history.dt;
+  const int n_balls = balls.size();
+  Kokkos::parallel_for(
+      "millfire::forces::frictional_powder", grain_policy(exec, powder.size()), KOKKOS_LAMBDA(int i) {
+        using namespace detail;
+        const Vec3 ri = row(powder.position, i), vi = row(powder.velocity, i), wi = row(powder.spin, i);
+        const double ai = powder.radius(i), mi = powder.mass(i), inertia_i = sphere_inertia(mi, ai);
+        Vec3 f, torque;
+        frictional_wall_contacts<Laws>(model, PairType::particle_vial, mi, ai, ri, vi, wi, wall, i, dt, advance, f,
+                                       torque);
+        const int nn = list.size(i), first = list.start(i);
+        for (int k = 0; k < nn; ++k) {
+          const int j = list(i, k);
+          const Vec3 d = ri - row(powder.position, j);
+          const double aj = powder.radius(j);
+          const double reach = ai + aj;
+          const double dist_sq = dot(d, d);
+          if (dist_sq >= reach * reach) {
+            if (advance) pair(first + k, 0) = pair(first + k, 1) = pair(first + k, 2) = 0;
+            continue;
+          }
+          const double dist = kmath::sqrt(dist_sq), mj = powder.mass(j);
+          const Vec3 wj = row(powder.spin, j);
+          const double inertia_j = sphere_inertia(mj, aj);
+          const ContactKinematics c{(1.0 / dist) * d, vi - row(powder.velocity, j), ai * wi + aj * wj, wi - wj,
+                                    inertia_i * inertia_j / (inertia_i + inertia_j)};
+          Vec3 xi = row(pair, first + k);
+          const FrictionalForce out = frictional_contact<Laws>(model.laws, PairType::particle_particle,
+                                                               reduced_mass(mi, mj), reach - dist, c,
+                                                               [=] { return ai * aj / reach; }, xi, dt, advance);
+          if (advance) store_at(pair, first + k, 0, xi);
+          f = f + out.force;
+          torque = torque + out.rolling_torque - ai * out.n_cross_ft;
+        }
+        for (int b = 0; b < n_balls; ++b) {
+          const Vec3 d = ri - row(balls.position, b);
+          const double ab = balls.radius(b);
+          const double reach = ai + ab;
+          const double dist_sq = dot(d, d);
+          if (dist_sq >= reach * reach) {
+            if (advance) store_at(ball_springs, i, 3 * b, Vec3{});
+            store_at(share, i, 6 * b, Vec3{});
+            store_at(share, i, 6 * b + 3, Vec3{});
+            continue;
+          }
+          const double dist = kmath::sqrt(dist_sq), mb = balls.mass(b);
+          const Vec3 wb = row(balls.spin, b);
+          const double inertia_b = sphere_inertia(mb, ab);
+          const ContactKinematics c{(1.0 / dist) * d, vi - row(balls.velocity, b), ai * wi + ab * wb, wi - wb,
+                                    inertia_i * inertia_b / (inertia_i + inertia_b)};
+          Vec3 xi = row_at(ball_springs, i, 3 * b);
+          const FrictionalForce out = frictional_contact<Laws>(model.laws, PairType::ball_particle,
+                                                               reduced_mass(mi, mb), reach - dist, c,
+                                                               [=] { return ai * ab / reach; }, xi, dt, advance);
+          if (advance) store_at(ball_springs, i, 3 * b, xi);
+          f = f + out.force;
+          torque = torque + out.rolling_torque - ai * out.n_cross_ft;
+          store_at(share, i, 6 * b, Vec3{} - out.force);
+          store_at(share, i, 6 * b + 3, Vec3{} - out.rolling_torque - ab * out.n_cross_ft);
+        }
+        store_at(powder.force, i, 0, f);
+        store_at(powder.torque, i, 0, torque);
+      });
+}
+
+template <LawSet Laws, class ExecSpace, class MemorySpace>
+void frictional_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state, const ContactModel& model,
+                            const ContactHistory<MemorySpace>& history, const BallReductionBuffer<MemorySpace>& buffer,
+                            bool advance) {
+  const auto powder = state.powder;
+  const auto balls = state.balls;
+  const auto partial = buffer.partial;
+  const auto share = history.ball_share;
+  const auto wall = history.ball_wall;
+  const auto ball_springs = history.ball_ball;
+  const double dt = history.dt;
+  const int n_powder = powder.size(), n_balls = balls.size();
+  const int chunks = static_cast<int>(partial.extent(0));
+  const int chunk = buffer.chunk;
+  if (n_balls == 0) return;
+  Kokkos::parallel_for(
+      "millfire::forces::frictional_ball_powder_chunks", light_policy(exec, chunks), KOKKOS_LAMBDA(int c) {
+        const int end = kmath::min(n_powder, (c + 1) * chunk);
+        for (int q = 0; q < 6 * n_balls; ++q) {
+          double sum = 0;
+          for (int i = c * chunk; i < end; ++i) sum += share(i, q);
+          partial(c, q / 6, q % 6) = sum;
+        }
+      });
+  Kokkos::parallel_for(
+      "millfire::forces::frictional_balls", light_policy(exec, n_balls), KOKKOS_LAMBDA(int b) {
+        using namespace detail;
+        const Vec3 rb = row(balls.position, b), vb = row(balls.velocity, b), wb = row(balls.spin, b);
+        const double ab = balls.radius(b), mb = balls.mass(b), inertia_b = sphere_inertia(mb, ab);
+        Vec3 f, torque;
+        frictional_wall_contacts<Laws>(model, PairType::ball_vial, mb, ab, rb, vb, wb, wall, b, dt, advance, f, torque);
+        for (int o = 0; o < n_balls; ++o) {
+          if (o == b) continue;
+          const Vec3 d = rb - row(balls.position, o);
+          const double ao = balls.radius(o);
+          const double reach = ab + ao;
+          const double dist_sq = dot(d, d);
+          if (dist_sq >= reach * reach) {
+            if (advance) store_at(ball_springs, b, 3 * o, Vec3{});
+            continue;
+          }
+          const double dist = kmath::sqrt(dist_sq), mo = balls.mass(o);
+          const Vec3 wo = row(balls.spin, o);
+          const double inertia_o = sphere_inertia(mo, ao);
+          const ContactKinematics c{(1.0 / dist) * d, vb - row(balls.velocity, o), ab * wb + ao * wo, wb - wo,
+                                    inertia_b * inertia_o / (inertia_b + inertia_o)};
+          Vec3 xi = row_at(ball_springs, b, 3 * o);
+          const FrictionalForce out = frictional_contact<Laws>(model.laws, PairType::ball_ball, reduced_mass(mb, mo),
+                                                               reach - dist, c, [=] { return ab * ao / reach; }, xi,
+                                                               dt, advance);
+          if (advance) store_at(ball_springs, b, 3 * o, xi);
+          f = f + out.force;
+          torque = torque + out.rolling_torque - ab * out.n_cross_ft;
+        }
+        for (int c = 0; c < chunks; ++c) {
+          f = f + Vec3{partial(c, b, 0), partial(c, b, 1), partial(c, b, 2)};
+          torque = torque + Vec3{partial(c, b, 3), partial(c, b, 4), partial(c, b, 5)};
+        }
+        store_at(balls.force, b, 0, f);
+        store_at(balls.torque, b, 0, torque);
+      });
+}
+
+// Forces and torques on every body, the springs stretched over the step (advance) or only
+// read (hold: a force evaluation outside a step, as after placement or a restart).
+template <class ExecSpace, class MemorySpace>
+void compute_frictional_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state,
+                               const NeighborList<MemorySpace>& neighbors, const ContactModel& model,
+                               const ContactHistory<MemorySpace>& history,
+                               const BallReductionBuffer<MemorySpace>& buffer, HistoryUpdate update) {
+  const bool advance = update == HistoryUpdate::advance;
+  if (model.laws.all_linear()) {
+    frictional_powder_forces<LawSet::linear>(exec, state, neighbors, model, history, advance);
+    frictional_ball_forces<LawSet::linear>(exec, state, model, history, buffer, advance);
+  } else {
+    frictional_powder_forces<LawSet::any>(exec, state, neighbors, model, history, advance);
+    frictional_ball_forces<LawSet::any>(exec, state, model, history, buffer, advance);
+  }
+}
+
+}  // namespace millfire
