@@ -80,8 +80,8 @@ TEST(RunFiles, NoNanOrInfInAnyCsvOrJson) {
   EXPECT_GE(files, 8);
 }
 
-// A snapshot cut short (fewer coordinates than bodies) or with a word for a number is
-// refused with its path, never read past its end.
+// A snapshot reads back as written (velocities included); one cut short (fewer coordinates
+// than bodies) or with a word for a number is refused with its path, never read past its end.
 TEST(Snapshots, ADamagedSnapshotIsRefused) {
   ScratchDir scratch;
   HostState s;
@@ -92,11 +92,15 @@ TEST(Snapshots, ADamagedSnapshotIsRefused) {
   s.ignition_time = {-1, -1};
   s.ball_position = {0, 2e-3, 0};
   s.ball_radius = {3e-3};
+  s.powder_velocity = {0.5, -0.25, 0, 1, 2, 3};
+  s.ball_velocity = {-1.5, 0, 0.125};
   const fs::path file = scratch.path() / "snapshot.vtp";
   write_vtp_snapshot(file, s);
   const HostState back = read_vtp_snapshot(file);
   EXPECT_EQ(back.powder_position, s.powder_position);
   EXPECT_EQ(back.ball_radius, s.ball_radius);
+  EXPECT_EQ(back.powder_velocity, s.powder_velocity);
+  EXPECT_EQ(back.ball_velocity, s.ball_velocity);
   const std::string text = read_text(file);
   auto refused = [&](const std::string& damaged, const std::string& message) {
     write_text(file, damaged);

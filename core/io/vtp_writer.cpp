@@ -40,6 +40,15 @@ void write_vtp_snapshot(const std::filesystem::path& path, const HostState& s) {
   append("</DataArray>\n<DataArray type=\"Float64\" Name=\"ignition_time\" format=\"ascii\">\n");
   for (size_t i = 0; i < np; ++i) append(fmt::format("{:.9g}\n", s.ignition_time[i]));
   for (size_t b = 0; b < nb; ++b) append("-1\n");
+  if (s.powder_velocity.size() == 3 * np && s.ball_velocity.size() == 3 * nb) {
+    append("</DataArray>\n<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">\n");
+    for (size_t i = 0; i < np; ++i)
+      append(fmt::format("{:.9g} {:.9g} {:.9g}\n", s.powder_velocity[3 * i], s.powder_velocity[3 * i + 1],
+                         s.powder_velocity[3 * i + 2]));
+    for (size_t b = 0; b < nb; ++b)
+      append(fmt::format("{:.9g} {:.9g} {:.9g}\n", s.ball_velocity[3 * b], s.ball_velocity[3 * b + 1],
+                         s.ball_velocity[3 * b + 2]));
+  }
   append("</DataArray>\n<DataArray type=\"Int32\" Name=\"body\" format=\"ascii\">\n");
   for (size_t i = 0; i < np; ++i) append("0\n");
   for (size_t b = 0; b < nb; ++b) append("1\n");
@@ -91,7 +100,10 @@ HostState read_vtp_snapshot(const std::filesystem::path& path) {
   if (points.size() != 3 * n) throw damaged(fmt::format("{} bodies but {} coordinates", n, points.size()));
   for (const auto* a : {&radius, &temperature, &ignition})
     if (a->size() != n) throw damaged(fmt::format("{} bodies but an array of {} values", n, a->size()));
-  for (const auto* a : {&points, &radius, &temperature, &ignition, &body})
+  const bool has_velocity = text.find("Name=\"velocity\"") != std::string::npos;
+  const auto velocity = has_velocity ? section("Name=\"velocity\"") : std::vector<double>(3 * n);
+  if (velocity.size() != 3 * n) throw damaged(fmt::format("{} bodies but {} velocity components", n, velocity.size()));
+  for (const auto* a : {&points, &radius, &temperature, &ignition, &body, &velocity})
     if (!std::all_of(a->begin(), a->end(), [](double x) { return std::isfinite(x); }))
       throw damaged("a value that is not a finite number");
   h.time = time[0];
@@ -99,6 +111,10 @@ HostState read_vtp_snapshot(const std::filesystem::path& path) {
     const bool ball = body[i] > 0.5;
     auto& pos = ball ? h.ball_position : h.powder_position;
     pos.insert(pos.end(), points.begin() + 3 * i, points.begin() + 3 * i + 3);
+    if (has_velocity) {
+      auto& vel = ball ? h.ball_velocity : h.powder_velocity;
+      vel.insert(vel.end(), velocity.begin() + 3 * i, velocity.begin() + 3 * i + 3);
+    }
     (ball ? h.ball_radius : h.powder_radius).push_back(radius[i]);
     if (!ball) {
       h.temperature.push_back(temperature[i]);

@@ -1,5 +1,6 @@
 #pragma once
-// Particle snapshots as VTK PolyData (.vtp, which ParaView opens), vial frame, plus the
+// Particle snapshots as VTK PolyData (.vtp, which ParaView opens), vial frame: positions,
+// radius, temperature, ignition time, velocity (when the state holds them) and body kind; plus the
 // .pvd collection that strings them in time.
 #include <filesystem>
 #include <string>

@@ -170,7 +170,7 @@ void RunOutputs::write_trajectory_row(const Simulation& sim) {
 
 void RunOutputs::write_snapshot(const Simulation& sim) {
   const std::string name = fmt::format("snapshot_{:06d}.vtp", snapshots_.size());
-  write_vtp_snapshot(options_.out_dir / "snapshots" / name, sim.copy_state());
+  write_vtp_snapshot(options_.out_dir / "snapshots" / name, sim.copy_state(StateParts::bodies_and_velocities));
   snapshots_.emplace_back(sim.time(), "snapshots/" + name);
 }
 
