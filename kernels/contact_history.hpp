@@ -11,8 +11,11 @@
 //   ball-wall, ball-ball  per ball
 // A contact that opens has xi = 0. Each grain's row of the list holds both members of a
 // pair, so each keeps its own spring: the two are exact negatives (the same arithmetic on
-// negated vectors).
+// negated vectors). Most places of a row hold no contact; a bit per place (the first 64 of
+// each row) marks those whose spring may be non-zero, so the force kernel reads and clears
+// only those (perf: clearing every place each step doubled the force stage of a gas).
 #include <Kokkos_Core.hpp>
+#include <cstdint>
 #include <vector>
 
 #include "grain_policy.hpp"
@@ -31,6 +34,9 @@ struct ContactHistory {
   double dt = 0;    // s: the step the springs are stretched over
   vector_view pair;
   index_view start, count, partner;  // the list's layout when `pair` was last written
+  // Per grain: bit k set where place k of its row may hold a non-zero spring (a clear bit
+  // means xi = 0); places from 64 on are always read.
+  Kokkos::View<std::uint64_t*, MemorySpace> stretched;
   table_view wall;                   // (grains, 6)
   table_view ball_particle;          // (grains, 3 balls)
   table_view ball_share;             // (grains, 6 balls): force xyz, torque xyz on ball b
@@ -81,7 +87,7 @@ struct ContactHistory {
   void restore_pairs(const ExecSpace& exec, const NeighborRows<MemorySpace>& rows, const std::vector<double>& saved);
 
   std::size_t device_bytes() const {
-    return view_bytes(pair, start, count, partner, wall, ball_particle, ball_share, ball_wall, ball_ball);
+    return view_bytes(pair, start, count, partner, stretched, wall, ball_particle, ball_share, ball_wall, ball_ball);
   }
 
   // Part of follow() (public for CUDA's extended lambdas).
@@ -95,31 +101,40 @@ void ContactHistory<MemorySpace>::follow(const ExecSpace& exec, const NeighborRo
                                          const index_view& order) {
   const int n = static_cast<int>(rows.count.extent(0));
   vector_view next("millfire::history::pair", rows.entries.extent(0));
+  Kokkos::View<std::uint64_t*, MemorySpace> next_stretched("millfire::history::stretched", n);
   if (static_cast<int>(start.extent(0)) == n + 1) {
     const auto old_start = start, old_count = count, old_partner = partner;
     const auto old = pair;
+    const auto old_stretched = stretched;
     const bool renumbered = order.extent(0) > 0;
     Kokkos::parallel_for(
         "millfire::history::follow", light_policy(exec, n), KOKKOS_LAMBDA(int i) {
           const int was = renumbered ? order(i) : i;
           const int first = old_start(was), places = old_count(was);
+          const std::uint64_t marks = old_stretched(was);
           const int count_i = rows.count(i), start_i = rows.start(i);
+          std::uint64_t now = 0;
           int from = 0;  // rows keep their order mostly: search on from the last match
           for (int k = 0; k < count_i; ++k) {
             const int j = rows.entries(start_i + k);
             const int j_was = renumbered ? order(j) : j;
             for (int q = 0; q < places; ++q) {
-              const int at = first + (from + q) % places;
-              if (old_partner(at) == j_was) {
-                for (int c = 0; c < 3; ++c) next(start_i + k, c) = old(at, c);
-                from = (from + q + 1) % places;
+              const int p = (from + q) % places;
+              if (old_partner(first + p) == j_was) {
+                if (p >= 64 || (marks >> p & 1)) {
+                  for (int c = 0; c < 3; ++c) next(start_i + k, c) = old(first + p, c);
+                  if (k < 64) now |= std::uint64_t{1} << k;
+                }
+                from = (p + 1) % places;
                 break;
               }
             }
           }
+          next_stretched(i) = now;
         });
   }
   pair = next;
+  stretched = next_stretched;
   start = index_view(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millfire::history::start"), n + 1);
   count = index_view(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millfire::history::count"), n);
   partner = index_view(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millfire::history::partner"),
@@ -158,7 +173,14 @@ void ContactHistory<MemorySpace>::restore_pairs(const ExecSpace& exec, const Nei
         xi(s(i) + k, d) = saved[at++];
       }
   if (at != saved.size()) throw std::invalid_argument("restore: the saved contact springs do not match the list");
+  auto marks = Kokkos::create_mirror_view(stretched);
+  for (size_t i = 0; i < c.extent(0); ++i) {
+    marks(i) = 0;
+    for (int k = 0; k < c(i) && k < 64; ++k)
+      if (xi(s(i) + k, 0) != 0 || xi(s(i) + k, 1) != 0 || xi(s(i) + k, 2) != 0) marks(i) |= std::uint64_t{1} << k;
+  }
   Kokkos::deep_copy(exec, pair, xi);
+  Kokkos::deep_copy(exec, stretched, marks);
 }
 
 }  // namespace millfire

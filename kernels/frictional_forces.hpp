@@ -17,31 +17,36 @@ enum class HistoryUpdate { advance, hold };
 
 namespace detail {
 template <class V>
-KOKKOS_INLINE_FUNCTION Vec3 row_at(const V& v, int i, int first) {
+KOKKOS_FORCEINLINE_FUNCTION Vec3 row_at(const V& v, int i, int first) {
   return {v(i, first), v(i, first + 1), v(i, first + 2)};
 }
 template <class V>
-KOKKOS_INLINE_FUNCTION void store_at(const V& v, int i, int first, Vec3 x) {
+KOKKOS_FORCEINLINE_FUNCTION void store_at(const V& v, int i, int first, Vec3 x) {
   v(i, first) = x.x;
   v(i, first + 1) = x.y;
   v(i, first + 2) = x.z;
 }
-KOKKOS_INLINE_FUNCTION Vec3 spin_or_zero(bool rotates, Vec3 w) { return rotates ? w : Vec3{}; }
+KOKKOS_FORCEINLINE_FUNCTION bool nonzero(Vec3 x) { return x.x != 0 || x.y != 0 || x.z != 0; }
+// Stores zero where the slot is not zero already (most are: a read costs less than a write).
+template <class V>
+KOKKOS_FORCEINLINE_FUNCTION void release_at(const V& v, int i, int first) {
+  if (nonzero(row_at(v, i, first))) store_at(v, i, first, Vec3{});
+}
 
 // A sphere (mass m, radius a, inertia I, at r with v and spin w) against the vial's side and
 // base, with the springs in `springs` (i, 0..2 side, 3..5 base). Adds to f and torque.
 template <LawSet Laws, class Springs>
-KOKKOS_INLINE_FUNCTION void frictional_wall_contacts(const ContactModel& model, PairType type, double m, double a,
+KOKKOS_FORCEINLINE_FUNCTION void frictional_wall_contacts(const ContactModel& model, PairType type, double m, double a,
                                                      Vec3 r, Vec3 v, Vec3 w, const Springs& springs, int i,
                                                      double dt, bool advance, Vec3& f, Vec3& torque) {
   const double inertia = sphere_inertia(m, a);
   auto one = [&](const WallContact& c, int slot, double effective_radius) {
     if (c.overlap <= 0) {
-      if (advance) store_at(springs, i, slot, Vec3{});
+      if (advance) release_at(springs, i, slot);
       return;
     }
     Vec3 xi = row_at(springs, i, slot);
-    const ContactKinematics k{c.normal, v, a * w, w, inertia};
+    const ContactKinematics k{c.normal, v, a * w, w, inertia, 0.0};
     const FrictionalForce out =
         frictional_contact<Laws>(model.laws, type, m, c.overlap, k, [=] { return effective_radius; }, xi, dt, advance);
     if (advance) store_at(springs, i, slot, xi);
@@ -63,6 +68,7 @@ void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpa
   const auto balls = state.balls;
   const auto list = neighbors.rows();
   const auto pair = history.pair;
+  const auto stretched = history.stretched;
   const auto wall = history.wall;
   const auto ball_springs = history.ball_particle;
   const auto share = history.ball_share;
@@ -77,26 +83,31 @@ void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpa
         frictional_wall_contacts<Laws>(model, PairType::particle_vial, mi, ai, ri, vi, wi, wall, i, dt, advance, f,
                                        torque);
         const int nn = list.size(i), first = list.start(i);
+        const std::uint64_t marks = stretched(i);
+        std::uint64_t now = 0;
         for (int k = 0; k < nn; ++k) {
           const int j = list(i, k);
           const Vec3 d = ri - row(powder.position, j);
           const double aj = powder.radius(j);
           const double reach = ai + aj;
           const double dist_sq = dot(d, d);
+          const bool marked = k >= 64 || (marks >> k & 1);
           if (dist_sq >= reach * reach) {
-            if (advance) pair(first + k, 0) = pair(first + k, 1) = pair(first + k, 2) = 0;
+            if (advance && marked) pair(first + k, 0) = pair(first + k, 1) = pair(first + k, 2) = 0;
             continue;
           }
-          const double dist = kmath::sqrt(dist_sq), mj = powder.mass(j);
+          // 1/|d| and m* from one division, as in sphere_pair_force.
+          const double dist = kmath::sqrt(dist_sq), mj = powder.mass(j), total = mi + mj;
+          const double q = 1.0 / (total * dist);
           const Vec3 wj = row(powder.spin, j);
-          const double inertia_j = sphere_inertia(mj, aj);
-          const ContactKinematics c{(1.0 / dist) * d, vi - row(powder.velocity, j), ai * wi + aj * wj, wi - wj,
-                                    inertia_i * inertia_j / (inertia_i + inertia_j)};
-          Vec3 xi = row(pair, first + k);
+          const ContactKinematics c{(total * q) * d, vi - row(powder.velocity, j), ai * wi + aj * wj, wi - wj,
+                                    inertia_i, sphere_inertia(mj, aj)};
+          Vec3 xi = marked ? row(pair, first + k) : Vec3{};
           const FrictionalForce out = frictional_contact<Laws>(model.laws, PairType::particle_particle,
-                                                               reduced_mass(mi, mj), reach - dist, c,
+                                                               mi * mj * dist * q, reach - dist, c,
                                                                [=] { return ai * aj / reach; }, xi, dt, advance);
-          if (advance) store_at(pair, first + k, 0, xi);
+          if (advance && (marked || nonzero(xi))) store_at(pair, first + k, 0, xi);
+          if (k < 64 && nonzero(xi)) now |= std::uint64_t{1} << k;
           f = f + out.force;
           torque = torque + out.rolling_torque - ai * out.n_cross_ft;
         }
@@ -106,16 +117,15 @@ void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpa
           const double reach = ai + ab;
           const double dist_sq = dot(d, d);
           if (dist_sq >= reach * reach) {
-            if (advance) store_at(ball_springs, i, 3 * b, Vec3{});
-            store_at(share, i, 6 * b, Vec3{});
-            store_at(share, i, 6 * b + 3, Vec3{});
+            if (advance) release_at(ball_springs, i, 3 * b);
+            release_at(share, i, 6 * b);
+            release_at(share, i, 6 * b + 3);
             continue;
           }
           const double dist = kmath::sqrt(dist_sq), mb = balls.mass(b);
           const Vec3 wb = row(balls.spin, b);
-          const double inertia_b = sphere_inertia(mb, ab);
           const ContactKinematics c{(1.0 / dist) * d, vi - row(balls.velocity, b), ai * wi + ab * wb, wi - wb,
-                                    inertia_i * inertia_b / (inertia_i + inertia_b)};
+                                    inertia_i, sphere_inertia(mb, ab)};
           Vec3 xi = row_at(ball_springs, i, 3 * b);
           const FrictionalForce out = frictional_contact<Laws>(model.laws, PairType::ball_particle,
                                                                reduced_mass(mi, mb), reach - dist, c,
@@ -126,6 +136,7 @@ void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpa
           store_at(share, i, 6 * b, Vec3{} - out.force);
           store_at(share, i, 6 * b + 3, Vec3{} - out.rolling_torque - ab * out.n_cross_ft);
         }
+        if (advance) stretched(i) = now;
         store_at(powder.force, i, 0, f);
         store_at(powder.torque, i, 0, torque);
       });
@@ -169,14 +180,13 @@ void frictional_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace
           const double reach = ab + ao;
           const double dist_sq = dot(d, d);
           if (dist_sq >= reach * reach) {
-            if (advance) store_at(ball_springs, b, 3 * o, Vec3{});
+            if (advance) release_at(ball_springs, b, 3 * o);
             continue;
           }
           const double dist = kmath::sqrt(dist_sq), mo = balls.mass(o);
           const Vec3 wo = row(balls.spin, o);
-          const double inertia_o = sphere_inertia(mo, ao);
           const ContactKinematics c{(1.0 / dist) * d, vb - row(balls.velocity, o), ab * wb + ao * wo, wb - wo,
-                                    inertia_b * inertia_o / (inertia_b + inertia_o)};
+                                    inertia_b, sphere_inertia(mo, ao)};
           Vec3 xi = row_at(ball_springs, b, 3 * o);
           const FrictionalForce out = frictional_contact<Laws>(model.laws, PairType::ball_ball, reduced_mass(mb, mo),
                                                                reach - dist, c, [=] { return ab * ao / reach; }, xi,

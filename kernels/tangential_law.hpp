@@ -30,7 +30,11 @@ struct ContactKinematics {
   Vec3 relative_velocity;  // v_1 - v_2, of the centres
   Vec3 arm_spin;           // a_1 w_1 + a_2 w_2 (a wall: a_1 w_1)
   Vec3 relative_spin;      // w_1 - w_2
-  double rolling_inertia;  // I_1 I_2 / (I_1 + I_2) (a wall: I_1)
+  double inertia_1, inertia_2;  // the bodies' moments of inertia (a wall: inertia_2 = 0)
+  // I_1 I_2 / (I_1 + I_2), I_1 against a wall: what the rolling torque's limit takes.
+  KOKKOS_INLINE_FUNCTION double rolling_inertia() const {
+    return inertia_2 > 0 ? inertia_1 * inertia_2 / (inertia_1 + inertia_2) : inertia_1;
+  }
 };
 
 // The force of one contact with overlap d > 0, and its tangential displacement `xi` carried
@@ -59,12 +63,14 @@ KOKKOS_INLINE_FUNCTION FrictionalForce frictional_contact(const ContactLaws& law
       k_t = p.tangential_stiffness_ratio * p.k_n(m_star);
       g_t = p.tangential_damping_ratio * p.g_n(m_star);
     }
+    // Turned: the part along n taken out, the length restored. The normal turns by a tiny
+    // angle in a step, so with c = (xi . n)^2 / |xi|^2 the factor 1 / sqrt(1 - c) is
+    // 1 + c/2 to within c^2 (below 1e-16 for any contact that lasts several steps).
     Vec3 x = xi;
     const double length_sq = dot(x, x);
     if (length_sq > 0) {
-      x = x - dot(x, n) * n;
-      const double turned_sq = dot(x, x);
-      x = turned_sq > 0 ? kmath::sqrt(length_sq / turned_sq) * x : Vec3{};
+      const double along = dot(x, n);
+      x = (1 + 0.5 * along * along / length_sq) * (x - along * n);
     }
     if (advance) x = x + dt * v_t;
     const double cap = p.friction * kmath::fabs(f_n);  // |F_n|: the unclamped law's dashpot may pull
@@ -88,7 +94,7 @@ KOKKOS_INLINE_FUNCTION FrictionalForce frictional_contact(const ContactLaws& law
     const double spin = kmath::sqrt(dot(c.relative_spin, c.relative_spin));
     if (spin > 0) {
       const double torque =
-          kmath::min(p.rolling_friction * effective_radius() * f_n, c.rolling_inertia * spin / dt);
+          kmath::min(p.rolling_friction * effective_radius() * kmath::fabs(f_n), c.rolling_inertia() * spin / dt);
       out.rolling_torque = (-torque / spin) * c.relative_spin;
     }
   }
