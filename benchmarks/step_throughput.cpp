@@ -11,7 +11,7 @@
 //
 //   millfire_step_benchmark [--sizes 5e3,5e4,5e5,2e6] [--threads-list 1,2] [--steps 400]
 //                           [--work 5e7] [--stir-speed 1] [--backends cuda,openmp] [--json FILE]
-//                           [--check-steps 200] [--max-deviation 1e-11]
+//                           [--check-steps 200] [--max-deviation 1e-11] [--set KEY=VALUE ...]
 //
 // OpenMP's thread count is fixed when Kokkos starts, so each thread count runs in a child
 // process of this binary (--worker); the parent prints one table and writes the JSON.
@@ -59,11 +59,13 @@ std::string config_text_for(long n, const std::string& config_dir) {
   return millfire::read_text_file(config_dir + "/scaling_" + tag + ".toml");
 }
 
-millfire::RunConfig bench_config(long n, const std::string& dir) {
+// `extra`: the --set assignments, e.g. friction on every pair type.
+millfire::RunConfig bench_config(long n, const std::string& dir, const std::vector<std::string>& extra = {}) {
   // A random gas start (no settling: 2e6 grains would settle for hours, see stirred_gas),
   // reaction on and burning from the start so that its kernels are in the timing.
-  return millfire::parse_config(millfire::apply_overrides(config_text_for(n, dir),
-                                                          {"reaction.ignition_start_time_s=0", "render.enabled=false"}),
+  std::vector<std::string> overrides{"reaction.ignition_start_time_s=0", "render.enabled=false"};
+  overrides.insert(overrides.end(), extra.begin(), extra.end());
+  return millfire::parse_config(millfire::apply_overrides(config_text_for(n, dir), overrides),
                                 fmt::format("bench N={}", n));
 }
 
@@ -219,7 +221,18 @@ int main(int argc, char** argv) {
   app.add_flag("--worker", worker, "(internal) measure in this process");
   app.add_option("--threads", threads, "(internal) threads of this process");
   app.add_option("--backends", worker_backends, "backends to measure, e.g. cuda,openmp (default: every one compiled in)");
+  std::vector<std::string> sets;
+  app.add_option("--set", sets,
+                 "KEY=VALUE applied to every case's config, repeatable (e.g. contact.particle_particle.friction=0.5)");
   CLI11_PARSE(app, argc, argv);
+  std::string set_arguments;
+  for (const auto& a : sets) {
+    if (a.find('\'') != std::string::npos) {
+      std::fprintf(stderr, "--set %s: no single quotes\n", a.c_str());
+      return 2;
+    }
+    set_arguments += fmt::format(" --set '{}'", a);
+  }
 
   if (worker) {
     millfire::KokkosSession kokkos(threads);
@@ -227,7 +240,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> backends;
     for (std::string b; std::getline(bs, b, ',');) backends.push_back(b);
     for (long n : parse_sizes(sizes)) {
-      const auto config = bench_config(n, config_dir);
+      const auto config = bench_config(n, config_dir, sets);
       for (const auto& b : backends) {
         const Row r = measure(config, b, steps, work, stir_speed, n <= 50000 ? check_steps : 0);
         fmt::print("ROW {}\n", row_json(r));
@@ -257,7 +270,7 @@ int main(int argc, char** argv) {
     fmt::print("{:<8} {:<13} {:>6} {:>8} {:>11} {:>13} {:>12}\n", "backend", "step", "steps", "kernels",
                "reductions", "copies->host", "all copies");
     for (const auto& b : all) {
-      for (const auto& r : launch_count::count(bench_config(5000, config_dir), b, steps))
+      for (const auto& r : launch_count::count(bench_config(5000, config_dir, sets), b, steps))
         fmt::print("{:<8} {:<13} {:>6} {:>8} {:>11} {:>13} {:>12}\n", r.backend, r.kind, r.steps, r.kernels,
                    r.reductions, r.to_host, r.copies);
     }
@@ -267,6 +280,7 @@ int main(int argc, char** argv) {
   bool first = true;
   std::vector<std::string> deviations;  // rows beyond their tolerance
   fmt::print("millfire step throughput on {} ({})\n", cpu_model(), fmt::format("backends: {}", fmt::join(all, ", ")));
+  if (!sets.empty()) fmt::print("every case with: {}\n", fmt::join(sets, ", "));
   if (check_steps > 0)
     fmt::print("vs serial: final positions after {} steps (N <= 5e4); tolerance: openmp 0 (the same bits), other "
                "backends {:g} m; NaN fails\n",
@@ -282,9 +296,9 @@ int main(int argc, char** argv) {
     first = false;
     if (here.empty()) continue;
     const std::string command = fmt::format("OMP_PROC_BIND=false '{}' --worker --threads {} --backends {} --sizes {} "
-                                            "--steps {} --work {} --stir-speed {} --check-steps {} --config-dir '{}'",
+                                            "--steps {} --work {} --stir-speed {} --check-steps {} --config-dir '{}'{}",
                                             argv[0], t, fmt::join(here, ","), sizes, steps, work, stir_speed,
-                                            check_steps, config_dir);
+                                            check_steps, config_dir, set_arguments);
     FILE* child = popen(command.c_str(), "r");
     if (!child) return 1;
     char buffer[4096];
