@@ -33,6 +33,22 @@ KOKKOS_FORCEINLINE_FUNCTION void release_at(const V& v, int i, int first) {
   if (nonzero(row_at(v, i, first))) store_at(v, i, first, Vec3{});
 }
 
+// Sphere 1 (mass m1, radius a1, velocity v1, spin w1, inertia I1) on sphere 2 at
+// separation d = r1 - r2, in contact (|d|^2 = dist_sq < (a1 + a2)^2), with its spring xi:
+// 1/|d| and m* from one division, as in sphere_pair_force.
+template <LawSet Laws>
+KOKKOS_FORCEINLINE_FUNCTION FrictionalForce sphere_contact(const ContactLaws& laws, PairType type, Vec3 d,
+                                                           double dist_sq, double m1, double a1, Vec3 v1, Vec3 w1,
+                                                           double inertia_1, double m2, double a2, Vec3 v2, Vec3 w2,
+                                                           Vec3& xi, double dt, bool advance) {
+  const double reach = a1 + a2;
+  const double dist = kmath::sqrt(dist_sq), total = m1 + m2;
+  const double q = 1.0 / (total * dist);
+  const ContactKinematics c{(total * q) * d, v1 - v2, a1 * w1 + a2 * w2, w1 - w2, inertia_1, sphere_inertia(m2, a2)};
+  return frictional_contact<Laws>(laws, type, m1 * m2 * dist * q, reach - dist, c, [=] { return a1 * a2 / reach; },
+                                  xi, dt, advance);
+}
+
 // A sphere (mass m, radius a, inertia I, at r with v and spin w) against the vial's side and
 // base, with the springs in `springs` (i, 0..2 side, 3..5 base). Adds to f and torque.
 template <LawSet Laws, class Springs>
@@ -96,16 +112,10 @@ void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpa
             if (advance && marked) pair(first + k, 0) = pair(first + k, 1) = pair(first + k, 2) = 0;
             continue;
           }
-          // 1/|d| and m* from one division, as in sphere_pair_force.
-          const double dist = kmath::sqrt(dist_sq), mj = powder.mass(j), total = mi + mj;
-          const double q = 1.0 / (total * dist);
-          const Vec3 wj = row(powder.spin, j);
-          const ContactKinematics c{(total * q) * d, vi - row(powder.velocity, j), ai * wi + aj * wj, wi - wj,
-                                    inertia_i, sphere_inertia(mj, aj)};
           Vec3 xi = marked ? row(pair, first + k) : Vec3{};
-          const FrictionalForce out = frictional_contact<Laws>(model.laws, PairType::particle_particle,
-                                                               mi * mj * dist * q, reach - dist, c,
-                                                               [=] { return ai * aj / reach; }, xi, dt, advance);
+          const FrictionalForce out = sphere_contact<Laws>(
+              model.laws, PairType::particle_particle, d, dist_sq, mi, ai, vi, wi, inertia_i, powder.mass(j), aj,
+              row(powder.velocity, j), row(powder.spin, j), xi, dt, advance);
           if (advance && (marked || nonzero(xi))) store_at(pair, first + k, 0, xi);
           if (k < 64 && nonzero(xi)) now |= std::uint64_t{1} << k;
           f = f + out.force;
@@ -122,14 +132,10 @@ void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpa
             release_at(share, i, 6 * b + 3);
             continue;
           }
-          const double dist = kmath::sqrt(dist_sq), mb = balls.mass(b);
-          const Vec3 wb = row(balls.spin, b);
-          const ContactKinematics c{(1.0 / dist) * d, vi - row(balls.velocity, b), ai * wi + ab * wb, wi - wb,
-                                    inertia_i, sphere_inertia(mb, ab)};
           Vec3 xi = row_at(ball_springs, i, 3 * b);
-          const FrictionalForce out = frictional_contact<Laws>(model.laws, PairType::ball_particle,
-                                                               reduced_mass(mi, mb), reach - dist, c,
-                                                               [=] { return ai * ab / reach; }, xi, dt, advance);
+          const FrictionalForce out = sphere_contact<Laws>(
+              model.laws, PairType::ball_particle, d, dist_sq, mi, ai, vi, wi, inertia_i, balls.mass(b), ab,
+              row(balls.velocity, b), row(balls.spin, b), xi, dt, advance);
           if (advance) store_at(ball_springs, i, 3 * b, xi);
           f = f + out.force;
           torque = torque + out.rolling_torque - ai * out.n_cross_ft;
@@ -183,14 +189,10 @@ void frictional_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace
             if (advance) release_at(ball_springs, b, 3 * o);
             continue;
           }
-          const double dist = kmath::sqrt(dist_sq), mo = balls.mass(o);
-          const Vec3 wo = row(balls.spin, o);
-          const ContactKinematics c{(1.0 / dist) * d, vb - row(balls.velocity, o), ab * wb + ao * wo, wb - wo,
-                                    inertia_b, sphere_inertia(mo, ao)};
           Vec3 xi = row_at(ball_springs, b, 3 * o);
-          const FrictionalForce out = frictional_contact<Laws>(model.laws, PairType::ball_ball, reduced_mass(mb, mo),
-                                                               reach - dist, c, [=] { return ab * ao / reach; }, xi,
-                                                               dt, advance);
+          const FrictionalForce out =
+              sphere_contact<Laws>(model.laws, PairType::ball_ball, d, dist_sq, mb, ab, vb, wb, inertia_b,
+                                   balls.mass(o), ao, row(balls.velocity, o), row(balls.spin, o), xi, dt, advance);
           if (advance) store_at(ball_springs, b, 3 * o, xi);
           f = f + out.force;
           torque = torque + out.rolling_torque - ab * out.n_cross_ft;

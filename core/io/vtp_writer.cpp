@@ -17,6 +17,9 @@ void write_vtp_snapshot(const std::filesystem::path& path, const HostState& s) {
   std::string out;
   out.reserve(n * 96 + 1024);
   auto append = [&](const std::string& x) { out += x; };
+  auto append_vectors = [&](const std::vector<double>& v, size_t count) {  // one xyz row each
+    for (size_t i = 0; i < count; ++i) append(fmt::format("{:.9g} {:.9g} {:.9g}\n", v[3 * i], v[3 * i + 1], v[3 * i + 2]));
+  };
   append(fmt::format("<?xml version=\"1.0\"?>\n<!-- millfire snapshot, vial frame, SI units; time_s={:.9g} -->\n"
                      "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n"
                      "<FieldData><DataArray type=\"Float64\" Name=\"TIME\" NumberOfTuples=\"1\" format=\"ascii\">{:.12g}"
@@ -24,12 +27,8 @@ void write_vtp_snapshot(const std::filesystem::path& path, const HostState& s) {
                      "<Piece NumberOfPoints=\"{}\" NumberOfVerts=\"{}\">\n<Points>\n"
                      "<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n",
                      s.time, s.time, n, n));
-  for (size_t i = 0; i < np; ++i)
-    append(fmt::format("{:.9g} {:.9g} {:.9g}\n", s.powder_position[3 * i], s.powder_position[3 * i + 1],
-                       s.powder_position[3 * i + 2]));
-  for (size_t b = 0; b < nb; ++b)
-    append(fmt::format("{:.9g} {:.9g} {:.9g}\n", s.ball_position[3 * b], s.ball_position[3 * b + 1],
-                       s.ball_position[3 * b + 2]));
+  append_vectors(s.powder_position, np);
+  append_vectors(s.ball_position, nb);
   append("</DataArray>\n</Points>\n<PointData Scalars=\"temperature\">\n");
   append("<DataArray type=\"Float64\" Name=\"radius\" format=\"ascii\">\n");
   for (size_t i = 0; i < np; ++i) append(fmt::format("{:.9g}\n", s.powder_radius[i]));
@@ -42,12 +41,8 @@ void write_vtp_snapshot(const std::filesystem::path& path, const HostState& s) {
   for (size_t b = 0; b < nb; ++b) append("-1\n");
   if (s.powder_velocity.size() == 3 * np && s.ball_velocity.size() == 3 * nb) {
     append("</DataArray>\n<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">\n");
-    for (size_t i = 0; i < np; ++i)
-      append(fmt::format("{:.9g} {:.9g} {:.9g}\n", s.powder_velocity[3 * i], s.powder_velocity[3 * i + 1],
-                         s.powder_velocity[3 * i + 2]));
-    for (size_t b = 0; b < nb; ++b)
-      append(fmt::format("{:.9g} {:.9g} {:.9g}\n", s.ball_velocity[3 * b], s.ball_velocity[3 * b + 1],
-                         s.ball_velocity[3 * b + 2]));
+    append_vectors(s.powder_velocity, np);
+    append_vectors(s.ball_velocity, nb);
   }
   append("</DataArray>\n<DataArray type=\"Int32\" Name=\"body\" format=\"ascii\">\n");
   for (size_t i = 0; i < np; ++i) append("0\n");
