@@ -109,6 +109,12 @@ inline constexpr const char* pair_names[] = {"ball_vial", "particle_vial", "ball
 struct ContactParams {
   PairParams pair[5];             // indexed by PairType
   bool clamp_attraction = true;   // clamp Eq. (1) at >= 0 (docs/model.md section 4)
+  // Some pair type has friction or rolling resistance: the bodies rotate.
+  bool frictional() const {
+    for (const PairParams& p : pair)
+      if (p.friction > 0 || p.rolling_friction > 0) return true;
+    return false;
+  }
 };
 
 struct NeighborParams {

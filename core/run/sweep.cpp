@@ -183,8 +183,10 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
       }
     }
     if (to_run.empty()) continue;
-    const bool relaxed_once = item.values.size() > 1;
     const RunConfig base = config_of(item.seed, nullptr);
+    // The relaxation is handed on as positions and velocities (HostState): with friction the
+    // spins and the contacts' springs would start again from rest, so each run is whole.
+    const bool relaxed_once = item.values.size() > 1 && !base.contact.frictional();
     RunOptions relax = options;
     relax.out_dir.clear();
     relax.progress = false;
