@@ -1,11 +1,14 @@
 #pragma once
 // One step of the model (docs/model.md section 5), t -> t + dt, as its stages in order:
 //   kick_drift    v(t+dt/2) = v + dt/2 a(t), r(t+dt) = r + dt v(t+dt/2), for grains and
-//                 balls; the grains' displacements since the neighbour list's build
+//                 balls; the grains' displacements since the neighbour list's build; with
+//                 friction, the spins' half kick (kernels/spin.hpp)
 //   neighbours    the list built again when some pair may have come within reach unlisted
-//   forces        Eq. (1) on every contact: grain-grain, grain-ball, ball-wall, grain-wall
+//                 (with friction, the contacts' springs follow it: kernels/contact_history.hpp)
+//   forces        Eq. (1) on every contact: grain-grain, grain-ball, ball-wall, grain-wall;
+//                 with friction, the tangential forces and torques (kernels/frictional_forces.hpp)
 //   closing_kick  v(t+dt) = v(t+dt/2) + dt/2 a(t+dt), Coriolis at v(t+dt); with it Eq. (2)
-//                 for the burning grains at t + dt
+//                 for the burning grains at t + dt; with friction, the spins' closing kick
 //   impacts       the balls' wall contacts opened and closed at t + dt
 //   ignition      the grains within reach of a hot one ignited (every few steps), and the
 //                 ball's hardest hits tracked while the reaction waits to be started
