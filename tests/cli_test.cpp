@@ -207,11 +207,13 @@ TEST(Cli, ReactionSweepsShareTheRelaxationOnlyWithoutFriction) {
   ScratchDir scratch;
   const std::string sweep = "sweep " + quoted(source_file("configs/small_test.toml")) +
                             " --param reaction.rate_constant --values 0.05,0.07 --seeds 1 --until 0.012";
-  const CommandResult plain = run_cli(sweep + " --out plain", scratch.path());
+  const CommandResult plain = run_cli(sweep + " --out " + quoted((scratch.path() / "plain").string()), scratch.path());
   ASSERT_EQ(plain.exit_code, 0) << plain.err;
   EXPECT_NE(plain.out.find("relaxation to t"), std::string::npos) << plain.out;
   const CommandResult frictional =
-      run_cli(sweep + " --out frictional --set contact.particle_particle.friction=0.4", scratch.path());
+      run_cli(sweep + " --out " + quoted((scratch.path() / "frictional").string()) +
+                  " --set contact.particle_particle.friction=0.4",
+              scratch.path());
   ASSERT_EQ(frictional.exit_code, 0) << frictional.err;
   EXPECT_EQ(frictional.out.find("relaxation to t"), std::string::npos) << frictional.out;
   EXPECT_NE(frictional.out.find("rate_constant = 0.07"), std::string::npos) << frictional.out;
