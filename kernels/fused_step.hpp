@@ -2,10 +2,11 @@
 // The fused form of the step's per-body stages (kernels/step.hpp): two launches where the
 // plain form has up to six (a launch costs microseconds on a CPU and more on a GPU,
 // comparable to the work of a few thousand grains):
-//   begin_step: kick-drift of powder and balls, and the grains' displacements since the
-//               neighbour list was built (the rebuild test's DisplacementBound);
-//   end_step:   the closing kick of powder and balls, then, per grain, Eq. (2) at the new
-//               time and, per ball, the ball-wall impact bookkeeping.
+//   begin_step: kick-drift of powder and balls (with friction, their spins' half kicks),
+//               and the grains' displacements since the neighbour list was built (the
+//               rebuild test's DisplacementBound);
+//   end_step:   the closing kick of powder and balls (and spins), then, per grain, Eq. (2)
+//               at the new time and, per ball, the ball-wall impact bookkeeping.
 // Each body touches only its own data, so fusing changes no result. On the host (Serial,
 // OpenMP) a launch costs far less and the per-item branch costs more, so there the powder
 // and the balls get a loop each and the powder's loop compiles to a tight inlined body.
@@ -19,6 +20,7 @@
 #include "escaped_grains.hpp"
 #include "grain_policy.hpp"
 #include "reaction.hpp"
+#include "spin.hpp"
 #include "verlet.hpp"
 
 namespace millfire {
@@ -35,7 +37,33 @@ template <class ExecSpace>
 inline constexpr bool can_defer_powder_kick = !fuse_body_loops<ExecSpace>;
 
 namespace detail {
-template <bool Rotating, class ExecSpace, class MemorySpace>
+// A body's kicks with its spin's beside them when the bodies rotate (Spinning: some contact
+// has friction, kernels/spin.hpp). The spin and the centre touch different data, so riding
+// in one pass changes neither's bits (tests/kick_forms_test.cpp; with the spins' kicks
+// before the centre's in the deferred form, GCC rounded some centres differently).
+template <bool Rotating, bool Spinning, class Bodies>
+KOKKOS_FORCEINLINE_FUNCTION Vec3 kick_drift_body(const Bodies& b, int i, const KickDriftTerms& terms) {
+  if constexpr (Spinning) spin_half_kick_of(b, i, terms, inverse_inertia_of(b, i));
+  return kick_drift_of<Rotating>(b, i, terms);
+}
+template <bool Rotating, bool Spinning, class Bodies>
+KOKKOS_FORCEINLINE_FUNCTION void closing_kick_body(const Bodies& b, int i, const ClosingKickTerms& terms) {
+  if constexpr (Spinning) spin_closing_kick_of(b, i, terms, inverse_inertia_of(b, i));
+  final_half_kick<Rotating>(b, i, terms);
+}
+template <bool Rotating, bool Spinning, class Bodies>
+KOKKOS_FORCEINLINE_FUNCTION Vec3 close_then_kick_drift_body(const Bodies& b, int i, const ClosingKickTerms& closing,
+                                                            const KickDriftTerms& terms) {
+  const Vec3 r_new = close_then_kick_drift_of<Rotating>(b, i, closing, terms);
+  if constexpr (Spinning) {
+    const double inverse_inertia = inverse_inertia_of(b, i);
+    spin_closing_kick_of(b, i, closing, inverse_inertia);
+    spin_half_kick_of(b, i, terms, inverse_inertia);
+  }
+  return r_new;
+}
+
+template <bool Rotating, bool Spinning, class ExecSpace, class MemorySpace>
 DisplacementBound begin_step_in(const ExecSpace& exec, const BodyViews<MemorySpace>& powder,
                                 const BodyViews<MemorySpace>& balls, const KickDriftTerms& terms,
                                 const ClosingKickTerms& closing, const DisplacementWatch<MemorySpace>& watch,
@@ -47,21 +75,21 @@ DisplacementBound begin_step_in(const ExecSpace& exec, const BodyViews<MemorySpa
       Kokkos::parallel_reduce(
           "millfire::step::close_kick_drift_powder", grain_policy(exec, n),
           KOKKOS_LAMBDA(int k, DisplacementBound& moved) {
-            watch.add(moved, k, close_then_kick_drift_of<Rotating>(powder, k, closing, terms));
+            watch.add(moved, k, close_then_kick_drift_body<Rotating, Spinning>(powder, k, closing, terms));
           },
           DisplacementBoundReducer(bound));
     } else {
       Kokkos::parallel_reduce(
           "millfire::step::kick_drift_powder", grain_policy(exec, n),
           KOKKOS_LAMBDA(int k, DisplacementBound& moved) {
-            watch.add(moved, k, kick_drift_of<Rotating>(powder, k, terms));
+            watch.add(moved, k, kick_drift_body<Rotating, Spinning>(powder, k, terms));
           },
           DisplacementBoundReducer(bound));
     }
     if (balls.size() > 0)
       Kokkos::parallel_for(
           "millfire::step::kick_drift_balls", light_policy(exec, balls.size()),
-          KOKKOS_LAMBDA(int b) { kick_drift_of<Rotating>(balls, b, terms); });
+          KOKKOS_LAMBDA(int b) { kick_drift_body<Rotating, Spinning>(balls, b, terms); });
     return bound;
   }
   Kokkos::parallel_reduce(
@@ -70,9 +98,9 @@ DisplacementBound begin_step_in(const ExecSpace& exec, const BodyViews<MemorySpa
         // Two inlined copies rather than one through a reference chosen per item: the
         // grains' loop then keeps its View pointers in registers.
         if (k < n) {
-          watch.add(moved, k, kick_drift_of<Rotating>(powder, k, terms));
+          watch.add(moved, k, kick_drift_body<Rotating, Spinning>(powder, k, terms));
         } else {
-          kick_drift_of<Rotating>(balls, k - n, terms);
+          kick_drift_body<Rotating, Spinning>(balls, k - n, terms);
         }
       },
       DisplacementBoundReducer(bound));
@@ -88,12 +116,17 @@ DisplacementBound begin_step_in(const ExecSpace& exec, const BodyViews<MemorySpa
 template <class ExecSpace, class MemorySpace>
 DisplacementBound begin_step(const ExecSpace& exec, const BodyViews<MemorySpace>& powder,
                              const BodyViews<MemorySpace>& balls, const FrameTerms& frame, double dt,
-                             const DisplacementWatch<MemorySpace>& watch, bool close_powder_first = false) {
+                             const DisplacementWatch<MemorySpace>& watch, bool close_powder_first = false,
+                             bool spinning = false) {
   const KickDriftTerms terms = kick_drift_terms(frame, dt);
   const ClosingKickTerms closing = closing_kick_terms(frame, dt);
+  if (spinning)
+    return terms.rotating
+               ? detail::begin_step_in<true, true>(exec, powder, balls, terms, closing, watch, close_powder_first)
+               : detail::begin_step_in<false, true>(exec, powder, balls, terms, closing, watch, close_powder_first);
   return terms.rotating
-             ? detail::begin_step_in<true>(exec, powder, balls, terms, closing, watch, close_powder_first)
-             : detail::begin_step_in<false>(exec, powder, balls, terms, closing, watch, close_powder_first);
+             ? detail::begin_step_in<true, false>(exec, powder, balls, terms, closing, watch, close_powder_first)
+             : detail::begin_step_in<false, false>(exec, powder, balls, terms, closing, watch, close_powder_first);
 }
 
 struct EndOfStep {
@@ -108,7 +141,7 @@ struct EndOfStep {
 };
 
 namespace detail {
-template <bool Rotating, class ExecSpace, class MemorySpace>
+template <bool Rotating, bool Spinning, class ExecSpace, class MemorySpace>
 void end_step_in(const ExecSpace& exec, const SystemState<MemorySpace>& state, const ClosingKickTerms& terms,
                  const EndOfStep& what, const ImpactRecorder<MemorySpace>& impacts) {
   const auto powder = state.powder;
@@ -124,18 +157,18 @@ void end_step_in(const ExecSpace& exec, const SystemState<MemorySpace>& state, c
     } else if (what.reaction)
       Kokkos::parallel_for(
           "millfire::step::kick_kinetics_powder", grain_policy(exec, n), KOKKOS_LAMBDA(int k) {
-            final_half_kick<Rotating>(powder, k, terms);
+            closing_kick_body<Rotating, Spinning>(powder, k, terms);
             kinetics_of(reaction, what.model, what.time, k);
           });
     else
       Kokkos::parallel_for(
           "millfire::step::kick_powder", grain_policy(exec, n),
-          KOKKOS_LAMBDA(int k) { final_half_kick<Rotating>(powder, k, terms); });
+          KOKKOS_LAMBDA(int k) { closing_kick_body<Rotating, Spinning>(powder, k, terms); });
     if (balls.size() > 0)
       Kokkos::parallel_for(
           "millfire::step::kick_impacts_balls", light_policy(exec, balls.size()),
           KOKKOS_LAMBDA(int b) {
-            final_half_kick<Rotating>(balls, b, terms);
+            closing_kick_body<Rotating, Spinning>(balls, b, terms);
             if (what.impacts) record_impacts_of(balls, what.vial, impacts, what.time, b);
           });
     return;
@@ -144,11 +177,11 @@ void end_step_in(const ExecSpace& exec, const SystemState<MemorySpace>& state, c
       "millfire::step::kick_kinetics_impacts", light_policy(exec, n + balls.size()),
       KOKKOS_LAMBDA(int k) {
         if (k < n) {
-          final_half_kick<Rotating>(powder, k, terms);
+          closing_kick_body<Rotating, Spinning>(powder, k, terms);
           if (what.reaction) kinetics_of(reaction, what.model, what.time, k);
         } else {
           const int b = k - n;
-          final_half_kick<Rotating>(balls, b, terms);
+          closing_kick_body<Rotating, Spinning>(balls, b, terms);
           if (what.impacts) record_impacts_of(balls, what.vial, impacts, what.time, b);
         }
       });
@@ -158,12 +191,18 @@ void end_step_in(const ExecSpace& exec, const SystemState<MemorySpace>& state, c
 
 template <class ExecSpace, class MemorySpace>
 void end_step(const ExecSpace& exec, const SystemState<MemorySpace>& state, const FrameTerms& frame, double dt,
-              const EndOfStep& what, const ImpactRecorder<MemorySpace>& impacts) {
+              const EndOfStep& what, const ImpactRecorder<MemorySpace>& impacts, bool spinning = false) {
   const ClosingKickTerms terms = closing_kick_terms(frame, dt);
-  if (terms.rotating)
-    detail::end_step_in<true>(exec, state, terms, what, impacts);
-  else
-    detail::end_step_in<false>(exec, state, terms, what, impacts);
+  if (spinning) {
+    if (terms.rotating)
+      detail::end_step_in<true, true>(exec, state, terms, what, impacts);
+    else
+      detail::end_step_in<false, true>(exec, state, terms, what, impacts);
+  } else if (terms.rotating) {
+    detail::end_step_in<true, false>(exec, state, terms, what, impacts);
+  } else {
+    detail::end_step_in<false, false>(exec, state, terms, what, impacts);
+  }
 }
 
 }  // namespace millfire

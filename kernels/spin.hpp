@@ -14,51 +14,77 @@
 #include "grain_policy.hpp"
 #include "particle_state.hpp"
 #include "tangential_law.hpp"
+#include "verlet.hpp"
 
 namespace millfire {
 
 namespace detail {
 template <class Bodies>
-KOKKOS_INLINE_FUNCTION Vec3 angular_acceleration_of(const Bodies& b, int i, Vec3 frame_spin_up) {
-  const double inverse_inertia = 1.0 / sphere_inertia(b.mass(i), b.radius(i));
+KOKKOS_FORCEINLINE_FUNCTION double inverse_inertia_of(const Bodies& b, int i) {
+  return 1.0 / sphere_inertia(b.mass(i), b.radius(i));
+}
+template <class Bodies>
+KOKKOS_FORCEINLINE_FUNCTION Vec3 angular_acceleration_of(const Bodies& b, int i, double inverse_inertia,
+                                                         Vec3 frame_spin_up) {
   return Vec3{inverse_inertia * b.torque(i, 0), inverse_inertia * b.torque(i, 1), inverse_inertia * b.torque(i, 2)} -
          frame_spin_up;
 }
+template <class Bodies>
+KOKKOS_FORCEINLINE_FUNCTION Vec3 spin_of(const Bodies& b, int i) {
+  return {b.spin(i, 0), b.spin(i, 1), b.spin(i, 2)};
+}
+template <class Bodies>
+KOKKOS_FORCEINLINE_FUNCTION void store_spin(const Bodies& b, int i, Vec3 w) {
+  b.spin(i, 0) = w.x;
+  b.spin(i, 1) = w.y;
+  b.spin(i, 2) = w.z;
+}
+
+// Body i's w(t+dt/2) = w(t) + dt/2 (T(t)/I - dW(t) - W(t) x w(t)); `t` of the frame at t.
+// The fused step (kernels/fused_step.hpp) calls it beside the centre's kick-drift.
+// (inverse_inertia: 1 / I of body i, inverse_inertia_of.)
+template <class Bodies>
+KOKKOS_FORCEINLINE_FUNCTION void spin_half_kick_of(const Bodies& b, int i, const KickDriftTerms& t,
+                                                   double inverse_inertia) {
+  const Vec3 w = spin_of(b, i);
+  store_spin(b, i,
+             w + (0.5 * t.dt) * (angular_acceleration_of(b, i, inverse_inertia, t.frame_spin_up) - cross(t.frame_spin, w)));
+}
+
+// Body i's w(t+dt) = w(t+dt/2) + dt/2 (T(t+dt)/I - dW - W x w(t+dt)); `t` of the frame at t+dt.
+// The solve is written b - (c x b + (c.c) b - (c.b) c) / (1 + c.c), c = h W, so that its last
+// operation is a subtraction: a half kick that follows in the same pass (the fused step's
+// deferred form) then rounds the same as after a store and a load. (A product last would
+// let the compiler contract it into the next kick's multiply-add.)
+template <class Bodies>
+KOKKOS_FORCEINLINE_FUNCTION void spin_closing_kick_of(const Bodies& b, int i, const ClosingKickTerms& t,
+                                                      double inverse_inertia) {
+  const Vec3 c = t.spin_solve_axis;
+  const Vec3 rhs = spin_of(b, i) + t.half_dt * angular_acceleration_of(b, i, inverse_inertia, t.frame_spin_up);
+  const Vec3 correction = cross(c, rhs) + t.spin_solve_axis_sq * rhs - dot(c, rhs) * c;
+  store_spin(b, i, rhs - t.spin_solve_norm * correction);
+}
 }  // namespace detail
 
-// w(t+dt/2) = w(t) + dt/2 (T(t)/I - dW(t) - W(t) x w(t)); `frame` is evaluated at t.
+// Every body's spin half kick, in a launch of its own (the plain step form).
 template <class ExecSpace, class MemorySpace>
 void spin_half_kick(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies, const FrameTerms& frame, double dt) {
   if (bodies.size() == 0) return;
-  const Vec3 w_frame = frame.angular_velocity, dw_frame = frame.angular_acceleration;
-  const double h = 0.5 * dt;
+  const KickDriftTerms terms = kick_drift_terms(frame, dt);
   Kokkos::parallel_for(
-      "millfire::spin::half_kick", light_policy(exec, bodies.size()), KOKKOS_LAMBDA(int i) {
-        const Vec3 w{bodies.spin(i, 0), bodies.spin(i, 1), bodies.spin(i, 2)};
-        const Vec3 w_new = w + h * (detail::angular_acceleration_of(bodies, i, dw_frame) - cross(w_frame, w));
-        bodies.spin(i, 0) = w_new.x;
-        bodies.spin(i, 1) = w_new.y;
-        bodies.spin(i, 2) = w_new.z;
-      });
+      "millfire::spin::half_kick", light_policy(exec, bodies.size()),
+      KOKKOS_LAMBDA(int i) { detail::spin_half_kick_of(bodies, i, terms, detail::inverse_inertia_of(bodies, i)); });
 }
 
-// w(t+dt) = w(t+dt/2) + dt/2 (T(t+dt)/I - dW - W x w(t+dt)); `frame` is evaluated at t+dt.
+// Every body's spin closing kick, in a launch of its own (the plain step form).
 template <class ExecSpace, class MemorySpace>
 void spin_closing_kick(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies, const FrameTerms& frame,
                        double dt) {
   if (bodies.size() == 0) return;
-  const double h = 0.5 * dt;
-  const Vec3 c = h * frame.angular_velocity, dw_frame = frame.angular_acceleration;
-  const double inverse_norm = 1.0 / (1.0 + dot(c, c));
+  const ClosingKickTerms terms = closing_kick_terms(frame, dt);
   Kokkos::parallel_for(
-      "millfire::spin::closing_kick", light_policy(exec, bodies.size()), KOKKOS_LAMBDA(int i) {
-        const Vec3 w{bodies.spin(i, 0), bodies.spin(i, 1), bodies.spin(i, 2)};
-        const Vec3 b = w + h * detail::angular_acceleration_of(bodies, i, dw_frame);
-        const Vec3 w_new = inverse_norm * (b - cross(c, b) + dot(c, b) * c);
-        bodies.spin(i, 0) = w_new.x;
-        bodies.spin(i, 1) = w_new.y;
-        bodies.spin(i, 2) = w_new.z;
-      });
+      "millfire::spin::closing_kick", light_policy(exec, bodies.size()),
+      KOKKOS_LAMBDA(int i) { detail::spin_closing_kick_of(bodies, i, terms, detail::inverse_inertia_of(bodies, i)); });
 }
 
 // The rotational kinetic energy 1/2 I |w|^2 (vial frame); 0 for bodies that do not rotate.

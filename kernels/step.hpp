@@ -130,26 +130,39 @@ void closing_kick_in(const ExecSpace& exec, const SystemState<MemorySpace>& stat
 template <class ExecSpace, class MemorySpace>
 DisplacementBound kick_drift_stage(const ExecSpace& exec, StepSystem<MemorySpace>& s, const FrameTerms& now,
                                    double dt, StepForm form) {
+  const bool spinning = s.history.on;
   if (form == StepForm::fused)
-    return begin_step(exec, s.state.powder, s.state.balls, now, dt, s.neighbors.watch(), s.powder_kick_pending);
+    return begin_step(exec, s.state.powder, s.state.balls, now, dt, s.neighbors.watch(), s.powder_kick_pending,
+                      spinning);
   if (s.powder_kick_pending)
     throw std::logic_error("the plain step began with a closing kick left undone by a fused one");
   const KickDriftTerms terms = kick_drift_terms(now, dt);
   const auto& b = s.state;
-  return terms.rotating ? plain::kick_drift_in<true>(exec, b.powder, b.balls, s.neighbors.watch(), terms)
-                        : plain::kick_drift_in<false>(exec, b.powder, b.balls, s.neighbors.watch(), terms);
+  const DisplacementBound moved =
+      terms.rotating ? plain::kick_drift_in<true>(exec, b.powder, b.balls, s.neighbors.watch(), terms)
+                     : plain::kick_drift_in<false>(exec, b.powder, b.balls, s.neighbors.watch(), terms);
+  if (spinning) {
+    spin_half_kick(exec, b.powder, now, dt);
+    spin_half_kick(exec, b.balls, now, dt);
+  }
+  return moved;
 }
 
 // The closing kick with Eq. (2), and the impacts.
 template <class ExecSpace, class MemorySpace>
 void closing_kick_stage(const ExecSpace& exec, StepSystem<MemorySpace>& s, const FrameTerms& next, double dt,
                         const EndOfStep& end, StepForm form) {
-  if (form == StepForm::fused) return end_step(exec, s.state, next, dt, end, s.impacts);
+  const bool spinning = s.history.on;
+  if (form == StepForm::fused) return end_step(exec, s.state, next, dt, end, s.impacts, spinning);
   const ClosingKickTerms terms = closing_kick_terms(next, dt);
   if (terms.rotating)
     plain::closing_kick_in<true>(exec, s.state, s.impacts, terms, end);
   else
     plain::closing_kick_in<false>(exec, s.state, s.impacts, terms, end);
+  if (spinning) {
+    spin_closing_kick(exec, s.state.powder, next, dt);
+    spin_closing_kick(exec, s.state.balls, next, dt);
+  }
 }
 
 // The step: frames `now` at t and `next` at t + dt. The plain form always closes the kick
@@ -160,10 +173,6 @@ void verlet_step(const ExecSpace& exec, StepSystem<MemorySpace>& s, const FrameT
   if (form == StepForm::plain || !can_defer_powder_kick<ExecSpace>) end.powder_kick = true;
   const DisplacementBound moved = kick_drift_stage(exec, s, now, dt, form);
   s.powder_kick_pending = !end.powder_kick;
-  if (s.history.on) {
-    spin_half_kick(exec, s.state.powder, now, dt);
-    spin_half_kick(exec, s.state.balls, now, dt);
-  }
   hooks.done(StepStage::kick_drift);
   if (s.neighbors.rebuild_if_moved(exec, s.state.powder.position, moved)) {
     if (s.history.on) s.history.follow_rebuild(exec, s.neighbors.rows());
@@ -173,10 +182,6 @@ void verlet_step(const ExecSpace& exec, StepSystem<MemorySpace>& s, const FrameT
   compute_forces(exec, s, HistoryUpdate::advance);
   hooks.done(StepStage::forces);
   closing_kick_stage(exec, s, next, dt, end, form);
-  if (s.history.on) {
-    spin_closing_kick(exec, s.state.powder, next, dt);
-    spin_closing_kick(exec, s.state.balls, next, dt);
-  }
   hooks.done(StepStage::closing_kick);
   if (end.track_hits) track_hardest_ball_hits(exec, s.state, s.model, s.hardest_hit);
   if (end.spread_ignition)

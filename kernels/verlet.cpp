@@ -35,6 +35,8 @@ KickDriftTerms kick_drift_terms(const FrameTerms& frame, double dt) {
   t.velocity = scaled(-2.0, cross_matrix(frame.angular_velocity));
   t.dt = dt;
   t.rotating = rotates(frame);
+  t.frame_spin = frame.angular_velocity;
+  t.frame_spin_up = frame.angular_acceleration;
   return t;
 }
 
@@ -46,6 +48,10 @@ ClosingKickTerms closing_kick_terms(const FrameTerms& frame, double dt) {
   t.solve = scaled(1.0 / (1.0 + dot(c, c)), sum(sum(identity(), scaled(-1.0, cross_matrix(c))), outer(c, c)));
   t.half_dt = 0.5 * dt;
   t.rotating = rotates(frame);
+  t.spin_solve_axis = t.half_dt * frame.angular_velocity;
+  t.frame_spin_up = frame.angular_acceleration;
+  t.spin_solve_axis_sq = dot(t.spin_solve_axis, t.spin_solve_axis);
+  t.spin_solve_norm = 1.0 / (1.0 + t.spin_solve_axis_sq);
   return t;
 }
 

@@ -21,6 +21,7 @@ struct KickDriftTerms {
   Mat3 position, velocity;  // P, V
   double dt = 0;
   bool rotating = true;     // false: W = dW = 0, so P = V = 0
+  Vec3 frame_spin, frame_spin_up;  // W, dW: the spins' half kick (kernels/spin.hpp)
 };
 // The closing kick solves (I + [c]x) v(t+dt) = b, c = dt W, once for every body:
 //   v(t+dt) = S b,  S = (I - [c]x + c c^T) / (1 + c.c).
@@ -29,6 +30,10 @@ struct ClosingKickTerms {
   Mat3 position, solve;  // P, S
   double half_dt = 0;
   bool rotating = true;  // false: W = dW = 0, so P = 0 and S = I
+  // The spins' closing kick (kernels/spin.hpp) solves (I + [c]x) w(t+dt) = b, c = dt/2 W:
+  Vec3 spin_solve_axis, frame_spin_up;  // c, dW
+  double spin_solve_axis_sq = 0;        // c.c
+  double spin_solve_norm = 1;           // 1 / (1 + c.c)
 };
 KickDriftTerms kick_drift_terms(const FrameTerms& frame, double dt);
 ClosingKickTerms closing_kick_terms(const FrameTerms& frame, double dt);

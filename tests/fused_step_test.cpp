@@ -5,7 +5,9 @@
 // and kind of body). The shaken spex8000 case with the ball, a burning grain, the ignition
 // spreading, the impact bookkeeping and the Morton renumbering on, 3000 steps in calls of
 // 50: every coordinate, velocity, ignition time and temperature, and every impact, equal
-// to the bit.
+// to the bit; with friction also every spin and contact spring (the spins' kicks ride in
+// the fused passes).
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <set>
@@ -27,7 +29,8 @@ struct Stepped {
   HostState state;
   std::vector<ImpactEvent> impacts;
   long builds = 0, renumberings = 0;
-  std::set<std::string> step_kernels;  // the millfire::step:: kernels launched
+  std::set<std::string> step_kernels;  // the millfire::step:: and millfire::spin:: kernels launched
+  EngineCheckpoint engine;             // with the spins and the contacts' springs
 };
 
 // The names of the kernels launched while it is alive (Kokkos' tool callbacks).
@@ -51,7 +54,8 @@ class KernelNames {
 
  private:
   static void record(const char* name, std::uint32_t, std::uint64_t*) {
-    if (std::strncmp(name, "millfire::step::", 16) == 0) seen().insert(name);
+    if (std::strncmp(name, "millfire::step::", 16) == 0 || std::strncmp(name, "millfire::spin::", 16) == 0)
+      seen().insert(name);
   }
 };
 
@@ -72,32 +76,39 @@ Stepped step_in_form(const RunConfig& c, StepForm form) {
   out.builds = sim.neighbor_list().builds();
   out.renumberings = sim.renumberings();
   out.step_kernels = KernelNames::seen();
+  out.engine = sim.checkpoint();
   return out;
 }
 
-TYPED_TEST(StepForms, FusedAndPlainGiveTheSameBits) {
-  const RunConfig c = burning_shaken_case();
-  const Stepped fused = step_in_form<TypeParam>(c, StepForm::fused);
-  const Stepped plain = step_in_form<TypeParam>(c, StepForm::plain);
+// Returns whether the bodies spun.
+template <class ExecSpace>
+bool expect_the_same_bits_in_both_forms(const RunConfig& c) {
+  const Stepped fused = step_in_form<ExecSpace>(c, StepForm::fused);
+  const Stepped plain = step_in_form<ExecSpace>(c, StepForm::plain);
 
   const HostState &f = fused.state, &p = plain.state;
   size_t burning = 0;
   for (double t : f.ignition_time) burning += t >= 0;
-  std::printf("%s: %ld list builds, %ld renumberings, %zu impacts, %zu of %zu grains burning\n", TypeParam::name(),
+  std::printf("%s: %ld list builds, %ld renumberings, %zu impacts, %zu of %zu grains burning\n", ExecSpace::name(),
               fused.builds, fused.renumberings, fused.impacts.size(), burning, f.ignition_time.size());
   // Each form ran its own kernels, and the case exercises what the fused one fuses.
   auto launched = [](const Stepped& s, const std::string& name) { return s.step_kernels.count(name) > 0; };
-  for (const std::string& k : plain.step_kernels) EXPECT_EQ(k.rfind("millfire::step::plain::", 0), 0u) << k;
-  for (const std::string& k : fused.step_kernels) EXPECT_NE(k.rfind("millfire::step::plain::", 0), 0u) << k;
+  auto plain_kernel = [](const std::string& k) {
+    return k.rfind("millfire::step::plain::", 0) == 0 || k.rfind("millfire::spin::", 0) == 0;
+  };
+  for (const std::string& k : plain.step_kernels) EXPECT_TRUE(plain_kernel(k)) << k;
+  for (const std::string& k : fused.step_kernels) EXPECT_FALSE(plain_kernel(k)) << k;
+  const bool spinning = !fused.engine.powder.spin.empty();
+  EXPECT_EQ(launched(plain, "millfire::spin::half_kick"), spinning);
   EXPECT_TRUE(launched(plain, "millfire::step::plain::kinetics_powder"));
   EXPECT_TRUE(launched(plain, "millfire::step::plain::impacts_balls"));
-  if (can_defer_powder_kick<TypeParam>)
+  if (can_defer_powder_kick<ExecSpace>)
     EXPECT_TRUE(launched(fused, "millfire::step::close_kick_drift_powder"));
   else
     EXPECT_TRUE(launched(fused, "millfire::step::kick_kinetics_impacts"));
   EXPECT_GT(fused.builds, 10);
   EXPECT_GT(fused.renumberings, 3);
-  EXPECT_GT(fused.impacts.size(), 0u);
+  if (!spinning) EXPECT_GT(fused.impacts.size(), 0u);  // with friction the ball meets no wall in these steps
   EXPECT_GT(burning, 1u) << "the ignition spread";
 
   EXPECT_EQ(fused.builds, plain.builds);
@@ -108,9 +119,30 @@ TYPED_TEST(StepForms, FusedAndPlainGiveTheSameBits) {
   EXPECT_EQ(differing(f.ball_velocity, p.ball_velocity), 0u);
   EXPECT_EQ(differing(f.ignition_time, p.ignition_time), 0u);
   EXPECT_EQ(differing(f.temperature, p.temperature), 0u);
-  ASSERT_EQ(fused.impacts.size(), plain.impacts.size());
-  for (size_t k = 0; k < fused.impacts.size(); ++k)
+  EXPECT_EQ(fused.impacts.size(), plain.impacts.size());
+  for (size_t k = 0; k < std::min(fused.impacts.size(), plain.impacts.size()); ++k)
     EXPECT_EQ(std::memcmp(&fused.impacts[k], &plain.impacts[k], sizeof(ImpactEvent)), 0) << "impact " << k;
+  const EngineCheckpoint &fe = fused.engine, &pe = plain.engine;
+  EXPECT_EQ(differing(fe.powder.spin, pe.powder.spin), 0u);
+  EXPECT_EQ(differing(fe.balls.spin, pe.balls.spin), 0u);
+  EXPECT_EQ(differing(fe.springs.pairs, pe.springs.pairs), 0u);
+  EXPECT_EQ(differing(fe.springs.wall, pe.springs.wall), 0u);
+  EXPECT_EQ(differing(fe.springs.ball_particle, pe.springs.ball_particle), 0u);
+  return spinning;
+}
+
+TYPED_TEST(StepForms, FusedAndPlainGiveTheSameBits) {
+  EXPECT_FALSE(expect_the_same_bits_in_both_forms<TypeParam>(burning_shaken_case()));
+}
+
+// With friction and rolling resistance: the spins' kicks ride in the fused passes.
+TYPED_TEST(StepForms, FusedAndPlainGiveTheSameBitsWithFriction) {
+  RunConfig c = burning_shaken_case();
+  for (PairParams& p : c.contact.pair) {
+    p.friction = 0.4;
+    p.rolling_friction = 0.01;
+  }
+  EXPECT_TRUE(expect_the_same_bits_in_both_forms<TypeParam>(c));
 }
 
 }  // namespace

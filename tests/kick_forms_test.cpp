@@ -6,6 +6,7 @@
 #include <cstring>
 #include <random>
 
+#include "kernels/fused_step.hpp"
 #include "test_support.hpp"
 
 namespace millfire::test {
@@ -51,6 +52,29 @@ FrameTerms translating_frame() {
   f.angular_velocity = {};
   f.angular_acceleration = {};
   return f;
+}
+
+// The same bodies spinning: radii, spins and torques too.
+template <class ExecSpace>
+BodyViews<typename ExecSpace::memory_space> random_spinning_bodies(unsigned seed) {
+  auto b = random_bodies<ExecSpace>(seed);
+  b.allocate_rotation("millfire::test::kick_forms");
+  auto a = Kokkos::create_mirror_view(b.radius);
+  auto w = Kokkos::create_mirror_view(b.spin);
+  auto t = Kokkos::create_mirror_view(b.torque);
+  std::mt19937 rng(seed + 1);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int i = 0; i < bodies; ++i) {
+    a(i) = 3e-4 * (1.5 + u(rng));
+    for (int d = 0; d < 3; ++d) {
+      w(i, d) = 2e3 * u(rng);
+      t(i, d) = 1e-7 * u(rng);
+    }
+  }
+  Kokkos::deep_copy(b.radius, a);
+  Kokkos::deep_copy(b.spin, w);
+  Kokkos::deep_copy(b.torque, t);
+  return b;
 }
 
 template <class View>
@@ -104,6 +128,21 @@ void kick_drift_only(const Bodies& b, const KickDriftTerms& drift) {
       KOKKOS_LAMBDA(int i) { detail::kick_drift_of<Rotating>(b, i, drift); });
 }
 
+// The spins' closing kick and next half kick as the plain step launches them (a kernel
+// each, through memory) and as the fused step's deferred form does them (one pass).
+template <class ExecSpace, class Bodies>
+void spin_kicks_in_two_launches(const Bodies& b, const FrameTerms& frame) {
+  spin_closing_kick(ExecSpace(), b, frame, dt);
+  spin_half_kick(ExecSpace(), b, frame, dt);
+  closing_kick_then_kick_drift<ExecSpace>(b, closing_kick_terms(frame, dt), kick_drift_terms(frame, dt));
+}
+template <class ExecSpace, class Bodies>
+void spin_kicks_in_one_pass(const Bodies& b, const ClosingKickTerms& closing, const KickDriftTerms& drift) {
+  Kokkos::parallel_for(
+      "millfire::test::spin_one_pass", Kokkos::RangePolicy<ExecSpace>(0, bodies),
+      KOKKOS_LAMBDA(int i) { detail::close_then_kick_drift_body<true, true>(b, i, closing, drift); });
+}
+
 template <class ExecSpace>
 class KickForms : public ::testing::Test {};
 TYPED_TEST_SUITE(KickForms, Backends);
@@ -120,6 +159,23 @@ TYPED_TEST(KickForms, ClosingKickFusedWithTheNextKickDriftGivesTheSameBits) {
       close_then_kick_drift_in_one_pass<false, TypeParam>(one_pass, closing, drift);
     expect_same_state(two_passes, one_pass, drift.rotating, drift.rotating ? "rotating frame" : "translating frame");
   }
+}
+
+TYPED_TEST(KickForms, SpinKicksInTheFusedPassGiveTheBitsOfTheirOwnLaunches) {
+  const FrameTerms frame = rotating_frame();
+  const auto own = random_spinning_bodies<TypeParam>(5), fused = random_spinning_bodies<TypeParam>(5);
+  spin_kicks_in_two_launches<TypeParam>(own, frame);
+  spin_kicks_in_one_pass<TypeParam>(fused, closing_kick_terms(frame, dt), kick_drift_terms(frame, dt));
+  const auto a = on_host(own.spin), b = on_host(fused.spin), before = on_host(random_spinning_bodies<TypeParam>(5).spin);
+  int differing = 0, moved = 0;
+  for (int i = 0; i < bodies; ++i)
+    for (int d = 0; d < 3; ++d) {
+      differing += std::memcmp(&a(i, d), &b(i, d), sizeof(double)) != 0;
+      moved += a(i, d) != before(i, d);
+    }
+  EXPECT_EQ(differing, 0);
+  EXPECT_GT(moved, 0);
+  expect_same_state(own, fused, true, "centres beside the spins");
 }
 
 TYPED_TEST(KickForms, TranslationOnlyFormMatchesTheFullFormWhenTheFrameDoesNotRotate) {
