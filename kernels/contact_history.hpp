@@ -14,8 +14,11 @@
 // negated vectors). Most places of a row hold no contact; a bit per place (the first 64 of
 // each row) marks those whose spring may be non-zero, so the force kernel reads and clears
 // only those (perf: clearing every place each step doubled the force stage of a gas).
+// Likewise a grain's bits `touching` mark its wall and ball slots that may be non-zero, so
+// that a grain touching nothing reads none of them (nor does the balls' sum its shares).
 #include <Kokkos_Core.hpp>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "grain_policy.hpp"
@@ -37,6 +40,9 @@ struct ContactHistory {
   // Per grain: bit k set where place k of its row may hold a non-zero spring (a clear bit
   // means xi = 0); places from 64 on are always read.
   Kokkos::View<std::uint64_t*, MemorySpace> stretched;
+  // Per grain: bit 0 (side) and 1 (base) set where the wall spring may be non-zero, bit
+  // 2 + b where the spring or the share of ball b may be (balls from 30 on: always read).
+  Kokkos::View<std::uint32_t*, MemorySpace> touching;
   table_view wall;                   // (grains, 6)
   table_view ball_particle;          // (grains, 3 balls)
   table_view ball_share;             // (grains, 6 balls): force xyz, torque xyz on ball b
@@ -47,6 +53,7 @@ struct ContactHistory {
   ContactHistory(int grains, int balls, double time_step)
       : on(true),
         dt(time_step),
+        touching("millfire::history::touching", grains),
         wall("millfire::history::wall", grains, 6),
         ball_particle("millfire::history::ball_particle", grains, 3 * balls),
         ball_share("millfire::history::ball_share", grains, 6 * balls),
@@ -58,6 +65,7 @@ struct ContactHistory {
   void clear(const ExecSpace& exec, const NeighborRows<MemorySpace>& rows) {
     for (const table_view* t : {&wall, &ball_particle, &ball_share, &ball_wall, &ball_ball})
       Kokkos::deep_copy(exec, *t, 0.0);
+    Kokkos::deep_copy(exec, touching, 0);
     start = index_view();
     follow(exec, rows, index_view());
   }
@@ -76,8 +84,12 @@ struct ContactHistory {
   // The per-grain tables that a renumbering gathers with the bodies.
   template <class Ordering, class ExecSpace>
   void gather_per_grain(const ExecSpace& exec, Ordering& ordering) const {
-    ordering.gather(exec, wall, ball_particle);
+    ordering.gather(exec, wall, ball_particle, touching);
   }
+  // The bits `touching` set from the springs (after the tables were written from outside,
+  // as by a restart); the shares are rewritten by the next force evaluation.
+  template <class ExecSpace>
+  void mark_touching(const ExecSpace& exec) const;
 
   // For a checkpoint: the pair springs in row order (grain by grain, each row in its
   // order), three values each; every other table as it is.
@@ -87,61 +99,121 @@ struct ContactHistory {
   void restore_pairs(const ExecSpace& exec, const NeighborRows<MemorySpace>& rows, const std::vector<double>& saved);
 
   std::size_t device_bytes() const {
-    return view_bytes(pair, start, count, partner, stretched, wall, ball_particle, ball_share, ball_wall, ball_ball);
+    return view_bytes(pair, start, count, partner, stretched, touching, wall, ball_particle, ball_share, ball_wall,
+                      ball_ball, spare_pair, spare_stretched, spare_start, spare_count, spare_partner);
   }
 
   // Part of follow() (public for CUDA's extended lambdas).
   template <class ExecSpace>
   void follow(const ExecSpace& exec, const NeighborRows<MemorySpace>& rows, const index_view& order);
+
+ private:
+  // On a GPU, the layout before the last follow() is kept to be written over by the next:
+  // a build then allocates nothing unless the list grew (freeing device memory would
+  // synchronise the host with the device). On the host the old layout is freed.
+  static constexpr bool keeps_spares = !Kokkos::SpaceAccessibility<Kokkos::HostSpace, MemorySpace>::accessible;
+  vector_view spare_pair;
+  Kokkos::View<std::uint64_t*, MemorySpace> spare_stretched;
+  index_view spare_start, spare_count, spare_partner;
 };
+
+namespace detail {
+// `spare` if it holds `extent` rows, else a new View of them (uninitialised).
+template <class View>
+View reused_or_new(View& spare, std::size_t extent, const char* label) {
+  if (spare.extent(0) == extent) return spare;
+  spare = View();
+  return View(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(label)), extent);
+}
+}  // namespace detail
 
 template <class MemorySpace>
 template <class ExecSpace>
 void ContactHistory<MemorySpace>::follow(const ExecSpace& exec, const NeighborRows<MemorySpace>& rows,
                                          const index_view& order) {
   const int n = static_cast<int>(rows.count.extent(0));
-  vector_view next("millfire::history::pair", rows.entries.extent(0));
-  Kokkos::View<std::uint64_t*, MemorySpace> next_stretched("millfire::history::stretched", n);
-  if (static_cast<int>(start.extent(0)) == n + 1) {
-    const auto old_start = start, old_count = count, old_partner = partner;
-    const auto old = pair;
-    const auto old_stretched = stretched;
-    const bool renumbered = order.extent(0) > 0;
-    Kokkos::parallel_for(
-        "millfire::history::follow", light_policy(exec, n), KOKKOS_LAMBDA(int i) {
-          const int was = renumbered ? order(i) : i;
-          const int first = old_start(was), places = old_count(was);
-          const std::uint64_t marks = old_stretched(was);
-          const int count_i = rows.count(i), start_i = rows.start(i);
-          std::uint64_t now = 0;
-          int from = 0;  // rows keep their order mostly: search on from the last match
-          for (int k = 0; k < count_i; ++k) {
-            const int j = rows.entries(start_i + k);
-            const int j_was = renumbered ? order(j) : j;
-            for (int q = 0; q < places; ++q) {
-              const int p = (from + q) % places;
-              if (old_partner(first + p) == j_was) {
-                if (p >= 64 || (marks >> p & 1)) {
-                  for (int c = 0; c < 3; ++c) next(start_i + k, c) = old(first + p, c);
-                  if (k < 64) now |= std::uint64_t{1} << k;
-                }
-                from = (p + 1) % places;
-                break;
+  const vector_view next = detail::reused_or_new(spare_pair, rows.entries.extent(0), "millfire::history::pair");
+  const auto next_stretched = detail::reused_or_new(spare_stretched, n, "millfire::history::stretched");
+  const bool had_layout = static_cast<int>(start.extent(0)) == n + 1;
+  const auto old_start = start, old_count = count, old_partner = partner;
+  const auto old = pair;
+  const auto old_stretched = stretched;
+  const bool renumbered = order.extent(0) > 0;
+  // Every place of the new rows written: the spring its pair had, else zero.
+  Kokkos::parallel_for(
+      "millfire::history::follow", light_policy(exec, n), KOKKOS_LAMBDA(int i) {
+        const int count_i = rows.count(i), start_i = rows.start(i);
+        std::uint64_t now = 0;
+        const int was = renumbered ? order(i) : i;
+        const int first = had_layout ? old_start(was) : 0, places = had_layout ? old_count(was) : 0;
+        const std::uint64_t marks = had_layout ? old_stretched(was) : 0;
+        int from = 0;  // rows keep their order mostly: search on from the last match
+        for (int k = 0; k < count_i; ++k) {
+          const int j = rows.entries(start_i + k);
+          const int j_was = renumbered ? order(j) : j;
+          bool kept = false;
+          for (int q = 0; q < places; ++q) {
+            const int p = (from + q) % places;
+            if (old_partner(first + p) == j_was) {
+              if (p >= 64 || (marks >> p & 1)) {
+                for (int c = 0; c < 3; ++c) next(start_i + k, c) = old(first + p, c);
+                if (k < 64) now |= std::uint64_t{1} << k;
+                kept = true;
               }
+              from = (p + 1) % places;
+              break;
             }
           }
-          next_stretched(i) = now;
-        });
-  }
+          if (!kept)
+            for (int c = 0; c < 3; ++c) next(start_i + k, c) = 0;
+        }
+        next_stretched(i) = now;
+      });
+  // The rows' tail past the last count (the list's spare capacity) stays unread.
+  spare_pair = pair;
+  spare_stretched = stretched;
   pair = next;
   stretched = next_stretched;
-  start = index_view(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millfire::history::start"), n + 1);
-  count = index_view(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millfire::history::count"), n);
-  partner = index_view(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millfire::history::partner"),
-                       rows.entries.extent(0));
-  Kokkos::deep_copy(exec, start, rows.start);
-  Kokkos::deep_copy(exec, count, rows.count);
-  Kokkos::deep_copy(exec, partner, rows.entries);
+  const index_view next_start = detail::reused_or_new(spare_start, n + 1, "millfire::history::start");
+  const index_view next_count = detail::reused_or_new(spare_count, n, "millfire::history::count");
+  const index_view next_partner =
+      detail::reused_or_new(spare_partner, rows.entries.extent(0), "millfire::history::partner");
+  Kokkos::deep_copy(exec, next_start, rows.start);
+  Kokkos::deep_copy(exec, next_count, rows.count);
+  Kokkos::deep_copy(exec, next_partner, rows.entries);
+  spare_start = start;
+  spare_count = count;
+  spare_partner = partner;
+  start = next_start;
+  count = next_count;
+  partner = next_partner;
+  if constexpr (!keeps_spares) {
+    spare_pair = vector_view();
+    spare_stretched = decltype(spare_stretched)();
+    spare_start = spare_count = spare_partner = index_view();
+  }
+}
+
+// The bit of `touching` that marks grain i's spring and share with ball b (0: none, read always).
+KOKKOS_INLINE_FUNCTION std::uint32_t ball_touching_bit(int b) { return b < 30 ? std::uint32_t{4} << b : 0; }
+
+template <class MemorySpace>
+template <class ExecSpace>
+void ContactHistory<MemorySpace>::mark_touching(const ExecSpace& exec) const {
+  const auto bits = touching;
+  const auto walls = wall;
+  const auto balls = ball_particle;
+  const int n_balls = static_cast<int>(ball_particle.extent(1)) / 3;
+  Kokkos::parallel_for(
+      "millfire::history::mark_touching", light_policy(exec, touching.extent(0)), KOKKOS_LAMBDA(int i) {
+        auto held = [&](const table_view& t, int first) {
+          return t(i, first) != 0 || t(i, first + 1) != 0 || t(i, first + 2) != 0;
+        };
+        std::uint32_t t = (held(walls, 0) ? 1u : 0u) | (held(walls, 3) ? 2u : 0u);
+        for (int b = 0; b < n_balls; ++b)
+          if (held(balls, 3 * b)) t |= ball_touching_bit(b);
+        bits(i) = t;
+      });
 }
 
 template <class MemorySpace>

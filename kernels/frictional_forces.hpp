@@ -49,30 +49,72 @@ KOKKOS_FORCEINLINE_FUNCTION FrictionalForce sphere_contact(const ContactLaws& la
                                   xi, dt, advance);
 }
 
-// A sphere (mass m, radius a, inertia I, at r with v and spin w) against the vial's side and
-// base, with the springs in `springs` (i, 0..2 side, 3..5 base). Adds to f and torque.
+// The slots of a grain's springs that may hold a non-zero value (ContactHistory::touching):
+// `before` as the last evaluation left them, `after` as this one leaves them.
+struct TouchingBits {
+  std::uint32_t before = ~std::uint32_t{0};  // all set: every slot read (the balls' walls)
+  std::uint32_t after = 0;
+  // Bit 0 (read always) or a slot's bit set before.
+  KOKKOS_FORCEINLINE_FUNCTION bool held(std::uint32_t bit) const { return bit == 0 || (before & bit) != 0; }
+};
+
+// One wall contact of a sphere (mass m, radius a, inertia I, velocity v, spin w) with the
+// spring in row i of `springs` from column `slot` (marked by `bit` in `touching`): out of
+// contact the spring is released, in contact it is read, stretched and stored. Adds to f
+// and torque.
+template <LawSet Laws, class Springs, class EffectiveRadius>
+KOKKOS_FORCEINLINE_FUNCTION void frictional_wall_contact(const ContactLaws& laws, PairType type, const WallContact& c,
+                                                         const EffectiveRadius& effective_radius, double m, double a,
+                                                         double inertia, Vec3 v, Vec3 w, const Springs& springs, int i,
+                                                         int slot, std::uint32_t bit, TouchingBits& touching,
+                                                         double dt, bool advance, Vec3& f, Vec3& torque) {
+  const bool held = touching.held(bit);
+  if (c.overlap <= 0) {
+    if (held && advance) release_at(springs, i, slot);
+    if (held && !advance) touching.after |= bit;  // a force evaluation outside a step keeps the springs
+    return;
+  }
+  Vec3 xi = held ? row_at(springs, i, slot) : Vec3{};
+  const ContactKinematics k{c.normal, v, a * w, w, inertia, 0.0};
+  const FrictionalForce out = frictional_contact<Laws>(laws, type, m, c.overlap, k, effective_radius, xi, dt, advance);
+  if (advance && (held || nonzero(xi))) store_at(springs, i, slot, xi);
+  if (advance ? nonzero(xi) : held) touching.after |= bit;
+  f = f + out.force;
+  torque = torque + out.rolling_torque - a * out.n_cross_ft;
+}
+
+// A sphere against the vial's side and base, with the springs in `springs` (i, 0..2 side,
+// 3..5 base; bits 1 and 2 of `touching`).
 template <LawSet Laws, class Springs>
 KOKKOS_FORCEINLINE_FUNCTION void frictional_wall_contacts(const ContactModel& model, PairType type, double m, double a,
-                                                     Vec3 r, Vec3 v, Vec3 w, const Springs& springs, int i,
-                                                     double dt, bool advance, Vec3& f, Vec3& torque) {
+                                                          Vec3 r, Vec3 v, Vec3 w, const Springs& springs, int i,
+                                                          TouchingBits& touching, double dt, bool advance, Vec3& f,
+                                                          Vec3& torque) {
   const double inertia = sphere_inertia(m, a);
-  auto one = [&](const WallContact& c, int slot, double effective_radius) {
-    if (c.overlap <= 0) {
-      if (advance) release_at(springs, i, slot);
-      return;
-    }
-    Vec3 xi = row_at(springs, i, slot);
-    const ContactKinematics k{c.normal, v, a * w, w, inertia, 0.0};
-    const FrictionalForce out =
-        frictional_contact<Laws>(model.laws, type, m, c.overlap, k, [=] { return effective_radius; }, xi, dt, advance);
-    if (advance) store_at(springs, i, slot, xi);
-    f = f + out.force;
-    torque = torque + out.rolling_torque - a * out.n_cross_ft;
-  };
   WallContact side;  // clear of the side: no contact
   if (!clear_of_side(model.vial, r, a)) side = side_contact(model.vial, r, a);
-  one(side, 0, side_wall_radius(a, model.vial.radius));
-  one(base_contact(model.vial, r, a), 3, a);
+  const double vial_radius = model.vial.radius;
+  frictional_wall_contact<Laws>(model.laws, type, side, [=] { return side_wall_radius(a, vial_radius); }, m, a,
+                                inertia, v, w, springs, i, 0, 1u, touching, dt, advance, f, torque);
+  frictional_wall_contact<Laws>(model.laws, type, base_contact(model.vial, r, a), [=] { return a; }, m, a, inertia, v,
+                                w, springs, i, 3, 2u, touching, dt, advance, f, torque);
+}
+
+// Sphere 1's contact with sphere 2 (at separation d = r1 - r2, |d|^2 = dist_sq), with the
+// spring xi held for it (zero where none is): out of reach, returns false and touches
+// nothing; in reach, adds the force and torque on sphere 1 to f and torque and returns true
+// with `out`, xi stretched over the step (advance).
+template <LawSet Laws>
+KOKKOS_FORCEINLINE_FUNCTION bool sphere_contact_on(const ContactLaws& laws, PairType type, Vec3 d, double m1,
+                                                   double a1, Vec3 v1, Vec3 w1, double inertia_1, double m2, double a2,
+                                                   Vec3 v2, Vec3 w2, Vec3& xi, double dt, bool advance,
+                                                   FrictionalForce& out, Vec3& f, Vec3& torque) {
+  const double dist_sq = dot(d, d), reach = a1 + a2;
+  if (dist_sq >= reach * reach) return false;
+  out = sphere_contact<Laws>(laws, type, d, dist_sq, m1, a1, v1, w1, inertia_1, m2, a2, v2, w2, xi, dt, advance);
+  f = f + out.force;
+  torque = torque + out.rolling_torque - a1 * out.n_cross_ft;
+  return true;
 }
 }  // namespace detail
 
@@ -85,6 +127,7 @@ void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpa
   const auto list = neighbors.rows();
   const auto pair = history.pair;
   const auto stretched = history.stretched;
+  const auto touching_of = history.touching;
   const auto wall = history.wall;
   const auto ball_springs = history.ball_particle;
   const auto share = history.ball_share;
@@ -96,53 +139,49 @@ void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpa
         const Vec3 ri = row(powder.position, i), vi = row(powder.velocity, i), wi = row(powder.spin, i);
         const double ai = powder.radius(i), mi = powder.mass(i), inertia_i = sphere_inertia(mi, ai);
         Vec3 f, torque;
-        frictional_wall_contacts<Laws>(model, PairType::particle_vial, mi, ai, ri, vi, wi, wall, i, dt, advance, f,
-                                       torque);
+        TouchingBits touching;
+        touching.before = touching_of(i);
+        frictional_wall_contacts<Laws>(model, PairType::particle_vial, mi, ai, ri, vi, wi, wall, i, touching, dt,
+                                       advance, f, torque);
         const int nn = list.size(i), first = list.start(i);
         const std::uint64_t marks = stretched(i);
         std::uint64_t now = 0;
         for (int k = 0; k < nn; ++k) {
           const int j = list(i, k);
-          const Vec3 d = ri - row(powder.position, j);
-          const double aj = powder.radius(j);
-          const double reach = ai + aj;
-          const double dist_sq = dot(d, d);
           const bool marked = k >= 64 || (marks >> k & 1);
-          if (dist_sq >= reach * reach) {
+          Vec3 xi = marked ? row(pair, first + k) : Vec3{};
+          FrictionalForce out;
+          if (!sphere_contact_on<Laws>(model.laws, PairType::particle_particle, ri - row(powder.position, j), mi, ai,
+                                       vi, wi, inertia_i, powder.mass(j), powder.radius(j), row(powder.velocity, j),
+                                       row(powder.spin, j), xi, dt, advance, out, f, torque)) {
             if (advance && marked) pair(first + k, 0) = pair(first + k, 1) = pair(first + k, 2) = 0;
             continue;
           }
-          Vec3 xi = marked ? row(pair, first + k) : Vec3{};
-          const FrictionalForce out = sphere_contact<Laws>(
-              model.laws, PairType::particle_particle, d, dist_sq, mi, ai, vi, wi, inertia_i, powder.mass(j), aj,
-              row(powder.velocity, j), row(powder.spin, j), xi, dt, advance);
           if (advance && (marked || nonzero(xi))) store_at(pair, first + k, 0, xi);
           if (k < 64 && nonzero(xi)) now |= std::uint64_t{1} << k;
-          f = f + out.force;
-          torque = torque + out.rolling_torque - ai * out.n_cross_ft;
         }
         for (int b = 0; b < n_balls; ++b) {
-          const Vec3 d = ri - row(balls.position, b);
-          const double ab = balls.radius(b);
-          const double reach = ai + ab;
-          const double dist_sq = dot(d, d);
-          if (dist_sq >= reach * reach) {
+          const std::uint32_t bit = ball_touching_bit(b);
+          const bool held = touching.held(bit);
+          Vec3 xi = held ? row_at(ball_springs, i, 3 * b) : Vec3{};
+          FrictionalForce out;
+          if (!sphere_contact_on<Laws>(model.laws, PairType::ball_particle, ri - row(balls.position, b), mi, ai, vi,
+                                       wi, inertia_i, balls.mass(b), balls.radius(b), row(balls.velocity, b),
+                                       row(balls.spin, b), xi, dt, advance, out, f, torque)) {
+            if (!held) continue;
             if (advance) release_at(ball_springs, i, 3 * b);
+            if (!advance && nonzero(xi)) touching.after |= bit;
             release_at(share, i, 6 * b);
             release_at(share, i, 6 * b + 3);
             continue;
           }
-          Vec3 xi = row_at(ball_springs, i, 3 * b);
-          const FrictionalForce out = sphere_contact<Laws>(
-              model.laws, PairType::ball_particle, d, dist_sq, mi, ai, vi, wi, inertia_i, balls.mass(b), ab,
-              row(balls.velocity, b), row(balls.spin, b), xi, dt, advance);
           if (advance) store_at(ball_springs, i, 3 * b, xi);
-          f = f + out.force;
-          torque = torque + out.rolling_torque - ai * out.n_cross_ft;
           store_at(share, i, 6 * b, Vec3{} - out.force);
-          store_at(share, i, 6 * b + 3, Vec3{} - out.rolling_torque - ab * out.n_cross_ft);
+          store_at(share, i, 6 * b + 3, Vec3{} - out.rolling_torque - balls.radius(b) * out.n_cross_ft);
+          touching.after |= bit;
         }
         if (advance) stretched(i) = now;
+        touching_of(i) = touching.after;
         store_at(powder.force, i, 0, f);
         store_at(powder.torque, i, 0, torque);
       });
@@ -156,6 +195,7 @@ void frictional_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace
   const auto balls = state.balls;
   const auto partial = buffer.partial;
   const auto share = history.ball_share;
+  const auto touching_of = history.touching;
   const auto wall = history.ball_wall;
   const auto ball_springs = history.ball_ball;
   const double dt = history.dt;
@@ -163,13 +203,18 @@ void frictional_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace
   const int chunks = static_cast<int>(partial.extent(0));
   const int chunk = buffer.chunk;
   if (n_balls == 0) return;
+  // The grains' shares in fixed chunks, in grain order: only those of grains touching the
+  // ball (the others' are zero).
   Kokkos::parallel_for(
       "millfire::forces::frictional_ball_powder_chunks", light_policy(exec, chunks), KOKKOS_LAMBDA(int c) {
         const int end = kmath::min(n_powder, (c + 1) * chunk);
-        for (int q = 0; q < 6 * n_balls; ++q) {
-          double sum = 0;
-          for (int i = c * chunk; i < end; ++i) sum += share(i, q);
-          partial(c, q / 6, q % 6) = sum;
+        for (int b = 0; b < n_balls; ++b) {
+          const std::uint32_t bit = ball_touching_bit(b);
+          double sum[6] = {0, 0, 0, 0, 0, 0};
+          for (int i = c * chunk; i < end; ++i)
+            if (bit == 0 || (touching_of(i) & bit) != 0)
+              for (int q = 0; q < 6; ++q) sum[q] += share(i, 6 * b + q);
+          for (int q = 0; q < 6; ++q) partial(c, b, q) = sum[q];
         }
       });
   Kokkos::parallel_for(
@@ -178,24 +223,22 @@ void frictional_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace
         const Vec3 rb = row(balls.position, b), vb = row(balls.velocity, b), wb = row(balls.spin, b);
         const double ab = balls.radius(b), mb = balls.mass(b), inertia_b = sphere_inertia(mb, ab);
         Vec3 f, torque;
-        frictional_wall_contacts<Laws>(model, PairType::ball_vial, mb, ab, rb, vb, wb, wall, b, dt, advance, f, torque);
+        TouchingBits every_slot;
+        frictional_wall_contacts<Laws>(model, PairType::ball_vial, mb, ab, rb, vb, wb, wall, b, every_slot, dt, advance,
+                                       f, torque);
         for (int o = 0; o < n_balls; ++o) {
           if (o == b) continue;
-          const Vec3 d = rb - row(balls.position, o);
-          const double ao = balls.radius(o);
-          const double reach = ab + ao;
-          const double dist_sq = dot(d, d);
-          if (dist_sq >= reach * reach) {
-            if (advance) release_at(ball_springs, b, 3 * o);
-            continue;
-          }
           Vec3 xi = row_at(ball_springs, b, 3 * o);
-          const FrictionalForce out =
-              sphere_contact<Laws>(model.laws, PairType::ball_ball, d, dist_sq, mb, ab, vb, wb, inertia_b,
-                                   balls.mass(o), ao, row(balls.velocity, o), row(balls.spin, o), xi, dt, advance);
-          if (advance) store_at(ball_springs, b, 3 * o, xi);
-          f = f + out.force;
-          torque = torque + out.rolling_torque - ab * out.n_cross_ft;
+          FrictionalForce out;
+          const bool in_contact = sphere_contact_on<Laws>(model.laws, PairType::ball_ball, rb - row(balls.position, o),
+                                                          mb, ab, vb, wb, inertia_b, balls.mass(o), balls.radius(o),
+                                                          row(balls.velocity, o), row(balls.spin, o), xi, dt, advance,
+                                                          out, f, torque);
+          if (!advance) continue;
+          if (in_contact)
+            store_at(ball_springs, b, 3 * o, xi);
+          else
+            release_at(ball_springs, b, 3 * o);
         }
         for (int c = 0; c < chunks; ++c) {
           f = f + Vec3{partial(c, b, 0), partial(c, b, 1), partial(c, b, 2)};

@@ -300,13 +300,31 @@ TYPED_TEST(FrictionContact, SpringsFollowTheirContactsThroughABuildAndARenumberi
   const auto wall_before = side_x();
   EXPECT_EQ(std::count_if(wall_before.begin(), wall_before.end(), [](double x) { return x != 0; }), 9);
   const auto& p = sys.state.powder;
+  compute_forces(sys.exec, sys, HistoryUpdate::hold);
+  const auto force_before = host_rows(p.force), torque_before = host_rows(p.torque);
   gather_rows(sys.exec, order, p.position, p.velocity, p.radius, p.mass, p.spin, sys.history.wall,
-              sys.history.ball_particle);
+              sys.history.ball_particle, sys.history.touching);
   sys.neighbors.build(sys.exec, p.position);
   sys.history.follow_renumbering(sys.exec, sys.neighbors.rows(), order);
   EXPECT_EQ(springs_by_pair(sys.history, id), before);
   const auto wall_after = side_x();
   for (int k = 0; k < n; ++k) EXPECT_EQ(wall_after[k], wall_before[id[k]]);
+  // The same forces and torques on each grain, springs and their marks carried along (the
+  // sums over a row may add in another order).
+  compute_forces(sys.exec, sys, HistoryUpdate::hold);
+  const auto force_after = host_rows(p.force), torque_after = host_rows(p.torque);
+  double largest_force = 0, largest_torque = 0;
+  for (int k = 0; k < n; ++k)
+    for (int d = 0; d < 3; ++d) {
+      largest_force = std::max(largest_force, std::fabs(force_before[k][d]));
+      largest_torque = std::max(largest_torque, std::fabs(torque_before[k][d]));
+    }
+  ASSERT_GT(largest_torque, 0);
+  for (int k = 0; k < n; ++k)
+    for (int d = 0; d < 3; ++d) {
+      EXPECT_NEAR(force_after[k][d], force_before[id[k]][d], 1e-12 * largest_force) << k;
+      EXPECT_NEAR(torque_after[k][d], torque_before[id[k]][d], 1e-12 * largest_torque) << k;
+    }
 }
 
 }  // namespace

@@ -272,6 +272,7 @@ class SimulationOn final : public Simulation {
       copy_in(c.springs.ball_particle, h.ball_particle);
       copy_in(c.springs.ball_wall, h.ball_wall);
       copy_in(c.springs.ball_ball, h.ball_ball);
+      h.mark_touching(exec_);
     } else if (!c.springs.pairs.empty() || !c.springs.wall.empty()) {
       throw std::invalid_argument("restore: the saved state has contact springs and the config no friction");
     }
