@@ -54,7 +54,9 @@ void expect_the_same_steps_after_resume(const RunConfig& c, bool hits_a_wall_aft
               TypeParam::name(), first.neighbor_list().builds(), first.neighbor_list().builds() - builds_at_checkpoint,
               first.renumberings(), before.size(), after.size(), burning);
   EXPECT_GT(first.neighbor_list().builds() - builds_at_checkpoint, 10);
-  if (hits_a_wall_after) EXPECT_GT(after.size(), 0u) << "the case hits a wall after the checkpoint";
+  if (hits_a_wall_after) {
+    EXPECT_GT(after.size(), 0u) << "the case hits a wall after the checkpoint";
+  }
   EXPECT_GT(burning, 1u);
 
   EXPECT_EQ(resumed.step_index(), first.step_index());
@@ -82,6 +84,17 @@ TYPED_TEST(EngineCheckpoint, AResumedFrictionalSimulationTakesTheSameSteps) {
   for (PairParams& p : c.contact.pair) {
     p.friction = 0.4;
     p.rolling_friction = 0.01;
+  }
+  expect_the_same_steps_after_resume<TypeParam>(c, false);
+}
+
+// With the EPSD rolling springs: a second spring per contact comes back too.
+TYPED_TEST(EngineCheckpoint, AResumedSimulationWithRollingSpringsTakesTheSameSteps) {
+  RunConfig c = burning_shaken_case();
+  for (PairParams& p : c.contact.pair) {
+    p.friction = 0.4;
+    p.rolling_friction = 0.05;
+    p.rolling_model = RollingModel::epsd;
   }
   expect_the_same_steps_after_resume<TypeParam>(c, false);
 }

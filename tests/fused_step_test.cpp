@@ -108,7 +108,9 @@ bool expect_the_same_bits_in_both_forms(const RunConfig& c) {
     EXPECT_TRUE(launched(fused, "millfire::step::kick_kinetics_impacts"));
   EXPECT_GT(fused.builds, 10);
   EXPECT_GT(fused.renumberings, 3);
-  if (!spinning) EXPECT_GT(fused.impacts.size(), 0u);  // with friction the ball meets no wall in these steps
+  if (!spinning) {
+    EXPECT_GT(fused.impacts.size(), 0u);  // with friction the ball meets no wall in these steps
+  }
   EXPECT_GT(burning, 1u) << "the ignition spread";
 
   EXPECT_EQ(fused.builds, plain.builds);
