@@ -33,9 +33,11 @@ struct ContactHistory {
   using table_view = Kokkos::View<double**, Kokkos::LayoutRight, MemorySpace>;
   using index_view = Kokkos::View<int*, MemorySpace>;
 
-  bool on = false;  // some contact has friction or rolling resistance
-  double dt = 0;    // s: the step the springs are stretched over
+  bool on = false;       // some contact has friction or rolling resistance
+  bool rolling = false;  // some contact's rolling resistance is a spring (EPSD): a second spring per slot
+  double dt = 0;         // s: the step the springs are stretched over
   vector_view pair;
+  vector_view rolling_pair;  // the rolling springs' torques, laid out as `pair` (empty without EPSD)
   index_view start, count, partner;  // the list's layout when `pair` was last written
   // Per grain: bit k set where place k of its row may hold a non-zero spring (a clear bit
   // means xi = 0); places from 64 on are always read.
@@ -43,22 +45,29 @@ struct ContactHistory {
   // Per grain: bit 0 (side) and 1 (base) set where the wall spring may be non-zero, bit
   // 2 + b where the spring or the share of ball b may be (balls from 30 on: always read).
   Kokkos::View<std::uint32_t*, MemorySpace> touching;
-  table_view wall;                   // (grains, 6)
-  table_view ball_particle;          // (grains, 3 balls)
+  // The per-body tables: tangential springs first, then (EPSD) the rolling springs in the
+  // same order (wall: side at 6, base at 9; per ball: from 3 balls on).
+  table_view wall;                   // (grains, 6 or 12)
+  table_view ball_particle;          // (grains, 3 or 6 balls)
   table_view ball_share;             // (grains, 6 balls): force xyz, torque xyz on ball b
-  table_view ball_wall;              // (balls, 6)
-  table_view ball_ball;              // (balls, 3 balls)
+  table_view ball_wall;              // (balls, 6 or 12)
+  table_view ball_ball;              // (balls, 3 or 6 balls)
 
   ContactHistory() = default;
-  ContactHistory(int grains, int balls, double time_step)
+  ContactHistory(int grains, int balls, double time_step, bool rolling_springs = false)
       : on(true),
+        rolling(rolling_springs),
         dt(time_step),
         touching("millfire::history::touching", grains),
-        wall("millfire::history::wall", grains, 6),
-        ball_particle("millfire::history::ball_particle", grains, 3 * balls),
+        wall("millfire::history::wall", grains, rolling_springs ? 12 : 6),
+        ball_particle("millfire::history::ball_particle", grains, (rolling_springs ? 6 : 3) * balls),
         ball_share("millfire::history::ball_share", grains, 6 * balls),
-        ball_wall("millfire::history::ball_wall", balls, 6),
-        ball_ball("millfire::history::ball_ball", balls, 3 * balls) {}
+        ball_wall("millfire::history::ball_wall", balls, rolling_springs ? 12 : 6),
+        ball_ball("millfire::history::ball_ball", balls, (rolling_springs ? 6 : 3) * balls) {}
+
+  // Values per place of the list in pairs_in_row_order: the tangential spring, then the
+  // rolling one (EPSD).
+  int values_per_place() const { return rolling ? 6 : 3; }
 
   // Every spring released, laid out as `rows`.
   template <class ExecSpace>
@@ -92,7 +101,7 @@ struct ContactHistory {
   void mark_touching(const ExecSpace& exec) const;
 
   // For a checkpoint: the pair springs in row order (grain by grain, each row in its
-  // order), three values each; every other table as it is.
+  // order), values_per_place() each; every other table as it is.
   std::vector<double> pairs_in_row_order() const;
   // The saved springs back into the places of `rows`, the same rows in the same order.
   template <class ExecSpace>
@@ -100,7 +109,8 @@ struct ContactHistory {
 
   std::size_t device_bytes() const {
     return view_bytes(pair, start, count, partner, stretched, touching, wall, ball_particle, ball_share, ball_wall,
-                      ball_ball, spare_pair, spare_stretched, spare_start, spare_count, spare_partner);
+                      ball_ball, rolling_pair, spare_pair, spare_rolling_pair, spare_stretched, spare_start,
+                      spare_count, spare_partner);
   }
 
   // Part of follow() (public for CUDA's extended lambdas).
@@ -112,7 +122,7 @@ struct ContactHistory {
   // a build then allocates nothing unless the list grew (freeing device memory would
   // synchronise the host with the device). On the host the old layout is freed.
   static constexpr bool keeps_spares = !Kokkos::SpaceAccessibility<Kokkos::HostSpace, MemorySpace>::accessible;
-  vector_view spare_pair;
+  vector_view spare_pair, spare_rolling_pair;
   Kokkos::View<std::uint64_t*, MemorySpace> spare_stretched;
   index_view spare_start, spare_count, spare_partner;
 };
@@ -133,6 +143,11 @@ void ContactHistory<MemorySpace>::follow(const ExecSpace& exec, const NeighborRo
                                          const index_view& order) {
   const int n = static_cast<int>(rows.count.extent(0));
   const vector_view next = detail::reused_or_new(spare_pair, rows.entries.extent(0), "millfire::history::pair");
+  const vector_view next_rolling =
+      rolling ? detail::reused_or_new(spare_rolling_pair, rows.entries.extent(0), "millfire::history::rolling_pair")
+              : vector_view();
+  const auto old_rolling = rolling_pair;
+  const bool with_rolling = rolling;
   const auto next_stretched = detail::reused_or_new(spare_stretched, n, "millfire::history::stretched");
   const bool had_layout = static_cast<int>(start.extent(0)) == n + 1;
   const auto old_start = start, old_count = count, old_partner = partner;
@@ -157,6 +172,8 @@ void ContactHistory<MemorySpace>::follow(const ExecSpace& exec, const NeighborRo
             if (old_partner(first + p) == j_was) {
               if (p >= 64 || (marks >> p & 1)) {
                 for (int c = 0; c < 3; ++c) next(start_i + k, c) = old(first + p, c);
+                if (with_rolling)
+                  for (int c = 0; c < 3; ++c) next_rolling(start_i + k, c) = old_rolling(first + p, c);
                 if (k < 64) now |= std::uint64_t{1} << k;
                 kept = true;
               }
@@ -164,15 +181,20 @@ void ContactHistory<MemorySpace>::follow(const ExecSpace& exec, const NeighborRo
               break;
             }
           }
-          if (!kept)
+          if (!kept) {
             for (int c = 0; c < 3; ++c) next(start_i + k, c) = 0;
+            if (with_rolling)
+              for (int c = 0; c < 3; ++c) next_rolling(start_i + k, c) = 0;
+          }
         }
         next_stretched(i) = now;
       });
   // The rows' tail past the last count (the list's spare capacity) stays unread.
   spare_pair = pair;
+  spare_rolling_pair = rolling_pair;
   spare_stretched = stretched;
   pair = next;
+  rolling_pair = next_rolling;
   stretched = next_stretched;
   const index_view next_start = detail::reused_or_new(spare_start, n + 1, "millfire::history::start");
   const index_view next_count = detail::reused_or_new(spare_count, n, "millfire::history::count");
@@ -188,7 +210,7 @@ void ContactHistory<MemorySpace>::follow(const ExecSpace& exec, const NeighborRo
   count = next_count;
   partner = next_partner;
   if constexpr (!keeps_spares) {
-    spare_pair = vector_view();
+    spare_pair = spare_rolling_pair = vector_view();
     spare_stretched = decltype(spare_stretched)();
     spare_start = spare_count = spare_partner = index_view();
   }
@@ -203,16 +225,19 @@ void ContactHistory<MemorySpace>::mark_touching(const ExecSpace& exec) const {
   const auto bits = touching;
   const auto walls = wall;
   const auto balls = ball_particle;
-  const int n_balls = static_cast<int>(ball_particle.extent(1)) / 3;
+  const int n_balls = static_cast<int>(ball_particle.extent(1)) / (rolling ? 6 : 3);
+  const int rolling_offset = rolling ? 1 : 0;  // the rolling springs' tables: 6 on (walls), 3 n_balls on (balls)
   Kokkos::parallel_for(
       "millfire::history::mark_touching", light_policy(exec, touching.extent(0)), KOKKOS_LAMBDA(int i) {
-        auto held = [&](const table_view& t, int first) {
-          return t(i, first) != 0 || t(i, first + 1) != 0 || t(i, first + 2) != 0;
+        auto held = [&](const table_view& t, int first, int second) {
+          bool any = t(i, first) != 0 || t(i, first + 1) != 0 || t(i, first + 2) != 0;
+          if (rolling_offset) any = any || t(i, second) != 0 || t(i, second + 1) != 0 || t(i, second + 2) != 0;
+          return any;
         };
-        std::uint32_t t = (held(walls, 0) ? 1u : 0u) | (held(walls, 3) ? 2u : 0u);
+        std::uint32_t marked = (held(walls, 0, 6) ? 1u : 0u) | (held(walls, 3, 9) ? 2u : 0u);
         for (int b = 0; b < n_balls; ++b)
-          if (held(balls, 3 * b)) t |= ball_touching_bit(b);
-        bits(i) = t;
+          if (held(balls, 3 * b, 3 * n_balls + 3 * b)) marked |= ball_touching_bit(b);
+        bits(i) = marked;
       });
 }
 
@@ -221,10 +246,14 @@ std::vector<double> ContactHistory<MemorySpace>::pairs_in_row_order() const {
   const auto s = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), start);
   const auto c = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), count);
   const auto xi = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pair);
+  const auto m = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), rolling_pair);
   std::vector<double> out;
   for (size_t i = 0; i < c.extent(0); ++i)
-    for (int k = 0; k < c(i); ++k)
+    for (int k = 0; k < c(i); ++k) {
       for (int d = 0; d < 3; ++d) out.push_back(xi(s(i) + k, d));
+      if (rolling)
+        for (int d = 0; d < 3; ++d) out.push_back(m(s(i) + k, d));
+    }
   return out;
 }
 
@@ -236,22 +265,29 @@ void ContactHistory<MemorySpace>::restore_pairs(const ExecSpace& exec, const Nei
   const auto s = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), rows.start);
   const auto c = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), rows.count);
   auto xi = Kokkos::create_mirror_view(pair);
+  auto m = Kokkos::create_mirror_view(rolling_pair);
   Kokkos::deep_copy(xi, 0.0);
+  Kokkos::deep_copy(m, 0.0);
+  const size_t per_place = values_per_place();
   size_t at = 0;
+  auto mismatch = [] { return std::invalid_argument("restore: the saved contact springs do not match the list"); };
   for (size_t i = 0; i < c.extent(0); ++i)
-    for (int k = 0; k < c(i); ++k)
-      for (int d = 0; d < 3; ++d) {
-        if (at >= saved.size()) throw std::invalid_argument("restore: the saved contact springs do not match the list");
-        xi(s(i) + k, d) = saved[at++];
-      }
-  if (at != saved.size()) throw std::invalid_argument("restore: the saved contact springs do not match the list");
+    for (int k = 0; k < c(i); ++k) {
+      if (at + per_place > saved.size()) throw mismatch();
+      for (int d = 0; d < 3; ++d) xi(s(i) + k, d) = saved[at++];
+      if (rolling)
+        for (int d = 0; d < 3; ++d) m(s(i) + k, d) = saved[at++];
+    }
+  if (at != saved.size()) throw mismatch();
   auto marks = Kokkos::create_mirror_view(stretched);
+  auto nonzero_row = [](const auto& v, int p) { return v(p, 0) != 0 || v(p, 1) != 0 || v(p, 2) != 0; };
   for (size_t i = 0; i < c.extent(0); ++i) {
     marks(i) = 0;
     for (int k = 0; k < c(i) && k < 64; ++k)
-      if (xi(s(i) + k, 0) != 0 || xi(s(i) + k, 1) != 0 || xi(s(i) + k, 2) != 0) marks(i) |= std::uint64_t{1} << k;
+      if (nonzero_row(xi, s(i) + k) || (rolling && nonzero_row(m, s(i) + k))) marks(i) |= std::uint64_t{1} << k;
   }
   Kokkos::deep_copy(exec, pair, xi);
+  Kokkos::deep_copy(exec, rolling_pair, m);
   Kokkos::deep_copy(exec, stretched, marks);
 }
 

@@ -25,7 +25,9 @@ struct PairLaw {
   double tangential_damping_ratio = 0;  // g_t / g_n (linear laws)
   double mindlin_stiffness = 0;         // 8 G*, Pa (Hertz: k_t = 8 G* sqrt(R* d))
   double mindlin_damping = 0;           // c sqrt(8 G*), sqrt(Pa) (Hertz)
-  double rolling_friction = 0;          // mu_r: rolling torque mu_r R* F_n (constant, type A)
+  double rolling_friction = 0;          // mu_r: rolling torque mu_r R* F_n (constant, type A), or its limit
+  double rolling_stiffness_factor = 0;  // EPSD: 2.25 mu_r^2 (k_r = 2.25 mu_r^2 k_n R*^2); 0: constant torque
+  double rolling_damping_ratio = 0;     // EPSD: eta_r (C_r = 2 eta_r sqrt(I_r k_r))
 
   KOKKOS_INLINE_FUNCTION double k_n(double reduced_mass) const {
     return stiffness + reduced_mass * stiffness_per_mass;
@@ -81,6 +83,13 @@ struct ContactLaws {
   bool frictional() const {
     for (const PairLaw& p : law)
       if (p.friction > 0 || p.rolling_friction > 0) return true;
+    return false;
+  }
+  // Whether some pair type's rolling resistance is a spring (EPSD): the contacts then keep
+  // a rolling spring beside the tangential one.
+  bool rolling_springs() const {
+    for (const PairLaw& p : law)
+      if (p.rolling_friction > 0 && p.rolling_stiffness_factor > 0) return true;
     return false;
   }
   // The elastic energy stored at overlap d: 1/2 k_n d^2, or (2/5) (4/3) E* s d^2 (Hertz).

@@ -40,13 +40,13 @@ template <LawSet Laws>
 KOKKOS_FORCEINLINE_FUNCTION FrictionalForce sphere_contact(const ContactLaws& laws, PairType type, Vec3 d,
                                                            double dist_sq, double m1, double a1, Vec3 v1, Vec3 w1,
                                                            double inertia_1, double m2, double a2, Vec3 v2, Vec3 w2,
-                                                           Vec3& xi, double dt, bool advance) {
+                                                           Vec3& xi, Vec3& rolling, double dt, bool advance) {
   const double reach = a1 + a2;
   const double dist = kmath::sqrt(dist_sq), total = m1 + m2;
   const double q = 1.0 / (total * dist);
   const ContactKinematics c{(total * q) * d, v1 - v2, a1 * w1 + a2 * w2, w1 - w2, inertia_1, sphere_inertia(m2, a2)};
   return frictional_contact<Laws>(laws, type, m1 * m2 * dist * q, reach - dist, c, [=] { return a1 * a2 / reach; },
-                                  xi, dt, advance);
+                                  xi, rolling, dt, advance);
 }
 
 // The slots of a grain's springs that may hold a non-zero value (ContactHistory::touching):
@@ -58,60 +58,86 @@ struct TouchingBits {
   KOKKOS_FORCEINLINE_FUNCTION bool held(std::uint32_t bit) const { return bit == 0 || (before & bit) != 0; }
 };
 
-// One wall contact of a sphere (mass m, radius a, inertia I, velocity v, spin w) with the
-// spring in row i of `springs` from column `slot` (marked by `bit` in `touching`): out of
-// contact the spring is released, in contact it is read, stretched and stored. Adds to f
-// and torque.
+// A contact's two springs in a per-body table: the tangential one at column `slot`, the
+// rolling one (EPSD) at `rolling_slot` (< 0: none kept).
+struct SpringSlots {
+  int slot, rolling_slot;
+  template <class Springs>
+  KOKKOS_FORCEINLINE_FUNCTION void read(const Springs& springs, int i, bool held, Vec3& xi, Vec3& rolling) const {
+    xi = held ? row_at(springs, i, slot) : Vec3{};
+    rolling = held && rolling_slot >= 0 ? row_at(springs, i, rolling_slot) : Vec3{};
+  }
+  template <class Springs>
+  KOKKOS_FORCEINLINE_FUNCTION void store(const Springs& springs, int i, Vec3 xi, Vec3 rolling) const {
+    store_at(springs, i, slot, xi);
+    if (rolling_slot >= 0) store_at(springs, i, rolling_slot, rolling);
+  }
+  template <class Springs>
+  KOKKOS_FORCEINLINE_FUNCTION void release(const Springs& springs, int i) const {
+    release_at(springs, i, slot);
+    if (rolling_slot >= 0) release_at(springs, i, rolling_slot);
+  }
+};
+
+// One wall contact of a sphere (mass m, radius a, inertia I, velocity v, spin w) with its
+// springs in row i of `springs` (marked by `bit` in `touching`): out of contact they are
+// released, in contact read, stretched and stored. Adds to f and torque.
 template <LawSet Laws, class Springs, class EffectiveRadius>
 KOKKOS_FORCEINLINE_FUNCTION void frictional_wall_contact(const ContactLaws& laws, PairType type, const WallContact& c,
                                                          const EffectiveRadius& effective_radius, double m, double a,
                                                          double inertia, Vec3 v, Vec3 w, const Springs& springs, int i,
-                                                         int slot, std::uint32_t bit, TouchingBits& touching,
+                                                         SpringSlots slots, std::uint32_t bit, TouchingBits& touching,
                                                          double dt, bool advance, Vec3& f, Vec3& torque) {
   const bool held = touching.held(bit);
   if (c.overlap <= 0) {
-    if (held && advance) release_at(springs, i, slot);
+    if (held && advance) slots.release(springs, i);
     if (held && !advance) touching.after |= bit;  // a force evaluation outside a step keeps the springs
     return;
   }
-  Vec3 xi = held ? row_at(springs, i, slot) : Vec3{};
+  Vec3 xi, rolling;
+  slots.read(springs, i, held, xi, rolling);
   const ContactKinematics k{c.normal, v, a * w, w, inertia, 0.0};
-  const FrictionalForce out = frictional_contact<Laws>(laws, type, m, c.overlap, k, effective_radius, xi, dt, advance);
-  if (advance && (held || nonzero(xi))) store_at(springs, i, slot, xi);
-  if (advance ? nonzero(xi) : held) touching.after |= bit;
+  const FrictionalForce out =
+      frictional_contact<Laws>(laws, type, m, c.overlap, k, effective_radius, xi, rolling, dt, advance);
+  const bool stretched = nonzero(xi) || nonzero(rolling);
+  if (advance && (held || stretched)) slots.store(springs, i, xi, rolling);
+  if (advance ? stretched : held) touching.after |= bit;
   f = f + out.force;
   torque = torque + out.rolling_torque - a * out.n_cross_ft;
 }
 
 // A sphere against the vial's side and base, with the springs in `springs` (i, 0..2 side,
-// 3..5 base; bits 1 and 2 of `touching`).
+// 3..5 base, the rolling ones at 6..11; bits 1 and 2 of `touching`).
 template <LawSet Laws, class Springs>
 KOKKOS_FORCEINLINE_FUNCTION void frictional_wall_contacts(const ContactModel& model, PairType type, double m, double a,
                                                           Vec3 r, Vec3 v, Vec3 w, const Springs& springs, int i,
-                                                          TouchingBits& touching, double dt, bool advance, Vec3& f,
-                                                          Vec3& torque) {
+                                                          bool rolling_springs, TouchingBits& touching, double dt,
+                                                          bool advance, Vec3& f, Vec3& torque) {
   const double inertia = sphere_inertia(m, a);
   WallContact side;  // clear of the side: no contact
   if (!clear_of_side(model.vial, r, a)) side = side_contact(model.vial, r, a);
   const double vial_radius = model.vial.radius;
   frictional_wall_contact<Laws>(model.laws, type, side, [=] { return side_wall_radius(a, vial_radius); }, m, a,
-                                inertia, v, w, springs, i, 0, 1u, touching, dt, advance, f, torque);
+                                inertia, v, w, springs, i, SpringSlots{0, rolling_springs ? 6 : -1}, 1u, touching, dt,
+                                advance, f, torque);
   frictional_wall_contact<Laws>(model.laws, type, base_contact(model.vial, r, a), [=] { return a; }, m, a, inertia, v,
-                                w, springs, i, 3, 2u, touching, dt, advance, f, torque);
+                                w, springs, i, SpringSlots{3, rolling_springs ? 9 : -1}, 2u, touching, dt, advance, f,
+                                torque);
 }
 
 // Sphere 1's contact with sphere 2 (at separation d = r1 - r2, |d|^2 = dist_sq), with the
-// spring xi held for it (zero where none is): out of reach, returns false and touches
+// springs xi and rolling held for it (zero where none is): out of reach, returns false and touches
 // nothing; in reach, adds the force and torque on sphere 1 to f and torque and returns true
 // with `out`, xi stretched over the step (advance).
 template <LawSet Laws>
 KOKKOS_FORCEINLINE_FUNCTION bool sphere_contact_on(const ContactLaws& laws, PairType type, Vec3 d, double m1,
                                                    double a1, Vec3 v1, Vec3 w1, double inertia_1, double m2, double a2,
-                                                   Vec3 v2, Vec3 w2, Vec3& xi, double dt, bool advance,
-                                                   FrictionalForce& out, Vec3& f, Vec3& torque) {
+                                                   Vec3 v2, Vec3 w2, Vec3& xi, Vec3& rolling, double dt,
+                                                   bool advance, FrictionalForce& out, Vec3& f, Vec3& torque) {
   const double dist_sq = dot(d, d), reach = a1 + a2;
   if (dist_sq >= reach * reach) return false;
-  out = sphere_contact<Laws>(laws, type, d, dist_sq, m1, a1, v1, w1, inertia_1, m2, a2, v2, w2, xi, dt, advance);
+  out = sphere_contact<Laws>(laws, type, d, dist_sq, m1, a1, v1, w1, inertia_1, m2, a2, v2, w2, xi, rolling, dt,
+                             advance);
   f = f + out.force;
   torque = torque + out.rolling_torque - a1 * out.n_cross_ft;
   return true;
@@ -126,12 +152,14 @@ void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpa
   const auto balls = state.balls;
   const auto list = neighbors.rows();
   const auto pair = history.pair;
+  const auto rolling_pair = history.rolling_pair;
   const auto stretched = history.stretched;
   const auto touching_of = history.touching;
   const auto wall = history.wall;
   const auto ball_springs = history.ball_particle;
   const auto share = history.ball_share;
   const double dt = history.dt;
+  const bool rolling_springs = history.rolling;
   const int n_balls = balls.size();
   Kokkos::parallel_for(
       "millfire::forces::frictional_powder", grain_policy(exec, powder.size()), KOKKOS_LAMBDA(int i) {
@@ -141,41 +169,52 @@ void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpa
         Vec3 f, torque;
         TouchingBits touching;
         touching.before = touching_of(i);
-        frictional_wall_contacts<Laws>(model, PairType::particle_vial, mi, ai, ri, vi, wi, wall, i, touching, dt,
-                                       advance, f, torque);
+        frictional_wall_contacts<Laws>(model, PairType::particle_vial, mi, ai, ri, vi, wi, wall, i, rolling_springs,
+                                       touching, dt, advance, f, torque);
         const int nn = list.size(i), first = list.start(i);
         const std::uint64_t marks = stretched(i);
         std::uint64_t now = 0;
         for (int k = 0; k < nn; ++k) {
           const int j = list(i, k);
           const bool marked = k >= 64 || (marks >> k & 1);
-          Vec3 xi = marked ? row(pair, first + k) : Vec3{};
+          const int place = first + k;
+          Vec3 xi = marked ? row(pair, place) : Vec3{};
+          Vec3 rolling = marked && rolling_springs ? row(rolling_pair, place) : Vec3{};
           FrictionalForce out;
           if (!sphere_contact_on<Laws>(model.laws, PairType::particle_particle, ri - row(powder.position, j), mi, ai,
                                        vi, wi, inertia_i, powder.mass(j), powder.radius(j), row(powder.velocity, j),
-                                       row(powder.spin, j), xi, dt, advance, out, f, torque)) {
-            if (advance && marked) pair(first + k, 0) = pair(first + k, 1) = pair(first + k, 2) = 0;
+                                       row(powder.spin, j), xi, rolling, dt, advance, out, f, torque)) {
+            if (advance && marked) {
+              store_at(pair, place, 0, Vec3{});
+              if (rolling_springs) store_at(rolling_pair, place, 0, Vec3{});
+            }
             continue;
           }
-          if (advance && (marked || nonzero(xi))) store_at(pair, first + k, 0, xi);
-          if (k < 64 && nonzero(xi)) now |= std::uint64_t{1} << k;
+          const bool holds = nonzero(xi) || nonzero(rolling);
+          if (advance && (marked || holds)) {
+            store_at(pair, place, 0, xi);
+            if (rolling_springs) store_at(rolling_pair, place, 0, rolling);
+          }
+          if (k < 64 && holds) now |= std::uint64_t{1} << k;
         }
         for (int b = 0; b < n_balls; ++b) {
           const std::uint32_t bit = ball_touching_bit(b);
           const bool held = touching.held(bit);
-          Vec3 xi = held ? row_at(ball_springs, i, 3 * b) : Vec3{};
+          const SpringSlots slots{3 * b, rolling_springs ? 3 * n_balls + 3 * b : -1};
+          Vec3 xi, rolling;
+          slots.read(ball_springs, i, held, xi, rolling);
           FrictionalForce out;
           if (!sphere_contact_on<Laws>(model.laws, PairType::ball_particle, ri - row(balls.position, b), mi, ai, vi,
                                        wi, inertia_i, balls.mass(b), balls.radius(b), row(balls.velocity, b),
-                                       row(balls.spin, b), xi, dt, advance, out, f, torque)) {
+                                       row(balls.spin, b), xi, rolling, dt, advance, out, f, torque)) {
             if (!held) continue;
-            if (advance) release_at(ball_springs, i, 3 * b);
-            if (!advance && nonzero(xi)) touching.after |= bit;
+            if (advance) slots.release(ball_springs, i);
+            if (!advance && (nonzero(xi) || nonzero(rolling))) touching.after |= bit;
             release_at(share, i, 6 * b);
             release_at(share, i, 6 * b + 3);
             continue;
           }
-          if (advance) store_at(ball_springs, i, 3 * b, xi);
+          if (advance) slots.store(ball_springs, i, xi, rolling);
           store_at(share, i, 6 * b, Vec3{} - out.force);
           store_at(share, i, 6 * b + 3, Vec3{} - out.rolling_torque - balls.radius(b) * out.n_cross_ft);
           touching.after |= bit;
@@ -199,6 +238,7 @@ void frictional_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace
   const auto wall = history.ball_wall;
   const auto ball_springs = history.ball_ball;
   const double dt = history.dt;
+  const bool rolling_springs = history.rolling;
   const int n_powder = powder.size(), n_balls = balls.size();
   const int chunks = static_cast<int>(partial.extent(0));
   const int chunk = buffer.chunk;
@@ -224,21 +264,23 @@ void frictional_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace
         const double ab = balls.radius(b), mb = balls.mass(b), inertia_b = sphere_inertia(mb, ab);
         Vec3 f, torque;
         TouchingBits every_slot;
-        frictional_wall_contacts<Laws>(model, PairType::ball_vial, mb, ab, rb, vb, wb, wall, b, every_slot, dt, advance,
-                                       f, torque);
+        frictional_wall_contacts<Laws>(model, PairType::ball_vial, mb, ab, rb, vb, wb, wall, b, rolling_springs,
+                                       every_slot, dt, advance, f, torque);
         for (int o = 0; o < n_balls; ++o) {
           if (o == b) continue;
-          Vec3 xi = row_at(ball_springs, b, 3 * o);
+          const SpringSlots slots{3 * o, rolling_springs ? 3 * n_balls + 3 * o : -1};
+          Vec3 xi, rolling;
+          slots.read(ball_springs, b, true, xi, rolling);
           FrictionalForce out;
           const bool in_contact = sphere_contact_on<Laws>(model.laws, PairType::ball_ball, rb - row(balls.position, o),
                                                           mb, ab, vb, wb, inertia_b, balls.mass(o), balls.radius(o),
-                                                          row(balls.velocity, o), row(balls.spin, o), xi, dt, advance,
-                                                          out, f, torque);
+                                                          row(balls.velocity, o), row(balls.spin, o), xi, rolling, dt,
+                                                          advance, out, f, torque);
           if (!advance) continue;
           if (in_contact)
-            store_at(ball_springs, b, 3 * o, xi);
+            slots.store(ball_springs, b, xi, rolling);
           else
-            release_at(ball_springs, b, 3 * o);
+            slots.release(ball_springs, b);
         }
         for (int c = 0; c < chunks; ++c) {
           f = f + Vec3{partial(c, b, 0), partial(c, b, 1), partial(c, b, 2)};

@@ -56,7 +56,8 @@ void prepare_rotation(const ExecSpace& exec, StepSystem<MemorySpace>& s, double 
   if (!s.model.laws.frictional()) return;
   s.state.powder.allocate_rotation("millfire::powder");
   s.state.balls.allocate_rotation("millfire::balls");
-  s.history = ContactHistory<MemorySpace>(s.state.powder.size(), s.state.balls.size(), dt);
+  s.history = ContactHistory<MemorySpace>(s.state.powder.size(), s.state.balls.size(), dt,
+                                         s.model.laws.rolling_springs());
   s.history.clear(exec, s.neighbors.rows());
   s.ball_buffer = BallReductionBuffer<MemorySpace>(s.state.powder.size(), s.state.balls.size(), 6);
 }

@@ -47,6 +47,18 @@ INSTANTIATE_TEST_SUITE_P(
         BadCommand{"ball_set_without_index", "check " + small() + " --set ball.mass_g=3", "name one as ball[0]"},
         BadCommand{"ball_set_beyond_the_list", "check " + small() + " --set ball[5].mass_g=3",
                    "the config has 1 ball table(s)"},
+        BadCommand{"rolling_dashpot_without_spring",
+                   "check " + small() + " --set contact.particle_particle.rolling_damping_ratio=0.2",
+                   "contact.particle_particle.rolling_damping_ratio: only the spring-dashpot rolling resistance"},
+        BadCommand{"rolling_spring_without_mu_r",
+                   "check " + small() + " --set contact.particle_particle.rolling_model=epsd",
+                   "give rolling_friction > 0"},
+        BadCommand{"rolling_model_unknown",
+                   "check " + small() + " --set contact.particle_particle.rolling_model=cdt",
+                   "contact.particle_particle.rolling_model = \"cdt\": unknown value; use one of constant, epsd"},
+        BadCommand{"tangential_spring_too_stiff",
+                   "check " + small() + " --set contact.particle_particle.tangential_stiffness_ratio=2",
+                   "tangential_stiffness_ratio = 2: must be <= 1"},
         BadCommand{"empty_sweep_out", "sweep " + small() + " --seeds 1 --until 0.001 --out ''",
                    "--out: give the sweep's directory a name"}));
 

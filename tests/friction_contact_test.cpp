@@ -7,7 +7,11 @@
 //    the normal one) the contact point's tangential velocity is returned reversed, so the
 //    sphere leaves with 3/7 v_t and a w = 10/7 v_t (Maw, Barber and Fawcett's regimes);
 //  - a sphere thrown sliding along a floor rolls at 5/7 of its speed after the transition,
-//    and with a rolling friction mu_r then slows at 5/7 mu_r g;
+//    and with a rolling friction mu_r then slows at 5/7 mu_r g (constant torque, or the
+//    EPSD spring fully mobilised);
+//  - below that limit the EPSD rolling spring rocks a resting sphere at the period of its
+//    normal modes (with the stick tangential spring), its dashpot damping the rocking at
+//    its ratio;
 //  - two free spheres meeting obliquely keep their momentum and angular momentum.
 // And the springs follow their contacts through a list build and a renumbering.
 #include <algorithm>
@@ -160,17 +164,124 @@ TYPED_TEST(FrictionContact, RollingFrictionSlowsARollingSphereAtFiveSeventhsMuRG
   const double mu = 0.3, mu_r = 0.02, v0 = 0.1, g = 9.81;
   const double sliding_time = 2 * v0 / (7 * mu * g);
   const double sample = 2e-3;
-  const auto v = slide_on_floor<TypeParam>(linear_friction_laws(0.5, mu, mu_r), v0, 0.08, sample, nullptr);
-  // Well after the transition: the slope of v over 30 ms.
-  const size_t from = static_cast<size_t>(std::ceil(3 * sliding_time / sample)), to = from + 15;
-  ASSERT_LT(to, v.size());
-  const double deceleration = (v[from][1] - v[to][1]) / ((to - from) * sample);
-  std::printf("rolling friction: deceleration %.5f m/s^2 (5/7 mu_r g = %.5f)\n", deceleration, 5.0 / 7 * mu_r * g);
-  EXPECT_NEAR(deceleration, 5.0 / 7 * mu_r * g, 5e-3 * 5.0 / 7 * mu_r * g);
+  // The constant torque, and the EPSD spring fully mobilised while the sphere rolls on.
+  ContactLaws epsd = linear_friction_laws(0.5, mu, mu_r);
+  for (PairLaw& p : epsd.law) p.rolling_stiffness_factor = 2.25 * mu_r * mu_r;
+  for (const ContactLaws& laws : {linear_friction_laws(0.5, mu, mu_r), epsd}) {
+    const auto v = slide_on_floor<TypeParam>(laws, v0, 0.08, sample, nullptr);
+    // Well after the transition: the slope of v over 30 ms.
+    const size_t from = static_cast<size_t>(std::ceil(3 * sliding_time / sample)), to = from + 15;
+    ASSERT_LT(to, v.size());
+    const double deceleration = (v[from][1] - v[to][1]) / ((to - from) * sample);
+    const bool spring = laws[PairType::particle_vial].rolling_stiffness_factor > 0;
+    std::printf("rolling friction (%s): deceleration %.5f m/s^2 (5/7 mu_r g = %.5f)\n", spring ? "epsd" : "constant",
+                deceleration, 5.0 / 7 * mu_r * g);
+    EXPECT_NEAR(deceleration, 5.0 / 7 * mu_r * g, 5e-3 * 5.0 / 7 * mu_r * g) << (spring ? "epsd" : "constant");
+  }
   // Rolled to a stop and stays there: the torque never turns it back.
   const auto rest = slide_on_floor<TypeParam>(linear_friction_laws(0.5, mu, mu_r), 0.005, 0.06, 0.01, nullptr);
   EXPECT_GE(rest.back()[1], -1e-6);
   EXPECT_LT(rest.back()[1], 1e-4);
+}
+
+// Every pair type linear, friction mu without a tangential dashpot, and the EPSD rolling
+// resistance mu_r with its dashpot eta_r.
+ContactLaws epsd_laws(double mu, double mu_r, double eta_r) {
+  ContactParams p;
+  for (PairParams& q : p.pair) {
+    q.restitution = 0.5;
+    q.contact_duration = contact_time;
+    q.friction = mu;
+    q.tangential_damping_ratio = 0;
+    q.rolling_friction = mu_r;
+    q.rolling_model = RollingModel::epsd;
+    q.rolling_damping_ratio = eta_r;
+  }
+  return contact_laws_from(p);
+}
+
+// A grain resting on the +x base under gravity, set rolling at v0 (spin z = -v0 / a), its
+// spin sampled every step for `steps` steps.
+template <class ExecSpace>
+std::vector<double> rocking_spin(const ContactLaws& laws, double v0, long steps) {
+  const double g = 9.81, dt = contact_time / 10;
+  const double k_n = laws[PairType::particle_vial].k_n(grain_mass);
+  BodySpec grain{{}, {0, v0, 0}, grain_radius, grain_mass};
+  grain.position[0] = big_vial.half_length - grain_radius + grain_mass * g / k_n;
+  KernelSystem<ExecSpace> sys({grain}, {}, big_vial, laws, dt, 2 * grain_radius, 0.1e-3);
+  auto spin = Kokkos::create_mirror_view(sys.state.powder.spin);
+  spin(0, 2) = -v0 / grain_radius;
+  Kokkos::deep_copy(sys.state.powder.spin, spin);
+  FrameTerms frame;
+  frame.gravity = {g, 0, 0};
+  std::vector<double> out;
+  for (long k = 0; k < steps; ++k) {
+    sys.step(frame);
+    out.push_back(host_rows(sys.state.powder.spin)[0][2]);
+  }
+  return out;
+}
+
+// The steps at which a sampled signal crosses zero upwards (linearly interpolated).
+std::vector<double> upward_zero_crossings(const std::vector<double>& x) {
+  std::vector<double> at;
+  for (size_t k = 1; k < x.size(); ++k)
+    if (x[k - 1] < 0 && x[k] >= 0) at.push_back(k - 1 + x[k - 1] / (x[k - 1] - x[k]));
+  return at;
+}
+
+// The rocking of a sphere resting on a plane held by a stick tangential spring k_t and the
+// EPSD rolling spring k_r: centre y and rotation theta with m y'' = -k_t (y + a theta),
+// I theta'' = -a k_t (y + a theta) - k_r theta; the slow mode's angular frequency.
+double rocking_frequency(double m, double a, double k_t, double k_r) {
+  const double inertia = 0.4 * m * a * a;
+  const double b = m * (a * a * k_t + k_r) + inertia * k_t;
+  return std::sqrt((b - std::sqrt(b * b - 4 * m * inertia * k_t * k_r)) / (2 * m * inertia));
+}
+
+TYPED_TEST(FrictionContact, EpsdRollingSpringRocksARestingSphereAtItsNormalModesPeriod) {
+  const double mu_r = 0.1;
+  const ContactLaws laws = epsd_laws(0.5, mu_r, 0);
+  const double k_n = laws[PairType::particle_vial].k_n(grain_mass), a = grain_radius;
+  const double k_r = 2.25 * mu_r * mu_r * k_n * a * a;
+  const double omega = rocking_frequency(grain_mass, a, 2.0 / 7 * k_n, k_r);
+  const double dt = contact_time / 10, period = 2 * M_PI / omega;
+  // Rolling at a speed whose rocking loads the spring to a fifth of its limit mu_r a m g.
+  const double theta_max = 0.2 * mu_r * a * grain_mass * 9.81 / k_r, v0 = a * theta_max * omega;
+  const auto spin = rocking_spin<TypeParam>(laws, v0, std::lround(6.5 * period / dt));
+  const auto up = upward_zero_crossings(spin);
+  ASSERT_GE(up.size(), 5u);
+  const double measured = (up[4] - up[0]) / 4 * dt;
+  std::printf("EPSD rocking: period %.4f us (normal modes: %.4f us; k_r / (7/2 I) alone: %.4f us)\n", measured * 1e6,
+              period * 1e6, 2 * M_PI / std::sqrt(k_r / (3.5 * 0.4 * grain_mass * a * a)) * 1e6);
+  EXPECT_NEAR(measured, period, 5e-3 * period);
+  // Undamped and below the limit: the rocking keeps its amplitude.
+  const double first = *std::max_element(spin.begin(), spin.begin() + spin.size() / 3);
+  const double last = *std::max_element(spin.end() - spin.size() / 3, spin.end());
+  EXPECT_NEAR(last, first, 0.02 * first);
+}
+
+TYPED_TEST(FrictionContact, EpsdRollingDashpotDampsTheRockingAtItsDampingRatio) {
+  const double mu_r = 0.1, eta_r = 0.2;
+  const ContactLaws laws = epsd_laws(0.5, mu_r, eta_r);
+  const double k_n = laws[PairType::particle_vial].k_n(grain_mass), a = grain_radius;
+  const double k_r = 2.25 * mu_r * mu_r * k_n * a * a;
+  const double omega = rocking_frequency(grain_mass, a, 2.0 / 7 * k_n, k_r);
+  const double dt = contact_time / 10, period = 2 * M_PI / omega;
+  const double theta_max = 0.2 * mu_r * a * grain_mass * 9.81 / k_r, v0 = a * theta_max * omega;
+  const auto spin = rocking_spin<TypeParam>(laws, v0, std::lround(3 * period / dt));
+  // Successive maxima of the spin, one period apart: a ratio exp(-2 pi eta / sqrt(1 - eta^2))
+  // for a mode of inertia 7/2 I and stiffness k_r (the tangential spring shifts both by a
+  // few per cent).
+  // (Each period's largest spin: the fast tangential mode ripples on the slow one.)
+  const size_t per_period = static_cast<size_t>(std::lround(period / dt));
+  std::vector<double> peaks;
+  for (size_t from = 0; from + per_period <= spin.size(); from += per_period)
+    peaks.push_back(*std::max_element(spin.begin() + from, spin.begin() + from + per_period));
+  ASSERT_GE(peaks.size(), 2u);
+  const double ratio = peaks[1] / peaks[0], expected = std::exp(-2 * M_PI * eta_r / std::sqrt(1 - eta_r * eta_r));
+  std::printf("EPSD damping: successive maxima ratio %.4f (single mode: %.4f)\n", ratio, expected);
+  EXPECT_NEAR(ratio, expected, 0.1 * expected);
 }
 
 // Angular momentum about the origin: r x m v + I (w) (the vial frame is at rest here).

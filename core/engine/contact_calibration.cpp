@@ -10,6 +10,10 @@ namespace {
 PairLaw with_friction(PairLaw law, const PairParams& p) {
   law.friction = p.friction;
   law.rolling_friction = p.rolling_friction;
+  if (p.rolling_model == RollingModel::epsd) {
+    law.rolling_stiffness_factor = 2.25 * p.rolling_friction * p.rolling_friction;
+    law.rolling_damping_ratio = p.rolling_damping_ratio;
+  }
   law.tangential_stiffness_ratio = p.tangential_stiffness_ratio;
   law.tangential_damping_ratio = p.tangential_damping_ratio;
   if (p.form == PairForm::hertz) {

@@ -193,6 +193,17 @@ class Reader {
     real("tangential_stiffness_ratio", p.tangential_stiffness_ratio, 1, Bound::non_negative, "k_t / k_n");
     real("tangential_damping_ratio", p.tangential_damping_ratio, 1, Bound::non_negative, "g_t / g_n");
     real("rolling_friction", p.rolling_friction, 1, Bound::non_negative, "rolling friction coefficient mu_r");
+    std::string rolling = p.rolling_model == RollingModel::epsd ? "epsd" : "constant";
+    choice("rolling_model", rolling, {"constant", "epsd"}, "rolling resistance model");
+    p.rolling_model = rolling == "epsd" ? RollingModel::epsd : RollingModel::constant;
+    if (p.rolling_model != RollingModel::epsd && t && t->contains("rolling_damping_ratio"))
+      fail(where + ".rolling_damping_ratio: only the spring-dashpot rolling resistance has a dashpot; set "
+                   "rolling_model = \"epsd\" or remove rolling_damping_ratio");
+    real("rolling_damping_ratio", p.rolling_damping_ratio, 1, Bound::non_negative,
+         "rolling dashpot's fraction of critical damping eta_r");
+    if (p.rolling_model == RollingModel::epsd && p.rolling_friction <= 0)
+      fail(where + ".rolling_model = \"epsd\": the spring's torque is capped at mu_r R* F_n and its stiffness is "
+                   "2.25 mu_r^2 k_n R*^2; give rolling_friction > 0");
     if (p.tangential_stiffness_ratio > 1)
       fail(fmt::format("{}.tangential_stiffness_ratio = {:g}: must be <= 1 (the tangential spring would oscillate "
                        "faster than the time step allows for; 2/7 gives the normal period)",
@@ -361,6 +372,10 @@ class Writer {
       t.insert("tangential_damping_ratio", p.tangential_damping_ratio);
     }
     t.insert("rolling_friction", p.rolling_friction);
+    if (p.rolling_model == RollingModel::epsd) {
+      t.insert("rolling_model", "epsd");
+      t.insert("rolling_damping_ratio", p.rolling_damping_ratio);
+    }
     current_->insert_or_assign(name, std::move(t));
   }
   void materials(std::map<std::string, Material>& materials) {
@@ -439,7 +454,13 @@ class Documenter {
     row(name + ".tangential_damping_ratio", fmt::format("{:g}", p.tangential_damping_ratio),
         "g_t / g_n of the tangential dashpot (linear law); >= 0");
     row(name + ".rolling_friction", fmt::format("{:g}", p.rolling_friction),
-        "rolling resistance mu_r: a torque mu_r R* F_n against the relative spin; >= 0");
+        "rolling resistance mu_r: a torque mu_r R* F_n against the relative spin (or that torque's limit, "
+        "epsd); >= 0");
+    row(name + ".rolling_model", "\"constant\"",
+        "constant \\| epsd: a constant torque (type A), or an elastic-plastic spring-dashpot (k_r = 2.25 mu_r^2 "
+        "k_n R*^2) against the relative rolling");
+    row(name + ".rolling_damping_ratio", fmt::format("{:g}", p.rolling_damping_ratio),
+        "epsd: the rolling dashpot's fraction of critical damping eta_r; >= 0");
   }
   void materials(std::map<std::string, Material>& materials) {
     section("materials.NAME", "elastic constants of a material that vial.material, ball.material or powder.material "

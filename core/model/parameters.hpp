@@ -88,6 +88,10 @@ struct PowderParams {
 // and e (docs/model.md section 4).
 enum class PairForm { restitution_duration, stiffness_damping, hertz };
 
+// The rolling resistance's form (docs/model.md section 4): a constant torque (type A) or
+// Ai et al.'s elastic-plastic spring-dashpot.
+enum class RollingModel { constant, epsd };
+
 struct PairParams {
   PairForm form = PairForm::restitution_duration;
   double restitution = 0.5;       // e (the paper's e_n ~ 0.5 for the ball)
@@ -99,7 +103,9 @@ struct PairParams {
   double friction = 0;                        // Coulomb mu
   double tangential_stiffness_ratio = 2.0 / 7; // k_t / k_n, linear laws (2/7: the tangential period is the normal one)
   double tangential_damping_ratio = 0.5;       // g_t / g_n, linear laws
-  double rolling_friction = 0;                 // mu_r, constant rolling torque mu_r R* F_n
+  double rolling_friction = 0;                 // mu_r: the rolling torque's limit mu_r R* F_n
+  RollingModel rolling_model = RollingModel::constant;
+  double rolling_damping_ratio = 0.3;          // epsd: eta_r, the rolling dashpot's fraction of critical
   double effective_shear_modulus = 0;  // hertz: G* = 1 / ((2 - nu1)/G1 + (2 - nu2)/G2), Pa (from the materials)
 };
 
