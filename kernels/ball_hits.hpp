@@ -1,6 +1,8 @@
 #pragma once
 // For the "hardest_hit" ignition start: the largest ball-particle contact force each
-// particle has felt while tracking, and the particle that felt the largest.
+// particle has felt while tracking, and the particle that felt the largest. The force is
+// the normal law's: with friction, the tangential force is left out (the normal force is
+// the same with and without it).
 #include <Kokkos_Core.hpp>
 
 #include "contact_forces.hpp"
