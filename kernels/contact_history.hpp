@@ -135,6 +135,12 @@ View reused_or_new(View& spare, std::size_t extent, const char* label) {
   spare = View();
   return View(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(label)), extent);
 }
+// `next` becomes the current View, the current one the spare.
+template <class View>
+void replace_keeping_spare(View& current, View& spare, const View& next) {
+  spare = current;
+  current = next;
+}
 }  // namespace detail
 
 template <class MemorySpace>
@@ -190,12 +196,10 @@ void ContactHistory<MemorySpace>::follow(const ExecSpace& exec, const NeighborRo
         next_stretched(i) = now;
       });
   // The rows' tail past the last count (the list's spare capacity) stays unread.
-  spare_pair = pair;
-  spare_rolling_pair = rolling_pair;
-  spare_stretched = stretched;
-  pair = next;
-  rolling_pair = next_rolling;
-  stretched = next_stretched;
+  detail::replace_keeping_spare(pair, spare_pair, next);
+  detail::replace_keeping_spare(rolling_pair, spare_rolling_pair, next_rolling);
+  detail::replace_keeping_spare(stretched, spare_stretched, next_stretched);
+  // The list's layout, copied into the spare layout's Views.
   const index_view next_start = detail::reused_or_new(spare_start, n + 1, "millfire::history::start");
   const index_view next_count = detail::reused_or_new(spare_count, n, "millfire::history::count");
   const index_view next_partner =
@@ -203,12 +207,9 @@ void ContactHistory<MemorySpace>::follow(const ExecSpace& exec, const NeighborRo
   Kokkos::deep_copy(exec, next_start, rows.start);
   Kokkos::deep_copy(exec, next_count, rows.count);
   Kokkos::deep_copy(exec, next_partner, rows.entries);
-  spare_start = start;
-  spare_count = count;
-  spare_partner = partner;
-  start = next_start;
-  count = next_count;
-  partner = next_partner;
+  detail::replace_keeping_spare(start, spare_start, next_start);
+  detail::replace_keeping_spare(count, spare_count, next_count);
+  detail::replace_keeping_spare(partner, spare_partner, next_partner);
   if constexpr (!keeps_spares) {
     spare_pair = spare_rolling_pair = vector_view();
     spare_stretched = decltype(spare_stretched)();

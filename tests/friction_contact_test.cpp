@@ -239,16 +239,31 @@ double rocking_frequency(double m, double a, double k_t, double k_r) {
   return std::sqrt((b - std::sqrt(b * b - 4 * m * inertia * k_t * k_r)) / (2 * m * inertia));
 }
 
-TYPED_TEST(FrictionContact, EpsdRollingSpringRocksARestingSphereAtItsNormalModesPeriod) {
+// The rocking of a grain on the floor with EPSD (mu_r = 0.1, eta_r), set rolling at a speed
+// whose rocking loads the spring to a fifth of its limit mu_r a m g, over `periods` periods
+// of the undamped normal mode.
+struct Rocking {
+  double k_r = 0, period = 0, dt = contact_time / 10;
+  std::vector<double> spin;
+};
+template <class ExecSpace>
+Rocking rock(double eta_r, double periods) {
   const double mu_r = 0.1;
-  const ContactLaws laws = epsd_laws(0.5, mu_r, 0);
+  const ContactLaws laws = epsd_laws(0.5, mu_r, eta_r);
   const double k_n = laws[PairType::particle_vial].k_n(grain_mass), a = grain_radius;
-  const double k_r = 2.25 * mu_r * mu_r * k_n * a * a;
-  const double omega = rocking_frequency(grain_mass, a, 2.0 / 7 * k_n, k_r);
-  const double dt = contact_time / 10, period = 2 * M_PI / omega;
-  // Rolling at a speed whose rocking loads the spring to a fifth of its limit mu_r a m g.
-  const double theta_max = 0.2 * mu_r * a * grain_mass * 9.81 / k_r, v0 = a * theta_max * omega;
-  const auto spin = rocking_spin<TypeParam>(laws, v0, std::lround(6.5 * period / dt));
+  Rocking r;
+  r.k_r = 2.25 * mu_r * mu_r * k_n * a * a;
+  const double omega = rocking_frequency(grain_mass, a, 2.0 / 7 * k_n, r.k_r);
+  r.period = 2 * M_PI / omega;
+  const double theta_max = 0.2 * mu_r * a * grain_mass * 9.81 / r.k_r, v0 = a * theta_max * omega;
+  r.spin = rocking_spin<ExecSpace>(laws, v0, std::lround(periods * r.period / r.dt));
+  return r;
+}
+
+TYPED_TEST(FrictionContact, EpsdRollingSpringRocksARestingSphereAtItsNormalModesPeriod) {
+  const Rocking r = rock<TypeParam>(0, 6.5);
+  const auto& spin = r.spin;
+  const double dt = r.dt, period = r.period, k_r = r.k_r, a = grain_radius;
   const auto up = upward_zero_crossings(spin);
   ASSERT_GE(up.size(), 5u);
   const double measured = (up[4] - up[0]) / 4 * dt;
@@ -262,14 +277,10 @@ TYPED_TEST(FrictionContact, EpsdRollingSpringRocksARestingSphereAtItsNormalModes
 }
 
 TYPED_TEST(FrictionContact, EpsdRollingDashpotDampsTheRockingAtItsDampingRatio) {
-  const double mu_r = 0.1, eta_r = 0.2;
-  const ContactLaws laws = epsd_laws(0.5, mu_r, eta_r);
-  const double k_n = laws[PairType::particle_vial].k_n(grain_mass), a = grain_radius;
-  const double k_r = 2.25 * mu_r * mu_r * k_n * a * a;
-  const double omega = rocking_frequency(grain_mass, a, 2.0 / 7 * k_n, k_r);
-  const double dt = contact_time / 10, period = 2 * M_PI / omega;
-  const double theta_max = 0.2 * mu_r * a * grain_mass * 9.81 / k_r, v0 = a * theta_max * omega;
-  const auto spin = rocking_spin<TypeParam>(laws, v0, std::lround(3 * period / dt));
+  const double eta_r = 0.2;
+  const Rocking r = rock<TypeParam>(eta_r, 3);
+  const auto& spin = r.spin;
+  const double dt = r.dt, period = r.period;
   // Successive maxima of the spin, one period apart: a ratio exp(-2 pi eta / sqrt(1 - eta^2))
   // for a mode of inertia 7/2 I and stiffness k_r (the tangential spring shifts both by a
   // few per cent).
