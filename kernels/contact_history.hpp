@@ -23,6 +23,7 @@
 
 #include "grain_policy.hpp"
 #include "neighbor_list.hpp"
+#include "table_rows.hpp"
 #include "view_bytes.hpp"
 
 namespace millfire {
@@ -227,13 +228,11 @@ void ContactHistory<MemorySpace>::mark_touching(const ExecSpace& exec) const {
   const auto walls = wall;
   const auto balls = ball_particle;
   const int n_balls = static_cast<int>(ball_particle.extent(1)) / (rolling ? 6 : 3);
-  const int rolling_offset = rolling ? 1 : 0;  // the rolling springs' tables: 6 on (walls), 3 n_balls on (balls)
+  const bool with_rolling = rolling;  // the rolling springs: columns 6.. of `walls`, 3 n_balls.. of `balls`
   Kokkos::parallel_for(
       "millfire::history::mark_touching", light_policy(exec, touching.extent(0)), KOKKOS_LAMBDA(int i) {
         auto held = [&](const table_view& t, int first, int second) {
-          bool any = t(i, first) != 0 || t(i, first + 1) != 0 || t(i, first + 2) != 0;
-          if (rolling_offset) any = any || t(i, second) != 0 || t(i, second + 1) != 0 || t(i, second + 2) != 0;
-          return any;
+          return detail::row_is_nonzero(t, i, first) || (with_rolling && detail::row_is_nonzero(t, i, second));
         };
         std::uint32_t marked = (held(walls, 0, 6) ? 1u : 0u) | (held(walls, 3, 9) ? 2u : 0u);
         for (int b = 0; b < n_balls; ++b)
@@ -281,11 +280,11 @@ void ContactHistory<MemorySpace>::restore_pairs(const ExecSpace& exec, const Nei
     }
   if (at != saved.size()) throw mismatch();
   auto marks = Kokkos::create_mirror_view(stretched);
-  auto nonzero_row = [](const auto& v, int p) { return v(p, 0) != 0 || v(p, 1) != 0 || v(p, 2) != 0; };
   for (size_t i = 0; i < c.extent(0); ++i) {
     marks(i) = 0;
     for (int k = 0; k < c(i) && k < 64; ++k)
-      if (nonzero_row(xi, s(i) + k) || (rolling && nonzero_row(m, s(i) + k))) marks(i) |= std::uint64_t{1} << k;
+      if (detail::row_is_nonzero(xi, s(i) + k, 0) || (rolling && detail::row_is_nonzero(m, s(i) + k, 0)))
+        marks(i) |= std::uint64_t{1} << k;
   }
   Kokkos::deep_copy(exec, pair, xi);
   Kokkos::deep_copy(exec, rolling_pair, m);

@@ -16,21 +16,11 @@ namespace millfire {
 enum class HistoryUpdate { advance, hold };
 
 namespace detail {
-template <class V>
-KOKKOS_FORCEINLINE_FUNCTION Vec3 row_at(const V& v, int i, int first) {
-  return {v(i, first), v(i, first + 1), v(i, first + 2)};
-}
-template <class V>
-KOKKOS_FORCEINLINE_FUNCTION void store_at(const V& v, int i, int first, Vec3 x) {
-  v(i, first) = x.x;
-  v(i, first + 1) = x.y;
-  v(i, first + 2) = x.z;
-}
 KOKKOS_FORCEINLINE_FUNCTION bool nonzero(Vec3 x) { return x.x != 0 || x.y != 0 || x.z != 0; }
 // Stores zero where the slot is not zero already (most are: a read costs less than a write).
 template <class V>
 KOKKOS_FORCEINLINE_FUNCTION void release_at(const V& v, int i, int first) {
-  if (nonzero(row_at(v, i, first))) store_at(v, i, first, Vec3{});
+  if (row_is_nonzero(v, i, first)) store_at(v, i, first, Vec3{});
 }
 
 // Sphere 1 (mass m1, radius a1, velocity v1, spin w1, inertia I1) on sphere 2 at
