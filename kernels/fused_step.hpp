@@ -6,7 +6,8 @@
 //               and the grains' displacements since the neighbour list was built (the
 //               rebuild test's DisplacementBound);
 //   end_step:   the closing kick of powder and balls (and spins), then, per grain, Eq. (2)
-//               at the new time and, per ball, the ball-wall impact bookkeeping.
+//               at the new time and, per ball, the ball-wall impact bookkeeping (that
+//               between balls follows in a launch of its own: kernels/step.hpp).
 // Each body touches only its own data, so fusing changes no result. On the host (Serial,
 // OpenMP) a launch costs far less and the per-item branch costs more, so there the powder
 // and the balls get a loop each and the powder's loop compiles to a tight inlined body.
@@ -132,7 +133,7 @@ DisplacementBound begin_step(const ExecSpace& exec, const BodyViews<MemorySpace>
 struct EndOfStep {
   double time = 0;          // t + dt, the time the kick brings the bodies to
   bool reaction = false;    // advance Eq. (2) for the burning grains
-  bool impacts = true;      // ball-wall impact bookkeeping (off while settling)
+  bool impacts = true;      // the balls' impact bookkeeping (off while settling)
   bool powder_kick = true;  // false: left to the next begin_step (can_defer_powder_kick only)
   bool track_hits = false;       // the ball's hardest hit per grain (StepSystem::hardest_hit)
   bool spread_ignition = false;  // the ignition stage's spread (kernels/step.hpp)

@@ -1,6 +1,7 @@
 #pragma once
-// One ball-wall impact, as the kernels record it (kernels/ball_impacts.hpp) and the host
-// reads it: a plain struct, so that host code needs no Kokkos header to use it.
+// One ball impact, as the kernels record it (kernels/ball_impacts.hpp) and the host reads
+// it: a plain struct, so that host code needs no Kokkos header to use it. A ball meets
+// either one of the vial's walls or another ball.
 namespace millfire {
 
 // The vial's walls (kernels/vial_geometry.hpp): the cylinder's side and its two bases.
@@ -11,7 +12,10 @@ struct ImpactEvent {
   double time_in = 0, time_out = 0;   // s
   double normal_speed_in = 0;         // approach speed before the touch, m/s (> 0)
   double normal_speed_out = 0;        // separation speed after the release, m/s
-  int ball = 0, wall = 0;             // wall: a Wall
+  int ball = 0;
+  int wall = 0;                       // a Wall, when other_ball < 0
+  int other_ball = -1;                // the ball met (> ball), or -1: a wall
+  bool between_balls() const { return other_ball >= 0; }
 };
 
 }  // namespace millfire

@@ -9,7 +9,8 @@
 //                 with friction, the tangential forces and torques (kernels/frictional_forces.hpp)
 //   closing_kick  v(t+dt) = v(t+dt/2) + dt/2 a(t+dt), Coriolis at v(t+dt); with it Eq. (2)
 //                 for the burning grains at t + dt; with friction, the spins' closing kick
-//   impacts       the balls' wall contacts opened and closed at t + dt
+//   impacts       the balls' contacts with the walls and with each other opened and
+//                 closed at t + dt
 //   ignition      the grains within reach of a hot one ignited (every few steps), and the
 //                 ball's hardest hits tracked while the reaction waits to be started
 // The StepForm says how the per-body stages are launched. `plain` runs one kernel per stage
@@ -149,21 +150,26 @@ DisplacementBound kick_drift_stage(const ExecSpace& exec, StepSystem<MemorySpace
   return moved;
 }
 
-// The closing kick with Eq. (2), and the impacts.
+// The closing kick with Eq. (2), and the impacts (those between balls after every ball's
+// kick: they read two balls' velocities).
 template <class ExecSpace, class MemorySpace>
 void closing_kick_stage(const ExecSpace& exec, StepSystem<MemorySpace>& s, const FrameTerms& next, double dt,
                         const EndOfStep& end, StepForm form) {
   const bool spinning = s.history.on;
-  if (form == StepForm::fused) return end_step(exec, s.state, next, dt, end, s.impacts, spinning);
-  const ClosingKickTerms terms = closing_kick_terms(next, dt);
-  if (terms.rotating)
-    plain::closing_kick_in<true>(exec, s.state, s.impacts, terms, end);
-  else
-    plain::closing_kick_in<false>(exec, s.state, s.impacts, terms, end);
-  if (spinning) {
-    spin_closing_kick(exec, s.state.powder, next, dt);
-    spin_closing_kick(exec, s.state.balls, next, dt);
+  if (form == StepForm::fused) {
+    end_step(exec, s.state, next, dt, end, s.impacts, spinning);
+  } else {
+    const ClosingKickTerms terms = closing_kick_terms(next, dt);
+    if (terms.rotating)
+      plain::closing_kick_in<true>(exec, s.state, s.impacts, terms, end);
+    else
+      plain::closing_kick_in<false>(exec, s.state, s.impacts, terms, end);
+    if (spinning) {
+      spin_closing_kick(exec, s.state.powder, next, dt);
+      spin_closing_kick(exec, s.state.balls, next, dt);
+    }
   }
+  if (end.impacts) record_ball_ball_impacts(exec, s.state.balls, s.impacts, end.time);
 }
 
 // The step: frames `now` at t and `next` at t + dt. The plain form always closes the kick

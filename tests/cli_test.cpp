@@ -107,7 +107,7 @@ TEST(Cli, RunWritesACompleteRunDirectoryAndTheResolvedConfigRoundTrips) {
   const auto t_in = impacts.numbers("time_in_s"), t_out = impacts.numbers("time_out_s"),
              v_in = impacts.numbers("normal_speed_in_m_per_s"), v_out = impacts.numbers("normal_speed_out_m_per_s"),
              e = impacts.numbers("restitution");
-  const auto wall = impacts.text("wall");
+  const auto wall = impacts.text("partner");
   ASSERT_FALSE(t_in.empty()) << "no impact: nothing below is compared";
   long counted = 0;
   double speed_sum = 0;

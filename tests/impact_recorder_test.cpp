@@ -1,7 +1,8 @@
-// The ball-wall impact recorder (kernels/ball_impacts.hpp) at the production time step
-// (dt = 5 us, t_c = 50 us: ten steps a contact): a free ball sent at a base of the resting
-// vial records its true approach speed, and the restitution its trajectory has, which the
-// velocity-Verlet step keeps within a few per cent of the clamped oscillator's exact one.
+// The ball impact recorder (kernels/ball_impacts.hpp) at the production time step (dt = 5 us,
+// t_c = 50 us: ten steps a contact): a free ball sent at a base of the resting vial records
+// its true approach speed, and the restitution its trajectory has, which the velocity-Verlet
+// step keeps within a few per cent of the clamped oscillator's exact one; two balls sent at
+// each other record their impact once, with their relative speed.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -84,6 +85,79 @@ TEST(ImpactRecorder, RecordsTheTrueApproachSpeedAndTheTrajectorysRestitution) {
   }
   // Over the phases the step's restitution is 2.3 % below the exact one (docs/model.md).
   EXPECT_NEAR(sum / phases / exact, 1.0, 0.035);
+}
+
+// Two balls on the axis of a vial too large to touch, sent at each other at `speed` each,
+// the touch `gap` away; returns the recorded events.
+RunConfig two_balls() {
+  return parse_config(
+      "[run]\ntime_step_s = 5e-6\n[vial]\nlength_mm = 400\ndiameter_mm = 200\n"
+      "[motion]\nmodel = \"harmonic\"\nstroke_amplitude_mm = 0\n"
+      "[[ball]]\nmass_g = 8\ndiameter_mm = 12.4\nposition_mm = [-20, 0, 0]\n"
+      "[[ball]]\nmass_g = 8\ndiameter_mm = 12.4\nposition_mm = [20, 0, 0]\n"
+      "[contact.ball_ball]\nrestitution = 0.4\ncontact_duration_us = 50\n"
+      "[powder]\ncount = 0\n[reaction]\nenabled = false\n[render]\nenabled = false\n",
+      "two balls");
+}
+// `resume_at` > 0: the run is checkpointed after that many steps and goes on in another
+// simulation.
+std::vector<ImpactEvent> two_balls_sent_at_each_other(const RunConfig& c, const std::string& backend, double gap,
+                                                      int resume_at = 0) {
+  auto sim = make_simulation(c, backend);
+  HostState s = sim->copy_state(StateParts::bodies_and_velocities);
+  const double radius = 0.5 * c.balls[0].diameter, half_gap = 0.5 * gap;
+  s.ball_position = {-radius - half_gap, 0, 0, radius + half_gap, 0, 0};
+  s.ball_velocity = {speed, 0, 0, -speed, 0, 0};
+  sim->restore(s, 0);
+  if (resume_at > 0) {
+    sim->steps(resume_at);
+    const EngineCheckpoint saved = sim->checkpoint();
+    sim = make_simulation(c, backend);
+    sim->resume(saved);
+  }
+  sim->steps(100 - resume_at);
+  long lost = 0;
+  return sim->drain_impacts(lost);
+}
+
+// Between two balls the recorder logs one event for the pair, in the lower ball's name, with
+// the relative approach speed and the restitution of the pair's law (the relative motion is
+// the same clamped oscillator, with the reduced mass).
+TEST(ImpactRecorder, RecordsAnImpactBetweenTwoBallsOnceWithTheirRelativeSpeed) {
+  const RunConfig c = two_balls();
+  const double exact = exact_clamped_restitution(contact_laws_from(c.contact)[PairType::ball_ball]);
+  for (const std::string& backend : available_backends()) {
+    for (int p = 0; p < 4; ++p) {
+      const double gap = (3.0 + p / 4.0) * 2 * speed * dt;
+      const auto events = two_balls_sent_at_each_other(c, backend, gap);
+      ASSERT_EQ(events.size(), 1u) << backend << ", phase " << p;
+      const ImpactEvent& e = events[0];
+      EXPECT_TRUE(e.between_balls());
+      EXPECT_EQ(e.ball, 0);
+      EXPECT_EQ(e.other_ball, 1);
+      EXPECT_NEAR(e.normal_speed_in, 2 * speed, 0.01 * 2 * speed) << backend << ", phase " << p;
+      EXPECT_NEAR(e.normal_speed_out / e.normal_speed_in, exact, 0.12 * exact) << backend << ", phase " << p;
+      EXPECT_NEAR(e.time_out - e.time_in, 50e-6, 15e-6) << backend << ", phase " << p;
+    }
+  }
+}
+
+// A checkpoint taken while the two balls touch carries the open contact: the resumed run
+// records the same impact, to the bit.
+TEST(ImpactRecorder, AnImpactBetweenBallsOpenAtACheckpointGoesOnAfterTheResume) {
+  const RunConfig c = two_balls();
+  const double gap = 3.5 * 2 * speed * dt;  // the touch in the 4th step, the release about ten later
+  for (const std::string& backend : available_backends()) {
+    const auto straight = two_balls_sent_at_each_other(c, backend, gap);
+    const auto resumed = two_balls_sent_at_each_other(c, backend, gap, 8);
+    ASSERT_EQ(straight.size(), 1u) << backend;
+    ASSERT_EQ(resumed.size(), 1u) << backend;
+    EXPECT_EQ(resumed[0].other_ball, 1) << backend;
+    EXPECT_EQ(resumed[0].time_in, straight[0].time_in) << backend;
+    EXPECT_EQ(resumed[0].time_out, straight[0].time_out) << backend;
+    EXPECT_EQ(resumed[0].normal_speed_in, straight[0].normal_speed_in) << backend;
+    EXPECT_EQ(resumed[0].normal_speed_out, straight[0].normal_speed_out) << backend;
+  }
 }
 
 }  // namespace

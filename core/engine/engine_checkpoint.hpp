@@ -28,7 +28,7 @@ struct EngineCheckpoint {
   std::vector<int> original_id;  // the grain's own number, by current index
   std::vector<double> ignition_time, conversion, temperature;
   std::vector<double> hardest_hit;  // per grain while the ball's hits are tracked, else empty
-  // The ball-wall contacts open at the step, by (ball, wall).
+  // The balls' contacts open at the step, by (ball, wall or other ball): kernels/ball_impacts.hpp.
   std::vector<int> impact_in_contact;
   std::vector<double> impact_time_in, impact_speed_in, impact_free_approach;
   NeighborListState neighbors;

@@ -9,8 +9,15 @@ namespace millfire {
 
 ImpactStatistics impact_statistics(const std::vector<ImpactEvent>& events, double from_time, double speed_threshold) {
   ImpactStatistics s;
-  auto counted = [&](const ImpactEvent& e) { return e.time_in >= from_time && e.normal_speed_in >= speed_threshold; };
+  auto fast_enough = [&](const ImpactEvent& e) {
+    return e.time_in >= from_time && e.normal_speed_in >= speed_threshold;
+  };
+  auto counted = [&](const ImpactEvent& e) { return fast_enough(e) && !e.between_balls(); };
   auto restitution = [](const ImpactEvent& e) { return e.normal_speed_out / e.normal_speed_in; };
+  double sum_between = 0;
+  for (const auto& e : events)
+    if (fast_enough(e) && e.between_balls()) ++s.ball_ball_impacts, sum_between += e.normal_speed_in;
+  if (s.ball_ball_impacts > 0) s.ball_ball_mean_speed = sum_between / static_cast<double>(s.ball_ball_impacts);
   double sum_v = 0, sum_e = 0;
   for (const auto& e : events) {
     if (!counted(e)) continue;

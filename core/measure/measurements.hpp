@@ -9,14 +9,18 @@
 
 namespace millfire {
 
+// The balls' impacts on the vial (the paper's impacts), and apart from them those between
+// two balls.
 struct ImpactStatistics {
-  long impacts = 0;                  // counted ones: t_in >= from_time, speed >= speed_threshold
+  long impacts = 0;                  // counted ones on a wall: t_in >= from_time, speed >= speed_threshold
   double mean_speed = 0, mean_restitution = 0;
   double speed_spread = 0, restitution_spread = 0;  // standard deviations
   long side_impacts = 0, base_impacts = 0;
+  long ball_ball_impacts = 0;        // counted ones between two balls
+  double ball_ball_mean_speed = 0;   // their mean relative normal speed before the touch, m/s
 };
 // Over the impacts that open at or after `from_time` (the steady flow's start) at
-// `speed_threshold` or faster.
+// `speed_threshold` or faster (between balls: relative speed).
 ImpactStatistics impact_statistics(const std::vector<ImpactEvent>& events, double from_time, double speed_threshold);
 
 // Times at which the vial's axial velocity changes sign, in [begin, end].

@@ -96,7 +96,7 @@ void visit(Visitor& v, RunConfig& c) {
   v.real("snapshot_interval_ms", c.output.snapshot_interval, 1e-3, Bound::non_negative, "between VTP snapshots (ms); 0 = none");
   v.real("reaction_interval_ms", c.output.reaction_interval, 1e-3, Bound::positive, "between reaction.csv rows (ms)");
   v.real("impact_speed_threshold_m_per_s", c.output.impact_speed_threshold, 1, Bound::non_negative,
-         "slower ball-wall contacts are rests, not impacts (m/s)");
+         "slower ball contacts (with a wall or, relative, another ball) are rests, not impacts (m/s)");
   v.real("steady_state_start_s", c.output.steady_state_start, 1, Bound::non_negative,
          "without a steady flow found, impacts after this time count towards the means (s)");
   v.real("progress_interval_s", c.output.progress_interval, 1, Bound::positive, "wall time between progress lines (s)");

@@ -225,11 +225,14 @@ CountedImpacts counted_impacts(const RunDirectory& run) {
   CountedImpacts c;
   const auto t = run.impacts.numbers("time_in_s"), v = run.impacts.numbers("normal_speed_in_m_per_s"),
              e = run.impacts.numbers("restitution");
+  // The vial's impacts only (a run directory without the column has no others).
+  const auto partner = run.impacts.has("partner") ? run.impacts.text("partner") : std::vector<std::string>(t.size());
+  auto on_a_wall = [&](size_t i) { return partner[i].rfind("ball_", 0) != 0; };
   // From where the run's own means start: the steady flow it found, else the configured start.
   const double from = json_number(run.summary_json, "impacts_from_s");
   const double start = std::isfinite(from) ? from : run.config.output.steady_state_start;
   for (size_t i = 0; i < t.size(); ++i)
-    if (t[i] >= start && v[i] >= run.config.output.impact_speed_threshold) {
+    if (on_a_wall(i) && t[i] >= start && v[i] >= run.config.output.impact_speed_threshold) {
       c.speed.push_back(v[i]);
       c.restitution.push_back(e[i]);
     }

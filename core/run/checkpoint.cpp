@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int checkpoint_format = 2;
+constexpr int checkpoint_format = 3;
 constexpr const char* magic = "millfire checkpoint";
 
 void put(ArchiveWriter& out, const BodiesState& b) {
@@ -64,24 +64,27 @@ void get(ArchiveReader& in, EngineCheckpoint& e) {
 // The impacts as columns.
 void put(ArchiveWriter& out, const std::vector<ImpactEvent>& impacts) {
   std::vector<double> times_in, times_out, speeds_in, speeds_out;
-  std::vector<int> balls, walls;
+  std::vector<int> balls, walls, other_balls;
   for (const ImpactEvent& e : impacts) {
     times_in.push_back(e.time_in), times_out.push_back(e.time_out);
     speeds_in.push_back(e.normal_speed_in), speeds_out.push_back(e.normal_speed_out);
-    balls.push_back(e.ball), walls.push_back(e.wall);
+    balls.push_back(e.ball), walls.push_back(e.wall), other_balls.push_back(e.other_ball);
   }
   out.put(times_in), out.put(times_out), out.put(speeds_in), out.put(speeds_out), out.put(balls), out.put(walls);
+  out.put(other_balls);
 }
 void get(ArchiveReader& in, std::vector<ImpactEvent>& impacts) {
   std::vector<double> times_in, times_out, speeds_in, speeds_out;
-  std::vector<int> balls, walls;
+  std::vector<int> balls, walls, other_balls;
   in.get(times_in), in.get(times_out), in.get(speeds_in), in.get(speeds_out), in.get(balls), in.get(walls);
+  in.get(other_balls);
   const size_t n = times_in.size();
-  if (times_out.size() != n || speeds_in.size() != n || speeds_out.size() != n || balls.size() != n || walls.size() != n)
+  if (times_out.size() != n || speeds_in.size() != n || speeds_out.size() != n || balls.size() != n ||
+      walls.size() != n || other_balls.size() != n)
     throw ArchiveCorrupt("the impacts' columns differ in length");
   impacts.resize(n);
   for (size_t k = 0; k < n; ++k)
-    impacts[k] = {times_in[k], times_out[k], speeds_in[k], speeds_out[k], balls[k], walls[k]};
+    impacts[k] = {times_in[k], times_out[k], speeds_in[k], speeds_out[k], balls[k], walls[k], other_balls[k]};
 }
 
 // FNV-1a, 64 bits.

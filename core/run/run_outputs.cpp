@@ -27,9 +27,10 @@ namespace fs = std::filesystem;
 
 namespace {
 long steps_of(double interval, double dt) { return std::max(1L, static_cast<long>(std::llround(interval / dt))); }
-const char* wall_name(int w) {
-  static const char* names[] = {"side", "base_minus_x", "base_plus_x"};
-  return names[w];
+// What the ball met, as impacts.csv names it: a wall, or ball_<k>.
+std::string partner_name(const ImpactEvent& e) {
+  static const char* walls[] = {"side", "base_minus_x", "base_plus_x"};
+  return e.between_balls() ? fmt::format("ball_{}", e.other_ball) : walls[e.wall];
 }
 }  // namespace
 
@@ -63,7 +64,7 @@ RunOutputs::RunOutputs(const RunConfig& config, const RunOptions& options, const
     header += fmt::format(",ball{0}_x_m,ball{0}_y_m,ball{0}_z_m,ball{0}_vx_m_per_s,ball{0}_vy_m_per_s,ball{0}_vz_m_per_s", b);
   trajectory_->write(header + "\n");
   impacts_ = std::make_unique<AtomicFile>(options_.out_dir / "impacts.csv");
-  impacts_->write("time_in_s,time_out_s,ball,wall,normal_speed_in_m_per_s,normal_speed_out_m_per_s,restitution\n");
+  impacts_->write("time_in_s,time_out_s,ball,partner,normal_speed_in_m_per_s,normal_speed_out_m_per_s,restitution\n");
   observers_ = make_observers(config, sim.motion(), options_.out_dir, options.render);
 }
 
@@ -135,7 +136,7 @@ void RunOutputs::take_impacts(Simulation& sim, std::vector<ImpactEvent>& impacts
   if (writing_)
     for (const auto& e : fresh)
       impacts_->write(fmt::format("{:.7f},{:.7f},{},{},{:.6g},{:.6g},{:.6g}\n", e.time_in, e.time_out, e.ball,
-                                  wall_name(e.wall), e.normal_speed_in, e.normal_speed_out,
+                                  partner_name(e), e.normal_speed_in, e.normal_speed_out,
                                   e.normal_speed_in > 0 ? e.normal_speed_out / e.normal_speed_in : 0.0));
   impacts.insert(impacts.end(), fresh.begin(), fresh.end());
 }

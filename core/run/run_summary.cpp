@@ -36,6 +36,9 @@ std::string summary_text(const RunConfig& c, const RunSummary& s) {
                      s.steady_flow_time >= 0 ? ", the steady flow" : ", output.steady_state_start_s",
                      s.impacts.base_impacts,
                      s.impacts.side_impacts, s.impacts_lost ? fmt::format(" ({} lost)", s.impacts_lost) : "");
+  if (c.balls.size() > 1)
+    out += fmt::format("  between balls      {} counted, mean relative speed {:.3f} m/s\n", s.impacts.ball_ball_impacts,
+                       s.impacts.ball_ball_mean_speed);
   out += fmt::format("  mean impact speed  {:.3f} m/s (sd {:.3f})   [paper: about 4.9 m/s]\n", s.impacts.mean_speed,
                      s.impacts.speed_spread);
   out += fmt::format("  mean restitution   {:.3f} (sd {:.3f})       [paper: about 0.5]\n", s.impacts.mean_restitution,
@@ -84,6 +87,9 @@ std::string summary_json(const RunConfig& c, const RunSummary& s) {
       {"impact_speed_sd_m_per_s", json_value(s.impacts.speed_spread, "{:.6g}")},
       {"mean_restitution", json_value(s.impacts.mean_restitution, "{:.6g}")},
       {"restitution_sd", json_value(s.impacts.restitution_spread, "{:.6g}")},
+      {"ball_ball_impacts_counted", std::to_string(s.impacts.ball_ball_impacts)},
+      {"mean_ball_ball_impact_speed_m_per_s",
+       json_value(s.impacts.ball_ball_impacts ? s.impacts.ball_ball_mean_speed : NAN, "{:.6g}")},
       {"ignited", std::to_string(r.ignited)},
       {"first_ignition_s", json_value(r.first_ignition, "{:.9g}")},
       {"time_to_50_s", json_value(r.time_to_50, "{:.9g}")},

@@ -197,14 +197,18 @@ void build_run_directory(const fs::path& dir, const Wanted& w) {
   if (std::isfinite(w.impact_speed)) {
     impact(from + 0.01, w.impact_speed - 0.25, w.restitution - 0.02, Wall::base_plus_x);
     impact(from + 0.03, w.impact_speed + 0.25, w.restitution + 0.02, Wall::side);
+    impact(from + 0.04, 2 * w.impact_speed, 0.9, Wall::side);  // made one between two balls: not the vial's
+    events.back().wall = -1;
+    events.back().other_ball = 1;
   }
   impact(from + 0.02, 0.5 * threshold, 0.1, Wall::base_minus_x);
   s.impacts = impact_statistics(events, from, threshold);
-  std::string impacts = "time_in_s,time_out_s,ball,wall,normal_speed_in_m_per_s,normal_speed_out_m_per_s,restitution\n";
+  std::string impacts = "time_in_s,time_out_s,ball,partner,normal_speed_in_m_per_s,normal_speed_out_m_per_s,restitution\n";
   const char* wall_names[] = {"side", "base_minus_x", "base_plus_x"};
   for (const auto& e : events)
     impacts += fmt::format("{:.7f},{:.7f},{},{},{:.6g},{:.6g},{:.6g}\n", e.time_in, e.time_out, e.ball,
-                           wall_names[e.wall], e.normal_speed_in, e.normal_speed_out,
+                           e.between_balls() ? fmt::format("ball_{}", e.other_ball) : wall_names[e.wall],
+                           e.normal_speed_in, e.normal_speed_out,
                            e.normal_speed_out / e.normal_speed_in);
   write(dir / "impacts.csv", impacts);
 
@@ -368,7 +372,7 @@ TEST(CalibrationBands, ARunThatReachedNothingMissesEveryRow) {
 }
 
 // The impact figures draw the impacts the summary's means count: the same window, the
-// same threshold, read back from impacts.csv.
+// same threshold, read back from impacts.csv, and none between two balls.
 TEST(CalibrationBands, TheImpactFiguresCountTheSummarysImpacts) {
   test::ScratchDir scratch;
   Wanted w;
@@ -380,6 +384,8 @@ TEST(CalibrationBands, TheImpactFiguresCountTheSummarysImpacts) {
   const CountedImpacts counted = counted_impacts(run);
   ASSERT_EQ(counted.speed.size(), 2u);
   EXPECT_EQ(json_number(run.summary_json, "impacts_counted"), 2);
+  EXPECT_EQ(json_number(run.summary_json, "ball_ball_impacts_counted"), 1);
+  EXPECT_NEAR(json_number(run.summary_json, "mean_ball_ball_impact_speed_m_per_s"), 9.8, 1e-5);
   EXPECT_NEAR(json_number(run.summary_json, "impacts_from_s"), 0.8, 1e-12);
   EXPECT_NEAR(0.5 * (counted.speed[0] + counted.speed[1]), 4.9, 1e-5);
   EXPECT_NEAR(0.5 * (counted.restitution[0] + counted.restitution[1]), 0.5, 1e-5);

@@ -34,6 +34,21 @@ TEST(ImpactStatistics, CountsTheImpactsOfTheWindowAboveTheThreshold) {
   EXPECT_EQ(impact_statistics(events, 1.0, 0.5).impacts, 0);
 }
 
+// An impact between two balls is no impact on the vial: counted apart, with its own mean
+// (relative) speed, and out of the vial's means.
+TEST(ImpactStatistics, ImpactsBetweenBallsAreCountedApartFromTheVials) {
+  std::vector<ImpactEvent> events{event(0.6, 4.0, 2.0, Wall::side), event(0.7, 3.0, 0.3, Wall::side),
+                                  event(0.8, 1.0, 0.5, Wall::side), event(0.1, 8.0, 4.0, Wall::side)};
+  for (size_t k = 1; k < events.size(); ++k) events[k].wall = -1, events[k].other_ball = 1;
+  const ImpactStatistics s = impact_statistics(events, 0.55, 0.5);
+  EXPECT_EQ(s.impacts, 1);
+  EXPECT_EQ(s.side_impacts, 1);
+  EXPECT_DOUBLE_EQ(s.mean_speed, 4.0);
+  EXPECT_DOUBLE_EQ(s.mean_restitution, 0.5);
+  EXPECT_EQ(s.ball_ball_impacts, 2);  // the one before the window is left out
+  EXPECT_DOUBLE_EQ(s.ball_ball_mean_speed, 2.0);
+}
+
 // The window's edges count: an impact opening exactly at the steady flow's start, and one
 // exactly at the threshold speed. The impacts before the start (faster, more elastic) move
 // the means when counted, so the means over the window differ from those over all.

@@ -72,7 +72,7 @@ void prepare_run(const fs::path& dir) {
   }
   write(dir / "reaction.csv", reaction);
   write(dir / "reversals.csv", reversals);
-  write(dir / "impacts.csv", "time_in_s,time_out_s,ball,wall,normal_speed_in_m_per_s,normal_speed_out_m_per_s,"
+  write(dir / "impacts.csv", "time_in_s,time_out_s,ball,partner,normal_speed_in_m_per_s,normal_speed_out_m_per_s,"
                              "restitution\n0.01,0.0101,0,base_plus_x,2.0,1.0,0.5\n0.05,0.0501,0,base_minus_x,2.2,1.2,"
                              "0.545\n0.09,0.0901,0,side,0.3,0.1,0.33\n");
   write(dir / "summary.json", "{\n  \"end_time_s\": 0.2,\n  \"impacts_counted\": 2,\n  \"mean_impact_speed_m_per_s\": "
