@@ -31,14 +31,19 @@ namespace {
 constexpr double contact_time = 50e-6;  // t_c of the linear laws, s
 
 // Every pair type linear with restitution e, friction mu, k_t = 2/7 k_n, g_t = g_n / 2.
-ContactLaws linear_friction_laws(double restitution, double mu, double rolling = 0) {
+ContactParams linear_friction_params(double restitution, double mu) {
   ContactParams p;
   for (PairParams& q : p.pair) {
     q.restitution = restitution;
     q.contact_duration = contact_time;
     q.friction = mu;
-    q.rolling_friction = rolling;
   }
+  return p;
+}
+// The same with the constant rolling resistance mu_r.
+ContactLaws linear_friction_laws(double restitution, double mu, double rolling = 0) {
+  ContactParams p = linear_friction_params(restitution, mu);
+  for (PairParams& q : p.pair) q.rolling_friction = rolling;
   return contact_laws_from(p);
 }
 
@@ -107,13 +112,8 @@ TYPED_TEST(FrictionContact, GrossSlipImpactLosesMuOnePlusETimesTheNormalSpeed) {
 
 TYPED_TEST(FrictionContact, StickingImpactReversesTheContactPointsTangentialVelocity) {
   const double mu = 0.3, v_n = 1.0, v_t = 0.5;  // psi = 0.5 < 7/2 mu: F_t / F_n = 2/7 psi < mu
-  ContactParams p;
-  for (PairParams& q : p.pair) {
-    q.restitution = 1;
-    q.contact_duration = contact_time;
-    q.friction = mu;
-    q.tangential_damping_ratio = 0;
-  }
+  ContactParams p = linear_friction_params(1, mu);
+  for (PairParams& q : p.pair) q.tangential_damping_ratio = 0;
   const Rebound r = wall_impact<TypeParam>(contact_laws_from(p), contact_time / 400, v_n, v_t);
   const double a_w = -grain_radius * r.spin[2];
   std::printf("stick: v_t %.6f (theory %.6f), a w %.6f (theory %.6f)\n", r.velocity[1], 3.0 / 7 * v_t, a_w,
@@ -187,11 +187,8 @@ TYPED_TEST(FrictionContact, RollingFrictionSlowsARollingSphereAtFiveSeventhsMuRG
 // Every pair type linear, friction mu without a tangential dashpot, and the EPSD rolling
 // resistance mu_r with its dashpot eta_r.
 ContactLaws epsd_laws(double mu, double mu_r, double eta_r) {
-  ContactParams p;
+  ContactParams p = linear_friction_params(0.5, mu);
   for (PairParams& q : p.pair) {
-    q.restitution = 0.5;
-    q.contact_duration = contact_time;
-    q.friction = mu;
     q.tangential_damping_ratio = 0;
     q.rolling_friction = mu_r;
     q.rolling_model = RollingModel::epsd;
@@ -200,14 +197,31 @@ ContactLaws epsd_laws(double mu, double mu_r, double eta_r) {
   return contact_laws_from(p);
 }
 
-// A grain resting on the +x base under gravity, set rolling at v0 (spin z = -v0 / a), its
-// spin sampled every step for `steps` steps.
+// Hertz-Mindlin's EPSD twin of epsd_laws: E* such that the secant stiffness at the grain's
+// resting overlap under g equals the linear law's k_n (the same time scales), G* = E* / 5
+// (Poisson's ratio 0.3: (1 - nu) / (2 (2 - nu)) = 0.21).
+ContactLaws epsd_hertz_laws(double mu, double mu_r, double eta_r, double g) {
+  const double k_n = epsd_laws(mu, mu_r, eta_r)[PairType::particle_vial].k_n(grain_mass);
+  const double rest = grain_mass * g / k_n, modulus = 0.75 * k_n / std::sqrt(grain_radius * rest);
+  ContactParams p = linear_friction_params(0.5, mu);
+  for (PairParams& q : p.pair) {
+    q.form = PairForm::hertz;
+    q.effective_modulus = modulus;
+    q.effective_shear_modulus = 0.2 * modulus;
+    q.rolling_friction = mu_r;
+    q.rolling_model = RollingModel::epsd;
+    q.rolling_damping_ratio = eta_r;
+  }
+  return contact_laws_from(p);
+}
+
+// A grain resting on the +x base under gravity with the given overlap, set rolling at v0
+// (spin z = -v0 / a), its spin sampled every step for `steps` steps.
 template <class ExecSpace>
-std::vector<double> rocking_spin(const ContactLaws& laws, double v0, long steps) {
+std::vector<double> rocking_spin(const ContactLaws& laws, double overlap, double v0, long steps) {
   const double g = 9.81, dt = contact_time / 10;
-  const double k_n = laws[PairType::particle_vial].k_n(grain_mass);
   BodySpec grain{{}, {0, v0, 0}, grain_radius, grain_mass};
-  grain.position[0] = big_vial.half_length - grain_radius + grain_mass * g / k_n;
+  grain.position[0] = big_vial.half_length - grain_radius + overlap;
   KernelSystem<ExecSpace> sys({grain}, {}, big_vial, laws, dt, 2 * grain_radius, 0.1e-3);
   auto spin = Kokkos::create_mirror_view(sys.state.powder.spin);
   spin(0, 2) = -v0 / grain_radius;
@@ -241,22 +255,31 @@ double rocking_frequency(double m, double a, double k_t, double k_r) {
 
 // The rocking of a grain on the floor with EPSD (mu_r = 0.1, eta_r), set rolling at a speed
 // whose rocking loads the spring to a fifth of its limit mu_r a m g, over `periods` periods
-// of the undamped normal mode.
+// of the undamped normal mode; linear laws, or Hertz-Mindlin (k_n the secant stiffness
+// (4/3) E* sqrt(a d), k_t = 8 G* sqrt(a d) at the resting overlap d).
 struct Rocking {
   double k_r = 0, period = 0, dt = contact_time / 10;
   std::vector<double> spin;
 };
+enum class NormalLaw { linear, hertz };
 template <class ExecSpace>
-Rocking rock(double eta_r, double periods) {
-  const double mu_r = 0.1;
-  const ContactLaws laws = epsd_laws(0.5, mu_r, eta_r);
-  const double k_n = laws[PairType::particle_vial].k_n(grain_mass), a = grain_radius;
+Rocking rock(double eta_r, double periods, NormalLaw law = NormalLaw::linear) {
+  const double mu_r = 0.1, g = 9.81, a = grain_radius;
+  const bool hertz = law == NormalLaw::hertz;
+  const ContactLaws laws = hertz ? epsd_hertz_laws(0.5, mu_r, eta_r, g) : epsd_laws(0.5, mu_r, eta_r);
+  const PairLaw& p = laws[PairType::particle_vial];
+  double k_n = p.k_n(grain_mass), k_t = 2.0 / 7 * k_n, overlap = grain_mass * g / k_n;
+  if (hertz) {  // (4/3) E* sqrt(a) d^(3/2) = m g
+    overlap = std::cbrt(std::pow(grain_mass * g / (p.hertz_stiffness * std::sqrt(a)), 2));
+    k_n = p.hertz_stiffness * std::sqrt(a * overlap);
+    k_t = p.mindlin_stiffness * std::sqrt(a * overlap);
+  }
   Rocking r;
   r.k_r = 2.25 * mu_r * mu_r * k_n * a * a;
-  const double omega = rocking_frequency(grain_mass, a, 2.0 / 7 * k_n, r.k_r);
+  const double omega = rocking_frequency(grain_mass, a, k_t, r.k_r);
   r.period = 2 * M_PI / omega;
-  const double theta_max = 0.2 * mu_r * a * grain_mass * 9.81 / r.k_r, v0 = a * theta_max * omega;
-  r.spin = rocking_spin<ExecSpace>(laws, v0, std::lround(periods * r.period / r.dt));
+  const double theta_max = 0.2 * mu_r * a * grain_mass * g / r.k_r, v0 = a * theta_max * omega;
+  r.spin = rocking_spin<ExecSpace>(laws, overlap, v0, std::lround(periods * r.period / r.dt));
   return r;
 }
 
@@ -273,6 +296,21 @@ TYPED_TEST(FrictionContact, EpsdRollingSpringRocksARestingSphereAtItsNormalModes
   // Undamped and below the limit: the rocking keeps its amplitude.
   const double first = *std::max_element(spin.begin(), spin.begin() + spin.size() / 3);
   const double last = *std::max_element(spin.end() - spin.size() / 3, spin.end());
+  EXPECT_NEAR(last, first, 0.02 * first);
+}
+
+// With Hertz-Mindlin the rolling spring takes the normal law's secant stiffness at the
+// contact's overlap, and the tangential spring Mindlin's: the same normal modes, with those.
+TYPED_TEST(FrictionContact, EpsdWithHertzMindlinRocksAtTheNormalModesPeriodOfItsSecantStiffness) {
+  const Rocking r = rock<TypeParam>(0, 6.5, NormalLaw::hertz);
+  const auto up = upward_zero_crossings(r.spin);
+  ASSERT_GE(up.size(), 5u);
+  const double measured = (up[4] - up[0]) / 4 * r.dt;
+  std::printf("EPSD rocking with Hertz-Mindlin: period %.4f us (normal modes: %.4f us)\n", measured * 1e6,
+              r.period * 1e6);
+  EXPECT_NEAR(measured, r.period, 5e-3 * r.period);
+  const double first = *std::max_element(r.spin.begin(), r.spin.begin() + r.spin.size() / 3);
+  const double last = *std::max_element(r.spin.end() - r.spin.size() / 3, r.spin.end());
   EXPECT_NEAR(last, first, 0.02 * first);
 }
 
