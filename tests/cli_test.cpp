@@ -219,5 +219,32 @@ TEST(Cli, ReactionSweepsShareTheRelaxationOnlyWithoutFriction) {
   EXPECT_NE(frictional.out.find("rate_constant = 0.07"), std::string::npos) << frictional.out;
 }
 
+// Nor is it shared where the values start the reaction differently, or where the first
+// grain is the one the ball hit hardest in the cycle before t_ign0 (tracked inside the
+// relaxation): each run is whole, ignites at its own t_ign0, and finds the grain hit.
+TEST(Cli, ReactionSweepsThatMoveOrChooseTheFirstIgnitionSimulateEachRunWhole) {
+  ScratchDir scratch;
+  const std::string config = quoted(source_file("configs/small_test.toml"));
+  const CommandResult moved =
+      run_cli("sweep " + config + " --param reaction.ignition_start_time_s --values 0.005,0.015 --seeds 1 --until 0.02" +
+                  " --out " + quoted((scratch.path() / "moved").string()),
+              scratch.path());
+  ASSERT_EQ(moved.exit_code, 0) << moved.err;
+  EXPECT_EQ(moved.out.find("relaxation to t"), std::string::npos) << moved.out;
+  const CsvTable runs = read_csv(scratch.path() / "moved" / "sweep_runs.csv");
+  const auto first = runs.numbers("first_ignition_s");
+  ASSERT_EQ(first.size(), 2u);
+  EXPECT_NEAR(first[0], 0.005, 1e-9);  // inside the base's relaxation: lost when it was shared
+  EXPECT_NEAR(first[1], 0.015, 1e-9);
+
+  const CommandResult hardest =
+      run_cli("sweep " + config + " --param reaction.rate_constant --values 0.05,0.07 --seeds 1 --until 0.012" +
+                  " --set reaction.start=\\\"hardest_hit\\\" --out " + quoted((scratch.path() / "hardest").string()),
+              scratch.path());
+  ASSERT_EQ(hardest.exit_code, 0) << hardest.err;
+  EXPECT_EQ(hardest.out.find("relaxation to t"), std::string::npos) << hardest.out;
+  EXPECT_EQ(hardest.err.find("igniting a random one"), std::string::npos) << hardest.err;
+}
+
 }  // namespace
 }  // namespace millfire::test

@@ -134,7 +134,12 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
   if (keeps_records) fs::create_directories(options.out_dir / "runs");
 
   // The reaction does not act back on the grains' motion, so each seed's relaxation up to
-  // the first ignition is simulated once and every value continues from it.
+  // the first ignition can be simulated once and every value continue from it. It is handed
+  // on as positions and velocities (HostState), so it is shared only where that loses
+  // nothing: without friction (the spins and the contacts' springs would start again from
+  // rest), with a random first grain (reaction.start = "hardest_hit" tracks the ball's hits
+  // over the cycle before t_ign0, inside the relaxation), and with one t_ign0 for every value
+  // (a value's earlier t_ign0 would fall inside the relaxation and never come).
   auto config_of = [&](unsigned long long seed, const std::string* value, const std::string& extra = "") {
     std::vector<std::string> sets = spec.overrides;
     sets.push_back(fmt::format("run.seed={}", seed));
@@ -149,8 +154,14 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
   std::vector<WorkItem> items;
   for (auto seed : spec.seeds) {
     const RunConfig base = config_of(seed, nullptr);
-    const bool share_relaxation = base.reaction.enabled && spec.parameter.rfind("reaction.", 0) == 0 &&
-                                  spec.parameter != "reaction.enabled" && base.reaction.ignition_start_time > 0;
+    bool share_relaxation = base.reaction.enabled && spec.parameter.rfind("reaction.", 0) == 0 &&
+                            spec.parameter != "reaction.enabled" && base.reaction.ignition_start_time > 0 &&
+                            base.reaction.start == IgnitionStart::random_particle && !base.contact.frictional();
+    for (size_t v = 0; share_relaxation && v < values.size(); ++v) {
+      const RunConfig c = config_of(seed, &values[v]);
+      share_relaxation = c.reaction.start == base.reaction.start &&
+                         c.reaction.ignition_start_time == base.reaction.ignition_start_time;
+    }
     if (share_relaxation) {
       WorkItem item{seed, {}};
       for (size_t v = 0; v < values.size(); ++v) item.values.push_back(v);
@@ -184,9 +195,7 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
     }
     if (to_run.empty()) continue;
     const RunConfig base = config_of(item.seed, nullptr);
-    // The relaxation is handed on as positions and velocities (HostState): with friction the
-    // spins and the contacts' springs would start again from rest, so each run is whole.
-    const bool relaxed_once = item.values.size() > 1 && !base.contact.frictional();
+    const bool relaxed_once = item.values.size() > 1;
     RunOptions relax = options;
     relax.out_dir.clear();
     relax.progress = false;
