@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Friction side by side: millfire against LAMMPS on the shaken vial (docs/peer-benchmark.md).
 
-    benchmarks/peer/run_friction_comparison.py [--models hooke,hertz] [--seeds 1,2,3]
+    benchmarks/peer/run_friction_comparison.py [--models hooke,hertz,hertz_tsuji] [--seeds 1,2,3]
         [--steps 40000] [--settle 24000] [--particles 6000] [--mu 0.5] [--threads 2]
         [--lammps-procs 1] [--millfire-skin 0.4] [--lammps-skin 0.4] [--millfire PATH]
         [--workdir DIR] [--json PATH]
@@ -16,7 +16,14 @@ contact and history, in the vial frame, for each model:
          against LAMMPS gran/hertz/history + wall/gran/region hertz/history with the same
          elastic constants (kn = 4/3 E*, kt = 8 G*); LAMMPS' dashpot grows as sqrt(R* d)
          where millfire's grows as (R* d)^(1/4), so gamman is set for each pair type to
-         restitute 0.5 at a 1 m/s impact (and gammat = gamman / 2), the closest match.
+         restitute 0.5 at a 1 m/s impact (and gammat = gamman / 2), the closest match;
+  hertz_tsuji  the same millfire runs against LAMMPS pair granular + wall/gran/region
+         granular (hertz, tangential mindlin, damping tsuji), whose dashpot
+         alpha sqrt(m* (4/3) E* sqrt(R* d)) has millfire's form: alpha = sqrt(5) beta(e)
+         is millfire's coefficient (the restitution handed to tsuji is the one its
+         polynomial turns into that alpha, 0.367 for e = 0.5) and eta_t / eta_n =
+         sqrt(4 G* / E*) millfire's ratio: the same model (neither clamps the normal force
+         at zero, as in every model here: millfire_vial.toml's clamp_attraction = false).
 Each run settles the random gas at rest (untimed, --settle steps with a drag of 20/s), then
 shakes for --steps steps, writing the grains' positions and velocities every 250 steps. The
 tables compare, per model, over the seeds:
@@ -96,6 +103,30 @@ def gamma_for_restitution(kn, r_eff, m_eff, e=0.5):
     return 0.5 * (lo + hi)
 
 
+def tsuji_alpha(cor):
+    """LAMMPS pair granular's damping tsuji: alpha(e), eta_n = alpha sqrt(m* k_n a)."""
+    return (1.2728 - 4.2783 * cor + 11.087 * cor ** 2 - 22.348 * cor ** 3 + 27.467 * cor ** 4
+            - 18.022 * cor ** 5 + 4.8218 * cor ** 6)
+
+
+def tsuji_cor_for(alpha):
+    """The restitution to give LAMMPS' tsuji damping for the coefficient alpha (alpha falls with e)."""
+    lo, hi = 0.0, 1.0
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        if tsuji_alpha(mid) > alpha:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def millfire_tsuji_alpha(e):
+    """millfire's Hertz dashpot 2 sqrt(5/6) beta sqrt(2 E* a m*) as LAMMPS' alpha sqrt(m* (4/3) E* a)."""
+    beta = -math.log(e) / math.sqrt(math.pi ** 2 + math.log(e) ** 2)
+    return math.sqrt(5) * beta
+
+
 def constants(model, mu):
     if model == "hooke":
         lammps = dict(kn_pp=KN_PP, kt_pp=2 / 7 * KN_PP, kn_pw=KN_PW, kt_pw=2 / 7 * KN_PW, gamman=GAMMA_N,
@@ -112,6 +143,9 @@ def constants(model, mu):
     gn_pw = gamma_for_restitution(4 / 3 * e_pw, a, MASS)
     lammps = dict(kn_pp=4 / 3 * e_pp, kt_pp=8 * g_pp, kn_pw=4 / 3 * e_pw, kt_pw=8 * g_pw, gamman=gn_pp,
                   gammat=gn_pp / 2, gamman_pw=gn_pw, gammat_pw=gn_pw / 2)
+    if model == "hertz_tsuji":  # millfire's dashpot: the same form, its coefficient and tangential ratio
+        lammps.update(cor=tsuji_cor_for(millfire_tsuji_alpha(0.5)), xt_pp=math.sqrt(4 * g_pp / e_pp),
+                      xt_pw=math.sqrt(4 * g_pw / e_pw))
     sets = [f"materials.soft={{ youngs_modulus_GPa = {SOFT_E / 1e9}, poisson_ratio = {SOFT_NU} }}",
             "powder.material=soft", "vial.material=steel",
             f"contact.particle_particle={{ model = \"hertz\", restitution = 0.5, friction = {mu} }}",
@@ -224,7 +258,7 @@ def run_millfire(model, seed, args, sets, workdir):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--models", default="hooke,hertz")
+    ap.add_argument("--models", default="hooke,hertz,hertz_tsuji")
     ap.add_argument("--seeds", default="1,2,3")
     ap.add_argument("--steps", type=int, default=40000)
     ap.add_argument("--settle", type=int, default=24000)
