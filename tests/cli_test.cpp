@@ -224,25 +224,22 @@ TEST(Cli, ReactionSweepsShareTheRelaxationOnlyWithoutFriction) {
 // relaxation): each run is whole, ignites at its own t_ign0, and finds the grain hit.
 TEST(Cli, ReactionSweepsThatMoveOrChooseTheFirstIgnitionSimulateEachRunWhole) {
   ScratchDir scratch;
-  const std::string config = quoted(source_file("configs/small_test.toml"));
-  const CommandResult moved =
-      run_cli("sweep " + config + " --param reaction.ignition_start_time_s --values 0.005,0.015 --seeds 1 --until 0.02" +
-                  " --out " + quoted((scratch.path() / "moved").string()),
-              scratch.path());
-  ASSERT_EQ(moved.exit_code, 0) << moved.err;
-  EXPECT_EQ(moved.out.find("relaxation to t"), std::string::npos) << moved.out;
-  const CsvTable runs = read_csv(scratch.path() / "moved" / "sweep_runs.csv");
-  const auto first = runs.numbers("first_ignition_s");
+  // A sweep of small_test.toml over seed 1 into scratch/NAME; it shares no relaxation.
+  auto sweep = [&](const std::string& name, const std::string& arguments) {
+    const CommandResult r = run_cli("sweep " + quoted(source_file("configs/small_test.toml")) + " --seeds 1 " +
+                                        arguments + " --out " + quoted((scratch.path() / name).string()),
+                                    scratch.path());
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.out.find("relaxation to t"), std::string::npos) << r.out;
+    return r;
+  };
+  sweep("moved", "--param reaction.ignition_start_time_s --values 0.005,0.015 --until 0.02");
+  const auto first = read_csv(scratch.path() / "moved" / "sweep_runs.csv").numbers("first_ignition_s");
   ASSERT_EQ(first.size(), 2u);
   EXPECT_NEAR(first[0], 0.005, 1e-9);  // inside the base's relaxation: lost when it was shared
   EXPECT_NEAR(first[1], 0.015, 1e-9);
-
-  const CommandResult hardest =
-      run_cli("sweep " + config + " --param reaction.rate_constant --values 0.05,0.07 --seeds 1 --until 0.012" +
-                  " --set reaction.start=\\\"hardest_hit\\\" --out " + quoted((scratch.path() / "hardest").string()),
-              scratch.path());
-  ASSERT_EQ(hardest.exit_code, 0) << hardest.err;
-  EXPECT_EQ(hardest.out.find("relaxation to t"), std::string::npos) << hardest.out;
+  const CommandResult hardest = sweep("hardest", "--param reaction.rate_constant --values 0.05,0.07 --until 0.012 "
+                                                 "--set reaction.start=\\\"hardest_hit\\\"");
   EXPECT_EQ(hardest.err.find("igniting a random one"), std::string::npos) << hardest.err;
 }
 
