@@ -236,7 +236,7 @@ TEST(Cli, ReactionSweepsThatMoveOrChooseTheFirstIgnitionSimulateEachRunWhole) {
   sweep("moved", "--param reaction.ignition_start_time_s --values 0.005,0.015 --until 0.02");
   const auto first = read_csv(scratch.path() / "moved" / "sweep_runs.csv").numbers("first_ignition_s");
   ASSERT_EQ(first.size(), 2u);
-  EXPECT_NEAR(first[0], 0.005, 1e-9);  // inside the base's relaxation: lost when it was shared
+  EXPECT_NEAR(first[0], 0.005, 1e-9);  // inside the base's relaxation: a shared one would skip it
   EXPECT_NEAR(first[1], 0.015, 1e-9);
   const CommandResult hardest = sweep("hardest", "--param reaction.rate_constant --values 0.05,0.07 --until 0.012 "
                                                  "--set reaction.start=\\\"hardest_hit\\\"");
