@@ -9,11 +9,14 @@
 //   grain-ball   per grain and ball; with the force and torque each grain put on each
 //                ball (the balls' kernel sums them, so a contact is evaluated once)
 //   ball-wall, ball-ball  per ball
-// A contact that opens has xi = 0. Each grain's row of the list holds both members of a
-// pair, so each keeps its own spring: the two are exact negatives (the same arithmetic on
-// negated vectors). Most places of a row hold no contact; a bit per place (the first 64 of
-// each row) marks those whose spring may be non-zero, so the force kernel reads and clears
-// only those (perf: clearing every place each step doubled the force stage of a gas).
+// A contact that opens has xi = 0. The list holds each pair in both grains' rows, each
+// place knowing the other (`other_place`); the place in the row of the grain with the lower
+// index owns the pair (its spring, and its evaluation: kernels/pair_results.hpp), and the
+// other holds zero: seen from the other grain the spring is the owner's negated. A pair
+// listed in one row only is owned there. Most places
+// of a row hold no contact; a bit per place (the first 64 of each row) marks those whose
+// spring may be non-zero, so the force kernel reads and clears only those (perf: clearing
+// every place each step doubled the force stage of a gas).
 // Likewise a grain's bits `touching` mark its wall and ball slots that may be non-zero, so
 // that a grain touching nothing reads none of them (nor does the balls' sum its shares).
 #include <Kokkos_Core.hpp>
@@ -23,6 +26,7 @@
 
 #include "grain_policy.hpp"
 #include "neighbor_list.hpp"
+#include "pair_results.hpp"
 #include "table_rows.hpp"
 #include "view_bytes.hpp"
 
@@ -40,6 +44,12 @@ struct ContactHistory {
   vector_view pair;
   vector_view rolling_pair;  // the rolling springs' torques, laid out as `pair` (empty without EPSD)
   index_view start, count, partner;  // the list's layout when `pair` was last written
+  // Per place of that layout: the same pair's place in the partner's row (-1: none).
+  index_view other_place;
+  // Per grain, the places of its row that own their pair: owned_count(i) of them, their
+  // offsets in the row at owned(start(i)) on.
+  index_view owned, owned_count;
+  PairResults<MemorySpace> results;  // the pair pass's output, laid out as the list
   // Per grain: bit k set where place k of its row may hold a non-zero spring (a clear bit
   // means xi = 0); places from 64 on are always read.
   Kokkos::View<std::uint64_t*, MemorySpace> stretched;
@@ -109,9 +119,10 @@ struct ContactHistory {
   void restore_pairs(const ExecSpace& exec, const NeighborRows<MemorySpace>& rows, const std::vector<double>& saved);
 
   std::size_t device_bytes() const {
-    return view_bytes(pair, start, count, partner, stretched, touching, wall, ball_particle, ball_share, ball_wall,
-                      ball_ball, rolling_pair, spare_pair, spare_rolling_pair, spare_stretched, spare_start,
-                      spare_count, spare_partner);
+    return view_bytes(pair, start, count, partner, other_place, owned, owned_count, stretched, touching, wall, ball_particle, ball_share,
+                      ball_wall, ball_ball, rolling_pair, spare_pair, spare_rolling_pair, spare_stretched,
+                      spare_start, spare_count, spare_partner, spare_other_place, spare_owned, spare_owned_count) +
+           results.device_bytes();
   }
 
   // Part of follow() (public for CUDA's extended lambdas).
@@ -125,7 +136,7 @@ struct ContactHistory {
   static constexpr bool keeps_spares = !Kokkos::SpaceAccessibility<Kokkos::HostSpace, MemorySpace>::accessible;
   vector_view spare_pair, spare_rolling_pair;
   Kokkos::View<std::uint64_t*, MemorySpace> spare_stretched;
-  index_view spare_start, spare_count, spare_partner;
+  index_view spare_start, spare_count, spare_partner, spare_other_place, spare_owned, spare_owned_count;
 };
 
 namespace detail {
@@ -157,11 +168,19 @@ void ContactHistory<MemorySpace>::follow(const ExecSpace& exec, const NeighborRo
   const bool with_rolling = rolling;
   const auto next_stretched = detail::reused_or_new(spare_stretched, n, "millfire::history::stretched");
   const bool had_layout = static_cast<int>(start.extent(0)) == n + 1;
-  const auto old_start = start, old_count = count, old_partner = partner;
+  const bool had_others = had_layout && other_place.extent(0) == partner.extent(0);
+  const auto old_start = start, old_count = count, old_partner = partner, old_other = other_place;
   const auto old = pair;
   const auto old_stretched = stretched;
   const bool renumbered = order.extent(0) > 0;
-  // Every place of the new rows written: the spring its pair had, else zero.
+  const index_view next_other =
+      detail::reused_or_new(spare_other_place, rows.entries.extent(0), "millfire::history::other_place");
+  const index_view next_owned = detail::reused_or_new(spare_owned, rows.entries.extent(0), "millfire::history::owned");
+  const index_view next_owned_count = detail::reused_or_new(spare_owned_count, n, "millfire::history::owned_count");
+  Kokkos::deep_copy(exec, next_other, -1);
+  // Every place of the new rows written: the spring its pair had (seen from this row's
+  // grain) where it owns the pair, else zero; each pair's two places linked by the row of
+  // its higher index (which alone writes them).
   Kokkos::parallel_for(
       "millfire::history::follow", light_policy(exec, n), KOKKOS_LAMBDA(int i) {
         const int count_i = rows.count(i), start_i = rows.start(i);
@@ -170,17 +189,41 @@ void ContactHistory<MemorySpace>::follow(const ExecSpace& exec, const NeighborRo
         const int first = had_layout ? old_start(was) : 0, places = had_layout ? old_count(was) : 0;
         const std::uint64_t marks = had_layout ? old_stretched(was) : 0;
         int from = 0;  // rows keep their order mostly: search on from the last match
+        int owning = 0;
         for (int k = 0; k < count_i; ++k) {
-          const int j = rows.entries(start_i + k);
+          const int place = start_i + k;
+          const int j = rows.entries(place);
+          bool owned = j > i;
+          if (!owned) {
+            owned = true;
+            for (int q = 0, first_j = rows.start(j); q < rows.count(j); ++q)
+              if (rows.entries(first_j + q) == i) {
+                next_other(place) = first_j + q;
+                next_other(first_j + q) = place;
+                owned = false;
+                break;
+              }
+          }
+          if (owned) next_owned(start_i + owning++) = k;
           const int j_was = renumbered ? order(j) : j;
           bool kept = false;
-          for (int q = 0; q < places; ++q) {
+          for (int q = 0; q < places && owned; ++q) {
             const int p = (from + q) % places;
             if (old_partner(first + p) == j_was) {
-              if (p >= 64 || (marks >> p & 1)) {
-                for (int c = 0; c < 3; ++c) next(start_i + k, c) = old(first + p, c);
+              // The old spring: here, or negated at the old owner's place.
+              int at = first + p, bit = p;
+              std::uint64_t held_marks = marks;
+              double sign = 1;
+              if (had_others && old_other(at) >= 0 && j_was < was) {
+                at = old_other(at);
+                bit = at - old_start(j_was);
+                held_marks = old_stretched(j_was);
+                sign = -1;
+              }
+              if (bit >= 64 || (held_marks >> bit & 1)) {
+                for (int c = 0; c < 3; ++c) next(place, c) = sign * old(at, c);
                 if (with_rolling)
-                  for (int c = 0; c < 3; ++c) next_rolling(start_i + k, c) = old_rolling(first + p, c);
+                  for (int c = 0; c < 3; ++c) next_rolling(place, c) = sign * old_rolling(at, c);
                 if (k < 64) now |= std::uint64_t{1} << k;
                 kept = true;
               }
@@ -189,12 +232,13 @@ void ContactHistory<MemorySpace>::follow(const ExecSpace& exec, const NeighborRo
             }
           }
           if (!kept) {
-            for (int c = 0; c < 3; ++c) next(start_i + k, c) = 0;
+            for (int c = 0; c < 3; ++c) next(place, c) = 0;
             if (with_rolling)
-              for (int c = 0; c < 3; ++c) next_rolling(start_i + k, c) = 0;
+              for (int c = 0; c < 3; ++c) next_rolling(place, c) = 0;
           }
         }
         next_stretched(i) = now;
+        next_owned_count(i) = owning;
       });
   // The rows' tail past the last count (the list's spare capacity) stays unread.
   detail::replace_keeping_spare(pair, spare_pair, next);
@@ -211,10 +255,14 @@ void ContactHistory<MemorySpace>::follow(const ExecSpace& exec, const NeighborRo
   detail::replace_keeping_spare(start, spare_start, next_start);
   detail::replace_keeping_spare(count, spare_count, next_count);
   detail::replace_keeping_spare(partner, spare_partner, next_partner);
+  detail::replace_keeping_spare(other_place, spare_other_place, next_other);
+  detail::replace_keeping_spare(owned, spare_owned, next_owned);
+  detail::replace_keeping_spare(owned_count, spare_owned_count, next_owned_count);
+  results.reset(exec, rows.entries.extent(0), n);
   if constexpr (!keeps_spares) {
     spare_pair = spare_rolling_pair = vector_view();
     spare_stretched = decltype(spare_stretched)();
-    spare_start = spare_count = spare_partner = index_view();
+    spare_start = spare_count = spare_partner = spare_other_place = spare_owned = spare_owned_count = index_view();
   }
 }
 
@@ -268,15 +316,19 @@ void ContactHistory<MemorySpace>::restore_pairs(const ExecSpace& exec, const Nei
   auto m = Kokkos::create_mirror_view(rolling_pair);
   Kokkos::deep_copy(xi, 0.0);
   Kokkos::deep_copy(m, 0.0);
+  const auto other = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), other_place);
+  const auto partners = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), rows.entries);
   const size_t per_place = values_per_place();
   size_t at = 0;
   auto mismatch = [] { return std::invalid_argument("restore: the saved contact springs do not match the list"); };
   for (size_t i = 0; i < c.extent(0); ++i)
     for (int k = 0; k < c(i); ++k) {
       if (at + per_place > saved.size()) throw mismatch();
-      for (int d = 0; d < 3; ++d) xi(s(i) + k, d) = saved[at++];
+      const int j = partners(s(i) + k);
+      const bool owned = j > static_cast<int>(i) || other(s(i) + k) < 0;  // the other place holds zero
+      for (int d = 0; d < 3; ++d, ++at) xi(s(i) + k, d) = owned ? saved[at] : 0.0;
       if (rolling)
-        for (int d = 0; d < 3; ++d) m(s(i) + k, d) = saved[at++];
+        for (int d = 0; d < 3; ++d, ++at) m(s(i) + k, d) = owned ? saved[at] : 0.0;
     }
   if (at != saved.size()) throw mismatch();
   auto marks = Kokkos::create_mirror_view(stretched);

@@ -1,9 +1,13 @@
 #pragma once
 // The contact forces and torques when some contact has friction or rolling resistance
 // (kernels/tangential_law.hpp), with the tangential springs of kernels/contact_history.hpp:
-// the same contacts and gathering order as kernels/contact_forces.hpp, each body summing
-// its own force and torque. A grain-ball contact is evaluated once, by the grain, which
-// leaves the ball's share for the balls' kernel to sum in fixed chunks.
+// the contacts of kernels/contact_forces.hpp, each body summing its own force and torque in
+// a fixed order. Every contact is evaluated once: a grain-grain contact by the place of the
+// list that owns it, in a pass over the pairs that leaves the result for both grains
+// (kernels/pair_results.hpp: the partner's is the same force negated), a grain-ball contact
+// by the grain, which leaves the ball's share for the balls' kernel to sum in fixed chunks.
+// (Evaluating each contact once made the frictional step of a dense 6000-grain bed about
+// 15 % faster on 2 threads than evaluating it from both sides: docs/performance.md.)
 #include <Kokkos_Core.hpp>
 
 #include "contact_forces.hpp"
@@ -115,6 +119,8 @@ KOKKOS_FORCEINLINE_FUNCTION void frictional_wall_contacts(const ContactModel& mo
                                 torque);
 }
 
+KOKKOS_FORCEINLINE_FUNCTION Vec3 negated(Vec3 x) { return {-x.x, -x.y, -x.z}; }
+
 // Sphere 1's contact with sphere 2 (at separation d = r1 - r2, |d|^2 = dist_sq), with the
 // springs xi and rolling held for it (zero where none is): out of reach, returns false and touches
 // nothing; in reach, adds the force and torque on sphere 1 to f and torque and returns true
@@ -134,6 +140,82 @@ KOKKOS_FORCEINLINE_FUNCTION bool sphere_contact_on(const ContactLaws& laws, Pair
 }
 }  // namespace detail
 
+// The grain-grain contacts, each by the place that owns it: springs stretched and stored
+// (advance), results left at both of the pair's places.
+template <LawSet Laws, class ExecSpace, class MemorySpace>
+void frictional_pair_contacts(const ExecSpace& exec, const SystemState<MemorySpace>& state,
+                              const NeighborList<MemorySpace>& neighbors, const ContactModel& model,
+                              const ContactHistory<MemorySpace>& history, bool advance) {
+  const auto powder = state.powder;
+  const auto list = neighbors.rows();
+  const auto other_place = history.other_place;
+  const auto owned = history.owned;
+  const auto owned_count = history.owned_count;
+  const auto pair = history.pair;
+  const auto rolling_pair = history.rolling_pair;
+  const auto stretched = history.stretched;
+  const auto value = history.results.value;
+  const auto in_reach = history.results.in_reach;
+  const auto owned_sum = history.results.owned_sum;
+  const double dt = history.dt;
+  const bool rolling_springs = history.rolling;
+  Kokkos::parallel_for(
+      "millfire::forces::frictional_pairs", grain_policy(exec, powder.size()), KOKKOS_LAMBDA(int i) {
+        using namespace detail;
+        const Vec3 ri = row(powder.position, i), vi = row(powder.velocity, i), wi = row(powder.spin, i);
+        const double ai = powder.radius(i), mi = powder.mass(i), inertia_i = sphere_inertia(mi, ai);
+        const int first = list.start(i);
+        const std::uint64_t marks = stretched(i);
+        std::uint64_t now = 0;
+        Vec3 f, torque;  // on grain i from the pairs it owns
+        for (int q = 0, owning = owned_count(i); q < owning; ++q) {
+          const int k = owned(first + q), place = first + k, j = list(i, k), other = other_place(place);
+          const bool marked = k >= 64 || (marks >> k & 1);
+          const Vec3 d = ri - row(powder.position, j);
+          const double dist_sq = dot(d, d), aj = powder.radius(j), reach = ai + aj;
+          if (dist_sq >= reach * reach) {
+            if (advance && marked) {
+              store_at(pair, place, 0, Vec3{});
+              if (rolling_springs) store_at(rolling_pair, place, 0, Vec3{});
+            }
+            if (in_reach(place)) {
+              in_reach(place) = 0;
+              if (other >= 0) in_reach(other) = 0;
+            }
+            continue;
+          }
+          Vec3 xi = marked ? row(pair, place) : Vec3{};
+          Vec3 rolling = marked && rolling_springs ? row(rolling_pair, place) : Vec3{};
+          const FrictionalForce out =
+              sphere_contact<Laws>(model.laws, PairType::particle_particle, d, dist_sq, mi, ai, vi, wi, inertia_i,
+                                   powder.mass(j), aj, row(powder.velocity, j), row(powder.spin, j), xi, rolling, dt,
+                                   advance);
+          f = f + out.force;
+          torque = torque + out.rolling_torque - ai * out.n_cross_ft;
+          if (other >= 0) {  // seen from j: n and F_t turned round, n x F_t the same
+            store_at(value, other, 0, negated(out.force));
+            store_at(value, other, 3, out.n_cross_ft);
+            store_at(value, other, 6, negated(out.rolling_torque));
+          }
+          if (!in_reach(place)) {
+            in_reach(place) = PairResults<MemorySpace>::owner_in_reach;
+            if (other >= 0) in_reach(other) = PairResults<MemorySpace>::partner_in_reach;
+          }
+          const bool holds = nonzero(xi) || nonzero(rolling);
+          if (advance && (marked || holds)) {
+            store_at(pair, place, 0, xi);
+            if (rolling_springs) store_at(rolling_pair, place, 0, rolling);
+          }
+          if (k < 64 && holds) now |= std::uint64_t{1} << k;
+        }
+        if (advance) stretched(i) = now;
+        store_at(owned_sum, i, 0, f);
+        store_at(owned_sum, i, 3, torque);
+      });
+}
+
+// Each grain's force and torque: its wall contacts, the grain-grain contacts it owns, the
+// others' results in the order of its row, its ball contacts.
 template <LawSet Laws, class ExecSpace, class MemorySpace>
 void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state,
                               const NeighborList<MemorySpace>& neighbors, const ContactModel& model,
@@ -141,9 +223,9 @@ void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpa
   const auto powder = state.powder;
   const auto balls = state.balls;
   const auto list = neighbors.rows();
-  const auto pair = history.pair;
-  const auto rolling_pair = history.rolling_pair;
-  const auto stretched = history.stretched;
+  const auto value = history.results.value;
+  const auto in_reach = history.results.in_reach;
+  const auto owned_sum = history.results.owned_sum;
   const auto touching_of = history.touching;
   const auto wall = history.wall;
   const auto ball_springs = history.ball_particle;
@@ -161,31 +243,12 @@ void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpa
         touching.before = touching_of(i);
         frictional_wall_contacts<Laws>(model, PairType::particle_vial, mi, ai, ri, vi, wi, wall, i, rolling_springs,
                                        touching, dt, advance, f, torque);
-        const int nn = list.size(i), first = list.start(i);
-        const std::uint64_t marks = stretched(i);
-        std::uint64_t now = 0;
-        for (int k = 0; k < nn; ++k) {
-          const int j = list(i, k);
-          const bool marked = k >= 64 || (marks >> k & 1);
-          const int place = first + k;
-          Vec3 xi = marked ? row(pair, place) : Vec3{};
-          Vec3 rolling = marked && rolling_springs ? row(rolling_pair, place) : Vec3{};
-          FrictionalForce out;
-          if (!sphere_contact_on<Laws>(model.laws, PairType::particle_particle, ri - row(powder.position, j), mi, ai,
-                                       vi, wi, inertia_i, powder.mass(j), powder.radius(j), row(powder.velocity, j),
-                                       row(powder.spin, j), xi, rolling, dt, advance, out, f, torque)) {
-            if (advance && marked) {
-              store_at(pair, place, 0, Vec3{});
-              if (rolling_springs) store_at(rolling_pair, place, 0, Vec3{});
-            }
-            continue;
-          }
-          const bool holds = nonzero(xi) || nonzero(rolling);
-          if (advance && (marked || holds)) {
-            store_at(pair, place, 0, xi);
-            if (rolling_springs) store_at(rolling_pair, place, 0, rolling);
-          }
-          if (k < 64 && holds) now |= std::uint64_t{1} << k;
+        f = f + row_at(owned_sum, i, 0);
+        torque = torque + row_at(owned_sum, i, 3);
+        for (int place = list.start(i), end = place + list.size(i); place < end; ++place) {
+          if (in_reach(place) != PairResults<MemorySpace>::partner_in_reach) continue;
+          f = f + row_at(value, place, 0);
+          torque = torque + row_at(value, place, 6) - ai * row_at(value, place, 3);
         }
         for (int b = 0; b < n_balls; ++b) {
           const std::uint32_t bit = ball_touching_bit(b);
@@ -209,7 +272,6 @@ void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpa
           store_at(share, i, 6 * b + 3, Vec3{} - out.rolling_torque - balls.radius(b) * out.n_cross_ft);
           touching.after |= bit;
         }
-        if (advance) stretched(i) = now;
         touching_of(i) = touching.after;
         store_at(powder.force, i, 0, f);
         store_at(powder.torque, i, 0, torque);
@@ -290,9 +352,11 @@ void compute_frictional_forces(const ExecSpace& exec, const SystemState<MemorySp
                                const BallReductionBuffer<MemorySpace>& buffer, HistoryUpdate update) {
   const bool advance = update == HistoryUpdate::advance;
   if (model.laws.all_linear()) {
+    frictional_pair_contacts<LawSet::linear>(exec, state, neighbors, model, history, advance);
     frictional_powder_forces<LawSet::linear>(exec, state, neighbors, model, history, advance);
     frictional_ball_forces<LawSet::linear>(exec, state, model, history, buffer, advance);
   } else {
+    frictional_pair_contacts<LawSet::any>(exec, state, neighbors, model, history, advance);
     frictional_powder_forces<LawSet::any>(exec, state, neighbors, model, history, advance);
     frictional_ball_forces<LawSet::any>(exec, state, model, history, buffer, advance);
   }

@@ -404,7 +404,9 @@ TYPED_TEST(FrictionContact, ObliqueSphereImpactsKeepMomentumAndAngularMomentum) 
   }
 }
 
-// The springs of a dense, sheared cluster by (grain, partner), through the list's rows.
+// The springs of a dense, sheared cluster by (grain, partner) as each grain sees them,
+// through the list's rows: the owning place's spring, negated where the partner owns it
+// (whose place must hold zero).
 template <class MemorySpace>
 std::map<std::pair<int, int>, std::array<double, 3>> springs_by_pair(const ContactHistory<MemorySpace>& h,
                                                                      const std::vector<int>& id) {
@@ -412,11 +414,21 @@ std::map<std::pair<int, int>, std::array<double, 3>> springs_by_pair(const Conta
     auto host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
     return std::vector<int>(host.data(), host.data() + host.extent(0));
   };
-  const auto start = ints(h.start), count = ints(h.count), partner = ints(h.partner);
+  const auto start = ints(h.start), count = ints(h.count), partner = ints(h.partner), other = ints(h.other_place);
   const auto xi = host_rows(h.pair);
   std::map<std::pair<int, int>, std::array<double, 3>> out;
   for (size_t i = 0; i < count.size(); ++i)
-    for (int k = 0; k < count[i]; ++k) out[{id[i], id[partner[start[i] + k]]}] = xi[start[i] + k];
+    for (int k = 0; k < count[i]; ++k) {
+      const int place = start[i] + k, j = partner[place];
+      std::array<double, 3> seen = xi[place];
+      EXPECT_GE(other[place], 0) << "each pair of the cluster is listed in both rows";
+      if (other[place] >= 0) EXPECT_EQ(partner[other[place]], static_cast<int>(i));
+      if (other[place] >= 0 && j < static_cast<int>(i)) {  // owned by j's place
+        EXPECT_EQ(seen, (std::array<double, 3>{0, 0, 0})) << "a place that does not own its pair holds a spring";
+        for (int d = 0; d < 3; ++d) seen[d] = -xi[other[place]][d];
+      }
+      out[{id[i], id[partner[place]]}] = seen;
+    }
   return out;
 }
 
@@ -485,6 +497,62 @@ TYPED_TEST(FrictionContact, SpringsFollowTheirContactsThroughABuildAndARenumberi
       EXPECT_NEAR(force_after[k][d], force_before[id[k]][d], 1e-12 * largest_force) << k;
       EXPECT_NEAR(torque_after[k][d], torque_before[id[k]][d], 1e-12 * largest_torque) << k;
     }
+}
+
+// Each grain-grain contact is evaluated once, by the place that owns it, and handed to both
+// grains: every grain of a squeezed, sheared and spinning cluster away from the walls gets
+// the sum over its row of each contact evaluated as that grain sees it (its spring the
+// owner's, negated where the partner owns the pair), and the cluster's forces sum to zero.
+TYPED_TEST(FrictionContact, EachGrainGetsEveryContactOfItsRowEvaluatedOnce) {
+  std::vector<BodySpec> powder;
+  const double s = 0.59e-3;
+  for (int x = 0; x < 4; ++x)
+    for (int y = 0; y < 4; ++y)
+      for (int z = 0; z < 4; ++z)
+        powder.push_back({{x * s, y * s, z * s}, {0.01 * z - 0.02 * y, -0.02 * x, 0.015 * y + 0.01 * x},
+                          grain_radius, grain_mass});
+  const ContactLaws laws = linear_friction_laws(0.5, 0.5, 0.05);
+  KernelSystem<TypeParam> sys(powder, {}, big_vial, laws, contact_time / 50, 2 * grain_radius, 0.1e-3);
+  for (int k = 0; k < 20; ++k) sys.step(FrameTerms{});
+  compute_forces(sys.exec, sys, HistoryUpdate::hold);
+  const auto& p = sys.state.powder;
+  const auto r = host_rows(p.position), v = host_rows(p.velocity), w = host_rows(p.spin);
+  const auto force = host_rows(p.force), torque = host_rows(p.torque);
+  const int n = static_cast<int>(powder.size());
+  std::vector<int> same(n);
+  for (int i = 0; i < n; ++i) same[i] = i;
+  const auto springs = springs_by_pair(sys.history, same);
+  auto vec = [](const std::array<double, 3>& a) { return Vec3{a[0], a[1], a[2]}; };
+  double largest = 0, largest_torque = 0;
+  Vec3 total;
+  int contacts = 0;
+  std::vector<Vec3> f_ref(n), t_ref(n);
+  for (const auto& [pair, seen] : springs) {
+    const auto [i, j] = pair;
+    const Vec3 d = vec(r[i]) - vec(r[j]);
+    if (dot(d, d) >= 4 * grain_radius * grain_radius) continue;
+    ++contacts;
+    Vec3 xi = vec(seen), rolling;
+    const FrictionalForce out = detail::sphere_contact<LawSet::linear>(
+        laws, PairType::particle_particle, d, dot(d, d), grain_mass, grain_radius, vec(v[i]), vec(w[i]),
+        sphere_inertia(grain_mass, grain_radius), grain_mass, grain_radius, vec(v[j]), vec(w[j]), xi, rolling,
+        sys.dt, false);
+    f_ref[i] = f_ref[i] + out.force;
+    t_ref[i] = t_ref[i] + out.rolling_torque - grain_radius * out.n_cross_ft;
+  }
+  for (int i = 0; i < n; ++i) {
+    largest = std::max(largest, std::sqrt(dot(f_ref[i], f_ref[i])));
+    largest_torque = std::max(largest_torque, std::sqrt(dot(t_ref[i], t_ref[i])));
+    total = total + vec(force[i]);
+  }
+  EXPECT_EQ(contacts, 2 * 144);  // both sides of the lattice's 144 nearest pairs
+  ASSERT_GT(largest_torque, 0);
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(force[i][c], (&f_ref[i].x)[c], 1e-12 * largest) << i;
+      EXPECT_NEAR(torque[i][c], (&t_ref[i].x)[c], 1e-12 * largest_torque) << i;
+    }
+  EXPECT_LT(std::sqrt(dot(total, total)), 1e-13 * largest * n);
 }
 
 }  // namespace
