@@ -422,7 +422,9 @@ std::map<std::pair<int, int>, std::array<double, 3>> springs_by_pair(const Conta
       const int place = start[i] + k, j = partner[place];
       std::array<double, 3> seen = xi[place];
       EXPECT_GE(other[place], 0) << "each pair of the cluster is listed in both rows";
-      if (other[place] >= 0) EXPECT_EQ(partner[other[place]], static_cast<int>(i));
+      if (other[place] >= 0) {
+        EXPECT_EQ(partner[other[place]], static_cast<int>(i));
+      }
       if (other[place] >= 0 && j < static_cast<int>(i)) {  // owned by j's place
         EXPECT_EQ(seen, (std::array<double, 3>{0, 0, 0})) << "a place that does not own its pair holds a spring";
         for (int d = 0; d < 3; ++d) seen[d] = -xi[other[place]][d];
