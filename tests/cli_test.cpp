@@ -4,9 +4,12 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include "cli_support.hpp"
+#include "measure/impact_partner.hpp"
 #include "model/config.hpp"
 #include "report/csv_table.hpp"
 #include "test_paths.hpp"
@@ -114,7 +117,7 @@ TEST(Cli, RunWritesACompleteRunDirectoryAndTheResolvedConfigRoundTrips) {
   for (size_t i = 0; i < t_in.size(); ++i) {
     EXPECT_LT(t_in[i], t_out[i]) << "impact " << i;
     EXPECT_NEAR(e[i], v_out[i] / v_in[i], 1e-5 * e[i]) << "impact " << i;
-    EXPECT_TRUE(wall[i] == "side" || wall[i] == "base_minus_x" || wall[i] == "base_plus_x") << wall[i];
+    EXPECT_NE(std::find(std::begin(wall_names), std::end(wall_names), wall[i]), std::end(wall_names)) << wall[i];
     if (t_in[i] >= json_number(summary, "impacts_from_s") && v_in[i] >= config.output.impact_speed_threshold)
       ++counted, speed_sum += v_in[i];
   }

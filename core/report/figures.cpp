@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "io/atomic_file.hpp"
+#include "measure/impact_partner.hpp"
 
 namespace millfire {
 namespace fs = std::filesystem;
@@ -227,7 +228,7 @@ CountedImpacts counted_impacts(const RunDirectory& run) {
              e = run.impacts.numbers("restitution");
   // The vial's impacts only (a run directory without the column has no others).
   const auto partner = run.impacts.has("partner") ? run.impacts.text("partner") : std::vector<std::string>(t.size());
-  auto on_a_wall = [&](size_t i) { return partner[i].rfind("ball_", 0) != 0; };
+  auto on_a_wall = [&](size_t i) { return !names_a_ball(partner[i]); };
   // From where the run's own means start: the steady flow it found, else the configured start.
   const double from = json_number(run.summary_json, "impacts_from_s");
   const double start = std::isfinite(from) ? from : run.config.output.steady_state_start;

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "io/vtp_writer.hpp"
+#include "measure/impact_partner.hpp"
 #include "measure/steady_flow.hpp"
 #include "measure/stroke_axis.hpp"
 #include "model/config.hpp"
@@ -27,11 +28,6 @@ namespace fs = std::filesystem;
 
 namespace {
 long steps_of(double interval, double dt) { return std::max(1L, static_cast<long>(std::llround(interval / dt))); }
-// What the ball met, as impacts.csv names it: a wall, or ball_<k>.
-std::string partner_name(const ImpactEvent& e) {
-  static const char* walls[] = {"side", "base_minus_x", "base_plus_x"};
-  return e.between_balls() ? fmt::format("ball_{}", e.other_ball) : walls[e.wall];
-}
 }  // namespace
 
 RunOutputs::RunOutputs(const RunConfig& config, const RunOptions& options, const Simulation& sim)
@@ -136,7 +132,7 @@ void RunOutputs::take_impacts(Simulation& sim, std::vector<ImpactEvent>& impacts
   if (writing_)
     for (const auto& e : fresh)
       impacts_->write(fmt::format("{:.7f},{:.7f},{},{},{:.6g},{:.6g},{:.6g}\n", e.time_in, e.time_out, e.ball,
-                                  partner_name(e), e.normal_speed_in, e.normal_speed_out,
+                                  impact_partner_name(e), e.normal_speed_in, e.normal_speed_out,
                                   e.normal_speed_in > 0 ? e.normal_speed_out / e.normal_speed_in : 0.0));
   impacts.insert(impacts.end(), fresh.begin(), fresh.end());
 }

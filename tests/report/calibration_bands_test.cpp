@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "cli_support.hpp"
+#include "measure/impact_partner.hpp"
 #include "measure/measurements.hpp"
 #include "measure/steady_flow.hpp"
 #include "model/config.hpp"
@@ -204,10 +205,9 @@ void build_run_directory(const fs::path& dir, const Wanted& w) {
   impact(from + 0.02, 0.5 * threshold, 0.1, Wall::base_minus_x);
   s.impacts = impact_statistics(events, from, threshold);
   std::string impacts = "time_in_s,time_out_s,ball,partner,normal_speed_in_m_per_s,normal_speed_out_m_per_s,restitution\n";
-  const char* wall_names[] = {"side", "base_minus_x", "base_plus_x"};
   for (const auto& e : events)
     impacts += fmt::format("{:.7f},{:.7f},{},{},{:.6g},{:.6g},{:.6g}\n", e.time_in, e.time_out, e.ball,
-                           e.between_balls() ? fmt::format("ball_{}", e.other_ball) : wall_names[e.wall],
+                           impact_partner_name(e),
                            e.normal_speed_in, e.normal_speed_out,
                            e.normal_speed_out / e.normal_speed_in);
   write(dir / "impacts.csv", impacts);
