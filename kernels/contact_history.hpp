@@ -258,7 +258,7 @@ void ContactHistory<MemorySpace>::follow(const ExecSpace& exec, const NeighborRo
   detail::replace_keeping_spare(other_place, spare_other_place, next_other);
   detail::replace_keeping_spare(owned, spare_owned, next_owned);
   detail::replace_keeping_spare(owned_count, spare_owned_count, next_owned_count);
-  results.reset(exec, rows.entries.extent(0), n);
+  results.reset(exec, rows.entries.extent(0));
   if constexpr (!keeps_spares) {
     spare_pair = spare_rolling_pair = vector_view();
     spare_stretched = decltype(spare_stretched)();

@@ -3,11 +3,9 @@
 // (kernels/tangential_law.hpp), with the tangential springs of kernels/contact_history.hpp:
 // the contacts of kernels/contact_forces.hpp, each body summing its own force and torque in
 // a fixed order. Every contact is evaluated once: a grain-grain contact by the place of the
-// list that owns it, in a pass over the pairs that leaves the result for both grains
-// (kernels/pair_results.hpp: the partner's is the same force negated), a grain-ball contact
-// by the grain, which leaves the ball's share for the balls' kernel to sum in fixed chunks.
-// (Evaluating each contact once made the frictional step of a dense 6000-grain bed about
-// 15 % faster on 2 threads than evaluating it from both sides: docs/performance.md.)
+// list that owns it, which leaves the partner's result (the same force negated) for a
+// second pass to add (kernels/pair_results.hpp); a grain-ball contact by the grain, which
+// leaves the ball's share for the balls' kernel to sum in fixed chunks.
 #include <Kokkos_Core.hpp>
 
 #include "contact_forces.hpp"
@@ -140,13 +138,15 @@ KOKKOS_FORCEINLINE_FUNCTION bool sphere_contact_on(const ContactLaws& laws, Pair
 }
 }  // namespace detail
 
-// The grain-grain contacts, each by the place that owns it: springs stretched and stored
-// (advance), results left at both of the pair's places.
+// Each grain's own contacts: its walls, the grain-grain contacts it owns (each pair's
+// partner's result left at the partner's place), its balls; the force and torque written.
+// Springs stretched and stored with `advance`.
 template <LawSet Laws, class ExecSpace, class MemorySpace>
-void frictional_pair_contacts(const ExecSpace& exec, const SystemState<MemorySpace>& state,
+void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state,
                               const NeighborList<MemorySpace>& neighbors, const ContactModel& model,
                               const ContactHistory<MemorySpace>& history, bool advance) {
   const auto powder = state.powder;
+  const auto balls = state.balls;
   const auto list = neighbors.rows();
   const auto other_place = history.other_place;
   const auto owned = history.owned;
@@ -156,18 +156,26 @@ void frictional_pair_contacts(const ExecSpace& exec, const SystemState<MemorySpa
   const auto stretched = history.stretched;
   const auto value = history.results.value;
   const auto in_reach = history.results.in_reach;
-  const auto owned_sum = history.results.owned_sum;
+  const auto touching_of = history.touching;
+  const auto wall = history.wall;
+  const auto ball_springs = history.ball_particle;
+  const auto share = history.ball_share;
   const double dt = history.dt;
   const bool rolling_springs = history.rolling;
+  const int n_balls = balls.size();
   Kokkos::parallel_for(
-      "millfire::forces::frictional_pairs", grain_policy(exec, powder.size()), KOKKOS_LAMBDA(int i) {
+      "millfire::forces::frictional_powder", grain_policy(exec, powder.size()), KOKKOS_LAMBDA(int i) {
         using namespace detail;
         const Vec3 ri = row(powder.position, i), vi = row(powder.velocity, i), wi = row(powder.spin, i);
         const double ai = powder.radius(i), mi = powder.mass(i), inertia_i = sphere_inertia(mi, ai);
+        Vec3 f, torque;
+        TouchingBits touching;
+        touching.before = touching_of(i);
+        frictional_wall_contacts<Laws>(model, PairType::particle_vial, mi, ai, ri, vi, wi, wall, i, rolling_springs,
+                                       touching, dt, advance, f, torque);
         const int first = list.start(i);
         const std::uint64_t marks = stretched(i);
         std::uint64_t now = 0;
-        Vec3 f, torque;  // on grain i from the pairs it owns
         for (int q = 0, owning = owned_count(i); q < owning; ++q) {
           const int k = owned(first + q), place = first + k, j = list(i, k), other = other_place(place);
           const bool marked = k >= 64 || (marks >> k & 1);
@@ -209,47 +217,6 @@ void frictional_pair_contacts(const ExecSpace& exec, const SystemState<MemorySpa
           if (k < 64 && holds) now |= std::uint64_t{1} << k;
         }
         if (advance) stretched(i) = now;
-        store_at(owned_sum, i, 0, f);
-        store_at(owned_sum, i, 3, torque);
-      });
-}
-
-// Each grain's force and torque: its wall contacts, the grain-grain contacts it owns, the
-// others' results in the order of its row, its ball contacts.
-template <LawSet Laws, class ExecSpace, class MemorySpace>
-void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state,
-                              const NeighborList<MemorySpace>& neighbors, const ContactModel& model,
-                              const ContactHistory<MemorySpace>& history, bool advance) {
-  const auto powder = state.powder;
-  const auto balls = state.balls;
-  const auto list = neighbors.rows();
-  const auto value = history.results.value;
-  const auto in_reach = history.results.in_reach;
-  const auto owned_sum = history.results.owned_sum;
-  const auto touching_of = history.touching;
-  const auto wall = history.wall;
-  const auto ball_springs = history.ball_particle;
-  const auto share = history.ball_share;
-  const double dt = history.dt;
-  const bool rolling_springs = history.rolling;
-  const int n_balls = balls.size();
-  Kokkos::parallel_for(
-      "millfire::forces::frictional_powder", grain_policy(exec, powder.size()), KOKKOS_LAMBDA(int i) {
-        using namespace detail;
-        const Vec3 ri = row(powder.position, i), vi = row(powder.velocity, i), wi = row(powder.spin, i);
-        const double ai = powder.radius(i), mi = powder.mass(i), inertia_i = sphere_inertia(mi, ai);
-        Vec3 f, torque;
-        TouchingBits touching;
-        touching.before = touching_of(i);
-        frictional_wall_contacts<Laws>(model, PairType::particle_vial, mi, ai, ri, vi, wi, wall, i, rolling_springs,
-                                       touching, dt, advance, f, torque);
-        f = f + row_at(owned_sum, i, 0);
-        torque = torque + row_at(owned_sum, i, 3);
-        for (int place = list.start(i), end = place + list.size(i); place < end; ++place) {
-          if (in_reach(place) != PairResults<MemorySpace>::partner_in_reach) continue;
-          f = f + row_at(value, place, 0);
-          torque = torque + row_at(value, place, 6) - ai * row_at(value, place, 3);
-        }
         for (int b = 0; b < n_balls; ++b) {
           const std::uint32_t bit = ball_touching_bit(b);
           const bool held = touching.held(bit);
@@ -273,6 +240,37 @@ void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpa
           touching.after |= bit;
         }
         touching_of(i) = touching.after;
+        store_at(powder.force, i, 0, f);
+        store_at(powder.torque, i, 0, torque);
+      });
+}
+
+// The grain-grain contacts that other grains own, added to each grain's force and torque
+// from its row's places, in row order.
+template <class ExecSpace, class MemorySpace>
+void add_partner_contacts(const ExecSpace& exec, const SystemState<MemorySpace>& state,
+                          const NeighborList<MemorySpace>& neighbors, const ContactHistory<MemorySpace>& history) {
+  const auto powder = state.powder;
+  const auto list = neighbors.rows();
+  const auto value = history.results.value;
+  const auto in_reach = history.results.in_reach;
+  Kokkos::parallel_for(
+      "millfire::forces::frictional_partner_contacts", grain_policy(exec, powder.size()), KOKKOS_LAMBDA(int i) {
+        using namespace detail;
+        bool any = false;
+        Vec3 f, torque;
+        const double ai = powder.radius(i);
+        for (int place = list.start(i), end = place + list.size(i); place < end; ++place) {
+          if (in_reach(place) != PairResults<MemorySpace>::partner_in_reach) continue;
+          if (!any) {
+            f = row(powder.force, i);
+            torque = row(powder.torque, i);
+            any = true;
+          }
+          f = f + row_at(value, place, 0);
+          torque = torque + row_at(value, place, 6) - ai * row_at(value, place, 3);
+        }
+        if (!any) return;
         store_at(powder.force, i, 0, f);
         store_at(powder.torque, i, 0, torque);
       });
@@ -352,14 +350,13 @@ void compute_frictional_forces(const ExecSpace& exec, const SystemState<MemorySp
                                const BallReductionBuffer<MemorySpace>& buffer, HistoryUpdate update) {
   const bool advance = update == HistoryUpdate::advance;
   if (model.laws.all_linear()) {
-    frictional_pair_contacts<LawSet::linear>(exec, state, neighbors, model, history, advance);
     frictional_powder_forces<LawSet::linear>(exec, state, neighbors, model, history, advance);
     frictional_ball_forces<LawSet::linear>(exec, state, model, history, buffer, advance);
   } else {
-    frictional_pair_contacts<LawSet::any>(exec, state, neighbors, model, history, advance);
     frictional_powder_forces<LawSet::any>(exec, state, neighbors, model, history, advance);
     frictional_ball_forces<LawSet::any>(exec, state, model, history, buffer, advance);
   }
+  add_partner_contacts(exec, state, neighbors, history);
 }
 
 }  // namespace millfire
