@@ -200,10 +200,9 @@ void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpa
                                    advance);
           f = f + out.force;
           torque = torque + out.rolling_torque - ai * out.n_cross_ft;
-          if (other >= 0) {  // seen from j: n and F_t turned round, n x F_t the same
+          if (other >= 0) {  // on j: the force negated, the rolling torque negated, -a_j n x F_t
             store_at(value, other, 0, negated(out.force));
-            store_at(value, other, 3, out.n_cross_ft);
-            store_at(value, other, 6, negated(out.rolling_torque));
+            store_at(value, other, 3, negated(out.rolling_torque) - aj * out.n_cross_ft);
           }
           if (!in_reach(place)) {
             in_reach(place) = PairResults<MemorySpace>::owner_in_reach;
@@ -259,7 +258,6 @@ void add_partner_contacts(const ExecSpace& exec, const SystemState<MemorySpace>&
         using namespace detail;
         bool any = false;
         Vec3 f, torque;
-        const double ai = powder.radius(i);
         for (int place = list.start(i), end = place + list.size(i); place < end; ++place) {
           if (in_reach(place) != PairResults<MemorySpace>::partner_in_reach) continue;
           if (!any) {
@@ -268,7 +266,7 @@ void add_partner_contacts(const ExecSpace& exec, const SystemState<MemorySpace>&
             any = true;
           }
           f = f + row_at(value, place, 0);
-          torque = torque + row_at(value, place, 6) - ai * row_at(value, place, 3);
+          torque = torque + row_at(value, place, 3);
         }
         if (!any) return;
         store_at(powder.force, i, 0, f);

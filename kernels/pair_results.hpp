@@ -4,8 +4,8 @@
 // that owns it (kernels/contact_history.hpp): the owner's grain adds it to its own force
 // and writes its result, as the partner sees it, at the partner's place of the pair; a
 // second pass adds those to each grain's force, reading nothing of another row.
-//   value     per place not owning its pair: the force on the row's grain (0..2), n x F_t
-//             (3..5), the rolling torque on the row's grain (6..8); written while in reach
+//   value     per place not owning its pair: the force (0..2) and the torque (3..5) on the
+//             row's grain; written while in reach
 //   in_reach  per place: owner_in_reach / partner_in_reach where the pair was in reach at
 //             the last evaluation, else 0 (both places set and cleared together, by the
 //             owner; every place of a new layout starts at 0)
@@ -19,7 +19,7 @@ namespace millfire {
 
 template <class MemorySpace>
 struct PairResults {
-  Kokkos::View<double* [9], Kokkos::LayoutRight, MemorySpace> value;
+  Kokkos::View<double* [6], Kokkos::LayoutRight, MemorySpace> value;
   Kokkos::View<int*, MemorySpace> in_reach;  // int, not char: a char store may alias anything
   static constexpr int owner_in_reach = 1, partner_in_reach = 2;
 
