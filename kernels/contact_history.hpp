@@ -13,10 +13,11 @@
 // place knowing the other (`other_place`); the place in the row of the grain with the lower
 // index owns the pair (its spring, and its evaluation: kernels/pair_results.hpp), and the
 // other holds zero: seen from the other grain the spring is the owner's negated. A pair
-// listed in one row only is owned there. Most places
-// of a row hold no contact; a bit per place (the first 64 of each row) marks those whose
-// spring may be non-zero, so the force kernel reads and clears only those (perf: clearing
-// every place each step doubled the force stage of a gas).
+// listed in one row only is owned there; each row's owned places are listed (`owned`), so
+// that the force kernel visits only those. Most places of a row hold no contact; a bit per
+// place (the first 64 of each row) marks those whose spring may be non-zero, so the force
+// kernel reads and clears only those (perf: clearing every place each step doubled the
+// force stage of a gas).
 // Likewise a grain's bits `touching` mark its wall and ball slots that may be non-zero, so
 // that a grain touching nothing reads none of them (nor does the balls' sum its shares).
 #include <Kokkos_Core.hpp>
