@@ -33,6 +33,10 @@
 
 namespace millfire {
 
+// Whether the place of grain i's row listing grain j owns the pair: the lower index's row
+// owns it, or the only row listing it (other: the pair's place in j's row, -1 if none).
+KOKKOS_INLINE_FUNCTION bool owns_pair(int i, int j, int other) { return j > i || other < 0; }
+
 template <class MemorySpace>
 struct ContactHistory {
   using vector_view = Kokkos::View<double* [3], Kokkos::LayoutRight, MemorySpace>;
@@ -194,17 +198,16 @@ void ContactHistory<MemorySpace>::follow(const ExecSpace& exec, const NeighborRo
         for (int k = 0; k < count_i; ++k) {
           const int place = start_i + k;
           const int j = rows.entries(place);
-          bool owned = j > i;
-          if (!owned) {
-            owned = true;
+          int other = -1;  // the pair's place in j's row, found (and both linked) by the higher index's row
+          if (j < i)
             for (int q = 0, first_j = rows.start(j); q < rows.count(j); ++q)
               if (rows.entries(first_j + q) == i) {
-                next_other(place) = first_j + q;
-                next_other(first_j + q) = place;
-                owned = false;
+                other = first_j + q;
+                next_other(place) = other;
+                next_other(other) = place;
                 break;
               }
-          }
+          const bool owned = owns_pair(i, j, other);
           if (owned) next_owned(start_i + owning++) = k;
           const int j_was = renumbered ? order(j) : j;
           bool kept = false;
@@ -326,7 +329,7 @@ void ContactHistory<MemorySpace>::restore_pairs(const ExecSpace& exec, const Nei
     for (int k = 0; k < c(i); ++k) {
       if (at + per_place > saved.size()) throw mismatch();
       const int j = partners(s(i) + k);
-      const bool owned = j > static_cast<int>(i) || other(s(i) + k) < 0;  // the other place holds zero
+      const bool owned = owns_pair(static_cast<int>(i), j, other(s(i) + k));  // the other place holds zero
       for (int d = 0; d < 3; ++d, ++at) xi(s(i) + k, d) = owned ? saved[at] : 0.0;
       if (rolling)
         for (int d = 0; d < 3; ++d, ++at) m(s(i) + k, d) = owned ? saved[at] : 0.0;

@@ -117,8 +117,6 @@ KOKKOS_FORCEINLINE_FUNCTION void frictional_wall_contacts(const ContactModel& mo
                                 torque);
 }
 
-KOKKOS_FORCEINLINE_FUNCTION Vec3 negated(Vec3 x) { return {-x.x, -x.y, -x.z}; }
-
 // Sphere 1's contact with sphere 2 (at separation d = r1 - r2, |d|^2 = dist_sq), with the
 // springs xi and rolling held for it (zero where none is): out of reach, returns false and touches
 // nothing; in reach, adds the force and torque on sphere 1 to f and torque and returns true
@@ -201,8 +199,8 @@ void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpa
           f = f + out.force;
           torque = torque + out.rolling_torque - ai * out.n_cross_ft;
           if (other >= 0) {  // on j: the force negated, the rolling torque negated, -a_j n x F_t
-            store_at(value, other, 0, negated(out.force));
-            store_at(value, other, 3, negated(out.rolling_torque) - aj * out.n_cross_ft);
+            store_at(value, other, 0, -out.force);
+            store_at(value, other, 3, -out.rolling_torque - aj * out.n_cross_ft);
           }
           if (!in_reach(place)) {
             in_reach(place) = PairResults<MemorySpace>::owner_in_reach;
@@ -234,8 +232,8 @@ void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpa
             continue;
           }
           if (advance) slots.store(ball_springs, i, xi, rolling);
-          store_at(share, i, 6 * b, Vec3{} - out.force);
-          store_at(share, i, 6 * b + 3, Vec3{} - out.rolling_torque - balls.radius(b) * out.n_cross_ft);
+          store_at(share, i, 6 * b, -out.force);
+          store_at(share, i, 6 * b + 3, -out.rolling_torque - balls.radius(b) * out.n_cross_ft);
           touching.after |= bit;
         }
         touching_of(i) = touching.after;
