@@ -27,15 +27,12 @@
 
 #include "grain_policy.hpp"
 #include "neighbor_list.hpp"
+#include "pair_ownership.hpp"
 #include "pair_results.hpp"
 #include "table_rows.hpp"
 #include "view_bytes.hpp"
 
 namespace millfire {
-
-// Whether the place of grain i's row listing grain j owns the pair: the lower index's row
-// owns it, or the only row listing it (other: the pair's place in j's row, -1 if none).
-KOKKOS_INLINE_FUNCTION bool owns_pair(int i, int j, int other) { return j > i || other < 0; }
 
 template <class MemorySpace>
 struct ContactHistory {
@@ -262,7 +259,7 @@ void ContactHistory<MemorySpace>::follow(const ExecSpace& exec, const NeighborRo
   detail::replace_keeping_spare(other_place, spare_other_place, next_other);
   detail::replace_keeping_spare(owned, spare_owned, next_owned);
   detail::replace_keeping_spare(owned_count, spare_owned_count, next_owned_count);
-  results.reset(exec, rows.entries.extent(0));
+  results.lay_out(exec, rows, other_place);
   if constexpr (!keeps_spares) {
     spare_pair = spare_rolling_pair = vector_view();
     spare_stretched = decltype(spare_stretched)();

@@ -137,7 +137,7 @@ KOKKOS_FORCEINLINE_FUNCTION bool sphere_contact_on(const ContactLaws& laws, Pair
 }  // namespace detail
 
 // Each grain's own contacts: its walls, the grain-grain contacts it owns (each pair's
-// partner's result left at the partner's place), its balls; the force and torque written.
+// partner's result left in the partner's slot), its balls; the force and torque written.
 // Springs stretched and stored with `advance`.
 template <LawSet Laws, class ExecSpace, class MemorySpace>
 void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state,
@@ -146,14 +146,15 @@ void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpa
   const auto powder = state.powder;
   const auto balls = state.balls;
   const auto list = neighbors.rows();
-  const auto other_place = history.other_place;
   const auto owned = history.owned;
   const auto owned_count = history.owned_count;
   const auto pair = history.pair;
   const auto rolling_pair = history.rolling_pair;
   const auto stretched = history.stretched;
+  const auto slot_of = history.results.slot;
   const auto value = history.results.value;
   const auto in_reach = history.results.in_reach;
+  const auto reach_marks = history.results.reach_marks;
   const auto touching_of = history.touching;
   const auto wall = history.wall;
   const auto ball_springs = history.ball_particle;
@@ -172,11 +173,12 @@ void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpa
         frictional_wall_contacts<Laws>(model, PairType::particle_vial, mi, ai, ri, vi, wi, wall, i, rolling_springs,
                                        touching, dt, advance, f, torque);
         const int first = list.start(i);
-        const std::uint64_t marks = stretched(i);
-        std::uint64_t now = 0;
+        const std::uint64_t marks = stretched(i), reached = reach_marks(i);
+        std::uint64_t now = 0, reach_now = 0;
         for (int q = 0, owning = owned_count(i); q < owning; ++q) {
-          const int k = owned(first + q), place = first + k, j = list(i, k), other = other_place(place);
+          const int k = owned(first + q), place = first + k, j = list(i, k);
           const bool marked = k >= 64 || (marks >> k & 1);
+          const bool was_in_reach = k >= 64 || (reached >> k & 1);  // from place 64 on: unknown
           const Vec3 d = ri - row(powder.position, j);
           const double dist_sq = dot(d, d), aj = powder.radius(j), reach = ai + aj;
           if (dist_sq >= reach * reach) {
@@ -184,9 +186,9 @@ void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpa
               store_at(pair, place, 0, Vec3{});
               if (rolling_springs) store_at(rolling_pair, place, 0, Vec3{});
             }
-            if (in_reach(place)) {
-              in_reach(place) = 0;
-              if (other >= 0) in_reach(other) = 0;
+            if (was_in_reach) {
+              const int s = slot_of(place);
+              if (s >= 0) in_reach(s) = 0;
             }
             continue;
           }
@@ -198,14 +200,13 @@ void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpa
                                    advance);
           f = f + out.force;
           torque = torque + out.rolling_torque - ai * out.n_cross_ft;
-          if (other >= 0) {  // on j: the force negated, the rolling torque negated, -a_j n x F_t
-            store_at(value, other, 0, -out.force);
-            store_at(value, other, 3, -out.rolling_torque - aj * out.n_cross_ft);
+          const int s = slot_of(place);
+          if (s >= 0) {  // on j: the force negated, the rolling torque negated, -a_j n x F_t
+            store_at(value, s, 0, -out.force);
+            store_at(value, s, 3, -out.rolling_torque - aj * out.n_cross_ft);
+            if (k >= 64 || !(reached >> k & 1)) in_reach(s) = 1;
           }
-          if (!in_reach(place)) {
-            in_reach(place) = PairResults<MemorySpace>::owner_in_reach;
-            if (other >= 0) in_reach(other) = PairResults<MemorySpace>::partner_in_reach;
-          }
+          if (k < 64) reach_now |= std::uint64_t{1} << k;
           const bool holds = nonzero(xi) || nonzero(rolling);
           if (advance && (marked || holds)) {
             store_at(pair, place, 0, xi);
@@ -214,6 +215,7 @@ void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpa
           if (k < 64 && holds) now |= std::uint64_t{1} << k;
         }
         if (advance) stretched(i) = now;
+        reach_marks(i) = reach_now;
         for (int b = 0; b < n_balls; ++b) {
           const std::uint32_t bit = ball_touching_bit(b);
           const bool held = touching.held(bit);
@@ -243,12 +245,12 @@ void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpa
 }
 
 // The grain-grain contacts that other grains own, added to each grain's force and torque
-// from its row's places, in row order.
+// from its slots, in row order.
 template <class ExecSpace, class MemorySpace>
 void add_partner_contacts(const ExecSpace& exec, const SystemState<MemorySpace>& state,
-                          const NeighborList<MemorySpace>& neighbors, const ContactHistory<MemorySpace>& history) {
+                          const ContactHistory<MemorySpace>& history) {
   const auto powder = state.powder;
-  const auto list = neighbors.rows();
+  const auto first = history.results.first;
   const auto value = history.results.value;
   const auto in_reach = history.results.in_reach;
   Kokkos::parallel_for(
@@ -256,15 +258,15 @@ void add_partner_contacts(const ExecSpace& exec, const SystemState<MemorySpace>&
         using namespace detail;
         bool any = false;
         Vec3 f, torque;
-        for (int place = list.start(i), end = place + list.size(i); place < end; ++place) {
-          if (in_reach(place) != PairResults<MemorySpace>::partner_in_reach) continue;
+        for (int s = first(i), end = first(i + 1); s < end; ++s) {
+          if (!in_reach(s)) continue;
           if (!any) {
             f = row(powder.force, i);
             torque = row(powder.torque, i);
             any = true;
           }
-          f = f + row_at(value, place, 0);
-          torque = torque + row_at(value, place, 3);
+          f = f + row_at(value, s, 0);
+          torque = torque + row_at(value, s, 3);
         }
         if (!any) return;
         store_at(powder.force, i, 0, f);
@@ -352,7 +354,7 @@ void compute_frictional_forces(const ExecSpace& exec, const SystemState<MemorySp
     frictional_powder_forces<LawSet::any>(exec, state, neighbors, model, history, advance);
     frictional_ball_forces<LawSet::any>(exec, state, model, history, buffer, advance);
   }
-  add_partner_contacts(exec, state, neighbors, history);
+  add_partner_contacts(exec, state, history);
 }
 
 }  // namespace millfire

@@ -416,6 +416,27 @@ std::map<std::pair<int, int>, std::array<double, 3>> springs_by_pair(const Conta
   };
   const auto start = ints(h.start), count = ints(h.count), partner = ints(h.partner), other = ints(h.other_place);
   const auto xi = host_rows(h.pair);
+  // The partners' result slots: each row's, in row order, one per place not owning its
+  // pair, each named by the owner's place.
+  const auto first = ints(h.results.first), slot = ints(h.results.slot);
+  EXPECT_EQ(first.size(), count.size() + 1);
+  EXPECT_EQ(first.front(), 0);
+  for (size_t i = 0; i < count.size(); ++i) {
+    int next = first[i];
+    for (int k = 0; k < count[i]; ++k) {
+      const int place = start[i] + k, j = partner[place];
+      if (j > static_cast<int>(i) || other[place] < 0) continue;  // owned here
+      EXPECT_EQ(slot[other[place]], next++) << "the slot of grain " << i << "'s place " << k;
+    }
+    EXPECT_EQ(next, first[i + 1]) << "row " << i;
+  }
+  for (size_t i = 0; i < count.size(); ++i)
+    for (int k = 0; k < count[i]; ++k) {
+      const int place = start[i] + k;
+      if (partner[place] > static_cast<int>(i) && other[place] < 0) {
+        EXPECT_EQ(slot[place], -1) << "an owned pair without a partner's place has no slot";
+      }
+    }
   std::map<std::pair<int, int>, std::array<double, 3>> out;
   for (size_t i = 0; i < count.size(); ++i)
     for (int k = 0; k < count[i]; ++k) {
