@@ -44,10 +44,7 @@ struct PairResults {
   void lay_out(const ExecSpace& exec, const NeighborRows<MemorySpace>& rows, const index_view& other_place) {
     const int n = static_cast<int>(rows.count.extent(0));
     const std::size_t places = rows.entries.extent(0), slots = places / 2 + 1;
-    if (value.extent(0) < slots) {
-      value = decltype(value)();
-      value = decltype(value)(Kokkos::view_alloc(Kokkos::WithoutInitializing, "millfire::pairs::value"), slots);
-    }
+    sized(value, slots, "millfire::pairs::value");
     sized(first, n + 1, "millfire::pairs::first");
     sized(slot, places, "millfire::pairs::slot");
     zeroed(exec, in_reach, slots, "millfire::pairs::in_reach");
