@@ -6,6 +6,7 @@
 // Or Hertz's law, F = (4/3) E* s d + c sqrt(2 E* s m*) dd with s = sqrt(R* d), from the
 // effective modulus E* of the two materials and the restitution (c = 2 sqrt(5/6) |beta(e)|).
 #include <Kokkos_Core.hpp>
+#include <cstdint>
 
 #include "kernel_math.hpp"
 
@@ -39,16 +40,56 @@ struct PairLaw {
 
 enum class PairType : int { ball_vial = 0, particle_vial, ball_particle, particle_particle, ball_ball, count };
 
+// Balls of other materials than ball[0]'s (Hertz's law takes E* and G* from both bodies):
+// the laws tell apart up to max_ball_materials materials among the first max_mixed_balls
+// balls (the config refuses more where it matters).
+inline constexpr int max_ball_materials = 3;
+inline constexpr int max_mixed_balls = 16;
+// A ball pair type's law for balls of other materials is a variant kept beyond the five
+// pair types (ContactLaws::for_ball): per extra material m = 1, 2, its ball_vial and
+// ball_particle laws; then ball_ball for each pair of materials but (0, 0).
+inline constexpr int ball_law_variants =
+    2 * (max_ball_materials - 1) + max_ball_materials * (max_ball_materials + 1) / 2 - 1;
+inline constexpr int law_slots = static_cast<int>(PairType::count) + ball_law_variants;
+
 // The laws a force kernel is compiled for: the linear law alone (Eq. (1) everywhere, the
 // paper's case: no test of the law inside the contact loops), or any.
 enum class LawSet { linear, any };
 
 struct ContactLaws {
-  PairLaw law[static_cast<int>(PairType::count)];
+  // The five pair types' laws (for the balls: those of ball[0]'s material), then the ball
+  // pair types' variants for balls of other materials.
+  PairLaw law[law_slots];
   bool clamp_attraction = true;  // a dashpot must not pull surfaces together
+  // Material of each ball among those of the balls, 0 = ball[0]'s (balls from
+  // max_mixed_balls on have material 0).
+  std::uint8_t ball_material[max_mixed_balls] = {};
 
   KOKKOS_INLINE_FUNCTION const PairLaw& operator[](PairType t) const { return law[static_cast<int>(t)]; }
   KOKKOS_INLINE_FUNCTION PairLaw& operator[](PairType t) { return law[static_cast<int>(t)]; }
+
+  // The law of ball b's contacts of type t (ball_vial or ball_particle): t itself, or the
+  // variant for b's material. The result names a slot of `law`, beyond PairType::count for
+  // a variant.
+  KOKKOS_INLINE_FUNCTION PairType for_ball(PairType t, int b) const { return ball_slot(t, material_of(b)); }
+  // The law of type t (ball_vial or ball_particle) for a ball of material m.
+  KOKKOS_INLINE_FUNCTION static PairType ball_slot(PairType t, int m) {
+    if (m == 0) return t;
+    return static_cast<PairType>(static_cast<int>(PairType::count) + 2 * (m - 1) + (t == PairType::ball_particle));
+  }
+  // The law of the contact between balls b and o.
+  KOKKOS_INLINE_FUNCTION PairType for_balls(int b, int o) const {
+    return ball_pair_slot(material_of(b), material_of(o));
+  }
+  // The ball_ball law between materials m1 and m2.
+  KOKKOS_INLINE_FUNCTION static PairType ball_pair_slot(int m1, int m2) {
+    const int lo = m1 < m2 ? m1 : m2, hi = m1 < m2 ? m2 : m1;
+    if (hi == 0) return PairType::ball_ball;
+    // (lo, hi) with lo <= hi counted row by row, (0, 0) left out.
+    const int pair = lo * max_ball_materials - lo * (lo - 1) / 2 + (hi - lo) - 1;
+    return static_cast<PairType>(static_cast<int>(PairType::count) + 2 * (max_ball_materials - 1) + pair);
+  }
+  KOKKOS_INLINE_FUNCTION int material_of(int b) const { return b < max_mixed_balls ? ball_material[b] : 0; }
 
   // Magnitude of the normal force along n (positive = repulsive). effective_radius() gives
   // the contact's R*, which only Hertz's law needs (it costs a division).

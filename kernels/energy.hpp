@@ -67,7 +67,8 @@ EnergyTally energy(const ExecSpace& exec, const SystemState<MemorySpace>& state,
           const Vec3 d = ri - row(balls.position, b);
           const double ab = balls.radius(b);
           const double overlap = ai + ab - kmath::sqrt(dot(d, d));
-          el += spring(model.laws, PairType::ball_particle, reduced_mass(mi, balls.mass(b)), overlap, ai * ab / (ai + ab));
+          el += spring(model.laws, model.laws.for_ball(PairType::ball_particle, b), reduced_mass(mi, balls.mass(b)),
+                       overlap, ai * ab / (ai + ab));
         }
       },
       gravitational, elastic);
@@ -79,15 +80,17 @@ EnergyTally energy(const ExecSpace& exec, const SystemState<MemorySpace>& state,
         const Vec3 rb = row(balls.position, b);
         const double ab = balls.radius(b), mb = balls.mass(b);
         g -= mb * dot(gravity, rb);
-        el += spring(model.laws, PairType::ball_vial, mb, side_contact(model.vial, rb, ab).overlap,
+        const PairType wall = model.laws.for_ball(PairType::ball_vial, b);
+        el += spring(model.laws, wall, mb, side_contact(model.vial, rb, ab).overlap,
                      side_wall_radius(ab, model.vial.radius));
-        el += spring(model.laws, PairType::ball_vial, mb, base_contact(model.vial, rb, ab).overlap, ab);
+        el += spring(model.laws, wall, mb, base_contact(model.vial, rb, ab).overlap, ab);
         for (int o = 0; o < n_balls; ++o) {
           if (o == b) continue;
           const Vec3 d = rb - row(balls.position, o);
           const double ao = balls.radius(o);
           const double overlap = ab + ao - kmath::sqrt(dot(d, d));
-          el += 0.5 * spring(model.laws, PairType::ball_ball, reduced_mass(mb, balls.mass(o)), overlap, ab * ao / (ab + ao));
+          el += 0.5 * spring(model.laws, model.laws.for_balls(b, o), reduced_mass(mb, balls.mass(o)), overlap,
+                             ab * ao / (ab + ao));
         }
       },
       ball_g, ball_el);

@@ -1,6 +1,7 @@
 // Config validation, in one place: each bad config is refused by parse_config with a
 // ConfigError whose one-line message names the key (and the fix, for a wrong unit), and by
 // `millfire check` with exit code 2 and that one line on stderr.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,7 +9,9 @@
 #include <vector>
 
 #include "cli_support.hpp"
+#include "engine/contact_calibration.hpp"
 #include "model/config.hpp"
+#include "model/contact_durations.hpp"
 #include "test_paths.hpp"
 
 namespace millfire::test {
@@ -16,7 +19,7 @@ namespace {
 
 struct BadConfig {
   const char* name;
-  const char* toml;
+  std::string toml;
   std::vector<std::string> message_contains;
 };
 
@@ -78,10 +81,18 @@ const BadConfig bad_configs[] = {
     {"new_material_without_modulus", "[materials.clay]\npoisson_ratio = 0.3\n", {"materials.clay", "youngs_modulus_GPa"}},
     {"material_modulus_in_pascal", "[materials.steel]\nyoungs_modulus_Pa = 2e11\n",
      {"materials.steel.youngs_modulus_Pa", "youngs_modulus_GPa"}},
-    {"hertz_balls_of_two_materials",
-     "[materials.soft]\nyoungs_modulus_GPa = 1e-4\npoisson_ratio = 0.3\n[[ball]]\nmaterial = \"soft\"\n"
-     "diameter_mm = 8\n[[ball]]\nmaterial = \"steel\"\ndiameter_mm = 8\n[contact.ball_ball]\nmodel = \"hertz\"\n",
-     {"contact.ball_ball", "one material for every ball", "ball[1]"}},
+    {"hertz_balls_of_four_materials",
+     "[[ball]]\ndiameter_mm = 6\n[[ball]]\nmaterial = \"titanium\"\ndiameter_mm = 6\n[[ball]]\ndiameter_mm = 6\n"
+     "[[ball]]\nmaterial = \"quartz\"\ndiameter_mm = 6\n[[ball]]\nmaterial = \"soft\"\ndiameter_mm = 6\n"
+     "[materials.soft]\nyoungs_modulus_GPa = 1e-4\npoisson_ratio = 0.3\n[contact.ball_ball]\nmodel = \"hertz\"\n",
+     {"ball[4].material = \"soft\"", "at most 3 materials", "(they have 4)"}},
+    {"hertz_seventeen_balls_of_two_materials",
+     [] {
+       std::string text = "[contact.ball_vial]\nmodel = \"hertz\"\n[[ball]]\nmaterial = \"titanium\"\ndiameter_mm = 2\n";
+       for (int b = 1; b < 17; ++b) text += "[[ball]]\ndiameter_mm = 2\n";
+       return text;
+     }(),
+     {"ball:", "at most 16 balls", "(there are 17)"}},
     // Grain size distributions.
     {"normal_without_sd", "[powder]\nsize_distribution = \"normal\"\n", {"powder.diameter_sd_mm", "> 0"}},
     {"sd_for_monodisperse", "[powder]\ndiameter_sd_mm = 0.1\n", {"powder.diameter_sd_mm", "only for"}},
@@ -135,6 +146,65 @@ TEST(ConfigErrorsBaseline, HertzModuliFollowTheMaterialsAndSurviveTheResolvedCon
     EXPECT_EQ(again.contact.pair[t].restitution, c.contact.pair[t].restitution) << t;
   }
   EXPECT_EQ(resolved_config_toml(again), resolved_config_toml(c));
+}
+
+// A steel ball and a tungsten carbide one: each ball pair type's moduli per material, ball[0]'s
+// in the pair types' own parameters; the laws' variant slots hold them.
+TEST(ConfigErrorsBaseline, HertzBallsOfTwoMaterialsGetTheirOwnModuli) {
+  const RunConfig c = parse_config(
+      "[materials.carbide]\nyoungs_modulus_GPa = 600\npoisson_ratio = 0.22\n[[ball]]\ndiameter_mm = 8\n"
+      "[[ball]]\nmaterial = \"carbide\"\ndiameter_mm = 8\n[[ball]]\ndiameter_mm = 8\n"
+      "[contact.ball_vial]\nmodel = \"hertz\"\n[contact.ball_ball]\nmodel = \"hertz\"\n"
+      "[run]\ntime_step_s = 1e-7\n",
+      "carbide.toml");
+  auto star = [](double e1, double nu1, double e2, double nu2) {
+    return 1 / ((1 - nu1 * nu1) / e1 + (1 - nu2 * nu2) / e2);
+  };
+  const double steel_steel = star(200e9, 0.3, 200e9, 0.3), carbide_steel = star(600e9, 0.22, 200e9, 0.3);
+  const double carbide_carbide = star(600e9, 0.22, 600e9, 0.22);
+  const BallMaterials& m = c.contact.ball_materials;
+  EXPECT_EQ(m.of_ball, (std::vector<int>{0, 1, 0}));
+  ASSERT_EQ(m.count(), 2);
+  EXPECT_NEAR(c.contact.pair[0].effective_modulus, steel_steel, 1e-9 * steel_steel);
+  EXPECT_NEAR(m.with_vial[1].effective_modulus, carbide_steel, 1e-9 * carbide_steel);
+  EXPECT_NEAR(m.with_ball[0][1].effective_modulus, carbide_steel, 1e-9 * carbide_steel);
+  EXPECT_NEAR(m.with_ball[1][1].effective_modulus, carbide_carbide, 1e-9 * carbide_carbide);
+  const ContactLaws laws = contact_laws_from(c.contact);
+  auto hertz_k = [&](PairType t) { return laws[t].hertz_stiffness; };
+  EXPECT_DOUBLE_EQ(hertz_k(laws.for_ball(PairType::ball_vial, 0)), 4.0 / 3 * c.contact.pair[0].effective_modulus);
+  EXPECT_DOUBLE_EQ(hertz_k(laws.for_ball(PairType::ball_vial, 2)), 4.0 / 3 * c.contact.pair[0].effective_modulus);
+  EXPECT_DOUBLE_EQ(hertz_k(laws.for_ball(PairType::ball_vial, 1)), 4.0 / 3 * m.with_vial[1].effective_modulus);
+  EXPECT_DOUBLE_EQ(hertz_k(laws.for_balls(0, 2)), 4.0 / 3 * c.contact.pair[4].effective_modulus);
+  EXPECT_DOUBLE_EQ(hertz_k(laws.for_balls(1, 2)), 4.0 / 3 * m.with_ball[0][1].effective_modulus);
+  EXPECT_DOUBLE_EQ(hertz_k(laws.for_balls(2, 1)), 4.0 / 3 * m.with_ball[0][1].effective_modulus);
+  // ball_particle stays Eq. (1): its variant is the same law.
+  EXPECT_EQ(laws[laws.for_ball(PairType::ball_particle, 1)].stiffness_per_mass,
+            laws[PairType::ball_particle].stiffness_per_mass);
+  // The time step is checked against the stiffest ball on the vial, carbide on steel
+  // (t_c ~ E*^(-2/5)): a step the steel balls would allow is refused.
+  const double R = vial_side_radius(4e-3, 0.5 * c.vial.diameter);
+  const double carbide_tc = hertz_impact(carbide_steel, R, 8e-3, hertz_check_speed).duration;
+  const double steel_tc = hertz_impact(steel_steel, R, 8e-3, hertz_check_speed).duration;
+  bool checked = false;
+  for (const DurationCheck& d : contact_duration_checks(c))
+    if (d.pair_name == "ball_vial") {
+      EXPECT_NEAR(d.contact_duration, carbide_tc, 1e-9 * carbide_tc);
+      checked = true;
+    }
+  EXPECT_TRUE(checked);
+  const double dt = 1.05 * carbide_tc / 5;
+  ASSERT_LT(dt, steel_tc / 5);
+  const std::string two_balls =
+      "[materials.carbide]\nyoungs_modulus_GPa = 600\npoisson_ratio = 0.22\n[[ball]]\ndiameter_mm = 8\n"
+      "[[ball]]\nmaterial = \"carbide\"\ndiameter_mm = 8\n[contact.ball_vial]\nmodel = \"hertz\"\n";
+  EXPECT_NO_THROW(parse_config(two_balls + "[run]\ntime_step_s = " + fmt::format("{:.9g}", 0.95 * carbide_tc / 5) + "\n",
+                               "carbide_dt.toml"));
+  try {
+    parse_config(two_balls + "[run]\ntime_step_s = " + fmt::format("{:.9g}", dt) + "\n", "carbide_dt.toml");
+    ADD_FAILURE() << "a step above the carbide ball's t_c/5 was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("contact.ball_vial"), std::string::npos) << e.what();
+  }
 }
 
 TEST_P(ConfigErrors, ParseConfigNamesTheKey) {

@@ -50,6 +50,75 @@ TYPED_TEST(HertzContact, ElasticImpactsMatchHertzsDurationAndPeakForce) {
   }
 }
 
+// Balls of other materials than ball[0]'s take their own laws: the collisions' balls get
+// materials 1 and 2 (ball_vial and ball_particle with material 1, ball_ball between 1 and
+// 2), whose variants have moduli no other law has; with and without friction (head-on, so
+// no tangential force), on the frictionless kernels and the frictional ones.
+TYPED_TEST(HertzContact, BallsOfOtherMaterialsTakeTheirOwnLaws) {
+  for (const double friction : {0.0, 0.3}) {
+    ContactLaws laws = hertz_laws(1.0);
+    auto variant = [&](double modulus) {
+      PairParams p;
+      p.form = PairForm::hertz;
+      p.restitution = 1.0;
+      p.friction = friction;
+      p.effective_modulus = modulus;
+      p.effective_shear_modulus = 0.4 * modulus;
+      return pair_law_from(p);
+    };
+    for (PairLaw& law : laws.law) law.friction = friction;
+    laws[ContactLaws::ball_slot(PairType::ball_vial, 1)] = variant(4e9);
+    laws[ContactLaws::ball_slot(PairType::ball_particle, 1)] = variant(7e8);
+    laws[ContactLaws::ball_pair_slot(1, 2)] = variant(3e9);
+    laws.ball_material[0] = 1;
+    laws.ball_material[1] = 2;
+    for (const Collision& c : all_collisions(0.02e-3)) {
+      double E = moduli[static_cast<int>(c.type)];
+      if (c.type == PairType::ball_vial) E = 4e9;
+      if (c.type == PairType::ball_particle) E = 7e8;
+      if (c.type == PairType::ball_ball) E = 3e9;
+      const HertzImpact want = hertz_impact(E, c.effective_radius, c.reduced_mass, approach_speed);
+      const Measured m = collide<TypeParam>(c, laws, want.duration / 1000, FrameTerms{});
+      ASSERT_TRUE(m.complete) << c.name;
+      std::printf("%-20s mu %.1f: t_c %.6e s (Hertz %.6e, %+.2e)  peak %.6e N (%+.2e)\n", c.name.c_str(), friction,
+                  m.contact_duration, want.duration, m.contact_duration / want.duration - 1, m.peak_force,
+                  m.peak_force / want.peak_force - 1);
+      EXPECT_NEAR(m.contact_duration, want.duration, 2e-3 * want.duration) << c.name << " mu " << friction;
+      EXPECT_NEAR(m.peak_force, want.peak_force, 2e-3 * want.peak_force) << c.name << " mu " << friction;
+    }
+  }
+}
+
+// The energy tally takes a ball's own law too: (2/5) K d^(5/2) with its material's E*, for a
+// ball pressed into the base and into a second ball of a third material.
+TYPED_TEST(HertzContact, BallsOfOtherMaterialsStoreTheirOwnElasticEnergy) {
+  ContactLaws laws = hertz_laws(1.0);
+  auto variant = [](double modulus) {
+    PairParams p;
+    p.form = PairForm::hertz;
+    p.restitution = 1.0;
+    p.effective_modulus = modulus;
+    return pair_law_from(p);
+  };
+  laws[ContactLaws::ball_slot(PairType::ball_vial, 1)] = variant(4e9);
+  laws[ContactLaws::ball_pair_slot(1, 2)] = variant(3e9);
+  laws.ball_material[0] = 1;
+  laws.ball_material[1] = 2;
+  const double d_wall = 2e-6, d_balls = 3e-6, small = 5e-3;
+  const double x = big_vial.half_length - ball_radius + d_wall;
+  const BodySpec ball{{x, 0, 0}, {}, ball_radius, ball_mass};
+  const BodySpec other{{x - ball_radius - small + d_balls, 0, 0}, {}, small, 4e-3};
+  const BodySpec grain{{0, 0, 0}, {}, grain_radius, grain_mass};
+  KernelSystem<TypeParam> sys({grain}, {ball, other}, big_vial, laws, 1e-7, 2 * grain_radius, 0.1e-3);
+  auto stored = [](double modulus, double r_star, double d) {
+    return 0.4 * (4.0 / 3.0 * modulus) * std::sqrt(r_star * d) * d * d;
+  };
+  const double want = stored(4e9, ball_radius, d_wall) + stored(3e9, ball_radius * small / (ball_radius + small), d_balls);
+  const double got = sys.energy_now(Vec3{}).elastic;
+  std::printf("elastic energy %.9e J (want %.9e)\n", got, want);
+  EXPECT_NEAR(got, want, 1e-6 * want);
+}
+
 // The dashpot grows with the contact's stiffness S_n = 2 E* sqrt(R* d), which makes the
 // restitution independent of the impact speed (Tsuji's form), and the factor
 // 2 sqrt(5/6) |beta(e)| makes it the input e.

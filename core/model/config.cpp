@@ -487,7 +487,17 @@ class Documenter {
   std::string path_;
 };
 
-// E* of every Hertz pair type, from the materials of its two bodies.
+MaterialPairModuli moduli_of(const Material& a, const Material& b) {
+  auto shear = [](const Material& m) { return m.youngs_modulus / (2 * (1 + m.poisson_ratio)); };
+  MaterialPairModuli out;
+  out.effective_modulus = 1 / ((1 - a.poisson_ratio * a.poisson_ratio) / a.youngs_modulus +
+                               (1 - b.poisson_ratio * b.poisson_ratio) / b.youngs_modulus);
+  out.effective_shear_modulus = 1 / ((2 - a.poisson_ratio) / shear(a) + (2 - b.poisson_ratio) / shear(b));
+  return out;
+}
+
+// E* and G* of every Hertz pair type, from the materials of its two bodies; with balls of
+// several materials, those of each ball pair type per material (ContactParams::ball_materials).
 void resolve_hertz_moduli(RunConfig& c) {
   auto material = [&](const std::string& key, const std::string& name) -> const Material& {
     const auto it = c.materials.find(name);
@@ -502,21 +512,44 @@ void resolve_hertz_moduli(RunConfig& c) {
   const BallParams first_ball = c.balls.empty() ? BallParams{} : c.balls[0];
   for (size_t i = 0; i < c.balls.size(); ++i) material(fmt::format("ball[{}].material", i), c.balls[i].material);
   const Material& ball = material("ball[0].material", first_ball.material);
+  bool hertz_ball_pair = false;
   for (int t = 0; t < 5; ++t) {
     PairParams& p = c.contact.pair[t];
     if (p.form != PairForm::hertz) continue;
-    const bool with_ball = t == 0 || t == 2 || t == 4;  // ball_vial, ball_particle, ball_ball
-    for (size_t i = 1; with_ball && i < c.balls.size(); ++i)
-      if (c.balls[i].material != first_ball.material)
-        fail(fmt::format("contact.{}: model = \"hertz\" needs one material for every ball (ball[0] is \"{}\", "
-                         "ball[{}] \"{}\"); give the balls one material", pair_names[t], first_ball.material, i,
-                         c.balls[i].material));
+    hertz_ball_pair |= t == 0 || t == 2 || t == 4;  // ball_vial, ball_particle, ball_ball
     const Material* body[5][2] = {{&ball, &vial}, {&powder, &vial}, {&ball, &powder}, {&powder, &powder}, {&ball, &ball}};
-    const Material &a = *body[t][0], &b = *body[t][1];
-    p.effective_modulus = 1 / ((1 - a.poisson_ratio * a.poisson_ratio) / a.youngs_modulus +
-                               (1 - b.poisson_ratio * b.poisson_ratio) / b.youngs_modulus);
-    auto shear = [](const Material& m) { return m.youngs_modulus / (2 * (1 + m.poisson_ratio)); };
-    p.effective_shear_modulus = 1 / ((2 - a.poisson_ratio) / shear(a) + (2 - b.poisson_ratio) / shear(b));
+    const MaterialPairModuli m = moduli_of(*body[t][0], *body[t][1]);
+    p.effective_modulus = m.effective_modulus;
+    p.effective_shear_modulus = m.effective_shear_modulus;
+  }
+  // The balls' materials in the order they first appear, ball[0]'s first.
+  std::vector<std::string> names;
+  std::vector<int> of_ball;
+  for (const BallParams& b : c.balls) {
+    const auto at = std::find(names.begin(), names.end(), b.material);
+    of_ball.push_back(static_cast<int>(at - names.begin()));
+    if (at == names.end()) names.push_back(b.material);
+  }
+  BallMaterials& balls = c.contact.ball_materials;
+  balls = BallMaterials{};
+  // Only Hertz's law tells the balls' materials apart.
+  if (!hertz_ball_pair || names.size() < 2) return;
+  if (names.size() > BallMaterials::max_materials)
+    fail(fmt::format("ball[{}].material = \"{}\": Hertz's law takes at most {} materials among the balls (they have "
+                     "{}); give some balls the same material",
+                     std::find(of_ball.begin(), of_ball.end(), BallMaterials::max_materials) - of_ball.begin(),
+                     names[BallMaterials::max_materials], BallMaterials::max_materials, names.size()));
+  if (c.balls.size() > BallMaterials::max_balls)
+    fail(fmt::format("ball: Hertz's law with balls of {} materials takes at most {} balls (there are {}); give every "
+                     "ball one material, or use fewer balls",
+                     names.size(), BallMaterials::max_balls, c.balls.size()));
+  balls.of_ball = of_ball;
+  for (const std::string& name : names) {
+    const Material& m = c.materials.at(name);
+    balls.with_vial.push_back(moduli_of(m, vial));
+    balls.with_powder.push_back(moduli_of(m, powder));
+    balls.with_ball.emplace_back();
+    for (const std::string& other : names) balls.with_ball.back().push_back(moduli_of(m, c.materials.at(other)));
   }
 }
 

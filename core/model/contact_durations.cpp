@@ -54,6 +54,37 @@ double hertz_damping_factor(double restitution) {
 
 double vial_side_radius(double a, double vial_radius) { return a / std::sqrt(1 - a / vial_radius); }
 
+namespace {
+// The bodies of one Hertz contact: reduced mass, effective radius, effective modulus.
+struct HertzBodies {
+  double m, R, E;
+};
+
+// A Hertz ball pair type's contacts, each ball (each pair of balls for ball_ball) with its
+// own mass, radius and material: the shortest of them is the one to check.
+std::vector<HertzBodies> hertz_ball_contacts(const RunConfig& c, int t, double grain, double a_grain) {
+  const BallMaterials& materials = c.contact.ball_materials;
+  auto material = [&](size_t i) { return materials.of_ball.empty() ? 0 : materials.of_ball[i]; };
+  auto moduli = [&](const std::vector<MaterialPairModuli>& per_material, size_t i) {
+    return materials.of_ball.empty() ? c.contact.pair[t].effective_modulus : per_material[material(i)].effective_modulus;
+  };
+  const double vial_radius = 0.5 * c.vial.diameter;
+  std::vector<HertzBodies> out;
+  for (size_t i = 0; i < c.balls.size(); ++i) {
+    const double m = c.balls[i].mass, a = 0.5 * c.balls[i].diameter;
+    if (t == 0) out.push_back({m, vial_side_radius(a, vial_radius), moduli(materials.with_vial, i)});
+    if (t == 2) out.push_back({m * grain / (m + grain), a * a_grain / (a + a_grain), moduli(materials.with_powder, i)});
+    for (size_t j = i + 1; t == 4 && j < c.balls.size(); ++j) {
+      const double mj = c.balls[j].mass, aj = 0.5 * c.balls[j].diameter;
+      const double E = materials.of_ball.empty() ? c.contact.pair[t].effective_modulus
+                                                 : materials.with_ball[material(i)][material(j)].effective_modulus;
+      out.push_back({m * mj / (m + mj), a * aj / (a + aj), E});
+    }
+  }
+  return out;
+}
+}  // namespace
+
 std::vector<DurationCheck> contact_duration_checks(const RunConfig& c) {
   // Reduced masses that occur, per pair type; the smallest gives the shortest contact.
   const double wall = std::numeric_limits<double>::infinity();
@@ -73,6 +104,7 @@ std::vector<DurationCheck> contact_duration_checks(const RunConfig& c) {
   const double grain = grain_mass(c.powder, smallest_grain);
   // Radii for Hertz pairs: the largest effective radius of each pair type, which gives its
   // shortest contact (t_c ~ (m*^2 / (R* E*^2 v))^(1/5)); the side wall's, above the base's.
+  // (A Hertz ball pair type takes each ball's own mass, radius and material instead.)
   double largest_ball = 0;
   for (auto& b : c.balls) largest_ball = std::max(largest_ball, 0.5 * b.diameter);
   const double a_grain = 0.5 * smallest_grain, vial_radius = 0.5 * c.vial.diameter;
@@ -94,11 +126,18 @@ std::vector<DurationCheck> contact_duration_checks(const RunConfig& c) {
     d.reduced_mass = k.m;
     const PairParams& p = c.contact.pair[k.type];
     if (p.form == PairForm::hertz) {
-      const HertzImpact h = hertz_impact(p.effective_modulus, k.R, k.m, hertz_check_speed);
+      std::vector<HertzBodies> bodies{{k.m, k.R, p.effective_modulus}};
+      if (k.type == 0 || k.type == 2 || k.type == 4) bodies = hertz_ball_contacts(c, k.type, grain, a_grain);
       d.hertz = true;
-      d.contact_duration = h.duration;
-      d.stiffness = 1.5 * h.peak_force / h.max_overlap;  // S_n = dF/dd at the deepest overlap
-      d.damping = hertz_damping_factor(p.restitution) * std::sqrt(d.stiffness * k.m);
+      d.contact_duration = std::numeric_limits<double>::infinity();
+      for (const HertzBodies& b : bodies) {
+        const HertzImpact h = hertz_impact(b.E, b.R, b.m, hertz_check_speed);
+        if (h.duration >= d.contact_duration) continue;
+        d.contact_duration = h.duration;
+        d.reduced_mass = b.m;
+        d.stiffness = 1.5 * h.peak_force / h.max_overlap;  // S_n = dF/dd at the deepest overlap
+        d.damping = hertz_damping_factor(p.restitution) * std::sqrt(d.stiffness * b.m);
+      }
       checks.push_back(d);
       continue;
     }

@@ -112,9 +112,27 @@ struct PairParams {
 inline constexpr const char* pair_names[] = {"ball_vial", "particle_vial", "ball_particle", "particle_particle",
                                              "ball_ball"};
 
+// Hertz's E* and G* of one pair of materials (Pa).
+struct MaterialPairModuli {
+  double effective_modulus = 0, effective_shear_modulus = 0;
+};
+
+// Balls of several materials under a Hertz ball pair type (resolve_hertz_moduli): the
+// ball pair types' moduli with a ball of each material. PairParams::effective_modulus of
+// ball_vial, ball_particle and ball_ball is that of ball[0]'s material (index 0).
+struct BallMaterials {
+  static constexpr int max_materials = 3;   // the kernels' law slots (kernels/contact_law.hpp)
+  static constexpr int max_balls = 16;      // balls whose material the kernels tell apart
+  std::vector<int> of_ball;                               // per ball; empty: every ball has ball[0]'s material
+  std::vector<MaterialPairModuli> with_vial, with_powder; // [m]
+  std::vector<std::vector<MaterialPairModuli>> with_ball; // [m1][m2]
+  int count() const { return static_cast<int>(with_vial.size()); }
+};
+
 struct ContactParams {
   PairParams pair[5];             // indexed by PairType
   bool clamp_attraction = true;   // clamp Eq. (1) at >= 0 (docs/model.md section 4)
+  BallMaterials ball_materials;   // derived from the materials, not read
   // Some pair type has friction or rolling resistance: the bodies rotate.
   bool frictional() const {
     for (const PairParams& p : pair)
