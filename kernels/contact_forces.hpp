@@ -83,8 +83,8 @@ KOKKOS_INLINE_FUNCTION Vec3 ball_on_particle(const ContactLaws& laws, const Bodi
   const double dist_sq = dot(d, d);
   const double reach = a + balls.radius(b);
   if (dist_sq >= reach * reach) return {};
-  return sphere_pair_force<Laws>(laws, laws.for_ball(PairType::ball_particle, b), m, balls.mass(b), d, dist_sq, a,
-                                 balls.radius(b), reach,
+  return sphere_pair_force<Laws>(laws, laws.for_ball<Laws>(PairType::ball_particle, b), m, balls.mass(b), d,
+                                 dist_sq, a, balls.radius(b), reach,
                            v - row(balls.velocity, b));
 }
 }  // namespace detail
@@ -185,7 +185,8 @@ void ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state, c
         using namespace detail;
         const Vec3 rb = row(balls.position, b), vb = row(balls.velocity, b);
         const double ab = balls.radius(b), mb = balls.mass(b);
-        Vec3 f = wall_force<Laws>(model, model.laws.for_ball(PairType::ball_vial, b), mb, rb, vb, ab);
+        const PairType wall = model.laws.for_ball<Laws>(PairType::ball_vial, b);
+        Vec3 f = wall_force<Laws>(model, wall, mb, rb, vb, ab);
         for (int o = 0; o < n_balls; ++o) {
           if (o == b) continue;
           const Vec3 d = rb - row(balls.position, o);
@@ -193,8 +194,8 @@ void ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state, c
           const double reach = ab + ao;
           const double dist_sq = dot(d, d);
           if (dist_sq >= reach * reach) continue;
-          f = f + sphere_pair_force<Laws>(model.laws, model.laws.for_balls(b, o), mb, balls.mass(o), d, dist_sq, ab,
-                                          ao, reach,
+          f = f + sphere_pair_force<Laws>(model.laws, model.laws.for_balls<Laws>(b, o), mb, balls.mass(o), d,
+                                          dist_sq, ab, ao, reach,
                                     vb - row(balls.velocity, o));
         }
         for (int c = 0; c < chunks; ++c) f = f + Vec3{partial(c, b, 0), partial(c, b, 1), partial(c, b, 2)};

@@ -57,28 +57,36 @@ inline constexpr int law_slots = static_cast<int>(PairType::count) + ball_law_va
 enum class LawSet { linear, any };
 
 struct ContactLaws {
-  // The five pair types' laws (for the balls: those of ball[0]'s material), then the ball
-  // pair types' variants for balls of other materials.
-  PairLaw law[law_slots];
   bool clamp_attraction = true;  // a dashpot must not pull surfaces together
   // Material of each ball among those of the balls, 0 = ball[0]'s (balls from
   // max_mixed_balls on have material 0).
   std::uint8_t ball_material[max_mixed_balls] = {};
+  // The five pair types' laws (for the balls: those of ball[0]'s material), then the ball
+  // pair types' variants for balls of other materials. (After the flags: the kernels read
+  // the clamp beside the first laws.)
+  PairLaw law[law_slots];
 
   KOKKOS_INLINE_FUNCTION const PairLaw& operator[](PairType t) const { return law[static_cast<int>(t)]; }
   KOKKOS_INLINE_FUNCTION PairLaw& operator[](PairType t) { return law[static_cast<int>(t)]; }
 
   // The law of ball b's contacts of type t (ball_vial or ball_particle): t itself, or the
   // variant for b's material. The result names a slot of `law`, beyond PairType::count for
-  // a variant.
-  KOKKOS_INLINE_FUNCTION PairType for_ball(PairType t, int b) const { return ball_slot(t, material_of(b)); }
+  // a variant. Kernels compiled for linear laws alone take t: only Hertz's law depends on
+  // the materials (contact_laws_from makes the linear variants copies).
+  template <LawSet Laws = LawSet::any>
+  KOKKOS_INLINE_FUNCTION PairType for_ball(PairType t, int b) const {
+    if (Laws == LawSet::linear) return t;
+    return ball_slot(t, material_of(b));
+  }
   // The law of type t (ball_vial or ball_particle) for a ball of material m.
   KOKKOS_INLINE_FUNCTION static PairType ball_slot(PairType t, int m) {
     if (m == 0) return t;
     return static_cast<PairType>(static_cast<int>(PairType::count) + 2 * (m - 1) + (t == PairType::ball_particle));
   }
   // The law of the contact between balls b and o.
+  template <LawSet Laws = LawSet::any>
   KOKKOS_INLINE_FUNCTION PairType for_balls(int b, int o) const {
+    if (Laws == LawSet::linear) return PairType::ball_ball;
     return ball_pair_slot(material_of(b), material_of(o));
   }
   // The ball_ball law between materials m1 and m2.

@@ -223,7 +223,7 @@ void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpa
           Vec3 xi, rolling;
           slots.read(ball_springs, i, held, xi, rolling);
           FrictionalForce out;
-          if (!sphere_contact_on<Laws>(model.laws, model.laws.for_ball(PairType::ball_particle, b),
+          if (!sphere_contact_on<Laws>(model.laws, model.laws.for_ball<Laws>(PairType::ball_particle, b),
                                        ri - row(balls.position, b), mi, ai, vi, wi, inertia_i, balls.mass(b),
                                        balls.radius(b), row(balls.velocity, b), row(balls.spin, b), xi, rolling, dt,
                                        advance, out, f, torque)) {
@@ -313,8 +313,9 @@ void frictional_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace
         const double ab = balls.radius(b), mb = balls.mass(b), inertia_b = sphere_inertia(mb, ab);
         Vec3 f, torque;
         TouchingBits every_slot;
-        frictional_wall_contacts<Laws>(model, model.laws.for_ball(PairType::ball_vial, b), mb, ab, rb, vb, wb, wall, b,
-                                       rolling_springs, every_slot, dt, advance, f, torque);
+        const PairType wall_law = model.laws.for_ball<Laws>(PairType::ball_vial, b);
+        frictional_wall_contacts<Laws>(model, wall_law, mb, ab, rb, vb, wb, wall, b, rolling_springs, every_slot, dt,
+                                       advance, f, torque);
         for (int o = 0; o < n_balls; ++o) {
           if (o == b) continue;
           const SpringSlots slots{3 * o, rolling_springs ? 3 * n_balls + 3 * o : -1};
@@ -322,7 +323,7 @@ void frictional_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace
           slots.read(ball_springs, b, true, xi, rolling);
           FrictionalForce out;
           const bool in_contact = sphere_contact_on<Laws>(
-              model.laws, model.laws.for_balls(b, o), rb - row(balls.position, o), mb, ab, vb, wb, inertia_b,
+              model.laws, model.laws.for_balls<Laws>(b, o), rb - row(balls.position, o), mb, ab, vb, wb, inertia_b,
               balls.mass(o), balls.radius(o), row(balls.velocity, o), row(balls.spin, o), xi, rolling, dt, advance,
               out, f, torque);
           if (!advance) continue;

@@ -177,6 +177,12 @@ TEST(ConfigErrorsBaseline, HertzBallsOfTwoMaterialsGetTheirOwnModuli) {
   EXPECT_DOUBLE_EQ(hertz_k(laws.for_balls(0, 2)), 4.0 / 3 * c.contact.pair[4].effective_modulus);
   EXPECT_DOUBLE_EQ(hertz_k(laws.for_balls(1, 2)), 4.0 / 3 * m.with_ball[0][1].effective_modulus);
   EXPECT_DOUBLE_EQ(hertz_k(laws.for_balls(2, 1)), 4.0 / 3 * m.with_ball[0][1].effective_modulus);
+  // The resolved config (what a run writes and --resume reads) gives the same moduli.
+  const RunConfig again = parse_config(resolved_config_toml(c), "resolved.toml");
+  EXPECT_EQ(again.contact.ball_materials.of_ball, m.of_ball);
+  ASSERT_EQ(again.contact.ball_materials.count(), 2);
+  EXPECT_EQ(again.contact.ball_materials.with_ball[0][1].effective_modulus, m.with_ball[0][1].effective_modulus);
+  EXPECT_EQ(again.contact.ball_materials.with_vial[1].effective_shear_modulus, m.with_vial[1].effective_shear_modulus);
   // ball_particle stays Eq. (1): its variant is the same law.
   EXPECT_EQ(laws[laws.for_ball(PairType::ball_particle, 1)].stiffness_per_mass,
             laws[PairType::ball_particle].stiffness_per_mass);
