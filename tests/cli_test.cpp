@@ -6,7 +6,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iterator>
+#include <sstream>
+#include <utility>
 
 #include "cli_support.hpp"
 #include "measure/impact_partner.hpp"
@@ -203,47 +206,68 @@ TEST(Cli, ConfigReferenceInDocsIsCurrent) {
       << "docs/config.md is stale: regenerate it with `millfire keys > docs/config.md`";
 }
 
-// A sweep over a reaction key simulates each seed's relaxation once and hands its positions
-// and velocities to every value, but with friction each run is simulated whole (a
-// relaxation handed on so would restart the spins and the contacts' springs from rest).
-TEST(Cli, ReactionSweepsShareTheRelaxationOnlyWithoutFriction) {
+// A sweep over a reaction key simulates each seed's relaxation once and hands it to every
+// value: as positions and velocities without friction; as the whole engine (the spins, the
+// contacts' springs, the ball's tracked hits) with friction or with the first grain the one
+// the ball hit hardest, where each value's run is then the run it would have been alone:
+// the same rows as sweeps of one value each (whose runs are whole), impacts included.
+TEST(Cli, ReactionSweepsShareTheRelaxationAndWithFrictionGiveTheRunsAlone) {
   ScratchDir scratch;
-  const std::string sweep = "sweep " + quoted(source_file("configs/small_test.toml")) +
-                            " --param reaction.rate_constant --values 0.05,0.07 --seeds 1 --until 0.012";
-  const CommandResult plain = run_cli(sweep + " --out " + quoted((scratch.path() / "plain").string()), scratch.path());
-  ASSERT_EQ(plain.exit_code, 0) << plain.err;
-  EXPECT_NE(plain.out.find("relaxation to t"), std::string::npos) << plain.out;
-  const CommandResult frictional =
-      run_cli(sweep + " --out " + quoted((scratch.path() / "frictional").string()) +
-                  " --set contact.particle_particle.friction=0.4",
-              scratch.path());
-  ASSERT_EQ(frictional.exit_code, 0) << frictional.err;
-  EXPECT_EQ(frictional.out.find("relaxation to t"), std::string::npos) << frictional.out;
-  EXPECT_NE(frictional.out.find("rate_constant = 0.07"), std::string::npos) << frictional.out;
-}
-
-// Nor is it shared where the values start the reaction differently, or where the first
-// grain is the one the ball hit hardest in the cycle before t_ign0 (tracked inside the
-// relaxation): each run is whole, ignites at its own t_ign0, and finds the grain hit.
-TEST(Cli, ReactionSweepsThatMoveOrChooseTheFirstIgnitionSimulateEachRunWhole) {
-  ScratchDir scratch;
-  // A sweep of small_test.toml over seed 1 into scratch/NAME; it shares no relaxation.
-  auto sweep = [&](const std::string& name, const std::string& arguments) {
-    const CommandResult r = run_cli("sweep " + quoted(source_file("configs/small_test.toml")) + " --seeds 1 " +
-                                        arguments + " --out " + quoted((scratch.path() / name).string()),
+  auto sweep = [&](const std::string& name, const std::string& values, const std::string& extra) {
+    const CommandResult r = run_cli("sweep " + quoted(source_file("configs/small_test.toml")) +
+                                        " --param reaction.rate_constant --values " + values + " --seeds 1 --until 0.06" +
+                                        extra + " --out " + quoted((scratch.path() / name).string()),
                                     scratch.path());
     EXPECT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_EQ(r.out.find("relaxation to t"), std::string::npos) << r.out;
     return r;
   };
-  sweep("moved", "--param reaction.ignition_start_time_s --values 0.005,0.015 --until 0.02");
+  // sweep_runs.csv's rows, less their wall time.
+  auto rows = [&](const std::string& name) {
+    std::vector<std::string> out;
+    std::istringstream in(read_text(scratch.path() / name / "sweep_runs.csv"));
+    std::string line;
+    std::getline(in, line);  // the header
+    while (std::getline(in, line)) out.push_back(line.substr(0, line.rfind(',')));
+    return out;
+  };
+  const CommandResult plain = sweep("plain", "0.05,0.07", "");
+  EXPECT_NE(plain.out.find("relaxation to t"), std::string::npos) << plain.out;
+  const std::pair<const char*, const char*> kinds[] = {
+      {"frictional", " --set contact.particle_particle.friction=0.4 --set contact.ball_particle.friction=0.4"},
+      {"hardest", " --set reaction.start=\\\"hardest_hit\\\""}};
+  for (const auto& [name, extra] : kinds) {
+    const CommandResult shared = sweep(name, "0.05,0.07", extra);
+    EXPECT_NE(shared.out.find("relaxation to t"), std::string::npos) << name << ": " << shared.out;
+    EXPECT_EQ(shared.err.find("igniting a random one"), std::string::npos) << name << ": " << shared.err;
+    const CommandResult first = sweep(std::string(name) + "_first", "0.05", extra);
+    const CommandResult second = sweep(std::string(name) + "_second", "0.07", extra);
+    EXPECT_EQ(first.out.find("relaxation to t"), std::string::npos) << first.out;
+    const std::vector<std::string> together = rows(name), first_alone = rows(std::string(name) + "_first"),
+                                   second_alone = rows(std::string(name) + "_second");
+    ASSERT_EQ(together.size(), 2u) << name;
+    ASSERT_EQ(first_alone.size(), 1u) << name;
+    ASSERT_EQ(second_alone.size(), 1u) << name;
+    EXPECT_EQ(together[0], first_alone[0]) << name;
+    EXPECT_EQ(together[1], second_alone[0]) << name;
+    std::printf("%s: %s\n%s: %s\n", name, together[0].c_str(), name, together[1].c_str());
+  }
+}
+
+// Nor is it shared where the values start the reaction at different times: each run is
+// whole and ignites at its own t_ign0.
+TEST(Cli, ReactionSweepsThatMoveTheFirstIgnitionSimulateEachRunWhole) {
+  ScratchDir scratch;
+  const CommandResult r =
+      run_cli("sweep " + quoted(source_file("configs/small_test.toml")) +
+                  " --seeds 1 --param reaction.ignition_start_time_s --values 0.005,0.015 --until 0.02 --out " +
+                  quoted((scratch.path() / "moved").string()),
+              scratch.path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.find("relaxation to t"), std::string::npos) << r.out;
   const auto first = read_csv(scratch.path() / "moved" / "sweep_runs.csv").numbers("first_ignition_s");
   ASSERT_EQ(first.size(), 2u);
   EXPECT_NEAR(first[0], 0.005, 1e-9);  // inside the base's relaxation: a shared one would skip it
   EXPECT_NEAR(first[1], 0.015, 1e-9);
-  const CommandResult hardest = sweep("hardest", "--param reaction.rate_constant --values 0.05,0.07 --until 0.012 "
-                                                 "--set reaction.start=\\\"hardest_hit\\\"");
-  EXPECT_EQ(hardest.err.find("igniting a random one"), std::string::npos) << hardest.err;
 }
 
 }  // namespace

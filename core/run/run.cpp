@@ -51,7 +51,10 @@ class ProgressLine {
 // The static start: settled from the placement, or a saved state restored.
 void settle_or_restore(Simulation& sim, const RunOptions& options, RunSummary& s) {
   const auto settle_start = clock_type::now();
-  if (options.start_state) {
+  if (options.start_engine) {
+    sim.resume(*options.start_engine);
+    s.settling.converged = true;
+  } else if (options.start_state) {
     sim.restore(*options.start_state, options.start_step);
     s.settling.converged = true;
   } else {
@@ -170,6 +173,8 @@ void shake(const RunConfig& config, const RunOptions& options, Simulation& sim, 
   s.impacts_lost = lost + outputs.impacts_lost();
   const HostState final_state = sim.copy_state(options.state_out ? StateParts::bodies_and_velocities : StateParts::bodies);
   if (options.state_out) *options.state_out = final_state;
+  if (options.engine_out) *options.engine_out = sim.checkpoint();
+  if (options.impacts_out) *options.impacts_out = impacts;
   measure(config, sim, outputs, impacts, final_state, s);
   outputs.finish(sim, final_state, s);
 }
@@ -202,6 +207,7 @@ RunSummary run_case(const RunConfig& config, const RunOptions& options) {
                    (options.resume->directory / checkpoint_file_name).string());
     } else {
       settle_or_restore(*sim, options, s);
+      if (options.start_engine && options.start_impacts) impacts = *options.start_impacts;
     }
     shake(config, options, *sim, outputs, impacts, s);
   } catch (const RunDiverged& e) {  // summary.* say so; the streams stay .partial

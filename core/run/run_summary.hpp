@@ -24,6 +24,12 @@ struct RunOptions {
   const HostState* start_state = nullptr;  // continue from this state (no settling) ...
   long start_step = 0;                     // ... saved at this step
   HostState* state_out = nullptr;          // the final state with velocities, if wanted
+  // Or the whole engine (spins, springs, the ball's tracked hits: what a checkpoint holds)
+  // with the impacts recorded before it, so that the run's figures are those of the whole:
+  const EngineCheckpoint* start_engine = nullptr;             // continue from this engine state (no settling)
+  const std::vector<ImpactEvent>* start_impacts = nullptr;    // ... after these impacts
+  EngineCheckpoint* engine_out = nullptr;                     // the engine's state at the end, if wanted
+  std::vector<ImpactEvent>* impacts_out = nullptr;            // every impact of the run, if wanted
   const ResumePoint* resume = nullptr;     // go on from this checkpoint (run/checkpoint.hpp)
   const EnsembleShare* ensemble = nullptr; // a sweep's share of the runs (run/ensemble.hpp); null: all
 };
