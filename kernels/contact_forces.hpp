@@ -84,8 +84,7 @@ KOKKOS_INLINE_FUNCTION Vec3 ball_on_particle(const ContactLaws& laws, const Bodi
   const double reach = a + balls.radius(b);
   if (dist_sq >= reach * reach) return {};
   return sphere_pair_force<Laws>(laws, laws.for_ball<Laws>(PairType::ball_particle, b), m, balls.mass(b), d,
-                                 dist_sq, a, balls.radius(b), reach,
-                           v - row(balls.velocity, b));
+                                 dist_sq, a, balls.radius(b), reach, v - row(balls.velocity, b));
 }
 }  // namespace detail
 
@@ -195,8 +194,7 @@ void ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state, c
           const double dist_sq = dot(d, d);
           if (dist_sq >= reach * reach) continue;
           f = f + sphere_pair_force<Laws>(model.laws, model.laws.for_balls<Laws>(b, o), mb, balls.mass(o), d,
-                                          dist_sq, ab, ao, reach,
-                                    vb - row(balls.velocity, o));
+                                          dist_sq, ab, ao, reach, vb - row(balls.velocity, o));
         }
         for (int c = 0; c < chunks; ++c) f = f + Vec3{partial(c, b, 0), partial(c, b, 1), partial(c, b, 2)};
         balls.force(b, 0) = f.x;
