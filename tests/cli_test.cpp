@@ -232,6 +232,14 @@ TEST(Cli, ReactionSweepsShareTheRelaxationAndWithFrictionGiveTheRunsAlone) {
   };
   const CommandResult plain = sweep("plain", "0.05,0.07", "");
   EXPECT_NE(plain.out.find("relaxation to t"), std::string::npos) << plain.out;
+  // Ending before t_ign0, the relaxation ends there too.
+  const CommandResult short_sweep =
+      run_cli("sweep " + quoted(source_file("configs/small_test.toml")) +
+                  " --param reaction.rate_constant --values 0.05,0.07 --seeds 1 --until 0.004 --out " +
+                  quoted((scratch.path() / "short").string()),
+              scratch.path());
+  EXPECT_EQ(short_sweep.exit_code, 0) << short_sweep.err;
+  EXPECT_NE(short_sweep.out.find("relaxation to t = 0.004 s"), std::string::npos) << short_sweep.out;
   const std::pair<const char*, const char*> kinds[] = {
       {"frictional", " --set contact.particle_particle.friction=0.4 --set contact.ball_particle.friction=0.4"},
       {"hardest", " --set reaction.start=\\\"hardest_hit\\\""}};

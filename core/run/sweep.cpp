@@ -201,7 +201,9 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
     RunOptions relax = options;
     relax.out_dir.clear();
     relax.progress = false;
-    relax.until = base.reaction.ignition_start_time;
+    // Up to t_ign0, or to --until where that comes first (no value ignites then).
+    relax.until = options.until >= 0 ? std::min(options.until, base.reaction.ignition_start_time)
+                                     : base.reaction.ignition_start_time;
     HostState relaxed;
     EngineCheckpoint relaxed_engine;
     std::vector<ImpactEvent> relaxation_impacts;
