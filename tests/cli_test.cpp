@@ -207,11 +207,11 @@ TEST(Cli, ConfigReferenceInDocsIsCurrent) {
 }
 
 // A sweep over a reaction key simulates each seed's relaxation once and hands it to every
-// value: as positions and velocities without friction; as the whole engine (the spins, the
-// contacts' springs, the ball's tracked hits) with friction or with the first grain the one
-// the ball hit hardest, where each value's run is then the run it would have been alone:
-// the same rows as sweeps of one value each (whose runs are whole), impacts included.
-TEST(Cli, ReactionSweepsShareTheRelaxationAndWithFrictionGiveTheRunsAlone) {
+// value as the whole engine (the spins, the contacts' springs, the ball's tracked hits):
+// each value's run is then the run it would have been alone, without friction, with it,
+// and with the first grain the one the ball hit hardest: the same rows as sweeps of one
+// value each (whose runs are whole), impacts included.
+TEST(Cli, ReactionSweepsShareTheRelaxationAndGiveTheRunsAlone) {
   ScratchDir scratch;
   auto sweep = [&](const std::string& name, const std::string& values, const std::string& extra) {
     const CommandResult r = run_cli("sweep " + quoted(source_file("configs/small_test.toml")) +
@@ -230,8 +230,6 @@ TEST(Cli, ReactionSweepsShareTheRelaxationAndWithFrictionGiveTheRunsAlone) {
     while (std::getline(in, line)) out.push_back(line.substr(0, line.rfind(',')));
     return out;
   };
-  const CommandResult plain = sweep("plain", "0.05,0.07", "");
-  EXPECT_NE(plain.out.find("relaxation to t"), std::string::npos) << plain.out;
   // Ending before t_ign0, the relaxation ends there too.
   const CommandResult short_sweep =
       run_cli("sweep " + quoted(source_file("configs/small_test.toml")) +
@@ -241,6 +239,7 @@ TEST(Cli, ReactionSweepsShareTheRelaxationAndWithFrictionGiveTheRunsAlone) {
   EXPECT_EQ(short_sweep.exit_code, 0) << short_sweep.err;
   EXPECT_NE(short_sweep.out.find("relaxation to t = 0.004 s"), std::string::npos) << short_sweep.out;
   const std::pair<const char*, const char*> kinds[] = {
+      {"plain", ""},
       {"frictional", " --set contact.particle_particle.friction=0.4 --set contact.ball_particle.friction=0.4"},
       {"hardest", " --set reaction.start=\\\"hardest_hit\\\""}};
   for (const auto& [name, extra] : kinds) {

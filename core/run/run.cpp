@@ -54,9 +54,6 @@ void settle_or_restore(Simulation& sim, const RunOptions& options, RunSummary& s
   if (options.start_engine) {
     sim.resume(*options.start_engine);
     s.settling.converged = true;
-  } else if (options.start_state) {
-    sim.restore(*options.start_state, options.start_step);
-    s.settling.converged = true;
   } else {
     s.settling = sim.settle();
   }
@@ -171,8 +168,7 @@ void shake(const RunConfig& config, const RunOptions& options, Simulation& sim, 
   const auto last = sim.drain_impacts(lost);
   impacts.insert(impacts.end(), last.begin(), last.end());
   s.impacts_lost = lost + outputs.impacts_lost();
-  const HostState final_state = sim.copy_state(options.state_out ? StateParts::bodies_and_velocities : StateParts::bodies);
-  if (options.state_out) *options.state_out = final_state;
+  const HostState final_state = sim.copy_state(StateParts::bodies);
   if (options.engine_out) *options.engine_out = sim.checkpoint();
   if (options.impacts_out) *options.impacts_out = impacts;
   measure(config, sim, outputs, impacts, final_state, s);

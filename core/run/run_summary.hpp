@@ -21,11 +21,9 @@ struct RunOptions {
   double until = -1;               // s; < 0: the config's end time
   bool progress = true;
   bool render = true;              // footage, where the config enables it and render/ is built
-  const HostState* start_state = nullptr;  // continue from this state (no settling) ...
-  long start_step = 0;                     // ... saved at this step
-  HostState* state_out = nullptr;          // the final state with velocities, if wanted
-  // Or the whole engine (spins, springs, the ball's tracked hits: what a checkpoint holds)
-  // with the impacts recorded before it, so that the run's figures are those of the whole:
+  // Continue from the whole engine (spins, springs, the ball's tracked hits: what a
+  // checkpoint holds) with the impacts recorded before it, so that the run's figures are
+  // those of the whole:
   const EngineCheckpoint* start_engine = nullptr;             // continue from this engine state (no settling)
   const std::vector<ImpactEvent>* start_impacts = nullptr;    // ... after these impacts
   EngineCheckpoint* engine_out = nullptr;                     // the engine's state at the end, if wanted

@@ -136,18 +136,15 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
   // The reaction does not act back on the grains' motion, so each seed's relaxation up to
   // the first ignition can be simulated once and every value continue from it, where every
   // value has one t_ign0 and one reaction.start (a value's earlier t_ign0 would fall inside
-  // the relaxation and never come). Without friction and with a random first grain it is
-  // handed on as positions and velocities (HostState), from a relaxation run with its
-  // ignition moved beyond the end; with friction (the spins and the contacts' springs) or
-  // reaction.start = "hardest_hit" (the ball's hits tracked over the cycle before t_ign0)
-  // as the whole engine (EngineCheckpoint), from the seed's own config run up to t_ign0:
-  // each value's run is then the run it would have been alone, step for step.
-  auto config_of = [&](unsigned long long seed, const std::string* value, const std::string& extra = "") {
+  // the relaxation and never come). The seed's own config is run up to t_ign0 and handed
+  // on as the whole engine (EngineCheckpoint: the spins, the contacts' springs, the ball's
+  // hits tracked over the cycle before t_ign0) with its impacts: each value's run is then
+  // the run it would have been alone, step for step.
+  auto config_of = [&](unsigned long long seed, const std::string* value) {
     std::vector<std::string> sets = spec.overrides;
     sets.push_back(fmt::format("run.seed={}", seed));
     sets.push_back("render.enabled=false");
     if (value && !spec.parameter.empty()) sets.push_back(spec.parameter + "=" + *value);
-    if (!extra.empty()) sets.push_back(extra);
     const std::string name = value ? fmt::format("{} [{} seed={}]", source,
                                                  spec.parameter.empty() ? "" : spec.parameter + "=" + *value, seed)
                                    : fmt::format("{} [seed={}]", source, seed);
@@ -197,33 +194,25 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
     if (to_run.empty()) continue;
     const RunConfig base = config_of(item.seed, nullptr);
     const bool relaxed_once = item.values.size() > 1;
-    const bool whole_engine = base.contact.frictional() || base.reaction.start == IgnitionStart::hardest_hit;
     RunOptions relax = options;
     relax.out_dir.clear();
     relax.progress = false;
     // Up to t_ign0, or to --until where that comes first (no value ignites then).
     relax.until = options.until >= 0 ? std::min(options.until, base.reaction.ignition_start_time)
                                      : base.reaction.ignition_start_time;
-    HostState relaxed;
+    // Handed on as the whole engine (spins, springs, the balls' open contacts, the ball's
+    // tracked hits) with the impacts so far: each value's run is the run it would be alone.
     EngineCheckpoint relaxed_engine;
     std::vector<ImpactEvent> relaxation_impacts;
-    if (whole_engine) {
-      relax.engine_out = &relaxed_engine;
-      relax.impacts_out = &relaxation_impacts;
-    } else {
-      relax.state_out = &relaxed;
-    }
+    relax.engine_out = &relaxed_engine;
+    relax.impacts_out = &relaxation_impacts;
     RunSummary mechanics;
     // Alone, a run's line is begun before it and ended after; shared, each line is whole.
     const char* const pending = share.alone() ? " ..." : "";
     if (relaxed_once) {
       if (share.alone()) fmt::print("millfire sweep: seed {}: relaxation to t = {:g} s{}", item.seed, relax.until, pending);
       std::fflush(stdout);
-      mechanics = run_case(whole_engine ? base
-                                        : config_of(item.seed, nullptr,
-                                                    fmt::format("reaction.ignition_start_time_s={}",
-                                                                2 * base.run.end_time + 1)),
-                           relax);
+      mechanics = run_case(base, relax);
       fmt::print("{} {:.0f} s wall\n", share.alone() ? "" : fmt::format("millfire sweep{}: seed {}: relaxation to t = {:g} s:", who, item.seed, relax.until),
                  mechanics.wall_seconds + mechanics.settle_wall_seconds);
     }
@@ -233,12 +222,9 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
       RunOptions run = options;
       run.out_dir.clear();
       run.progress = false;
-      if (relaxed_once && whole_engine) {
+      if (relaxed_once) {
         run.start_engine = &relaxed_engine;
         run.start_impacts = &relaxation_impacts;
-      } else if (relaxed_once) {
-        run.start_state = &relaxed;
-        run.start_step = static_cast<long>(std::llround(relax.until / config.run.time_step));
       }
       const std::string line = fmt::format("millfire sweep{}: {}{}seed {}", who,
                                            spec.parameter.empty() ? "" : spec.parameter + " = " + value,
@@ -248,9 +234,6 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
       SweepRow row{value, item.seed, run_case(config, run)};
       if (const int signal = interruption_signal()) throw Interrupted{signal};  // the runs done are kept
       if (relaxed_once) {
-        // Handed on as positions, the balls' open contacts are lost: the impacts are the
-        // relaxation's. The whole engine's run has every impact from the start.
-        if (!whole_engine) row.summary.impacts = mechanics.impacts;
         row.summary.steady_flow_time = mechanics.steady_flow_time;
         row.summary.settling = mechanics.settling;
         row.summary.wall_seconds += mechanics.wall_seconds / values.size();
