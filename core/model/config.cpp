@@ -533,13 +533,13 @@ void resolve_hertz_moduli(RunConfig& c) {
   BallMaterials& balls = c.contact.ball_materials;
   balls = BallMaterials{};
   // Only Hertz's law tells the balls' materials apart.
-  if (!hertz_ball_pair || names.size() < 2) return;
+  if (!hertz_ball_pair) return;
   if (names.size() > BallMaterials::max_materials)
     fail(fmt::format("ball[{}].material = \"{}\": Hertz's law takes at most {} materials among the balls (they have "
                      "{}); give some balls the same material",
                      std::find(of_ball.begin(), of_ball.end(), BallMaterials::max_materials) - of_ball.begin(),
                      names[BallMaterials::max_materials], BallMaterials::max_materials, names.size()));
-  if (c.balls.size() > BallMaterials::max_balls)
+  if (names.size() > 1 && c.balls.size() > BallMaterials::max_balls)
     fail(fmt::format("ball: Hertz's law with balls of {} materials takes at most {} balls (there are {}); give every "
                      "ball one material, or use fewer balls",
                      names.size(), BallMaterials::max_balls, c.balls.size()));

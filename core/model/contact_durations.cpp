@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace millfire {
 
@@ -64,21 +65,19 @@ struct HertzBodies {
 // own mass, radius and material: the shortest of them is the one to check.
 std::vector<HertzBodies> hertz_ball_contacts(const RunConfig& c, int t, double grain, double a_grain) {
   const BallMaterials& materials = c.contact.ball_materials;
-  auto material = [&](size_t i) { return materials.of_ball.empty() ? 0 : materials.of_ball[i]; };
-  auto moduli = [&](const std::vector<MaterialPairModuli>& per_material, size_t i) {
-    return materials.of_ball.empty() ? c.contact.pair[t].effective_modulus : per_material[material(i)].effective_modulus;
-  };
+  const std::vector<int>& of = materials.of_ball;
+  if (of.size() != c.balls.size())
+    throw std::logic_error("contact durations: the balls' materials are not resolved (resolve_hertz_moduli)");
   const double vial_radius = 0.5 * c.vial.diameter;
   std::vector<HertzBodies> out;
   for (size_t i = 0; i < c.balls.size(); ++i) {
     const double m = c.balls[i].mass, a = 0.5 * c.balls[i].diameter;
-    if (t == 0) out.push_back({m, vial_side_radius(a, vial_radius), moduli(materials.with_vial, i)});
-    if (t == 2) out.push_back({m * grain / (m + grain), a * a_grain / (a + a_grain), moduli(materials.with_powder, i)});
+    if (t == 0) out.push_back({m, vial_side_radius(a, vial_radius), materials.with_vial[of[i]].effective_modulus});
+    if (t == 2)
+      out.push_back({m * grain / (m + grain), a * a_grain / (a + a_grain), materials.with_powder[of[i]].effective_modulus});
     for (size_t j = i + 1; t == 4 && j < c.balls.size(); ++j) {
       const double mj = c.balls[j].mass, aj = 0.5 * c.balls[j].diameter;
-      const double E = materials.of_ball.empty() ? c.contact.pair[t].effective_modulus
-                                                 : materials.with_ball[material(i)][material(j)].effective_modulus;
-      out.push_back({m * mj / (m + mj), a * aj / (a + aj), E});
+      out.push_back({m * mj / (m + mj), a * aj / (a + aj), materials.with_ball[of[i]][of[j]].effective_modulus});
     }
   }
   return out;

@@ -117,13 +117,14 @@ struct MaterialPairModuli {
   double effective_modulus = 0, effective_shear_modulus = 0;
 };
 
-// Balls of several materials under a Hertz ball pair type (resolve_hertz_moduli): the
-// ball pair types' moduli with a ball of each material. PairParams::effective_modulus of
-// ball_vial, ball_particle and ball_ball is that of ball[0]'s material (index 0).
+// The balls' materials where some ball pair type takes Hertz's law (resolve_hertz_moduli;
+// else empty): the ball pair types' moduli with a ball of each material, numbered in the
+// order the balls first name them. PairParams::effective_modulus of ball_vial,
+// ball_particle and ball_ball is that of ball[0]'s material (index 0).
 struct BallMaterials {
   static constexpr int max_materials = 3;   // the kernels' law slots (kernels/contact_law.hpp)
-  static constexpr int max_balls = 16;      // balls whose material the kernels tell apart
-  std::vector<int> of_ball;                               // per ball; empty: every ball has ball[0]'s material
+  static constexpr int max_balls = 16;      // balls whose material the kernels tell apart (with 2 or more)
+  std::vector<int> of_ball;                               // per ball
   std::vector<MaterialPairModuli> with_vial, with_powder; // [m]
   std::vector<std::vector<MaterialPairModuli>> with_ball; // [m1][m2]
   int count() const { return static_cast<int>(with_vial.size()); }
