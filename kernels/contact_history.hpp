@@ -196,14 +196,16 @@ void ContactHistory<MemorySpace>::follow(const ExecSpace& exec, const NeighborRo
           const int place = start_i + k;
           const int j = rows.entries(place);
           int other = -1;  // the pair's place in j's row, found (and both linked) by the higher index's row
-          if (j < i)
-            for (int q = 0, first_j = rows.start(j); q < rows.count(j); ++q)
-              if (rows.entries(first_j + q) == i) {
-                other = first_j + q;
-                next_other(place) = other;
-                next_other(other) = place;
-                break;
-              }
+          if (j < i) {
+            // i is listed once in j's row, at no place one could guess: the whole row is
+            // compared without a branch (a loop leaving at the match mispredicts once a pair).
+            for (int q = rows.start(j), end = q + rows.count(j); q < end; ++q)
+              other = rows.entries(q) == i ? q : other;
+            if (other >= 0) {
+              next_other(place) = other;
+              next_other(other) = place;
+            }
+          }
           const bool owned = owns_pair(i, j, other);
           if (owned) next_owned(start_i + owning++) = k;
           const int j_was = renumbered ? order(j) : j;
@@ -259,7 +261,7 @@ void ContactHistory<MemorySpace>::follow(const ExecSpace& exec, const NeighborRo
   detail::replace_keeping_spare(other_place, spare_other_place, next_other);
   detail::replace_keeping_spare(owned, spare_owned, next_owned);
   detail::replace_keeping_spare(owned_count, spare_owned_count, next_owned_count);
-  results.lay_out(exec, rows, other_place);
+  results.lay_out(exec, rows, other_place, owned_count);
   if constexpr (!keeps_spares) {
     spare_pair = spare_rolling_pair = vector_view();
     spare_stretched = decltype(spare_stretched)();

@@ -251,28 +251,10 @@ template <class ExecSpace, class MemorySpace>
 void add_partner_contacts(const ExecSpace& exec, const SystemState<MemorySpace>& state,
                           const ContactHistory<MemorySpace>& history) {
   const auto powder = state.powder;
-  const auto first = history.results.first;
-  const auto value = history.results.value;
-  const auto in_reach = history.results.in_reach;
+  const auto results = history.results;
   Kokkos::parallel_for(
-      "millfire::forces::frictional_partner_contacts", grain_policy(exec, powder.size()), KOKKOS_LAMBDA(int i) {
-        using namespace detail;
-        bool any = false;
-        Vec3 f, torque;
-        for (int s = first(i), end = first(i + 1); s < end; ++s) {
-          if (!in_reach(s)) continue;
-          if (!any) {
-            f = row(powder.force, i);
-            torque = row(powder.torque, i);
-            any = true;
-          }
-          f = f + row_at(value, s, 0);
-          torque = torque + row_at(value, s, 3);
-        }
-        if (!any) return;
-        store_at(powder.force, i, 0, f);
-        store_at(powder.torque, i, 0, torque);
-      });
+      "millfire::forces::frictional_partner_contacts", grain_policy(exec, powder.size()),
+      KOKKOS_LAMBDA(int i) { results.add_to(powder, i); });
 }
 
 template <LawSet Laws, class ExecSpace, class MemorySpace>
@@ -341,13 +323,18 @@ void frictional_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace
       });
 }
 
+// Whether the force evaluation adds the partners' results to the grains (`added`), or
+// leaves them to the next step's first pass over the grains (kernels/fused_step.hpp).
+enum class PartnerContacts { added, left_to_next_kick };
+
 // Forces and torques on every body, the springs stretched over the step (advance) or only
 // read (hold: a force evaluation outside a step, as after placement or a restart).
 template <class ExecSpace, class MemorySpace>
 void compute_frictional_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state,
                                const NeighborList<MemorySpace>& neighbors, const ContactModel& model,
                                const ContactHistory<MemorySpace>& history,
-                               const BallReductionBuffer<MemorySpace>& buffer, HistoryUpdate update) {
+                               const BallReductionBuffer<MemorySpace>& buffer, HistoryUpdate update,
+                               PartnerContacts partners = PartnerContacts::added) {
   const bool advance = update == HistoryUpdate::advance;
   if (model.laws.all_linear()) {
     frictional_powder_forces<LawSet::linear>(exec, state, neighbors, model, history, advance);
@@ -356,7 +343,7 @@ void compute_frictional_forces(const ExecSpace& exec, const SystemState<MemorySp
     frictional_powder_forces<LawSet::any>(exec, state, neighbors, model, history, advance);
     frictional_ball_forces<LawSet::any>(exec, state, model, history, buffer, advance);
   }
-  add_partner_contacts(exec, state, history);
+  if (partners == PartnerContacts::added) add_partner_contacts(exec, state, history);
 }
 
 }  // namespace millfire

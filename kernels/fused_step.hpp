@@ -13,13 +13,16 @@
 // and the balls get a loop each and the powder's loop compiles to a tight inlined body.
 // There, between two steps nobody looks at, the powder's closing kick also moves into the
 // next kick-drift's pass: the step's two streams over the grains' positions, velocities
-// and forces become one.
+// and forces become one; with friction, the force stage's last pass (each grain adding the
+// contacts other grains own: kernels/pair_results.hpp) rides in it too.
 #include <Kokkos_Core.hpp>
+#include <stdexcept>
 
 #include "ball_impacts.hpp"
 #include "displacement_bound.hpp"
 #include "escaped_grains.hpp"
 #include "grain_policy.hpp"
+#include "pair_results.hpp"
 #include "reaction.hpp"
 #include "spin.hpp"
 #include "verlet.hpp"
@@ -68,11 +71,20 @@ template <bool Rotating, bool Spinning, class ExecSpace, class MemorySpace>
 DisplacementBound begin_step_in(const ExecSpace& exec, const BodyViews<MemorySpace>& powder,
                                 const BodyViews<MemorySpace>& balls, const KickDriftTerms& terms,
                                 const ClosingKickTerms& closing, const DisplacementWatch<MemorySpace>& watch,
-                                bool close_powder_first) {
+                                bool close_powder_first, const PairResults<MemorySpace>* partners) {
   const int n = powder.size();
   DisplacementBound bound;
   if constexpr (!fuse_body_loops<ExecSpace>) {
-    if (close_powder_first) {
+    if (close_powder_first && partners) {
+      const PairResults<MemorySpace> results = *partners;
+      Kokkos::parallel_reduce(
+          "millfire::step::partners_close_kick_drift_powder", grain_policy(exec, n),
+          KOKKOS_LAMBDA(int k, DisplacementBound& moved) {
+            results.add_to(powder, k);
+            watch.add(moved, k, close_then_kick_drift_body<Rotating, Spinning>(powder, k, closing, terms));
+          },
+          DisplacementBoundReducer(bound));
+    } else if (close_powder_first) {
       Kokkos::parallel_reduce(
           "millfire::step::close_kick_drift_powder", grain_policy(exec, n),
           KOKKOS_LAMBDA(int k, DisplacementBound& moved) {
@@ -113,21 +125,24 @@ DisplacementBound begin_step_in(const ExecSpace& exec, const BodyViews<MemorySpa
 // Returns the grains' displacements since the neighbour list's build, measured (and the
 // escaped grains marked) through `watch`. With `close_powder_first` (host backends only),
 // the previous step left the powder's closing kick undone (EndOfStep::powder_kick) and
-// this pass does it first, at the same frame `frame` (the previous step's end).
+// this pass does it first, at the same frame `frame` (the previous step's end); with
+// `partners` too, it first adds to each grain the frictional contacts other grains own
+// (PartnerContacts::left_to_next_kick), in the order their own pass adds them.
 template <class ExecSpace, class MemorySpace>
 DisplacementBound begin_step(const ExecSpace& exec, const BodyViews<MemorySpace>& powder,
                              const BodyViews<MemorySpace>& balls, const FrameTerms& frame, double dt,
                              const DisplacementWatch<MemorySpace>& watch, bool close_powder_first = false,
-                             bool spinning = false) {
+                             bool spinning = false, const PairResults<MemorySpace>* partners = nullptr) {
   const KickDriftTerms terms = kick_drift_terms(frame, dt);
   const ClosingKickTerms closing = closing_kick_terms(frame, dt);
+  if (partners && !(spinning && close_powder_first))
+    throw std::logic_error("begin_step: the partners' contacts are added only before a deferred closing kick");
+  const bool close = close_powder_first;
   if (spinning)
-    return terms.rotating
-               ? detail::begin_step_in<true, true>(exec, powder, balls, terms, closing, watch, close_powder_first)
-               : detail::begin_step_in<false, true>(exec, powder, balls, terms, closing, watch, close_powder_first);
-  return terms.rotating
-             ? detail::begin_step_in<true, false>(exec, powder, balls, terms, closing, watch, close_powder_first)
-             : detail::begin_step_in<false, false>(exec, powder, balls, terms, closing, watch, close_powder_first);
+    return terms.rotating ? detail::begin_step_in<true, true>(exec, powder, balls, terms, closing, watch, close, partners)
+                          : detail::begin_step_in<false, true>(exec, powder, balls, terms, closing, watch, close, partners);
+  return terms.rotating ? detail::begin_step_in<true, false>(exec, powder, balls, terms, closing, watch, close, partners)
+                        : detail::begin_step_in<false, false>(exec, powder, balls, terms, closing, watch, close, partners);
 }
 
 struct EndOfStep {

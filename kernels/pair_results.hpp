@@ -25,6 +25,8 @@
 #include "grain_policy.hpp"
 #include "neighbor_list.hpp"
 #include "pair_ownership.hpp"
+#include "table_rows.hpp"
+#include "vec3.hpp"
 #include "view_bytes.hpp"
 
 namespace millfire {
@@ -37,11 +39,12 @@ struct PairResults {
   index_view in_reach;  // int, not char: a char store may alias anything
   Kokkos::View<std::uint64_t*, MemorySpace> reach_marks;
 
-  // The slots of a new layout of the list (`rows`, with each place's other place), no
-  // pair in reach. The Views are kept while they are large enough (reallocating on a GPU
-  // would synchronise it with the host).
+  // The slots of a new layout of the list (`rows`, with each place's other place and each
+  // row's count of owning places), no pair in reach. The Views are kept while they are
+  // large enough (reallocating on a GPU would synchronise it with the host).
   template <class ExecSpace>
-  void lay_out(const ExecSpace& exec, const NeighborRows<MemorySpace>& rows, const index_view& other_place) {
+  void lay_out(const ExecSpace& exec, const NeighborRows<MemorySpace>& rows, const index_view& other_place,
+               const index_view& owned_count) {
     const int n = static_cast<int>(rows.count.extent(0));
     const std::size_t places = rows.entries.extent(0), slots = places / 2 + 1;
     sized(value, slots, "millfire::pairs::value");
@@ -53,8 +56,7 @@ struct PairResults {
     Kokkos::parallel_scan(
         "millfire::pairs::first", light_policy(exec, n), KOKKOS_LAMBDA(int i, int& sum, bool final) {
           if (final) first_of(i) = sum;
-          for (int place = rows.start(i), end = place + rows.count(i); place < end; ++place)
-            sum += !owns_pair(i, rows.entries(place), other_place(place));
+          sum += rows.count(i) - owned_count(i);
           if (final && i == n - 1) first_of(n) = sum;
         });
     if (n == 0) Kokkos::deep_copy(exec, first, 0);
@@ -67,6 +69,27 @@ struct PairResults {
             if (!owns_pair(i, rows.entries(place), other)) slot_of(other) = next++;
           }
         });
+  }
+
+  // Grain i's force and torque with the contacts that other grains own added from its
+  // slots, in row order (those in reach).
+  template <class Bodies>
+  KOKKOS_FORCEINLINE_FUNCTION void add_to(const Bodies& powder, int i) const {
+    bool any = false;
+    Vec3 f, torque;
+    for (int s = first(i), end = first(i + 1); s < end; ++s) {
+      if (!in_reach(s)) continue;
+      if (!any) {
+        f = detail::row_at(powder.force, i, 0);
+        torque = detail::row_at(powder.torque, i, 0);
+        any = true;
+      }
+      f = f + detail::row_at(value, s, 0);
+      torque = torque + detail::row_at(value, s, 3);
+    }
+    if (!any) return;
+    detail::store_at(powder.force, i, 0, f);
+    detail::store_at(powder.torque, i, 0, torque);
   }
 
   std::size_t device_bytes() const { return view_bytes(first, slot, value, in_reach, reach_marks); }

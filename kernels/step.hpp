@@ -75,10 +75,14 @@ struct NoStepHooks {
 // through a reduction over the grains.
 // With friction, `update` says whether the springs are stretched over a step (inside one)
 // or only read (a force evaluation between steps).
+// With friction, `partners` may leave the contacts that other grains own to be added by
+// the next step's first pass (a deferred closing kick: kernels/fused_step.hpp).
 template <class ExecSpace, class MemorySpace>
-void compute_forces(const ExecSpace& exec, StepSystem<MemorySpace>& s, HistoryUpdate update = HistoryUpdate::hold) {
+void compute_forces(const ExecSpace& exec, StepSystem<MemorySpace>& s, HistoryUpdate update = HistoryUpdate::hold,
+                    PartnerContacts partners = PartnerContacts::added) {
   if (s.history.on)
-    return compute_frictional_forces(exec, s.state, s.neighbors, s.model, s.history, s.ball_buffer, update);
+    return compute_frictional_forces(exec, s.state, s.neighbors, s.model, s.history, s.ball_buffer, update,
+                                     partners);
   compute_powder_forces(exec, s.state, s.neighbors, s.model);
   compute_ball_forces(exec, s.state, s.model, s.ball_buffer);
 }
@@ -133,9 +137,9 @@ template <class ExecSpace, class MemorySpace>
 DisplacementBound kick_drift_stage(const ExecSpace& exec, StepSystem<MemorySpace>& s, const FrameTerms& now,
                                    double dt, StepForm form) {
   const bool spinning = s.history.on;
-  if (form == StepForm::fused)
+  if (form == StepForm::fused)  // with a deferred kick, the frictional partners' contacts were left to it too
     return begin_step(exec, s.state.powder, s.state.balls, now, dt, s.neighbors.watch(), s.powder_kick_pending,
-                      spinning);
+                      spinning, spinning && s.powder_kick_pending ? &s.history.results : nullptr);
   if (s.powder_kick_pending)
     throw std::logic_error("the plain step began with a closing kick left undone by a fused one");
   const KickDriftTerms terms = kick_drift_terms(now, dt);
@@ -186,7 +190,8 @@ void verlet_step(const ExecSpace& exec, StepSystem<MemorySpace>& s, const FrameT
     hooks.rebuilt();
   }
   hooks.done(StepStage::neighbours);
-  compute_forces(exec, s, HistoryUpdate::advance);
+  compute_forces(exec, s, HistoryUpdate::advance,
+                 end.powder_kick ? PartnerContacts::added : PartnerContacts::left_to_next_kick);
   hooks.done(StepStage::forces);
   closing_kick_stage(exec, s, next, dt, end, form);
   hooks.done(StepStage::closing_kick);

@@ -102,8 +102,9 @@ bool expect_the_same_bits_in_both_forms(const RunConfig& c) {
   EXPECT_EQ(launched(plain, "millfire::spin::half_kick"), spinning);
   EXPECT_TRUE(launched(plain, "millfire::step::plain::kinetics_powder"));
   EXPECT_TRUE(launched(plain, "millfire::step::plain::impacts_balls"));
-  if (can_defer_powder_kick<ExecSpace>)
-    EXPECT_TRUE(launched(fused, "millfire::step::close_kick_drift_powder"));
+  if (can_defer_powder_kick<ExecSpace>)  // with friction, the partners' contacts ride in the deferred kick
+    EXPECT_TRUE(launched(fused, spinning ? "millfire::step::partners_close_kick_drift_powder"
+                                         : "millfire::step::close_kick_drift_powder"));
   else
     EXPECT_TRUE(launched(fused, "millfire::step::kick_kinetics_impacts"));
   EXPECT_GT(fused.builds, 10);
