@@ -213,10 +213,11 @@ TEST(Cli, ConfigReferenceInDocsIsCurrent) {
 // value each (whose runs are whole), impacts included.
 TEST(Cli, ReactionSweepsShareTheRelaxationAndGiveTheRunsAlone) {
   ScratchDir scratch;
-  auto sweep = [&](const std::string& name, const std::string& values, const std::string& extra) {
+  auto sweep = [&](const std::string& name, const std::string& values, const std::string& extra,
+                   const std::string& until = "0.06") {
     const CommandResult r = run_cli("sweep " + quoted(source_file("configs/small_test.toml")) +
-                                        " --param reaction.rate_constant --values " + values + " --seeds 1 --until 0.06" +
-                                        extra + " --out " + quoted((scratch.path() / name).string()),
+                                        " --param reaction.rate_constant --values " + values + " --seeds 1 --until " +
+                                        until + extra + " --out " + quoted((scratch.path() / name).string()),
                                     scratch.path());
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return r;
@@ -231,12 +232,7 @@ TEST(Cli, ReactionSweepsShareTheRelaxationAndGiveTheRunsAlone) {
     return out;
   };
   // Ending before t_ign0, the relaxation ends there too.
-  const CommandResult short_sweep =
-      run_cli("sweep " + quoted(source_file("configs/small_test.toml")) +
-                  " --param reaction.rate_constant --values 0.05,0.07 --seeds 1 --until 0.004 --out " +
-                  quoted((scratch.path() / "short").string()),
-              scratch.path());
-  EXPECT_EQ(short_sweep.exit_code, 0) << short_sweep.err;
+  const CommandResult short_sweep = sweep("short", "0.05,0.07", "", "0.004");
   EXPECT_NE(short_sweep.out.find("relaxation to t = 0.004 s"), std::string::npos) << short_sweep.out;
   const std::pair<const char*, const char*> kinds[] = {
       {"plain", ""},
