@@ -210,7 +210,8 @@ TEST(Cli, ConfigReferenceInDocsIsCurrent) {
 // value as the whole engine (the spins, the contacts' springs, the ball's tracked hits):
 // each value's run is then the run it would have been alone, without friction, with it,
 // and with the first grain the one the ball hit hardest: the same rows as sweeps of one
-// value each (whose runs are whole), impacts included.
+// value each (whose runs are whole), impacts included; a resumed sweep with one run left
+// runs it alone.
 TEST(Cli, ReactionSweepsShareTheRelaxationAndGiveTheRunsAlone) {
   ScratchDir scratch;
   auto sweep = [&](const std::string& name, const std::string& values, const std::string& extra,
@@ -254,6 +255,13 @@ TEST(Cli, ReactionSweepsShareTheRelaxationAndGiveTheRunsAlone) {
     EXPECT_EQ(together[1], second_alone[0]) << name;
     std::printf("%s: %s\n%s: %s\n", name, together[0].c_str(), name, together[1].c_str());
   }
+  // Resumed with one value's run left, the sweep runs it alone, without a relaxation, and
+  // gives the rows of the sweep done at once.
+  sweep("resumed", "0.05", "");
+  const CommandResult resumed = sweep("resumed", "0.05,0.07", "");
+  EXPECT_NE(resumed.out.find("finished before"), std::string::npos) << resumed.out;
+  EXPECT_EQ(resumed.out.find("relaxation to t"), std::string::npos) << resumed.out;
+  EXPECT_EQ(rows("resumed"), rows("plain"));
 }
 
 // Nor is it shared where the values start the reaction at different times: each run is

@@ -193,7 +193,8 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
     }
     if (to_run.empty()) continue;
     const RunConfig base = config_of(item.seed, nullptr);
-    const bool relaxed_once = item.values.size() > 1;
+    // One run left (the others finished before) is run alone: the same run without a hand-over.
+    const bool relaxed_once = to_run.size() > 1;
     RunOptions relax = options;
     relax.out_dir.clear();
     relax.progress = false;
@@ -234,9 +235,8 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
       SweepRow row{value, item.seed, run_case(config, run)};
       if (const int signal = interruption_signal()) throw Interrupted{signal};  // the runs done are kept
       if (relaxed_once) {
-        row.summary.steady_flow_time = mechanics.steady_flow_time;
         row.summary.settling = mechanics.settling;
-        row.summary.wall_seconds += mechanics.wall_seconds / values.size();
+        row.summary.wall_seconds += mechanics.wall_seconds / to_run.size();
       }
       const auto& r = row.summary.reaction;
       fmt::print("{} t95 = {}, cycles = {}, impact speed {:.2f} m/s ({:.0f} s wall)\n", share.alone() ? "" : line + ":",
