@@ -121,6 +121,15 @@ TYPED_TEST(FrictionContact, StickingImpactReversesTheContactPointsTangentialVelo
   EXPECT_NEAR(r.velocity[1], 3.0 / 7 * v_t, 2e-4 * v_t);
   EXPECT_NEAR(a_w, 10.0 / 7 * v_t, 2e-4 * v_t);
   EXPECT_NEAR(-r.velocity[0], v_n, 1e-3 * v_n);
+  // Without damping and without slip the impact keeps the energy: 3/7 of v_t and a w = 10/7
+  // v_t carry (9/49 + 2/5 100/49) = 1 of the tangential energy, as translation and spin.
+  const double before = 0.5 * grain_mass * (v_n * v_n + v_t * v_t);
+  const double inertia = 0.4 * grain_mass * grain_radius * grain_radius;
+  double after = 0;
+  for (int c = 0; c < 3; ++c)
+    after += 0.5 * grain_mass * r.velocity[c] * r.velocity[c] + 0.5 * inertia * r.spin[c] * r.spin[c];
+  std::printf("stick: kinetic energy after / before %.9f\n", after / before);
+  EXPECT_NEAR(after / before, 1.0, 1e-4);
 }
 
 // A grain resting on the +x base under gravity g (along +x), thrown along y at v0.
