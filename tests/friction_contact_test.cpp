@@ -5,7 +5,8 @@
 //    whatever the normal and tangential laws (linear and Hertz-Mindlin);
 //  - in stick (psi below 7/2 mu, e = 1, k_t = 2/7 k_n: the tangential spring's period is
 //    the normal one) the contact point's tangential velocity is returned reversed, so the
-//    sphere leaves with 3/7 v_t and a w = 10/7 v_t (Maw, Barber and Fawcett's regimes);
+//    sphere leaves with 3/7 v_t and a w = 10/7 v_t (Maw, Barber and Fawcett's regimes),
+//    its kinetic energy kept;
 //  - a sphere thrown sliding along a floor rolls at 5/7 of its speed after the transition,
 //    and with a rolling friction mu_r then slows at 5/7 mu_r g (constant torque, or the
 //    EPSD spring fully mobilised);
