@@ -74,6 +74,8 @@ MovieWriter::MovieWriter(std::filesystem::path path, int width, int height, int 
     : path_(std::move(path)), width_(width), height_(height), channels_(channels) {
   partial_path_ = path_;
   partial_path_.replace_extension(".partial.mp4");
+  std::error_code stale;
+  std::filesystem::remove(partial_path_, stale);  // a link standing there is removed, never written through
   const std::string size = std::to_string(width) + "x" + std::to_string(height);
   const std::string rate = std::to_string(kMoviePlaybackFps);
   // yuv420p needs even sizes: pad by one black row/column where odd.
@@ -118,7 +120,14 @@ MovieWriter::MovieWriter(std::filesystem::path path, int width, int height, int 
   posix_spawn_file_actions_adddup2(&actions, fds[0], STDIN_FILENO);
   posix_spawn_file_actions_addclose(&actions, fds[0]);
   posix_spawn_file_actions_addclose(&actions, fds[1]);
-  const int status = posix_spawnp(&child_, "ffmpeg", &actions, nullptr, argv.data(), environ);
+  // In a process group of its own: a signal to millfire's group (Ctrl-C, `kill -- -PGID`)
+  // asks millfire to stop and must not kill the encoder of a movie it is finishing.
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attributes, 0);
+  const int status = posix_spawnp(&child_, "ffmpeg", &actions, &attributes, argv.data(), environ);
+  posix_spawnattr_destroy(&attributes);
   posix_spawn_file_actions_destroy(&actions);
   ::close(fds[0]);
   if (status != 0) {

@@ -1,6 +1,8 @@
 #include "png_writer.hpp"
 
+#include <fcntl.h>
 #include <png.h>
+#include <unistd.h>
 #include <zlib.h>
 
 #include <cerrno>
@@ -63,8 +65,14 @@ void write_png_atomically(const std::filesystem::path& path, const Image& image)
   if (image.channels != 1 && image.channels != 3)
     throw std::runtime_error("PNG writer: images must have 1 or 3 channels, not " + std::to_string(image.channels));
   const std::filesystem::path partial = path.string() + ".partial";
-  std::FILE* file = std::fopen(partial.c_str(), "wb");
-  if (file == nullptr) throw std::runtime_error("cannot write " + partial.string() + ": " + std::strerror(errno));
+  // Made anew: a link standing at the .partial's name is removed, never written through.
+  ::unlink(partial.c_str());
+  const int fd = ::open(partial.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  std::FILE* file = fd < 0 ? nullptr : ::fdopen(fd, "wb");
+  if (file == nullptr) {
+    if (fd >= 0) ::close(fd);
+    throw std::runtime_error("cannot write " + partial.string() + ": " + std::strerror(errno));
+  }
   PngError png_error;
   const bool encoded = encode(file, image, png_error);
   const bool closed = std::fclose(file) == 0;
