@@ -153,10 +153,16 @@ int main(int argc, char** argv) {
     // A resumed run takes the config it was started with from its directory.
     std::optional<millfire::ResumePoint> resume;
     if (run->parsed() && !resume_dir.empty()) {
-      if (!config_path.empty() || !sets.empty() || until != -1)
-        throw millfire::ConfigError("config error: --resume: the run goes on with its own config and end time; give "
-                                    "no CONFIG, --set or --until");
+      if (!config_path.empty() || !sets.empty() || until != -1 || run->count("--out"))
+        throw millfire::ConfigError(
+            "config error: --resume: the run goes on in its own directory with its own config "
+            "and end time; give no CONFIG, --out, --set or --until");
       resume = millfire::find_resume_point(resume_dir);
+      if (resume->finished_staging) {
+        fmt::print("millfire: the run had written its last file when it was stopped; its files are now in {}/\n",
+                   resume_dir);
+        return 0;
+      }
       config_path = (resume->directory / "config.resolved.toml").string();
     }
     millfire::ConfigSource source = millfire::config_source(config_path);
@@ -261,9 +267,12 @@ int main(int argc, char** argv) {
     }
     const millfire::RunSummary summary = millfire::run_case(config, options);
     fmt::print("{}", millfire::summary_text(config, summary));
-    if (const int signal = millfire::interruption_signal()) {
+    if (const int signal = millfire::interruption_signal(); signal && !summary.complete) {
       fmt::print(stderr, "millfire: {}; the run so far is in {}/ (\"complete\": false)\n", summary.stopped, out_dir);
       return 128 + signal;
+    } else if (signal) {  // it came after the last step: the run finished its files and is complete
+      fmt::print(stderr, "millfire: {} came after the last step; the run finished (\"complete\": true)\n",
+                 millfire::signal_name(signal));
     }
     fmt::print("millfire: outputs in {}/\n", out_dir);
     return 0;

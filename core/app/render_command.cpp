@@ -1,13 +1,14 @@
 #include "app/render_command.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <fstream>
 #include <regex>
 #include <sstream>
 #include <stdexcept>
-#include <toml++/toml.h>
 
+#include "io/run_marker.hpp"
 #include "io/vtp_writer.hpp"
 #include "model/config.hpp"
 #include "model/config_override.hpp"
@@ -20,6 +21,9 @@ namespace fs = std::filesystem;
 
 int rerender_run(const RerenderOptions& o) {
   if (!footage_available()) throw std::runtime_error("this build has no renderer (configure with MILLFIRE_ENABLE_RENDER=ON)");
+  if (const auto links = links_within(o.run_dir); !links.empty())
+    throw std::runtime_error(fmt::format("{}: {} is a symbolic link, and millfire makes none; remove it",
+                                         o.run_dir.string(), links.front()));
   const fs::path config_file = o.run_dir / "config.resolved.toml";
   if (!fs::exists(config_file))
     throw std::runtime_error(fmt::format("{}: not a millfire run directory (no config.resolved.toml)", o.run_dir.string()));
@@ -61,6 +65,13 @@ int rerender_run(const RerenderOptions& o) {
   for (std::string line; std::getline(pvd, line);) {
     std::smatch m;
     if (!std::regex_search(line, m, entry)) continue;
+    // A snapshot is one of the run's own: snapshots/NAME.vtp, never a path out of the run.
+    const fs::path name = m[1].str();
+    if (name.is_absolute() || name.parent_path() != "snapshots" || name.extension() != ".vtp")
+      throw std::runtime_error(
+          fmt::format("{}: entry \"{}\" is not one of the run's snapshots (snapshots/NAME.vtp); "
+                      "the collection is damaged",
+                      collection.string(), name.string()));
     const HostState state = read_vtp_snapshot(o.run_dir / m[1].str());
     const size_t grains = state.powder_radius.size(), balls = state.ball_radius.size();
     if (grains != static_cast<size_t>(config.powder.count) || balls != config.balls.size())
@@ -70,7 +81,14 @@ int rerender_run(const RerenderOptions& o) {
     footage->observe(state, motion->at(state.time));
     ++rendered;
   }
+  if (rendered == 0)
+    throw std::runtime_error(fmt::format("{}: lists no snapshot; the collection is damaged", collection.string()));
   footage->finish(out);
+  if (o.out_dir.empty()) {  // the frames went into the run: its marker lists them
+    std::vector<std::string> written;
+    for (const std::string& f : files_within(out)) written.push_back("rerender/" + f);
+    record_in_run(o.run_dir, written);
+  }
   return rendered;
 }
 

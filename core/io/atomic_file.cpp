@@ -4,28 +4,26 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "io/exclusive_file.hpp"
+
 namespace millfire {
 
 AtomicFile::AtomicFile(std::filesystem::path path) : path_(std::move(path)) {
   partial_ = path_;
   partial_ += ".partial";
-  file_ = std::fopen(partial_.c_str(), "wb");
-  if (!file_) throw std::runtime_error(partial_.string() + ": cannot write (" + std::strerror(errno) + ")");
+  file_ = create_new_file(partial_);
 }
 
 AtomicFile::AtomicFile(std::filesystem::path path, std::uintmax_t length) : path_(std::move(path)) {
   partial_ = path_;
   partial_ += ".partial";
+  namespace fs = std::filesystem;
   std::error_code ec;
-  if (!std::filesystem::exists(partial_) && std::filesystem::exists(path_))
-    std::filesystem::rename(path_, partial_);  // a run stopped by a signal closed its streams
-  const std::uintmax_t found = std::filesystem::file_size(partial_, ec);
-  if (ec || found < length)
-    throw std::runtime_error(partial_.string() + ": missing or shorter than the checkpoint says; the run cannot go on");
-  std::filesystem::resize_file(partial_, length);
-  file_ = std::fopen(partial_.c_str(), "ab");
-  if (!file_) throw std::runtime_error(partial_.string() + ": cannot write (" + std::strerror(errno) + ")");
-  std::fseek(file_, 0, SEEK_END);
+  if (!fs::exists(fs::symlink_status(partial_, ec)) && fs::exists(fs::symlink_status(path_, ec)))
+    fs::rename(path_, partial_);  // a run stopped by a signal closed its streams
+  if (!fs::exists(fs::symlink_status(partial_, ec)))
+    throw std::runtime_error(partial_.string() + ": missing; the run cannot go on");
+  file_ = continue_regular_file(partial_, length);
 }
 
 std::uintmax_t AtomicFile::length() {

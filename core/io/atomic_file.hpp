@@ -1,6 +1,8 @@
 #pragma once
 // Output that never looks complete unless it is: written to NAME.partial and renamed to
-// NAME by commit(). A killed run leaves only .partial files behind.
+// NAME by commit(). A killed run leaves only .partial files behind. The .partial is made
+// anew (a link standing at its name is replaced, never written through), and commit()'s
+// rename replaces whatever stands at NAME.
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>

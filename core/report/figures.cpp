@@ -307,6 +307,7 @@ std::vector<Figure> make_figures(const RunDirectory& run, const IgnitionPeakAnal
     if (!wanted[i]) figures[i].note = missing[i];
   }
   write_file_atomically(folder / "figures.gp", script);
+  fs::remove(folder / "figures.log");  // the shell's redirection below would write through a link
   const std::string program = find_program(gnuplot);
   if (program.empty()) {
     gnuplot_error = fmt::format("gnuplot not found on the PATH (install gnuplot-nox): no figures drawn; the "

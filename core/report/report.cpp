@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 
+#include "io/run_marker.hpp"
 #include "measure/ignition_peaks.hpp"
 #include "model/config.hpp"
 #include "model/default_config.hpp"
@@ -171,6 +172,10 @@ int run_report(const fs::path& run_dir, const ReportOptions& options) {
   std::vector<SeedFigures> seeds;
   std::vector<std::string> seed_notes;
   try {
+    // A link in the run would have the report read or write a file outside it.
+    if (const auto links = links_within(run_dir); !links.empty())
+      throw std::runtime_error(fmt::format("{}: {} is a symbolic link, and millfire makes none; remove it",
+                                           run_dir.string(), links.front()));
     run = read_run_directory(run_dir);
   } catch (const std::exception& e) {
     fmt::print(stderr, "millfire report: {}\n", e.what());
@@ -244,6 +249,10 @@ int run_report(const fs::path& run_dir, const ReportOptions& options) {
   };
   add_frames(run, ignition, bright, complete, page);
   write_report_page(run_dir, page);
+  // The run's marker lists the report's files too: a run that replaces this one removes them.
+  std::vector<std::string> written = {"report.html", "report.md"};
+  for (const std::string& f : files_within(run_dir / "report")) written.push_back("report/" + f);
+  record_in_run(run_dir, written);
   fmt::print("millfire report: {} and {}\n", (run_dir / "report.html").string(), (run_dir / "report.md").string());
   if (!run.problems.empty()) {
     fmt::print(stderr, "millfire report: {} is not a complete run: {}{}\n", run_dir.string(), run.problems.front(),

@@ -7,6 +7,9 @@
 #include <sstream>
 
 #include "io/binary_archive.hpp"
+#include "io/exclusive_file.hpp"
+#include "io/run_marker.hpp"
+#include "io/sealed_record.hpp"
 #include "io/staged_directory.hpp"
 #include "model/config.hpp"
 
@@ -16,7 +19,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int checkpoint_format = 3;
+constexpr int checkpoint_format = 4;  // 4: sealed (io/sealed_record.hpp)
+constexpr std::uintmax_t largest_checkpoint = std::uintmax_t{64} << 30;
 constexpr const char* magic = "millfire checkpoint";
 
 void put(ArchiveWriter& out, const BodiesState& b) {
@@ -116,17 +120,50 @@ std::string checkpoint_bytes(const RunCheckpoint& c) {
   put(out, c.impacts);
   out.put(c.outputs);
   out.put(std::string(magic));  // the end: a file cut short lacks it
-  return out.bytes();
+  return sealed(out.bytes());
 }
 
+namespace {
+
+// A checkpoint whose header names another writer (an older format has no seal) is refused
+// as that, not as damaged.
+void refuse_another_version(const fs::path& file, const std::string& bytes) {
+  std::string found, writer;
+  try {
+    ArchiveReader in(bytes);
+    in.get(found);
+    in.get(writer);
+  } catch (const ArchiveCorrupt&) {
+    return;
+  }
+  if (found != magic || writer == checkpoint_writer_id() || writer.size() > 80 ||
+      writer.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789., ") != std::string::npos)
+    return;  // damaged, or a writer's name that is not one (never printed raw)
+  throw CheckpointRefused(
+      fmt::format("{}: written by {}, and this is {}: resume it with that version, or run "
+                  "the config again",
+                  file.string(), writer, checkpoint_writer_id()));
+}
+
+}  // namespace
+
 RunCheckpoint read_checkpoint(const fs::path& file) {
-  std::ifstream stream(file, std::ios::binary);
-  if (!stream) throw CheckpointRefused(file.string() + ": cannot be read");
-  std::ostringstream bytes;
-  bytes << stream.rdbuf();
+  std::string bytes;
+  try {
+    bytes = read_regular_file(file, largest_checkpoint);
+  } catch (const std::exception& e) {
+    throw CheckpointRefused(std::string(e.what()) + "; resume from an earlier copy or run the config again");
+  }
   RunCheckpoint c;
   try {
-    ArchiveReader in(bytes.str());
+    std::string body;
+    try {  // the seal is checked before any byte is used: a flipped bit is refused, never resumed
+      body = unsealed(bytes);
+    } catch (const ArchiveCorrupt&) {
+      refuse_another_version(file, bytes);  // the header alone, to say who wrote it
+      throw;
+    }
+    ArchiveReader in(body);
     if (in.get<std::string>() != magic) throw ArchiveCorrupt("not a millfire checkpoint");
     in.get(c.written_by);
     if (c.written_by != checkpoint_writer_id())
@@ -149,35 +186,69 @@ RunCheckpoint read_checkpoint(const fs::path& file) {
   return c;
 }
 
-ResumePoint find_resume_point(const fs::path& run_dir) {
-  std::vector<fs::path> candidates;
-  if (fs::exists(run_dir / checkpoint_file_name)) candidates.push_back(run_dir);
+namespace {
+
+// The run's summary.json says "complete": true.
+bool summary_says_complete(const fs::path& dir) {
+  try {
+    return read_regular_file(dir / "summary.json", 1u << 20).find("\"complete\": true") != std::string::npos;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+// A staging whose run wrote its last file (summary.json) and was killed before its commit
+// takes the run directory's place now, as that commit would have. Returns whether one did.
+bool commit_finished_stagings(const fs::path& run_dir) {
   for (const Staging& s : stagings_beside(run_dir)) {
-    if (!fs::exists(s.path / checkpoint_file_name)) continue;
+    if (s.running || s.state == RunState::replaced) continue;
+    if (!fs::exists(fs::symlink_status(s.path / "summary.json"))) continue;
+    if (summary_says_complete(s.path)) fs::remove(s.path / checkpoint_file_name);
+    commit_finished_staging(run_dir, s.path);
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+ResumePoint find_resume_point(const fs::path& run_dir) {
+  remove_replaced_runs(run_dir);
+  ResumePoint best;
+  best.finished_staging = commit_finished_stagings(run_dir);
+  std::vector<fs::path> candidates;
+  if (fs::exists(fs::symlink_status(run_dir / checkpoint_file_name))) candidates.push_back(run_dir);
+  for (const Staging& s : stagings_beside(run_dir)) {
+    if (s.state == RunState::replaced || !fs::exists(fs::symlink_status(s.path / checkpoint_file_name))) continue;
     if (s.running)
       throw CheckpointRefused(fmt::format("--resume {}: process {} is still writing it; stop that run first",
                                           run_dir.string(), s.pid));
     candidates.push_back(s.path);
   }
   if (candidates.empty()) {
-    std::ifstream summary(run_dir / "summary.json");
-    const std::string text((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());
-    const bool finished = text.find("\"complete\": true") != std::string::npos;
+    if (best.finished_staging) return best;
     throw CheckpointRefused(
-        finished ? fmt::format("--resume {}: the run there is finished; nothing to go on with", run_dir.string())
-                 : fmt::format("--resume {}: no checkpoint there or beside it (a run writes one every "
-                               "output.checkpoint_interval_s and when Ctrl-C or SIGTERM stops it)",
-                               run_dir.string()));
+        summary_says_complete(run_dir)
+            ? fmt::format("--resume {}: the run there is finished; nothing to go on with", run_dir.string())
+            : fmt::format("--resume {}: no checkpoint there or beside it (a run writes one every "
+                          "output.checkpoint_interval_s and when Ctrl-C or SIGTERM stops it)",
+                          run_dir.string()));
   }
-  ResumePoint best;
   bool found = false;
   for (const fs::path& dir : candidates) {
     RunCheckpoint c = read_checkpoint(dir / checkpoint_file_name);
     if (!found || c.engine.step > best.checkpoint.engine.step) {
-      best = {dir, std::move(c)};
+      best.directory = dir;
+      best.checkpoint = std::move(c);
       found = true;
     }
   }
+  best.finished_staging = false;
+  if (const auto links = links_within(best.directory); !links.empty())
+    throw CheckpointRefused(
+        fmt::format("--resume {}: {} in the run is a symbolic link, and millfire makes none; "
+                    "remove it",
+                    run_dir.string(), links.front()));
   return best;
 }
 

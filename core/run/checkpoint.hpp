@@ -47,11 +47,14 @@ std::string checkpoint_bytes(const RunCheckpoint& checkpoint);
 RunCheckpoint read_checkpoint(const std::filesystem::path& file);
 
 // Where `millfire run --resume RUN_DIR` goes on from: the newest checkpoint in RUN_DIR (a
-// run stopped by a signal) or in a staging beside it (a run killed outright). Throws
-// CheckpointRefused, saying why, when there is none to go on from.
+// run stopped by a signal) or in a staging beside it (a run killed outright). A staging
+// whose run had written its last file when it was killed is committed first, and where
+// that leaves nothing to go on with, `finished_staging` says so. Throws CheckpointRefused,
+// saying why, when there is nothing to go on from.
 struct ResumePoint {
   std::filesystem::path directory;  // the unfinished run's files
   RunCheckpoint checkpoint;
+  bool finished_staging = false;  // a finished run was committed, and nothing is left to resume
 };
 ResumePoint find_resume_point(const std::filesystem::path& run_dir);
 

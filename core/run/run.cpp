@@ -9,6 +9,7 @@
 
 #include "engine/divergence.hpp"
 #include "io/atomic_file.hpp"
+#include "io/kill_point.hpp"
 #include "model/config.hpp"
 #include "run/checkpoint.hpp"
 #include "run/ignition_schedule.hpp"
@@ -101,6 +102,7 @@ void write_checkpoint(const RunConfig& config, const RunOptions& options, Simula
   c.impacts = impacts;
   c.outputs = outputs.saved_state();
   outputs.write_checkpoint(checkpoint_bytes(c));
+  kill_point("checkpoint:written");
 }
 
 // The run's figures from its impacts and its final state (docs/model.md section 8).

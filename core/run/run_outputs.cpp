@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "io/kill_point.hpp"
 #include "io/vtp_writer.hpp"
 #include "measure/impact_partner.hpp"
 #include "measure/steady_flow.hpp"
@@ -46,6 +47,8 @@ RunOutputs::RunOutputs(const RunConfig& config, const RunOptions& options, const
   if (options.resume) {
     directory_ = std::make_unique<StagedDirectory>(options.out_dir, options.resume->directory);
     options_.out_dir = directory_->path();
+    // The run is unfinished again: a summary of where it stopped does not stay beside it.
+    for (const char* name : {"summary.json", "summary.txt"}) fs::remove(options_.out_dir / name);
     observers_ = make_observers(config, sim.motion(), options_.out_dir, options.render);
     load_state(options.resume->checkpoint.outputs);
     return;
@@ -251,11 +254,13 @@ void RunOutputs::abandon(const RunSummary& summary) {
   if (!writing_) return;
   write_file_atomically(options_.out_dir / "summary.txt", summary_text(config_, summary));
   write_file_atomically(options_.out_dir / "summary.json", summary_json(config_, summary));
+  kill_point("finish:summary-written");
   directory_->commit();
 }
 
 void RunOutputs::finish(Simulation& sim, const HostState& final_state, RunSummary& summary) {
   if (!writing_) return;
+  kill_point("finish:begin");
   if (snapshot_every_ && (snapshots_.empty() || snapshots_.back().first < sim.time())) write_snapshot(sim);
   trajectory_->commit();
   impacts_->commit();
@@ -275,7 +280,9 @@ void RunOutputs::finish(Simulation& sim, const HostState& final_state, RunSummar
   summary.stages.render = render_seconds_;
   write_file_atomically(options_.out_dir / "summary.txt", summary_text(config_, summary));
   write_file_atomically(options_.out_dir / "summary.json", summary_json(config_, summary));  // last: "complete"
+  kill_point("finish:summary-written");
   if (summary.complete) std::filesystem::remove(options_.out_dir / checkpoint_file_name);  // nothing to resume
+  kill_point("finish:checkpoint-removed");
   directory_->commit();
 }
 

@@ -12,6 +12,8 @@
 #include <sstream>
 
 #include "io/atomic_file.hpp"
+#include "io/exclusive_file.hpp"
+#include "io/sealed_record.hpp"
 #include "io/text_fields.hpp"
 #include "model/config.hpp"
 #include "model/config_override.hpp"
@@ -75,7 +77,8 @@ fs::path record_path(const fs::path& out, const SweepSpec& spec, const std::stri
   return out / "runs" / (name + ".run");
 }
 
-constexpr const char* record_kind = "millfire sweep run 1";
+constexpr const char* record_kind = "millfire sweep run 2";  // 2: sealed (io/sealed_record.hpp)
+constexpr std::uintmax_t largest_record = 1u << 20;
 
 std::uint64_t run_fingerprint(const RunConfig& config, const RunOptions& options) {
   return config_fingerprint(config) ^ (std::hash<double>{}(options.until) * 0x9e3779b97f4a7c15ull);
@@ -99,17 +102,16 @@ std::pair<size_t, SweepRow> get_row(ArchiveReader& in) {
 // A run finished before (by this process, another task, or a sweep stopped and started
 // again) with the same config and end time, or nothing.
 std::optional<SweepRow> finished_run(const fs::path& file, std::uint64_t fingerprint) {
-  std::ifstream stream(file, std::ios::binary);
-  if (!stream) return std::nullopt;
-  std::ostringstream bytes;
-  bytes << stream.rdbuf();
+  if (!fs::exists(fs::symlink_status(file))) return std::nullopt;
   try {
-    ArchiveReader in(bytes.str());
+    // The seal is checked before any byte is used: a damaged record is run again.
+    ArchiveReader in(unsealed(read_regular_file(file, largest_record)));
     if (in.get<std::string>() != record_kind || in.get<std::uint64_t>() != fingerprint) return std::nullopt;
     SweepRow row = get_row(in).second;
     return in.at_end() ? std::optional<SweepRow>(std::move(row)) : std::nullopt;
-  } catch (const ArchiveCorrupt&) {
-    return std::nullopt;  // a damaged record: the run is done again
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "millfire: {}: damaged ({}); the run is done again\n", file.string(), e.what());
+    return std::nullopt;
   }
 }
 
@@ -118,7 +120,7 @@ void write_record(const fs::path& file, std::uint64_t fingerprint, size_t order,
   out.put(std::string(record_kind));
   out.put(fingerprint);
   put_row(out, order, row);
-  write_file_atomically(file, out.bytes());
+  write_file_atomically(file, sealed(out.bytes()));
 }
 
 }  // namespace
