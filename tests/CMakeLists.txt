@@ -14,6 +14,7 @@ add_executable(millfire_tests
   fused_step_test.cpp
   run_divergence_test.cpp
   run_directory_test.cpp
+  run_directory_attacks_test.cpp
   bad_input_test.cpp
   interruption_test.cpp
   run_resume_test.cpp

@@ -217,8 +217,9 @@ TEST_F(ResumeRefused, ADamagedOrMissingCheckpoint) {
 }
 
 TEST_F(ResumeRefused, OptionsThatWouldChangeTheRun) {
-  expect_refused(resume("--until 1"), "give no CONFIG, --set or --until");
-  expect_refused(resume("--set run.seed=3"), "give no CONFIG, --set or --until");
+  expect_refused(resume("--until 1"), "give no CONFIG, --out, --set or --until");
+  expect_refused(resume("--set run.seed=3"), "give no CONFIG, --out, --set or --until");
+  expect_refused(resume("--out elsewhere"), "give no CONFIG, --out, --set or --until");
 }
 
 TEST_F(ResumeRefused, AFinishedRun) {
