@@ -25,6 +25,12 @@ struct BadConfig {
 
 std::ostream& operator<<(std::ostream& os, const BadConfig& b) { return os << b.name; }
 
+std::string nested_key(int parts) {  // a.a.a...: a table header deeper than any config
+  std::string key = "a";
+  for (int k = 1; k < parts; ++k) key += ".a";
+  return key;
+}
+
 const BadConfig bad_configs[] = {
     {"unknown_key", "[vial]\nlenght_mm = 20\n", {"vial.lenght_mm", "unknown key"}},
     {"unknown_section", "[vail]\nlength_mm = 20\n", {"[vail]", "unknown section"}},
@@ -34,8 +40,8 @@ const BadConfig bad_configs[] = {
     {"wrong_unit_ms_for_us", "[contact.particle_vial]\ncontact_duration_ms = 0.05\n",
      {"contact.particle_vial.contact_duration_ms", "contact_duration_us"}},
     {"not_a_number", "[vial]\nlength_mm = \"long\"\n", {"vial.length_mm", "number"}},
-    {"negative_powder_mass", "[powder]\nmass_g = -1\n", {"powder.mass_g", "> 0"}},
-    {"zero_ball_mass", "[[ball]]\nmass_g = 0\n", {"ball[0].mass_g", "> 0"}},
+    {"negative_powder_mass", "[powder]\nmass_g = -1\n", {"powder.mass_g", "must be in [1e-18, 1000]"}},
+    {"zero_ball_mass", "[[ball]]\nmass_g = 0\n", {"ball[0].mass_g", "must be in [1e-06, 1e+06]"}},
     {"zero_vial_diameter", "[vial]\ndiameter_mm = 0\n", {"vial.diameter_mm"}},
     {"restitution_above_one", "[contact.ball_vial]\nrestitution = 1.5\n", {"contact.ball_vial.restitution"}},
     {"both_pair_forms", "[contact.ball_vial]\nrestitution = 0.5\nstiffness_N_per_m = 1e7\ndamping_kg_per_s = 1\n",
@@ -59,13 +65,18 @@ const BadConfig bad_configs[] = {
     // Values that pass "> 0" without being numbers to compute with.
     {"infinite_end_time", "[run]\nend_time_s = inf\n", {"run.end_time_s = inf", "finite"}},
     {"nan_vial_length", "[vial]\nlength_mm = nan\n", {"vial.length_mm", "finite"}},
-    {"subnormal_time_step", "[run]\ntime_step_s = 5e-324\n", {"run.time_step_s = 5e-324", "range"}},
-    {"steps_beyond_counting", "[run]\nend_time_s = 1e300\n", {"run.end_time_s", "1e12"}},
+    {"subnormal_time_step", "[run]\ntime_step_s = 5e-324\n", {"run.time_step_s = 5e-324", "must be in [1e-12, 0.001]"}},
+    {"steps_beyond_counting", "[run]\nend_time_s = 1e6\ntime_step_s = 1e-7\n", {"run.end_time_s", "1e12"}},
     {"nan_ball_position", "[[ball]]\nposition_mm = [nan, nan, nan]\n", {"ball[0].position_mm", "finite"}},
-    // The segfault: 1 nm grains, reach and skin make a grid of 3.6e20 cells.
+    // 0.1 um grains, reach and skin make a grid of about 1e15 cells.
     {"neighbour_grid_beyond_an_int",
-     "[powder]\ndiameter_mm = 1e-6\n[reaction]\nignition_distance_mm = 1e-6\n[neighbors]\nskin_mm = 1e-6\n",
-     {"neighbors.skin_mm = 1e-06", "more than 2e9"}},
+     "[powder]\ndiameter_mm = 1e-4\n[reaction]\nignition_distance_mm = 1e-4\n[neighbors]\nskin_mm = 1e-4\n",
+     {"neighbors.skin_mm = 0.0001", "more than 2e9"}},
+    {"a_zero_size_ball", "[[ball]]\ndiameter_mm = 5e-324\n", {"ball[0].diameter_mm", "must be in [0.01, 1000]"}},
+    {"a_temperature_beyond_any_flame", "[reaction]\nmaximum_temperature_K = 1e308\n",
+     {"reaction.maximum_temperature_K", "must be in [1, 100000]"}},
+    {"more_grains_than_are_counted", "[powder]\ncount = 2147483648\n", {"powder.count", "[0, 2000000000]"}},
+    {"a_header_nested_past_any_config", "[" + nested_key(40000) + "]\n", {"nested deeper than 32 levels"}},
     {"ignition_above_maximum_temperature", "[reaction]\nignition_temperature_K = 2500\n",
      {"reaction.ignition_temperature_K"}},
     {"invalid_toml", "[vial\nlength_mm = 20\n", {"not valid TOML", "bad.toml:1:"}},

@@ -1,6 +1,8 @@
 #include "model/config.hpp"
 
 #include "model/config_override.hpp"
+#include "model/toml_nesting.hpp"
+#include "model/vial_motion.hpp"
 
 #include <fmt/format.h>
 
@@ -25,22 +27,12 @@ using config_schema::Bound;
 
 [[noreturn]] void fail(const std::string& message) { throw ConfigError("config error: " + message); }
 
-std::string bound_text(Bound b) {
-  switch (b) {
-    case Bound::positive: return "must be > 0";
-    case Bound::non_negative: return "must be >= 0";
-    case Bound::fraction: return "must be in (0, 1]";
-    default: return "";
-  }
-}
+// The largest count a key takes: grains, steps and builds are counted in 32-bit integers.
+constexpr long long largest_integer = 2000000000;
 
-bool within(Bound b, double x) {
-  switch (b) {
-    case Bound::positive: return x > 0;
-    case Bound::non_negative: return x >= 0;
-    case Bound::fraction: return x > 0 && x <= 1;
-    default: return std::isfinite(x);
-  }
+std::string bound_text(const Bound& b) {
+  const std::string range = fmt::format("{}{:g}, {:g}]", b.open_low ? "(" : "[", b.low, b.high);
+  return b.or_zero ? "0 or in " + range : "in " + range;
 }
 
 // The part of a key before its unit suffix ("length_mm" -> "length"), to recognise a
@@ -73,14 +65,15 @@ class Reader {
     known_[path_].insert(key);
     return table_ ? table_->get(key) : nullptr;
   }
-  void real(const std::string& key, double& field, double scale, Bound bound, const char* doc) {
+  void real(const std::string& key, double& field, double scale, const Bound& bound, const char* doc) {
     const toml::node* n = lookup<double>(key);
     if (!n) return;
     auto value = n->value<double>();
     if (!value || n->is_boolean()) fail(fmt::format("{}.{}: must be a number ({})", path_, key, doc));
     if (!std::isfinite(*value))
       fail(fmt::format("{}.{} = {}: must be a finite number ({})", path_, key, *value, doc));
-    if (!within(bound, *value)) fail(fmt::format("{}.{} = {}: {} ({})", path_, key, *value, bound_text(bound), doc));
+    if (!bound.admits(*value))
+      fail(fmt::format("{}.{} = {}: must be {} ({})", path_, key, *value, bound_text(bound), doc));
     field = *value * scale;
     // A subnormal value (or one that becomes subnormal or infinite in SI units) is no
     // physical quantity: 5e-324 s would be a time step of zero steps.
@@ -107,8 +100,8 @@ class Reader {
     if (!n) return;
     auto value = n->value<int64_t>();
     if (!n->is_integer() || !value) fail(fmt::format("{}.{}: must be an integer ({})", path_, key, doc));
-    if (*value < minimum || *value > 2000000000)
-      fail(fmt::format("{}.{} = {}: must be >= {} ({})", path_, key, *value, minimum, doc));
+    if (*value < minimum || *value > largest_integer)
+      fail(fmt::format("{}.{} = {}: must be in [{}, {}] ({})", path_, key, *value, minimum, largest_integer, doc));
     field = static_cast<int>(*value);
   }
   void integer_u64(const std::string& key, unsigned long long& field, const char* doc) {
@@ -181,25 +174,25 @@ class Reader {
       if (!t->contains("stiffness_N_per_m") || !t->contains("damping_kg_per_s"))
         fail(where + ": the raw form needs both stiffness_N_per_m and damping_kg_per_s");
     }
-    real("restitution", p.restitution, 1, Bound::fraction, "coefficient of restitution e");
-    real("contact_duration_us", p.contact_duration, 1e-6, Bound::positive, "contact duration t_c (us)");
-    real("stiffness_N_per_m", p.stiffness, 1, Bound::positive, "k_n (N/m)");
-    real("damping_kg_per_s", p.damping, 1, Bound::non_negative, "g_n (kg/s)");
+    real("restitution", p.restitution, 1, config_schema::restitution_range, "coefficient of restitution e");
+    real("contact_duration_us", p.contact_duration, 1e-6, config_schema::contact_duration_range, "contact duration t_c (us)");
+    real("stiffness_N_per_m", p.stiffness, 1, config_schema::stiffness_range, "k_n (N/m)");
+    real("damping_kg_per_s", p.damping, 1, config_schema::damping_range, "g_n (kg/s)");
     const bool has_ratio = t && (t->contains("tangential_stiffness_ratio") || t->contains("tangential_damping_ratio"));
     if (model == "hertz" && has_ratio)
       fail(where + ": model = \"hertz\" takes Mindlin's tangential stiffness and damping from the materials and "
                    "restitution; remove tangential_stiffness_ratio and tangential_damping_ratio");
-    real("friction", p.friction, 1, Bound::non_negative, "Coulomb friction coefficient mu");
-    real("tangential_stiffness_ratio", p.tangential_stiffness_ratio, 1, Bound::non_negative, "k_t / k_n");
-    real("tangential_damping_ratio", p.tangential_damping_ratio, 1, Bound::non_negative, "g_t / g_n");
-    real("rolling_friction", p.rolling_friction, 1, Bound::non_negative, "rolling friction coefficient mu_r");
+    real("friction", p.friction, 1, config_schema::friction_range, "Coulomb friction coefficient mu");
+    real("tangential_stiffness_ratio", p.tangential_stiffness_ratio, 1, config_schema::tangential_ratio_range, "k_t / k_n");
+    real("tangential_damping_ratio", p.tangential_damping_ratio, 1, config_schema::tangential_ratio_range, "g_t / g_n");
+    real("rolling_friction", p.rolling_friction, 1, config_schema::friction_range, "rolling friction coefficient mu_r");
     std::string rolling = p.rolling_model == RollingModel::epsd ? "epsd" : "constant";
     choice("rolling_model", rolling, {"constant", "epsd"}, "rolling resistance model");
     p.rolling_model = rolling == "epsd" ? RollingModel::epsd : RollingModel::constant;
     if (p.rolling_model != RollingModel::epsd && t && t->contains("rolling_damping_ratio"))
       fail(where + ".rolling_damping_ratio: only the spring-dashpot rolling resistance has a dashpot; set "
                    "rolling_model = \"epsd\" or remove rolling_damping_ratio");
-    real("rolling_damping_ratio", p.rolling_damping_ratio, 1, Bound::non_negative,
+    real("rolling_damping_ratio", p.rolling_damping_ratio, 1, config_schema::rolling_damping_range,
          "rolling dashpot's fraction of critical damping eta_r");
     if (p.rolling_model == RollingModel::epsd && p.rolling_friction <= 0)
       fail(where + ".rolling_model = \"epsd\": the spring's torque is capped at mu_r R* F_n and its stiffness is "
@@ -226,8 +219,8 @@ class Reader {
       table_ = node.as_table();
       if (!table_) fail(path_ + ": must be a table with youngs_modulus_GPa and poisson_ratio");
       Material m = materials.count(name) ? materials[name] : Material{};
-      real("youngs_modulus_GPa", m.youngs_modulus, 1e9, Bound::positive, "Young's modulus E (GPa)");
-      real("poisson_ratio", m.poisson_ratio, 1, Bound::non_negative, "Poisson's ratio nu");
+      real("youngs_modulus_GPa", m.youngs_modulus, 1e9, config_schema::youngs_modulus_range, "Young's modulus E (GPa)");
+      real("poisson_ratio", m.poisson_ratio, 1, config_schema::poisson_ratio_range, "Poisson's ratio nu");
       if (m.youngs_modulus == 0) fail(path_ + ": a new material needs youngs_modulus_GPa (and poisson_ratio)");
       if (m.poisson_ratio >= 0.5)
         fail(fmt::format("{}.poisson_ratio = {:g}: must be below 0.5 (an incompressible solid has no Hertz "
@@ -246,8 +239,8 @@ class Reader {
       path_ = fmt::format("ball[{}]", i);
       table_ = a->get(i)->as_table();
       known_[path_];
-      real("mass_g", balls[i].mass, 1e-3, Bound::positive, "mass of the ball (g)");
-      real("diameter_mm", balls[i].diameter, 1e-3, Bound::positive, "diameter of the ball (mm)");
+      real("mass_g", balls[i].mass, 1e-3, config_schema::ball_mass_range, "mass of the ball (g)");
+      real("diameter_mm", balls[i].diameter, 1e-3, config_schema::ball_diameter_range, "diameter of the ball (mm)");
       text("material", balls[i].material, "material of the ball, for Hertz contacts");
       const toml::node* pos = lookup<double>("position_mm");
       if (pos) {
@@ -331,7 +324,7 @@ class Writer {
     path_ = name;
     current_ = &ensure(root_, name);
   }
-  void real(const std::string& key, double& field, double scale, Bound, const char*) {
+  void real(const std::string& key, double& field, double scale, const Bound&, const char*) {
     current_->insert_or_assign(key, field / scale);
   }
   void reals(const std::string& key, std::vector<double>& field, double scale, const char*) {
@@ -424,11 +417,11 @@ class Documenter {
   void row(const std::string& key, const std::string& value, const std::string& doc) {
     out_ << fmt::format("| `{}` | {} | {} |\n", key, value, doc);
   }
-  void real(const std::string& key, double& f, double scale, Bound b, const char* doc) {
-    row(key, fmt::format("{:g}", f / scale), std::string(doc) + (b == Bound::any ? "" : "; " + bound_text(b)));
+  void real(const std::string& key, double& f, double scale, const Bound& b, const char* doc) {
+    row(key, fmt::format("{:g}", f / scale), std::string(doc) + "; " + bound_text(b));
   }
   void integer(const std::string& key, int& f, int minimum, const char* doc) {
-    row(key, std::to_string(f), fmt::format("{}; >= {}", doc, minimum));
+    row(key, std::to_string(f), fmt::format("{}; in [{}, {}]", doc, minimum, largest_integer));
   }
   void reals(const std::string& key, std::vector<double>&, double, const char* doc) { row(key, "[]", doc); }
   void integer_u64(const std::string& key, unsigned long long& f, const char* doc) { row(key, std::to_string(f), doc); }
@@ -441,39 +434,41 @@ class Documenter {
   }
   void ignition_start(const std::string& key, IgnitionStart&, const char* doc) { row(key, "\"random\"", doc); }
   void pair(const std::string& name, PairParams& p) {
-    row(name + ".restitution", fmt::format("{:g}", p.restitution), "e for this pair type; in (0, 1]");
-    row(name + ".contact_duration_us", fmt::format("{:g}", p.contact_duration / 1e-6), "t_c for this pair type (us)");
-    row(name + ".stiffness_N_per_m", "-", "raw form: k_n (N/m), instead of e and t_c");
-    row(name + ".damping_kg_per_s", "-", "raw form: g_n (kg/s), with stiffness_N_per_m");
+    row(name + ".restitution", fmt::format("{:g}", p.restitution), "e for this pair type; " + bound_text(config_schema::restitution_range));
+    row(name + ".contact_duration_us", fmt::format("{:g}", p.contact_duration / 1e-6), "t_c for this pair type (us); " + bound_text(config_schema::contact_duration_range));
+    row(name + ".stiffness_N_per_m", "-", "raw form: k_n (N/m), instead of e and t_c; " + bound_text(config_schema::stiffness_range));
+    row(name + ".damping_kg_per_s", "-", "raw form: g_n (kg/s), with stiffness_N_per_m; " + bound_text(config_schema::damping_range));
     row(name + ".model", "\"linear\"", "linear \\| hertz: Hertz's law from the two bodies' materials and e, "
                                           "with restitution only (and Mindlin's tangential spring with friction)");
     row(name + ".friction", fmt::format("{:g}", p.friction),
-        "Coulomb coefficient mu of the tangential force; 0 = frictionless (the paper's model); >= 0");
+        "Coulomb coefficient mu of the tangential force; 0 = frictionless (the paper's model); " +
+            bound_text(config_schema::friction_range));
     row(name + ".tangential_stiffness_ratio", fmt::format("{:.4g}", p.tangential_stiffness_ratio),
         "k_t / k_n of the tangential spring (linear law); in [0, 1]");
     row(name + ".tangential_damping_ratio", fmt::format("{:g}", p.tangential_damping_ratio),
-        "g_t / g_n of the tangential dashpot (linear law); >= 0");
+        "g_t / g_n of the tangential dashpot (linear law); " + bound_text(config_schema::tangential_ratio_range));
     row(name + ".rolling_friction", fmt::format("{:g}", p.rolling_friction),
         "rolling resistance mu_r: a torque mu_r R* F_n against the relative spin (or that torque's limit, "
-        "epsd); >= 0");
+        "epsd); " + bound_text(config_schema::friction_range));
     row(name + ".rolling_model", "\"constant\"",
         "constant \\| epsd: a constant torque (type A), or an elastic-plastic spring-dashpot (k_r = 2.25 mu_r^2 "
         "k_n R*^2) against the relative rolling");
     row(name + ".rolling_damping_ratio", fmt::format("{:g}", p.rolling_damping_ratio),
-        "epsd: the rolling dashpot's fraction of critical damping eta_r; >= 0");
+        "epsd: the rolling dashpot's fraction of critical damping eta_r; " +
+            bound_text(config_schema::rolling_damping_range));
   }
   void materials(std::map<std::string, Material>& materials) {
     section("materials.NAME", "elastic constants of a material that vial.material, ball.material or powder.material "
                               "names (Hertz contacts only); built in:");
     for (const auto& [name, m] : materials)
       row(name, fmt::format("E = {:g} GPa, nu = {:g}", m.youngs_modulus / 1e9, m.poisson_ratio), "built in");
-    row("youngs_modulus_GPa", "-", "Young's modulus E (GPa); > 0");
+    row("youngs_modulus_GPa", "-", "Young's modulus E (GPa); " + bound_text(config_schema::youngs_modulus_range));
     row("poisson_ratio", "-", "Poisson's ratio nu; in [0, 0.5)");
   }
   void balls(std::vector<BallParams>& b) {
     section("ball", "array of tables, one [[ball]] per milling ball (default: one)");
-    row("mass_g", fmt::format("{:g}", b[0].mass / 1e-3), "mass (g); > 0");
-    row("diameter_mm", fmt::format("{:g}", b[0].diameter / 1e-3), "diameter (mm); > 0");
+    row("mass_g", fmt::format("{:g}", b[0].mass / 1e-3), "mass (g); " + bound_text(config_schema::ball_mass_range));
+    row("diameter_mm", fmt::format("{:g}", b[0].diameter / 1e-3), "diameter (mm); " + bound_text(config_schema::ball_diameter_range));
     row("material", "\"" + b[0].material + "\"", "material, for Hertz contacts (a name in [materials])");
     row("position_mm", "random", "optional start [x, y, z] (mm, vial frame); must lie inside the vial, clear of other balls");
   }
@@ -623,6 +618,7 @@ void validate_grain_sizes(const PowderParams& p) {
 }  // namespace
 
 RunConfig parse_config(const std::string& toml_text, const std::string& source_name) {
+  refuse_deep_toml_nesting(toml_text, source_name);
   toml::table root;
   try {
     root = toml::parse(toml_text, source_name);
@@ -679,6 +675,7 @@ std::vector<std::string> config_warnings(const RunConfig& c) {
 }
 
 void validate(const RunConfig& c) {
+  if (c.motion.model == "table") make_vial_motion(c.motion);  // the table read and checked, as a run reads it
   const double Rv = 0.5 * c.vial.diameter, Lh = 0.5 * c.vial.length;
   if (c.balls.empty() && c.powder.count == 0) fail("ball, powder.count: nothing to simulate; add a [[ball]] or powder");
   for (size_t i = 0; i < c.balls.size(); ++i)
