@@ -12,6 +12,7 @@
 #include "io/vtp_writer.hpp"
 #include "model/config.hpp"
 #include "model/config_override.hpp"
+#include "model/toml_nesting.hpp"
 #include "model/vial_motion.hpp"
 #include "run/footage_observer.hpp"
 
@@ -33,13 +34,13 @@ int rerender_run(const RerenderOptions& o) {
                                          "not finish)", o.run_dir.string()));
   std::string text = read_text_file(config_file.string());
   if (!o.cameras_file.empty()) {  // replace the run's cameras
+    const std::string cameras_text = read_text_file(o.cameras_file.string());  // a regular file, at most 1 MiB
+    refuse_deep_toml_nesting(cameras_text, o.cameras_file.string());
     toml::table cams;
     try {
-      cams = toml::parse_file(o.cameras_file.string());
+      cams = toml::parse(cameras_text, o.cameras_file.string());
     } catch (const toml::parse_error& e) {
       throw ConfigError(fmt::format("config error: {}: not valid TOML: {}", o.cameras_file.string(), e.description()));
-    } catch (const std::exception&) {
-      throw ConfigError(fmt::format("config error: {}: cannot open the cameras file", o.cameras_file.string()));
     }
     const toml::array* list = cams["camera"].as_array();
     if (!list) list = cams["render"]["camera"].as_array();

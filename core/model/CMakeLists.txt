@@ -5,7 +5,7 @@ configure_file(default_config.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/model
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/paper_case.toml)
 
 set(sources config.cpp config_override.cpp contact_durations.cpp grain_sizes.cpp initial_placement.cpp neighbor_reach.cpp
-            vial_motion.cpp)
+            toml_nesting.cpp vial_motion.cpp)
 millfire_library(millfire_model ${sources})
 target_include_directories(millfire_model PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(millfire_model PUBLIC Eigen3::Eigen fmt::fmt PRIVATE tomlplusplus::tomlplusplus)

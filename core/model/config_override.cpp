@@ -7,6 +7,7 @@
 #include <toml++/toml.h>
 
 #include "model/config.hpp"
+#include "model/toml_nesting.hpp"
 
 namespace millfire {
 
@@ -32,14 +33,16 @@ std::string read_text_file(const std::string& path) {
 std::string with_paths_from(const std::string& toml_text, const std::filesystem::path& directory) {
   toml::table root;
   try {
+    refuse_deep_toml_nesting(toml_text, "config");
     root = toml::parse(toml_text);
-  } catch (const toml::parse_error&) {
+  } catch (const std::exception&) {
     return toml_text;  // parse_config reports it, with the line and column
   }
   toml::table* motion = root["motion"].as_table();
   const auto file = motion ? (*motion)["table_file"].value<std::string>() : std::nullopt;
   if (!file || file->empty() || std::filesystem::path(*file).is_absolute()) return toml_text;
-  motion->insert_or_assign("table_file", (std::filesystem::absolute(directory) / *file).lexically_normal().string());
+  const std::filesystem::path base = directory.empty() ? std::filesystem::path(".") : directory;  // a bare name
+  motion->insert_or_assign("table_file", (std::filesystem::absolute(base) / *file).lexically_normal().string());
   std::ostringstream out;
   out << root;
   return out.str();
@@ -81,6 +84,7 @@ toml::table* array_element(toml::table& t, const std::string& part, const std::s
 
 std::string apply_overrides(const std::string& toml_text, const std::vector<std::string>& assignments) {
   if (assignments.empty()) return toml_text;
+  refuse_deep_toml_nesting(toml_text, "config");
   toml::table root;
   try {
     root = toml::parse(toml_text);
@@ -92,6 +96,7 @@ std::string apply_overrides(const std::string& toml_text, const std::vector<std:
     if (eq == std::string::npos || eq == 0)
       throw ConfigError(fmt::format("config error: --set {}: write it as section.key=value", a));
     const std::string path = a.substr(0, eq), value = a.substr(eq + 1);
+    refuse_deep_toml_nesting(path + " = " + value, "--set " + path);
     toml::table parsed;
     try {
       parsed = toml::parse("v = " + value);

@@ -4,7 +4,9 @@
 
 #include <Eigen/Sparse>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <vector>
 
@@ -133,27 +135,68 @@ class PeriodicSpline {
   std::vector<double> m_;
 };
 
+// The table's seven columns, every cell a finite number: a first line that is not numbers
+// is its header, '#' starts a comment line; any other line that does not read as seven
+// numbers is refused with its line, column and reason. A regular file of at most 1 MiB,
+// as a config.
+std::vector<std::vector<double>> read_motion_table(const std::string& file) {
+  static const char* names[7] = {"t_s", "x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad"};
+  namespace fs = std::filesystem;
+  const auto refuse = [&](const std::string& why) {
+    throw ConfigError(fmt::format("config error: motion.table_file = \"{}\": {}", file, why));
+  };
+  std::error_code ec;
+  const fs::file_status status = fs::status(file, ec);
+  if (ec || !fs::exists(status)) refuse("cannot open it (check the path)");
+  if (!fs::is_regular_file(status)) refuse("not a file; give the path of a CSV table");
+  constexpr std::uintmax_t largest = 1 << 20;
+  if (fs::file_size(file, ec) > largest) refuse("larger than any motion table (at most 1 MiB, as a config)");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) refuse("cannot open it (check the path)");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<std::vector<double>> columns(7);
+  std::istringstream lines(text);
+  std::string line;
+  int line_no = 0;
+  bool first = true;
+  while (std::getline(lines, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos || line[line.find_first_not_of(" \t")] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+    std::vector<double> row;
+    std::string problem;
+    for (size_t c = 0; c < cells.size() && c < 7 && problem.empty(); ++c) {
+      const char* begin = cells[c].c_str();
+      char* end = nullptr;
+      const double x = std::strtod(begin, &end);
+      const bool whole = end != begin && std::string(end).find_first_not_of(" \t") == std::string::npos;
+      if (!whole) problem = fmt::format("column {} ({}) is not a number", c + 1, names[c]);
+      else if (!std::isfinite(x)) problem = fmt::format("column {} ({}) is {}, not a finite number", c + 1, names[c], x);
+      row.push_back(x);
+    }
+    if (first && problem.rfind("column", 0) == 0 && problem.find("not a number") != std::string::npos) {
+      first = false;  // the header
+      continue;
+    }
+    first = false;
+    if (problem.empty() && cells.size() != 7)
+      problem = fmt::format("{} columns, where the table has 7: t_s,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad", cells.size());
+    if (!problem.empty())
+      throw ConfigError(fmt::format("config error: motion.table_file line {}: {}", line_no, problem));
+    for (int c = 0; c < 7; ++c) columns[c].push_back(row[c]);
+  }
+  return columns;
+}
+
 // A measured or computed periodic trajectory: samples of (t, position, roll-pitch-yaw)
 // with Q = Rz(yaw) Ry(pitch) Rx(roll), interpolated by periodic cubic splines.
 class TableMotion final : public VialMotion {
  public:
   TableMotion(const MotionParams& p) : period_(1.0 / p.frequency) {
-    std::ifstream in(p.table_file);
-    if (!in) throw ConfigError(fmt::format("config error: motion.table_file = \"{}\": cannot open", p.table_file));
-    std::vector<std::vector<double>> columns(7);
-    std::string line;
-    int line_no = 0;
-    while (std::getline(in, line)) {
-      ++line_no;
-      if (line.empty() || line[0] == '#' || std::isalpha(static_cast<unsigned char>(line[0]))) continue;
-      std::stringstream ss(line);
-      std::string cell;
-      int c = 0;
-      while (std::getline(ss, cell, ',') && c < 7) columns[c++].push_back(std::stod(cell));
-      if (c != 7)
-        throw ConfigError(fmt::format("config error: motion.table_file line {}: need 7 columns "
-                                      "t_s,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad", line_no));
-    }
+    const std::vector<std::vector<double>> columns = read_motion_table(p.table_file);
     const auto& t = columns[0];
     if (t.size() < 4) throw ConfigError("config error: motion.table_file: need at least 4 samples over one period");
     for (size_t i = 1; i < t.size(); ++i)
