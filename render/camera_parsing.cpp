@@ -163,8 +163,8 @@ CameraSpec parse_camera(const CameraTable& table, std::size_t index) {
   camera.height_px = static_cast<int>(height);
 
   camera.fps = table.number("fps", camera.fps);
-  if (!(camera.fps > 0 && std::isfinite(camera.fps)))
-    table.fail("fps", "must be > 0 frames per second (got " + std::to_string(camera.fps) + ")");
+  if (!(camera.fps >= 1 && camera.fps <= 1e7))  // a high-speed camera films at most millions of frames per second
+    table.fail("fps", "must be in [1, 1e7] frames per second (got " + std::to_string(camera.fps) + ")");
 
   camera.exposure_s = table.number("exposure_s", 1.0 / camera.fps);
   if (!(camera.exposure_s > 0 && camera.exposure_s <= 1.0 / camera.fps * (1 + 1e-9)))

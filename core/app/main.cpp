@@ -24,6 +24,7 @@
 #include "report/report.hpp"
 #include "run/calibrate.hpp"
 #include "run/checkpoint.hpp"
+#include "run/footage_observer.hpp"
 #include "run/interruption.hpp"
 #include "run/run.hpp"
 #include "run/sweep.hpp"
@@ -171,6 +172,7 @@ int main(int argc, char** argv) {
     if (resume && millfire::config_fingerprint(config) != resume->checkpoint.config_fingerprint)
       throw millfire::CheckpointRefused("--resume " + resume_dir + ": its config.resolved.toml is not the config "
                                         "the checkpoint was written with (edited?); run the config again instead");
+    millfire::check_cameras(config);  // as a run checks them, before its first step
     for (const auto& w : millfire::config_warnings(config)) fmt::print(stderr, "millfire: warning: {}\n", w);
     if (check->parsed()) {
       fmt::print("{}", millfire::resolved_config_toml(config));

@@ -47,16 +47,19 @@ render::SceneSnapshot scene_of(const HostState& s, const RigidKinematics& vial, 
   return scene;
 }
 
-std::vector<render::CameraSpec> cameras_of(const RunConfig& c, const VialMotion& motion) {
+std::vector<render::CameraSpec> parsed_cameras(const RunConfig& c) {
   toml::table parsed;
   if (!c.render.cameras_toml.empty()) parsed = toml::parse(c.render.cameras_toml);
-  std::vector<render::CameraSpec> cameras;
   try {
-    cameras = render::parse_cameras(parsed["camera"].as_array(), 0.5 * c.vial.diameter, 0.5 * c.vial.length,
-                                    c.motion.stroke_amplitude);
+    return render::parse_cameras(parsed["camera"].as_array(), 0.5 * c.vial.diameter, 0.5 * c.vial.length,
+                                 c.motion.stroke_amplitude);
   } catch (const std::invalid_argument& e) {
     throw ConfigError(std::string("config error: render.") + e.what());
   }
+}
+
+std::vector<render::CameraSpec> cameras_of(const RunConfig& c, const VialMotion& motion) {
+  std::vector<render::CameraSpec> cameras = parsed_cameras(c);
   // The presets frame the box the vial sweeps over one cycle.
   std::vector<Eigen::Isometry3d> cycle;
   constexpr int samples = 128;
@@ -135,6 +138,7 @@ std::unique_ptr<RunObserver> make_footage_observer(const RunConfig& config, cons
   return std::make_unique<FootageObserver>(config, motion, run_dir);
 }
 bool footage_available() { return true; }
+void check_cameras(const RunConfig& config) { parsed_cameras(config); }
 #else
 std::unique_ptr<RunObserver> make_footage_observer(const RunConfig& config, const VialMotion&,
                                                    const std::filesystem::path&) {
@@ -143,6 +147,7 @@ std::unique_ptr<RunObserver> make_footage_observer(const RunConfig& config, cons
   return nullptr;
 }
 bool footage_available() { return false; }
+void check_cameras(const RunConfig&) {}
 #endif
 
 }  // namespace millfire

@@ -15,4 +15,8 @@ std::unique_ptr<RunObserver> make_footage_observer(const RunConfig& config, cons
 
 bool footage_available();  // render/ compiled in
 
+// Every key of the config's cameras checked as a run checks them (ConfigError naming the
+// key), for `millfire check` and before a run's first step; nothing without a renderer.
+void check_cameras(const RunConfig& config);
+
 }  // namespace millfire
