@@ -1,5 +1,7 @@
 #include "app/arguments.hpp"
 
+#include <algorithm>
+
 #include <cerrno>
 #include <cstdlib>
 #include <filesystem>
@@ -63,6 +65,11 @@ std::vector<unsigned long long> parse_seeds(const std::string& text) {
     }
   }
   if (seeds.empty()) throw ConfigError(usage);
+  std::vector<unsigned long long> sorted = seeds;
+  std::sort(sorted.begin(), sorted.end());
+  if (const auto twice = std::adjacent_find(sorted.begin(), sorted.end()); twice != sorted.end())
+    throw ConfigError("config error: --seeds " + text + ": seed " + std::to_string(*twice) +
+                      " is given more than once; give each seed once");
   return seeds;
 }
 

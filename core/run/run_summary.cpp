@@ -39,10 +39,15 @@ std::string summary_text(const RunConfig& c, const RunSummary& s) {
   if (c.balls.size() > 1)
     out += fmt::format("  between balls      {} counted, mean relative speed {:.3f} m/s\n", s.impacts.ball_ball_impacts,
                        s.impacts.ball_ball_mean_speed);
-  out += fmt::format("  mean impact speed  {:.3f} m/s (sd {:.3f})   [paper: about 4.9 m/s]\n", s.impacts.mean_speed,
-                     s.impacts.speed_spread);
-  out += fmt::format("  mean restitution   {:.3f} (sd {:.3f})       [paper: about 0.5]\n", s.impacts.mean_restitution,
-                     s.impacts.restitution_spread);
+  if (s.impacts.impacts) {
+    out += fmt::format("  mean impact speed  {:.3f} m/s (sd {:.3f})   [paper: about 4.9 m/s]\n", s.impacts.mean_speed,
+                       s.impacts.speed_spread);
+    out += fmt::format("  mean restitution   {:.3f} (sd {:.3f})       [paper: about 0.5]\n",
+                       s.impacts.mean_restitution, s.impacts.restitution_spread);
+  } else {
+    out += "  mean impact speed  none: no impacts counted   [paper: about 4.9 m/s]\n";
+    out += "  mean restitution   none: no impacts counted   [paper: about 0.5]\n";
+  }
   if (c.reaction.enabled) {
     const auto& r = s.reaction;
     out += fmt::format("  ignited            {} of {} grains; first at {:.4f} s\n", r.ignited, r.particles,
@@ -83,10 +88,10 @@ std::string summary_json(const RunConfig& c, const RunSummary& s) {
       {"impacts_from_s", json_value(s.impacts_from)},
       {"impacts_counted", std::to_string(s.impacts.impacts)},
       {"impacts_lost", std::to_string(s.impacts_lost)},
-      {"mean_impact_speed_m_per_s", json_value(s.impacts.mean_speed, "{:.6g}")},
-      {"impact_speed_sd_m_per_s", json_value(s.impacts.speed_spread, "{:.6g}")},
-      {"mean_restitution", json_value(s.impacts.mean_restitution, "{:.6g}")},
-      {"restitution_sd", json_value(s.impacts.restitution_spread, "{:.6g}")},
+      {"mean_impact_speed_m_per_s", json_value(s.impacts.impacts ? s.impacts.mean_speed : NAN, "{:.6g}")},
+      {"impact_speed_sd_m_per_s", json_value(s.impacts.impacts ? s.impacts.speed_spread : NAN, "{:.6g}")},
+      {"mean_restitution", json_value(s.impacts.impacts ? s.impacts.mean_restitution : NAN, "{:.6g}")},
+      {"restitution_sd", json_value(s.impacts.impacts ? s.impacts.restitution_spread : NAN, "{:.6g}")},
       {"ball_ball_impacts_counted", std::to_string(s.impacts.ball_ball_impacts)},
       {"mean_ball_ball_impact_speed_m_per_s",
        json_value(s.impacts.ball_ball_impacts ? s.impacts.ball_ball_mean_speed : NAN, "{:.6g}")},

@@ -63,8 +63,10 @@ std::string csv_row(const SweepSpec& spec, const SweepRow& row) {
   return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{:.1f}\n", spec.parameter, row.value, row.seed,
                      f.reaction.ignited, f.reaction.particles, csv_value(f.reaction.first_ignition, "{:.7f}"),
                      csv_value(f.reaction.time_to_50, "{:.7f}"), csv_value(f.reaction.time_to_95, "{:.7f}"),
-                     csv_value(f.reaction.cycles_to_95, "{:.4f}"), csv_value(f.impacts.mean_speed, "{:.4f}"),
-                     csv_value(f.impacts.mean_restitution, "{:.4f}"), csv_value(f.steady_flow_time, "{:.4f}"),
+                     csv_value(f.reaction.cycles_to_95, "{:.4f}"),
+                     csv_value(f.impacts.impacts ? f.impacts.mean_speed : NAN, "{:.4f}"),  // no mean over no impacts
+                     csv_value(f.impacts.impacts ? f.impacts.mean_restitution : NAN, "{:.4f}"),
+                     csv_value(f.steady_flow_time, "{:.4f}"),
                      csv_value(f.ignition_peak_fraction, "{:.4g}"), f.wall_seconds + f.settle_wall_seconds);
 }
 
@@ -241,9 +243,11 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
         row.summary.wall_seconds += mechanics.wall_seconds / to_run.size();
       }
       const auto& r = row.summary.reaction;
-      fmt::print("{} t95 = {}, cycles = {}, impact speed {:.2f} m/s ({:.0f} s wall)\n", share.alone() ? "" : line + ":",
+      fmt::print("{} t95 = {}, cycles = {}, impact speed {} ({:.0f} s wall)\n", share.alone() ? "" : line + ":",
                  r.time_to_95 >= 0 ? fmt::format("{:.4f} s", r.time_to_95) : "not reached",
-                 r.cycles_to_95 >= 0 ? fmt::format("{:.2f}", r.cycles_to_95) : "-", row.summary.impacts.mean_speed,
+                 r.cycles_to_95 >= 0 ? fmt::format("{:.2f}", r.cycles_to_95) : "-",
+                 row.summary.impacts.impacts ? fmt::format("{:.2f} m/s", row.summary.impacts.mean_speed)
+                                             : std::string("- (no impacts counted)"),
                  row.summary.wall_seconds + row.summary.settle_wall_seconds);
       if (keeps_records)
         write_record(record_path(options.out_dir, spec, value, item.seed), run_fingerprint(config, options),
@@ -313,7 +317,7 @@ std::string sweep_table_markdown(const SweepSpec& spec, const std::vector<SweepR
       const auto& f = r.summary.reaction;
       if (f.time_to_95 >= 0) t95.push_back(f.time_to_95), c95.push_back(f.cycles_to_95);
       if (f.time_to_50 >= 0) t50.push_back(f.time_to_50);
-      speed.push_back(r.summary.impacts.mean_speed);
+      if (r.summary.impacts.impacts) speed.push_back(r.summary.impacts.mean_speed);  // a run without impacts has no mean
     }
     out += fmt::format("| {} | {} | {} | {} | {} | {} |\n", v.empty() ? "as given" : v, total,
                        cell(spread_of(t95), total, "s"), cell(spread_of(c95), total, ""),
