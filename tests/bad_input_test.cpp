@@ -60,7 +60,17 @@ INSTANTIATE_TEST_SUITE_P(
                    "check " + small() + " --set contact.particle_particle.tangential_stiffness_ratio=2",
                    "tangential_stiffness_ratio = 2: must be <= 1"},
         BadCommand{"empty_sweep_out", "sweep " + small() + " --seeds 1 --until 0.001 --out ''",
-                   "--out: give the sweep's directory a name"}));
+                   "--out: give the sweep's directory a name"},
+        // `check` checks the cameras as `run` does, each key with its range.
+        BadCommand{"camera_field_of_view_nan", "check " + small() + " --set 'render.camera=[{preset = \"top\", fov_deg = nan}]'",
+                   "render.camera[0].fov_deg: must be in (0, 179) degrees"},
+        BadCommand{"camera_rate_of_no_frames", "check " + small() + " --set 'render.camera=[{preset = \"top\", fps = 5e-324}]'",
+                   "render.camera[0].fps: must be in [1, 1e7] frames per second"},
+        BadCommand{"seeds_given_twice", "sweep " + small() + " --seeds 1,1,1 --until 0.001",
+                   "--seeds 1,1,1: seed 1 is given more than once"},
+        BadCommand{"a_set_key_nested_past_any_config",
+                   "check " + small() + " --set " + std::string(200, 'a') + std::string(40, '.') + "b=1",
+                   "nested deeper than 32 levels"}));
 
 TEST(BallOverrides, ABallKeyIsSetByItsIndex) {
   ScratchDir scratch;
@@ -129,6 +139,26 @@ TEST(Snapshots, ADamagedSnapshotIsRefused) {
   std::string word = text;
   word.replace(word.find("\n0.0003\n") + 1, 6, "garbage");
   refused(word, "damaged snapshot");
+}
+
+// A damaged table in a finished run makes its report say so and exit 1, naming the file;
+// a run without an ignition has no reaction.csv, and its report does not ask for one.
+TEST(ReportOfADamagedRun, NamesTheDamagedTable) {
+  ScratchDir scratch;
+  const fs::path run = scratch.path() / "run";
+  ASSERT_EQ(run_cli("run " + small() + " --until 0.004 --quiet --out " + quoted(run.string()), scratch.path()).exit_code,
+            0);
+  const CommandResult clean = run_cli("report " + quoted(run.string()), scratch.path());
+  EXPECT_EQ(clean.err.find("reaction.csv is missing"), std::string::npos) << "no ignition yet: " << clean.err;
+  std::string trajectory = read_text(run / "trajectory.csv");
+  write_text(run / "trajectory.csv", trajectory.substr(0, trajectory.size() - 7));  // cut mid-row
+  write_text(run / "impacts.csv", std::string("\x01\xff garbage\n\x02,\x03\n"));
+  const CommandResult r = run_cli("report " + quoted(run.string()), scratch.path());
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("is not a complete run"), std::string::npos) << r.err;
+  const std::string page = read_text(run / "report.md");
+  EXPECT_NE(page.find("trajectory.csv is damaged: its last line is cut short"), std::string::npos) << page;
+  EXPECT_NE(page.find("impacts.csv is damaged: its first line is not a header"), std::string::npos) << page;
 }
 
 // A report of a run that did not complete writes its page but says so and exits 1.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <stdexcept>
 
 #include "model/config.hpp"
@@ -50,6 +51,25 @@ CameraFrames read_camera(const fs::path& run_dir, const fs::path& folder) {
   return c;
 }
 
+// What makes a table other than one millfire wrote whole: a header that is not a list of
+// column names, a row of another width, a file that does not end its last line.
+std::string damage_of(const fs::path& file, const CsvTable& t) {
+  for (const std::string& name : t.header)
+    if (name.empty() || name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") !=
+                            std::string::npos)
+      return "its first line is not a header of column names";
+  for (size_t k = 0; k < t.rows.size(); ++k)
+    if (t.rows[k].size() != t.header.size())
+      return fmt::format("row {} has {} cells where the header has {}", k + 1, t.rows[k].size(), t.header.size());
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
+  char last = '\n';
+  if (in && in.tellg() > 0) {
+    in.seekg(-1, std::ios::end);
+    in.get(last);
+  }
+  return last == '\n' ? "" : "its last line is cut short";
+}
+
 }  // namespace
 
 RunDirectory read_run_directory(const fs::path& dir) {
@@ -66,16 +86,24 @@ RunDirectory read_run_directory(const fs::path& dir) {
     r.problems.push_back("the run stopped before its end: " + json_text(r.summary_json, "stopped"));
   else if (r.summary_json.find("\"complete\": true") == std::string::npos)
     r.problems.push_back("summary.json is damaged: it does not end with \"complete\": true");
-  auto csv = [&](const char* name, CsvTable& t) {
+  // reaction.csv and reversals.csv come with an ignition; a run without one has neither.
+  const bool ignited = json_number(r.summary_json, "first_ignition_s") >= 0;
+  auto csv = [&](const char* name, CsvTable& t, bool expected = true) {
     t = read_csv(dir / name);
-    if (t.header.empty()) r.problems.push_back(fmt::format("{} is missing", name));
+    if (t.header.empty() && expected) r.problems.push_back(fmt::format("{} is missing", name));
+    if (const std::string damage = damage_of(dir / name, t); !t.header.empty() && !damage.empty()) {
+      r.problems.push_back(fmt::format("{} is damaged: {}", name, damage));
+      t = CsvTable{};  // nothing of it is drawn
+    }
   };
-  csv("reaction.csv", r.reaction);
-  csv("reversals.csv", r.reversals);
+  csv("reaction.csv", r.reaction, ignited);
+  csv("reversals.csv", r.reversals, ignited);
   csv("impacts.csv", r.impacts);
   csv("axial_histograms.csv", r.histograms);
   csv("pyrometers.csv", r.pyrometers);
   csv("steady_flow.csv", r.steady_flow);
+  CsvTable trajectory;  // not drawn, but part of the run: a report of a damaged one says so
+  csv("trajectory.csv", trajectory, false);
   r.steady_flow_json = read_text(dir / "steady_flow.json");
   if (fs::is_directory(dir / "frames"))
     for (const auto& entry : fs::directory_iterator(dir / "frames"))
