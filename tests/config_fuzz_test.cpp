@@ -1,11 +1,12 @@
 // Mutated configs never crash the validator and never get past it silently wrong: 1500
 // mutants of the shipped configs (seeded), each a value replaced by an edge (0, -1, nan,
-// inf, 5e-324, 1e300, a string, a list, a table), a key deleted, misspelt or added, or the
-// text cut, doubled or given a stray byte, must either parse or be refused with a
-// ConfigError whose message is one line that starts "config error:". Two in 25 go
-// through `millfire check` too (exit code 0 or 2, one line on stderr), and a few of the
-// small case's mutants that pass are run for 2 ms (exit 0, or 4 with one line if they
-// diverge). The counts are printed; docs/reliability.md quotes them.
+// inf, 5e-324, 1e300, a string, a list, a table), a key deleted, misspelt or added, the
+// text cut, doubled or given a stray byte, a header or value nested 20-80 levels, a camera
+// with one key at an edge, or a table motion with a damaged table, must either parse (its
+// cameras too) or be refused with a ConfigError whose message is one line that starts
+// "config error:". Two in 25 go through `millfire check` too (exit code 0 or 2, one line on
+// stderr), and a few of the small case's mutants that pass are run for 2 ms (exit 0, or 4
+// with one line if they diverge). The counts are printed; docs/reliability.md quotes them.
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -15,6 +16,7 @@
 #include "config_mutator.hpp"
 #include "model/config.hpp"
 #include "model/config_override.hpp"
+#include "run/footage_observer.hpp"
 
 namespace millfire::test {
 namespace {
@@ -26,16 +28,19 @@ TEST(ConfigFuzz, EveryMutantParsesOrGetsOneCleanLine) {
   for (const auto& name : shipped) originals.push_back(read_text_file(source_file("configs/" + name)));
   ScratchDir scratch;
   constexpr int mutants = 1500;
-  const std::vector<std::string> texts = config_mutants(originals, mutants, 20261215);
+  const std::vector<ConfigMutant> texts = config_mutants(originals, mutants, 20261215);
   int valid = 0, refused = 0, crashes = 0, cli_checked = 0, cli_bad = 0, runs = 0, runs_bad = 0;
   const auto start = std::chrono::steady_clock::now();
   for (int k = 0; k < mutants; ++k) {
     const size_t which = static_cast<size_t>(k) % originals.size();
-    const std::string& text = texts[static_cast<size_t>(k)];
+    const ConfigMutant& mutant = texts[static_cast<size_t>(k)];
+    if (!mutant.motion_table.empty()) write_text(scratch.path() / "motion_table.csv", mutant.motion_table);
+    const std::string text = with_paths_from(mutant.toml, scratch.path());  // the table beside the config
     bool ok = false;
     RunConfig parsed;
     try {
       parsed = parse_config(text, "mutant.toml");
+      check_cameras(parsed);  // as `check` and `run` check them
       ok = true;
       ++valid;
     } catch (const ConfigError& e) {
@@ -50,7 +55,7 @@ TEST(ConfigFuzz, EveryMutantParsesOrGetsOneCleanLine) {
     }
     if (k % 25 == 0 || k % 25 == 6) {  // the binary as a user meets it (the paper's case and the small one)
       const fs::path file = scratch.path() / "mutant.toml";
-      write_text(file, text);
+      write_text(file, mutant.toml);
       const CommandResult r = run_cli("check " + quoted(file.string()), scratch.path());
       ++cli_checked;
       const bool clean = (r.exit_code == 0 && ok) ||

@@ -6,6 +6,11 @@
 
 namespace millfire::test {
 
-std::vector<std::string> config_mutants(const std::vector<std::string>& originals, int count, unsigned seed);
+struct ConfigMutant {
+  std::string toml;
+  std::string motion_table;  // where not empty: motion_table.csv, which the config names beside it
+};
+
+std::vector<ConfigMutant> config_mutants(const std::vector<std::string>& originals, int count, unsigned seed);
 
 }  // namespace millfire::test
