@@ -71,12 +71,19 @@ TEST(RunDirectoryAttacks, ARunThatHoldsAUsersFileIsNotReplaced) {
   EXPECT_NE(r.err.find("holds files that millfire did not write (notes.txt)"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_EQ(read_text(run / "notes.txt"), "mine\n");
-  // A report's files are millfire's: a run with a report is replaced whole.
+  // A report's files and a sweep's inside the run (the main job's seeds) are millfire's:
+  // the run is replaced whole.
   fs::remove(run / "notes.txt");
-  run_cli("report " + quoted(run.string()), scratch.path());
+  ASSERT_EQ(run_cli("sweep " + small_case() + " --seeds 2 --until 0.002 --out " + quoted((run / "seeds").string()),
+                    scratch.path())
+                .exit_code,
+            0);
+  run_cli("report " + quoted(run.string()) + " --seeds-dir " + quoted((run / "seeds").string()), scratch.path());
   ASSERT_TRUE(fs::exists(run / "report.html"));
-  EXPECT_EQ(run_small(run, "--until 0.002", scratch.path()).exit_code, 0);
+  const CommandResult rerun = run_small(run, "--until 0.002", scratch.path());
+  EXPECT_EQ(rerun.exit_code, 0) << rerun.err;
   EXPECT_FALSE(fs::exists(run / "report.html"));
+  EXPECT_FALSE(fs::exists(run / "seeds"));
 }
 
 TEST(RunDirectoryAttacks, AFileAddedToTheEarlierRunWhileANewOneRunsIsKept) {

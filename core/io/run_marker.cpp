@@ -122,6 +122,17 @@ void record_in_run(const fs::path& dir, const std::vector<std::string>& files) {
   write_run_marker(dir, *m);
 }
 
+void record_in_enclosing_run(const fs::path& file) {
+  std::error_code ec;
+  const fs::path absolute = fs::absolute(file, ec);
+  if (ec) return;
+  for (fs::path dir = absolute.parent_path(); dir.has_relative_path(); dir = dir.parent_path())
+    if (fs::exists(fs::symlink_status(dir / run_marker_name, ec))) {
+      if (read_run_marker(dir)) record_in_run(dir, {absolute.lexically_relative(dir).generic_string()});
+      return;
+    }
+}
+
 bool remove_millfire_files(const fs::path& dir, const RunMarker& marker) {
   std::error_code ec;
   std::vector<std::string> removed = marker.files;

@@ -38,6 +38,9 @@ std::vector<std::string> links_within(const std::filesystem::path& dir);
 std::vector<std::string> unlisted_files(const std::filesystem::path& dir, const RunMarker& marker);
 // Adds files that a later command wrote into a whole run (a report, a re-render).
 void record_in_run(const std::filesystem::path& dir, const std::vector<std::string>& files);
+// Adds `file`, which a sweep or a calibration wrote inside a run directory (the main job's
+// seeds in RUN/seeds/), to that run's marker: the nearest folder above it with one.
+void record_in_enclosing_run(const std::filesystem::path& file);
 // Removes millfire's files (a writing staging's: all but the kept ones; otherwise the
 // listed ones), the folders they leave empty and the marker; `dir` goes only where nothing
 // else is left in it. Returns whether `dir` is gone.

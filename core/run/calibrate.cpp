@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "io/atomic_file.hpp"
+#include "io/run_marker.hpp"
 #include "model/config.hpp"
 #include "run/ensemble.hpp"
 
@@ -142,6 +143,7 @@ CalibrationResult run_calibration(const std::string& config_text, const std::str
       csv += fmt::format("{:.10g},{:.6g},{:.6g},{},{}\n", s.value, s.mean, s.sd, s.seeds, s.seeds_total);
     write_file_atomically(options.out_dir / "calibration.csv", csv);
     write_file_atomically(options.out_dir / "calibration.md", calibration_markdown(spec, result));
+    for (const char* table : {"calibration.csv", "calibration.md"}) record_in_enclosing_run(options.out_dir / table);
   }
   return result;
 }

@@ -13,6 +13,7 @@
 
 #include "io/atomic_file.hpp"
 #include "io/exclusive_file.hpp"
+#include "io/run_marker.hpp"
 #include "io/sealed_record.hpp"
 #include "io/text_fields.hpp"
 #include "model/config.hpp"
@@ -123,6 +124,7 @@ void write_record(const fs::path& file, std::uint64_t fingerprint, size_t order,
   out.put(fingerprint);
   put_row(out, order, row);
   write_file_atomically(file, sealed(out.bytes()));
+  record_in_enclosing_run(file);  // a sweep inside a run directory: its files are millfire's there too
 }
 
 }  // namespace
@@ -292,6 +294,7 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
       for (const auto& row : rows) csv += csv_row(spec, row);
       write_file_atomically(options.out_dir / "sweep_runs.csv", csv);
       write_file_atomically(options.out_dir / "sweep.md", sweep_table_markdown(spec, rows));
+      for (const char* table : {"sweep_runs.csv", "sweep.md"}) record_in_enclosing_run(options.out_dir / table);
     } else {
       fmt::print("millfire sweep{}: {} of {} runs are done; the tables are written by the task that finds them all "
                  "(or by the same sweep run again without --task)\n",
