@@ -167,12 +167,12 @@ CameraSpec parse_camera(const CameraTable& table, std::size_t index) {
     table.fail("fps", "must be in [1, 1e7] frames per second (got " + std::to_string(camera.fps) + ")");
 
   camera.exposure_s = table.number("exposure_s", 1.0 / camera.fps);
-  if (!(camera.exposure_s > 0 && camera.exposure_s <= 1.0 / camera.fps * (1 + 1e-9)))
-    table.fail("exposure_s", "must be in (0, 1/fps] seconds (got " + std::to_string(camera.exposure_s) + ")");
+  if (!(camera.exposure_s >= 1e-9 && camera.exposure_s <= 1.0 / camera.fps * (1 + 1e-9)))
+    table.fail("exposure_s", "must be in [1e-9, 1/fps] seconds (got " + std::to_string(camera.exposure_s) + ")");
 
   camera.gain = table.number("gain", camera.gain);
-  if (!(camera.gain >= 0 && std::isfinite(camera.gain)))
-    table.fail("gain", "must be >= 0 (got " + std::to_string(camera.gain) + ")");
+  if (!(camera.gain >= 0 && camera.gain <= 1e6))
+    table.fail("gain", "must be in [0, 1e6] (got " + std::to_string(camera.gain) + ")");
 
   camera.ambient = table.number("ambient", camera.ambient);
   if (!(camera.ambient >= 0 && camera.ambient <= 1))
