@@ -4,6 +4,7 @@
 
 #include "cli_support.hpp"
 #include "io/vtp_writer.hpp"
+#include "run/footage_observer.hpp"
 
 namespace millfire::test {
 namespace {
@@ -159,6 +160,43 @@ TEST(ReportOfADamagedRun, NamesTheDamagedTable) {
   const std::string page = read_text(run / "report.md");
   EXPECT_NE(page.find("trajectory.csv is damaged: its last line is cut short"), std::string::npos) << page;
   EXPECT_NE(page.find("impacts.csv is damaged: its first line is not a header"), std::string::npos) << page;
+}
+
+// A mean over no impacts is no number: null in summary.json, said in words in summary.txt.
+TEST(RunFiles, AMeanOverNoImpactsIsNull) {
+  ScratchDir scratch;
+  const fs::path run = scratch.path() / "run";
+  ASSERT_EQ(run_cli("run " + small() + " --until 0.004 --quiet --set output.impact_speed_threshold_m_per_s=1000 --out " +
+                        quoted(run.string()),
+                    scratch.path())
+                .exit_code,
+            0);
+  const std::string json = read_text(run / "summary.json"), text = read_text(run / "summary.txt");
+  for (const char* key : {"mean_impact_speed_m_per_s", "impact_speed_sd_m_per_s", "mean_restitution", "restitution_sd"})
+    EXPECT_NE(json.find(std::string("\"") + key + "\": null"), std::string::npos) << key << "\n" << json;
+  EXPECT_NE(text.find("mean impact speed  none: no impacts counted"), std::string::npos) << text;
+}
+
+// `render` reads only the run's own snapshots: a collection that points out of the run, or
+// lists none, is refused.
+TEST(RenderOfADamagedRun, ReadsOnlyTheRunsOwnSnapshots) {
+  if (!footage_available()) GTEST_SKIP() << "no renderer in this build";
+  ScratchDir scratch;
+  const fs::path run = scratch.path() / "run";
+  ASSERT_EQ(run_cli("run " + small() + " --until 0.004 --quiet --out " + quoted(run.string()), scratch.path()).exit_code,
+            0);
+  const std::string pvd = read_text(run / "snapshots.pvd");
+  const size_t at = pvd.find("file=\"snapshots/");
+  ASSERT_NE(at, std::string::npos) << pvd;
+  write_text(run / "snapshots.pvd", pvd.substr(0, at) + "file=\"../../../../dev/zero\"" +
+                                        pvd.substr(pvd.find('"', at + 6) + 1));
+  const CommandResult outside = run_cli("render " + quoted(run.string()) + " --no-movies", scratch.path());
+  EXPECT_EQ(outside.exit_code, 1) << outside.err;
+  EXPECT_NE(outside.err.find("is not one of the run's snapshots"), std::string::npos) << outside.err;
+  write_text(run / "snapshots.pvd", "garbage\n");
+  const CommandResult garbage = run_cli("render " + quoted(run.string()) + " --no-movies", scratch.path());
+  EXPECT_EQ(garbage.exit_code, 1) << garbage.err;
+  EXPECT_NE(garbage.err.find("lists no snapshot"), std::string::npos) << garbage.err;
 }
 
 // A report of a run that did not complete writes its page but says so and exits 1.

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -296,6 +297,46 @@ TEST(ConfigErrorsFiles, TableMotionKeepsOverridesAndFindsItsTableBesideTheConfig
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("seed = 9"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find((fs::absolute(dir) / "stroke.csv").lexically_normal().string()), std::string::npos) << r.out;
+}
+
+// `check` reads the motion table as `run` does: each bad table is refused in one line that
+// names the row, the column and the reason; a bare config name finds its table beside it.
+TEST(ConfigErrorsFiles, ABadMotionTableIsRefusedByCheckWithItsRowAndColumn) {
+  ScratchDir scratch;
+  std::vector<std::string> rows = {"t_s,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad"};
+  for (int i = 0; i < 16; ++i)
+    rows.push_back(std::to_string(i / (16 * 14.58)) + "," + std::to_string(0.02 * std::sin(2 * M_PI * i / 16)) +
+                   ",0,0,0,0,0");
+  auto table = [&](std::vector<std::string> r) {
+    std::string csv;
+    for (const auto& line : r) csv += line + "\n";
+    return csv;
+  };
+  std::vector<std::string> unsorted = rows, with_nan = rows, with_text = rows;
+  std::swap(unsorted[3], unsorted[7]);
+  with_nan.insert(with_nan.begin() + 3, "nan,0,0,0,0,0,0");
+  with_text[3] = "0.01,abc,0,0,0,0,0";
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"", "need at least 4 samples"},
+      {std::string("\x01\x02\x03,\xff\n\x04\x05,\x06\n", 11), "line 2: column 1 (t_s) is not a number"},
+      {table({rows[0], rows[1]}), "need at least 4 samples"},
+      {table(unsorted), "times must increase"},
+      {table(with_nan), "line 4: column 1 (t_s) is nan, not a finite number"},
+      {table(with_text), "line 4: column 2 (x_m) is not a number"},
+      {std::string(2 << 20, '0'), "at most 1 MiB"},
+  };
+  write_text(scratch.path() / "case.toml", "[motion]\nmodel = \"table\"\ntable_file = \"stroke.csv\"\n");
+  for (const auto& [csv, says] : bad) {
+    write_text(scratch.path() / "stroke.csv", csv);
+    const CommandResult r = run_cli("check " + quoted((scratch.path() / "case.toml").string()), scratch.path());
+    EXPECT_EQ(r.exit_code, 2) << says << ": " << r.err;
+    EXPECT_NE(r.err.find("motion.table_file"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(says), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  write_text(scratch.path() / "stroke.csv", table(rows));
+  const CommandResult bare = run_cli("check case.toml", scratch.path(), "cd " + quoted(scratch.path().string()) + " &&");
+  EXPECT_EQ(bare.exit_code, 0) << "a bare config name: " << bare.err;
 }
 
 TEST(ConfigErrorsFiles, CliCheckAcceptsAGoodConfig) {

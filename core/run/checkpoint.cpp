@@ -125,6 +125,14 @@ std::string checkpoint_bytes(const RunCheckpoint& c) {
 
 namespace {
 
+// A writer's name as millfire writes one ("millfire 1.2.3, checkpoint format 4"), or words
+// that say it is not one: a damaged name is never printed raw.
+std::string printable_writer(const std::string& writer) {
+  const bool printable =
+      writer.size() <= 80 && writer.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789., ") == std::string::npos;
+  return printable ? writer : std::string("an unknown writer (its name is damaged)");
+}
+
 // A checkpoint whose header names another writer (an older format has no seal) is refused
 // as that, not as damaged.
 void refuse_another_version(const fs::path& file, const std::string& bytes) {
@@ -136,8 +144,7 @@ void refuse_another_version(const fs::path& file, const std::string& bytes) {
   } catch (const ArchiveCorrupt&) {
     return;
   }
-  if (found != magic || writer == checkpoint_writer_id() || writer.size() > 80 ||
-      writer.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789., ") != std::string::npos)
+  if (found != magic || writer == checkpoint_writer_id() || printable_writer(writer) != writer)
     return;  // damaged, or a writer's name that is not one (never printed raw)
   throw CheckpointRefused(
       fmt::format("{}: written by {}, and this is {}: resume it with that version, or run "
@@ -169,7 +176,7 @@ RunCheckpoint read_checkpoint(const fs::path& file) {
     if (c.written_by != checkpoint_writer_id())
       throw CheckpointRefused(fmt::format("{}: written by {}, and this is {}: resume it with that version, or run "
                                           "the config again",
-                                          file.string(), c.written_by, checkpoint_writer_id()));
+                                          file.string(), printable_writer(c.written_by), checkpoint_writer_id()));
     in.get(c.config_fingerprint);
     in.get(c.config_source);
     in.get(c.end_time), in.get(c.render), in.get(c.backend);
