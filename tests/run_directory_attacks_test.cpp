@@ -237,8 +237,7 @@ TEST(RunDirectoryAttacks, ASignalAfterTheLastStepLetsTheRunFinishAndSaySo) {
   const CommandResult r = run_small(run,
                                     "--until 0.02 --set render.enabled=true --set render.movies=true "
                                     "--set render.start_time_s=0 --set 'render.camera=[{name = \"top\", "
-                                    "preset = "
-                                    "\"top\", fps = 1000, width_px = 64, height_px = 48}]'",
+                                    "preset = \"top\", fps = 1000, width_px = 64, height_px = 48}]'",
                                     scratch.path(), "MILLFIRE_TEST_TERM_AT=finish:begin setsid -w");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("SIGTERM came after the last step; the run finished"), std::string::npos) << r.err;

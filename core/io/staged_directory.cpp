@@ -44,9 +44,7 @@ void remove_run_files(const fs::path& dir, const RunMarker& marker, const fs::pa
                         (target.filename().string() + ".kept-files-" + std::to_string(static_cast<long>(getpid())));
   std::error_code ec;
   fs::rename(dir, kept, ec);
-  std::fprintf(stderr,
-               "millfire: files that millfire did not write were in %s; they "
-               "are kept in %s\n",
+  std::fprintf(stderr, "millfire: files that millfire did not write were in %s; they are kept in %s\n",
                dir.string().c_str(), (ec ? dir : kept).string().c_str());
 }
 
@@ -99,8 +97,8 @@ void check_target(const fs::path& target) {
   const auto marker = read_run_marker(target);
   if (!marker)
     throw RunDirectoryRefused(out +
-                              ": the directory holds other files and no "
-                              "millfire run; choose a new or empty one");
+                              ": the directory holds other files and no millfire run (no .millfire-run marker); "
+                              "move its files away, or choose a new or empty directory");
   const std::vector<std::string> foreign = unlisted_files(target, *marker);
   if (!foreign.empty())
     throw RunDirectoryRefused(out + ": the run there holds files that millfire did not write (" + listed(foreign) +
