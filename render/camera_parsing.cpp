@@ -16,10 +16,8 @@ const char* const kAllowedKeys =
 
 const std::set<std::string>& allowed_keys() {
   static const std::set<std::string> keys = {
-      "name",       "preset",  "frame",    "position_m", "target_m",
-      "up",         "fov_deg", "width_px", "height_px",  "fps",
-      "exposure_s", "gain",    "ambient",  "diffuse",    "colour",
-      "motion_blur_subframes"};
+      "name",      "preset", "frame",      "position_m", "target_m", "up",      "fov_deg", "width_px",
+      "height_px", "fps",    "exposure_s", "gain",       "ambient",  "diffuse", "colour",  "motion_blur_subframes"};
   return keys;
 }
 

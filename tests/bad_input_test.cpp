@@ -54,8 +54,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCommand{"rolling_spring_without_mu_r",
                    "check " + small() + " --set contact.particle_particle.rolling_model=epsd",
                    "give rolling_friction > 0"},
-        BadCommand{"rolling_model_unknown",
-                   "check " + small() + " --set contact.particle_particle.rolling_model=cdt",
+        BadCommand{"rolling_model_unknown", "check " + small() + " --set contact.particle_particle.rolling_model=cdt",
                    "contact.particle_particle.rolling_model = \"cdt\": unknown value; use one of constant, epsd"},
         BadCommand{"tangential_spring_too_stiff",
                    "check " + small() + " --set contact.particle_particle.tangential_stiffness_ratio=2",
@@ -63,9 +62,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadCommand{"empty_sweep_out", "sweep " + small() + " --seeds 1 --until 0.001 --out ''",
                    "--out: give the sweep's directory a name"},
         // `check` checks the cameras as `run` does, each key with its range.
-        BadCommand{"camera_field_of_view_nan", "check " + small() + " --set 'render.camera=[{preset = \"top\", fov_deg = nan}]'",
+        BadCommand{"camera_field_of_view_nan",
+                   "check " + small() + " --set 'render.camera=[{preset = \"top\", fov_deg = nan}]'",
                    "render.camera[0].fov_deg: must be in (0, 179) degrees"},
-        BadCommand{"camera_rate_of_no_frames", "check " + small() + " --set 'render.camera=[{preset = \"top\", fps = 5e-324}]'",
+        BadCommand{"camera_rate_of_no_frames",
+                   "check " + small() + " --set 'render.camera=[{preset = \"top\", fps = 5e-324}]'",
                    "render.camera[0].fps: must be in [1, 1e7] frames per second"},
         BadCommand{"seeds_given_twice", "sweep " + small() + " --seeds 1,1,1 --until 0.001",
                    "--seeds 1,1,1: seed 1 is given more than once"},
@@ -85,7 +86,8 @@ TEST(BallOverrides, ABallKeyIsSetByItsIndex) {
 TEST(RunFiles, NoNanOrInfInAnyCsvOrJson) {
   ScratchDir scratch;
   const fs::path run = scratch.path() / "run";
-  const CommandResult r = run_cli("run " + small() + " --until 0.02 --quiet --out " + quoted(run.string()), scratch.path());
+  const CommandResult r =
+      run_cli("run " + small() + " --until 0.02 --quiet --out " + quoted(run.string()), scratch.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::regex not_a_number(R"((^|[,:\[ ])-?(nan|inf)($|[,\] \n]))", std::regex::icase);
   int files = 0;
@@ -147,8 +149,8 @@ TEST(Snapshots, ADamagedSnapshotIsRefused) {
 TEST(ReportOfADamagedRun, NamesTheDamagedTable) {
   ScratchDir scratch;
   const fs::path run = scratch.path() / "run";
-  ASSERT_EQ(run_cli("run " + small() + " --until 0.004 --quiet --out " + quoted(run.string()), scratch.path()).exit_code,
-            0);
+  ASSERT_EQ(
+      run_cli("run " + small() + " --until 0.004 --quiet --out " + quoted(run.string()), scratch.path()).exit_code, 0);
   const CommandResult clean = run_cli("report " + quoted(run.string()), scratch.path());
   EXPECT_EQ(clean.err.find("reaction.csv is missing"), std::string::npos) << "no ignition yet: " << clean.err;
   std::string trajectory = read_text(run / "trajectory.csv");
@@ -166,11 +168,12 @@ TEST(ReportOfADamagedRun, NamesTheDamagedTable) {
 TEST(RunFiles, AMeanOverNoImpactsIsNull) {
   ScratchDir scratch;
   const fs::path run = scratch.path() / "run";
-  ASSERT_EQ(run_cli("run " + small() + " --until 0.004 --quiet --set output.impact_speed_threshold_m_per_s=1000 --out " +
-                        quoted(run.string()),
-                    scratch.path())
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      run_cli("run " + small() + " --until 0.004 --quiet --set output.impact_speed_threshold_m_per_s=1000 --out " +
+                  quoted(run.string()),
+              scratch.path())
+          .exit_code,
+      0);
   const std::string json = read_text(run / "summary.json"), text = read_text(run / "summary.txt");
   for (const char* key : {"mean_impact_speed_m_per_s", "impact_speed_sd_m_per_s", "mean_restitution", "restitution_sd"})
     EXPECT_NE(json.find(std::string("\"") + key + "\": null"), std::string::npos) << key << "\n" << json;
@@ -183,13 +186,13 @@ TEST(RenderOfADamagedRun, ReadsOnlyTheRunsOwnSnapshots) {
   if (!footage_available()) GTEST_SKIP() << "no renderer in this build";
   ScratchDir scratch;
   const fs::path run = scratch.path() / "run";
-  ASSERT_EQ(run_cli("run " + small() + " --until 0.004 --quiet --out " + quoted(run.string()), scratch.path()).exit_code,
-            0);
+  ASSERT_EQ(
+      run_cli("run " + small() + " --until 0.004 --quiet --out " + quoted(run.string()), scratch.path()).exit_code, 0);
   const std::string pvd = read_text(run / "snapshots.pvd");
   const size_t at = pvd.find("file=\"snapshots/");
   ASSERT_NE(at, std::string::npos) << pvd;
-  write_text(run / "snapshots.pvd", pvd.substr(0, at) + "file=\"../../../../dev/zero\"" +
-                                        pvd.substr(pvd.find('"', at + 6) + 1));
+  write_text(run / "snapshots.pvd",
+             pvd.substr(0, at) + "file=\"../../../../dev/zero\"" + pvd.substr(pvd.find('"', at + 6) + 1));
   const CommandResult outside = run_cli("render " + quoted(run.string()) + " --no-movies", scratch.path());
   EXPECT_EQ(outside.exit_code, 1) << outside.err;
   EXPECT_NE(outside.err.find("is not one of the run's snapshots"), std::string::npos) << outside.err;

@@ -38,16 +38,19 @@ const BadConfig bad_configs[] = {
     {"unknown_key_in_pair_table", "[contact.ball_vial]\nrestitutoin = 0.5\n", {"contact.ball_vial.restitutoin"}},
     {"wrong_unit_m_for_mm", "[vial]\nlength_m = 0.058\n", {"vial.length_m", "vial.length_mm"}},
     {"wrong_unit_in_ball", "[[ball]]\nmass_kg = 0.008\n", {"ball[0].mass_kg", "ball[0].mass_g"}},
-    {"wrong_unit_ms_for_us", "[contact.particle_vial]\ncontact_duration_ms = 0.05\n",
+    {"wrong_unit_ms_for_us",
+     "[contact.particle_vial]\ncontact_duration_ms = 0.05\n",
      {"contact.particle_vial.contact_duration_ms", "contact_duration_us"}},
     {"not_a_number", "[vial]\nlength_mm = \"long\"\n", {"vial.length_mm", "number"}},
     {"negative_powder_mass", "[powder]\nmass_g = -1\n", {"powder.mass_g", "must be in [1e-18, 1000]"}},
     {"zero_ball_mass", "[[ball]]\nmass_g = 0\n", {"ball[0].mass_g", "must be in [1e-06, 1e+06]"}},
     {"zero_vial_diameter", "[vial]\ndiameter_mm = 0\n", {"vial.diameter_mm"}},
     {"restitution_above_one", "[contact.ball_vial]\nrestitution = 1.5\n", {"contact.ball_vial.restitution"}},
-    {"both_pair_forms", "[contact.ball_vial]\nrestitution = 0.5\nstiffness_N_per_m = 1e7\ndamping_kg_per_s = 1\n",
+    {"both_pair_forms",
+     "[contact.ball_vial]\nrestitution = 0.5\nstiffness_N_per_m = 1e7\ndamping_kg_per_s = 1\n",
      {"contact.ball_vial"}},
-    {"overlapping_balls", "[[ball]]\nposition_mm = [0, 0, 0]\n[[ball]]\nposition_mm = [5, 0, 0]\n",
+    {"overlapping_balls",
+     "[[ball]]\nposition_mm = [0, 0, 0]\n[[ball]]\nposition_mm = [5, 0, 0]\n",
      {"ball[1].position_mm", "ball[0]"}},
     {"ball_outside_the_vial", "[[ball]]\nposition_mm = [28, 0, 0]\n", {"ball[0].position_mm"}},
     {"ball_too_big", "[[ball]]\ndiameter_mm = 40\n", {"ball[0].diameter_mm"}},
@@ -62,7 +65,8 @@ const BadConfig bad_configs[] = {
      "[contact.particle_particle]\nstiffness_N_per_m = 5e3\ndamping_kg_per_s = 1\n",
      {"run.time_step_s", "damping of contact.particle_particle", "m*/g_n"}},
     {"damping_beyond_the_explicit_dashpot_restitution_form",
-     "[contact.particle_particle]\nrestitution = 1e-300\n", {"run.time_step_s", "damping of contact.particle_particle"}},
+     "[contact.particle_particle]\nrestitution = 1e-300\n",
+     {"run.time_step_s", "damping of contact.particle_particle"}},
     // Values that pass "> 0" without being numbers to compute with.
     {"infinite_end_time", "[run]\nend_time_s = inf\n", {"run.end_time_s = inf", "finite"}},
     {"nan_vial_length", "[vial]\nlength_mm = nan\n", {"vial.length_mm", "finite"}},
@@ -74,24 +78,32 @@ const BadConfig bad_configs[] = {
      "[powder]\ndiameter_mm = 1e-4\n[reaction]\nignition_distance_mm = 1e-4\n[neighbors]\nskin_mm = 1e-4\n",
      {"neighbors.skin_mm = 0.0001", "more than 2e9"}},
     {"a_zero_size_ball", "[[ball]]\ndiameter_mm = 5e-324\n", {"ball[0].diameter_mm", "must be in [0.01, 1000]"}},
-    {"a_temperature_beyond_any_flame", "[reaction]\nmaximum_temperature_K = 1e308\n",
+    {"a_temperature_beyond_any_flame",
+     "[reaction]\nmaximum_temperature_K = 1e308\n",
      {"reaction.maximum_temperature_K", "must be in [1, 100000]"}},
     {"more_grains_than_are_counted", "[powder]\ncount = 2147483648\n", {"powder.count", "[0, 2000000000]"}},
     {"a_header_nested_past_any_config", "[" + nested_key(40000) + "]\n", {"nested deeper than 32 levels"}},
-    {"ignition_above_maximum_temperature", "[reaction]\nignition_temperature_K = 2500\n",
+    {"ignition_above_maximum_temperature",
+     "[reaction]\nignition_temperature_K = 2500\n",
      {"reaction.ignition_temperature_K"}},
     {"invalid_toml", "[vial\nlength_mm = 20\n", {"not valid TOML", "bad.toml:1:"}},
     // Hertz contacts and their materials.
-    {"hertz_titanium_grains_too_stiff_for_the_step", "[contact.particle_particle]\nmodel = \"hertz\"\n",
+    {"hertz_titanium_grains_too_stiff_for_the_step",
+     "[contact.particle_particle]\nmodel = \"hertz\"\n",
      {"run.time_step_s", "contact.particle_particle", "10 m/s Hertz impact", "youngs_modulus_GPa"}},
-    {"hertz_with_a_contact_duration", "[contact.ball_vial]\nmodel = \"hertz\"\ncontact_duration_us = 50\n",
+    {"hertz_with_a_contact_duration",
+     "[contact.ball_vial]\nmodel = \"hertz\"\ncontact_duration_us = 50\n",
      {"contact.ball_vial", "restitution only"}},
     {"unknown_pair_model", "[contact.ball_vial]\nmodel = \"jkr\"\n", {"contact.ball_vial.model", "linear, hertz"}},
     {"unknown_material", "[vial]\nmaterial = \"glass\"\n", {"vial.material = \"glass\"", "[materials.glass]"}},
-    {"incompressible_material", "[materials.rubber]\nyoungs_modulus_GPa = 0.01\npoisson_ratio = 0.5\n",
+    {"incompressible_material",
+     "[materials.rubber]\nyoungs_modulus_GPa = 0.01\npoisson_ratio = 0.5\n",
      {"materials.rubber.poisson_ratio"}},
-    {"new_material_without_modulus", "[materials.clay]\npoisson_ratio = 0.3\n", {"materials.clay", "youngs_modulus_GPa"}},
-    {"material_modulus_in_pascal", "[materials.steel]\nyoungs_modulus_Pa = 2e11\n",
+    {"new_material_without_modulus",
+     "[materials.clay]\npoisson_ratio = 0.3\n",
+     {"materials.clay", "youngs_modulus_GPa"}},
+    {"material_modulus_in_pascal",
+     "[materials.steel]\nyoungs_modulus_Pa = 2e11\n",
      {"materials.steel.youngs_modulus_Pa", "youngs_modulus_GPa"}},
     {"hertz_balls_of_four_materials",
      "[[ball]]\ndiameter_mm = 6\n[[ball]]\nmaterial = \"titanium\"\ndiameter_mm = 6\n[[ball]]\ndiameter_mm = 6\n"
@@ -100,7 +112,8 @@ const BadConfig bad_configs[] = {
      {"ball[4].material = \"soft\"", "at most 3 materials", "(they have 4)"}},
     {"hertz_seventeen_balls_of_two_materials",
      [] {
-       std::string text = "[contact.ball_vial]\nmodel = \"hertz\"\n[[ball]]\nmaterial = \"titanium\"\ndiameter_mm = 2\n";
+       std::string text =
+           "[contact.ball_vial]\nmodel = \"hertz\"\n[[ball]]\nmaterial = \"titanium\"\ndiameter_mm = 2\n";
        for (int b = 1; b < 17; ++b) text += "[[ball]]\ndiameter_mm = 2\n";
        return text;
      }(),
@@ -108,7 +121,8 @@ const BadConfig bad_configs[] = {
     // Grain size distributions.
     {"normal_without_sd", "[powder]\nsize_distribution = \"normal\"\n", {"powder.diameter_sd_mm", "> 0"}},
     {"sd_for_monodisperse", "[powder]\ndiameter_sd_mm = 0.1\n", {"powder.diameter_sd_mm", "only for"}},
-    {"normal_reaching_zero", "[powder]\nsize_distribution = \"normal\"\ndiameter_sd_mm = 0.3\n",
+    {"normal_reaching_zero",
+     "[powder]\nsize_distribution = \"normal\"\ndiameter_sd_mm = 0.3\n",
      {"powder.min_diameter_mm", "> 0"}},
     {"truncation_without_draws",
      "[powder]\nsize_distribution = \"normal\"\ndiameter_sd_mm = 0.01\nmin_diameter_mm = 1\nmax_diameter_mm = 1.2\n",
@@ -117,9 +131,11 @@ const BadConfig bad_configs[] = {
     {"table_lengths_differ",
      "[powder]\nsize_distribution = \"table\"\ntable_diameters_mm = [0.3, 0.9]\ntable_number_fractions = [1]\n",
      {"powder.table_diameters_mm", "as many"}},
-    {"table_not_numbers", "[powder]\nsize_distribution = \"table\"\ntable_diameters_mm = [\"a\"]\n",
+    {"table_not_numbers",
+     "[powder]\nsize_distribution = \"table\"\ntable_diameters_mm = [\"a\"]\n",
      {"powder.table_diameters_mm", "list of numbers"}},
-    {"grain_mass_and_density_disagree", "[powder]\nmass_g = 7e-4\ndensity_g_per_cm3 = 3\n",
+    {"grain_mass_and_density_disagree",
+     "[powder]\nmass_g = 7e-4\ndensity_g_per_cm3 = 3\n",
      {"powder.mass_g", "density_g_per_cm3", "disagree"}},
     {"largest_grain_does_not_fit",
      "[powder]\nsize_distribution = \"table\"\ntable_diameters_mm = [0.3, 40]\ntable_number_fractions = [1, 1]\n",
@@ -215,8 +231,8 @@ TEST(ConfigErrorsBaseline, HertzBallsOfTwoMaterialsGetTheirOwnModuli) {
   const std::string two_balls =
       "[materials.carbide]\nyoungs_modulus_GPa = 600\npoisson_ratio = 0.22\n[[ball]]\ndiameter_mm = 8\n"
       "[[ball]]\nmaterial = \"carbide\"\ndiameter_mm = 8\n[contact.ball_vial]\nmodel = \"hertz\"\n";
-  EXPECT_NO_THROW(parse_config(two_balls + "[run]\ntime_step_s = " + fmt::format("{:.9g}", 0.95 * carbide_tc / 5) + "\n",
-                               "carbide_dt.toml"));
+  EXPECT_NO_THROW(parse_config(
+      two_balls + "[run]\ntime_step_s = " + fmt::format("{:.9g}", 0.95 * carbide_tc / 5) + "\n", "carbide_dt.toml"));
   try {
     parse_config(two_balls + "[run]\ntime_step_s = " + fmt::format("{:.9g}", dt) + "\n", "carbide_dt.toml");
     ADD_FAILURE() << "a step above the carbide ball's t_c/5 was accepted";
@@ -335,7 +351,8 @@ TEST(ConfigErrorsFiles, ABadMotionTableIsRefusedByCheckWithItsRowAndColumn) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   }
   write_text(scratch.path() / "stroke.csv", table(rows));
-  const CommandResult bare = run_cli("check case.toml", scratch.path(), "cd " + quoted(scratch.path().string()) + " &&");
+  const CommandResult bare =
+      run_cli("check case.toml", scratch.path(), "cd " + quoted(scratch.path().string()) + " &&");
   EXPECT_EQ(bare.exit_code, 0) << "a bare config name: " << bare.err;
 }
 

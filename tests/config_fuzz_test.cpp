@@ -58,29 +58,32 @@ TEST(ConfigFuzz, EveryMutantParsesOrGetsOneCleanLine) {
       write_text(file, mutant.toml);
       const CommandResult r = run_cli("check " + quoted(file.string()), scratch.path());
       ++cli_checked;
-      const bool clean = (r.exit_code == 0 && ok) ||
-                         (r.exit_code == 2 && !ok && std::count(r.err.begin(), r.err.end(), '\n') == 1);
+      const bool clean =
+          (r.exit_code == 0 && ok) || (r.exit_code == 2 && !ok && std::count(r.err.begin(), r.err.end(), '\n') == 1);
       if (!clean) ++cli_bad;
       EXPECT_TRUE(clean) << "mutant " << k << ": exit " << r.exit_code << ", stderr: " << r.err;
       // A small-case mutant that passed and stays small: run it briefly.
       const bool small = parsed.powder.count <= 2000 && parsed.run.time_step >= 1e-6;
       if (ok && which == 1 && small && runs < 8) {
         const fs::path run = scratch.path() / ("run" + std::to_string(runs));
-        const CommandResult rr = run_cli("run " + quoted(file.string()) + " --until 0.002 --quiet --set render.enabled=false"
-                                         " --set settling.max_time_s=0.002 --out " + quoted(run.string()),
+        const CommandResult rr = run_cli("run " + quoted(file.string()) +
+                                             " --until 0.002 --quiet --set render.enabled=false"
+                                             " --set settling.max_time_s=0.002 --out " +
+                                             quoted(run.string()),
                                          scratch.path());
         ++runs;
-        const bool sound = rr.exit_code == 0 ||
-                           (rr.exit_code == 4 && std::count(rr.err.begin(), rr.err.end(), '\n') == 1);
+        const bool sound =
+            rr.exit_code == 0 || (rr.exit_code == 4 && std::count(rr.err.begin(), rr.err.end(), '\n') == 1);
         if (!sound) ++runs_bad;
         EXPECT_TRUE(sound) << "mutant " << k << " run: exit " << rr.exit_code << ", stderr: " << rr.err;
       }
     }
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("config fuzz: %d mutants (seed 20261215): %d valid, %d refused with one line, %d crashes; "
-              "%d through `millfire check` (%d not clean), %d run for 2 ms (%d not sound); %.1f s\n",
-              mutants, valid, refused, crashes, cli_checked, cli_bad, runs, runs_bad, seconds);
+  std::printf(
+      "config fuzz: %d mutants (seed 20261215): %d valid, %d refused with one line, %d crashes; "
+      "%d through `millfire check` (%d not clean), %d run for 2 ms (%d not sound); %.1f s\n",
+      mutants, valid, refused, crashes, cli_checked, cli_bad, runs, runs_bad, seconds);
   EXPECT_GT(refused, mutants / 3);
   EXPECT_GT(valid, mutants / 20);
   EXPECT_GT(runs, 3);

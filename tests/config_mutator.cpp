@@ -119,8 +119,10 @@ class Mutator {
   }
   // A camera with one key at an edge.
   std::string with_a_camera(toml::table& root) {
-    static const char* keys[] = {"fov_deg", "fps", "width_px", "height_px", "exposure_s", "gain", "ambient",
-                                 "diffuse", "motion_blur_subframes", "position_m"};
+    static const char* keys[] = {"fov_deg",   "fps",        "width_px",
+                                 "height_px", "exposure_s", "gain",
+                                 "ambient",   "diffuse",    "motion_blur_subframes",
+                                 "position_m"};
     const std::string key = keys[pick(10)];
     toml::table camera{{"preset", pick(2) ? "top" : "lateral"}};
     if (key == "position_m")
@@ -140,12 +142,23 @@ class Mutator {
       rows.push_back(std::to_string(k / (16 * 14.58)) + "," + std::to_string(0.01 * std::sin(2 * M_PI * k / 16)) +
                      ",0,0,0,0,0");
     switch (pick(6)) {
-      case 0: rows.resize(static_cast<size_t>(1 + pick(4))); break;                     // too few rows
-      case 1: std::swap(rows[3], rows[7]); break;                                       // unsorted
-      case 2: rows[static_cast<size_t>(1 + pick(16))] = "nan,0,0,0,0,0,0"; break;       // a row of nan
-      case 3: rows[static_cast<size_t>(1 + pick(16))] += ",0"; break;                   // a column too many
-      case 4: rows[static_cast<size_t>(1 + pick(16))].replace(0, 1, "x"); break;        // a bad cell
-      default: break;                                                                   // whole
+      case 0:
+        rows.resize(static_cast<size_t>(1 + pick(4)));
+        break;  // too few rows
+      case 1:
+        std::swap(rows[3], rows[7]);
+        break;  // unsorted
+      case 2:
+        rows[static_cast<size_t>(1 + pick(16))] = "nan,0,0,0,0,0,0";
+        break;  // a row of nan
+      case 3:
+        rows[static_cast<size_t>(1 + pick(16))] += ",0";
+        break;  // a column too many
+      case 4:
+        rows[static_cast<size_t>(1 + pick(16))].replace(0, 1, "x");
+        break;  // a bad cell
+      default:
+        break;  // whole
     }
     std::string csv;
     for (const std::string& r : rows) csv += r + "\n";
@@ -159,9 +172,11 @@ class Mutator {
     if (text.empty()) return "x";
     const size_t at = static_cast<size_t>(pick(static_cast<int>(text.size())));
     switch (pick(3)) {
-      case 0: return text.substr(0, at);  // cut short
-      case 1: return text.insert(at, 1, "=[]\"#\x01\xff"[pick(7)]);  // a stray byte
-      default: {  // a line doubled (a duplicate key or table)
+      case 0:
+        return text.substr(0, at);  // cut short
+      case 1:
+        return text.insert(at, 1, "=[]\"#\x01\xff"[pick(7)]);  // a stray byte
+      default: {                                               // a line doubled (a duplicate key or table)
         const size_t start = text.rfind('\n', at) == std::string::npos ? 0 : text.rfind('\n', at) + 1;
         const size_t end = text.find('\n', at);
         const std::string line = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
@@ -178,7 +193,8 @@ class Mutator {
 std::vector<ConfigMutant> config_mutants(const std::vector<std::string>& originals, int count, unsigned seed) {
   Mutator mutator(seed);
   std::vector<ConfigMutant> mutants;
-  for (int k = 0; k < count; ++k) mutants.push_back(mutator.mutate(originals[static_cast<size_t>(k) % originals.size()]));
+  for (int k = 0; k < count; ++k)
+    mutants.push_back(mutator.mutate(originals[static_cast<size_t>(k) % originals.size()]));
   return mutants;
 }
 

@@ -22,13 +22,17 @@ namespace {
 // The small case for 0.1 s with a checkpoint every 10 ms, and a small camera over most of
 // it with two sub-frames per frame (so a checkpoint must wait for a frame to end).
 std::vector<std::string> run_arguments(const std::string& backend, const fs::path& out) {
-  std::vector<std::string> a = {"run",   source_file("configs/small_test.toml"), "--backend", backend, "--until", "0.1",
-                                "--out", out.string(), "--set", "output.checkpoint_interval_s=0.01",
-                                "--set", "output.progress_interval_s=0.05"};
+  std::vector<std::string> a = {"run",       source_file("configs/small_test.toml"),
+                                "--backend", backend,
+                                "--until",   "0.1",
+                                "--out",     out.string(),
+                                "--set",     "output.checkpoint_interval_s=0.01",
+                                "--set",     "output.progress_interval_s=0.05"};
   if (footage_available())
-    for (const char* s : {"render.enabled=true", "render.movies=true", "render.start_time_s=0.005", "render.end_time_s=0.095",
-                          "render.camera=[{name = \"top\", preset = \"top\", fps = 1000, width_px = 64, height_px = 48, "
-                          "motion_blur_subframes = 2}]"}) {
+    for (const char* s :
+         {"render.enabled=true", "render.movies=true", "render.start_time_s=0.005", "render.end_time_s=0.095",
+          "render.camera=[{name = \"top\", preset = \"top\", fps = 1000, width_px = 64, height_px = 48, "
+          "motion_blur_subframes = 2}]"}) {
       a.push_back("--set");
       a.push_back(s);
     }
@@ -111,10 +115,12 @@ TEST_P(RunResume, AKilledRunGoesOnToTheSameBits) {
   ASSERT_TRUE(fs::exists(checkpoint)) << read_text(scratch.path() / "killed.log");
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
   kill(child, SIGKILL);
-  EXPECT_EQ(wait_for(child), 128 + SIGKILL) << "the run ended before the kill: " << read_text(scratch.path() / "killed.log");
+  EXPECT_EQ(wait_for(child), 128 + SIGKILL)
+      << "the run ended before the kill: " << read_text(scratch.path() / "killed.log");
   EXPECT_FALSE(fs::exists(killed / "summary.json"));
 
-  const CommandResult resumed = run_cli("run --resume " + quoted(killed.string()) + " --backend " + backend, scratch.path());
+  const CommandResult resumed =
+      run_cli("run --resume " + quoted(killed.string()) + " --backend " + backend, scratch.path());
   ASSERT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
   // From a checkpoint at k x 10 ms, or at the end of the frame exposed then.
   EXPECT_NE(resumed.out.find("millfire: resumed at t = 0.0"), std::string::npos) << resumed.out;
@@ -141,7 +147,8 @@ TEST_P(RunResume, AnInterruptedRunGoesOnToTheSameBits) {
   EXPECT_TRUE(fs::exists(stopped / "checkpoint.bin"));
   EXPECT_NE(read_text(stopped / "summary.json").find("\"complete\": false"), std::string::npos);
 
-  const CommandResult resumed = run_cli("run --resume " + quoted(stopped.string()) + " --backend " + backend, scratch.path());
+  const CommandResult resumed =
+      run_cli("run --resume " + quoted(stopped.string()) + " --backend " + backend, scratch.path());
   ASSERT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
   expect_same_files(whole, stopped);
 }
@@ -169,8 +176,9 @@ class ResumeRefused : public ::testing::Test {
  protected:
   void SetUp() override {
     const fs::path log = scratch_.path() / "stopped.log";
-    std::vector<std::string> a = {"run", source_file("configs/small_test.toml"), "--until", "5", "--out", run().string(),
-                                  "--set", "output.progress_interval_s=0.05"};
+    std::vector<std::string> a = {
+        "run",   source_file("configs/small_test.toml"), "--until", "5", "--out", run().string(),
+        "--set", "output.progress_interval_s=0.05"};
     const pid_t child = start(a, log);
     for (int k = 0; k < 6000 && read_text(log).find("millfire: t = ") == std::string::npos; ++k)
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -223,9 +231,10 @@ TEST_F(ResumeRefused, OptionsThatWouldChangeTheRun) {
 }
 
 TEST_F(ResumeRefused, AFinishedRun) {
-  const CommandResult finished = run_cli("run " + quoted(source_file("configs/small_test.toml")) +
-                                             " --quiet --until 0.002 --out " + quoted((scratch_.path() / "done").string()),
-                                         scratch_.path());
+  const CommandResult finished =
+      run_cli("run " + quoted(source_file("configs/small_test.toml")) + " --quiet --until 0.002 --out " +
+                  quoted((scratch_.path() / "done").string()),
+              scratch_.path());
   ASSERT_EQ(finished.exit_code, 0) << finished.err;
   const CommandResult r = run_cli("run --resume " + quoted((scratch_.path() / "done").string()), scratch_.path());
   expect_refused(r, "the run there is finished");

@@ -1,7 +1,6 @@
 #include "app/arguments.hpp"
 
 #include <algorithm>
-
 #include <cerrno>
 #include <cstdlib>
 #include <filesystem>

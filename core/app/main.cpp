@@ -1,7 +1,7 @@
 // millfire: command-line entry point.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -16,8 +16,8 @@
 #include "app/render_command.hpp"
 #include "engine/backend_probe.hpp"
 #include "engine/divergence.hpp"
-#include "io/staged_directory.hpp"
 #include "engine/kokkos_session.hpp"
+#include "io/staged_directory.hpp"
 #include "model/config.hpp"
 #include "model/config_override.hpp"
 #include "model/default_config.hpp"
@@ -72,9 +72,11 @@ int main(int argc, char** argv) {
   sweep->add_option("--seeds", seeds, "seeds: 1-5 or 1,3,8 (default 1-5)");
   sweep->add_option("--out", sweep_out, "directory for sweep.md and sweep_runs.csv (default millfire-sweep)");
   sweep->add_option("--until", until, "simulate each run to this time in s");
-  sweep->add_option("--task", task, "I/N: run only the I-th of N shares of the runs (a job array's task; see docs/ensembles.md)");
+  sweep->add_option("--task", task,
+                    "I/N: run only the I-th of N shares of the runs (a job array's task; see docs/ensembles.md)");
 
-  auto* calibrate = app.add_subcommand("calibrate", "bring one figure's mean over seeds to a target by regula falsi on one key");
+  auto* calibrate =
+      app.add_subcommand("calibrate", "bring one figure's mean over seeds to a target by regula falsi on one key");
   std::string target, bracket, calibration_out = "millfire-calibration";
   double tolerance = 0;
   int max_runs = 8;
@@ -148,7 +150,8 @@ int main(int argc, char** argv) {
     if (report->parsed()) return millfire::run_report(report_dir, {report_seeds, report_value, report_notes});
     if (rerender->parsed()) {
       const int n = millfire::rerender_run({run_dir, cameras_file, render_out, !no_movies});
-      fmt::print("millfire: rendered {} snapshots into {}\n", n, render_out.empty() ? run_dir + "/rerender" : render_out);
+      fmt::print("millfire: rendered {} snapshots into {}\n", n,
+                 render_out.empty() ? run_dir + "/rerender" : render_out);
       return 0;
     }
     // A resumed run takes the config it was started with from its directory.
@@ -170,7 +173,8 @@ int main(int argc, char** argv) {
     if (resume) source.name = resume->checkpoint.config_source;
     const millfire::RunConfig config = millfire::load(source, sets);
     if (resume && millfire::config_fingerprint(config) != resume->checkpoint.config_fingerprint)
-      throw millfire::CheckpointRefused("--resume " + resume_dir + ": its config.resolved.toml is not the config "
+      throw millfire::CheckpointRefused("--resume " + resume_dir +
+                                        ": its config.resolved.toml is not the config "
                                         "the checkpoint was written with (edited?); run the config again instead");
     millfire::check_cameras(config);  // as a run checks them, before its first step
     for (const auto& w : millfire::config_warnings(config)) fmt::print(stderr, "millfire: warning: {}\n", w);
@@ -185,7 +189,8 @@ int main(int argc, char** argv) {
           run->parsed() ? "run" : "this command", mpi.share().name));
     // Under MPI each rank takes its share of its node's cores, and its own GPU.
     if (threads == 0)
-      threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / (mpi.active() ? mpi.local_size() : 1));
+      threads =
+          std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / (mpi.active() ? mpi.local_size() : 1));
     millfire::KokkosSession kokkos(threads, mpi.active() ? mpi.local_rank() : -1);
     const millfire::InterruptionWatch interruptions;  // Ctrl-C ends a run at its current step
     millfire::RunOptions options;
@@ -205,7 +210,8 @@ int main(int argc, char** argv) {
       options.out_dir = sweep_out;
       millfire::EnsembleShare task_share;
       if (!task.empty()) {
-        if (mpi.active()) throw millfire::ConfigError("config error: --task: not under MPI, whose ranks share the runs already");
+        if (mpi.active())
+          throw millfire::ConfigError("config error: --task: not under MPI, whose ranks share the runs already");
         task_share = millfire::parse_task(task);
         options.ensemble = &task_share;
       } else if (mpi.active()) {
@@ -230,8 +236,8 @@ int main(int argc, char** argv) {
       spec.figure = target.substr(0, eq);
       spec.target = eq == std::string::npos ? NAN : std::strtod(target.c_str() + eq + 1, &end);
       if (eq == std::string::npos || !end || *end != '\0' || !std::isfinite(spec.target))
-        throw millfire::ConfigError("config error: --target " + target +
-                                    ": write FIGURE=VALUE, FIGURE one of " + millfire::calibration_figures());
+        throw millfire::ConfigError("config error: --target " + target + ": write FIGURE=VALUE, FIGURE one of " +
+                                    millfire::calibration_figures());
       millfire::figure_of(millfire::RunSummary{}, spec.figure);
       const auto ends = millfire::split_list(bracket);
       double low = NAN, high = NAN;
@@ -253,8 +259,8 @@ int main(int argc, char** argv) {
       if (mpi.active()) options.ensemble = &mpi.share();
       const auto result = millfire::run_calibration(source.text, source.name, spec, options);
       if (mpi.active() && mpi.share().index != 0) return result.reached ? 0 : 3;
-      fmt::print("\n{}\nmillfire: calibration in {}/calibration.md\n",
-                 millfire::calibration_markdown(spec, result), calibration_out);
+      fmt::print("\n{}\nmillfire: calibration in {}/calibration.md\n", millfire::calibration_markdown(spec, result),
+                 calibration_out);
       return result.reached ? 0 : 3;
     }
     if (out_dir.empty()) throw millfire::ConfigError("config error: --out: give the run directory a name");
@@ -283,7 +289,8 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const millfire::Interrupted& e) {
     if (sweep->parsed())
-      fmt::print(stderr, "millfire: interrupted by {} between runs; the runs done are kept in {}/runs/, and the same "
+      fmt::print(stderr,
+                 "millfire: interrupted by {} between runs; the runs done are kept in {}/runs/, and the same "
                  "sweep run again goes on from them\n",
                  millfire::signal_name(e.signal), sweep_out);
     else

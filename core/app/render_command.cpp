@@ -21,19 +21,23 @@ namespace millfire {
 namespace fs = std::filesystem;
 
 int rerender_run(const RerenderOptions& o) {
-  if (!footage_available()) throw std::runtime_error("this build has no renderer (configure with MILLFIRE_ENABLE_RENDER=ON)");
+  if (!footage_available())
+    throw std::runtime_error("this build has no renderer (configure with MILLFIRE_ENABLE_RENDER=ON)");
   if (const auto links = links_within(o.run_dir); !links.empty())
     throw std::runtime_error(fmt::format("{}: {} is a symbolic link, and millfire makes none; remove it",
                                          o.run_dir.string(), links.front()));
   const fs::path config_file = o.run_dir / "config.resolved.toml";
   if (!fs::exists(config_file))
-    throw std::runtime_error(fmt::format("{}: not a millfire run directory (no config.resolved.toml)", o.run_dir.string()));
+    throw std::runtime_error(
+        fmt::format("{}: not a millfire run directory (no config.resolved.toml)", o.run_dir.string()));
   const fs::path collection = o.run_dir / "snapshots.pvd";
   if (!fs::exists(collection))
-    throw std::runtime_error(fmt::format("{}: the run saved no snapshots (output.snapshot_interval_ms = 0, or it did "
-                                         "not finish)", o.run_dir.string()));
+    throw std::runtime_error(
+        fmt::format("{}: the run saved no snapshots (output.snapshot_interval_ms = 0, or it did "
+                    "not finish)",
+                    o.run_dir.string()));
   std::string text = read_text_file(config_file.string());
-  if (!o.cameras_file.empty()) {  // replace the run's cameras
+  if (!o.cameras_file.empty()) {                                               // replace the run's cameras
     const std::string cameras_text = read_text_file(o.cameras_file.string());  // a regular file, at most 1 MiB
     refuse_deep_toml_nesting(cameras_text, o.cameras_file.string());
     toml::table cams;

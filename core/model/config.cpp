@@ -1,10 +1,7 @@
 #include "model/config.hpp"
 
-#include "model/config_override.hpp"
-#include "model/toml_nesting.hpp"
-#include "model/vial_motion.hpp"
-
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -13,12 +10,14 @@
 #include <map>
 #include <set>
 #include <sstream>
-#include <toml++/toml.h>
 
+#include "model/config_override.hpp"
 #include "model/config_schema.hpp"
 #include "model/contact_durations.hpp"
 #include "model/grain_sizes.hpp"
 #include "model/neighbor_reach.hpp"
+#include "model/toml_nesting.hpp"
+#include "model/vial_motion.hpp"
 
 namespace millfire {
 namespace {
@@ -38,8 +37,8 @@ std::string bound_text(const Bound& b) {
 // The part of a key before its unit suffix ("length_mm" -> "length"), to recognise a
 // quantity written in the wrong unit.
 std::string quantity_of(const std::string& key) {
-  static const char* units[] = {"_mm", "_m", "_um", "_g", "_kg", "_s", "_ms", "_us", "_hz", "_rad", "_deg",
-                                "_K", "_C", "_J", "_m_per_s", "_N_per_m", "_kg_per_s"};
+  static const char* units[] = {"_mm",  "_m",   "_um", "_g", "_kg", "_s",       "_ms",      "_us",      "_hz",
+                                "_rad", "_deg", "_K",  "_C", "_J",  "_m_per_s", "_N_per_m", "_kg_per_s"};
   for (const char* u : units) {
     const std::string suffix(u);
     if (key.size() > suffix.size() && key.compare(key.size() - suffix.size(), suffix.size(), suffix) == 0)
@@ -70,8 +69,7 @@ class Reader {
     if (!n) return;
     auto value = n->value<double>();
     if (!value || n->is_boolean()) fail(fmt::format("{}.{}: must be a number ({})", path_, key, doc));
-    if (!std::isfinite(*value))
-      fail(fmt::format("{}.{} = {}: must be a finite number ({})", path_, key, *value, doc));
+    if (!std::isfinite(*value)) fail(fmt::format("{}.{} = {}: must be a finite number ({})", path_, key, *value, doc));
     if (!bound.admits(*value))
       fail(fmt::format("{}.{} = {}: must be {} ({})", path_, key, *value, bound_text(bound), doc));
     field = *value * scale;
@@ -124,8 +122,7 @@ class Reader {
     if (!n->is_string()) fail(fmt::format("{}.{}: must be a string ({})", path_, key, doc));
     field = *n->value<std::string>();
   }
-  void choice(const std::string& key, std::string& field, std::initializer_list<const char*> allowed,
-              const char* doc) {
+  void choice(const std::string& key, std::string& field, std::initializer_list<const char*> allowed, const char* doc) {
     std::string value = field;
     text(key, value, doc);
     for (const char* a : allowed)
@@ -160,9 +157,11 @@ class Reader {
     const bool has_k = t && (t->contains("stiffness_N_per_m") || t->contains("damping_kg_per_s"));
     if (model == "hertz") {
       if (has_k || (t && t->contains("contact_duration_us")))
-        fail(where + ": model = \"hertz\" takes restitution only (its stiffness and contact duration follow from "
-                     "the bodies' materials); remove contact_duration_us, stiffness_N_per_m and damping_kg_per_s, or "
-                     "replace the whole table: --set '" + where + "={ model = \"hertz\", restitution = 0.5 }'");
+        fail(where +
+             ": model = \"hertz\" takes restitution only (its stiffness and contact duration follow from "
+             "the bodies' materials); remove contact_duration_us, stiffness_N_per_m and damping_kg_per_s, or "
+             "replace the whole table: --set '" +
+             where + "={ model = \"hertz\", restitution = 0.5 }'");
       p.form = PairForm::hertz;
     } else if (p.form == PairForm::hertz) {
       p.form = PairForm::restitution_duration;
@@ -175,32 +174,38 @@ class Reader {
         fail(where + ": the raw form needs both stiffness_N_per_m and damping_kg_per_s");
     }
     real("restitution", p.restitution, 1, config_schema::restitution_range, "coefficient of restitution e");
-    real("contact_duration_us", p.contact_duration, 1e-6, config_schema::contact_duration_range, "contact duration t_c (us)");
+    real("contact_duration_us", p.contact_duration, 1e-6, config_schema::contact_duration_range,
+         "contact duration t_c (us)");
     real("stiffness_N_per_m", p.stiffness, 1, config_schema::stiffness_range, "k_n (N/m)");
     real("damping_kg_per_s", p.damping, 1, config_schema::damping_range, "g_n (kg/s)");
     const bool has_ratio = t && (t->contains("tangential_stiffness_ratio") || t->contains("tangential_damping_ratio"));
     if (model == "hertz" && has_ratio)
-      fail(where + ": model = \"hertz\" takes Mindlin's tangential stiffness and damping from the materials and "
-                   "restitution; remove tangential_stiffness_ratio and tangential_damping_ratio");
+      fail(where +
+           ": model = \"hertz\" takes Mindlin's tangential stiffness and damping from the materials and "
+           "restitution; remove tangential_stiffness_ratio and tangential_damping_ratio");
     real("friction", p.friction, 1, config_schema::friction_range, "Coulomb friction coefficient mu");
-    real("tangential_stiffness_ratio", p.tangential_stiffness_ratio, 1, config_schema::tangential_ratio_range, "k_t / k_n");
+    real("tangential_stiffness_ratio", p.tangential_stiffness_ratio, 1, config_schema::tangential_ratio_range,
+         "k_t / k_n");
     real("tangential_damping_ratio", p.tangential_damping_ratio, 1, config_schema::tangential_ratio_range, "g_t / g_n");
     real("rolling_friction", p.rolling_friction, 1, config_schema::friction_range, "rolling friction coefficient mu_r");
     std::string rolling = p.rolling_model == RollingModel::epsd ? "epsd" : "constant";
     choice("rolling_model", rolling, {"constant", "epsd"}, "rolling resistance model");
     p.rolling_model = rolling == "epsd" ? RollingModel::epsd : RollingModel::constant;
     if (p.rolling_model != RollingModel::epsd && t && t->contains("rolling_damping_ratio"))
-      fail(where + ".rolling_damping_ratio: only the spring-dashpot rolling resistance has a dashpot; set "
-                   "rolling_model = \"epsd\" or remove rolling_damping_ratio");
+      fail(where +
+           ".rolling_damping_ratio: only the spring-dashpot rolling resistance has a dashpot; set "
+           "rolling_model = \"epsd\" or remove rolling_damping_ratio");
     real("rolling_damping_ratio", p.rolling_damping_ratio, 1, config_schema::rolling_damping_range,
          "rolling dashpot's fraction of critical damping eta_r");
     if (p.rolling_model == RollingModel::epsd && p.rolling_friction <= 0)
-      fail(where + ".rolling_model = \"epsd\": the spring's torque is capped at mu_r R* F_n and its stiffness is "
-                   "2.25 mu_r^2 k_n R*^2; give rolling_friction > 0");
+      fail(where +
+           ".rolling_model = \"epsd\": the spring's torque is capped at mu_r R* F_n and its stiffness is "
+           "2.25 mu_r^2 k_n R*^2; give rolling_friction > 0");
     if (p.tangential_stiffness_ratio > 1)
-      fail(fmt::format("{}.tangential_stiffness_ratio = {:g}: must be <= 1 (the tangential spring would oscillate "
-                       "faster than the time step allows for; 2/7 gives the normal period)",
-                       where, p.tangential_stiffness_ratio));
+      fail(
+          fmt::format("{}.tangential_stiffness_ratio = {:g}: must be <= 1 (the tangential spring would oscillate "
+                      "faster than the time step allows for; 2/7 gives the normal period)",
+                      where, p.tangential_stiffness_ratio));
     path_ = outer;
     table_ = outer_table;
   }
@@ -223,8 +228,10 @@ class Reader {
       real("poisson_ratio", m.poisson_ratio, 1, config_schema::poisson_ratio_range, "Poisson's ratio nu");
       if (m.youngs_modulus == 0) fail(path_ + ": a new material needs youngs_modulus_GPa (and poisson_ratio)");
       if (m.poisson_ratio >= 0.5)
-        fail(fmt::format("{}.poisson_ratio = {:g}: must be below 0.5 (an incompressible solid has no Hertz "
-                         "modulus)", path_, m.poisson_ratio));
+        fail(
+            fmt::format("{}.poisson_ratio = {:g}: must be below 0.5 (an incompressible solid has no Hertz "
+                        "modulus)",
+                        path_, m.poisson_ratio));
       materials[name] = m;
     }
   }
@@ -267,9 +274,7 @@ class Reader {
   }
 
   // Unknown keys and sections, with a hint when only the unit differs.
-  void finish() {
-    check_table("", root_);
-  }
+  void finish() { check_table("", root_); }
 
  private:
   void check_table(const std::string& prefix, const toml::table& t) {
@@ -434,12 +439,17 @@ class Documenter {
   }
   void ignition_start(const std::string& key, IgnitionStart&, const char* doc) { row(key, "\"random\"", doc); }
   void pair(const std::string& name, PairParams& p) {
-    row(name + ".restitution", fmt::format("{:g}", p.restitution), "e for this pair type; " + bound_text(config_schema::restitution_range));
-    row(name + ".contact_duration_us", fmt::format("{:g}", p.contact_duration / 1e-6), "t_c for this pair type (us); " + bound_text(config_schema::contact_duration_range));
-    row(name + ".stiffness_N_per_m", "-", "raw form: k_n (N/m), instead of e and t_c; " + bound_text(config_schema::stiffness_range));
-    row(name + ".damping_kg_per_s", "-", "raw form: g_n (kg/s), with stiffness_N_per_m; " + bound_text(config_schema::damping_range));
-    row(name + ".model", "\"linear\"", "linear \\| hertz: Hertz's law from the two bodies' materials and e, "
-                                          "with restitution only (and Mindlin's tangential spring with friction)");
+    row(name + ".restitution", fmt::format("{:g}", p.restitution),
+        "e for this pair type; " + bound_text(config_schema::restitution_range));
+    row(name + ".contact_duration_us", fmt::format("{:g}", p.contact_duration / 1e-6),
+        "t_c for this pair type (us); " + bound_text(config_schema::contact_duration_range));
+    row(name + ".stiffness_N_per_m", "-",
+        "raw form: k_n (N/m), instead of e and t_c; " + bound_text(config_schema::stiffness_range));
+    row(name + ".damping_kg_per_s", "-",
+        "raw form: g_n (kg/s), with stiffness_N_per_m; " + bound_text(config_schema::damping_range));
+    row(name + ".model", "\"linear\"",
+        "linear \\| hertz: Hertz's law from the two bodies' materials and e, "
+        "with restitution only (and Mindlin's tangential spring with friction)");
     row(name + ".friction", fmt::format("{:g}", p.friction),
         "Coulomb coefficient mu of the tangential force; 0 = frictionless (the paper's model); " +
             bound_text(config_schema::friction_range));
@@ -449,7 +459,8 @@ class Documenter {
         "g_t / g_n of the tangential dashpot (linear law); " + bound_text(config_schema::tangential_ratio_range));
     row(name + ".rolling_friction", fmt::format("{:g}", p.rolling_friction),
         "rolling resistance mu_r: a torque mu_r R* F_n against the relative spin (or that torque's limit, "
-        "epsd); " + bound_text(config_schema::friction_range));
+        "epsd); " +
+            bound_text(config_schema::friction_range));
     row(name + ".rolling_model", "\"constant\"",
         "constant \\| epsd: a constant torque (type A), or an elastic-plastic spring-dashpot (k_r = 2.25 mu_r^2 "
         "k_n R*^2) against the relative rolling");
@@ -458,8 +469,9 @@ class Documenter {
             bound_text(config_schema::rolling_damping_range));
   }
   void materials(std::map<std::string, Material>& materials) {
-    section("materials.NAME", "elastic constants of a material that vial.material, ball.material or powder.material "
-                              "names (Hertz contacts only); built in:");
+    section("materials.NAME",
+            "elastic constants of a material that vial.material, ball.material or powder.material "
+            "names (Hertz contacts only); built in:");
     for (const auto& [name, m] : materials)
       row(name, fmt::format("E = {:g} GPa, nu = {:g}", m.youngs_modulus / 1e9, m.poisson_ratio), "built in");
     row("youngs_modulus_GPa", "-", "Young's modulus E (GPa); " + bound_text(config_schema::youngs_modulus_range));
@@ -468,9 +480,11 @@ class Documenter {
   void balls(std::vector<BallParams>& b) {
     section("ball", "array of tables, one [[ball]] per milling ball (default: one)");
     row("mass_g", fmt::format("{:g}", b[0].mass / 1e-3), "mass (g); " + bound_text(config_schema::ball_mass_range));
-    row("diameter_mm", fmt::format("{:g}", b[0].diameter / 1e-3), "diameter (mm); " + bound_text(config_schema::ball_diameter_range));
+    row("diameter_mm", fmt::format("{:g}", b[0].diameter / 1e-3),
+        "diameter (mm); " + bound_text(config_schema::ball_diameter_range));
     row("material", "\"" + b[0].material + "\"", "material, for Hertz contacts (a name in [materials])");
-    row("position_mm", "random", "optional start [x, y, z] (mm, vial frame); must lie inside the vial, clear of other balls");
+    row("position_mm", "random",
+        "optional start [x, y, z] (mm, vial frame); must lie inside the vial, clear of other balls");
   }
   void cameras(std::string&) {
     row("camera", "top, lateral", "array of tables [[render.camera]]: see docs/rendering.md");
@@ -499,8 +513,10 @@ void resolve_hertz_moduli(RunConfig& c) {
     if (it != c.materials.end()) return it->second;
     std::string list;
     for (const auto& [known, m] : c.materials) list += (list.empty() ? "" : ", ") + known;
-    fail(fmt::format("{} = \"{}\": unknown material; use one of {}, or add [materials.{}] with youngs_modulus_GPa "
-                     "and poisson_ratio", key, name, list, name));
+    fail(
+        fmt::format("{} = \"{}\": unknown material; use one of {}, or add [materials.{}] with youngs_modulus_GPa "
+                    "and poisson_ratio",
+                    key, name, list, name));
   };
   const Material& vial = material("vial.material", c.vial.material);
   const Material& powder = material("powder.material", c.powder.material);
@@ -512,7 +528,8 @@ void resolve_hertz_moduli(RunConfig& c) {
     PairParams& p = c.contact.pair[t];
     if (p.form != PairForm::hertz) continue;
     hertz_ball_pair |= t == 0 || t == 2 || t == 4;  // ball_vial, ball_particle, ball_ball
-    const Material* body[5][2] = {{&ball, &vial}, {&powder, &vial}, {&ball, &powder}, {&powder, &powder}, {&ball, &ball}};
+    const Material* body[5][2] = {
+        {&ball, &vial}, {&powder, &vial}, {&ball, &powder}, {&powder, &powder}, {&ball, &ball}};
     const MaterialPairModuli m = moduli_of(*body[t][0], *body[t][1]);
     p.effective_modulus = m.effective_modulus;
     p.effective_shear_modulus = m.effective_shear_modulus;
@@ -530,14 +547,16 @@ void resolve_hertz_moduli(RunConfig& c) {
   // Only Hertz's law tells the balls' materials apart.
   if (!hertz_ball_pair) return;
   if (names.size() > BallMaterials::max_materials)
-    fail(fmt::format("ball[{}].material = \"{}\": Hertz's law takes at most {} materials among the balls (they have "
-                     "{}); give some balls the same material",
-                     std::find(of_ball.begin(), of_ball.end(), BallMaterials::max_materials) - of_ball.begin(),
-                     names[BallMaterials::max_materials], BallMaterials::max_materials, names.size()));
+    fail(
+        fmt::format("ball[{}].material = \"{}\": Hertz's law takes at most {} materials among the balls (they have "
+                    "{}); give some balls the same material",
+                    std::find(of_ball.begin(), of_ball.end(), BallMaterials::max_materials) - of_ball.begin(),
+                    names[BallMaterials::max_materials], BallMaterials::max_materials, names.size()));
   if (names.size() > 1 && c.balls.size() > BallMaterials::max_balls)
-    fail(fmt::format("ball: Hertz's law with balls of {} materials takes at most {} balls (there are {}); give every "
-                     "ball one material, or use fewer balls",
-                     names.size(), BallMaterials::max_balls, c.balls.size()));
+    fail(
+        fmt::format("ball: Hertz's law with balls of {} materials takes at most {} balls (there are {}); give every "
+                    "ball one material, or use fewer balls",
+                    names.size(), BallMaterials::max_balls, c.balls.size()));
   balls.of_ball = of_ball;
   for (const std::string& name : names) {
     const Material& m = c.materials.at(name);
@@ -555,9 +574,10 @@ void resolve_grain_mass(RunConfig& c, const toml::table& root) {
   const double implied = p.density * M_PI / 6 * p.diameter * p.diameter * p.diameter;
   const bool mass_given = root["powder"]["mass_g"].is_value();
   if (mass_given && std::fabs(p.mass - implied) > 1e-6 * implied)
-    fail(fmt::format("powder.mass_g = {:g} and powder.density_g_per_cm3 = {:g} disagree (a grain of diameter_mm = {:g} "
-                     "at that density weighs {:.6g} g); give one of them",
-                     p.mass * 1e3, p.density * 1e-3, p.diameter * 1e3, implied * 1e3));
+    fail(
+        fmt::format("powder.mass_g = {:g} and powder.density_g_per_cm3 = {:g} disagree (a grain of diameter_mm = {:g} "
+                    "at that density weighs {:.6g} g); give one of them",
+                    p.mass * 1e3, p.density * 1e-3, p.diameter * 1e3, implied * 1e3));
   p.mass = implied;
 }
 
@@ -575,8 +595,8 @@ void validate_grain_sizes(const PowderParams& p) {
   auto only_for = [&](bool given, const char* key, SizeDistribution d1, SizeDistribution d2) {
     if (given && p.distribution != d1 && p.distribution != d2)
       fail(fmt::format("powder.{}: only for size_distribution = \"{}\"{} (it is \"{}\")", key,
-                       size_distribution_name(d1), d1 == d2 ? "" : fmt::format(" or \"{}\"", size_distribution_name(d2)),
-                       name));
+                       size_distribution_name(d1),
+                       d1 == d2 ? "" : fmt::format(" or \"{}\"", size_distribution_name(d2)), name));
   };
   using SD = SizeDistribution;
   only_for(p.diameter_sd > 0, "diameter_sd_mm", SD::normal, SD::normal);
@@ -591,8 +611,10 @@ void validate_grain_sizes(const PowderParams& p) {
     fail("powder.geometric_sd: size_distribution = \"lognormal\" needs a geometric standard deviation > 1");
   if (p.distribution == SD::table) {
     if (p.table_diameters.empty() || p.table_diameters.size() != p.table_number_fractions.size())
-      fail(fmt::format("powder.table_diameters_mm: size_distribution = \"table\" needs as many diameters as "
-                       "table_number_fractions ({} and {})", p.table_diameters.size(), p.table_number_fractions.size()));
+      fail(
+          fmt::format("powder.table_diameters_mm: size_distribution = \"table\" needs as many diameters as "
+                      "table_number_fractions ({} and {})",
+                      p.table_diameters.size(), p.table_number_fractions.size()));
     double sum = 0;
     for (size_t k = 0; k < p.table_diameters.size(); ++k) {
       if (p.table_diameters[k] == 0) fail("powder.table_diameters_mm: every diameter must be > 0");
@@ -604,15 +626,17 @@ void validate_grain_sizes(const PowderParams& p) {
   if (p.distribution == SD::monodisperse) return;
   const GrainSizeRange r = grain_size_range(p);
   if (!(r.smallest > 0))
-    fail(fmt::format("powder.min_diameter_mm: the distribution reaches {:g} mm; give min_diameter_mm > 0", r.smallest * 1e3));
+    fail(fmt::format("powder.min_diameter_mm: the distribution reaches {:g} mm; give min_diameter_mm > 0",
+                     r.smallest * 1e3));
   if (!(r.largest > r.smallest))
     fail(fmt::format("powder.max_diameter_mm = {:g}: must be above min_diameter_mm = {:g}", r.largest * 1e3,
                      r.smallest * 1e3));
   const double kept = kept_fraction(p, r);
   if (!(kept >= 1e-3))
-    fail(fmt::format("powder.min_diameter_mm, max_diameter_mm: only {:.2g} of the {} distribution's draws fall between "
-                     "{:g} and {:g} mm; widen them or move diameter_mm between them",
-                     kept, name, r.smallest * 1e3, r.largest * 1e3));
+    fail(
+        fmt::format("powder.min_diameter_mm, max_diameter_mm: only {:.2g} of the {} distribution's draws fall between "
+                    "{:g} and {:g} mm; widen them or move diameter_mm between them",
+                    kept, name, r.smallest * 1e3, r.largest * 1e3));
 }
 
 }  // namespace
@@ -654,7 +678,8 @@ std::string config_reference_markdown() {
   RunConfig defaults;
   Documenter doc;
   config_schema::visit(doc, defaults);
-  return "# Config reference\n\nGenerated by `millfire keys` from the one list of keys in `core/model/config_schema.hpp`. Units "
+  return "# Config reference\n\nGenerated by `millfire keys` from the one list of keys in "
+         "`core/model/config_schema.hpp`. Units "
          "are in the key names; every key is optional (the default is the paper's case).\n" +
          doc.text();
 }
@@ -663,14 +688,16 @@ std::vector<std::string> config_warnings(const RunConfig& c) {
   std::vector<std::string> out;
   const double largest_grain = grain_size_range(c.powder).largest;
   if (c.reaction.enabled && c.powder.count > 1 && c.reaction.ignition_distance < largest_grain)
-    out.push_back(fmt::format("reaction.ignition_distance_mm = {:g} is below the largest grain's diameter ({:g} mm): "
-                              "touching grains whose radii add up to more never ignite each other",
-                              c.reaction.ignition_distance * 1e3, largest_grain * 1e3));
+    out.push_back(
+        fmt::format("reaction.ignition_distance_mm = {:g} is below the largest grain's diameter ({:g} mm): "
+                    "touching grains whose radii add up to more never ignite each other",
+                    c.reaction.ignition_distance * 1e3, largest_grain * 1e3));
   for (const auto& check : contact_duration_checks(c))
     if (c.run.time_step > check.contact_duration / 10 * (1 + 1e-9))  // t_c = 10 dt exactly is fine
-      out.push_back(fmt::format("run.time_step_s = {:g} is above t_c/10 = {:.3g} s for contact.{}: expect a few % error "
-                                "in its restitution and duration",
-                                c.run.time_step, check.contact_duration / 10, check.pair_name));
+      out.push_back(
+          fmt::format("run.time_step_s = {:g} is above t_c/10 = {:.3g} s for contact.{}: expect a few % error "
+                      "in its restitution and duration",
+                      c.run.time_step, check.contact_duration / 10, check.pair_name));
   return out;
 }
 
@@ -680,23 +707,28 @@ void validate(const RunConfig& c) {
   if (c.balls.empty() && c.powder.count == 0) fail("ball, powder.count: nothing to simulate; add a [[ball]] or powder");
   for (size_t i = 0; i < c.balls.size(); ++i)
     if (0.5 * c.balls[i].diameter >= std::min(Rv, Lh))
-      fail(fmt::format("ball[{}].diameter_mm = {:g}: the ball does not fit in the vial (diameter {:g} mm, length {:g} mm)",
-                       i, c.balls[i].diameter * 1e3, c.vial.diameter * 1e3, c.vial.length * 1e3));
+      fail(fmt::format(
+          "ball[{}].diameter_mm = {:g}: the ball does not fit in the vial (diameter {:g} mm, length {:g} mm)", i,
+          c.balls[i].diameter * 1e3, c.vial.diameter * 1e3, c.vial.length * 1e3));
   for (size_t i = 0; i < c.balls.size(); ++i) {
     const auto& b = c.balls[i];
     if (!b.placed) continue;
     const double a = 0.5 * b.diameter;
     if (std::hypot(b.position[1], b.position[2]) + a > Rv || std::fabs(b.position[0]) + a > Lh)
-      fail(fmt::format("ball[{}].position_mm: the ball overlaps the vial wall; move it inside (radius {:g} mm, "
-                       "half-length {:g} mm)", i, Rv * 1e3, Lh * 1e3));
+      fail(
+          fmt::format("ball[{}].position_mm: the ball overlaps the vial wall; move it inside (radius {:g} mm, "
+                      "half-length {:g} mm)",
+                      i, Rv * 1e3, Lh * 1e3));
     for (size_t j = 0; j < i; ++j) {
       const auto& o = c.balls[j];
       if (!o.placed) continue;
-      const double d = std::hypot(b.position[0] - o.position[0], b.position[1] - o.position[1],
-                                  b.position[2] - o.position[2]);
+      const double d =
+          std::hypot(b.position[0] - o.position[0], b.position[1] - o.position[1], b.position[2] - o.position[2]);
       if (d < a + 0.5 * o.diameter)
-        fail(fmt::format("ball[{}].position_mm: overlaps ball[{}] (centres {:g} mm apart, radii sum {:g} mm); "
-                         "move them apart", i, j, d * 1e3, (a + 0.5 * o.diameter) * 1e3));
+        fail(
+            fmt::format("ball[{}].position_mm: overlaps ball[{}] (centres {:g} mm apart, radii sum {:g} mm); "
+                        "move them apart",
+                        i, j, d * 1e3, (a + 0.5 * o.diameter) * 1e3));
     }
   }
   validate_grain_sizes(c.powder);
@@ -718,9 +750,10 @@ void validate(const RunConfig& c) {
   }
   const double vial_volume = M_PI * Rv * Rv * c.vial.length;
   if (solid > 0.3 * vial_volume)
-    fail(fmt::format("powder.count = {}: bodies fill {:.0f} % of the vial, too much for an overlap-free start "
-                     "(at most 30 %); use fewer or smaller grains or a larger vial",
-                     c.powder.count, 100 * solid / vial_volume));
+    fail(
+        fmt::format("powder.count = {}: bodies fill {:.0f} % of the vial, too much for an overlap-free start "
+                    "(at most 30 %); use fewer or smaller grains or a larger vial",
+                    c.powder.count, 100 * solid / vial_volume));
   if (c.motion.model == "table" && c.motion.table_file.empty())
     fail("motion.table_file: the table model needs a CSV file (t_s,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad)");
 
@@ -728,47 +761,54 @@ void validate(const RunConfig& c) {
   if (c.powder.count > 0) {
     const double cells = neighbor_grid_cells(c), entries = neighbor_list_entries(c);
     if (cells > 2e9)
-      fail(fmt::format("neighbors.skin_mm = {:g}: the neighbour grid's cells of {:.3g} mm (interaction radius + skin) "
-                       "would number {:.3g} over the vial, more than 2e9; raise neighbors.skin_mm",
-                       c.neighbors.skin * 1e3, (interaction_radius_of(c) + c.neighbors.skin) * 1e3, cells));
+      fail(
+          fmt::format("neighbors.skin_mm = {:g}: the neighbour grid's cells of {:.3g} mm (interaction radius + skin) "
+                      "would number {:.3g} over the vial, more than 2e9; raise neighbors.skin_mm",
+                      c.neighbors.skin * 1e3, (interaction_radius_of(c) + c.neighbors.skin) * 1e3, cells));
     if (entries * 4 > 32e9)
-      fail(fmt::format("neighbors.skin_mm = {:g}: each grain would list about {:.3g} neighbours, {:.3g} GB for the "
-                       "list; lower neighbors.skin_mm (or reaction.ignition_distance_mm)",
-                       c.neighbors.skin * 1e3, entries / c.powder.count, entries * 4 / 1e9));
+      fail(
+          fmt::format("neighbors.skin_mm = {:g}: each grain would list about {:.3g} neighbours, {:.3g} GB for the "
+                      "list; lower neighbors.skin_mm (or reaction.ignition_distance_mm)",
+                      c.neighbors.skin * 1e3, entries / c.powder.count, entries * 4 / 1e9));
   }
   const double steps = c.run.end_time / c.run.time_step;
   if (steps > 1e12)
-    fail(fmt::format("run.end_time_s = {:g}: {:.3g} steps of run.time_step_s = {:g}, more than any run can take "
-                     "(1e12); shorten the run", c.run.end_time, steps, c.run.time_step));
+    fail(
+        fmt::format("run.end_time_s = {:g}: {:.3g} steps of run.time_step_s = {:g}, more than any run can take "
+                    "(1e12); shorten the run",
+                    c.run.end_time, steps, c.run.time_step));
   // dt against the shortest contact duration of every pair type (docs/model.md section 4).
   for (const auto& check : contact_duration_checks(c)) {
     if (c.run.time_step > check.contact_duration / 5 * (1 + 1e-9))
-      fail(fmt::format("run.time_step_s = {:g}: too large for contact.{} (t_c = {:.3g} s{}); dt must be <= t_c/5 = {:.3g} "
-                       "s: lower time_step_s or {}",
-                       c.run.time_step, check.pair_name, check.contact_duration,
-                       check.hertz ? fmt::format(" for a {:g} m/s Hertz impact", hertz_check_speed) : "",
-                       check.contact_duration / 5,
-                       check.hertz ? "give the bodies softer materials (a lower youngs_modulus_GPa)"
-                                   : "raise contact_duration_us"));
+      fail(fmt::format(
+          "run.time_step_s = {:g}: too large for contact.{} (t_c = {:.3g} s{}); dt must be <= t_c/5 = {:.3g} "
+          "s: lower time_step_s or {}",
+          c.run.time_step, check.pair_name, check.contact_duration,
+          check.hertz ? fmt::format(" for a {:g} m/s Hertz impact", hertz_check_speed) : "", check.contact_duration / 5,
+          check.hertz ? "give the bodies softer materials (a lower youngs_modulus_GPa)" : "raise contact_duration_us"));
     // The dashpot is explicit: a step must not take away more than the velocity it damps,
     // dt g_n/m* <= 1 (it is unstable beyond 2).
     const double damping_rate = check.damping / check.reduced_mass;
     if (c.run.time_step * damping_rate > 1 + 1e-9)
-      fail(fmt::format("run.time_step_s = {:g}: too large for the damping of contact.{} (g_n/m* = {:.3g} 1/s); "
-                       "dt must be <= m*/g_n = {:.3g} s: lower time_step_s, or give contact.{} a higher restitution "
-                       "or a lower damping_kg_per_s",
-                       c.run.time_step, check.pair_name, damping_rate, 1 / damping_rate, check.pair_name));
+      fail(
+          fmt::format("run.time_step_s = {:g}: too large for the damping of contact.{} (g_n/m* = {:.3g} 1/s); "
+                      "dt must be <= m*/g_n = {:.3g} s: lower time_step_s, or give contact.{} a higher restitution "
+                      "or a lower damping_kg_per_s",
+                      c.run.time_step, check.pair_name, damping_rate, 1 / damping_rate, check.pair_name));
   }
   if (c.reaction.enabled) {
     const auto& r = c.reaction;
     if (r.maximum_temperature <= r.initial_temperature)
       fail("reaction.maximum_temperature_K: must exceed initial_temperature_K");
     if (r.ignition_temperature <= r.initial_temperature)
-      fail("reaction.ignition_temperature_K: must exceed initial_temperature_K (or a fresh particle would ignite its neighbours)");
+      fail(
+          "reaction.ignition_temperature_K: must exceed initial_temperature_K (or a fresh particle would ignite its "
+          "neighbours)");
     if (r.ignition_temperature > r.maximum_temperature)
-      fail(fmt::format("reaction.ignition_temperature_K = {:g}: above maximum_temperature_K = {:g}, so no particle could "
-                       "ever ignite another; raise maximum_temperature_K (docs/model.md section 6)",
-                       r.ignition_temperature, r.maximum_temperature));
+      fail(fmt::format(
+          "reaction.ignition_temperature_K = {:g}: above maximum_temperature_K = {:g}, so no particle could "
+          "ever ignite another; raise maximum_temperature_K (docs/model.md section 6)",
+          r.ignition_temperature, r.maximum_temperature));
     if (c.powder.count == 0) fail("reaction.enabled: there is no powder to react; set powder.count or enabled = false");
   }
   if (c.render.end_time <= c.render.start_time) fail("render.end_time_s: must be after render.start_time_s");

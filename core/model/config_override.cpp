@@ -1,10 +1,10 @@
 #include "model/config_override.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <fstream>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "model/config.hpp"
 #include "model/toml_nesting.hpp"

@@ -35,7 +35,8 @@ template <class Visitor>
 void visit(Visitor& v, RunConfig& c) {
   v.section("run", "length of the run and its time step");
   v.real("end_time_s", c.run.end_time, 1, above(0, 1e6), "simulated time at which the run ends (s)");
-  v.real("time_step_s", c.run.time_step, 1, within(1e-12, 1e-3), "Verlet time step dt (s); must be <= t_c/5 for every pair type");
+  v.real("time_step_s", c.run.time_step, 1, within(1e-12, 1e-3),
+         "Verlet time step dt (s); must be <= t_c/5 for every pair type");
   v.integer_u64("seed", c.run.seed, "seed of the initial placement and of the first ignited particle");
 
   v.section("vial", "inner geometry of the flat-ended cylinder");
@@ -82,13 +83,15 @@ void visit(Visitor& v, RunConfig& c) {
          "diameter_mm");
   v.text("material", c.powder.material, "material of the grains, for Hertz contacts (a name in [materials])");
 
-  v.section("contact", "the normal force per pair type: Eq. (1), linear spring-dashpot, or Hertz (docs/model.md section 4)");
+  v.section("contact",
+            "the normal force per pair type: Eq. (1), linear spring-dashpot, or Hertz (docs/model.md section 4)");
   v.boolean("clamp_attraction", c.contact.clamp_attraction, "clamp the normal force at >= 0 (no dashpot pull)");
   for (int p = 0; p < 5; ++p) v.pair(pair_names[p], c.contact.pair[p]);
   v.materials(c.materials);
 
   v.section("neighbors", "Verlet list built through the cell grid");
-  v.real("skin_mm", c.neighbors.skin, 1e-3, above(0, 100), "list radius beyond max(2 a_max, d_ig) (mm), a_max the largest grain radius");
+  v.real("skin_mm", c.neighbors.skin, 1e-3, above(0, 100),
+         "list radius beyond max(2 a_max, d_ig) (mm), a_max the largest grain radius");
   v.integer("reorder_every_builds", c.neighbors.reorder_every_builds, 0,
             "store the grains in space order every n-th list build, for memory locality (0: never; results "
             "differ in the last bits only)");
@@ -112,17 +115,21 @@ void visit(Visitor& v, RunConfig& c) {
   v.real("ignition_distance_mm", c.reaction.ignition_distance, 1e-3, within(1e-4, 100), "d_ig, centre distance (mm)");
   v.integer("check_interval_steps", c.reaction.check_interval_steps, 1, "ignition rule checked every m steps");
   v.real("ignition_start_time_s", c.reaction.ignition_start_time, 1, within(0, 1e6), "t_ign0: first ignition (s)");
-  v.ignition_start("start", c.reaction.start, "first particle: random (seeded) or hardest_hit (by the ball, last cycle)");
+  v.ignition_start("start", c.reaction.start,
+                   "first particle: random (seeded) or hardest_hit (by the ball, last cycle)");
 
   v.section("output", "what the run writes");
-  v.real("trajectory_interval_ms", c.output.trajectory_interval, 1e-3, within(1e-6, 1e9), "between trajectory.csv rows (ms)");
-  v.real("snapshot_interval_ms", c.output.snapshot_interval, 1e-3, zero_or(1e-6, 1e9), "between VTP snapshots (ms); 0 = none");
+  v.real("trajectory_interval_ms", c.output.trajectory_interval, 1e-3, within(1e-6, 1e9),
+         "between trajectory.csv rows (ms)");
+  v.real("snapshot_interval_ms", c.output.snapshot_interval, 1e-3, zero_or(1e-6, 1e9),
+         "between VTP snapshots (ms); 0 = none");
   v.real("reaction_interval_ms", c.output.reaction_interval, 1e-3, within(1e-6, 1e9), "between reaction.csv rows (ms)");
   v.real("impact_speed_threshold_m_per_s", c.output.impact_speed_threshold, 1, within(0, 1e3),
          "slower ball contacts (with a wall or, relative, another ball) are rests, not impacts (m/s)");
   v.real("steady_state_start_s", c.output.steady_state_start, 1, within(0, 1e6),
          "without a steady flow found, impacts after this time count towards the means (s)");
-  v.real("progress_interval_s", c.output.progress_interval, 1, within(1e-3, 1e6), "wall time between progress lines (s)");
+  v.real("progress_interval_s", c.output.progress_interval, 1, within(1e-3, 1e6),
+         "wall time between progress lines (s)");
   v.real("checkpoint_interval_s", c.output.checkpoint_interval, 1, zero_or(1e-9, 1e6),
          "simulated time between checkpoints, for `run --resume` (s); 0 = only when a signal stops the run");
 

@@ -43,8 +43,8 @@ class Spex8000Motion final : public VialMotion {
     k.orientation = rotation_z(psi + M_PI / 2);
     k.position = R_ * radial + Eigen::Vector3d(0, 0, Az_ * std::sin(arg));
     k.velocity = R_ * dpsi * tangent + Eigen::Vector3d(0, 0, 2 * w_ * Az_ * std::cos(arg));
-    k.acceleration = R_ * ddpsi * tangent - R_ * dpsi * dpsi * radial +
-                     Eigen::Vector3d(0, 0, -4 * w_ * w_ * Az_ * std::sin(arg));
+    k.acceleration =
+        R_ * ddpsi * tangent - R_ * dpsi * dpsi * radial + Eigen::Vector3d(0, 0, -4 * w_ * w_ * Az_ * std::sin(arg));
     k.angular_velocity = Eigen::Vector3d(0, 0, dpsi);
     k.angular_acceleration = Eigen::Vector3d(0, 0, ddpsi);
     return k;
@@ -173,8 +173,10 @@ std::vector<std::vector<double>> read_motion_table(const std::string& file) {
       char* end = nullptr;
       const double x = std::strtod(begin, &end);
       const bool whole = end != begin && std::string(end).find_first_not_of(" \t") == std::string::npos;
-      if (!whole) problem = fmt::format("column {} ({}) is not a number", c + 1, names[c]);
-      else if (!std::isfinite(x)) problem = fmt::format("column {} ({}) is {}, not a finite number", c + 1, names[c], x);
+      if (!whole)
+        problem = fmt::format("column {} ({}) is not a number", c + 1, names[c]);
+      else if (!std::isfinite(x))
+        problem = fmt::format("column {} ({}) is {}, not a finite number", c + 1, names[c], x);
       row.push_back(x);
     }
     if (first && problem.rfind("column", 0) == 0 && problem.find("not a number") != std::string::npos) {
@@ -183,7 +185,8 @@ std::vector<std::vector<double>> read_motion_table(const std::string& file) {
     }
     first = false;
     if (problem.empty() && cells.size() != 7)
-      problem = fmt::format("{} columns, where the table has 7: t_s,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad", cells.size());
+      problem =
+          fmt::format("{} columns, where the table has 7: t_s,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad", cells.size());
     if (!problem.empty())
       throw ConfigError(fmt::format("config error: motion.table_file line {}: {}", line_no, problem));
     for (int c = 0; c < 7; ++c) columns[c].push_back(row[c]);
@@ -202,9 +205,10 @@ class TableMotion final : public VialMotion {
     for (size_t i = 1; i < t.size(); ++i)
       if (!(t[i] > t[i - 1])) throw ConfigError("config error: motion.table_file: times must increase");
     if (t.back() - t.front() >= period_)
-      throw ConfigError(fmt::format("config error: motion.table_file: samples span {:g} s, more than one period "
-                                    "1/motion.frequency_hz = {:g} s; give one period without repeating the first sample",
-                                    t.back() - t.front(), period_));
+      throw ConfigError(
+          fmt::format("config error: motion.table_file: samples span {:g} s, more than one period "
+                      "1/motion.frequency_hz = {:g} s; give one period without repeating the first sample",
+                      t.back() - t.front(), period_));
     for (int c = 1; c < 7; ++c) splines_.emplace_back(t, columns[c], period_);
   }
   RigidKinematics at(double t) const override {

@@ -16,7 +16,9 @@ namespace millfire {
 namespace fs = std::filesystem;
 namespace {
 
-std::string block(const std::string& name, const std::string& rows) { return "$" + name + " << EOD\n" + rows + "EOD\n"; }
+std::string block(const std::string& name, const std::string& rows) {
+  return "$" + name + " << EOD\n" + rows + "EOD\n";
+}
 
 // Counts of x in bins of `width` from `low`: "centre count" rows.
 std::string histogram_rows(const std::vector<double>& x, double low, double width) {
@@ -57,8 +59,10 @@ bool pyrometer_plot(const RunDirectory& run, std::string& script) {
     std::string rows;
     bool gap = true;
     for (size_t i = 0; i < time.size(); ++i) {
-      if (std::isfinite(T[i])) rows += fmt::format("{:.7f} {:.2f}\n", time[i], T[i]), gap = false, ++readings;
-      else if (!gap) rows += "\n", gap = true;
+      if (std::isfinite(T[i]))
+        rows += fmt::format("{:.7f} {:.2f}\n", time[i], T[i]), gap = false, ++readings;
+      else if (!gap)
+        rows += "\n", gap = true;
     }
     if (rows.empty()) rows = "NaN NaN\n";
     script += block(fmt::format("pyro{}", p), rows);
@@ -70,9 +74,10 @@ bool pyrometer_plot(const RunDirectory& run, std::string& script) {
   for (size_t i = 0; i < time.size(); ++i) rows += fmt::format("{:.7f} {:.4f}\n", time[i], 1e3 * stroke[i]);
   script += block("stroke", rows);
   script += output("fig1_pyrometers");
-  script += "set title 'Synthetic pyrometers on a fixed lab spot (cf. paper Fig. 1)'\n"
-            "set xlabel 'time (s)'\nset ylabel 'temperature (K)'\nset y2label 'vial stroke position (mm)'\n"
-            "set ytics nomirror\nset y2tics\nset key outside bottom center horizontal\n";
+  script +=
+      "set title 'Synthetic pyrometers on a fixed lab spot (cf. paper Fig. 1)'\n"
+      "set xlabel 'time (s)'\nset ylabel 'temperature (K)'\nset y2label 'vial stroke position (mm)'\n"
+      "set ytics nomirror\nset y2tics\nset key outside bottom center horizontal\n";
   if (readings == 0) script += "set yrange [800:2900]\nset label 1 'no reading in range' at graph 0.4, graph 0.5\n";
   script += plot + "$stroke using 1:2 axes x1y2 with lines lc rgb '#bbbbbb' title 'vial stroke position'\n";
   script += "unset label 1\nunset y2tics\nunset y2label\nset ytics mirror\nset yrange [*:*]\nset key default\n";
@@ -91,10 +96,12 @@ bool histogram_plot(const RunDirectory& run, std::string& script) {
   const double half = 0.5e3 * run.config.vial.length;
   const double reach = half + 1e3 * run.config.motion.stroke_amplitude + 2;
   script += output("fig3_axial_histograms");
-  script += fmt::format("set multiplot layout 2,2 title 'Powder along the vial axis at four phases of the cycle "
-                        "(cf. paper Fig. 3)'\nset style fill solid 0.6\nset xrange [{:.3f}:{:.3f}]\n"
-                        "set xlabel 'position along the stroke (mm)'\nset ylabel 'fraction of grains'\n"
-                        "unset key\n", -reach, reach);
+  script += fmt::format(
+      "set multiplot layout 2,2 title 'Powder along the vial axis at four phases of the cycle "
+      "(cf. paper Fig. 3)'\nset style fill solid 0.6\nset xrange [{:.3f}:{:.3f}]\n"
+      "set xlabel 'position along the stroke (mm)'\nset ylabel 'fraction of grains'\n"
+      "unset key\n",
+      -reach, reach);
   for (size_t j = 0; j < phases.size(); ++j) {
     std::string rows;
     double s = NAN, n = 0;
@@ -103,16 +110,17 @@ bool histogram_plot(const RunDirectory& run, std::string& script) {
       s = stroke[i];
       n = cycles[i];
       const double offset = std::isfinite(s) ? 1e3 * s : 0;
-      rows += fmt::format("{:.4f} {:.6g} {:.4f}\n", offset + 0.5e3 * (low[i] + high[i]), frac[i],
-                          1e3 * (high[i] - low[i]));
+      rows +=
+          fmt::format("{:.4f} {:.6g} {:.4f}\n", offset + 0.5e3 * (low[i] + high[i]), frac[i], 1e3 * (high[i] - low[i]));
     }
     script += block(fmt::format("hist{}", j), rows);
     const double centre = std::isfinite(s) ? 1e3 * s : 0;
     script += fmt::format("set title 'phase {:.2f} of the cycle: vial at {:+.1f} mm ({:.0f} cycles)'\n", phases[j],
                           centre, n);
-    script += fmt::format("set arrow 1 from {0:.3f}, graph 0 to {0:.3f}, graph 1 nohead lw 2 lc rgb '#cc0000'\n"
-                          "set arrow 2 from {1:.3f}, graph 0 to {1:.3f}, graph 1 nohead lw 2 lc rgb '#cc0000'\n",
-                          centre - half, centre + half);
+    script += fmt::format(
+        "set arrow 1 from {0:.3f}, graph 0 to {0:.3f}, graph 1 nohead lw 2 lc rgb '#cc0000'\n"
+        "set arrow 2 from {1:.3f}, graph 0 to {1:.3f}, graph 1 nohead lw 2 lc rgb '#cc0000'\n",
+        centre - half, centre + half);
     script += fmt::format("plot $hist{} using 1:2:3 with boxes lc rgb '#3060a0'\n", j);
   }
   script += "unset multiplot\nunset arrow 1\nunset arrow 2\nset xrange [*:*]\nset key default\n";
@@ -133,19 +141,21 @@ bool reaction_plot(const RunDirectory& run, const IgnitionPeakAnalysis& peaks, s
     peak_rows += fmt::format("{:.7f} {:.6g} {}\n", p.time, 1e-3 * p.rate, p.after_reversal() ? 1 : 0);
   script += block("peaks", peak_rows.empty() ? "NaN NaN 0\n" : peak_rows);
   script += output("fig4_reaction");
-  script += "set title 'Reacting grains and new ignitions; dashed: vial reversals (cf. paper Fig. 4)'\n"
-            "set xlabel 'time (s)'\nset ylabel 'reacting grains'\nset y2label 'new ignitions per ms (1 ms average)'\n"
-            "set ytics nomirror\nset y2tics\nset key top left\n";
+  script +=
+      "set title 'Reacting grains and new ignitions; dashed: vial reversals (cf. paper Fig. 4)'\n"
+      "set xlabel 'time (s)'\nset ylabel 'reacting grains'\nset y2label 'new ignitions per ms (1 ms average)'\n"
+      "set ytics nomirror\nset y2tics\nset key top left\n";
   int k = 10;
   for (double r : run.reversals.numbers("reversal_time_s"))
     if (std::isfinite(r))
-      script += fmt::format("set arrow {} from {:.7f}, graph 0 to {:.7f}, graph 1 nohead dt 2 lc rgb '#888888'\n", k++,
-                            r, r);
-  script += "plot $reaction using 1:2 with lines lw 2 lc rgb '#202020' title 'reacting', "
-            "$reaction using 1:3 axes x1y2 with lines lc rgb '#d04000' title 'new ignitions', "
-            "$peaks using 1:($3 > 0 ? $2 : NaN) axes x1y2 with points pt 7 ps 1 lc rgb '#008000' "
-            "title 'peak within 1/4 cycle after a reversal', "
-            "$peaks using 1:($3 > 0 ? NaN : $2) axes x1y2 with points pt 6 ps 1.2 lc rgb '#c00000' title 'other peak'\n";
+      script +=
+          fmt::format("set arrow {} from {:.7f}, graph 0 to {:.7f}, graph 1 nohead dt 2 lc rgb '#888888'\n", k++, r, r);
+  script +=
+      "plot $reaction using 1:2 with lines lw 2 lc rgb '#202020' title 'reacting', "
+      "$reaction using 1:3 axes x1y2 with lines lc rgb '#d04000' title 'new ignitions', "
+      "$peaks using 1:($3 > 0 ? $2 : NaN) axes x1y2 with points pt 7 ps 1 lc rgb '#008000' "
+      "title 'peak within 1/4 cycle after a reversal', "
+      "$peaks using 1:($3 > 0 ? NaN : $2) axes x1y2 with points pt 6 ps 1.2 lc rgb '#c00000' title 'other peak'\n";
   for (int a = 10; a < k; ++a) script += fmt::format("unset arrow {}\n", a);
   script += "unset y2tics\nunset y2label\nset ytics mirror\nset key default\n";
   return true;
@@ -157,11 +167,12 @@ bool distribution_plot(const std::string& id, const std::string& title, const st
   const double low = std::floor(*std::min_element(x.begin(), x.end()) / width) * width;
   script += block(id, histogram_rows(x, low, width));
   script += output(id);
-  script += fmt::format("set title '{} ({} impacts, mean {:.3g})'\nset xlabel '{}'\nset ylabel 'impacts'\n"
-                        "set style fill solid 0.6\nset boxwidth {:g}\nunset key\n"
-                        "set arrow 1 from {:.6g}, graph 0 to {:.6g}, graph 1 nohead lw 2 lc rgb '#cc0000'\n"
-                        "plot ${} using 1:2 with boxes lc rgb '#3060a0'\nunset arrow 1\nset boxwidth\nset key default\n",
-                        title, x.size(), mean_of(x), xlabel, width, mean_of(x), mean_of(x), id);
+  script += fmt::format(
+      "set title '{} ({} impacts, mean {:.3g})'\nset xlabel '{}'\nset ylabel 'impacts'\n"
+      "set style fill solid 0.6\nset boxwidth {:g}\nunset key\n"
+      "set arrow 1 from {:.6g}, graph 0 to {:.6g}, graph 1 nohead lw 2 lc rgb '#cc0000'\n"
+      "plot ${} using 1:2 with boxes lc rgb '#3060a0'\nunset arrow 1\nset boxwidth\nset key default\n",
+      title, x.size(), mean_of(x), xlabel, width, mean_of(x), mean_of(x), id);
   return true;
 }
 
@@ -174,15 +185,17 @@ bool steady_flow_plot(const RunDirectory& run, std::string& script) {
     rows += fmt::format("{:.6f} {:.6g} {:.6g} {:.6g}\n", time[i], change[i], drift[i], limit[i]);
   script += block("steady", rows);
   script += output("steady_flow");
-  script += "set title 'Steady flow: axial distribution at one phase, cycle by cycle'\n"
-            "set xlabel 'time (s)'\nset ylabel 'L1 change; drift (1: the limit)'\nset key top right\n";
+  script +=
+      "set title 'Steady flow: axial distribution at one phase, cycle by cycle'\n"
+      "set xlabel 'time (s)'\nset ylabel 'L1 change; drift (1: the limit)'\nset key top right\n";
   const double t = json_number(run.steady_flow_json, "time_to_steady_flow_s");
   if (t >= 0)
     script += fmt::format("set arrow 1 from {0:.6f}, graph 0 to {0:.6f}, graph 1 nohead lw 2 lc rgb '#008000'\n", t);
-  script += "plot $steady using 1:2 with linespoints pt 7 ps 0.4 lc rgb '#aaaaaa' title 'L1 change from the previous "
-            "cycle', $steady using 1:3 with linespoints pt 7 ps 0.5 lc rgb '#3060a0' title 'drift of the window from "
-            "here to the last cycles', $steady using 1:4 with lines dt 2 lc rgb '#c00000' title 'limit'\n"
-            "unset arrow 1\nset key default\n";
+  script +=
+      "plot $steady using 1:2 with linespoints pt 7 ps 0.4 lc rgb '#aaaaaa' title 'L1 change from the previous "
+      "cycle', $steady using 1:3 with linespoints pt 7 ps 0.5 lc rgb '#3060a0' title 'drift of the window from "
+      "here to the last cycles', $steady using 1:4 with lines dt 2 lc rgb '#c00000' title 'limit'\n"
+      "unset arrow 1\nset key default\n";
   return true;
 }
 
@@ -198,9 +211,10 @@ bool brightness_plot(const RunDirectory& run, std::string& script) {
     if (rows.empty()) continue;
     const std::string id = fmt::format("bright{}", c);
     script += block(id, rows);
-    plot += fmt::format("{}${} using 1:2 with lines lw 2 title '{}: mean', ${} using 1:3 with lines dt 2 title '{}: "
-                        "99th percentile'",
-                        plot.empty() ? "plot " : ", ", id, run.cameras[c].camera, id, run.cameras[c].camera);
+    plot += fmt::format(
+        "{}${} using 1:2 with lines lw 2 title '{}: mean', ${} using 1:3 with lines dt 2 title '{}: "
+        "99th percentile'",
+        plot.empty() ? "plot " : ", ", id, run.cameras[c].camera, id, run.cameras[c].camera);
     ++curves;
   }
   if (curves == 0) return false;
@@ -213,10 +227,11 @@ bool brightness_plot(const RunDirectory& run, std::string& script) {
     plot += ", $burning using 1:2 axes x1y2 with lines lw 2 lc rgb '#cc5500' title 'reacting grains (fraction)'";
   }
   script += output("brightness");
-  script += "set title 'Camera brightness and reacting grains'\nset xlabel 'time (s)'\n"
-            "set ylabel 'pixel brightness (fraction of full scale)'\nset y2label 'reacting grains (fraction)'\n"
-            "set y2tics\nset yrange [0:*]\nset y2range [0:1.05]\nset key top left\n" +
-            plot + "\nunset y2tics\nunset y2label\nset yrange [*:*]\nset y2range [*:*]\nset key default\n";
+  script +=
+      "set title 'Camera brightness and reacting grains'\nset xlabel 'time (s)'\n"
+      "set ylabel 'pixel brightness (fraction of full scale)'\nset y2label 'reacting grains (fraction)'\n"
+      "set y2tics\nset yrange [0:*]\nset y2range [0:1.05]\nset key top left\n" +
+      plot + "\nunset y2tics\nunset y2label\nset yrange [*:*]\nset y2range [*:*]\nset key default\n";
   return true;
 }
 
@@ -252,36 +267,50 @@ std::string find_program(const std::string& program) {
   return "";
 }
 
-std::vector<Figure> make_figures(const RunDirectory& run, const IgnitionPeakAnalysis& peaks,
-                                 const std::string& gnuplot, std::string& gnuplot_error) {
+std::vector<Figure> make_figures(const RunDirectory& run, const IgnitionPeakAnalysis& peaks, const std::string& gnuplot,
+                                 std::string& gnuplot_error) {
   std::vector<Figure> figures = {
-      {"fig1_pyrometers", "Fig. 1: pyrometers", "The two synthetic pyrometers (ranges 873-1873 K and 1273-2873 K) on a "
+      {"fig1_pyrometers", "Fig. 1: pyrometers",
+       "The two synthetic pyrometers (ranges 873-1873 K and 1273-2873 K) on a "
        "fixed lab spot over the combustion; gaps are times without a reading in range. Grey: the vial's stroke "
-       "position, whose motion makes the readings oscillate.", "", "", false},
-      {"fig3_axial_histograms", "Fig. 3: powder along the vial axis", "Fraction of the grains per bin of vial-frame x "
+       "position, whose motion makes the readings oscillate.",
+       "", "", false},
+      {"fig3_axial_histograms", "Fig. 3: powder along the vial axis",
+       "Fraction of the grains per bin of vial-frame x "
        "at four phases of the vial cycle, averaged over the steady-state cycles, drawn on the stroke axis with the "
-       "vial's ends (red) where the vial is at that phase.", "", "", false},
-      {"fig4_reaction", "Fig. 4: reacting grains and new ignitions", "Reacting grains (black) and new ignitions per "
+       "vial's ends (red) where the vial is at that phase.",
+       "", "", false},
+      {"fig4_reaction", "Fig. 4: reacting grains and new ignitions",
+       "Reacting grains (black) and new ignitions per "
        "ms averaged over 1 ms (orange); dashed lines: vial reversals; dots: ignition peaks (green: within a quarter "
-       "cycle after a reversal).", "", "", false},
-      {"impact_speeds", "Ball impact speeds", "Normal speed of the ball just before it touches the vial, for the counted "
+       "cycle after a reversal).",
+       "", "", false},
+      {"impact_speeds", "Ball impact speeds",
+       "Normal speed of the ball just before it touches the vial, for the counted "
        "impacts (from the steady flow's start, else output.steady_state_start_s; above "
        "output.impact_speed_threshold_m_per_s); red: the mean.",
        "", "", false},
-      {"restitution", "Ball restitution", "Restitution (speed out / speed in) of the counted ball-vial impacts; red: "
-       "the mean.", "", "", false},
-      {"steady_flow", "Steady periodic flow", "The axial histogram at one phase of each cycle: grey, its L1 change "
+      {"restitution", "Ball restitution",
+       "Restitution (speed out / speed in) of the counted ball-vial impacts; red: "
+       "the mean.",
+       "", "", false},
+      {"steady_flow", "Steady periodic flow",
+       "The axial histogram at one phase of each cycle: grey, its L1 change "
        "from the previous cycle; blue, how far the average of three cycles from there lies from the last three "
        "cycles' (chi-square of the run's cycle-to-cycle scatter over its point of probability 1e-5: above 1, it "
-       "differs); dashed, the limit; green, the time of steady flow (every later window agrees).", "", "", false},
-      {"brightness", "Camera brightness", "Each camera's mean (solid) and 99th-percentile (dashed) pixel brightness "
+       "differs); dashed, the limit; green, the time of steady flow (every later window agrees).",
+       "", "", false},
+      {"brightness", "Camera brightness",
+       "Each camera's mean (solid) and 99th-percentile (dashed) pixel brightness "
        "per frame, measured on the frames before the time stamp is burnt in, beside the fraction of reacting grains "
-       "(orange, right axis).", "", "", false},
+       "(orange, right axis).",
+       "", "", false},
   };
   const CountedImpacts impacts = counted_impacts(run);
-  std::string script = "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
-                       "  set terminal pngcairo size 1000,560 font 'sans,10'\n} else {\n"
-                       "  set terminal png size 1000,560\n}\nset grid\n";
+  std::string script =
+      "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
+      "  set terminal pngcairo size 1000,560 font 'sans,10'\n} else {\n"
+      "  set terminal png size 1000,560\n}\nset grid\n";
   const bool wanted[] = {
       pyrometer_plot(run, script),
       histogram_plot(run, script),
@@ -310,12 +339,14 @@ std::vector<Figure> make_figures(const RunDirectory& run, const IgnitionPeakAnal
   fs::remove(folder / "figures.log");  // the shell's redirection below would write through a link
   const std::string program = find_program(gnuplot);
   if (program.empty()) {
-    gnuplot_error = fmt::format("gnuplot not found on the PATH (install gnuplot-nox): no figures drawn; the "
-                                "script is {}", (folder / "figures.gp").string());
+    gnuplot_error = fmt::format(
+        "gnuplot not found on the PATH (install gnuplot-nox): no figures drawn; the "
+        "script is {}",
+        (folder / "figures.gp").string());
   } else {
     // gnuplot runs in the run directory, so the script's output paths are relative to it.
-    const std::string command = fmt::format("cd '{}' && '{}' report/figures.gp > report/figures.log 2>&1",
-                                            run.dir.string(), program);
+    const std::string command =
+        fmt::format("cd '{}' && '{}' report/figures.gp > report/figures.log 2>&1", run.dir.string(), program);
     if (std::system(command.c_str()) != 0)
       gnuplot_error = fmt::format("gnuplot failed on {}: see {}", (folder / "figures.gp").string(),
                                   (folder / "figures.log").string());

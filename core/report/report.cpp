@@ -57,8 +57,10 @@ std::vector<SeedFigures> sweep_figures(const fs::path& dir, const std::string& v
   for (const auto& v : values)
     if (std::find(distinct.begin(), distinct.end(), v) == distinct.end()) distinct.push_back(v);
   if (distinct.size() > 1 && value.empty())
-    throw std::runtime_error(fmt::format("--seeds-dir {}: the sweep varies {} over {} values: choose one with "
-                                         "--sweep-value", dir.string(), params.empty() ? "?" : params[0], distinct.size()));
+    throw std::runtime_error(
+        fmt::format("--seeds-dir {}: the sweep varies {} over {} values: choose one with "
+                    "--sweep-value",
+                    dir.string(), params.empty() ? "?" : params[0], distinct.size()));
   auto column = [&](const char* name) {
     auto x = t.numbers(name);
     x.resize(t.rows.size(), NAN);
@@ -107,8 +109,9 @@ const CameraFrame* nearest(const CameraFrames& c, double t) {
 
 void add_frames(const RunDirectory& run, double ignition, double bright, double complete, ReportPage& page) {
   if (run.cameras.empty()) {
-    page.frames_note = "No frames: the run has no frames/<camera>/ folders (the renderer was off, or not built: "
-                       "render.enabled = true and a build with MILLFIRE_ENABLE_RENDER give them).";
+    page.frames_note =
+        "No frames: the run has no frames/<camera>/ folders (the renderer was off, or not built: "
+        "render.enabled = true and a build with MILLFIRE_ENABLE_RENDER give them).";
     return;
   }
   bool measured = false;
@@ -124,12 +127,13 @@ void add_frames(const RunDirectory& run, double ignition, double bright, double 
       if (std::isfinite(t))
         if (const CameraFrame* f = nearest(c, t)) page.frames.push_back({c.camera, moment, f->time, f->file});
   }
-  page.frames_note = page.frames.empty()
-                         ? "Frame folders exist but hold no frame listed in a times.csv (or no ignition to show)."
-                         : fmt::format("Frames nearest to the first ignition, the maximum brightness ({}) and the "
-                                       "completion (mean temperature at 99 % of its final rise).",
-                                       measured ? "brightest frame, from times.csv"
-                                                : "proxy: mean temperature at 95 % of its final rise");
+  page.frames_note =
+      page.frames.empty()
+          ? "Frame folders exist but hold no frame listed in a times.csv (or no ignition to show)."
+          : fmt::format(
+                "Frames nearest to the first ignition, the maximum brightness ({}) and the "
+                "completion (mean temperature at 99 % of its final rise).",
+                measured ? "brightest frame, from times.csv" : "proxy: mean temperature at 95 % of its final rise");
 }
 
 // "section.key = value" lines of a resolved config.
@@ -140,8 +144,10 @@ std::map<std::string, std::string> resolved_keys(const RunConfig& c) {
   for (std::string line; std::getline(text, line);) {
     line.erase(0, line.find_first_not_of(" \t"));
     if (line.empty() || line[0] == '#') continue;
-    if (line[0] == '[') section = line;
-    else if (const auto eq = line.find(" = "); eq != std::string::npos) keys[section + " " + line.substr(0, eq)] = line.substr(eq + 3);
+    if (line[0] == '[')
+      section = line;
+    else if (const auto eq = line.find(" = "); eq != std::string::npos)
+      keys[section + " " + line.substr(0, eq)] = line.substr(eq + 3);
   }
   return keys;
 }
@@ -182,8 +188,9 @@ int run_report(const fs::path& run_dir, const ReportOptions& options) {
     return 2;
   }
   const double period = period_of(run.config);
-  const IgnitionPeakAnalysis peaks = ignition_peaks(run.reaction.numbers("time_s"), run.reaction.numbers("new_ignitions"),
-                                                    run.reversals.numbers("reversal_time_s"), period);
+  const IgnitionPeakAnalysis peaks =
+      ignition_peaks(run.reaction.numbers("time_s"), run.reaction.numbers("new_ignitions"),
+                     run.reversals.numbers("reversal_time_s"), period);
   seeds.push_back(run_figures(run, peaks));
   if (!options.seeds_dir.empty()) {
     try {
@@ -224,8 +231,7 @@ int run_report(const fs::path& run_dir, const ReportOptions& options) {
                            run.config.powder.count, run.config.balls.size(), 1e3 * run.config.vial.length,
                            1e3 * run.config.vial.diameter, run.config.motion.model, run.config.motion.frequency,
                            1e3 * run.config.motion.stroke_amplitude)},
-      {"simulated", fmt::format("{:.4g} s (first ignition at {})",
-                                json_number(s, "end_time_s"), seconds(ignition))},
+      {"simulated", fmt::format("{:.4g} s (first ignition at {})", json_number(s, "end_time_s"), seconds(ignition))},
       {"seeds in the table", seed_list},
   };
   for (const auto& n : seed_notes) page.facts.emplace_back("note", n);
@@ -237,13 +243,13 @@ int run_report(const fs::path& run_dir, const ReportOptions& options) {
         if (std::isfinite(T) && !(T <= hottest)) hottest = T;
   page.comparisons = {
       {"brightness plateau after ignition (experiment: maximum brightness about 355 ms after ignition)",
-       std::isfinite(bright - ignition) ? fmt::format("{:.1f} ms (mean temperature at 95 % of its final rise)",
-                                                      1e3 * (bright - ignition))
-                                        : "not reached"},
+       std::isfinite(bright - ignition)
+           ? fmt::format("{:.1f} ms (mean temperature at 95 % of its final rise)", 1e3 * (bright - ignition))
+           : "not reached"},
       {"combustion complete after ignition (experiment: about 400 ms)",
-       std::isfinite(complete - ignition) ? fmt::format("{:.1f} ms (mean temperature at 99 % of its final rise)",
-                                                        1e3 * (complete - ignition))
-                                          : "not reached"},
+       std::isfinite(complete - ignition)
+           ? fmt::format("{:.1f} ms (mean temperature at 99 % of its final rise)", 1e3 * (complete - ignition))
+           : "not reached"},
       {"hottest pyrometer reading (experiment: about 2183 K)",
        std::isfinite(hottest) ? fmt::format("{:.0f} K", hottest) : "no reading"},
   };

@@ -45,7 +45,8 @@ CameraFrames read_camera(const fs::path& run_dir, const fs::path& folder) {
     const fs::path file = folder / name;
     if (!std::isfinite(times[k]) || !fs::exists(file)) continue;
     c.frames.push_back({times[k], bright.empty() || !std::isfinite(bright[k]) ? -1 : bright[k],
-                        p99.empty() || !std::isfinite(p99[k]) ? -1 : p99[k], fs::relative(file, run_dir).generic_string()});
+                        p99.empty() || !std::isfinite(p99[k]) ? -1 : p99[k],
+                        fs::relative(file, run_dir).generic_string()});
   }
   std::sort(c.frames.begin(), c.frames.end(), [](const auto& a, const auto& b) { return a.time < b.time; });
   return c;
@@ -55,8 +56,8 @@ CameraFrames read_camera(const fs::path& run_dir, const fs::path& folder) {
 // column names, a row of another width, a file that does not end its last line.
 std::string damage_of(const fs::path& file, const CsvTable& t) {
   for (const std::string& name : t.header)
-    if (name.empty() || name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") !=
-                            std::string::npos)
+    if (name.empty() ||
+        name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") != std::string::npos)
       return "its first line is not a header of column names";
   for (size_t k = 0; k < t.rows.size(); ++k)
     if (t.rows[k].size() != t.header.size())

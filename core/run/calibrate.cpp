@@ -68,12 +68,12 @@ CalibrationResult search_to_target(const CalibrationSpec& spec,
   CalibrationStep b = step(spec.high);
   if (done(b)) return finish(fmt::format("reached at the bracket's high end, {:g}", b.value));
   if (a.seeds == 0 || b.seeds == 0)
-    return finish(fmt::format("no seed reached the figure at {:g}: choose another --bracket",
-                              a.seeds == 0 ? a.value : b.value));
+    return finish(
+        fmt::format("no seed reached the figure at {:g}: choose another --bracket", a.seeds == 0 ? a.value : b.value));
   if ((a.mean - spec.target) * (b.mean - spec.target) > 0)
-    return finish(fmt::format("the bracket [{:g}, {:g}] gives {:.4g} and {:.4g}, both {} the target {:g}: widen --bracket",
-                              a.value, b.value, a.mean, b.mean, a.mean > spec.target ? "above" : "below",
-                              spec.target));
+    return finish(
+        fmt::format("the bracket [{:g}, {:g}] gives {:.4g} and {:.4g}, both {} the target {:g}: widen --bracket",
+                    a.value, b.value, a.mean, b.mean, a.mean > spec.target ? "above" : "below", spec.target));
   // Regula falsi with the Illinois correction: the next value is where the straight line
   // through the bracket's ends meets the target (one step for a figure linear in the key);
   // an end kept twice in a row has its distance to the target halved, so a curved figure
@@ -84,8 +84,9 @@ CalibrationResult search_to_target(const CalibrationSpec& spec,
     double x = b.value - fb * (b.value - a.value) / (fb - fa);
     if (!(std::isfinite(x) && (x - a.value) * (x - b.value) < 0)) x = 0.5 * (a.value + b.value);
     const CalibrationStep m = step(x);
-    if (done(m)) return finish(fmt::format("reached at {:g} ({:.4g}, target {:g} ± {:g})", m.value, m.mean,
-                                           spec.target, spec.tolerance));
+    if (done(m))
+      return finish(
+          fmt::format("reached at {:g} ({:.4g}, target {:g} ± {:g})", m.value, m.mean, spec.target, spec.tolerance));
     if (m.seeds == 0) return finish(fmt::format("no seed reached the figure at {:g}", m.value));
     const double fm = m.mean - spec.target;
     if (fm * fa > 0) {  // m replaces a; b is kept
@@ -101,10 +102,11 @@ CalibrationResult search_to_target(const CalibrationSpec& spec,
     }
   }
   const CalibrationStep& best = r.steps[closest(r.steps, spec.target)];
-  return finish(fmt::format("not reached in {} evaluations: closest {:.4g} at {:g} (target {:g} ± {:g}); the "
-                            "bracket is now [{:g}, {:g}]",
-                            r.steps.size(), best.mean, best.value, spec.target, spec.tolerance,
-                            std::min(a.value, b.value), std::max(a.value, b.value)));
+  return finish(
+      fmt::format("not reached in {} evaluations: closest {:.4g} at {:g} (target {:g} ± {:g}); the "
+                  "bracket is now [{:g}, {:g}]",
+                  r.steps.size(), best.mean, best.value, spec.target, spec.tolerance, std::min(a.value, b.value),
+                  std::max(a.value, b.value)));
 }
 
 CalibrationResult run_calibration(const std::string& config_text, const std::string& source,
@@ -151,10 +153,11 @@ CalibrationResult run_calibration(const std::string& config_text, const std::str
 std::string calibration_markdown(const CalibrationSpec& spec, const CalibrationResult& result) {
   std::string seeds;
   for (auto s : spec.seeds) seeds += (seeds.empty() ? "" : ",") + std::to_string(s);
-  std::string out = fmt::format("# Calibration of {} for {} = {:g} ± {:g}\n\nSeeds {}; bracket [{:g}, {:g}].\n\n"
-                                "| step | {} | {} (mean ± sd) | seeds |\n|---|---|---|---|\n",
-                                spec.parameter, spec.figure, spec.target, spec.tolerance, seeds, spec.low, spec.high,
-                                spec.parameter, spec.figure);
+  std::string out = fmt::format(
+      "# Calibration of {} for {} = {:g} ± {:g}\n\nSeeds {}; bracket [{:g}, {:g}].\n\n"
+      "| step | {} | {} (mean ± sd) | seeds |\n|---|---|---|---|\n",
+      spec.parameter, spec.figure, spec.target, spec.tolerance, seeds, spec.low, spec.high, spec.parameter,
+      spec.figure);
   for (size_t k = 0; k < result.steps.size(); ++k) {
     const auto& s = result.steps[k];
     const std::string figure = s.seeds ? fmt::format("{:.4g} ± {:.2g}", s.mean, s.sd) : std::string("-");

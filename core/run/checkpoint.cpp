@@ -174,9 +174,10 @@ RunCheckpoint read_checkpoint(const fs::path& file) {
     if (in.get<std::string>() != magic) throw ArchiveCorrupt("not a millfire checkpoint");
     in.get(c.written_by);
     if (c.written_by != checkpoint_writer_id())
-      throw CheckpointRefused(fmt::format("{}: written by {}, and this is {}: resume it with that version, or run "
-                                          "the config again",
-                                          file.string(), printable_writer(c.written_by), checkpoint_writer_id()));
+      throw CheckpointRefused(
+          fmt::format("{}: written by {}, and this is {}: resume it with that version, or run "
+                      "the config again",
+                      file.string(), printable_writer(c.written_by), checkpoint_writer_id()));
     in.get(c.config_fingerprint);
     in.get(c.config_source);
     in.get(c.end_time), in.get(c.render), in.get(c.backend);
@@ -187,8 +188,8 @@ RunCheckpoint read_checkpoint(const fs::path& file) {
     in.get(c.outputs);
     if (in.get<std::string>() != magic || !in.at_end()) throw ArchiveCorrupt("it does not end as a checkpoint ends");
   } catch (const ArchiveCorrupt& e) {
-    throw CheckpointRefused(fmt::format("{}: damaged ({}); resume from an earlier copy or run the config again",
-                                        file.string(), e.what()));
+    throw CheckpointRefused(
+        fmt::format("{}: damaged ({}); resume from an earlier copy or run the config again", file.string(), e.what()));
   }
   return c;
 }
@@ -228,8 +229,8 @@ ResumePoint find_resume_point(const fs::path& run_dir) {
   for (const Staging& s : stagings_beside(run_dir)) {
     if (s.state == RunState::replaced || !fs::exists(fs::symlink_status(s.path / checkpoint_file_name))) continue;
     if (s.running)
-      throw CheckpointRefused(fmt::format("--resume {}: process {} is still writing it; stop that run first",
-                                          run_dir.string(), s.pid));
+      throw CheckpointRefused(
+          fmt::format("--resume {}: process {} is still writing it; stop that run first", run_dir.string(), s.pid));
     candidates.push_back(s.path);
   }
   if (candidates.empty()) {

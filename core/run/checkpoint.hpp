@@ -24,17 +24,17 @@ class CheckpointRefused : public std::runtime_error {
 inline constexpr const char* checkpoint_file_name = "checkpoint.bin";
 
 struct RunCheckpoint {
-  std::string written_by;        // millfire's version and the checkpoint format
+  std::string written_by;  // millfire's version and the checkpoint format
   std::uint64_t config_fingerprint = 0;
-  std::string config_source;     // where the run's config came from (its summary names it)
-  double end_time = 0;           // s: where the run was going (its --until)
-  bool render = true;            // footage asked for
-  std::string backend;           // the backend that wrote it
+  std::string config_source;  // where the run's config came from (its summary names it)
+  double end_time = 0;        // s: where the run was going (its --until)
+  bool render = true;         // footage asked for
+  std::string backend;        // the backend that wrote it
   EngineCheckpoint engine;
   SettlingResult settling;
   double settle_wall_seconds = 0;
   std::vector<ImpactEvent> impacts;
-  std::string outputs;           // RunOutputs' own record (run/run_outputs.hpp)
+  std::string outputs;  // RunOutputs' own record (run/run_outputs.hpp)
 };
 
 // "millfire VERSION, checkpoint format N": what this binary writes and accepts.

@@ -32,9 +32,9 @@ render::SceneSnapshot scene_of(const HostState& s, const RigidKinematics& vial, 
   scene.powder_radius.resize(n);
   scene.powder_temperature.resize(n);
   for (size_t i = 0; i < n; ++i) {
-    scene.powder_position[i] = Eigen::Vector3f(static_cast<float>(s.powder_position[3 * i]),
-                                               static_cast<float>(s.powder_position[3 * i + 1]),
-                                               static_cast<float>(s.powder_position[3 * i + 2]));
+    scene.powder_position[i] =
+        Eigen::Vector3f(static_cast<float>(s.powder_position[3 * i]), static_cast<float>(s.powder_position[3 * i + 1]),
+                        static_cast<float>(s.powder_position[3 * i + 2]));
     scene.powder_radius[i] = static_cast<float>(s.powder_radius[i]);
     scene.powder_temperature[i] = static_cast<float>(s.temperature[i]);
   }
@@ -76,7 +76,8 @@ class FootageObserver final : public RunObserver {
   double next_time() const override {
     const double t = recorder_.next_frame_time();
     const double next = std::isfinite(t) ? t : config_.render.start_time;
-    return next > config_.render.end_time ? std::numeric_limits<double>::infinity() : std::max(next, config_.render.start_time);
+    return next > config_.render.end_time ? std::numeric_limits<double>::infinity()
+                                          : std::max(next, config_.render.start_time);
   }
   void observe(const HostState& s, const RigidKinematics& vial) override {
     if (s.time < config_.render.start_time || s.time > config_.render.end_time) return;
@@ -93,7 +94,8 @@ class FootageObserver final : public RunObserver {
     recorder_.finish();
     for (const auto& cam : cameras_)
       if (std::filesystem::exists(dir / "frames" / cam.name))
-        write_file_atomically(dir / "frames" / cam.name / "times.csv", "frame,time_s,mean_brightness,p99_brightness\n" + times_[cam.name]);
+        write_file_atomically(dir / "frames" / cam.name / "times.csv",
+                              "frame,time_s,mean_brightness,p99_brightness\n" + times_[cam.name]);
   }
   bool can_save() const override { return recorder_.between_frames(); }
   void save(ArchiveWriter& out) override {
@@ -143,7 +145,8 @@ void check_cameras(const RunConfig& config) { parsed_cameras(config); }
 std::unique_ptr<RunObserver> make_footage_observer(const RunConfig& config, const VialMotion&,
                                                    const std::filesystem::path&) {
   if (config.render.enabled)
-    fmt::print(stderr, "millfire: footage skipped: this build has no renderer (configure with MILLFIRE_ENABLE_RENDER=ON)\n");
+    fmt::print(stderr,
+               "millfire: footage skipped: this build has no renderer (configure with MILLFIRE_ENABLE_RENDER=ON)\n");
   return nullptr;
 }
 bool footage_available() { return false; }

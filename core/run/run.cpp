@@ -79,7 +79,9 @@ class CheckpointClock {
   }
   bool due(long step) const { return step >= next_; }
   void taken(long step) { next_ = (step / every_ + 1) * every_; }
-  long steps_until_due(long step) const { return next_ == std::numeric_limits<long>::max() ? next_ : std::max(1L, next_ - step); }
+  long steps_until_due(long step) const {
+    return next_ == std::numeric_limits<long>::max() ? next_ : std::max(1L, next_ - step);
+  }
 
  private:
   long every_, next_;

@@ -60,7 +60,8 @@ RunOutputs::RunOutputs(const RunConfig& config, const RunOptions& options, const
   trajectory_ = std::make_unique<AtomicFile>(options_.out_dir / "trajectory.csv");
   std::string header = "time_s,vial_x_m,vial_y_m,vial_z_m,vial_stroke_position_m,vial_axial_velocity_m_per_s";
   for (size_t b = 0; b < config.balls.size(); ++b)
-    header += fmt::format(",ball{0}_x_m,ball{0}_y_m,ball{0}_z_m,ball{0}_vx_m_per_s,ball{0}_vy_m_per_s,ball{0}_vz_m_per_s", b);
+    header +=
+        fmt::format(",ball{0}_x_m,ball{0}_y_m,ball{0}_z_m,ball{0}_vx_m_per_s,ball{0}_vy_m_per_s,ball{0}_vz_m_per_s", b);
   trajectory_->write(header + "\n");
   impacts_ = std::make_unique<AtomicFile>(options_.out_dir / "impacts.csv");
   impacts_->write("time_in_s,time_out_s,ball,partner,normal_speed_in_m_per_s,normal_speed_out_m_per_s,restitution\n");
@@ -160,8 +161,9 @@ void RunOutputs::write_trajectory_row(const Simulation& sim) {
   const RigidKinematics vial = sim.motion().at(sim.time());
   const HostState balls = sim.copy_state(StateParts::balls);
   const std::vector<double>&r = balls.ball_position, &v = balls.ball_velocity;
-  std::string row = fmt::format("{:.7f},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g}", sim.time(), vial.position.x(),
-                                vial.position.y(), vial.position.z(), stroke_.stroke_position(vial), vial.axial_velocity());
+  std::string row =
+      fmt::format("{:.7f},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g}", sim.time(), vial.position.x(), vial.position.y(),
+                  vial.position.z(), stroke_.stroke_position(vial), vial.axial_velocity());
   for (size_t b = 0; b < r.size() / 3; ++b)
     row += fmt::format(",{:.7g},{:.7g},{:.7g},{:.7g},{:.7g},{:.7g}", r[3 * b], r[3 * b + 1], r[3 * b + 2], v[3 * b],
                        v[3 * b + 1], v[3 * b + 2]);

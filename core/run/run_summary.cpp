@@ -23,9 +23,10 @@ std::string summary_text(const RunConfig& c, const RunSummary& s) {
                      s.settle_wall_seconds);
   const auto& st = s.stages;
   if (st.fenced)
-    out += fmt::format("  where the time went  integration {:.1f} s, neighbours {:.1f} s, forces {:.1f} s, reaction "
-                       "{:.1f} s, outputs {:.1f} s, footage {:.1f} s\n",
-                       st.integration, st.neighbors, st.forces, st.reaction, st.measurement, st.render);
+    out += fmt::format(
+        "  where the time went  integration {:.1f} s, neighbours {:.1f} s, forces {:.1f} s, reaction "
+        "{:.1f} s, outputs {:.1f} s, footage {:.1f} s\n",
+        st.integration, st.neighbors, st.forces, st.reaction, st.measurement, st.render);
   out += fmt::format("  steady flow        {}\n", s.steady_flow_time >= 0
                                                       ? fmt::format("from {:.3f} s", s.steady_flow_time)
                                                       : std::string(s.steady_flow_judged ? "not reached"
@@ -34,16 +35,16 @@ std::string summary_text(const RunConfig& c, const RunSummary& s) {
   out += fmt::format("  ball impacts       {} counted (>= {:g} m/s, after {:.3f} s{}): {} base, {} side{}\n",
                      s.impacts.impacts, c.output.impact_speed_threshold, s.impacts_from,
                      s.steady_flow_time >= 0 ? ", the steady flow" : ", output.steady_state_start_s",
-                     s.impacts.base_impacts,
-                     s.impacts.side_impacts, s.impacts_lost ? fmt::format(" ({} lost)", s.impacts_lost) : "");
+                     s.impacts.base_impacts, s.impacts.side_impacts,
+                     s.impacts_lost ? fmt::format(" ({} lost)", s.impacts_lost) : "");
   if (c.balls.size() > 1)
     out += fmt::format("  between balls      {} counted, mean relative speed {:.3f} m/s\n", s.impacts.ball_ball_impacts,
                        s.impacts.ball_ball_mean_speed);
   if (s.impacts.impacts) {
     out += fmt::format("  mean impact speed  {:.3f} m/s (sd {:.3f})   [paper: about 4.9 m/s]\n", s.impacts.mean_speed,
                        s.impacts.speed_spread);
-    out += fmt::format("  mean restitution   {:.3f} (sd {:.3f})       [paper: about 0.5]\n",
-                       s.impacts.mean_restitution, s.impacts.restitution_spread);
+    out += fmt::format("  mean restitution   {:.3f} (sd {:.3f})       [paper: about 0.5]\n", s.impacts.mean_restitution,
+                       s.impacts.restitution_spread);
   } else {
     out += "  mean impact speed  none: no impacts counted   [paper: about 4.9 m/s]\n";
     out += "  mean restitution   none: no impacts counted   [paper: about 0.5]\n";

@@ -67,8 +67,8 @@ std::string csv_row(const SweepSpec& spec, const SweepRow& row) {
                      csv_value(f.reaction.cycles_to_95, "{:.4f}"),
                      csv_value(f.impacts.impacts ? f.impacts.mean_speed : NAN, "{:.4f}"),  // no mean over no impacts
                      csv_value(f.impacts.impacts ? f.impacts.mean_restitution : NAN, "{:.4f}"),
-                     csv_value(f.steady_flow_time, "{:.4f}"),
-                     csv_value(f.ignition_peak_fraction, "{:.4g}"), f.wall_seconds + f.settle_wall_seconds);
+                     csv_value(f.steady_flow_time, "{:.4f}"), csv_value(f.ignition_peak_fraction, "{:.4g}"),
+                     f.wall_seconds + f.settle_wall_seconds);
 }
 
 // OUT/runs/<name>.run: one finished run, with the fingerprint of its config and end time.
@@ -189,9 +189,11 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
                                                      run_fingerprint(config, options))
                                       : std::nullopt;
       if (done) {
-        fmt::print("millfire sweep{}: {}{}seed {}: finished before ({})\n", who,
-                   spec.parameter.empty() ? "" : spec.parameter + " = " + values[v], spec.parameter.empty() ? "" : ", ",
-                   item.seed, record_path(options.out_dir, spec, values[v], item.seed).lexically_relative(options.out_dir).string());
+        fmt::print(
+            "millfire sweep{}: {}{}seed {}: finished before ({})\n", who,
+            spec.parameter.empty() ? "" : spec.parameter + " = " + values[v], spec.parameter.empty() ? "" : ", ",
+            item.seed,
+            record_path(options.out_dir, spec, values[v], item.seed).lexically_relative(options.out_dir).string());
         mine.emplace_back(order_of(seed_index, v), *done);
       } else {
         to_run.push_back(v);
@@ -217,10 +219,14 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
     // Alone, a run's line is begun before it and ended after; shared, each line is whole.
     const char* const pending = share.alone() ? " ..." : "";
     if (relaxed_once) {
-      if (share.alone()) fmt::print("millfire sweep: seed {}: relaxation to t = {:g} s{}", item.seed, relax.until, pending);
+      if (share.alone())
+        fmt::print("millfire sweep: seed {}: relaxation to t = {:g} s{}", item.seed, relax.until, pending);
       std::fflush(stdout);
       mechanics = run_case(base, relax);
-      fmt::print("{} {:.0f} s wall\n", share.alone() ? "" : fmt::format("millfire sweep{}: seed {}: relaxation to t = {:g} s:", who, item.seed, relax.until),
+      fmt::print("{} {:.0f} s wall\n",
+                 share.alone()
+                     ? ""
+                     : fmt::format("millfire sweep{}: seed {}: relaxation to t = {:g} s:", who, item.seed, relax.until),
                  mechanics.wall_seconds + mechanics.settle_wall_seconds);
     }
     for (size_t v : to_run) {
@@ -288,26 +294,29 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
   const size_t total = spec.seeds.size() * values.size();
   if (keeps_records && share.writes_tables()) {
     if (rows.size() == total) {
-      std::string csv = "parameter,value,seed,ignited,particles,first_ignition_s,time_to_50_s,time_to_95_s,"
-                        "cycles_to_95,mean_impact_speed_m_per_s,mean_restitution,time_to_steady_flow_s,"
-                        "ignition_peak_fraction,wall_seconds\n";
+      std::string csv =
+          "parameter,value,seed,ignited,particles,first_ignition_s,time_to_50_s,time_to_95_s,"
+          "cycles_to_95,mean_impact_speed_m_per_s,mean_restitution,time_to_steady_flow_s,"
+          "ignition_peak_fraction,wall_seconds\n";
       for (const auto& row : rows) csv += csv_row(spec, row);
       write_file_atomically(options.out_dir / "sweep_runs.csv", csv);
       write_file_atomically(options.out_dir / "sweep.md", sweep_table_markdown(spec, rows));
       for (const char* table : {"sweep_runs.csv", "sweep.md"}) record_in_enclosing_run(options.out_dir / table);
     } else {
-      fmt::print("millfire sweep{}: {} of {} runs are done; the tables are written by the task that finds them all "
-                 "(or by the same sweep run again without --task)\n",
-                 who, rows.size(), total);
+      fmt::print(
+          "millfire sweep{}: {} of {} runs are done; the tables are written by the task that finds them all "
+          "(or by the same sweep run again without --task)\n",
+          who, rows.size(), total);
     }
   }
   return rows;
 }
 
 std::string sweep_table_markdown(const SweepSpec& spec, const std::vector<SweepRow>& rows) {
-  std::string out = fmt::format("| {} | seeds | time to 95 % (mean ± sd [min, max]) | cycles to 95 % | time to 50 % | "
-                                "mean ball impact speed |\n|---|---|---|---|---|---|\n",
-                                spec.parameter.empty() ? "config" : spec.parameter);
+  std::string out = fmt::format(
+      "| {} | seeds | time to 95 % (mean ± sd [min, max]) | cycles to 95 % | time to 50 % | "
+      "mean ball impact speed |\n|---|---|---|---|---|---|\n",
+      spec.parameter.empty() ? "config" : spec.parameter);
   std::vector<std::string> values;
   for (const auto& r : rows)
     if (std::find(values.begin(), values.end(), r.value) == values.end()) values.push_back(r.value);
@@ -320,7 +329,8 @@ std::string sweep_table_markdown(const SweepSpec& spec, const std::vector<SweepR
       const auto& f = r.summary.reaction;
       if (f.time_to_95 >= 0) t95.push_back(f.time_to_95), c95.push_back(f.cycles_to_95);
       if (f.time_to_50 >= 0) t50.push_back(f.time_to_50);
-      if (r.summary.impacts.impacts) speed.push_back(r.summary.impacts.mean_speed);  // a run without impacts has no mean
+      if (r.summary.impacts.impacts)
+        speed.push_back(r.summary.impacts.mean_speed);  // a run without impacts has no mean
     }
     out += fmt::format("| {} | {} | {} | {} | {} | {} |\n", v.empty() ? "as given" : v, total,
                        cell(spread_of(t95), total, "s"), cell(spread_of(c95), total, ""),
