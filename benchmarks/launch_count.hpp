@@ -5,9 +5,9 @@
 // On a GPU each launch costs a few microseconds of queueing, each reduction into a host
 // value and each copy to the host a synchronisation: at N = 5e3 these, not the arithmetic,
 // set the step's time.
-#include <Kokkos_Core.hpp>
 #include <fmt/format.h>
 
+#include <Kokkos_Core.hpp>
 #include <algorithm>
 #include <cstdint>
 #include <cstring>

@@ -15,9 +15,9 @@
 //
 // OpenMP's thread count is fixed when Kokkos starts, so each thread count runs in a child
 // process of this binary (--worker); the parent prints one table and writes the JSON.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <Kokkos_Core.hpp>
 #include <algorithm>
 #include <chrono>
@@ -44,12 +44,12 @@ struct Row {
   std::string backend;
   int threads = 0;
   long particles = 0, steps = 0;  // steps timed per run, the same window for every case
-  int runs = 0;                    // fresh runs of the window; the figures are their median
-  double spread = 0;               // (slowest - fastest) / median wall time
+  int runs = 0;                   // fresh runs of the window; the figures are their median
+  double spread = 0;              // (slowest - fastest) / median wall time
   double particle_steps_per_s = 0, ns_per_particle_step = 0, bytes_per_particle = 0;
   double integration = 0, neighbors = 0, forces = 0, reaction = 0;  // fractions of the fenced step
-  double max_deviation_from_serial = -1;                              // m; < 0: not checked
-  double steps_per_build = 0;                                         // of the neighbour list, timed run
+  double max_deviation_from_serial = -1;                            // m; < 0: not checked
+  double steps_per_build = 0;                                       // of the neighbour list, timed run
 };
 
 std::string config_text_for(long n, const std::string& config_dir) {
@@ -166,7 +166,8 @@ std::string row_json(const Row& r) {
       "\"steps_per_neighbor_build\": {:.1f}, \"max_deviation_from_serial_m\": {:.3g}, \"runs\": {}, "
       "\"spread\": {:.3f}}}",
       r.backend, r.threads, r.particles, r.steps, r.particle_steps_per_s, r.ns_per_particle_step, r.bytes_per_particle,
-      r.integration, r.neighbors, r.forces, r.reaction, r.steps_per_build, r.max_deviation_from_serial, r.runs, r.spread);
+      r.integration, r.neighbors, r.forces, r.reaction, r.steps_per_build, r.max_deviation_from_serial, r.runs,
+      r.spread);
 }
 
 std::string cpu_model() {
@@ -220,7 +221,8 @@ int main(int argc, char** argv) {
                "count each backend's kernel launches and host synchronisations per step at N = 5e3 (no timing)");
   app.add_flag("--worker", worker, "(internal) measure in this process");
   app.add_option("--threads", threads, "(internal) threads of this process");
-  app.add_option("--backends", worker_backends, "backends to measure, e.g. cuda,openmp (default: every one compiled in)");
+  app.add_option("--backends", worker_backends,
+                 "backends to measure, e.g. cuda,openmp (default: every one compiled in)");
   std::vector<std::string> sets;
   app.add_option("--set", sets,
                  "KEY=VALUE applied to every case's config, repeatable (e.g. contact.particle_particle.friction=0.5)");
@@ -267,8 +269,8 @@ int main(int argc, char** argv) {
   }
   if (count_launches) {
     millfire::KokkosSession kokkos(threads);
-    fmt::print("{:<8} {:<13} {:>6} {:>8} {:>11} {:>13} {:>12}\n", "backend", "step", "steps", "kernels",
-               "reductions", "copies->host", "all copies");
+    fmt::print("{:<8} {:<13} {:>6} {:>8} {:>11} {:>13} {:>12}\n", "backend", "step", "steps", "kernels", "reductions",
+               "copies->host", "all copies");
     for (const auto& b : all) {
       for (const auto& r : launch_count::count(bench_config(5000, config_dir, sets), b, steps))
         fmt::print("{:<8} {:<13} {:>6} {:>8} {:>11} {:>13} {:>12}\n", r.backend, r.kind, r.steps, r.kernels,
@@ -282,12 +284,13 @@ int main(int argc, char** argv) {
   fmt::print("millfire step throughput on {} ({})\n", cpu_model(), fmt::format("backends: {}", fmt::join(all, ", ")));
   if (!sets.empty()) fmt::print("every case with: {}\n", fmt::join(sets, ", "));
   if (check_steps > 0)
-    fmt::print("vs serial: final positions after {} steps (N <= 5e4); tolerance: openmp 0 (the same bits), other "
-               "backends {:g} m; NaN fails\n",
-               check_steps, max_deviation);
-  fmt::print("{:<8} {:>7} {:>9} {:>14} {:>10} {:>7} {:>9}  {:>6} {:>6} {:>6} {:>6} {:>11}  {}\n", "backend",
-             "threads", "N", "particle-st/s", "ns/p-step", "spread", "B/grain", "integ", "neigh", "force", "react",
-             "steps/build", "vs serial");
+    fmt::print(
+        "vs serial: final positions after {} steps (N <= 5e4); tolerance: openmp 0 (the same bits), other "
+        "backends {:g} m; NaN fails\n",
+        check_steps, max_deviation);
+  fmt::print("{:<8} {:>7} {:>9} {:>14} {:>10} {:>7} {:>9}  {:>6} {:>6} {:>6} {:>6} {:>11}  {}\n", "backend", "threads",
+             "N", "particle-st/s", "ns/p-step", "spread", "B/grain", "integ", "neigh", "force", "react", "steps/build",
+             "vs serial");
   std::stringstream ts(threads_list);
   for (std::string t; std::getline(ts, t, ',');) {
     std::vector<std::string> here;
@@ -295,10 +298,10 @@ int main(int argc, char** argv) {
       if (b == "openmp" || first) here.push_back(b);
     first = false;
     if (here.empty()) continue;
-    const std::string command = fmt::format("OMP_PROC_BIND=false '{}' --worker --threads {} --backends {} --sizes {} "
-                                            "--steps {} --work {} --stir-speed {} --check-steps {} --config-dir '{}'{}",
-                                            argv[0], t, fmt::join(here, ","), sizes, steps, work, stir_speed,
-                                            check_steps, config_dir, set_arguments);
+    const std::string command = fmt::format(
+        "OMP_PROC_BIND=false '{}' --worker --threads {} --backends {} --sizes {} "
+        "--steps {} --work {} --stir-speed {} --check-steps {} --config-dir '{}'{}",
+        argv[0], t, fmt::join(here, ","), sizes, steps, work, stir_speed, check_steps, config_dir, set_arguments);
     FILE* child = popen(command.c_str(), "r");
     if (!child) return 1;
     char buffer[4096];
@@ -320,15 +323,16 @@ int main(int argc, char** argv) {
         deviations.push_back(fmt::format("{} ({} threads, N = {}): max |dx| = {:.3g} m from Serial, tolerance {:g} m",
                                          backend, field("threads"), field("particles"), dev,
                                          tolerance_for(backend, max_deviation)));
-      fmt::print("{:<8} {:>7} {:>9} {:>14.4g} {:>10.2f} {:>6.0f}% {:>9.0f}  {:>5.0f}% {:>5.0f}% {:>5.0f}% {:>5.0f}% "
-                 "{:>11.1f}  {}\n",
-                 field("backend").substr(1, field("backend").size() - 2), field("threads"), field("particles"),
-                 std::stod(field("particle_steps_per_s")), std::stod(field("ns_per_particle_step")),
-                 100 * std::stod(field("spread")),
-                 std::stod(field("bytes_per_particle")), 100 * std::stod(field("fraction_integration")),
-                 100 * std::stod(field("fraction_neighbors")), 100 * std::stod(field("fraction_forces")),
-                 100 * std::stod(field("fraction_reaction")), std::stod(field("steps_per_neighbor_build")),
-                 dev < 0 ? "not checked (N > 5e4)" : fmt::format("max |dx| = {:.2g} m", dev));
+      fmt::print(
+          "{:<8} {:>7} {:>9} {:>14.4g} {:>10.2f} {:>6.0f}% {:>9.0f}  {:>5.0f}% {:>5.0f}% {:>5.0f}% {:>5.0f}% "
+          "{:>11.1f}  {}\n",
+          field("backend").substr(1, field("backend").size() - 2), field("threads"), field("particles"),
+          std::stod(field("particle_steps_per_s")), std::stod(field("ns_per_particle_step")),
+          100 * std::stod(field("spread")), std::stod(field("bytes_per_particle")),
+          100 * std::stod(field("fraction_integration")), 100 * std::stod(field("fraction_neighbors")),
+          100 * std::stod(field("fraction_forces")), 100 * std::stod(field("fraction_reaction")),
+          std::stod(field("steps_per_neighbor_build")),
+          dev < 0 ? "not checked (N > 5e4)" : fmt::format("max |dx| = {:.2g} m", dev));
       std::fflush(stdout);
     }
     if (pclose(child) != 0) {
@@ -337,7 +341,8 @@ int main(int argc, char** argv) {
     }
   }
   std::ofstream out(json);
-  out << fmt::format("{{\n  \"cpu\": \"{}\",\n  \"rows\": [\n    {}\n  ]\n}}\n", cpu_model(), fmt::join(rows, ",\n    "));
+  out << fmt::format("{{\n  \"cpu\": \"{}\",\n  \"rows\": [\n    {}\n  ]\n}}\n", cpu_model(),
+                     fmt::join(rows, ",\n    "));
   fmt::print("millfire_step_benchmark: table written to {}\n", json);
   for (const auto& d : deviations) fmt::print(stderr, "millfire_step_benchmark: beyond the tolerance: {}\n", d);
   return deviations.empty() ? 0 : 3;

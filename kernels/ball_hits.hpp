@@ -18,8 +18,7 @@ void track_hardest_ball_hits(const ExecSpace& exec, const SystemState<MemorySpac
   const auto balls = state.balls;
   const int n_balls = balls.size();
   Kokkos::parallel_for(
-      "millfire::reaction::track_ball_hits", light_policy(exec, powder.size()),
-      KOKKOS_LAMBDA(int i) {
+      "millfire::reaction::track_ball_hits", light_policy(exec, powder.size()), KOKKOS_LAMBDA(int i) {
         using namespace detail;
         for (int b = 0; b < n_balls; ++b) {
           const Vec3 f = ball_on_particle(model.laws, balls, b, row(powder.position, i), row(powder.velocity, i),
@@ -64,7 +63,9 @@ int strongest_hit(const ExecSpace& exec, const Kokkos::View<double*, MemorySpace
   FirstMaximum best{};
   Kokkos::parallel_reduce(
       "millfire::reaction::strongest_hit", light_policy(exec, max_force.extent(0)),
-      KOKKOS_LAMBDA(int i, FirstMaximum& b) { keep_first_maximum(b, FirstMaximum{max_force(i), i}); },
+      KOKKOS_LAMBDA(int i, FirstMaximum& b) {
+        keep_first_maximum(b, FirstMaximum{max_force(i), i});
+      },
       FirstMaximumReducer(best));
   return best.value > 0 ? best.index : -1;
 }

@@ -11,11 +11,11 @@
 // the restitution 15 % high.)
 #include <Kokkos_Core.hpp>
 
+#include "grain_policy.hpp"
 #include "impact_event.hpp"
+#include "kernel_math.hpp"
 #include "particle_state.hpp"
 #include "vial_geometry.hpp"
-#include "grain_policy.hpp"
-#include "kernel_math.hpp"
 
 namespace millfire {
 
@@ -29,7 +29,7 @@ struct ImpactRecorder {
   Kokkos::View<double**, MemorySpace> time_in, speed_in;  // (ball, column)
   Kokkos::View<double**, MemorySpace> free_approach;      // (ball, column): at the last step without overlap
   Kokkos::View<ImpactEvent*, MemorySpace> events;
-  Kokkos::View<int, MemorySpace> event_count;             // may exceed capacity: then events were lost
+  Kokkos::View<int, MemorySpace> event_count;  // may exceed capacity: then events were lost
 
   ImpactRecorder() = default;
   ImpactRecorder(int balls, int capacity)
@@ -37,8 +37,7 @@ struct ImpactRecorder {
         time_in("millfire::impacts::time_in", balls, ball_column(balls)),
         speed_in("millfire::impacts::speed_in", balls, ball_column(balls)),
         free_approach("millfire::impacts::free_approach", balls, ball_column(balls)),
-        events("millfire::impacts::events", capacity),
-        event_count("millfire::impacts::event_count") {}
+        events("millfire::impacts::events", capacity), event_count("millfire::impacts::event_count") {}
 };
 
 namespace detail {
@@ -112,8 +111,9 @@ template <class ExecSpace, class MemorySpace>
 void record_ball_ball_impacts(const ExecSpace& exec, const BodyViews<MemorySpace>& balls,
                               const ImpactRecorder<MemorySpace>& rec, double time) {
   if (balls.size() < 2) return;
-  Kokkos::parallel_for("millfire::measure::ball_ball_impacts", light_policy(exec, balls.size() - 1),
-                       KOKKOS_LAMBDA(int b) { record_ball_ball_impacts_of(balls, rec, time, b); });
+  Kokkos::parallel_for(
+      "millfire::measure::ball_ball_impacts", light_policy(exec, balls.size() - 1),
+      KOKKOS_LAMBDA(int b) { record_ball_ball_impacts_of(balls, rec, time, b); });
 }
 
 }  // namespace millfire

@@ -4,21 +4,20 @@
 // to bucket c mod B, with B a power of two between N and 2N, and the grid is built by a
 // counting sort over buckets, which costs O(N) whatever the size of the vial. A bucket may
 // hold several cells; a search keeps only the slots whose cell is one it visits, so
-// nothing is seen twice (the sort: kernels/counting_sort.hpp). Neighbouring cells along x are neighbouring buckets, so a search
-// reads each of its nine rows of three cells as one contiguous run of slots, and each slot
-// carries its particle's cell and position (no gather through the particle index). Slot
-// positions are single precision (12 bytes a grain less): rounded to ~3e-8 m inside a 1 m
-// vial, a pair's distance moves by < 1e-7 m, inside the 2 um the rebuild test keeps.
-// Each bucket keeps its particles in increasing index order, so that every loop visits
-// particles in the same order on every backend and thread count: forces and ignitions
-// summed through the grid are then independent of the backend.
+// nothing is seen twice (the sort: kernels/counting_sort.hpp). Neighbouring cells along x are neighbouring buckets, so
+// a search reads each of its nine rows of three cells as one contiguous run of slots, and each slot carries its
+// particle's cell and position (no gather through the particle index). Slot positions are single precision (12 bytes a
+// grain less): rounded to ~3e-8 m inside a 1 m vial, a pair's distance moves by < 1e-7 m, inside the 2 um the rebuild
+// test keeps. Each bucket keeps its particles in increasing index order, so that every loop visits particles in the
+// same order on every backend and thread count: forces and ignitions summed through the grid are then independent of
+// the backend.
 #include <Kokkos_Core.hpp>
 
 #include "counting_sort.hpp"
+#include "grain_policy.hpp"
 #include "kernel_math.hpp"
 #include "vec3.hpp"
 #include "view_bytes.hpp"
-#include "grain_policy.hpp"
 
 namespace millfire {
 
@@ -51,10 +50,10 @@ struct CellSearch {
   using index_view = Kokkos::View<int*, MemorySpace>;
   using position_view = Kokkos::View<float* [3], Kokkos::LayoutRight, MemorySpace>;
   GridShape shape;
-  unsigned mask = 0;          // buckets - 1
-  index_view bucket_start;    // first slot of each bucket; size buckets + 1
-  index_view slot_particle;   // particle id in each slot
-  index_view slot_cell;       // flat cell of the slot's particle
+  unsigned mask = 0;         // buckets - 1
+  index_view bucket_start;   // first slot of each bucket; size buckets + 1
+  index_view slot_particle;  // particle id in each slot
+  index_view slot_cell;      // flat cell of the slot's particle
   position_view slot_position;
 
   // Calls visit(j, r_j) for every particle j in the 27 cells around cell (ix, iy, iz), in
@@ -107,11 +106,11 @@ class CellGrid {
   index_view slot_cell() const { return slot_cell_; }          // flat cell of each slot
   position_view slot_position() const { return slot_position_; }
   unsigned bucket_mask() const { return bucket_mask_; }
-  std::size_t device_bytes() const {
-    return view_bytes(bucket_start_, slot_particle_, slot_cell_, slot_position_);
-  }
+  std::size_t device_bytes() const { return view_bytes(bucket_start_, slot_particle_, slot_cell_, slot_position_); }
 
-  KOKKOS_INLINE_FUNCTION static unsigned bucket_of(int cell, unsigned mask) { return static_cast<unsigned>(cell) & mask; }
+  KOKKOS_INLINE_FUNCTION static unsigned bucket_of(int cell, unsigned mask) {
+    return static_cast<unsigned>(cell) & mask;
+  }
 
  private:
   GridShape shape_;

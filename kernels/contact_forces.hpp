@@ -5,10 +5,9 @@
 // the result does not depend on the backend or the number of threads.
 #include <Kokkos_Core.hpp>
 
+#include "contact_law.hpp"
 #include "grain_policy.hpp"
 #include "kernel_math.hpp"
-
-#include "contact_law.hpp"
 #include "neighbor_list.hpp"
 #include "particle_state.hpp"
 #include "vial_geometry.hpp"
@@ -83,8 +82,8 @@ KOKKOS_INLINE_FUNCTION Vec3 ball_on_particle(const ContactLaws& laws, const Bodi
   const double dist_sq = dot(d, d);
   const double reach = a + balls.radius(b);
   if (dist_sq >= reach * reach) return {};
-  return sphere_pair_force<Laws>(laws, laws.for_ball<Laws>(PairType::ball_particle, b), m, balls.mass(b), d,
-                                 dist_sq, a, balls.radius(b), reach, v - row(balls.velocity, b));
+  return sphere_pair_force<Laws>(laws, laws.for_ball<Laws>(PairType::ball_particle, b), m, balls.mass(b), d, dist_sq, a,
+                                 balls.radius(b), reach, v - row(balls.velocity, b));
 }
 }  // namespace detail
 
@@ -126,8 +125,10 @@ void powder_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state,
 template <class ExecSpace, class MemorySpace>
 void compute_powder_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state,
                            const NeighborList<MemorySpace>& neighbors, const ContactModel& model) {
-  if (model.laws.all_linear()) detail::powder_forces<LawSet::linear>(exec, state, neighbors, model);
-  else detail::powder_forces<LawSet::any>(exec, state, neighbors, model);
+  if (model.laws.all_linear())
+    detail::powder_forces<LawSet::linear>(exec, state, neighbors, model);
+  else
+    detail::powder_forces<LawSet::any>(exec, state, neighbors, model);
 }
 
 // Scratch for the ball's share of the ball-particle forces: summed per fixed chunk of
@@ -165,15 +166,14 @@ void ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state, c
   const int chunk = buffer.chunk;
   if (n_balls == 0) return;
   Kokkos::parallel_for(
-      "millfire::forces::ball_powder_chunks", light_policy(exec, chunks),
-      KOKKOS_LAMBDA(int c) {
+      "millfire::forces::ball_powder_chunks", light_policy(exec, chunks), KOKKOS_LAMBDA(int c) {
         using namespace detail;
         for (int b = 0; b < n_balls; ++b) {
           Vec3 sum;
           const int end = kmath::min(n_powder, (c + 1) * chunk);
           for (int i = c * chunk; i < end; ++i)
             sum = sum - ball_on_particle<Laws>(model.laws, balls, b, row(powder.position, i), row(powder.velocity, i),
-                                         powder.radius(i), powder.mass(i));
+                                               powder.radius(i), powder.mass(i));
           partial(c, b, 0) = sum.x;
           partial(c, b, 1) = sum.y;
           partial(c, b, 2) = sum.z;
@@ -193,8 +193,8 @@ void ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state, c
           const double reach = ab + ao;
           const double dist_sq = dot(d, d);
           if (dist_sq >= reach * reach) continue;
-          f = f + sphere_pair_force<Laws>(model.laws, model.laws.for_balls<Laws>(b, o), mb, balls.mass(o), d,
-                                          dist_sq, ab, ao, reach, vb - row(balls.velocity, o));
+          f = f + sphere_pair_force<Laws>(model.laws, model.laws.for_balls<Laws>(b, o), mb, balls.mass(o), d, dist_sq,
+                                          ab, ao, reach, vb - row(balls.velocity, o));
         }
         for (int c = 0; c < chunks; ++c) f = f + Vec3{partial(c, b, 0), partial(c, b, 1), partial(c, b, 2)};
         balls.force(b, 0) = f.x;
@@ -208,8 +208,10 @@ void ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state, c
 template <class ExecSpace, class MemorySpace>
 void compute_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state, const ContactModel& model,
                          const BallReductionBuffer<MemorySpace>& buffer) {
-  if (model.laws.all_linear()) detail::ball_forces<LawSet::linear>(exec, state, model, buffer);
-  else detail::ball_forces<LawSet::any>(exec, state, model, buffer);
+  if (model.laws.all_linear())
+    detail::ball_forces<LawSet::linear>(exec, state, model, buffer);
+  else
+    detail::ball_forces<LawSet::any>(exec, state, model, buffer);
 }
 
 }  // namespace millfire

@@ -44,7 +44,7 @@ struct ContactHistory {
   bool rolling = false;  // some contact's rolling resistance is a spring (EPSD): a second spring per slot
   double dt = 0;         // s: the step the springs are stretched over
   vector_view pair;
-  vector_view rolling_pair;  // the rolling springs' torques, laid out as `pair` (empty without EPSD)
+  vector_view rolling_pair;          // the rolling springs' torques, laid out as `pair` (empty without EPSD)
   index_view start, count, partner;  // the list's layout when `pair` was last written
   // Per place of that layout: the same pair's place in the partner's row (-1: none).
   index_view other_place;
@@ -60,18 +60,15 @@ struct ContactHistory {
   Kokkos::View<std::uint32_t*, MemorySpace> touching;
   // The per-body tables: tangential springs first, then (EPSD) the rolling springs in the
   // same order (wall: side at 6, base at 9; per ball: from 3 balls on).
-  table_view wall;                   // (grains, 6 or 12)
-  table_view ball_particle;          // (grains, 3 or 6 balls)
-  table_view ball_share;             // (grains, 6 balls): force xyz, torque xyz on ball b
-  table_view ball_wall;              // (balls, 6 or 12)
-  table_view ball_ball;              // (balls, 3 or 6 balls)
+  table_view wall;           // (grains, 6 or 12)
+  table_view ball_particle;  // (grains, 3 or 6 balls)
+  table_view ball_share;     // (grains, 6 balls): force xyz, torque xyz on ball b
+  table_view ball_wall;      // (balls, 6 or 12)
+  table_view ball_ball;      // (balls, 3 or 6 balls)
 
   ContactHistory() = default;
   ContactHistory(int grains, int balls, double time_step, bool rolling_springs = false)
-      : on(true),
-        rolling(rolling_springs),
-        dt(time_step),
-        touching("millfire::history::touching", grains),
+      : on(true), rolling(rolling_springs), dt(time_step), touching("millfire::history::touching", grains),
         wall("millfire::history::wall", grains, rolling_springs ? 12 : 6),
         ball_particle("millfire::history::ball_particle", grains, (rolling_springs ? 6 : 3) * balls),
         ball_share("millfire::history::ball_share", grains, 6 * balls),
@@ -121,9 +118,10 @@ struct ContactHistory {
   void restore_pairs(const ExecSpace& exec, const NeighborRows<MemorySpace>& rows, const std::vector<double>& saved);
 
   std::size_t device_bytes() const {
-    return view_bytes(pair, start, count, partner, other_place, owned, owned_count, stretched, touching, wall, ball_particle, ball_share,
-                      ball_wall, ball_ball, rolling_pair, spare_pair, spare_rolling_pair, spare_stretched,
-                      spare_start, spare_count, spare_partner, spare_other_place, spare_owned, spare_owned_count) +
+    return view_bytes(pair, start, count, partner, other_place, owned, owned_count, stretched, touching, wall,
+                      ball_particle, ball_share, ball_wall, ball_ball, rolling_pair, spare_pair, spare_rolling_pair,
+                      spare_stretched, spare_start, spare_count, spare_partner, spare_other_place, spare_owned,
+                      spare_owned_count) +
            results.device_bytes();
   }
 
@@ -199,8 +197,7 @@ void ContactHistory<MemorySpace>::follow(const ExecSpace& exec, const NeighborRo
           if (j < i) {
             // i is listed once in j's row, at no place one could guess: the whole row is
             // compared without a branch (a loop leaving at the match mispredicts once a pair).
-            for (int q = rows.start(j), end = q + rows.count(j); q < end; ++q)
-              other = rows.entries(q) == i ? q : other;
+            for (int q = rows.start(j), end = q + rows.count(j); q < end; ++q) other = rows.entries(q) == i ? q : other;
             if (other >= 0) {
               next_other(place) = other;
               next_other(other) = place;

@@ -21,21 +21,17 @@ struct PairLaw {
   double hertz_damping = 0;       // c sqrt(2 E*), sqrt(Pa) (Hertz)
   // Tangential force and rolling resistance (kernels/tangential_law.hpp); friction = 0 and
   // rolling_friction = 0 leave the contact frictionless, Eq. (1) alone.
-  double friction = 0;                  // Coulomb coefficient mu
-  double tangential_stiffness_ratio = 0;// k_t / k_n (linear laws)
-  double tangential_damping_ratio = 0;  // g_t / g_n (linear laws)
-  double mindlin_stiffness = 0;         // 8 G*, Pa (Hertz: k_t = 8 G* sqrt(R* d))
-  double mindlin_damping = 0;           // c sqrt(8 G*), sqrt(Pa) (Hertz)
-  double rolling_friction = 0;          // mu_r: rolling torque mu_r R* F_n (constant, type A), or its limit
-  double rolling_stiffness_factor = 0;  // EPSD: 2.25 mu_r^2 (k_r = 2.25 mu_r^2 k_n R*^2); 0: constant torque
-  double rolling_damping_ratio = 0;     // EPSD: eta_r (C_r = 2 eta_r sqrt(I_r k_r))
+  double friction = 0;                    // Coulomb coefficient mu
+  double tangential_stiffness_ratio = 0;  // k_t / k_n (linear laws)
+  double tangential_damping_ratio = 0;    // g_t / g_n (linear laws)
+  double mindlin_stiffness = 0;           // 8 G*, Pa (Hertz: k_t = 8 G* sqrt(R* d))
+  double mindlin_damping = 0;             // c sqrt(8 G*), sqrt(Pa) (Hertz)
+  double rolling_friction = 0;            // mu_r: rolling torque mu_r R* F_n (constant, type A), or its limit
+  double rolling_stiffness_factor = 0;    // EPSD: 2.25 mu_r^2 (k_r = 2.25 mu_r^2 k_n R*^2); 0: constant torque
+  double rolling_damping_ratio = 0;       // EPSD: eta_r (C_r = 2 eta_r sqrt(I_r k_r))
 
-  KOKKOS_INLINE_FUNCTION double k_n(double reduced_mass) const {
-    return stiffness + reduced_mass * stiffness_per_mass;
-  }
-  KOKKOS_INLINE_FUNCTION double g_n(double reduced_mass) const {
-    return damping + reduced_mass * damping_per_mass;
-  }
+  KOKKOS_INLINE_FUNCTION double k_n(double reduced_mass) const { return stiffness + reduced_mass * stiffness_per_mass; }
+  KOKKOS_INLINE_FUNCTION double g_n(double reduced_mass) const { return damping + reduced_mass * damping_per_mass; }
 };
 
 enum class PairType : int { ball_vial = 0, particle_vial, ball_particle, particle_particle, ball_ball, count };
@@ -146,7 +142,8 @@ struct ContactLaws {
   KOKKOS_INLINE_FUNCTION double elastic_energy(PairType t, double reduced_mass, double overlap,
                                                const EffectiveRadius& effective_radius) const {
     const PairLaw& p = (*this)[t];
-    if (p.hertz_stiffness > 0) return 0.4 * p.hertz_stiffness * kmath::sqrt(effective_radius() * overlap) * overlap * overlap;
+    if (p.hertz_stiffness > 0)
+      return 0.4 * p.hertz_stiffness * kmath::sqrt(effective_radius() * overlap) * overlap * overlap;
     return 0.5 * p.k_n(reduced_mass) * overlap * overlap;
   }
 };

@@ -7,6 +7,7 @@
 // depends only on bin_of, the same on every backend and thread count.
 #include <Kokkos_Core.hpp>
 #include <string>
+
 #include "grain_policy.hpp"
 
 namespace millfire {
@@ -47,11 +48,9 @@ void sort_into_bins(const ExecSpace& exec, const std::string& label, int n, cons
   }
   Kokkos::deep_copy(exec, bin_start, 0);
   Kokkos::parallel_for(
-      label + "::count", light_policy(exec, n),
-      KOKKOS_LAMBDA(int i) { Kokkos::atomic_add(&bin_start(bin_of(i)), 1); });
+      label + "::count", light_policy(exec, n), KOKKOS_LAMBDA(int i) { Kokkos::atomic_add(&bin_start(bin_of(i)), 1); });
   Kokkos::parallel_scan(
-      label + "::ends", light_policy(exec, bins + 1),
-      KOKKOS_LAMBDA(int b, int& running, bool final_pass) {
+      label + "::ends", light_policy(exec, bins + 1), KOKKOS_LAMBDA(int b, int& running, bool final_pass) {
         running += b < bins ? bin_start(b) : 0;
         if (final_pass) bin_start(b) = running;
       });

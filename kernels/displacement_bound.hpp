@@ -22,7 +22,7 @@
 namespace millfire {
 
 struct DisplacementBound {
-  double lower[3], upper[3];  // bounding box of the d_k within the escape distance, m
+  double lower[3], upper[3];   // bounding box of the d_k within the escape distance, m
   double first_sq, second_sq;  // the two largest |d_k - c|^2, m^2
   int escaped;                 // grains beyond the escape distance
   int non_finite;              // grains whose position is NaN or infinite

@@ -7,10 +7,10 @@
 namespace millfire {
 
 struct FrameTerms {
-  Vec3 origin_acceleration;           // A
-  Vec3 angular_velocity;              // W
-  Vec3 angular_acceleration;          // dW
-  Vec3 gravity;                       // G = Q^T g
+  Vec3 origin_acceleration;   // A
+  Vec3 angular_velocity;      // W
+  Vec3 angular_acceleration;  // dW
+  Vec3 gravity;               // G = Q^T g
   // The kicks take this as a0 + P r + V v, folded once per step (kernels/verlet.hpp).
 };
 

@@ -37,8 +37,8 @@ KOKKOS_FORCEINLINE_FUNCTION FrictionalForce sphere_contact(const ContactLaws& la
   const double dist = kmath::sqrt(dist_sq), total = m1 + m2;
   const double q = 1.0 / (total * dist);
   const ContactKinematics c{(total * q) * d, v1 - v2, a1 * w1 + a2 * w2, w1 - w2, inertia_1, sphere_inertia(m2, a2)};
-  return frictional_contact<Laws>(laws, type, m1 * m2 * dist * q, reach - dist, c, [=] { return a1 * a2 / reach; },
-                                  xi, rolling, dt, advance);
+  return frictional_contact<Laws>(
+      laws, type, m1 * m2 * dist * q, reach - dist, c, [=] { return a1 * a2 / reach; }, xi, rolling, dt, advance);
 }
 
 // The slots of a grain's springs that may hold a non-zero value (ContactHistory::touching):
@@ -109,12 +109,12 @@ KOKKOS_FORCEINLINE_FUNCTION void frictional_wall_contacts(const ContactModel& mo
   WallContact side;  // clear of the side: no contact
   if (!clear_of_side(model.vial, r, a)) side = side_contact(model.vial, r, a);
   const double vial_radius = model.vial.radius;
-  frictional_wall_contact<Laws>(model.laws, type, side, [=] { return side_wall_radius(a, vial_radius); }, m, a,
-                                inertia, v, w, springs, i, SpringSlots{0, rolling_springs ? 6 : -1}, 1u, touching, dt,
-                                advance, f, torque);
-  frictional_wall_contact<Laws>(model.laws, type, base_contact(model.vial, r, a), [=] { return a; }, m, a, inertia, v,
-                                w, springs, i, SpringSlots{3, rolling_springs ? 9 : -1}, 2u, touching, dt, advance, f,
-                                torque);
+  frictional_wall_contact<Laws>(
+      model.laws, type, side, [=] { return side_wall_radius(a, vial_radius); }, m, a, inertia, v, w, springs, i,
+      SpringSlots{0, rolling_springs ? 6 : -1}, 1u, touching, dt, advance, f, torque);
+  frictional_wall_contact<Laws>(
+      model.laws, type, base_contact(model.vial, r, a), [=] { return a; }, m, a, inertia, v, w, springs, i,
+      SpringSlots{3, rolling_springs ? 9 : -1}, 2u, touching, dt, advance, f, torque);
 }
 
 // Sphere 1's contact with sphere 2 (at separation d = r1 - r2, |d|^2 = dist_sq), with the
@@ -122,14 +122,14 @@ KOKKOS_FORCEINLINE_FUNCTION void frictional_wall_contacts(const ContactModel& mo
 // nothing; in reach, adds the force and torque on sphere 1 to f and torque and returns true
 // with `out`, xi stretched over the step (advance).
 template <LawSet Laws>
-KOKKOS_FORCEINLINE_FUNCTION bool sphere_contact_on(const ContactLaws& laws, PairType type, Vec3 d, double m1,
-                                                   double a1, Vec3 v1, Vec3 w1, double inertia_1, double m2, double a2,
-                                                   Vec3 v2, Vec3 w2, Vec3& xi, Vec3& rolling, double dt,
-                                                   bool advance, FrictionalForce& out, Vec3& f, Vec3& torque) {
+KOKKOS_FORCEINLINE_FUNCTION bool sphere_contact_on(const ContactLaws& laws, PairType type, Vec3 d, double m1, double a1,
+                                                   Vec3 v1, Vec3 w1, double inertia_1, double m2, double a2, Vec3 v2,
+                                                   Vec3 w2, Vec3& xi, Vec3& rolling, double dt, bool advance,
+                                                   FrictionalForce& out, Vec3& f, Vec3& torque) {
   const double dist_sq = dot(d, d), reach = a1 + a2;
   if (dist_sq >= reach * reach) return false;
-  out = sphere_contact<Laws>(laws, type, d, dist_sq, m1, a1, v1, w1, inertia_1, m2, a2, v2, w2, xi, rolling, dt,
-                             advance);
+  out =
+      sphere_contact<Laws>(laws, type, d, dist_sq, m1, a1, v1, w1, inertia_1, m2, a2, v2, w2, xi, rolling, dt, advance);
   f = f + out.force;
   torque = torque + out.rolling_torque - a1 * out.n_cross_ft;
   return true;
@@ -194,10 +194,9 @@ void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpa
           }
           Vec3 xi = marked ? row(pair, place) : Vec3{};
           Vec3 rolling = marked && rolling_springs ? row(rolling_pair, place) : Vec3{};
-          const FrictionalForce out =
-              sphere_contact<Laws>(model.laws, PairType::particle_particle, d, dist_sq, mi, ai, vi, wi, inertia_i,
-                                   powder.mass(j), aj, row(powder.velocity, j), row(powder.spin, j), xi, rolling, dt,
-                                   advance);
+          const FrictionalForce out = sphere_contact<Laws>(
+              model.laws, PairType::particle_particle, d, dist_sq, mi, ai, vi, wi, inertia_i, powder.mass(j), aj,
+              row(powder.velocity, j), row(powder.spin, j), xi, rolling, dt, advance);
           f = f + out.force;
           torque = torque + out.rolling_torque - ai * out.n_cross_ft;
           const int s = slot_of(place);
@@ -304,10 +303,10 @@ void frictional_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace
           Vec3 xi, rolling;
           slots.read(ball_springs, b, true, xi, rolling);
           FrictionalForce out;
-          const bool in_contact = sphere_contact_on<Laws>(
-              model.laws, model.laws.for_balls<Laws>(b, o), rb - row(balls.position, o), mb, ab, vb, wb, inertia_b,
-              balls.mass(o), balls.radius(o), row(balls.velocity, o), row(balls.spin, o), xi, rolling, dt, advance,
-              out, f, torque);
+          const bool in_contact =
+              sphere_contact_on<Laws>(model.laws, model.laws.for_balls<Laws>(b, o), rb - row(balls.position, o), mb, ab,
+                                      vb, wb, inertia_b, balls.mass(o), balls.radius(o), row(balls.velocity, o),
+                                      row(balls.spin, o), xi, rolling, dt, advance, out, f, torque);
           if (!advance) continue;
           if (in_contact)
             slots.store(ball_springs, b, xi, rolling);

@@ -139,17 +139,19 @@ DisplacementBound begin_step(const ExecSpace& exec, const BodyViews<MemorySpace>
     throw std::logic_error("begin_step: the partners' contacts are added only before a deferred closing kick");
   const bool close = close_powder_first;
   if (spinning)
-    return terms.rotating ? detail::begin_step_in<true, true>(exec, powder, balls, terms, closing, watch, close, partners)
-                          : detail::begin_step_in<false, true>(exec, powder, balls, terms, closing, watch, close, partners);
-  return terms.rotating ? detail::begin_step_in<true, false>(exec, powder, balls, terms, closing, watch, close, partners)
-                        : detail::begin_step_in<false, false>(exec, powder, balls, terms, closing, watch, close, partners);
+    return terms.rotating
+               ? detail::begin_step_in<true, true>(exec, powder, balls, terms, closing, watch, close, partners)
+               : detail::begin_step_in<false, true>(exec, powder, balls, terms, closing, watch, close, partners);
+  return terms.rotating
+             ? detail::begin_step_in<true, false>(exec, powder, balls, terms, closing, watch, close, partners)
+             : detail::begin_step_in<false, false>(exec, powder, balls, terms, closing, watch, close, partners);
 }
 
 struct EndOfStep {
-  double time = 0;          // t + dt, the time the kick brings the bodies to
-  bool reaction = false;    // advance Eq. (2) for the burning grains
-  bool impacts = true;      // the balls' impact bookkeeping (off while settling)
-  bool powder_kick = true;  // false: left to the next begin_step (can_defer_powder_kick only)
+  double time = 0;               // t + dt, the time the kick brings the bodies to
+  bool reaction = false;         // advance Eq. (2) for the burning grains
+  bool impacts = true;           // the balls' impact bookkeeping (off while settling)
+  bool powder_kick = true;       // false: left to the next begin_step (can_defer_powder_kick only)
   bool track_hits = false;       // the ball's hardest hit per grain (StepSystem::hardest_hit)
   bool spread_ignition = false;  // the ignition stage's spread (kernels/step.hpp)
   ReactionModel model;
@@ -182,16 +184,14 @@ void end_step_in(const ExecSpace& exec, const SystemState<MemorySpace>& state, c
           KOKKOS_LAMBDA(int k) { closing_kick_body<Rotating, Spinning>(powder, k, terms); });
     if (balls.size() > 0)
       Kokkos::parallel_for(
-          "millfire::step::kick_impacts_balls", light_policy(exec, balls.size()),
-          KOKKOS_LAMBDA(int b) {
+          "millfire::step::kick_impacts_balls", light_policy(exec, balls.size()), KOKKOS_LAMBDA(int b) {
             closing_kick_body<Rotating, Spinning>(balls, b, terms);
             if (what.impacts) record_impacts_of(balls, what.vial, impacts, what.time, b);
           });
     return;
   }
   Kokkos::parallel_for(
-      "millfire::step::kick_kinetics_impacts", light_policy(exec, n + balls.size()),
-      KOKKOS_LAMBDA(int k) {
+      "millfire::step::kick_kinetics_impacts", light_policy(exec, n + balls.size()), KOKKOS_LAMBDA(int k) {
         if (k < n) {
           closing_kick_body<Rotating, Spinning>(powder, k, terms);
           if (what.reaction) kinetics_of(reaction, what.model, what.time, k);

@@ -92,8 +92,8 @@ template <class ExecSpace, class MemorySpace>
 StateHealth state_health(const ExecSpace& exec, const SystemState<MemorySpace>& state, const VialGeometry& vial,
                          double speed_limit) {
   StateHealth h;
-  h.powder = detail::health_of(exec, "millfire::health::powder", state.powder, state.reaction.temperature, vial,
-                               speed_limit);
+  h.powder =
+      detail::health_of(exec, "millfire::health::powder", state.powder, state.reaction.temperature, vial, speed_limit);
   h.balls = detail::health_of(exec, "millfire::health::balls", state.balls, Kokkos::View<double*, MemorySpace>(), vial,
                               speed_limit);
   return h;

@@ -9,12 +9,12 @@ enum class Wall : int { side = 0, base_minus_x = 1, base_plus_x = 2 };
 constexpr int wall_count = 3;
 
 struct ImpactEvent {
-  double time_in = 0, time_out = 0;   // s
-  double normal_speed_in = 0;         // approach speed before the touch, m/s (> 0)
-  double normal_speed_out = 0;        // separation speed after the release, m/s
+  double time_in = 0, time_out = 0;  // s
+  double normal_speed_in = 0;        // approach speed before the touch, m/s (> 0)
+  double normal_speed_out = 0;       // separation speed after the release, m/s
   int ball = 0;
-  int wall = 0;                       // a Wall, when other_ball < 0
-  int other_ball = -1;                // the ball met (> ball), or -1: a wall
+  int wall = 0;         // a Wall, when other_ball < 0
+  int other_ball = -1;  // the ball met (> ball), or -1: a wall
   bool between_balls() const { return other_ball >= 0; }
 };
 

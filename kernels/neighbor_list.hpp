@@ -48,9 +48,7 @@ class NeighborList {
 
   NeighborList() = default;
   NeighborList(GridShape shape, double interaction_radius, double skin)
-      : grid_(shape),
-        interaction_radius_(interaction_radius),
-        skin_(skin),
+      : grid_(shape), interaction_radius_(interaction_radius), skin_(skin),
         overflowed_count_("millfire::neighbors::overflowed_count") {}
 
   // Rebuilds the list if some pair's separation may have changed by the skin since the
@@ -83,8 +81,8 @@ class NeighborList {
     // The test first, while the marks are the kick's: the drift below may measure again.
     const bool exact = still_exact(exec, position, bound, drift_);
     // When every grain escaped (a jump, not a step), the centre of all of them.
-    drift_ = bound.any_stayed() ? bound.centre(drift_)
-                                : measure_displacements(exec, position, drift_, 1e300).centre(drift_);
+    drift_ =
+        bound.any_stayed() ? bound.centre(drift_) : measure_displacements(exec, position, drift_, 1e300).centre(drift_);
     if (exact) return false;
     const DisplacementBound centred = measure_displacements(exec, position, drift_, escape_sq());
     if (still_exact(exec, position, centred, drift_)) return false;
@@ -102,7 +100,9 @@ class NeighborList {
     DisplacementBound bound;
     Kokkos::parallel_reduce(
         "millfire::neighbors::displacement", light_policy(exec, position.extent(0)),
-        KOKKOS_LAMBDA(int i, DisplacementBound& b) { w.add(b, i, {position(i, 0), position(i, 1), position(i, 2)}); },
+        KOKKOS_LAMBDA(int i, DisplacementBound& b) {
+          w.add(b, i, {position(i, 0), position(i, 1), position(i, 2)});
+        },
         DisplacementBoundReducer(bound));
     return bound;
   }
@@ -224,9 +224,9 @@ class NeighborList {
   Vec3 drift_;
   index_view start_, count_, entries_;
   reference_view reference_position_;
-  position_view built_from_;  // the positions of the last build (for a checkpoint)
+  position_view built_from_;                           // the positions of the last build (for a checkpoint)
   Kokkos::View<unsigned char*, MemorySpace> escaped_;  // marks of the last measurement
-  index_view overflowed_;  // grains whose row overflowed in the last pass
+  index_view overflowed_;                              // grains whose row overflowed in the last pass
   Kokkos::View<int, MemorySpace> overflowed_count_;
   long rows_moved_ = 0;
   long kept_by_escape_check_ = 0;
@@ -364,8 +364,7 @@ bool NeighborList<MemorySpace>::rows_moved_to_spare(const ExecSpace& exec, int t
   auto entries = entries_;
   auto reference = reference_position_;
   Kokkos::parallel_for(
-      "millfire::neighbors::search_moved_rows", light_policy(exec, recorded),
-      KOKKOS_LAMBDA(int k) {
+      "millfire::neighbors::search_moved_rows", light_policy(exec, recorded), KOKKOS_LAMBDA(int k) {
         const int i = overflowed(k);
         const Vec3 ri{reference(i, 0), reference(i, 1), reference(i, 2)};  // its slot position
         fill_row(cells, i, ri, radius_sq, entries, start(i), count(i) + 1);

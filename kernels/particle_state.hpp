@@ -19,11 +19,8 @@ struct BodyViews {
 
   BodyViews() = default;
   BodyViews(const std::string& prefix, int count)
-      : position(prefix + "::position", count),
-        velocity(prefix + "::velocity", count),
-        force(prefix + "::force", count),
-        radius(prefix + "::radius", count),
-        mass(prefix + "::mass", count) {}
+      : position(prefix + "::position", count), velocity(prefix + "::velocity", count),
+        force(prefix + "::force", count), radius(prefix + "::radius", count), mass(prefix + "::mass", count) {}
 
   KOKKOS_INLINE_FUNCTION int size() const { return static_cast<int>(position.extent(0)); }
   void allocate_rotation(const std::string& prefix) {
@@ -40,8 +37,7 @@ struct ReactionViews {
 
   ReactionViews() = default;
   ReactionViews(int count, double initial_temperature)
-      : ignition_time("millfire::powder::ignition_time", count),
-        conversion("millfire::powder::conversion", count),
+      : ignition_time("millfire::powder::ignition_time", count), conversion("millfire::powder::conversion", count),
         temperature("millfire::powder::temperature", count) {
     Kokkos::deep_copy(ignition_time, -1.0);
     Kokkos::deep_copy(temperature, initial_temperature);

@@ -8,11 +8,10 @@
 // order of threads or the backend.
 #include <Kokkos_Core.hpp>
 
+#include "grain_policy.hpp"
 #include "kernel_math.hpp"
-
 #include "neighbor_list.hpp"
 #include "particle_state.hpp"
-#include "grain_policy.hpp"
 
 namespace millfire {
 
@@ -50,9 +49,9 @@ KOKKOS_INLINE_FUNCTION void kinetics_of(const ReactionViews<MemorySpace>& reacti
 template <class ExecSpace, class MemorySpace>
 void advance_kinetics(const ExecSpace& exec, const ReactionViews<MemorySpace>& reaction, const ReactionModel& model,
                       double time) {
-  Kokkos::parallel_for("millfire::reaction::kinetics",
-                       light_policy(exec, reaction.ignition_time.extent(0)),
-                       KOKKOS_LAMBDA(int i) { kinetics_of(reaction, model, time, i); });
+  Kokkos::parallel_for(
+      "millfire::reaction::kinetics", light_policy(exec, reaction.ignition_time.extent(0)),
+      KOKKOS_LAMBDA(int i) { kinetics_of(reaction, model, time, i); });
 }
 
 // Ignites, at time t, every unreacted particle within d_ig of a particle at T >= T_ig.
@@ -66,8 +65,7 @@ void spread_ignition(const ExecSpace& exec, const ReactionViews<MemorySpace>& re
   const double reach_sq = model.ignition_distance * model.ignition_distance;
   const double ignition_temperature = model.ignition_temperature;
   Kokkos::parallel_for(
-      "millfire::reaction::ignite", light_policy(exec, ignition_time.extent(0)),
-      KOKKOS_LAMBDA(int i) {
+      "millfire::reaction::ignite", light_policy(exec, ignition_time.extent(0)), KOKKOS_LAMBDA(int i) {
         if (ignition_time(i) >= 0) return;
         for (int k = 0; k < list.size(i); ++k) {
           const int j = list(i, k);

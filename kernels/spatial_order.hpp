@@ -92,8 +92,8 @@ KOKKOS_INLINE_FUNCTION void copy_row(const To& to, const From& from, int k, int 
 // v(k) <- v(order(k)) for every row k, through a copy: in `scratch` when one is given (it
 // grows to the largest View gathered), else in a transient View.
 template <class ExecSpace, class View>
-void gather_rows_of(const ExecSpace& exec, const Kokkos::View<int*, typename View::memory_space>& order,
-                    const View& v, Kokkos::View<double*, typename View::memory_space>* scratch = nullptr) {
+void gather_rows_of(const ExecSpace& exec, const Kokkos::View<int*, typename View::memory_space>& order, const View& v,
+                    Kokkos::View<double*, typename View::memory_space>* scratch = nullptr) {
   if (v.extent(0) == 0) return;
   using rank = std::integral_constant<int, static_cast<int>(View::rank)>;
   using value_type = typename View::value_type;
@@ -114,9 +114,8 @@ void gather_rows_of(const ExecSpace& exec, const Kokkos::View<int*, typename Vie
   }
   Kokkos::deep_copy(exec, copy, v);
   Kokkos::parallel_for(
-      "millfire::reorder::gather", light_policy(exec, v.extent(0)), KOKKOS_LAMBDA(int k) {
-        detail::copy_row(v, copy, k, order(k), rank{});
-      });
+      "millfire::reorder::gather", light_policy(exec, v.extent(0)),
+      KOKKOS_LAMBDA(int k) { detail::copy_row(v, copy, k, order(k), rank{}); });
 }
 
 template <class ExecSpace, class... Views>
@@ -156,8 +155,7 @@ class SpaceOrdering {
 template <class ExecSpace>
 void number_in_index_order(const ExecSpace& exec, const Kokkos::View<int*, typename ExecSpace::memory_space>& id) {
   Kokkos::parallel_for(
-      "millfire::reorder::identity", light_policy(exec, id.extent(0)),
-      KOKKOS_LAMBDA(int k) { id(k) = k; });
+      "millfire::reorder::identity", light_policy(exec, id.extent(0)), KOKKOS_LAMBDA(int k) { id(k) = k; });
 }
 
 }  // namespace millfire

@@ -47,8 +47,9 @@ template <class Bodies>
 KOKKOS_FORCEINLINE_FUNCTION void spin_half_kick_of(const Bodies& b, int i, const KickDriftTerms& t,
                                                    double inverse_inertia) {
   const Vec3 w = spin_of(b, i);
-  store_spin(b, i,
-             w + (0.5 * t.dt) * (angular_acceleration_of(b, i, inverse_inertia, t.frame_spin_up) - cross(t.frame_spin, w)));
+  store_spin(
+      b, i,
+      w + (0.5 * t.dt) * (angular_acceleration_of(b, i, inverse_inertia, t.frame_spin_up) - cross(t.frame_spin, w)));
 }
 
 // Body i's w(t+dt) = w(t+dt/2) + dt/2 (T(t+dt)/I - dW - W x w(t+dt)); `t` of the frame at t+dt.

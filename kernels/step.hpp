@@ -45,7 +45,7 @@ struct StepSystem {
   BallReductionBuffer<MemorySpace> ball_buffer;
   ImpactRecorder<MemorySpace> impacts;
   Kokkos::View<double*, MemorySpace> hardest_hit;  // per grain, while EndOfStep::track_hits
-  ContactHistory<MemorySpace> history;  // the tangential springs, with friction (else off)
+  ContactHistory<MemorySpace> history;             // the tangential springs, with friction (else off)
   bool powder_kick_pending = false;  // the grains' velocities are v(t-dt/2): the last closing kick was left undone
 };
 
@@ -57,8 +57,8 @@ void prepare_rotation(const ExecSpace& exec, StepSystem<MemorySpace>& s, double 
   if (!s.model.laws.frictional()) return;
   s.state.powder.allocate_rotation("millfire::powder");
   s.state.balls.allocate_rotation("millfire::balls");
-  s.history = ContactHistory<MemorySpace>(s.state.powder.size(), s.state.balls.size(), dt,
-                                         s.model.laws.rolling_springs());
+  s.history =
+      ContactHistory<MemorySpace>(s.state.powder.size(), s.state.balls.size(), dt, s.model.laws.rolling_springs());
   s.history.clear(exec, s.neighbors.rows());
   s.ball_buffer = BallReductionBuffer<MemorySpace>(s.state.powder.size(), s.state.balls.size(), 6);
 }
@@ -81,8 +81,7 @@ template <class ExecSpace, class MemorySpace>
 void compute_forces(const ExecSpace& exec, StepSystem<MemorySpace>& s, HistoryUpdate update = HistoryUpdate::hold,
                     PartnerContacts partners = PartnerContacts::added) {
   if (s.history.on)
-    return compute_frictional_forces(exec, s.state, s.neighbors, s.model, s.history, s.ball_buffer, update,
-                                     partners);
+    return compute_frictional_forces(exec, s.state, s.neighbors, s.model, s.history, s.ball_buffer, update, partners);
   compute_powder_forces(exec, s.state, s.neighbors, s.model);
   compute_ball_forces(exec, s.state, s.model, s.ball_buffer);
 }
@@ -98,7 +97,9 @@ DisplacementBound kick_drift_in(const ExecSpace& exec, const BodyViews<MemorySpa
   DisplacementBound bound;
   Kokkos::parallel_reduce(
       "millfire::step::plain::kick_drift_powder", grain_policy(exec, powder.size()),
-      KOKKOS_LAMBDA(int k, DisplacementBound& moved) { watch.add(moved, k, detail::kick_drift_of<Rotating>(powder, k, terms)); },
+      KOKKOS_LAMBDA(int k, DisplacementBound& moved) {
+        watch.add(moved, k, detail::kick_drift_of<Rotating>(powder, k, terms));
+      },
       DisplacementBoundReducer(bound));
   if (balls.size() > 0)
     Kokkos::parallel_for(
@@ -134,8 +135,8 @@ void closing_kick_in(const ExecSpace& exec, const SystemState<MemorySpace>& stat
 
 // The kick-drift stage; returns the grains' displacements since the list's build.
 template <class ExecSpace, class MemorySpace>
-DisplacementBound kick_drift_stage(const ExecSpace& exec, StepSystem<MemorySpace>& s, const FrameTerms& now,
-                                   double dt, StepForm form) {
+DisplacementBound kick_drift_stage(const ExecSpace& exec, StepSystem<MemorySpace>& s, const FrameTerms& now, double dt,
+                                   StepForm form) {
   const bool spinning = s.history.on;
   if (form == StepForm::fused)  // with a deferred kick, the frictional partners' contacts were left to it too
     return begin_step(exec, s.state.powder, s.state.balls, now, dt, s.neighbors.watch(), s.powder_kick_pending,

@@ -34,9 +34,9 @@ struct FrictionalForce {
 // The bodies' motion at a contact: n points from body 2 to body 1.
 struct ContactKinematics {
   Vec3 normal;
-  Vec3 relative_velocity;  // v_1 - v_2, of the centres
-  Vec3 arm_spin;           // a_1 w_1 + a_2 w_2 (a wall: a_1 w_1)
-  Vec3 relative_spin;      // w_1 - w_2
+  Vec3 relative_velocity;       // v_1 - v_2, of the centres
+  Vec3 arm_spin;                // a_1 w_1 + a_2 w_2 (a wall: a_1 w_1)
+  Vec3 relative_spin;           // w_1 - w_2
   double inertia_1, inertia_2;  // the bodies' moments of inertia (a wall: inertia_2 = 0)
   // I_1 I_2 / (I_1 + I_2), I_1 against a wall: what the rolling torque's limit takes.
   KOKKOS_INLINE_FUNCTION double rolling_inertia() const {
@@ -61,8 +61,8 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 turned_into_plane(Vec3 x, Vec3 n) {
 // The EPSD rolling torque on body 1 with its spring torque `spring` (stored back with
 // `advance`); k_n the normal law's secant stiffness.
 KOKKOS_INLINE_FUNCTION Vec3 spring_dashpot_rolling_torque(const PairLaw& p, const ContactKinematics& c, double f_n,
-                                                          double k_n, double effective_radius, Vec3& spring,
-                                                          double dt, bool advance) {
+                                                          double k_n, double effective_radius, Vec3& spring, double dt,
+                                                          bool advance) {
   const Vec3 n = c.normal;
   const Vec3 w_r = c.relative_spin - dot(c.relative_spin, n) * n;
   const double k_r = p.rolling_stiffness_factor * k_n * effective_radius * effective_radius;
@@ -97,8 +97,7 @@ KOKKOS_INLINE_FUNCTION FrictionalForce frictional_contact(const ContactLaws& law
   const PairLaw& p = laws[type];
   const Vec3 n = c.normal;
   double s = 0;
-  const double f_n =
-      laws.normal_force<Laws>(type, m_star, overlap, -dot(c.relative_velocity, n), effective_radius, s);
+  const double f_n = laws.normal_force<Laws>(type, m_star, overlap, -dot(c.relative_velocity, n), effective_radius, s);
   FrictionalForce out;
   out.force = f_n * n;
   if (p.friction > 0) {

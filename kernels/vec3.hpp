@@ -22,6 +22,8 @@ struct Mat3 {
   Vec3 row0, row1, row2;
 };
 
-KOKKOS_FORCEINLINE_FUNCTION Vec3 operator*(const Mat3& m, Vec3 v) { return {dot(m.row0, v), dot(m.row1, v), dot(m.row2, v)}; }
+KOKKOS_FORCEINLINE_FUNCTION Vec3 operator*(const Mat3& m, Vec3 v) {
+  return {dot(m.row0, v), dot(m.row1, v), dot(m.row2, v)};
+}
 
 }  // namespace millfire

@@ -6,8 +6,8 @@
 #include <Kokkos_Core.hpp>
 
 #include "frame_terms.hpp"
-#include "particle_state.hpp"
 #include "grain_policy.hpp"
+#include "particle_state.hpp"
 
 namespace millfire {
 
@@ -20,7 +20,7 @@ struct KickDriftTerms {
   Vec3 a0;
   Mat3 position, velocity;  // P, V
   double dt = 0;
-  bool rotating = true;     // false: W = dW = 0, so P = V = 0
+  bool rotating = true;            // false: W = dW = 0, so P = V = 0
   Vec3 frame_spin, frame_spin_up;  // W, dW: the spins' half kick (kernels/spin.hpp)
 };
 // The closing kick solves (I + [c]x) v(t+dt) = b, c = dt W, once for every body:
@@ -122,8 +122,8 @@ template <class ExecSpace, class MemorySpace>
 void kick_drift(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies, const FrameTerms& frame, double dt,
                 const char* label) {
   const KickDriftTerms terms = kick_drift_terms(frame, dt);
-  Kokkos::parallel_for(label, light_policy(exec, bodies.size()),
-                       KOKKOS_LAMBDA(int i) { detail::kick_drift_of(bodies, i, terms); });
+  Kokkos::parallel_for(
+      label, light_policy(exec, bodies.size()), KOKKOS_LAMBDA(int i) { detail::kick_drift_of(bodies, i, terms); });
 }
 
 // v(t+dt) = v(t+dt/2) + dt/2 a(t+dt), Coriolis at v(t+dt). `frame` is evaluated at t+dt.
@@ -131,23 +131,23 @@ template <class ExecSpace, class MemorySpace>
 void kick(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies, const FrameTerms& frame, double dt,
           const char* label) {
   const ClosingKickTerms terms = closing_kick_terms(frame, dt);
-  Kokkos::parallel_for(label, light_policy(exec, bodies.size()),
-                       KOKKOS_LAMBDA(int i) { detail::final_half_kick(bodies, i, terms); });
+  Kokkos::parallel_for(
+      label, light_policy(exec, bodies.size()), KOKKOS_LAMBDA(int i) { detail::final_half_kick(bodies, i, terms); });
 }
 
 // v *= factor (and the spins): the settling drag (a numerical device of docs/model.md section 7 only; the
 // frictionless model otherwise sloshes for seconds before it comes to rest).
 template <class ExecSpace, class MemorySpace>
 void damp_velocities(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies, double factor) {
-  Kokkos::parallel_for("millfire::settling::damp", light_policy(exec, bodies.size()),
-                       KOKKOS_LAMBDA(int i) {
-                         for (int d = 0; d < 3; ++d) bodies.velocity(i, d) *= factor;
-                       });
+  Kokkos::parallel_for(
+      "millfire::settling::damp", light_policy(exec, bodies.size()), KOKKOS_LAMBDA(int i) {
+        for (int d = 0; d < 3; ++d) bodies.velocity(i, d) *= factor;
+      });
   if (bodies.spin.extent(0) > 0)
-    Kokkos::parallel_for("millfire::settling::damp_spin", light_policy(exec, bodies.size()),
-                         KOKKOS_LAMBDA(int i) {
-                           for (int d = 0; d < 3; ++d) bodies.spin(i, d) *= factor;
-                         });
+    Kokkos::parallel_for(
+        "millfire::settling::damp_spin", light_policy(exec, bodies.size()), KOKKOS_LAMBDA(int i) {
+          for (int d = 0; d < 3; ++d) bodies.spin(i, d) *= factor;
+        });
 }
 
 }  // namespace millfire

@@ -6,8 +6,7 @@ namespace millfire::render {
 
 ExposurePass::ExposurePass()
     : program_("exposure", shaders::fullscreen_vertex, shaders::weighted_copy_fragment),
-      source_(program_.uniform("source")),
-      weight_(program_.uniform("weight")) {
+      source_(program_.uniform("source")), weight_(program_.uniform("weight")) {
   glGenVertexArrays(1, &vertex_array_);  // the full-screen triangle needs no attributes
 }
 

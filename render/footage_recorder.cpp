@@ -219,7 +219,8 @@ FootageProgress FootageRecorder::progress() {
     c.frame = channel.frame;
     c.frames_written = channel.frames_written;
     c.slots_skipped = channel.slots_skipped;
-    for (const FrameBrightness& b : channel.brightness) c.brightness_mean.push_back(b.mean), c.brightness_p99.push_back(b.p99);
+    for (const FrameBrightness& b : channel.brightness)
+      c.brightness_mean.push_back(b.mean), c.brightness_p99.push_back(b.p99);
     p.cameras.push_back(std::move(c));
   }
   return p;
@@ -236,7 +237,8 @@ void FootageRecorder::resume(const FootageProgress& p) {
     const CameraProgress& c = p.cameras[k];
     if (c.brightness_mean.size() != static_cast<std::size_t>(c.frames_written) ||
         c.brightness_p99.size() != c.brightness_mean.size())
-      throw std::invalid_argument("footage: the checkpoint's frame list of camera " + channel.spec.name + " is damaged");
+      throw std::invalid_argument("footage: the checkpoint's frame list of camera " + channel.spec.name +
+                                  " is damaged");
     if (impl.started) {
       Eigen::Isometry3d pose;
       pose.matrix() = impl.first_vial_pose;
@@ -257,7 +259,8 @@ void FootageRecorder::resume(const FootageProgress& p) {
     if (!impl.movies_possible || channel.frames_written == 0) continue;
     for (long f = 1; f <= channel.frames_written; ++f) {  // the movie so far, from the frames on disk
       const Image image = read_png(channel.frame_folder / frame_file_name(f));
-      if (!channel.movie) channel.movie = std::make_unique<MovieWriter>(channel.movie_path, image.width, image.height, image.channels);
+      if (!channel.movie)
+        channel.movie = std::make_unique<MovieWriter>(channel.movie_path, image.width, image.height, image.channels);
       channel.movie->write(image);
     }
   }

@@ -5,9 +5,7 @@ namespace millfire::render {
 CameraFilm::CameraFilm(const CameraSpec& camera)
     : frame(camera.width_px + 2 * kGuardBandPx, camera.height_px + 2 * kGuardBandPx,
             camera.colour ? TargetFormat::rgba8 : TargetFormat::grey8, true),
-      width_px(camera.width_px),
-      height_px(camera.height_px),
-      channels(camera.colour ? 3 : 1) {
+      width_px(camera.width_px), height_px(camera.height_px), channels(camera.colour ? 3 : 1) {
   if (camera.motion_blur_subframes > 1) {
     exposure = std::make_unique<RenderTarget>(frame.width(), frame.height(),
                                               camera.colour ? TargetFormat::rgba32f : TargetFormat::grey32f, false);

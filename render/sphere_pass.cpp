@@ -22,15 +22,10 @@ void upload_floats(GLuint buffer, const void* data, std::size_t bytes) {
 }  // namespace
 
 SpherePass::ImpostorProgram::ImpostorProgram(const char* name, const char* vertex_source)
-    : program(name, vertex_source, shaders::sphere_fragment),
-      camera_from_vial(program.uniform("camera_from_vial")),
-      clip_from_camera(program.uniform("clip_from_camera")),
-      viewport_px(program.uniform("viewport_px")),
-      table_scale(program.uniform("table_scale")),
-      gain(program.uniform("gain")),
-      ambient(program.uniform("ambient")),
-      diffuse(program.uniform("diffuse")),
-      colour_camera(program.uniform("colour_camera")),
+    : program(name, vertex_source, shaders::sphere_fragment), camera_from_vial(program.uniform("camera_from_vial")),
+      clip_from_camera(program.uniform("clip_from_camera")), viewport_px(program.uniform("viewport_px")),
+      table_scale(program.uniform("table_scale")), gain(program.uniform("gain")), ambient(program.uniform("ambient")),
+      diffuse(program.uniform("diffuse")), colour_camera(program.uniform("colour_camera")),
       emission_table(program.uniform("emission_table")) {}
 
 SpherePass::SpherePass(const SensorEmissionTable& table)

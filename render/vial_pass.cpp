@@ -36,10 +36,8 @@ std::vector<float> unit_cylinder_lines() {
 
 VialPass::VialPass()
     : program_("vial outline", shaders::vial_vertex, shaders::vial_fragment),
-      clip_from_vial_(program_.uniform("clip_from_vial")),
-      cylinder_scale_(program_.uniform("cylinder_scale")),
-      outline_(program_.uniform("outline")),
-      opacity_(program_.uniform("opacity")) {
+      clip_from_vial_(program_.uniform("clip_from_vial")), cylinder_scale_(program_.uniform("cylinder_scale")),
+      outline_(program_.uniform("outline")), opacity_(program_.uniform("opacity")) {
   const std::vector<float> points = unit_cylinder_lines();
   vertex_count_ = static_cast<GLsizei>(points.size() / 3);
   glGenVertexArrays(1, &vertex_array_);

@@ -25,7 +25,7 @@ log() { echo "[bootstrap] $*"; }
 packages=(build-essential cmake ninja-build pkg-config git xz-utils dpkg-dev python3
   libeigen3-dev libpng-dev zlib1g-dev libosmesa6-dev libgl-dev
   libgtest-dev googletest libbenchmark-dev libtomlplusplus-dev libcli11-dev libfmt-dev
-  ffmpeg gnuplot-nox openmpi-bin libopenmpi-dev)
+  ffmpeg gnuplot-nox openmpi-bin libopenmpi-dev clang-format)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -53,7 +53,8 @@ TEST(BackendEquivalence, StepsInOneCallGiveTheBitsOfOneStepAtATime) {
   }
   batched->steps(1500);
   for (int k = 0; k < 1500; ++k) single->step();
-  const HostState b = batched->copy_state(StateParts::bodies_and_velocities), s = single->copy_state(StateParts::bodies_and_velocities);
+  const HostState b = batched->copy_state(StateParts::bodies_and_velocities),
+                  s = single->copy_state(StateParts::bodies_and_velocities);
   EXPECT_TRUE(b.powder_position == s.powder_position);
   EXPECT_TRUE(b.powder_velocity == s.powder_velocity);
   EXPECT_TRUE(b.ball_velocity == s.ball_velocity);
@@ -102,7 +103,8 @@ Outcome outcome_of(Simulation& sim, std::vector<ImpactEvent> impacts) {
   Outcome r;
   r.state = sim.copy_state(StateParts::bodies_and_velocities);
   r.impacts = std::move(impacts);
-  r.ignited = std::count_if(r.state.ignition_time.begin(), r.state.ignition_time.end(), [](double t) { return t >= 0; });
+  r.ignited =
+      std::count_if(r.state.ignition_time.begin(), r.state.ignition_time.end(), [](double t) { return t >= 0; });
   return r;
 }
 void steps_draining_impacts(Simulation& sim, long steps, std::vector<ImpactEvent>& impacts) {

@@ -1,13 +1,13 @@
 // The checkpoint's record (io/binary_archive.hpp): what is written reads back equal, and a
 // record read as something else, or cut short anywhere, is refused, never misread.
+#include "io/binary_archive.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include "io/binary_archive.hpp"
 
 namespace millfire::test {
 namespace {

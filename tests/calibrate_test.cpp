@@ -1,12 +1,13 @@
 // `millfire calibrate`: the bracket-and-bisect search on figures whose answer is known, and
 // the command on the small case (core/run/calibrate.hpp).
+#include "run/calibrate.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 
 #include "cli_support.hpp"
-#include "run/calibrate.hpp"
 #include "test_paths.hpp"
 
 namespace millfire::test {
@@ -99,11 +100,10 @@ TEST(Calibrate, UnknownFigureOrBadBracketIsAOneLineError) {
   const CommandResult figure =
       run_cli("calibrate " + config + " --param run.seed --target speed=4 --bracket 1,2", scratch.path());
   EXPECT_EQ(figure.exit_code, 2);
-  EXPECT_NE(figure.err.find("--target speed: unknown figure; use one of mean_impact_speed_m_per_s"),
-            std::string::npos)
+  EXPECT_NE(figure.err.find("--target speed: unknown figure; use one of mean_impact_speed_m_per_s"), std::string::npos)
       << figure.err;
-  const CommandResult bracket = run_cli(
-      "calibrate " + config + " --param run.seed --target mean_restitution=0.5 --bracket 1", scratch.path());
+  const CommandResult bracket =
+      run_cli("calibrate " + config + " --param run.seed --target mean_restitution=0.5 --bracket 1", scratch.path());
   EXPECT_EQ(bracket.exit_code, 2);
   EXPECT_NE(bracket.err.find("--bracket 1: give two different numbers LOW,HIGH"), std::string::npos) << bracket.err;
 }
@@ -114,12 +114,12 @@ TEST(Calibrate, UnknownFigureOrBadBracketIsAOneLineError) {
 TEST(Calibrate, FindsTheBallRestitutionInputOfTheSmallCase) {
   ScratchDir scratch;
   const auto out = scratch.path() / "calibration";
-  const CommandResult r = run_cli(
-      "calibrate " + quoted(source_file("configs/small_test.toml")) +
-          " --param contact.ball_vial.restitution --target mean_restitution=0.55 --bracket 0.3,0.7 --seeds 1-2"
-          " --max-runs 3 --until 0.15 --set output.steady_state_start_s=0 --set reaction.enabled=false --out " +
-          quoted(out.string()),
-      scratch.path());
+  const CommandResult r =
+      run_cli("calibrate " + quoted(source_file("configs/small_test.toml")) +
+                  " --param contact.ball_vial.restitution --target mean_restitution=0.55 --bracket 0.3,0.7 --seeds 1-2"
+                  " --max-runs 3 --until 0.15 --set output.steady_state_start_s=0 --set reaction.enabled=false --out " +
+                  quoted(out.string()),
+              scratch.path());
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   const std::string md = read_text(out / "calibration.md");
   EXPECT_NE(md.find("**Reached**: reached at 0.500979"), std::string::npos) << md;

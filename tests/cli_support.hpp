@@ -64,8 +64,8 @@ inline std::string quoted(const std::string& s) {
 inline CommandResult run_cli(const std::string& arguments, const fs::path& scratch,
                              const std::string& environment = "") {
   const fs::path out = scratch / "cli.stdout", err = scratch / "cli.stderr";
-  const std::string command = environment + " " + quoted(cli_binary()) + " " + arguments + " >" +
-                              quoted(out.string()) + " 2>" + quoted(err.string());
+  const std::string command = environment + " " + quoted(cli_binary()) + " " + arguments + " >" + quoted(out.string()) +
+                              " 2>" + quoted(err.string());
   const int status = std::system(command.c_str());
   CommandResult r;
   r.exit_code = (status != -1 && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;

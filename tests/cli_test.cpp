@@ -38,10 +38,9 @@ TEST(Cli, RunWritesACompleteRunDirectoryAndTheResolvedConfigRoundTrips) {
   ScratchDir scratch;
   const fs::path out = scratch.path() / "run";
   const RunConfig config = load_config_file(source_file("configs/small_test.toml"));
-  const CommandResult r =
-      run_cli("run " + quoted(source_file("configs/small_test.toml")) + " --out " + quoted(out.string()) +
-                  " --threads 2 --quiet",
-              scratch.path());
+  const CommandResult r = run_cli("run " + quoted(source_file("configs/small_test.toml")) + " --out " +
+                                      quoted(out.string()) + " --threads 2 --quiet",
+                                  scratch.path());
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   for (const char* name : {"summary.json", "trajectory.csv", "impacts.csv", "config.resolved.toml", "snapshots.pvd",
                            "reaction.csv", "reversals.csv", "summary.txt"})
@@ -166,7 +165,8 @@ TEST(Cli, UnknownBackendIsRefused) {
 // binding the environment names wins, and is not undone by a second start.
 TEST(Cli, OpenmpDefaultsReachTheRuntimeUnlessTheEnvironmentSaysOtherwise) {
   ScratchDir scratch;
-  const std::string bare = "env -u OMP_PROC_BIND -u OMP_PLACES -u GOMP_CPU_AFFINITY -u OMP_WAIT_POLICY -u GOMP_SPINCOUNT";
+  const std::string bare =
+      "env -u OMP_PROC_BIND -u OMP_PLACES -u GOMP_CPU_AFFINITY -u OMP_WAIT_POLICY -u GOMP_SPINCOUNT";
   const CommandResult defaults = run_cli("backends", scratch.path(), bare);
   ASSERT_EQ(defaults.exit_code, 0) << defaults.err;
   if (defaults.out.find("openmp:") == std::string::npos) GTEST_SKIP() << "no OpenMP backend: " << defaults.out;

@@ -157,15 +157,15 @@ TYPED_TEST(ContactCollision, ClampedDashpotGivesTheClampedOscillatorsRestitution
 TYPED_TEST(ContactCollision, SphereDroppedOnAWallReboundsWithRatioE) {
   const ContactLaws laws = contact_laws_from(restitution_params(false));
   const RigidKinematics lying = make_resting_motion(RigidKinematics{})->at(0);  // vial axis horizontal
-  RigidKinematics standing;                                                        // vial axis up: +x = lab z
+  RigidKinematics standing;                                                     // vial axis up: +x = lab z
   standing.orientation << 0, 0, -1, 0, 1, 0, 1, 0, 0;
   ASSERT_NEAR(standing.orientation.determinant(), 1.0, 1e-15);
 
   {  // ball on the lower base of the standing vial (vial-frame gravity along -x)
     const FrameTerms f = frame_terms(standing);
     ASSERT_NEAR(f.gravity.x, -9.81, 1e-12);
-    BodySpec ball{{-big_vial.half_length + ball_radius + 0.02e-3, 0, 0}, {-approach_speed, 0, 0}, ball_radius,
-                  ball_mass};
+    BodySpec ball{
+        {-big_vial.half_length + ball_radius + 0.02e-3, 0, 0}, {-approach_speed, 0, 0}, ball_radius, ball_mass};
     Collision c{"ball_on_base", PairType::ball_vial, ball_mass, {}, {ball}, {}, {}, {}, 0};
     c.overlap = [](const HostBodies& h) { return ball_radius - (big_vial.half_length - std::fabs(h.ball_r[0][0])); };
     c.approach = [](const HostBodies& h) { return -h.ball_v[0][0]; };
@@ -178,8 +178,8 @@ TYPED_TEST(ContactCollision, SphereDroppedOnAWallReboundsWithRatioE) {
   {  // grain on the side wall of the lying vial (gravity along -z)
     const FrameTerms f = frame_terms(lying);
     ASSERT_NEAR(f.gravity.z, -9.81, 1e-12);
-    BodySpec grain{{0, 0, -big_vial.radius + grain_radius + 0.02e-3}, {0, 0, -approach_speed}, grain_radius,
-                   grain_mass};
+    BodySpec grain{
+        {0, 0, -big_vial.radius + grain_radius + 0.02e-3}, {0, 0, -approach_speed}, grain_radius, grain_mass};
     Collision c{"grain_on_side", PairType::particle_vial, grain_mass, {grain}, {}, {}, {}, {}, 0};
     c.overlap = [](const HostBodies& h) {
       return grain_radius - (big_vial.radius - std::hypot(h.powder_r[0][1], h.powder_r[0][2]));

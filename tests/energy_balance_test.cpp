@@ -64,7 +64,8 @@ Balance balance_now(const KernelSystem<ExecSpace>& sys, const FrameTerms& frame)
                  [&](PairType type, double m_star, double overlap, double overlap_rate, const Eigen::Vector3d&,
                      HostBody*, HostBody*) {
                    const double k = laws[type].k_n(m_star);
-                   const double force = laws.normal_force(type, m_star, overlap, overlap_rate, [] { return 0.0; });  // linear laws
+                   const double force =
+                       laws.normal_force(type, m_star, overlap, overlap_rate, [] { return 0.0; });  // linear laws
                    b.energy += 0.5 * k * overlap * overlap;
                    b.dissipation_rate += (force - k * overlap) * overlap_rate;
                    ++b.contacts;
@@ -89,8 +90,8 @@ BalanceRun shaken_gas(double dt) {
   const auto vial_motion = make_vial_motion(motion);
   const ContactParams contact = small_gas_contacts(0.5, true);
   const auto [powder, balls] = small_gas_bodies(c);
-  KernelSystem<ExecSpace> sys(powder, balls, {0.5 * c.vial.diameter, 0.5 * c.vial.length},
-                              contact_laws_from(contact), dt, c.powder.diameter, 0.1e-3);
+  KernelSystem<ExecSpace> sys(powder, balls, {0.5 * c.vial.diameter, 0.5 * c.vial.length}, contact_laws_from(contact),
+                              dt, c.powder.diameter, 0.1e-3);
 
   const double t0 = 0.011;  // a phase of strong acceleration
   const long steps = std::lround(5e-3 / dt);
@@ -122,9 +123,10 @@ TYPED_TEST(EnergyBalance, ChangeEqualsFrameWorkMinusDissipationToFirstOrderInDt)
   for (int k = 0; k < 3; ++k) {
     const BalanceRun r = shaken_gas<TypeParam>(dts[k]);
     residual[k] = std::fabs(r.residual());
-    std::printf("dt = %.3g us: dE = %.4e J, frame work %.4e J, dissipated %.4e J, residual %.3e J (%.2e of the "
-                "dissipation)\n",
-                1e6 * dts[k], r.energy_change, r.frame_work, r.dissipated, r.residual(), residual[k] / r.dissipated);
+    std::printf(
+        "dt = %.3g us: dE = %.4e J, frame work %.4e J, dissipated %.4e J, residual %.3e J (%.2e of the "
+        "dissipation)\n",
+        1e6 * dts[k], r.energy_change, r.frame_work, r.dissipated, r.residual(), residual[k] / r.dissipated);
     // Not a trivial balance: the frame pumps energy in and the contacts take it out, each
     // far more than the residual.
     EXPECT_GT(r.dissipated, 0);

@@ -27,8 +27,8 @@ EnergyHistory run_gas(const ContactParams& contact, double dt, long steps) {
 
   const RigidKinematics rest = make_resting_motion(make_vial_motion(MotionParams{})->at(0))->at(0);
   const FrameTerms frame = frame_terms(rest);  // gravity only
-  KernelSystem<ExecSpace> sys(powder, balls, {0.5 * c.vial.diameter, 0.5 * c.vial.length},
-                              contact_laws_from(contact), dt, c.powder.diameter, 0.1e-3);
+  KernelSystem<ExecSpace> sys(powder, balls, {0.5 * c.vial.diameter, 0.5 * c.vial.length}, contact_laws_from(contact),
+                              dt, c.powder.diameter, 0.1e-3);
   EnergyHistory h;
   const EnergyTally e0 = sys.energy_now(frame.gravity);
   h.initial = e0.total();
@@ -69,7 +69,8 @@ TYPED_TEST(EnergyConservation, ElasticGasConservesTotalEnergyOver10000Steps) {
 // dissipation term is tests/energy_balance_test.cpp).
 TYPED_TEST(EnergyConservation, DampedGasLosesEnergy) {
   const EnergyHistory h = run_gas<TypeParam>(small_gas_contacts(0.5, false), 50e-6 / 50, 5000);
-  std::printf("damped gas: E - E0 = %.3e of the initial kinetic energy\n", (h.final_total - h.initial) / h.initial_kinetic);
+  std::printf("damped gas: E - E0 = %.3e of the initial kinetic energy\n",
+              (h.final_total - h.initial) / h.initial_kinetic);
   EXPECT_LT(h.final_total - h.initial, -0.05 * h.initial_kinetic);
 }
 

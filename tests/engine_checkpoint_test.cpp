@@ -50,9 +50,10 @@ void expect_the_same_steps_after_resume(const RunConfig& c, bool hits_a_wall_aft
   const HostState b = resumed.copy_state(StateParts::bodies_and_velocities);
   size_t burning = 0;
   for (double t : a.ignition_time) burning += t >= 0;
-  std::printf("%s: %d list builds (%ld after the checkpoint), %ld renumberings, %zu + %zu impacts, %zu grains burning\n",
-              TypeParam::name(), first.neighbor_list().builds(), first.neighbor_list().builds() - builds_at_checkpoint,
-              first.renumberings(), before.size(), after.size(), burning);
+  std::printf(
+      "%s: %d list builds (%ld after the checkpoint), %ld renumberings, %zu + %zu impacts, %zu grains burning\n",
+      TypeParam::name(), first.neighbor_list().builds(), first.neighbor_list().builds() - builds_at_checkpoint,
+      first.renumberings(), before.size(), after.size(), burning);
   EXPECT_GT(first.neighbor_list().builds() - builds_at_checkpoint, 10);
   if (hits_a_wall_after) {
     EXPECT_GT(after.size(), 0u) << "the case hits a wall after the checkpoint";

@@ -100,8 +100,8 @@ TYPED_TEST(FrictionContact, GrossSlipImpactLosesMuOnePlusETimesTheNormalSpeed) {
       const double e_out = -r.velocity[0] / v_n;
       const double want_v = v_t - mu * (1 + e_out) * v_n, want_spin = 2.5 * mu * (1 + e_out) * v_n;
       std::printf("%s e = %.1f: v_t %.6f (theory %.6f), a w %.6f (theory %.6f), v_n out %.6f\n",
-                  hertz ? "Hertz-Mindlin" : "linear", e, r.velocity[1], want_v, -grain_radius * r.spin[2],
-                  want_spin, -r.velocity[0]);
+                  hertz ? "Hertz-Mindlin" : "linear", e, r.velocity[1], want_v, -grain_radius * r.spin[2], want_spin,
+                  -r.velocity[0]);
       EXPECT_NEAR(r.velocity[1], want_v, 1e-4 * v_t);
       EXPECT_NEAR(-grain_radius * r.spin[2], want_spin, 1e-4 * want_spin);  // spins against the slip
       EXPECT_NEAR(e_out, e, e == 1 ? 1e-3 : 0.06);
@@ -160,8 +160,8 @@ TYPED_TEST(FrictionContact, ASlidingSphereRollsAtFiveSeventhsOfItsSpeed) {
   const double mu = 0.3, v0 = 0.1, g = 9.81;
   const double sliding_time = 2 * v0 / (7 * mu * g);  // 9.7 ms
   std::vector<std::array<double, 3>> spins;
-  const auto v = slide_on_floor<TypeParam>(linear_friction_laws(0.5, mu), v0, 3 * sliding_time, sliding_time / 4,
-                                           &spins);
+  const auto v =
+      slide_on_floor<TypeParam>(linear_friction_laws(0.5, mu), v0, 3 * sliding_time, sliding_time / 4, &spins);
   const double v_end = v.back()[1], a_w = -grain_radius * spins.back()[2];
   std::printf("rolling: v %.6f m/s (5/7 v0 = %.6f), a w %.6f m/s\n", v_end, 5.0 / 7 * v0, a_w);
   EXPECT_NEAR(v_end, 5.0 / 7 * v0, 1e-4 * v0);
@@ -475,8 +475,8 @@ TYPED_TEST(FrictionContact, SpringsFollowTheirContactsThroughABuildAndARenumberi
     for (int y = 0; y < 3; ++y)
       for (int z = 0; z < 3; ++z)
         powder.push_back({{x0 + x * s, y * s, z * s}, {0.01 * z, -0.02 * x, 0.015 * y}, grain_radius, grain_mass});
-  KernelSystem<TypeParam> sys(powder, {}, big_vial, linear_friction_laws(0.5, 0.5), contact_time / 50,
-                              2 * grain_radius, 0.1e-3);
+  KernelSystem<TypeParam> sys(powder, {}, big_vial, linear_friction_laws(0.5, 0.5), contact_time / 50, 2 * grain_radius,
+                              0.1e-3);
   for (int k = 0; k < 20; ++k) sys.step(FrameTerms{});
   std::vector<int> same(powder.size());
   for (size_t i = 0; i < same.size(); ++i) same[i] = static_cast<int>(i);
@@ -542,8 +542,8 @@ TYPED_TEST(FrictionContact, EachGrainGetsEveryContactOfItsRowEvaluatedOnce) {
   for (int x = 0; x < 4; ++x)
     for (int y = 0; y < 4; ++y)
       for (int z = 0; z < 4; ++z)
-        powder.push_back({{x * s, y * s, z * s}, {0.01 * z - 0.02 * y, -0.02 * x, 0.015 * y + 0.01 * x},
-                          grain_radius, grain_mass});
+        powder.push_back(
+            {{x * s, y * s, z * s}, {0.01 * z - 0.02 * y, -0.02 * x, 0.015 * y + 0.01 * x}, grain_radius, grain_mass});
   const ContactLaws laws = linear_friction_laws(0.5, 0.5, 0.05);
   KernelSystem<TypeParam> sys(powder, {}, big_vial, laws, contact_time / 50, 2 * grain_radius, 0.1e-3);
   for (int k = 0; k < 20; ++k) sys.step(FrameTerms{});
@@ -568,8 +568,8 @@ TYPED_TEST(FrictionContact, EachGrainGetsEveryContactOfItsRowEvaluatedOnce) {
     Vec3 xi = vec(seen), rolling;
     const FrictionalForce out = detail::sphere_contact<LawSet::linear>(
         laws, PairType::particle_particle, d, dot(d, d), grain_mass, grain_radius, vec(v[i]), vec(w[i]),
-        sphere_inertia(grain_mass, grain_radius), grain_mass, grain_radius, vec(v[j]), vec(w[j]), xi, rolling,
-        sys.dt, false);
+        sphere_inertia(grain_mass, grain_radius), grain_mass, grain_radius, vec(v[j]), vec(w[j]), xi, rolling, sys.dt,
+        false);
     f_ref[i] = f_ref[i] + out.force;
     t_ref[i] = t_ref[i] + out.rolling_torque - grain_radius * out.n_cross_ft;
   }

@@ -1,5 +1,7 @@
 // Grain sizes (docs/model.md section 3): each distribution's draws have its moments and
 // stay within its bounds, a seed gives the same powder, and masses follow the density.
+#include "model/grain_sizes.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -7,7 +9,6 @@
 #include <numeric>
 
 #include "model/config.hpp"
-#include "model/grain_sizes.hpp"
 
 namespace millfire::test {
 namespace {

@@ -113,7 +113,8 @@ TYPED_TEST(HertzContact, BallsOfOtherMaterialsStoreTheirOwnElasticEnergy) {
   auto stored = [](double modulus, double r_star, double d) {
     return 0.4 * (4.0 / 3.0 * modulus) * std::sqrt(r_star * d) * d * d;
   };
-  const double want = stored(4e9, ball_radius, d_wall) + stored(3e9, ball_radius * small / (ball_radius + small), d_balls);
+  const double want =
+      stored(4e9, ball_radius, d_wall) + stored(3e9, ball_radius * small / (ball_radius + small), d_balls);
   const double got = sys.energy_now(Vec3{}).elastic;
   std::printf("elastic energy %.9e J (want %.9e)\n", got, want);
   EXPECT_NEAR(got, want, 1e-6 * want);

@@ -5,7 +5,6 @@
 // kernels but the pair laws' constants and the wall geometry's definition, so it is the
 // independent check of the pinned references (tests/pinned_reference_test.cpp).
 #include <Eigen/Dense>
-
 #include <vector>
 
 #include "kernels/contact_law.hpp"
@@ -124,12 +123,12 @@ class HostReferenceStep {
     for (auto* set : {&powder_, &balls_})
       for (HostBody& b : *set) b.f.setZero();
     visit_contacts(powder_, balls_, vial_,
-                   [&](PairType type, double m_star, double overlap, double rate, const Eigen::Vector3d& n,
-                       HostBody* a, HostBody* b) {
-      const Eigen::Vector3d f = laws_.normal_force(type, m_star, overlap, rate, linear_only) * n;
-      a->f += f;
-      if (b) b->f -= f;
-    });
+                   [&](PairType type, double m_star, double overlap, double rate, const Eigen::Vector3d& n, HostBody* a,
+                       HostBody* b) {
+                     const Eigen::Vector3d f = laws_.normal_force(type, m_star, overlap, rate, linear_only) * n;
+                     a->f += f;
+                     if (b) b->f -= f;
+                   });
   }
 
   std::vector<HostBody> powder_, balls_;

@@ -40,11 +40,11 @@ double exact_clamped_restitution(const PairLaw& law) {
 }
 
 RunConfig resting_vial() {
-  return parse_config(apply_overrides(read_text_file(source_file("configs/small_test.toml")),
-                                      {"powder.count=1", "motion.stroke_amplitude_mm=0", "reaction.enabled=false",
-                                       "run.time_step_s=5e-6",
-                                       "contact.ball_vial={ restitution = 0.4, contact_duration_us = 50 }"}),
-                      "resting vial");
+  return parse_config(
+      apply_overrides(read_text_file(source_file("configs/small_test.toml")),
+                      {"powder.count=1", "motion.stroke_amplitude_mm=0", "reaction.enabled=false",
+                       "run.time_step_s=5e-6", "contact.ball_vial={ restitution = 0.4, contact_duration_us = 50 }"}),
+      "resting vial");
 }
 
 // The ball on the axis, `gap` from the -x base, at `speed` towards it; the one grain at rest

@@ -51,8 +51,7 @@ TEST_P(Interruption, EndsTheRunAtItsCurrentStepWithEveryFileWhole) {
   EXPECT_NE(summary.find(signal == SIGINT ? "by SIGINT" : "by SIGTERM"), std::string::npos) << summary;
   for (const char* file : {"trajectory.csv", "impacts.csv", "snapshots.pvd", "axial_histograms.csv", "summary.txt"})
     EXPECT_TRUE(fs::exists(run / file)) << file;
-  for (const auto& e : fs::recursive_directory_iterator(run))
-    EXPECT_NE(e.path().extension(), ".partial") << e.path();
+  for (const auto& e : fs::recursive_directory_iterator(run)) EXPECT_NE(e.path().extension(), ".partial") << e.path();
   // The run ended where it stood, far before its end time.
   const std::string rows = read_text(run / "trajectory.csv");
   EXPECT_GT(std::count(rows.begin(), rows.end(), '\n'), 2);

@@ -115,8 +115,7 @@ void close_then_kick_drift_in_one_pass(const Bodies& b, const ClosingKickTerms& 
 template <bool Rotating, class ExecSpace, class Bodies>
 void kick_drift_then_closing_kick(const Bodies& b, const KickDriftTerms& drift, const ClosingKickTerms& closing) {
   Kokkos::parallel_for(
-      "millfire::test::kick_drift_then_closing_kick", Kokkos::RangePolicy<ExecSpace>(0, bodies),
-      KOKKOS_LAMBDA(int i) {
+      "millfire::test::kick_drift_then_closing_kick", Kokkos::RangePolicy<ExecSpace>(0, bodies), KOKKOS_LAMBDA(int i) {
         detail::kick_drift_of<Rotating>(b, i, drift);
         detail::final_half_kick<Rotating>(b, i, closing);
       });
@@ -166,7 +165,8 @@ TYPED_TEST(KickForms, SpinKicksInTheFusedPassGiveTheBitsOfTheirOwnLaunches) {
   const auto own = random_spinning_bodies<TypeParam>(5), fused = random_spinning_bodies<TypeParam>(5);
   spin_kicks_in_two_launches<TypeParam>(own, frame);
   spin_kicks_in_one_pass<TypeParam>(fused, closing_kick_terms(frame, dt), kick_drift_terms(frame, dt));
-  const auto a = on_host(own.spin), b = on_host(fused.spin), before = on_host(random_spinning_bodies<TypeParam>(5).spin);
+  const auto a = on_host(own.spin), b = on_host(fused.spin),
+             before = on_host(random_spinning_bodies<TypeParam>(5).spin);
   int differing = 0, moved = 0;
   for (int i = 0; i < bodies; ++i)
     for (int d = 0; d < 3; ++d) {

@@ -91,7 +91,6 @@ TYPED_TEST(MovingFrame, ErrorConvergesAtSecondOrder) {
   EXPECT_GT(coarse.velocity_error / fine.velocity_error, 3.0);
 }
 
-
 // A contact against a moving wall: a grain meets the +x base of the harmonically shaken
 // vial (x_c = a sin wt, a = 10 mm, 14.58 Hz) at the phase of the largest acceleration,
 // |A| = 84 m/s^2, with e = 0.5 and t_c = 200 us (the clamp on). In the vial frame the
@@ -127,8 +126,9 @@ double lab_rebound(const VialMotion& motion, double x0, double v0, double durati
     const RigidKinematics k = motion.at(t);
     const double overlap = x + wall_grain_radius - (k.position.x() + wall_half_length);
     if (overlap <= 0) return 0.0;
-    return -laws.normal_force(PairType::particle_vial, wall_grain_mass, overlap, v - k.velocity.x(), [] { return 0.0; }) /
-           wall_grain_mass;
+    return -laws.normal_force(PairType::particle_vial, wall_grain_mass, overlap, v - k.velocity.x(), [] {
+      return 0.0;
+    }) / wall_grain_mass;
   };
   const double h = wall_tc / 20000;
   double t = wall_t0, x = x0, v = v0;
@@ -186,9 +186,10 @@ TYPED_TEST(MovingFrame, ContactWithTheMovingWallMatchesTheLabFrame) {
                                          ->at(wall_t0 + 4 * wall_tc)
                                          .velocity.x();
   const double resting_wall_answer = wall_velocity_after - wall_e * fine.approach;
-  std::printf("moving wall: lab rebound %.6f m/s (RK4), vial frame %.6f (dt t_c/200), %.6f (t_c/50); a resting "
-              "wall's answer %.6f\n",
-              lab, fine.lab_velocity, coarse.lab_velocity, resting_wall_answer);
+  std::printf(
+      "moving wall: lab rebound %.6f m/s (RK4), vial frame %.6f (dt t_c/200), %.6f (t_c/50); a resting "
+      "wall's answer %.6f\n",
+      lab, fine.lab_velocity, coarse.lab_velocity, resting_wall_answer);
   EXPECT_GT(std::fabs(lab - resting_wall_answer), 0.05 * fine.approach) << "the wall's motion matters here";
   EXPECT_NEAR(fine.lab_velocity, lab, 2e-3 * fine.approach);
   EXPECT_NEAR(coarse.lab_velocity, lab, 4e-3 * fine.approach);  // measured: 1.1e-3 and 1.7e-3 of it
@@ -198,13 +199,13 @@ TYPED_TEST(MovingFrame, ContactWithTheMovingWallMatchesTheLabFrame) {
 // a ball far from every wall of a large spex8000 vial, at rest in the vial frame at t = 0,
 // falls in the lab along x0 + v0 t + g t^2 / 2 with v0 = c'(0) + w(0) x (Q(0) r0).
 double simulated_fall_error(const std::string& backend, double dt, double duration, double& displacement) {
-  const RunConfig config = parse_config(
-      "[run]\ntime_step_s = " + std::to_string(dt) +
-          "\n[vial]\nlength_mm = 400\ndiameter_mm = 200\n"
-          "[motion]\nmodel = \"spex8000\"\n"
-          "[[ball]]\nmass_g = 8\ndiameter_mm = 12.4\nposition_mm = [5, 2, -3]\n"
-          "[powder]\ncount = 0\n[reaction]\nenabled = false\n[render]\nenabled = false\n",
-      "free_fall.toml");
+  const RunConfig config =
+      parse_config("[run]\ntime_step_s = " + std::to_string(dt) +
+                       "\n[vial]\nlength_mm = 400\ndiameter_mm = 200\n"
+                       "[motion]\nmodel = \"spex8000\"\n"
+                       "[[ball]]\nmass_g = 8\ndiameter_mm = 12.4\nposition_mm = [5, 2, -3]\n"
+                       "[powder]\ncount = 0\n[reaction]\nenabled = false\n[render]\nenabled = false\n",
+                   "free_fall.toml");
   auto sim = make_simulation(config, backend);
   const RigidKinematics k0 = sim->motion().at(0);
   const Eigen::Vector3d r0(5e-3, 2e-3, -3e-3);

@@ -10,8 +10,8 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
-#include <stdexcept>
 #include <set>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -81,8 +81,7 @@ struct ListUnderTest {
         if (!s.insert({static_cast<int>(i), entries(start(i) + k)}).second) ++duplicates;
     }
     std::sort(places.begin(), places.end());
-    for (size_t k = 1; k < places.size(); ++k)
-      EXPECT_LE(places[k - 1].second, places[k].first) << "two rows overlap";
+    for (size_t k = 1; k < places.size(); ++k) EXPECT_LE(places[k - 1].second, places[k].first) << "two rows overlap";
     return s;
   }
 };
@@ -286,7 +285,8 @@ TYPED_TEST(NeighborListTest, RowsThatOutgrowTheirPlacesMoveToTheSpare) {
   EXPECT_EQ(duplicates, 0);
   // Every grain joins a cluster of four: 216 rows of 3 neighbours.
   Positions clustered = r;
-  for (size_t i = 0; i < r.size(); ++i) clustered[i] = {r[i / 4 * 4][0] + 0.1e-3 * (i % 4), r[i / 4 * 4][1], r[i / 4 * 4][2]};
+  for (size_t i = 0; i < r.size(); ++i)
+    clustered[i] = {r[i / 4 * 4][0] + 0.1e-3 * (i % 4), r[i / 4 * 4][1], r[i / 4 * 4][2]};
   t.upload(clustered);
   const long moved_before = t.list.rows_moved();
   t.list.build(t.exec, t.position);

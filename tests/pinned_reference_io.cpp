@@ -1,10 +1,10 @@
 #include "pinned_reference_io.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <fstream>
 #include <stdexcept>
-#include <toml++/toml.h>
 
 namespace millfire::test {
 namespace {
@@ -46,10 +46,10 @@ std::string array(const std::vector<double>& v) {
 }
 
 std::string state_text(const PinnedState& s) {
-  return fmt::format("powder_position_m = {}\npowder_velocity_m_per_s = {}\nball_position_m = {}\n"
-                     "ball_velocity_m_per_s = {}\n",
-                     array(s.powder_position), array(s.powder_velocity), array(s.ball_position),
-                     array(s.ball_velocity));
+  return fmt::format(
+      "powder_position_m = {}\npowder_velocity_m_per_s = {}\nball_position_m = {}\n"
+      "ball_velocity_m_per_s = {}\n",
+      array(s.powder_position), array(s.powder_velocity), array(s.ball_position), array(s.ball_velocity));
 }
 
 }  // namespace
@@ -68,7 +68,8 @@ PinnedReference read_pinned_reference(const std::filesystem::path& file) {
   r.table_csv = c["motion_table_csv"].value_or(std::string());
   r.start_step = c["start_step"].value_or(0L);
   r.steps = c["steps"].value_or(0L);
-  if (r.config_toml.empty() || r.steps <= 0) throw std::runtime_error(file.string() + ": [case] needs config and steps");
+  if (r.config_toml.empty() || r.steps <= 0)
+    throw std::runtime_error(file.string() + ": [case] needs config and steps");
   const toml::table& s = section(t, "start", file);
   r.start = state_of(s, file);
   r.powder_force = numbers(s, "powder_force_N", file);

@@ -18,9 +18,11 @@
 //
 // Regenerate (after a change of the model that is meant to change results; say why in the
 // commit) with:
-//   MILLFIRE_WRITE_REFERENCES=tests/reference build/tests/millfire_tests --gtest_filter=PinnedReferenceFiles.WriteWhenAsked
-#include <Kokkos_Core.hpp>
+//   MILLFIRE_WRITE_REFERENCES=tests/reference build/tests/millfire_tests
+//   --gtest_filter=PinnedReferenceFiles.WriteWhenAsked
+#include <unistd.h>
 
+#include <Kokkos_Core.hpp>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -28,7 +30,6 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
-#include <unistd.h>
 
 #include "engine/contact_calibration.hpp"
 #include "engine/simulation_impl.hpp"
@@ -43,7 +44,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* const case_names[] = {"etc_clamped_spex8000", "etc_clamped_harmonic", "etc_clamped_table",
+const char* const case_names[] = {"etc_clamped_spex8000",   "etc_clamped_harmonic",   "etc_clamped_table",
                                   "raw_unclamped_spex8000", "raw_unclamped_harmonic", "raw_unclamped_table"};
 
 fs::path reference_dir() { return source_file("tests/reference"); }
@@ -195,10 +196,12 @@ Outcome run_on_host(const PinnedReference& r) {
     return out;
   };
   HostReferenceStep host(
-      bodies(r.start.powder_position, r.start.powder_velocity, [&](size_t) { return 0.5 * c.powder.diameter; },
-             [&](size_t) { return c.powder.mass; }),
-      bodies(r.start.ball_position, r.start.ball_velocity, [&](size_t i) { return 0.5 * c.balls[i].diameter; },
-             [&](size_t i) { return c.balls[i].mass; }),
+      bodies(
+          r.start.powder_position, r.start.powder_velocity, [&](size_t) { return 0.5 * c.powder.diameter; },
+          [&](size_t) { return c.powder.mass; }),
+      bodies(
+          r.start.ball_position, r.start.ball_velocity, [&](size_t i) { return 0.5 * c.balls[i].diameter; },
+          [&](size_t i) { return c.balls[i].mass; }),
       {0.5 * c.vial.diameter, 0.5 * c.vial.length}, contact_laws_from(c.contact));
   const auto motion = make_vial_motion(c.motion);
   const double dt = c.run.time_step;
@@ -264,8 +267,8 @@ void expect_matches(const PinnedReference& r, const Outcome& o, const Tolerances
   const double dv = max_difference(joined(o.end_state.powder_velocity, o.end_state.ball_velocity), v_ref);
   EXPECT_LE(dr, tol.position) << who << " " << r.name << ": positions after " << r.steps << " steps";
   EXPECT_LE(dv, tol.velocity * max_abs(v_ref)) << who << " " << r.name << ": velocities after " << r.steps << " steps";
-  std::printf("%s %-24s |dF| %.1e of %.2e N, |dr| %.1e m, |dv| %.1e of %.2e m/s\n", who.c_str(), r.name.c_str(),
-              df, f_scale, dr, dv, max_abs(v_ref));
+  std::printf("%s %-24s |dF| %.1e of %.2e N, |dr| %.1e m, |dv| %.1e of %.2e m/s\n", who.c_str(), r.name.c_str(), df,
+              f_scale, dr, dv, max_abs(v_ref));
 }
 
 template <class ExecSpace>

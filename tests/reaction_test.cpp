@@ -2,12 +2,13 @@
 //   alpha(t) = 1 - exp(-k ((t - t_i)/t_unit)^n),  T = T0 + alpha (T_max - T0),
 // and an unreacted grain ignites when a grain at T >= T_ig lies closer than d_ig; a grain
 // ignited in a step ignites others from the next step on, whatever the backend.
+#include "kernels/reaction.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <random>
 
 #include "engine/simulation_impl.hpp"  // reaction_model_from
-#include "kernels/reaction.hpp"
 #include "test_support.hpp"
 
 namespace millfire::test {
@@ -21,8 +22,8 @@ double host_conversion(const ReactionModel& m, double since) {
 
 // Time after ignition at which T reaches T_ig: alpha_ig = (T_ig - T0)/(T_max - T0).
 double time_to_ignite_others(const ReactionModel& m) {
-  const double alpha_ig = (m.ignition_temperature - m.initial_temperature) /
-                          (m.maximum_temperature - m.initial_temperature);
+  const double alpha_ig =
+      (m.ignition_temperature - m.initial_temperature) / (m.maximum_temperature - m.initial_temperature);
   return m.time_unit * std::pow(-std::log(1 - alpha_ig) / m.rate_constant, 1 / m.avrami_exponent);
 }
 

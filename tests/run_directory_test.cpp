@@ -27,14 +27,14 @@ TEST(RunDirectory, ARerunReplacesTheEarlierRunWhole) {
   ScratchDir scratch;
   const fs::path run = scratch.path() / "run";
   // With the reaction: reaction.csv, reversals.csv, pyrometers.csv.
-  ASSERT_EQ(run_cli("run " + small_case() + " --until 0.015 --quiet --out " + quoted(run.string()), scratch.path())
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      run_cli("run " + small_case() + " --until 0.015 --quiet --out " + quoted(run.string()), scratch.path()).exit_code,
+      0);
   ASSERT_TRUE(fs::exists(run / "reaction.csv"));
   // Without it, into the same directory: none of them may survive.
-  const CommandResult again = run_cli("run " + small_case() + " --until 0.005 --quiet --set reaction.enabled=false --out " +
-                                          quoted(run.string()),
-                                      scratch.path());
+  const CommandResult again = run_cli(
+      "run " + small_case() + " --until 0.005 --quiet --set reaction.enabled=false --out " + quoted(run.string()),
+      scratch.path());
   ASSERT_EQ(again.exit_code, 0) << again.err;
   for (const char* stale : {"reaction.csv", "reversals.csv", "pyrometers.csv"})
     EXPECT_FALSE(fs::exists(run / stale)) << stale << " of the earlier run";
@@ -68,9 +68,9 @@ TEST(RunDirectory, AnEmptyOutIsRefused) {
 TEST(RunDirectory, AKilledRerunLeavesTheEarlierRunAndTheNextRunClearsItsStaging) {
   ScratchDir scratch;
   const fs::path run = scratch.path() / "run";
-  ASSERT_EQ(run_cli("run " + small_case() + " --until 0.005 --quiet --out " + quoted(run.string()), scratch.path())
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      run_cli("run " + small_case() + " --until 0.005 --quiet --out " + quoted(run.string()), scratch.path()).exit_code,
+      0);
   const std::string earlier = read_text(run / "summary.json");
   // A long rerun, killed once its staging exists.
   const pid_t child = fork();
@@ -89,9 +89,9 @@ TEST(RunDirectory, AKilledRerunLeavesTheEarlierRunAndTheNextRunClearsItsStaging)
   waitpid(child, &status, 0);
   EXPECT_EQ(read_text(run / "summary.json"), earlier) << "the earlier run is untouched";
   EXPECT_TRUE(fs::exists(staging)) << "the killed run's staging stays until the next run";
-  ASSERT_EQ(run_cli("run " + small_case() + " --until 0.002 --quiet --out " + quoted(run.string()), scratch.path())
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      run_cli("run " + small_case() + " --until 0.002 --quiet --out " + quoted(run.string()), scratch.path()).exit_code,
+      0);
   EXPECT_FALSE(fs::exists(staging)) << "cleared by the next run";
   EXPECT_NE(read_text(run / "summary.json").find("\"end_time_s\": 0.002"), std::string::npos);
 }

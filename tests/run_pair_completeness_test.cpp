@@ -82,10 +82,11 @@ TYPED_TEST(RunPairCompleteness, EveryNearPairIsListedAtEveryStepOfAShakenRun) {
   const long steps = 6000;  // 30 ms: the powder leaves its placement and packs against a base
   const Audit audit = audit_run(sim, interaction, steps);
   const auto& list = sim.neighbor_list();
-  std::printf("shaken run: %ld steps audited, %ld near pairs (%ld overlapping), %d builds, %ld renumberings, %ld "
-              "rebuild tests passed by the escape check\n",
-              audit.steps, audit.near_pairs, audit.overlapping_pairs, list.builds(), sim.renumberings(),
-              list.kept_by_escape_check());
+  std::printf(
+      "shaken run: %ld steps audited, %ld near pairs (%ld overlapping), %d builds, %ld renumberings, %ld "
+      "rebuild tests passed by the escape check\n",
+      audit.steps, audit.near_pairs, audit.overlapping_pairs, list.builds(), sim.renumberings(),
+      list.kept_by_escape_check());
   EXPECT_EQ(audit.missed, 0) << "first: " << audit.first_miss;
   // The audit saw what it is for: contacts and near pairs at every stage, the list rebuilt
   // and renumbered many times, and the escape check keeping the list.
@@ -110,16 +111,18 @@ TYPED_TEST(RunPairCompleteness, EveryNearPairIsListedWithGrainsOfOneToThreeDiame
   const double interaction = interaction_radius_of(config);
   ASSERT_DOUBLE_EQ(interaction, 0.9e-3);
   const auto radii = host_values(sim.device_state().powder.radius);
-  const long big = std::count(radii.begin(), radii.end(), 0.45e-3), small = std::count(radii.begin(), radii.end(), 0.15e-3);
+  const long big = std::count(radii.begin(), radii.end(), 0.45e-3),
+             small = std::count(radii.begin(), radii.end(), 0.15e-3);
   EXPECT_EQ(big + small, 600);
   EXPECT_GT(big, 250);
   EXPECT_GT(small, 250);
   const long steps = 3000;
   const Audit audit = audit_run(sim, interaction, steps);
   const auto& list = sim.neighbor_list();
-  std::printf("polydisperse shaken run: %ld big and %ld small grains, %ld steps audited, %ld near pairs (%ld "
-              "overlapping), %d builds, %ld renumberings\n",
-              big, small, audit.steps, audit.near_pairs, audit.overlapping_pairs, list.builds(), sim.renumberings());
+  std::printf(
+      "polydisperse shaken run: %ld big and %ld small grains, %ld steps audited, %ld near pairs (%ld "
+      "overlapping), %d builds, %ld renumberings\n",
+      big, small, audit.steps, audit.near_pairs, audit.overlapping_pairs, list.builds(), sim.renumberings());
   EXPECT_EQ(audit.missed, 0) << "first: " << audit.first_miss;
   EXPECT_GT(audit.overlapping_pairs, 10 * steps);
   EXPECT_GT(list.builds(), 10);

@@ -4,6 +4,8 @@
 // sums; the ignited grain and the grain the ball hit hardest are the same grains. The
 // Morton order itself is a permutation, the same on every backend, and puts grains near in
 // space near in memory.
+#include "kernels/spatial_order.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Kokkos_Core.hpp>
@@ -12,14 +14,12 @@
 #include <random>
 #include <vector>
 
-#include "kernels/counting_sort.hpp"
-#include "kernels/spatial_order.hpp"
-#include "test_support.hpp"
-
 #include "engine/simulation.hpp"
+#include "kernels/counting_sort.hpp"
 #include "model/config.hpp"
 #include "model/config_override.hpp"
 #include "test_paths.hpp"
+#include "test_support.hpp"
 
 namespace millfire::test {
 namespace {
@@ -82,8 +82,8 @@ template <class ExecSpace, class Bins>
 std::pair<HostIndices, HostIndices> sorted_into_bins(const Bins& bin, int bins, int one_pass_up_to) {
   const int n = static_cast<int>(bin.extent(0));
   Kokkos::View<int*, typename ExecSpace::memory_space> start("start", bins + 1), members("members", n);
-  sort_into_bins(ExecSpace(), "millfire::test::sort", n, KOKKOS_LAMBDA(int i) { return bin(i); }, start, members,
-                 one_pass_up_to);
+  sort_into_bins(
+      ExecSpace(), "millfire::test::sort", n, KOKKOS_LAMBDA(int i) { return bin(i); }, start, members, one_pass_up_to);
   return std::make_pair(Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), start),
                         Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), members));
 }
@@ -129,7 +129,8 @@ TYPED_TEST(SpatialOrderOnBackend, MortonOrderIsAPermutationThatKeepsNeighboursNe
   for (int i = 0; i < n; ++i)
     for (int d = 0; d < 3; ++d) host(i, d) = u(rng);
   Kokkos::deep_copy(position, host);
-  const auto order = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), space_filling_order(TypeParam(), position, g));
+  const auto order =
+      Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), space_filling_order(TypeParam(), position, g));
   const auto serial_position = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), position);
   const auto serial_order = space_filling_order(Kokkos::Serial(), serial_position, g);
   std::vector<int> seen(n, 0);

@@ -15,10 +15,10 @@
 
 namespace millfire::test {
 
-inline constexpr double ball_mass = 8e-3, ball_radius = 6.2e-3;      // the paper's ball
-inline constexpr double grain_mass = 7e-7, grain_radius = 0.3e-3;    // the paper's grain
-inline constexpr double approach_speed = 1.0;                        // m/s
-inline const VialGeometry big_vial{50e-3, 100e-3};                   // radius, half-length: walls far away
+inline constexpr double ball_mass = 8e-3, ball_radius = 6.2e-3;    // the paper's ball
+inline constexpr double grain_mass = 7e-7, grain_radius = 0.3e-3;  // the paper's grain
+inline constexpr double approach_speed = 1.0;                      // m/s
+inline const VialGeometry big_vial{50e-3, 100e-3};                 // radius, half-length: walls far away
 
 struct HostBodies {
   std::vector<std::array<double, 3>> powder_r, powder_v, ball_r, ball_v, powder_f, ball_f;
@@ -48,7 +48,7 @@ inline std::array<double, 3> sub3(const std::array<double, 3>& a, const std::arr
 
 // Body 1 at p1 approaching body 2 at p2 along n, both free spheres.
 inline Collision sphere_pair(std::string name, PairType type, BodySpec a, BodySpec b, std::array<double, 3> n,
-                      bool a_is_ball, bool b_is_ball, double gap, double speed = approach_speed) {
+                             bool a_is_ball, bool b_is_ball, double gap, double speed = approach_speed) {
   const double m_star = a.mass * b.mass / (a.mass + b.mass);
   // Centre of mass at rest at the origin; relative speed `speed` along -n for a.
   const double reach = a.radius + b.radius + gap;
@@ -177,6 +177,5 @@ Measured collide(const Collision& c, const ContactLaws& laws, double dt, const F
   m.peak_force = peak_force;
   return m;
 }
-
 
 }  // namespace millfire::test

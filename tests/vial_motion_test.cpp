@@ -2,12 +2,12 @@
 // velocity, acceleration, angular velocity and angular acceleration equal central finite
 // differences of the pose (position c(t), orientation Q(t), with dQ/dt = [w]x Q).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
-#include <unistd.h>
 
 #include "engine/frame_terms.hpp"
 #include "model/config.hpp"
@@ -28,8 +28,8 @@ struct TableSample {
 };
 TableSample table_pose(double t, double f) {
   const double w = 2 * M_PI * f;
-  return {20e-3 * std::sin(w * t), 4e-3 * std::cos(w * t), 3e-3 * std::sin(2 * w * t + 0.3),
-          0.10 * std::sin(w * t), 0.05 * std::sin(2 * w * t), 0.20 * std::cos(w * t) + 0.1};
+  return {20e-3 * std::sin(w * t), 4e-3 * std::cos(w * t),     3e-3 * std::sin(2 * w * t + 0.3),
+          0.10 * std::sin(w * t),  0.05 * std::sin(2 * w * t), 0.20 * std::cos(w * t) + 0.1};
 }
 
 class TableFile {
@@ -81,15 +81,13 @@ void expect_consistent_with_finite_differences(const VialMotion& motion) {
     dw_scale = std::max(dw_scale, k.angular_acceleration.norm());
     v_err = std::max(v_err, ((kp.position - km.position) / (2 * h1) - k.velocity).norm());
     a_err = std::max(a_err, ((kp.velocity - km.velocity) / (2 * h1) - k.acceleration).norm());
-    a2_err = std::max(a2_err,
-                      ((kp2.position - 2 * k.position + km2.position) / (h2 * h2) - k.acceleration).norm());
+    a2_err = std::max(a2_err, ((kp2.position - 2 * k.position + km2.position) / (h2 * h2) - k.acceleration).norm());
     const Eigen::Matrix3d dQ = (kp.orientation - km.orientation) / (2 * h1);
     w_err = std::max(w_err, (unskew(dQ * k.orientation.transpose()) - k.angular_velocity).norm());
     // dQ Q^T must be antisymmetric: Q stays a rotation.
     const Eigen::Matrix3d S = dQ * k.orientation.transpose();
     w_err = std::max(w_err, 0.5 * (S + S.transpose()).norm());
-    dw_err = std::max(dw_err,
-                      ((kp.angular_velocity - km.angular_velocity) / (2 * h1) - k.angular_acceleration).norm());
+    dw_err = std::max(dw_err, ((kp.angular_velocity - km.angular_velocity) / (2 * h1) - k.angular_acceleration).norm());
     ortho_err = std::max(ortho_err, (k.orientation.transpose() * k.orientation - Eigen::Matrix3d::Identity()).norm());
     ortho_err = std::max(ortho_err, std::fabs(k.orientation.determinant() - 1));
   }
@@ -140,10 +138,10 @@ TEST(VialMotion, TableInterpolatesItsSamplesAndIsPeriodic) {
     const TableSample s = table_pose(t, p.frequency);
     const RigidKinematics k = motion->at(t);
     EXPECT_LT((k.position - Eigen::Vector3d(s.x, s.y, s.z)).norm(), 1e-12);
-    const Eigen::Matrix3d Q = (Eigen::AngleAxisd(s.yaw, Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(s.pitch, Eigen::Vector3d::UnitY()) *
-                               Eigen::AngleAxisd(s.roll, Eigen::Vector3d::UnitX()))
-                                  .toRotationMatrix();
+    const Eigen::Matrix3d Q =
+        (Eigen::AngleAxisd(s.yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(s.pitch, Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(s.roll, Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
     EXPECT_LT((k.orientation - Q).norm(), 1e-12);
     const RigidKinematics later = motion->at(t + 2 * T + 0.37 * T), same = motion->at(t + 0.37 * T);
     EXPECT_LT((later.position - same.position).norm(), 1e-12);

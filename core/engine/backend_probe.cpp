@@ -1,7 +1,8 @@
 #include "engine/backend_probe.hpp"
 
-#include <Kokkos_Core.hpp>
 #include <fmt/format.h>
+
+#include <Kokkos_Core.hpp>
 
 #include "engine/simulation.hpp"
 

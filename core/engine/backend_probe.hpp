@@ -7,10 +7,10 @@
 namespace millfire {
 
 struct BackendProbe {
-  std::string backend;  // "serial", "openmp", "cuda"
-  std::string device;   // what runs it: threads, or the GPU's name and compute capability
-  bool passed = false;  // the kernel's sum came back right
-  double launch_us = 0; // mean wall time of a small kernel and its fence, microseconds
+  std::string backend;   // "serial", "openmp", "cuda"
+  std::string device;    // what runs it: threads, or the GPU's name and compute capability
+  bool passed = false;   // the kernel's sum came back right
+  double launch_us = 0;  // mean wall time of a small kernel and its fence, microseconds
 };
 
 // Kokkos must be initialised (KokkosSession).

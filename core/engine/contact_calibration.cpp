@@ -80,7 +80,8 @@ ContactLaws contact_laws_from(const ContactParams& p) {
   }
   for (int m1 = 0; m1 < balls.count(); ++m1)
     for (int m2 = m1; m2 < balls.count(); ++m2)
-      if (m2 > 0) laws[ContactLaws::ball_pair_slot(m1, m2)] = law_with(params(PairType::ball_ball), balls.with_ball[m1][m2]);
+      if (m2 > 0)
+        laws[ContactLaws::ball_pair_slot(m1, m2)] = law_with(params(PairType::ball_ball), balls.with_ball[m1][m2]);
   return laws;
 }
 

@@ -59,9 +59,10 @@ std::string divergence_message(const RunConfig& c, const HealthFindings& grains,
   }
   std::string line = fmt::format("run diverged {}: {}", when, what);
   if (!nearest.empty())
-    line += fmt::format("; contact.{} is nearest its limits for run.time_step_s = {:g} (dt = {:.3g} t_c, dt g_n/m* = "
-                        "{:.3g}): lower run.time_step_s, or make contact.{} softer or less damped",
-                        nearest, dt, period_share, damping_share, nearest);
+    line += fmt::format(
+        "; contact.{} is nearest its limits for run.time_step_s = {:g} (dt = {:.3g} t_c, dt g_n/m* = "
+        "{:.3g}): lower run.time_step_s, or make contact.{} softer or less damped",
+        nearest, dt, period_share, damping_share, nearest);
   else
     line += fmt::format(": lower run.time_step_s = {:g}", dt);
   return line;

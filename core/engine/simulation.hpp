@@ -24,7 +24,7 @@ struct StageTimes {
 
 struct SettlingResult {
   long steps = 0;
-  double settling_time = 0;   // s of simulated settling
+  double settling_time = 0;  // s of simulated settling
   double kinetic_energy_per_body = 0;
   bool converged = false;
 };
@@ -58,9 +58,9 @@ class Simulation {
   virtual const VialMotion& motion() const = 0;
 
   // The reaction's start (run/ignition_schedule.hpp).
-  virtual void ignite(int particle) = 0;             // at the current time
-  virtual void track_ball_hits(bool on) = 0;        // max ball-particle force per particle
-  virtual int hardest_hit_particle() = 0;           // -1 if none was hit while tracking
+  virtual void ignite(int particle) = 0;      // at the current time
+  virtual void track_ball_hits(bool on) = 0;  // max ball-particle force per particle
+  virtual int hardest_hit_particle() = 0;     // -1 if none was hit while tracking
 
   // Copies out, in the grains' own numbering, and a restart from one.
   virtual HostState copy_state(StateParts parts = StateParts::bodies) const = 0;
@@ -77,7 +77,7 @@ class Simulation {
   // The backend and what the steps cost.
   virtual BackendInfo backend() const = 0;
   virtual StageTimes stage_times() const = 0;
-  virtual void set_stage_timing(bool fenced) = 0;   // fence after each stage to attribute time
+  virtual void set_stage_timing(bool fenced) = 0;  // fence after each stage to attribute time
 };
 
 // "serial" | "openmp" | "cuda" (those compiled in); empty = the fastest available.

@@ -88,10 +88,10 @@ class SimulationOn final : public Simulation {
         throw;
       }
       r.steps += check_every;
-      r.kinetic_energy_per_body = (kinetic_energy(exec_, sys_.state.powder) + kinetic_energy(exec_, sys_.state.balls) +
-                                   rotational_energy(exec_, sys_.state.powder) +
-                                   rotational_energy(exec_, sys_.state.balls)) /
-                                  bodies;
+      r.kinetic_energy_per_body =
+          (kinetic_energy(exec_, sys_.state.powder) + kinetic_energy(exec_, sys_.state.balls) +
+           rotational_energy(exec_, sys_.state.powder) + rotational_energy(exec_, sys_.state.balls)) /
+          bodies;
       if (r.kinetic_energy_per_body < config_.settling.kinetic_energy_per_body && r.steps >= 2 * check_every) {
         r.converged = true;
         break;
@@ -256,7 +256,8 @@ class SimulationOn final : public Simulation {
     copy_in(c.conversion, r.conversion);
     copy_in(c.temperature, r.temperature);
     if (c.hardest_hit.size() != sys_.hardest_hit.extent(0))
-      sys_.hardest_hit = Kokkos::View<double*, memory_space>("millfire::reaction::ball_hit_force", c.hardest_hit.size());
+      sys_.hardest_hit =
+          Kokkos::View<double*, memory_space>("millfire::reaction::ball_hit_force", c.hardest_hit.size());
     copy_in(c.hardest_hit, sys_.hardest_hit);
     auto& i = sys_.impacts;
     copy_in_by_element(c.impact_in_contact, i.in_contact);
@@ -447,10 +448,12 @@ class SimulationOn final : public Simulation {
       Kokkos::deep_copy(b.radius, rad);
       Kokkos::deep_copy(b.mass, mass);
     };
-    fill(sys_.state.powder, p.powder_position, [&](size_t i) { return p.powder_radius[i]; },
-         [&](size_t i) { return grain_mass(config_.powder, 2 * p.powder_radius[i]); });
-    fill(sys_.state.balls, p.ball_position, [&](size_t i) { return 0.5 * config_.balls[i].diameter; },
-         [&](size_t i) { return config_.balls[i].mass; });
+    fill(
+        sys_.state.powder, p.powder_position, [&](size_t i) { return p.powder_radius[i]; },
+        [&](size_t i) { return grain_mass(config_.powder, 2 * p.powder_radius[i]); });
+    fill(
+        sys_.state.balls, p.ball_position, [&](size_t i) { return 0.5 * config_.balls[i].diameter; },
+        [&](size_t i) { return config_.balls[i].mass; });
   }
   template <class View, class T>
   static void copy_in(const std::vector<T>& in, const View& v) {

@@ -40,7 +40,9 @@ class ArchiveWriter {
  private:
   template <class T>
   static std::uint8_t kind_of() {
-    return static_cast<std::uint8_t>((std::is_floating_point_v<T> ? 0x40 : std::is_signed_v<T> ? 0x20 : 0x10) |
+    return static_cast<std::uint8_t>((std::is_floating_point_v<T> ? 0x40
+                                      : std::is_signed_v<T>       ? 0x20
+                                                                  : 0x10) |
                                      sizeof(T));
   }
   void tag(std::uint8_t kind, std::uint64_t count);

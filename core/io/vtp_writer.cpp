@@ -18,15 +18,17 @@ void write_vtp_snapshot(const std::filesystem::path& path, const HostState& s) {
   out.reserve(n * 96 + 1024);
   auto append = [&](const std::string& x) { out += x; };
   auto append_vectors = [&](const std::vector<double>& v, size_t count) {  // one xyz row each
-    for (size_t i = 0; i < count; ++i) append(fmt::format("{:.9g} {:.9g} {:.9g}\n", v[3 * i], v[3 * i + 1], v[3 * i + 2]));
+    for (size_t i = 0; i < count; ++i)
+      append(fmt::format("{:.9g} {:.9g} {:.9g}\n", v[3 * i], v[3 * i + 1], v[3 * i + 2]));
   };
-  append(fmt::format("<?xml version=\"1.0\"?>\n<!-- millfire snapshot, vial frame, SI units; time_s={:.9g} -->\n"
-                     "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n"
-                     "<FieldData><DataArray type=\"Float64\" Name=\"TIME\" NumberOfTuples=\"1\" format=\"ascii\">{:.12g}"
-                     "</DataArray></FieldData>\n"
-                     "<Piece NumberOfPoints=\"{}\" NumberOfVerts=\"{}\">\n<Points>\n"
-                     "<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n",
-                     s.time, s.time, n, n));
+  append(
+      fmt::format("<?xml version=\"1.0\"?>\n<!-- millfire snapshot, vial frame, SI units; time_s={:.9g} -->\n"
+                  "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n"
+                  "<FieldData><DataArray type=\"Float64\" Name=\"TIME\" NumberOfTuples=\"1\" format=\"ascii\">{:.12g}"
+                  "</DataArray></FieldData>\n"
+                  "<Piece NumberOfPoints=\"{}\" NumberOfVerts=\"{}\">\n<Points>\n"
+                  "<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n",
+                  s.time, s.time, n, n));
   append_vectors(s.powder_position, np);
   append_vectors(s.ball_position, nb);
   append("</DataArray>\n</Points>\n<PointData Scalars=\"temperature\">\n");
@@ -72,7 +74,8 @@ HostState read_vtp_snapshot(const std::filesystem::path& path) {
   const std::string text = buffer.str();
   auto section = [&](const std::string& opening) {
     const size_t a = text.find(opening);
-    if (a == std::string::npos) throw std::runtime_error(path.string() + ": not a millfire snapshot (no " + opening + ")");
+    if (a == std::string::npos)
+      throw std::runtime_error(path.string() + ": not a millfire snapshot (no " + opening + ")");
     const size_t b = text.find('>', a) + 1, e = text.find("</DataArray>", b);
     std::vector<double> values;
     std::istringstream s(text.substr(b, e - b));

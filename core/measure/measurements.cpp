@@ -1,9 +1,9 @@
 #include "measure/measurements.hpp"
 
-#include "measure/ignition_peaks.hpp"
-
 #include <algorithm>
 #include <cmath>
+
+#include "measure/ignition_peaks.hpp"
 
 namespace millfire {
 
@@ -54,8 +54,10 @@ std::vector<double> vial_reversals(const VialMotion& motion, double begin, doubl
       double a = t0, b = t1, va = v0;
       for (int k = 0; k < 60; ++k) {
         const double m = 0.5 * (a + b), vm = motion.at(m).axial_velocity();
-        if ((vm < 0) == (va < 0)) a = m, va = vm;
-        else b = m;
+        if ((vm < 0) == (va < 0))
+          a = m, va = vm;
+        else
+          b = m;
       }
       out.push_back(0.5 * (a + b));
     }

@@ -12,12 +12,12 @@ namespace millfire {
 // The balls' impacts on the vial (the paper's impacts), and apart from them those between
 // two balls.
 struct ImpactStatistics {
-  long impacts = 0;                  // counted ones on a wall: t_in >= from_time, speed >= speed_threshold
+  long impacts = 0;  // counted ones on a wall: t_in >= from_time, speed >= speed_threshold
   double mean_speed = 0, mean_restitution = 0;
   double speed_spread = 0, restitution_spread = 0;  // standard deviations
   long side_impacts = 0, base_impacts = 0;
-  long ball_ball_impacts = 0;        // counted ones between two balls
-  double ball_ball_mean_speed = 0;   // their mean relative normal speed before the touch, m/s
+  long ball_ball_impacts = 0;       // counted ones between two balls
+  double ball_ball_mean_speed = 0;  // their mean relative normal speed before the touch, m/s
 };
 // Over the impacts that open at or after `from_time` (the steady flow's start) at
 // `speed_threshold` or faster (between balls: relative speed).
@@ -28,9 +28,9 @@ std::vector<double> vial_reversals(const VialMotion& motion, double begin, doubl
 
 struct ReactionFigures {
   int particles = 0, ignited = 0;
-  double first_ignition = -1;        // s
+  double first_ignition = -1;               // s
   double time_to_50 = -1, time_to_95 = -1;  // s after the first ignition (-1: not reached)
-  double cycles_to_95 = -1;          // time_to_95 * frequency
+  double cycles_to_95 = -1;                 // time_to_95 * frequency
 };
 ReactionFigures reaction_figures(const std::vector<double>& ignition_time, double frequency);
 

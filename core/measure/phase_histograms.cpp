@@ -81,8 +81,8 @@ void PhaseHistograms::finish(const std::filesystem::path& run_dir) {
     const auto frac = fractions(static_cast<int>(j));
     for (int b = 0; b < bins_; ++b)
       f.write(fmt::format("{:.4f},{:.7f},{},{},{:.7g},{:.7g},{}\n", params_.phases[j], params_.phases[j] * period_,
-                          samples_[j], csv_value(mean_stroke_position(static_cast<int>(j))),
-                          -half_length_ + b * width, -half_length_ + (b + 1) * width, csv_value(frac[b])));
+                          samples_[j], csv_value(mean_stroke_position(static_cast<int>(j))), -half_length_ + b * width,
+                          -half_length_ + (b + 1) * width, csv_value(frac[b])));
   }
   f.commit();
 }

@@ -14,9 +14,9 @@ namespace millfire {
 
 struct PhaseHistogramParams {
   std::vector<double> phases{0.0, 0.25, 0.5, 0.75};  // fractions of the vial period
-  double bin_width = 1e-3;   // m along the vial axis (58 bins over the paper's 58 mm vial)
-  double start_time = -1;    // s; < 0: output.steady_state_start_s
-  double phase_tolerance = 0.01;  // fraction of a period: a sample further off its phase is dropped
+  double bin_width = 1e-3;                           // m along the vial axis (58 bins over the paper's 58 mm vial)
+  double start_time = -1;                            // s; < 0: output.steady_state_start_s
+  double phase_tolerance = 0.01;                     // fraction of a period: a sample further off its phase is dropped
 };
 
 // Counts of vial-frame x (xyz-interleaved positions) in `bins` equal bins over

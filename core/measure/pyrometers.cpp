@@ -53,8 +53,9 @@ PyrometerReading Pyrometer::read(const HostState& s, const RigidKinematics& vial
   const size_t n = s.temperature.size();
   for (size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d lab =
-        vial.orientation * Eigen::Vector3d(s.powder_position[3 * i], s.powder_position[3 * i + 1],
-                                           s.powder_position[3 * i + 2]) + vial.position;
+        vial.orientation *
+            Eigen::Vector3d(s.powder_position[3 * i], s.powder_position[3 * i + 1], s.powder_position[3 * i + 2]) +
+        vial.position;
     const Eigen::Vector3d off = lab - centre_;
     if ((off - off.dot(direction_) * direction_).squaredNorm() > spec_.spot_radius * spec_.spot_radius) continue;
     const double a = i < s.powder_radius.size() ? s.powder_radius[i] : 0.3e-3, T = s.temperature[i];
@@ -69,7 +70,8 @@ PyrometerReading Pyrometer::read(const HostState& s, const RigidKinematics& vial
   }
   double T = NAN;
   if (spec_.model == PyrometerModel::ratio) {
-    if (s2 >= spec_.min_fill * spot_area * e * planck_radiance(l2, spec_.min_temperature)) T = ratio_temperature(s1 / s2, l1, l2);
+    if (s2 >= spec_.min_fill * spot_area * e * planck_radiance(l2, spec_.min_temperature))
+      T = ratio_temperature(s1 / s2, l1, l2);
   } else if (area > 0) {
     T = brightness_temperature(s1 / (e * std::max(spot_area, area)), l1);
   }
@@ -96,8 +98,7 @@ void Pyrometers::observe(const HostState& state, const RigidKinematics& vial) {
 void Pyrometers::finish(const std::filesystem::path& run_dir) {
   AtomicFile f(run_dir / "pyrometers.csv");
   std::string header = "time_s,vial_stroke_position_m";
-  for (const auto& p : instruments_)
-    header += fmt::format(",{0}_temperature_K,{0}_hot_grains,{0}_fill", p.spec().name);
+  for (const auto& p : instruments_) header += fmt::format(",{0}_temperature_K,{0}_hot_grains,{0}_fill", p.spec().name);
   f.write(header + "\n");
   for (const auto& row : rows_) f.write(row);
   f.commit();

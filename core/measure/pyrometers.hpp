@@ -33,14 +33,14 @@ enum class PyrometerModel { ratio, single };
 
 struct PyrometerSpec {
   std::string name;
-  double min_temperature = 873, max_temperature = 1873;  // K
-  Eigen::Vector3d spot_centre = Eigen::Vector3d::Zero();          // m, mean vial frame
-  Eigen::Vector3d view_direction = Eigen::Vector3d(0, 0, -1);     // mean vial frame: from above
-  double spot_radius = 5e-3;            // m (assumed: the paper gives no spot size)
+  double min_temperature = 873, max_temperature = 1873;        // K
+  Eigen::Vector3d spot_centre = Eigen::Vector3d::Zero();       // m, mean vial frame
+  Eigen::Vector3d view_direction = Eigen::Vector3d(0, 0, -1);  // mean vial frame: from above
+  double spot_radius = 5e-3;                                   // m (assumed: the paper gives no spot size)
   PyrometerModel model = PyrometerModel::ratio;
   double wavelength_1 = 0.90e-6, wavelength_2 = 1.05e-6;  // m (assumed: a Si two-colour pair)
-  double emissivity = 0.8;              // grey body (cancels in ratio mode)
-  double min_fill = 0.01;               // ratio: least signal, as a fraction of a spot filled at T_min
+  double emissivity = 0.8;                                // grey body (cancels in ratio mode)
+  double min_fill = 0.01;  // ratio: least signal, as a fraction of a spot filled at T_min
 };
 
 struct PyrometerParams {
@@ -48,8 +48,8 @@ struct PyrometerParams {
       PyrometerSpec{"pyrometer_873_1873", 873, 1873},
       PyrometerSpec{"pyrometer_1273_2873", 1273, 2873},
   };
-  double interval = 1e-4;   // s between readings
-  double start_time = -1;   // s; < 0: reaction.ignition_start_time_s (nothing glows before)
+  double interval = 1e-4;  // s between readings
+  double start_time = -1;  // s; < 0: reaction.ignition_start_time_s (nothing glows before)
 };
 
 // Planck's spectral radiance, W / (m^2 sr m).

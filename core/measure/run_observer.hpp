@@ -4,7 +4,6 @@
 #include <filesystem>
 
 #include "io/binary_archive.hpp"
-
 #include "model/host_state.hpp"
 #include "model/vial_motion.hpp"
 

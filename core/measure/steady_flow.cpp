@@ -41,8 +41,8 @@ double chi_square_point(int dof) {
   return k * std::pow(1 - c + z * std::sqrt(c), 3);
 }
 
-SteadyFlowAnalysis steady_flow_analysis(const std::vector<double>& times,
-                                        const std::vector<std::vector<double>>& h, const SteadyFlowParams& p) {
+SteadyFlowAnalysis steady_flow_analysis(const std::vector<double>& times, const std::vector<std::vector<double>>& h,
+                                        const SteadyFlowParams& p) {
   SteadyFlowAnalysis a;
   const size_t K = std::min(times.size(), h.size()), W = static_cast<size_t>(std::max(1, p.window));
   a.change.assign(K, NAN);
@@ -114,22 +114,25 @@ void SteadyFlow::finish(const std::filesystem::path& run_dir) {
   for (int b = 0; b < params_.bins; ++b) header += fmt::format(",bin{}", b);
   f.write(header + "\n");
   for (size_t k = 0; k < times_.size(); ++k) {
-    std::string row = fmt::format("{},{:.7f},{},{},{},{},{}", k, times_[k], csv_value(a.change[k], "{:.6g}"),
-                                  csv_value(a.distance[k], "{:.6g}"), csv_value(a.drift[k], "{:.6g}"),
-                                  csv_value(a.limit, "{:.6g}"),
-                                  a.first_steady_cycle >= 0 && static_cast<int>(k) >= a.first_steady_cycle ? 1 : 0);
+    std::string row =
+        fmt::format("{},{:.7f},{},{},{},{},{}", k, times_[k], csv_value(a.change[k], "{:.6g}"),
+                    csv_value(a.distance[k], "{:.6g}"), csv_value(a.drift[k], "{:.6g}"), csv_value(a.limit, "{:.6g}"),
+                    a.first_steady_cycle >= 0 && static_cast<int>(k) >= a.first_steady_cycle ? 1 : 0);
     for (double x : histograms_[k]) row += "," + csv_value(x, "{:.5g}");
     f.write(row + "\n");
   }
   f.commit();
   write_file_atomically(
       run_dir / "steady_flow.json",
-      fmt::format("{{\n  \"time_to_steady_flow_s\": {},\n  \"determined\": {},\n  \"reached\": {},\n"
-                  "  \"end_drift\": {},\n  \"criterion\": \"no drift over the last {} cycles, and {}-cycle averages of the axial histogram at phase {:g} ({} bins) agree with the "
-                  "last {} cycles from then on: within the chi-square point (probability 1e-5) of the run's "
-                  "cycle-to-cycle scatter, or within {:g} in L1\",\n  \"cycles_sampled\": {},\n  \"min_cycles\": {}\n}}\n",
-                  json_value(a.time), a.judged, a.reached, json_value(a.end_drift, "{:.4g}"), 2 * params_.window, params_.window, params_.phase, params_.bins, params_.window,
-                  params_.threshold, times_.size(), params_.min_cycles));
+      fmt::format(
+          "{{\n  \"time_to_steady_flow_s\": {},\n  \"determined\": {},\n  \"reached\": {},\n"
+          "  \"end_drift\": {},\n  \"criterion\": \"no drift over the last {} cycles, and {}-cycle averages of the "
+          "axial histogram at phase {:g} ({} bins) agree with the "
+          "last {} cycles from then on: within the chi-square point (probability 1e-5) of the run's "
+          "cycle-to-cycle scatter, or within {:g} in L1\",\n  \"cycles_sampled\": {},\n  \"min_cycles\": {}\n}}\n",
+          json_value(a.time), a.judged, a.reached, json_value(a.end_drift, "{:.4g}"), 2 * params_.window,
+          params_.window, params_.phase, params_.bins, params_.window, params_.threshold, times_.size(),
+          params_.min_cycles));
 }
 
 }  // namespace millfire

@@ -42,14 +42,14 @@ double l1_distance(const std::vector<double>& a, const std::vector<double>& b);
 double sampling_noise_l1(const std::vector<double>& p, long n);
 
 struct SteadyFlowAnalysis {
-  std::vector<double> change;     // L1(h_k, h_{k-1}); NaN for k = 0 (for information)
-  std::vector<double> distance;   // L1(A_k, R); NaN where the window reaches the last W cycles
-  std::vector<double> drift;      // Q_k over the chi-square point: above 1, the window differs from the end
-  double end_drift = NAN;         // Q of the last 2W cycles' slopes over the same point: above 1, "not reached"
+  std::vector<double> change;    // L1(h_k, h_{k-1}); NaN for k = 0 (for information)
+  std::vector<double> distance;  // L1(A_k, R); NaN where the window reaches the last W cycles
+  std::vector<double> drift;     // Q_k over the chi-square point: above 1, the window differs from the end
+  double end_drift = NAN;        // Q of the last 2W cycles' slopes over the same point: above 1, "not reached"
   double limit = 1;
-  bool judged = false;            // enough cycles for a verdict
-  bool reached = false;           // steady flow found
-  double time = -1;               // s; -1: not reached or not judged
+  bool judged = false;   // enough cycles for a verdict
+  bool reached = false;  // steady flow found
+  double time = -1;      // s; -1: not reached or not judged
   int first_steady_cycle = -1;
 };
 SteadyFlowAnalysis steady_flow_analysis(const std::vector<double>& times,

@@ -10,7 +10,7 @@
 namespace millfire {
 
 struct StrokeAxis {
-  Eigen::Vector3d mean_position = Eigen::Vector3d::Zero();        // lab, m
+  Eigen::Vector3d mean_position = Eigen::Vector3d::Zero();         // lab, m
   Eigen::Matrix3d mean_orientation = Eigen::Matrix3d::Identity();  // vial frame at the mean pose -> lab
   Eigen::Vector3d axis() const { return mean_orientation.col(0); }
   double stroke_position(const RigidKinematics& vial) const {  // m along the mean axis

@@ -1,11 +1,11 @@
 #include "model/contact_durations.hpp"
 
-#include "model/grain_sizes.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+
+#include "model/grain_sizes.hpp"
 
 namespace millfire {
 
@@ -74,7 +74,8 @@ std::vector<HertzBodies> hertz_ball_contacts(const RunConfig& c, int t, double g
     const double m = c.balls[i].mass, a = 0.5 * c.balls[i].diameter;
     if (t == 0) out.push_back({m, vial_side_radius(a, vial_radius), materials.with_vial[of[i]].effective_modulus});
     if (t == 2)
-      out.push_back({m * grain / (m + grain), a * a_grain / (a + a_grain), materials.with_powder[of[i]].effective_modulus});
+      out.push_back(
+          {m * grain / (m + grain), a * a_grain / (a + a_grain), materials.with_powder[of[i]].effective_modulus});
     for (size_t j = i + 1; t == 4 && j < c.balls.size(); ++j) {
       const double mj = c.balls[j].mass, aj = 0.5 * c.balls[j].diameter;
       out.push_back({m * mj / (m + mj), a * aj / (a + aj), materials.with_ball[of[i]][of[j]].effective_modulus});
@@ -108,7 +109,11 @@ std::vector<DurationCheck> contact_duration_checks(const RunConfig& c) {
   for (auto& b : c.balls) largest_ball = std::max(largest_ball, 0.5 * b.diameter);
   const double a_grain = 0.5 * smallest_grain, vial_radius = 0.5 * c.vial.diameter;
   auto r_star = [](double a, double b) { return a * b / (a + b); };
-  struct Case { int type; bool present; double m, R; };  // type: index into pair_names
+  struct Case {
+    int type;
+    bool present;
+    double m, R;
+  };  // type: index into pair_names
   const Case cases[] = {
       {0 /* ball_vial */, !c.balls.empty(), lightest_ball, vial_side_radius(largest_ball, vial_radius)},
       {1 /* particle_vial */, powder, grain, vial_side_radius(a_grain, vial_radius)},

@@ -9,7 +9,8 @@ namespace millfire {
 
 GrainSizeRange grain_size_range(const PowderParams& p) {
   switch (p.distribution) {
-    case SizeDistribution::monodisperse: return {p.diameter, p.diameter};
+    case SizeDistribution::monodisperse:
+      return {p.diameter, p.diameter};
     case SizeDistribution::normal:
       return {p.min_diameter > 0 ? p.min_diameter : p.diameter - 3 * p.diameter_sd,
               p.max_diameter > 0 ? p.max_diameter : p.diameter + 3 * p.diameter_sd};

@@ -17,7 +17,7 @@ GrainSizeRange grain_size_range(const PowderParams& powder);
 // powder.count diameters, largest first (the order of placement), m.
 std::vector<double> grain_diameters(const PowderParams& powder, unsigned long long seed);
 
-double grain_density(const PowderParams& powder);                  // kg/m^3
-double grain_mass(const PowderParams& powder, double diameter);    // kg (powder.mass at powder.diameter)
+double grain_density(const PowderParams& powder);                // kg/m^3
+double grain_mass(const PowderParams& powder, double diameter);  // kg (powder.mass at powder.diameter)
 
 }  // namespace millfire

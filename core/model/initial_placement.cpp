@@ -22,8 +22,10 @@ class OccupancyGrid {
  public:
   explicit OccupancyGrid(double cell) : cell_(cell) {}
   void add(const Sphere& s) {
-    if (2 * s.a > cell_ * (1 + 1e-9)) big_.push_back(s);  // larger than a cell: checked directly
-    else cells_[key(s.r)].push_back(s);
+    if (2 * s.a > cell_ * (1 + 1e-9))
+      big_.push_back(s);  // larger than a cell: checked directly
+    else
+      cells_[key(s.r)].push_back(s);
   }
   bool overlaps(const Sphere& s) const {
     for (const Sphere& b : big_)
@@ -75,9 +77,10 @@ Placement place_bodies(const RunConfig& c) {
         return s.r;
       }
     }
-    throw ConfigError(fmt::format("config error: could not place {} {} without overlap after {} tries; "
-                                  "use fewer bodies or a larger vial",
-                                  what, index, attempts));
+    throw ConfigError(
+        fmt::format("config error: could not place {} {} without overlap after {} tries; "
+                    "use fewer bodies or a larger vial",
+                    what, index, attempts));
   };
   for (const auto& b : c.balls)  // balls given a position first
     if (b.placed) grid.add({{b.position[0], b.position[1], b.position[2]}, 0.5 * b.diameter});

@@ -10,7 +10,7 @@ namespace millfire {
 
 struct Placement {
   std::vector<std::array<double, 3>> ball_position, powder_position;  // vial frame, m
-  std::vector<double> powder_radius;                                   // m (model/grain_sizes.hpp)
+  std::vector<double> powder_radius;                                  // m (model/grain_sizes.hpp)
 };
 
 // Throws ConfigError when the bodies cannot be placed without overlap.

@@ -1,9 +1,9 @@
 #include "model/neighbor_reach.hpp"
 
-#include "model/grain_sizes.hpp"
-
 #include <algorithm>
 #include <cmath>
+
+#include "model/grain_sizes.hpp"
 
 namespace millfire {
 

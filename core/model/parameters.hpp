@@ -8,14 +8,14 @@
 namespace millfire {
 
 struct RunParams {
-  double end_time = 1.2;   // s: the paper's relaxation (~1 s) plus the combustion window
-  double time_step = 5e-6; // s: the paper's dt
+  double end_time = 1.2;    // s: the paper's relaxation (~1 s) plus the combustion window
+  double time_step = 5e-6;  // s: the paper's dt
   unsigned long long seed = 1;
 };
 
 struct VialParams {
-  double length = 58e-3;    // m, inner (paper section 2)
-  double diameter = 38e-3;  // m, inner
+  double length = 58e-3;           // m, inner (paper section 2)
+  double diameter = 38e-3;         // m, inner
   std::string material = "steel";  // for Hertz contacts (docs/model.md section 4)
 };
 
@@ -34,19 +34,19 @@ inline std::map<std::string, Material> builtin_materials() {
 // axial stroke amplitude), Az and phi are assumptions, calibrated against the ball's mean
 // impact speed (section 9).
 struct MotionParams {
-  std::string model = "spex8000";  // spex8000 | harmonic | table
-  double frequency = 14.58;        // Hz (875 rpm)
-  double arm_length = 0.10;        // m, spex8000: fulcrum to vial centre (assumed)
-  double stroke_amplitude = 25e-3; // m, axial amplitude: R psi0 (spex8000), a (harmonic) (assumed)
-  double vertical_amplitude = 5e-3;// m, spex8000 figure-eight: z = Az sin(2wt + phi) (assumed)
-  double vertical_phase = 0;       // rad
-  std::string table_file;          // table: CSV of t_s,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad over one period
+  std::string model = "spex8000";    // spex8000 | harmonic | table
+  double frequency = 14.58;          // Hz (875 rpm)
+  double arm_length = 0.10;          // m, spex8000: fulcrum to vial centre (assumed)
+  double stroke_amplitude = 25e-3;   // m, axial amplitude: R psi0 (spex8000), a (harmonic) (assumed)
+  double vertical_amplitude = 5e-3;  // m, spex8000 figure-eight: z = Az sin(2wt + phi) (assumed)
+  double vertical_phase = 0;         // rad
+  std::string table_file;            // table: CSV of t_s,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad over one period
 };
 
 struct BallParams {
-  double mass = 8e-3;        // kg (paper section 3)
-  double diameter = 12.4e-3; // m
-  bool placed = false;       // true: start at `position` instead of a random spot
+  double mass = 8e-3;              // kg (paper section 3)
+  double diameter = 12.4e-3;       // m
+  bool placed = false;             // true: start at `position` instead of a random spot
   double position[3] = {0, 0, 0};  // m, vial frame
   std::string material = "steel";  // for Hertz contacts
 };
@@ -56,10 +56,14 @@ struct BallParams {
 enum class SizeDistribution { monodisperse, normal, lognormal, table };
 inline const char* size_distribution_name(SizeDistribution d) {
   switch (d) {
-    case SizeDistribution::normal: return "normal";
-    case SizeDistribution::lognormal: return "lognormal";
-    case SizeDistribution::table: return "table";
-    default: return "monodisperse";
+    case SizeDistribution::normal:
+      return "normal";
+    case SizeDistribution::lognormal:
+      return "lognormal";
+    case SizeDistribution::table:
+      return "table";
+    default:
+      return "monodisperse";
   }
 }
 inline SizeDistribution size_distribution_from(const std::string& name) {
@@ -74,14 +78,14 @@ struct PowderParams {
   double mass = 7e-7;        // kg (7e-4 g): of a grain of `diameter`
   double diameter = 0.6e-3;  // m: the diameter; normal: the mean; lognormal: the median
   SizeDistribution distribution = SizeDistribution::monodisperse;
-  double diameter_sd = 0;      // m, normal: standard deviation
-  double geometric_sd = 0;     // lognormal: geometric standard deviation (> 1)
-  double min_diameter = 0;     // m: truncation (0: mean - 3 sd, or median / gsd^3)
-  double max_diameter = 0;     // m: truncation (0: mean + 3 sd, or median * gsd^3)
+  double diameter_sd = 0;                      // m, normal: standard deviation
+  double geometric_sd = 0;                     // lognormal: geometric standard deviation (> 1)
+  double min_diameter = 0;                     // m: truncation (0: mean - 3 sd, or median / gsd^3)
+  double max_diameter = 0;                     // m: truncation (0: mean + 3 sd, or median * gsd^3)
   std::vector<double> table_diameters;         // m, table
   std::vector<double> table_number_fractions;  // table: relative numbers of grains
-  double density = 0;          // kg/m^3 (0: that of a grain of `mass` and `diameter`)
-  std::string material = "titanium";  // for Hertz contacts (the paper's powder is Ti + C)
+  double density = 0;                          // kg/m^3 (0: that of a grain of `mass` and `diameter`)
+  std::string material = "titanium";           // for Hertz contacts (the paper's powder is Ti + C)
 };
 
 // Eq. (1) from (e, t_c) or from (k_n, g_n); or the Hertz law from the two bodies' materials
@@ -94,18 +98,18 @@ enum class RollingModel { constant, epsd };
 
 struct PairParams {
   PairForm form = PairForm::restitution_duration;
-  double restitution = 0.5;       // e (the paper's e_n ~ 0.5 for the ball)
-  double contact_duration = 50e-6;// t_c, s (10 dt)
-  double stiffness = 0;           // k_n, N/m
-  double damping = 0;             // g_n, kg/s
-  double effective_modulus = 0;   // hertz: E* = 1 / ((1 - nu1^2)/E1 + (1 - nu2^2)/E2), Pa (from the materials)
+  double restitution = 0.5;         // e (the paper's e_n ~ 0.5 for the ball)
+  double contact_duration = 50e-6;  // t_c, s (10 dt)
+  double stiffness = 0;             // k_n, N/m
+  double damping = 0;               // g_n, kg/s
+  double effective_modulus = 0;     // hertz: E* = 1 / ((1 - nu1^2)/E1 + (1 - nu2^2)/E2), Pa (from the materials)
   // Friction and rotation (docs/model.md section 4): off at mu = mu_r = 0, the paper's model.
-  double friction = 0;                        // Coulomb mu
-  double tangential_stiffness_ratio = 2.0 / 7; // k_t / k_n, linear laws (2/7: the tangential period is the normal one)
-  double tangential_damping_ratio = 0.5;       // g_t / g_n, linear laws
-  double rolling_friction = 0;                 // mu_r: the rolling torque's limit mu_r R* F_n
+  double friction = 0;                          // Coulomb mu
+  double tangential_stiffness_ratio = 2.0 / 7;  // k_t / k_n, linear laws (2/7: the tangential period is the normal one)
+  double tangential_damping_ratio = 0.5;        // g_t / g_n, linear laws
+  double rolling_friction = 0;                  // mu_r: the rolling torque's limit mu_r R* F_n
   RollingModel rolling_model = RollingModel::constant;
-  double rolling_damping_ratio = 0.3;          // epsd: eta_r, the rolling dashpot's fraction of critical
+  double rolling_damping_ratio = 0.3;  // epsd: eta_r, the rolling dashpot's fraction of critical
   double effective_shear_modulus = 0;  // hertz: G* = 1 / ((2 - nu1)/G1 + (2 - nu2)/G2), Pa (from the materials)
 };
 
@@ -122,18 +126,18 @@ struct MaterialPairModuli {
 // order the balls first name them. PairParams::effective_modulus of ball_vial,
 // ball_particle and ball_ball is that of ball[0]'s material (index 0).
 struct BallMaterials {
-  static constexpr int max_materials = 3;   // the kernels' law slots (kernels/contact_law.hpp)
-  static constexpr int max_balls = 16;      // balls whose material the kernels tell apart (with 2 or more)
-  std::vector<int> of_ball;                               // per ball
-  std::vector<MaterialPairModuli> with_vial, with_powder; // [m]
-  std::vector<std::vector<MaterialPairModuli>> with_ball; // [m1][m2]
+  static constexpr int max_materials = 3;  // the kernels' law slots (kernels/contact_law.hpp)
+  static constexpr int max_balls = 16;     // balls whose material the kernels tell apart (with 2 or more)
+  std::vector<int> of_ball;                // per ball
+  std::vector<MaterialPairModuli> with_vial, with_powder;  // [m]
+  std::vector<std::vector<MaterialPairModuli>> with_ball;  // [m1][m2]
   int count() const { return static_cast<int>(with_vial.size()); }
 };
 
 struct ContactParams {
-  PairParams pair[5];             // indexed by PairType
-  bool clamp_attraction = true;   // clamp Eq. (1) at >= 0 (docs/model.md section 4)
-  BallMaterials ball_materials;   // derived from the materials, not read
+  PairParams pair[5];            // indexed by PairType
+  bool clamp_attraction = true;  // clamp Eq. (1) at >= 0 (docs/model.md section 4)
+  BallMaterials ball_materials;  // derived from the materials, not read
   // Some pair type has friction or rolling resistance: the bodies rotate.
   bool frictional() const {
     for (const PairParams& p : pair)
@@ -143,15 +147,15 @@ struct ContactParams {
 };
 
 struct NeighborParams {
-  double skin = 0.3e-3;  // m: list radius = max(2 a_max, d_ig) + skin (docs/performance.md: the measured best)
+  double skin = 0.3e-3;           // m: list radius = max(2 a_max, d_ig) + skin (docs/performance.md: the measured best)
   int reorder_every_builds = 20;  // renumber the grains in space order every n-th build (0: never)
 };
 
 struct SettlingParams {
-  std::string placement = "random";  // random sequential placement, seeded by run.seed
-  double max_time = 0.5;             // s of settling before giving up with a warning
+  std::string placement = "random";        // random sequential placement, seeded by run.seed
+  double max_time = 0.5;                   // s of settling before giving up with a warning
   double kinetic_energy_per_body = 1e-12;  // J: settled when the mean KE falls below this
-  double drag = 20;                  // 1/s: numerical drag while settling only (no friction in the model)
+  double drag = 20;                        // 1/s: numerical drag while settling only (no friction in the model)
 };
 
 enum class IgnitionStart { random_particle, hardest_hit };
@@ -160,32 +164,32 @@ struct ReactionParams {
   bool enabled = true;
   double rate_constant = 6.86e-2;
   double avrami_exponent = 1.65;
-  double time_unit = 1e-3;            // s (docs/model.md section 6: calibrated; t in s is far too slow)
-  double initial_temperature = 298;   // K
-  double maximum_temperature = 2183;  // K: the measured maximum (T_ad = 1991 K < T_ig)
-  double ignition_temperature = 1993; // K
-  double ignition_distance = 0.7e-3;  // m
+  double time_unit = 1e-3;             // s (docs/model.md section 6: calibrated; t in s is far too slow)
+  double initial_temperature = 298;    // K
+  double maximum_temperature = 2183;   // K: the measured maximum (T_ad = 1991 K < T_ig)
+  double ignition_temperature = 1993;  // K
+  double ignition_distance = 0.7e-3;   // m
   int check_interval_steps = 1;
-  double ignition_start_time = 1.0;   // s: after the paper's ~1 s relaxation
+  double ignition_start_time = 1.0;  // s: after the paper's ~1 s relaxation
   IgnitionStart start = IgnitionStart::random_particle;
 };
 
 struct OutputParams {
-  double trajectory_interval = 1e-4;  // s between trajectory rows
-  double snapshot_interval = 10e-3;   // s between particle snapshots (VTP); 0 = none
-  double reaction_interval = 5e-5;    // s between rows of reaction.csv (new ignitions are exact per row)
-  double impact_speed_threshold = 0.5;// m/s: slower ball contacts are rests, not impacts
-  double steady_state_start = 0.5;    // s: impacts after this count towards the mean
-  double progress_interval = 2.0;     // s of wall time between progress lines
-  double checkpoint_interval = 0.1;   // s of simulated time between checkpoints; 0 = on a signal only
+  double trajectory_interval = 1e-4;    // s between trajectory rows
+  double snapshot_interval = 10e-3;     // s between particle snapshots (VTP); 0 = none
+  double reaction_interval = 5e-5;      // s between rows of reaction.csv (new ignitions are exact per row)
+  double impact_speed_threshold = 0.5;  // m/s: slower ball contacts are rests, not impacts
+  double steady_state_start = 0.5;      // s: impacts after this count towards the mean
+  double progress_interval = 2.0;       // s of wall time between progress lines
+  double checkpoint_interval = 0.1;     // s of simulated time between checkpoints; 0 = on a signal only
 };
 
 struct RenderParams {
-  bool enabled = true;        // footage from the running simulation
-  bool movies = true;         // MP4 per camera where ffmpeg is on the PATH
-  double start_time = 0.95;   // s: footage window (default: the combustion window)
-  double end_time = 1e30;     // s: until the end of the run
-  std::string cameras_toml;   // the [[render.camera]] array as TOML text, parsed by render/
+  bool enabled = true;       // footage from the running simulation
+  bool movies = true;        // MP4 per camera where ffmpeg is on the PATH
+  double start_time = 0.95;  // s: footage window (default: the combustion window)
+  double end_time = 1e30;    // s: until the end of the run
+  std::string cameras_toml;  // the [[render.camera]] array as TOML text, parsed by render/
 };
 
 struct RunConfig {

@@ -11,7 +11,7 @@
 
 namespace millfire {
 
-struct RigidKinematics {                    // all lab-frame components
+struct RigidKinematics {                                      // all lab-frame components
   Eigen::Matrix3d orientation = Eigen::Matrix3d::Identity();  // Q: vial frame -> lab
   Eigen::Vector3d position = Eigen::Vector3d::Zero();         // vial centre
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
@@ -20,8 +20,8 @@ struct RigidKinematics {                    // all lab-frame components
   Eigen::Vector3d angular_acceleration = Eigen::Vector3d::Zero();
 
   Eigen::Isometry3d pose() const;
-  Eigen::Vector3d axis() const { return orientation.col(0); }          // vial x in the lab
-  double axial_velocity() const { return axis().dot(velocity); }       // sign change = reversal
+  Eigen::Vector3d axis() const { return orientation.col(0); }     // vial x in the lab
+  double axial_velocity() const { return axis().dot(velocity); }  // sign change = reversal
   // (The position along the stroke is measure/stroke_axis.hpp's: for spex8000 the centre's
   // projection on its own axis is identically zero.)
 };

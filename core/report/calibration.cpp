@@ -20,16 +20,25 @@ struct Target {
 };
 
 const Target targets[] = {
-    {"steady_flow", "the settled initial state and the motion (motion.*); the criterion compares 3-cycle averages with the last 3 cycles, so a run must outlast the flow's settling by 6 cycles",
+    {"steady_flow",
+     "the settled initial state and the motion (motion.*); the criterion compares 3-cycle averages with the last 3 "
+     "cycles, so a run must outlast the flow's settling by 6 cycles",
      "time to steady periodic flow", "about 1 s", "s", 0.5, 1.5, &SeedFigures::time_to_steady_flow},
-    {"restitution", "contact.ball_vial.restitution and contact_duration_us, contact.clamp_attraction (a clamped "
-     "dashpot dissipates less than the input e says)", "mean ball restitution at the vial", "about 0.5", "", 0.45, 0.55, &SeedFigures::restitution},
-    {"impact_speed", "the assumed SPEX trajectory: motion.stroke_amplitude_mm, motion.arm_length_mm, "
-     "motion.vertical_amplitude_mm", "mean ball impact speed", "about 4.9 m/s", "m/s", 4.2, 5.6, &SeedFigures::impact_speed},
-    {"time_to_95", "reaction.time_unit_s, reaction.ignition_distance_mm, reaction.maximum_temperature_K", "time from first ignition to 95 % ignited", "0.083 s", "s", 0.04, 0.17, &SeedFigures::time_to_95},
-    {"cycles_to_95", "as the time to 95 %, with motion.frequency_hz", "cycles for the reaction to propagate", "1-2", "cycles", 1, 3, &SeedFigures::cycles_to_95},
-    {"ignition_peaks", "few peaks per run make it noisy: more seeds (--seeds-dir); reaction.time_unit_s", "ignition peaks after vial reversals (fraction of peaks within 1/4 cycle after one)", "yes",
-     "", 0.75, 1.0, &SeedFigures::ignition_peak_fraction},
+    {"restitution",
+     "contact.ball_vial.restitution and contact_duration_us, contact.clamp_attraction (a clamped "
+     "dashpot dissipates less than the input e says)",
+     "mean ball restitution at the vial", "about 0.5", "", 0.45, 0.55, &SeedFigures::restitution},
+    {"impact_speed",
+     "the assumed SPEX trajectory: motion.stroke_amplitude_mm, motion.arm_length_mm, "
+     "motion.vertical_amplitude_mm",
+     "mean ball impact speed", "about 4.9 m/s", "m/s", 4.2, 5.6, &SeedFigures::impact_speed},
+    {"time_to_95", "reaction.time_unit_s, reaction.ignition_distance_mm, reaction.maximum_temperature_K",
+     "time from first ignition to 95 % ignited", "0.083 s", "s", 0.04, 0.17, &SeedFigures::time_to_95},
+    {"cycles_to_95", "as the time to 95 %, with motion.frequency_hz", "cycles for the reaction to propagate", "1-2",
+     "cycles", 1, 3, &SeedFigures::cycles_to_95},
+    {"ignition_peaks", "few peaks per run make it noisy: more seeds (--seeds-dir); reaction.time_unit_s",
+     "ignition peaks after vial reversals (fraction of peaks within 1/4 cycle after one)", "yes", "", 0.75, 1.0,
+     &SeedFigures::ignition_peak_fraction},
 };
 
 std::string generic_note(const CalibrationRow& r, const Target& t) {
@@ -132,14 +141,16 @@ std::string calibration_markdown(const std::vector<CalibrationRow>& rows) {
                        r.pass ? "pass" : "**miss**");
   int any = 0;
   for (const auto& r : rows)
-    if (!r.pass) out += fmt::format("{}- **{}** (miss): {}\n", any++ ? "" : "\nWhat was tried for the misses:\n\n",
-                                    r.target, r.note);
+    if (!r.pass)
+      out +=
+          fmt::format("{}- **{}** (miss): {}\n", any++ ? "" : "\nWhat was tried for the misses:\n\n", r.target, r.note);
   return out;
 }
 
 std::string calibration_html(const std::vector<CalibrationRow>& rows) {
-  std::string out = "<table>\n<tr><th>target</th><th>paper</th><th>band</th><th>millfire: mean [range]</th>"
-                    "<th>result</th></tr>\n";
+  std::string out =
+      "<table>\n<tr><th>target</th><th>paper</th><th>band</th><th>millfire: mean [range]</th>"
+      "<th>result</th></tr>\n";
   for (const auto& r : rows)
     out += fmt::format("<tr{}><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
                        r.pass ? "" : " class=\"miss\"", html_escape(r.target), html_escape(r.paper),
@@ -148,8 +159,9 @@ std::string calibration_html(const std::vector<CalibrationRow>& rows) {
   int any = 0;
   for (const auto& r : rows)
     if (!r.pass)
-      out += fmt::format("{}<li><b>{}</b> (miss): {}</li>\n", any++ ? "" : "<p>What was tried for the misses:</p><ul>\n",
-                         html_escape(r.target), html_escape(r.note));
+      out +=
+          fmt::format("{}<li><b>{}</b> (miss): {}</li>\n", any++ ? "" : "<p>What was tried for the misses:</p><ul>\n",
+                      html_escape(r.target), html_escape(r.note));
   if (any) out += "</ul>\n";
   return out;
 }

@@ -18,10 +18,10 @@ struct SeedFigures {
 };
 
 struct CalibrationRow {
-  std::string id;      // steady_flow, restitution, impact_speed, time_to_95, cycles_to_95, ignition_peaks
+  std::string id;  // steady_flow, restitution, impact_speed, time_to_95, cycles_to_95, ignition_peaks
   std::string target, paper, unit;
   double band_low = 0, band_high = 0;
-  int seeds = 0, seeds_total = 0;  // with a value / all
+  int seeds = 0, seeds_total = 0;             // with a value / all
   double mean = 0, sd = 0, min = 0, max = 0;  // NaN without any value (sd: over the seeds, n - 1)
   bool pass = false;
   std::string note;  // what was tried, for a miss

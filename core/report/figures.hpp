@@ -29,7 +29,7 @@ CountedImpacts counted_impacts(const RunDirectory& run);
 std::string find_program(const std::string& program);
 
 // Writes the script and the PNGs into run.dir/report/. gnuplot_error: one line, empty on success.
-std::vector<Figure> make_figures(const RunDirectory& run, const IgnitionPeakAnalysis& peaks,
-                                 const std::string& gnuplot, std::string& gnuplot_error);
+std::vector<Figure> make_figures(const RunDirectory& run, const IgnitionPeakAnalysis& peaks, const std::string& gnuplot,
+                                 std::string& gnuplot_error);
 
 }  // namespace millfire

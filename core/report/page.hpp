@@ -20,7 +20,7 @@ struct FrameShot {
 struct ReportPage {
   std::string title;
   std::vector<std::pair<std::string, std::string>> facts;  // the run: label, value
-  std::vector<std::string> problems;                        // missing inputs
+  std::vector<std::string> problems;                       // missing inputs
   std::vector<CalibrationRow> calibration;
   std::vector<std::pair<std::string, std::string>> comparisons;  // with the experiment, not graded
   std::vector<Figure> figures;

@@ -11,10 +11,10 @@
 namespace millfire {
 
 struct CameraFrame {
-  double time = 0;         // s
-  double brightness = -1;  // times.csv's (mean) brightness column if it has one, else -1
+  double time = 0;             // s
+  double brightness = -1;      // times.csv's (mean) brightness column if it has one, else -1
   double brightness_p99 = -1;  // its 99th-percentile column, else -1
-  std::string file;        // relative to the run directory
+  std::string file;            // relative to the run directory
 };
 
 struct CameraFrames {

@@ -30,8 +30,8 @@ struct CalibrationSpec {
 };
 
 struct CalibrationStep {
-  double value = 0;            // the key's value
-  double mean = 0, sd = 0;     // the figure over the seeds that reached it
+  double value = 0;         // the key's value
+  double mean = 0, sd = 0;  // the figure over the seeds that reached it
   int seeds = 0, seeds_total = 0;
 };
 
@@ -43,8 +43,7 @@ struct CalibrationResult {
 };
 
 // The search alone: evaluate(value) runs the seeds at that value.
-CalibrationResult search_to_target(const CalibrationSpec& spec,
-                                   const std::function<CalibrationStep(double)>& evaluate);
+CalibrationResult search_to_target(const CalibrationSpec& spec, const std::function<CalibrationStep(double)>& evaluate);
 
 // The search over real runs (the sweep's runs, one value at a time); writes
 // OUT/calibration.md and OUT/calibration.csv when options.out_dir is set.

@@ -18,9 +18,9 @@ class IgnitionSchedule {
 
  private:
   const RunConfig& config_;
-  bool active_ = false;             // the reaction is on and there is powder
-  long ignition_step_ = 0;          // the first ignition
-  long tracking_step_ = 0;          // hardest_hit: the ball's hits tracked from here
+  bool active_ = false;     // the reaction is on and there is powder
+  long ignition_step_ = 0;  // the first ignition
+  long tracking_step_ = 0;  // hardest_hit: the ball's hits tracked from here
 };
 
 }  // namespace millfire

@@ -23,7 +23,8 @@ std::vector<std::unique_ptr<RunObserver>> make_observers(const RunConfig& config
     observers.push_back(std::make_unique<Pyrometers>(pyrometers, stroke));
   }
   if (render)
-    if (auto footage = make_footage_observer(config, motion, run_dir)) observers.push_back(std::move(footage));  // Figs. 2, 5
+    if (auto footage = make_footage_observer(config, motion, run_dir))
+      observers.push_back(std::move(footage));  // Figs. 2, 5
   return observers;
 }
 

@@ -16,20 +16,20 @@ struct ResumePoint;
 struct EnsembleShare;
 
 struct RunOptions {
-  std::filesystem::path out_dir;   // empty: write nothing (sweeps)
-  std::string backend;             // empty: fastest available
-  double until = -1;               // s; < 0: the config's end time
+  std::filesystem::path out_dir;  // empty: write nothing (sweeps)
+  std::string backend;            // empty: fastest available
+  double until = -1;              // s; < 0: the config's end time
   bool progress = true;
-  bool render = true;              // footage, where the config enables it and render/ is built
+  bool render = true;  // footage, where the config enables it and render/ is built
   // Continue from the whole engine (spins, springs, the ball's tracked hits: what a
   // checkpoint holds) with the impacts recorded before it, so that the run's figures are
   // those of the whole:
-  const EngineCheckpoint* start_engine = nullptr;             // continue from this engine state (no settling)
-  const std::vector<ImpactEvent>* start_impacts = nullptr;    // ... after these impacts
-  EngineCheckpoint* engine_out = nullptr;                     // the engine's state at the end, if wanted
-  std::vector<ImpactEvent>* impacts_out = nullptr;            // every impact of the run, if wanted
-  const ResumePoint* resume = nullptr;     // go on from this checkpoint (run/checkpoint.hpp)
-  const EnsembleShare* ensemble = nullptr; // a sweep's share of the runs (run/ensemble.hpp); null: all
+  const EngineCheckpoint* start_engine = nullptr;           // continue from this engine state (no settling)
+  const std::vector<ImpactEvent>* start_impacts = nullptr;  // ... after these impacts
+  EngineCheckpoint* engine_out = nullptr;                   // the engine's state at the end, if wanted
+  std::vector<ImpactEvent>* impacts_out = nullptr;          // every impact of the run, if wanted
+  const ResumePoint* resume = nullptr;                      // go on from this checkpoint (run/checkpoint.hpp)
+  const EnsembleShare* ensemble = nullptr;                  // a sweep's share of the runs (run/ensemble.hpp); null: all
 };
 
 struct RunSummary {
@@ -39,13 +39,13 @@ struct RunSummary {
   long steps = 0;
   double end_time = 0, wall_seconds = 0, steps_per_second = 0, settle_wall_seconds = 0;
   SettlingResult settling;
-  double steady_flow_time = -1;  // s; -1: not found (or not measured: no run directory)
+  double steady_flow_time = -1;     // s; -1: not found (or not measured: no run directory)
   bool steady_flow_judged = false;  // the run had cycles enough for a verdict
-  double impacts_from = 0;       // s: the impact means are over impacts from here on
+  double impacts_from = 0;          // s: the impact means are over impacts from here on
   ImpactStatistics impacts;
   long impacts_lost = 0;
   ReactionFigures reaction;
-  std::vector<double> reversals;   // in the combustion window
+  std::vector<double> reversals;        // in the combustion window
   double ignition_peak_fraction = NAN;  // new-ignition peaks within 1/4 cycle after a reversal (NaN: no peak)
   StageTimes stages;
   bool complete = true;  // false: the run stopped before its end time, for the reason below

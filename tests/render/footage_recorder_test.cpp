@@ -260,7 +260,7 @@ TEST(FootageRecorder, MakesAnMp4WhenFfmpegIsOnThePath) {
     for (int step = 0; step < kFrames; ++step) recorder.record(moving_grain_scene(step * 1e-3));
     recorder.finish();
   }
-    for (const auto& [name, width] : {std::pair{std::string("grey"), 160}, std::pair{std::string("odd_size"), 161}}) {
+  for (const auto& [name, width] : {std::pair{std::string("grey"), 160}, std::pair{std::string("odd_size"), 161}}) {
     SCOPED_TRACE(name);
     const auto movie = out / (name + ".mp4");
     ASSERT_TRUE(std::filesystem::exists(movie)) << movie;

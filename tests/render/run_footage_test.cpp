@@ -104,12 +104,12 @@ class RunFootage : public ::testing::Test {
               << " --set render.enabled=true --set render.movies=false"
               << " --set render.start_time_s=" << kWindowStart << " --set render.end_time_s=" << kWindowEnd
               << " --set output.snapshot_interval_ms=" << kSnapshotIntervalS * 1e3
-              << " --set reaction.ignition_start_time_s=" << kIgnitionS
-              << " --set reaction.time_unit_s=" << kTimeUnitS << " --set " << quoted(camera.str());
+              << " --set reaction.ignition_start_time_s=" << kIgnitionS << " --set reaction.time_unit_s=" << kTimeUnitS
+              << " --set " << quoted(camera.str());
     run_ = new CommandResult(millfire::test::run_cli(arguments.str(), *dir_));
     if (run_->exit_code == 0)
-      rerender_ = new CommandResult(
-          millfire::test::run_cli("render " + quoted(run_dir().string()) + " --no-movies", *dir_));
+      rerender_ =
+          new CommandResult(millfire::test::run_cli("render " + quoted(run_dir().string()) + " --no-movies", *dir_));
   }
   static void TearDownTestSuite() {
     fs::remove_all(*dir_);
@@ -258,8 +258,8 @@ TEST_F(RunFootage, RerenderRepeatsTheRunsFramesBitForBit) {
     const Image x = read_png(original).image, y = read_png(rerendered).image;
     long differing = 0;
     for (size_t i = 0; i < std::min(x.pixels.size(), y.pixels.size()); ++i) differing += x.pixels[i] != y.pixels[i];
-    ADD_FAILURE() << rerendered << " differs from " << original << ": " << differing << " pixels, sizes "
-                  << x.width << "x" << x.height << " and " << y.width << "x" << y.height;
+    ADD_FAILURE() << rerendered << " differs from " << original << ": " << differing << " pixels, sizes " << x.width
+                  << "x" << x.height << " and " << y.width << "x" << y.height;
   }
 }
 

@@ -51,7 +51,7 @@ TEST(PhaseHistograms, AveragesOverCyclesWithTheVialPosition) {
   PhaseHistograms h(p, 20e-3, T, stroke_axis(*motion));
   EXPECT_NEAR(h.next_time(), 2 * T, 1e-12);
   int fed = 0;
-  while (h.next_time() < 6 * T) {  // four cycles, each phase its own known positions
+  while (h.next_time() < 6 * T) {           // four cycles, each phase its own known positions
     const double t = h.next_time() + 3e-6;  // the run lands up to one step late
     const int phase = phase_index(t, T, p.phases, 0.01);
     const bool odd_cycle = static_cast<long>(std::floor(t / T)) % 2;
@@ -65,8 +65,8 @@ TEST(PhaseHistograms, AveragesOverCyclesWithTheVialPosition) {
     EXPECT_EQ(h.samples(j), 4);
     const auto f = h.fractions(j);
     EXPECT_DOUBLE_EQ(f[5 * j], 0.5);  // bins 0, 5, 10, 15
-    EXPECT_DOUBLE_EQ(f[4], 0.25);   // -5.5 mm in half the cycles
-    EXPECT_DOUBLE_EQ(f[17], 0.25);  // +7.5 mm in the other half
+    EXPECT_DOUBLE_EQ(f[4], 0.25);     // -5.5 mm in half the cycles
+    EXPECT_DOUBLE_EQ(f[17], 0.25);    // +7.5 mm in the other half
   }
   // x = a sin(wt): mid-stroke at phases 0 and 1/2, the ends at 1/4 (+a) and 3/4 (-a).
   EXPECT_NEAR(h.mean_stroke_position(0), 0, 1e-5);

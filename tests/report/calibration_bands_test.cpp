@@ -3,9 +3,8 @@
 // no row's verdict depends on another's. First on the table itself, then through
 // `millfire report` on run directories written by the run's own writers (summary_json,
 // the steady-flow observer, the run's CSV formats) from inputs built to give each figure.
-#include <gtest/gtest.h>
-
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
@@ -34,8 +33,8 @@ namespace fs = std::filesystem;
 
 // The bands of docs/model.md section 9 (docs/report.md).
 const std::map<std::string, std::pair<double, double>> bands = {
-    {"steady_flow", {0.5, 1.5}},   {"restitution", {0.45, 0.55}}, {"impact_speed", {4.2, 5.6}},
-    {"time_to_95", {0.04, 0.17}},  {"cycles_to_95", {1, 3}},      {"ignition_peaks", {0.75, 1.0}},
+    {"steady_flow", {0.5, 1.5}},  {"restitution", {0.45, 0.55}}, {"impact_speed", {4.2, 5.6}},
+    {"time_to_95", {0.04, 0.17}}, {"cycles_to_95", {1, 3}},      {"ignition_peaks", {0.75, 1.0}},
 };
 
 double SeedFigures::*member(const std::string& id) {
@@ -204,12 +203,12 @@ void build_run_directory(const fs::path& dir, const Wanted& w) {
   }
   impact(from + 0.02, 0.5 * threshold, 0.1, Wall::base_minus_x);
   s.impacts = impact_statistics(events, from, threshold);
-  std::string impacts = "time_in_s,time_out_s,ball,partner,normal_speed_in_m_per_s,normal_speed_out_m_per_s,restitution\n";
+  std::string impacts =
+      "time_in_s,time_out_s,ball,partner,normal_speed_in_m_per_s,normal_speed_out_m_per_s,restitution\n";
   for (const auto& e : events)
-    impacts += fmt::format("{:.7f},{:.7f},{},{},{:.6g},{:.6g},{:.6g}\n", e.time_in, e.time_out, e.ball,
-                           impact_partner_name(e),
-                           e.normal_speed_in, e.normal_speed_out,
-                           e.normal_speed_out / e.normal_speed_in);
+    impacts +=
+        fmt::format("{:.7f},{:.7f},{},{},{:.6g},{:.6g},{:.6g}\n", e.time_in, e.time_out, e.ball, impact_partner_name(e),
+                    e.normal_speed_in, e.normal_speed_out, e.normal_speed_out / e.normal_speed_in);
   write(dir / "impacts.csv", impacts);
 
   // Reaction: 20 grains from t0; the 19th at t0 + time_to_95, or only 10 ever.
@@ -228,8 +227,9 @@ void build_run_directory(const fs::path& dir, const Wanted& w) {
   write(dir / "reversals.csv", reversals);
   std::vector<double> centres;
   for (int j = 0; j < bursts; ++j) centres.push_back(s.reversals.at(j) + (j < w.peaks_after ? T / 8 : 3 * T / 8));
-  std::string reaction = "time_s,reacting,new_ignitions,mean_temperature_K,vial_stroke_position_m,"
-                         "vial_axial_velocity_m_per_s\n";
+  std::string reaction =
+      "time_s,reacting,new_ignitions,mean_temperature_K,vial_stroke_position_m,"
+      "vial_axial_velocity_m_per_s\n";
   const double dt = config.run.time_step, every = config.output.reaction_interval;
   const long step = std::lround(every / dt), first = std::lround(t0 / dt) - step, last = std::lround(s.end_time / dt);
   long reacting = 0;
@@ -348,12 +348,10 @@ TEST(CalibrationBands, AMeanJustOutsideIsNotShownAsTheEdge) {
   w.peaks_before = 2;
   test::ScratchDir scratch;
   const auto verdicts = run_report_on(scratch.path() / "run", w);
-  const std::map<std::string, std::string> want = {{"steady_flow", "1.5004 s (1 of 1 seeds)"},
-                                                   {"restitution", "0.4499 (1 of 1 seeds)"},
-                                                   {"impact_speed", "4.199 m/s (1 of 1 seeds)"},
-                                                   {"time_to_95", "0.1701 s (1 of 1 seeds)"},
-                                                   {"cycles_to_95", "0.9996 (1 of 1 seeds)"},
-                                                   {"ignition_peaks", "0.714 (1 of 1 seeds)"}};
+  const std::map<std::string, std::string> want = {
+      {"steady_flow", "1.5004 s (1 of 1 seeds)"},   {"restitution", "0.4499 (1 of 1 seeds)"},
+      {"impact_speed", "4.199 m/s (1 of 1 seeds)"}, {"time_to_95", "0.1701 s (1 of 1 seeds)"},
+      {"cycles_to_95", "0.9996 (1 of 1 seeds)"},    {"ignition_peaks", "0.714 (1 of 1 seeds)"}};
   for (const auto& [id, text] : want) {
     EXPECT_FALSE(verdicts.at(id).pass) << id;
     EXPECT_EQ(verdicts.at(id).value, text) << id;

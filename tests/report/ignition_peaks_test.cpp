@@ -1,16 +1,15 @@
 // "Ignition peaks after vial reversals": peaks found and timed against the reversals.
+#include "measure/ignition_peaks.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "measure/ignition_peaks.hpp"
 
 namespace millfire {
 namespace {
 
 // New ignitions per 50 us row: a Gaussian burst `lag` after every reversal.
-void bursts(double lag, std::vector<double>& t, std::vector<double>& fresh, std::vector<double>& reversals,
-            double T) {
+void bursts(double lag, std::vector<double>& t, std::vector<double>& fresh, std::vector<double>& reversals, double T) {
   t.clear();
   fresh.clear();
   reversals.clear();

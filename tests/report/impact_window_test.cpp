@@ -55,13 +55,13 @@ TEST(ImpactStatistics, ImpactsBetweenBallsAreCountedApartFromTheVials) {
 TEST(ImpactStatistics, ImpactsAtTheWindowsEdgesCountAndThoseBeforeItDoNot) {
   const double start = 0.7031, threshold = 0.5;
   const std::vector<ImpactEvent> events{
-      event(0.1, 6.0, 5.4, Wall::base_minus_x),                 // before the start: e 0.9
-      event(std::nextafter(start, 0.0), 7.0, 6.3, Wall::side),  // a hair before it
-      event(start, 3.0, 1.5, Wall::base_plus_x),                // at the start: e 0.5
-      event(0.8, 4.0, 1.6, Wall::side),                         // e 0.4
-      event(0.9, threshold, 0.4, Wall::base_minus_x),           // at the threshold: e 0.8
+      event(0.1, 6.0, 5.4, Wall::base_minus_x),                              // before the start: e 0.9
+      event(std::nextafter(start, 0.0), 7.0, 6.3, Wall::side),               // a hair before it
+      event(start, 3.0, 1.5, Wall::base_plus_x),                             // at the start: e 0.5
+      event(0.8, 4.0, 1.6, Wall::side),                                      // e 0.4
+      event(0.9, threshold, 0.4, Wall::base_minus_x),                        // at the threshold: e 0.8
       event(0.95, std::nextafter(threshold, 0.0), 0.49, Wall::base_plus_x),  // a hair below it
-      event(1.1, 5.0, 3.0, Wall::base_plus_x),                  // e 0.6
+      event(1.1, 5.0, 3.0, Wall::base_plus_x),                               // e 0.6
   };
   const ImpactStatistics s = impact_statistics(events, start, threshold);
   EXPECT_EQ(s.impacts, 4);

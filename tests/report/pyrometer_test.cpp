@@ -56,7 +56,7 @@ TEST(Pyrometer, TheVialMovesUnderAFixedSpot) {
   const StrokeAxis at_rest;
   const Pyrometer low(low_range(), at_rest);
   RigidKinematics moved;
-  moved.position = Eigen::Vector3d(20e-3, 0, 0);  // vial shifted 20 mm along its axis
+  moved.position = Eigen::Vector3d(20e-3, 0, 0);                                  // vial shifted 20 mm along its axis
   EXPECT_TRUE(std::isnan(low.read(one_grain(0, 1500), moved).temperature));       // now 20 mm off the spot
   EXPECT_NEAR(low.read(one_grain(-20e-3, 1500), moved).temperature, 1500, 0.01);  // brought under it
   EXPECT_TRUE(std::isnan(low.read(one_grain(6e-3, 1500), RigidKinematics{}).temperature));  // beyond r = 5 mm

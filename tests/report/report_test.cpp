@@ -1,5 +1,7 @@
 // `millfire report` on prepared run directories: every figure and the page are written,
 // and the page shows only files that exist.
+#include "report/report.hpp"
+
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -19,7 +21,6 @@
 #include "report/calibration.hpp"
 #include "report/csv_table.hpp"
 #include "report/figures.hpp"
-#include "report/report.hpp"
 #include "test_paths.hpp"
 
 namespace millfire {
@@ -48,8 +49,9 @@ class Scratch {
   fs::path path_;
 };
 
-const char tiny_png[] = "\x89PNG\r\n\x1a\n\0\0\0\rIHDR\0\0\0\x01\0\0\0\x01\x08\0\0\0\0\x3a\x7e\x9b\x55\0\0\0\nIDATx\x9c"
-                        "c`\0\0\0\x02\0\x01\xe2\x21\xbc\x33\0\0\0\0IEND\xae\x42\x60\x82";
+const char tiny_png[] =
+    "\x89PNG\r\n\x1a\n\0\0\0\rIHDR\0\0\0\x01\0\0\0\x01\x08\0\0\0\0\x3a\x7e\x9b\x55\0\0\0\nIDATx\x9c"
+    "c`\0\0\0\x02\0\x01\xe2\x21\xbc\x33\0\0\0\0IEND\xae\x42\x60\x82";
 
 // A complete run directory of the small test case, written by hand and by the observers
 // themselves, with ignition bursts just after the vial reversals.
@@ -58,13 +60,14 @@ void prepare_run(const fs::path& dir) {
   write(dir / "config.resolved.toml", resolved_config_toml(config));
   const auto motion = make_vial_motion(config.motion);
   const double T = motion->period();
-  std::string reaction = "time_s,reacting,new_ignitions,mean_temperature_K,vial_stroke_position_m,"
-                         "vial_axial_velocity_m_per_s\n";
+  std::string reaction =
+      "time_s,reacting,new_ignitions,mean_temperature_K,vial_stroke_position_m,"
+      "vial_axial_velocity_m_per_s\n";
   std::string reversals = "reversal_time_s\n";
   for (int k = 0; k < 6; ++k) reversals += std::to_string((k / 2 + (k % 2 ? 0.75 : 0.25)) * T) + "\n";
   int reacting = 0;
   for (int i = 0; i * 5e-5 < 3 * T; ++i) {
-    const double t = i * 5e-5, phase = std::fmod(t / T, 0.5);  // reversals at phases 1/4 and 3/4
+    const double t = i * 5e-5, phase = std::fmod(t / T, 0.5);         // reversals at phases 1/4 and 3/4
     const int fresh = std::abs(phase - (0.25 + 0.1)) < 0.02 ? 2 : 0;  // bursts 0.1 T after each reversal
     reacting = std::min(300, reacting + fresh);
     reaction += std::to_string(t) + "," + std::to_string(reacting) + "," + std::to_string(fresh) + "," +
@@ -72,12 +75,14 @@ void prepare_run(const fs::path& dir) {
   }
   write(dir / "reaction.csv", reaction);
   write(dir / "reversals.csv", reversals);
-  write(dir / "impacts.csv", "time_in_s,time_out_s,ball,partner,normal_speed_in_m_per_s,normal_speed_out_m_per_s,"
-                             "restitution\n0.01,0.0101,0,base_plus_x,2.0,1.0,0.5\n0.05,0.0501,0,base_minus_x,2.2,1.2,"
-                             "0.545\n0.09,0.0901,0,side,0.3,0.1,0.33\n");
-  write(dir / "summary.json", "{\n  \"end_time_s\": 0.2,\n  \"impacts_counted\": 2,\n  \"mean_impact_speed_m_per_s\": "
-                              "2.1,\n  \"mean_restitution\": 0.52,\n  \"first_ignition_s\": 0.0,\n  \"time_to_95_s\": "
-                              "0.1,\n  \"cycles_to_95\": 1.4,\n  \"complete\": true\n}\n");
+  write(dir / "impacts.csv",
+        "time_in_s,time_out_s,ball,partner,normal_speed_in_m_per_s,normal_speed_out_m_per_s,"
+        "restitution\n0.01,0.0101,0,base_plus_x,2.0,1.0,0.5\n0.05,0.0501,0,base_minus_x,2.2,1.2,"
+        "0.545\n0.09,0.0901,0,side,0.3,0.1,0.33\n");
+  write(dir / "summary.json",
+        "{\n  \"end_time_s\": 0.2,\n  \"impacts_counted\": 2,\n  \"mean_impact_speed_m_per_s\": "
+        "2.1,\n  \"mean_restitution\": 0.52,\n  \"first_ignition_s\": 0.0,\n  \"time_to_95_s\": "
+        "0.1,\n  \"cycles_to_95\": 1.4,\n  \"complete\": true\n}\n");
   // The observers, fed by hand-made states.
   HostState s;
   s.powder_position = {-9e-3, 0, -5e-3, 0.5e-3, 0, -5e-3, 8e-3, 0, -5e-3};
@@ -98,8 +103,8 @@ void prepare_run(const fs::path& dir) {
     o->finish(dir);
   }
   write(dir / "frames/top/times.csv", "frame,time_s\n0,0.0\n1,0.1\n2,0.2\n");
-  for (int k = 0; k < 3; ++k) write(dir / ("frames/top/frame_00000" + std::to_string(k) + ".png"),
-                                    std::string(tiny_png, sizeof tiny_png - 1));
+  for (int k = 0; k < 3; ++k)
+    write(dir / ("frames/top/frame_00000" + std::to_string(k) + ".png"), std::string(tiny_png, sizeof tiny_png - 1));
   write(dir / "report_notes.txt", "# what was tried\nimpact_speed: stroke amplitude 20-30 mm tried; see sweep.\n");
 }
 
@@ -146,17 +151,17 @@ TEST(Report, HandMadeRunGivesEveryFigureAndThePage) {
   const fs::path dir = scratch.path() / "run";
   prepare_run(dir);
   ASSERT_EQ(run_report(dir, quiet()), 0) << read_text(dir / "report/figures.log");
-  for (const char* id : {"fig1_pyrometers", "fig3_axial_histograms", "fig4_reaction", "impact_speeds", "restitution",
-                         "steady_flow"}) {
+  for (const char* id :
+       {"fig1_pyrometers", "fig3_axial_histograms", "fig4_reaction", "impact_speeds", "restitution", "steady_flow"}) {
     const fs::path png = dir / "report" / (std::string(id) + ".png");
     ASSERT_TRUE(fs::exists(png)) << png;
     EXPECT_EQ(read_text(png).substr(1, 3), "PNG");
   }
   expect_page_references_exist(dir);
   const std::string md = read_text(dir / "report.md"), html = read_text(dir / "report.html");
-  EXPECT_NE(md.find("frames/top/frame_000000.png"), std::string::npos);  // the frame at ignition
+  EXPECT_NE(md.find("frames/top/frame_000000.png"), std::string::npos);      // the frame at ignition
   EXPECT_NE(md.find("stroke amplitude 20-30 mm tried"), std::string::npos);  // the notes file, for the miss
-  EXPECT_NE(html.find("class=\"miss\""), std::string::npos);                // 2.1 m/s is outside 4.2-5.6
+  EXPECT_NE(html.find("class=\"miss\""), std::string::npos);                 // 2.1 m/s is outside 4.2-5.6
   EXPECT_NE(md.find("| mean ball restitution at the vial | about 0.5 | 0.45-0.55 | 0.52 (1 of 1 seeds) | pass |"),
             std::string::npos);
   EXPECT_NE(md.find("| ignition peaks after vial reversals"), std::string::npos);
@@ -178,7 +183,7 @@ TEST(Report, SweepSeedsGiveMeanAndRange) {
   write(scratch.path() / "sweep/sweep_runs.csv",
         "parameter,value,seed,ignited,particles,first_ignition_s,time_to_50_s,time_to_95_s,cycles_to_95,"
         "mean_impact_speed_m_per_s,mean_restitution,wall_seconds\n"
-        ",,7,300,300,0.01,0.05,0.2,2.0,4.0,0.5,1\n"        // seed 7 is the run's own: not counted twice
+        ",,7,300,300,0.01,0.05,0.2,2.0,4.0,0.5,1\n"  // seed 7 is the run's own: not counted twice
         ",,8,300,300,0.01,0.05,0.16,1.6,5.0,0.46,1\n"
         ",,9,300,300,0.01,0.05,-1,-1,4.4,0.49,1\n");
   ReportOptions o = quiet();

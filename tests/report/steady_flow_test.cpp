@@ -1,15 +1,15 @@
 // The steady-flow criterion: L1 distance, the sampling-noise floor, and the time it picks.
-#include <gtest/gtest.h>
+#include "measure/steady_flow.hpp"
 
-#include <cmath>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <random>
 #include <string>
 
-#include <unistd.h>
-
-#include "measure/steady_flow.hpp"
 #include "report/csv_table.hpp"
 
 namespace millfire {
@@ -93,7 +93,8 @@ TEST(SteadyFlow, AFlowThatNeverSettlesIsNotReached) {
 
 TEST(SteadyFlow, AFlowSteadyFromTheStartIsSteadyAtTheFirstCycles) {
   for (unsigned seed = 1; seed <= 5; ++seed) {
-    const Synthetic s = synthetic_run(1.2, [](double) { return 1.0; }, seed);
+    const Synthetic s = synthetic_run(
+        1.2, [](double) { return 1.0; }, seed);
     const SteadyFlowAnalysis a = steady_flow_analysis(s.times, s.h, SteadyFlowParams{});
     ASSERT_TRUE(a.reached) << "seed " << seed;
     EXPECT_LT(a.time, 0.25) << "seed " << seed;
@@ -101,7 +102,8 @@ TEST(SteadyFlow, AFlowSteadyFromTheStartIsSteadyAtTheFirstCycles) {
 }
 
 TEST(SteadyFlow, TooFewCyclesGiveNoVerdict) {
-  Synthetic s = synthetic_run(1.2, [](double) { return 1.0; }, 1);
+  Synthetic s = synthetic_run(
+      1.2, [](double) { return 1.0; }, 1);
   s.times.resize(7);
   s.h.resize(7);
   const SteadyFlowAnalysis a = steady_flow_analysis(s.times, s.h, SteadyFlowParams{});
@@ -149,7 +151,7 @@ TEST(SteadyFlow, AChangeAtOneCycleIsSteadyFromThatCycle) {
   ASSERT_TRUE(a.reached);
   EXPECT_EQ(a.first_steady_cycle, 4);
   EXPECT_DOUBLE_EQ(a.time, 4.25 * T);
-  EXPECT_LT(a.end_drift, 1e-20);  // zero but for rounding: the last six cycles are identical
+  EXPECT_LT(a.end_drift, 1e-20);             // zero but for rounding: the last six cycles are identical
   EXPECT_DOUBLE_EQ(a.change[4], 22.0 / 12);  // L1 of all in one bin against one in each
   EXPECT_NEAR(a.distance[3], 22.0 / 36, 1e-12);
   EXPECT_NEAR(a.drift[2] / a.drift[3], 4, 1e-12);  // ((2/3) / (1/3))^2

@@ -86,8 +86,7 @@ TEST(ReactionFigures, GrainsThatNeverIgniteCountInTheFractionButNotInTheTimes) {
 
 TEST(IgnitedBy, CountsTheGrainsIgnitedAtOrBeforeEachTime) {
   const std::vector<double> t{0.02, -1, 0.01, 0.03, 0.01, -1};
-  EXPECT_EQ(ignited_by(t, {0.0, 0.01, 0.015, 0.02, 0.0299999, 0.03, 1.0}),
-            (std::vector<int>{0, 2, 2, 3, 3, 4, 4}));
+  EXPECT_EQ(ignited_by(t, {0.0, 0.01, 0.015, 0.02, 0.0299999, 0.03, 1.0}), (std::vector<int>{0, 2, 2, 3, 3, 4, 4}));
 }
 
 // Reversals: where the axial velocity changes sign. Harmonic and spex8000 strokes go as

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Checks that every C++ file in the repository is laid out as .clang-format says (Debian's
+# clang-format). Exit 1 names the files that are not; `clang-format -i FILE` lays one out.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+command -v clang-format >/dev/null || { echo "check_format: clang-format is not installed (scripts/bootstrap.sh installs it)" >&2; exit 2; }
+mapfile -t files < <(git ls-files '*.cpp' '*.hpp' '*.h' '*.cu')
+bad=()
+for f in "${files[@]}"; do
+  clang-format --dry-run --Werror "$f" >/dev/null 2>&1 || bad+=("$f")
+done
+if ((${#bad[@]})); then
+  echo "check_format: ${#bad[@]} file(s) not laid out as .clang-format says (clang-format -i FILE fixes one):" >&2
+  printf '  %s\n' "${bad[@]}" >&2
+  exit 1
+fi
+echo "check_format: ${#files[@]} files laid out as .clang-format says ($(clang-format --version | head -1))"
