@@ -1,11 +1,13 @@
 #pragma once
 // Eq. (1) for every pair type: particle-particle (through the neighbour list),
-// particle-vial, ball-particle, ball-vial and ball-ball (docs/model.md sections 3 and 4).
+// particle-vial, ball-particle, ball-vial and ball-ball (docs/model.md sections 3 and 4),
+// over each body's contacts in the order of kernels/contact_traversal.hpp.
 // Each particle gathers its own force, so no atomics and a fixed summation order:
 // the result does not depend on the backend or the number of threads.
 #include <Kokkos_Core.hpp>
 
 #include "contact_law.hpp"
+#include "contact_traversal.hpp"
 #include "grain_policy.hpp"
 #include "kernel_math.hpp"
 #include "neighbor_list.hpp"
@@ -14,17 +16,7 @@
 
 namespace millfire {
 
-struct ContactModel {
-  VialGeometry vial;
-  ContactLaws laws;
-};
-
 namespace detail {
-template <class V>
-KOKKOS_INLINE_FUNCTION Vec3 row(const V& v, int i) {
-  return {v(i, 0), v(i, 1), v(i, 2)};
-}
-
 // Force on body 1 from a contact with overlap d > 0 along n (pointing from 2 to 1);
 // effective_radius() gives R* for Hertz's law.
 template <LawSet Laws, class EffectiveRadius>
@@ -34,17 +26,10 @@ KOKKOS_INLINE_FUNCTION Vec3 pair_force(const ContactLaws& laws, PairType type, d
   return laws.normal_force<Laws>(type, m_star, overlap, overlap_rate, effective_radius) * normal;
 }
 
-// R* of a sphere of radius a against the vial's side of radius R (concave): the geometric
-// mean of its principal relative radii a and a R / (R - a). Against a base, R* = a.
-KOKKOS_INLINE_FUNCTION double side_wall_radius(double a, double vial_radius) {
-  return a / kmath::sqrt(1 - a / vial_radius);
-}
-
 // Force on sphere 1 (mass m1) from sphere 2 (m2) at separation d = r1 - r2, in contact:
 // |d|^2 = dist_sq < reach^2. The normal d/|d| and the reduced mass m1 m2 / (m1 + m2) share
-// one division (perf: the force loop waited on its sqrt and two divisions per contact):
-// with q = 1 / ((m1 + m2) |d|), 1/|d| = (m1 + m2) q and m1 m2 / (m1 + m2) = m1 m2 |d| q.
-// reach = a1 + a2, the radii's sum.
+// one division: with q = 1 / ((m1 + m2) |d|), 1/|d| = (m1 + m2) q and
+// m1 m2 / (m1 + m2) = m1 m2 |d| q. reach = a1 + a2, the radii's sum.
 template <LawSet Laws>
 KOKKOS_INLINE_FUNCTION Vec3 sphere_pair_force(const ContactLaws& laws, PairType type, double m1, double m2, Vec3 d,
                                               double dist_sq, double a1, double a2, double reach,
@@ -56,35 +41,54 @@ KOKKOS_INLINE_FUNCTION Vec3 sphere_pair_force(const ContactLaws& laws, PairType 
                           [=] { return a1 * a2 / reach; });
 }
 
-template <LawSet Laws>
-KOKKOS_INLINE_FUNCTION Vec3 wall_force(const ContactModel& model, PairType type, double mass, Vec3 r, Vec3 v,
-                                       double a) {
-  Vec3 f;
-  if (!clear_of_side(model.vial, r, a)) {
-    const WallContact side = side_contact(model.vial, r, a);
-    if (side.overlap > 0) {
-      const double vial_radius = model.vial.radius;
-      f = f + pair_force<Laws>(model.laws, type, mass, side.overlap, side.normal, v,
-                               [=] { return side_wall_radius(a, vial_radius); });
-    }
-  }
-  const WallContact base = base_contact(model.vial, r, a);
-  if (base.overlap > 0)
-    f = f + pair_force<Laws>(model.laws, type, mass, base.overlap, base.normal, v, [=] { return a; });
-  return f;
+// Ball b's force on a grain (velocity v, radius a, mass m) at `p` from it, zero where apart
+// (the ball gets its negative). The sum it is added to takes the zero too: a force that is
+// zero or the contact's keeps the sum's rounding that of the contacts alone.
+template <LawSet Laws, class Bodies>
+KOKKOS_INLINE_FUNCTION Vec3 ball_on_particle_at(const ContactLaws& laws, const Bodies& balls, int b,
+                                                const SpherePair& p, Vec3 v, double a, double m) {
+  if (!p.touching()) return {};
+  return sphere_pair_force<Laws>(laws, laws.for_ball<Laws>(PairType::ball_particle, b), m, balls.mass(b), p.d,
+                                 p.dist_sq, a, balls.radius(b), p.reach, v - row(balls.velocity, b));
 }
 
-// Ball-particle force on the particle (the ball gets its negative).
+// Ball-particle force on the particle at r (the ball gets its negative).
 template <LawSet Laws = LawSet::any, class Bodies>
 KOKKOS_INLINE_FUNCTION Vec3 ball_on_particle(const ContactLaws& laws, const Bodies& balls, int b, Vec3 r, Vec3 v,
                                              double a, double m) {
-  const Vec3 d = r - row(balls.position, b);
-  const double dist_sq = dot(d, d);
-  const double reach = a + balls.radius(b);
-  if (dist_sq >= reach * reach) return {};
-  return sphere_pair_force<Laws>(laws, laws.for_ball<Laws>(PairType::ball_particle, b), m, balls.mass(b), d, dist_sq, a,
-                                 balls.radius(b), reach, v - row(balls.velocity, b));
+  return ball_on_particle_at<Laws>(laws, balls, b, sphere_pair(r, a, balls, b), v, a, m);
 }
+
+// The normal forces on one body (a grain, or ball `self`), summed over its contacts.
+template <LawSet Laws, class Bodies>
+struct NormalForceSum {
+  const ContactModel& model;
+  const Bodies& powder;
+  const Bodies& balls;
+  PairType wall_type;
+  int self;  // the ball's index; -1: a grain
+  Vec3 v;
+  double a, m;
+  Vec3 f;
+
+  template <class EffectiveRadius>
+  KOKKOS_FORCEINLINE_FUNCTION void wall(WallPart, const WallContact& c, const EffectiveRadius& effective_radius) {
+    if (c.overlap > 0) f = f + pair_force<Laws>(model.laws, wall_type, m, c.overlap, c.normal, v, effective_radius);
+  }
+  KOKKOS_FORCEINLINE_FUNCTION void grain(int j, const SpherePair& p) {
+    f = f + sphere_pair_force<Laws>(model.laws, PairType::particle_particle, m, powder.mass(j), p.d, p.dist_sq, a,
+                                    powder.radius(j), p.reach, v - row(powder.velocity, j));
+  }
+  KOKKOS_FORCEINLINE_FUNCTION void ball(int o, const SpherePair& p) {
+    if (self < 0) {  // a grain adds each ball's force, zero where apart
+      f = f + ball_on_particle_at<Laws>(model.laws, balls, o, p, v, a, m);
+      return;
+    }
+    if (!p.touching()) return;
+    f = f + sphere_pair_force<Laws>(model.laws, model.laws.for_balls<Laws>(self, o), m, balls.mass(o), p.d, p.dist_sq,
+                                    a, balls.radius(o), p.reach, v - row(balls.velocity, o));
+  }
+};
 }  // namespace detail
 
 namespace detail {
@@ -94,28 +98,16 @@ void powder_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state,
   const auto powder = state.powder;
   const auto balls = state.balls;
   const auto list = neighbors.rows();
-  const int n_balls = balls.size();
   Kokkos::parallel_for(
       "millfire::forces::powder", grain_policy(exec, powder.size()), KOKKOS_LAMBDA(int i) {
         using namespace detail;
-        const Vec3 ri = row(powder.position, i), vi = row(powder.velocity, i);
-        const double ai = powder.radius(i), mi = powder.mass(i);
-        Vec3 f = wall_force<Laws>(model, PairType::particle_vial, mi, ri, vi, ai);
-        const int nn = list.size(i);
-        for (int k = 0; k < nn; ++k) {
-          const int j = list(i, k);
-          const Vec3 d = ri - row(powder.position, j);
-          const double aj = powder.radius(j);
-          const double reach = ai + aj;
-          const double dist_sq = dot(d, d);
-          if (dist_sq >= reach * reach) continue;
-          f = f + sphere_pair_force<Laws>(model.laws, PairType::particle_particle, mi, powder.mass(j), d, dist_sq, ai,
-                                          aj, reach, vi - row(powder.velocity, j));
-        }
-        for (int b = 0; b < n_balls; ++b) f = f + ball_on_particle<Laws>(model.laws, balls, b, ri, vi, ai, mi);
-        powder.force(i, 0) = f.x;
-        powder.force(i, 1) = f.y;
-        powder.force(i, 2) = f.z;
+        NormalForceSum<Laws, BodyViews<MemorySpace>> sum{
+            model,          powder, balls, PairType::particle_vial, -1, row(powder.velocity, i), powder.radius(i),
+            powder.mass(i), {}};
+        visit_grain_contacts(model.vial, powder, balls, list, i, sum);
+        powder.force(i, 0) = sum.f.x;
+        powder.force(i, 1) = sum.f.y;
+        powder.force(i, 2) = sum.f.z;
       });
 }
 }  // namespace detail
@@ -182,20 +174,17 @@ void ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state, c
   Kokkos::parallel_for(
       "millfire::forces::balls", light_policy(exec, n_balls), KOKKOS_LAMBDA(int b) {
         using namespace detail;
-        const Vec3 rb = row(balls.position, b), vb = row(balls.velocity, b);
-        const double ab = balls.radius(b), mb = balls.mass(b);
-        const PairType wall = model.laws.for_ball<Laws>(PairType::ball_vial, b);
-        Vec3 f = wall_force<Laws>(model, wall, mb, rb, vb, ab);
-        for (int o = 0; o < n_balls; ++o) {
-          if (o == b) continue;
-          const Vec3 d = rb - row(balls.position, o);
-          const double ao = balls.radius(o);
-          const double reach = ab + ao;
-          const double dist_sq = dot(d, d);
-          if (dist_sq >= reach * reach) continue;
-          f = f + sphere_pair_force<Laws>(model.laws, model.laws.for_balls<Laws>(b, o), mb, balls.mass(o), d, dist_sq,
-                                          ab, ao, reach, vb - row(balls.velocity, o));
-        }
+        NormalForceSum<Laws, BodyViews<MemorySpace>> sum{model,
+                                                         powder,
+                                                         balls,
+                                                         model.laws.for_ball<Laws>(PairType::ball_vial, b),
+                                                         b,
+                                                         row(balls.velocity, b),
+                                                         balls.radius(b),
+                                                         balls.mass(b),
+                                                         {}};
+        visit_ball_contacts(model.vial, balls, b, sum);
+        Vec3 f = sum.f;
         for (int c = 0; c < chunks; ++c) f = f + Vec3{partial(c, b, 0), partial(c, b, 1), partial(c, b, 2)};
         balls.force(b, 0) = f.x;
         balls.force(b, 1) = f.y;

@@ -1,40 +1,33 @@
 #pragma once
-// Eq. (1) of the paper: F_i = (k_n d + g_n dd) n, with overlap d and overlap rate dd.
-// A pair law holds either raw constants (k_n, g_n) or constants per unit reduced mass
-// (from restitution e and contact duration t_c: k_n = m* w0^2, g_n = 2 beta m* w0),
-// so that the (e, t_c) form follows each pair's reduced mass (docs/model.md section 4).
-// Or Hertz's law, F = (4/3) E* s d + c sqrt(2 E* s m*) dd with s = sqrt(R* d), from the
-// effective modulus E* of the two materials and the restitution (c = 2 sqrt(5/6) |beta(e)|).
+// A contact law per pair type (docs/model.md section 4): a normal law (linear or Hertz's,
+// kernels/normal_law.hpp), a tangential law (none, Cundall-Strack or Mindlin's,
+// kernels/tangential_law.hpp) and a rolling resistance (none, constant or EPSD,
+// kernels/rolling_law.hpp), each a type with its kind. ContactLaws holds the law of every
+// pair type, with variants for balls of other materials.
 #include <Kokkos_Core.hpp>
 #include <cstdint>
 
 #include "kernel_math.hpp"
+#include "normal_law.hpp"
+#include "pair_type.hpp"
+#include "rolling_law.hpp"
+#include "tangential_law.hpp"
 
 namespace millfire {
 
 struct PairLaw {
-  double stiffness = 0;           // k_n, N/m (raw form)
-  double damping = 0;             // g_n, kg/s (raw form)
-  double stiffness_per_mass = 0;  // w0^2, 1/s^2 ((e, t_c) form)
-  double damping_per_mass = 0;    // 2 beta w0, 1/s ((e, t_c) form)
-  double hertz_stiffness = 0;     // (4/3) E*, Pa (Hertz; > 0 selects it)
-  double hertz_damping = 0;       // c sqrt(2 E*), sqrt(Pa) (Hertz)
-  // Tangential force and rolling resistance (kernels/tangential_law.hpp); friction = 0 and
-  // rolling_friction = 0 leave the contact frictionless, Eq. (1) alone.
-  double friction = 0;                    // Coulomb coefficient mu
-  double tangential_stiffness_ratio = 0;  // k_t / k_n (linear laws)
-  double tangential_damping_ratio = 0;    // g_t / g_n (linear laws)
-  double mindlin_stiffness = 0;           // 8 G*, Pa (Hertz: k_t = 8 G* sqrt(R* d))
-  double mindlin_damping = 0;             // c sqrt(8 G*), sqrt(Pa) (Hertz)
-  double rolling_friction = 0;            // mu_r: rolling torque mu_r R* F_n (constant, type A), or its limit
-  double rolling_stiffness_factor = 0;    // EPSD: 2.25 mu_r^2 (k_r = 2.25 mu_r^2 k_n R*^2); 0: constant torque
-  double rolling_damping_ratio = 0;       // EPSD: eta_r (C_r = 2 eta_r sqrt(I_r k_r))
+  NormalLaw normal;
+  TangentialLaw tangential;
+  RollingLaw rolling;
 
-  KOKKOS_INLINE_FUNCTION double k_n(double reduced_mass) const { return stiffness + reduced_mass * stiffness_per_mass; }
-  KOKKOS_INLINE_FUNCTION double g_n(double reduced_mass) const { return damping + reduced_mass * damping_per_mass; }
+  // The linear normal law's constants for a pair of reduced mass m*.
+  KOKKOS_INLINE_FUNCTION double k_n(double reduced_mass) const { return normal.linear.k_n(reduced_mass); }
+  KOKKOS_INLINE_FUNCTION double g_n(double reduced_mass) const { return normal.linear.g_n(reduced_mass); }
+  // Whether the contact has friction or rolling resistance: its bodies then rotate.
+  KOKKOS_INLINE_FUNCTION bool frictional() const {
+    return tangential.kind != TangentialLawKind::none || rolling.kind != RollingLawKind::none;
+  }
 };
-
-enum class PairType : int { ball_vial = 0, particle_vial, ball_particle, particle_particle, ball_ball, count };
 
 // Balls of other materials than ball[0]'s (Hertz's law takes E* and G* from both bodies):
 // the laws tell apart up to max_ball_materials materials among the first max_mixed_balls
@@ -46,11 +39,7 @@ inline constexpr int max_mixed_balls = 16;
 // ball_particle laws; then ball_ball for each pair of materials but (0, 0).
 inline constexpr int ball_law_variants =
     2 * (max_ball_materials - 1) + max_ball_materials * (max_ball_materials + 1) / 2 - 1;
-inline constexpr int law_slots = static_cast<int>(PairType::count) + ball_law_variants;
-
-// The laws a force kernel is compiled for: the linear law alone (Eq. (1) everywhere, the
-// paper's case: no test of the law inside the contact loops), or any.
-enum class LawSet { linear, any };
+inline constexpr int law_slots = pair_type_count + ball_law_variants;
 
 struct ContactLaws {
   bool clamp_attraction = true;  // a dashpot must not pull surfaces together
@@ -77,7 +66,7 @@ struct ContactLaws {
   // The law of type t (ball_vial or ball_particle) for a ball of material m.
   KOKKOS_INLINE_FUNCTION static PairType ball_slot(PairType t, int m) {
     if (m == 0) return t;
-    return static_cast<PairType>(static_cast<int>(PairType::count) + 2 * (m - 1) + (t == PairType::ball_particle));
+    return static_cast<PairType>(pair_type_count + 2 * (m - 1) + (t == PairType::ball_particle));
   }
   // The law of the contact between balls b and o.
   template <LawSet Laws = LawSet::any>
@@ -91,12 +80,13 @@ struct ContactLaws {
     if (hi == 0) return PairType::ball_ball;
     // (lo, hi) with lo <= hi counted row by row, (0, 0) left out.
     const int pair = lo * max_ball_materials - lo * (lo - 1) / 2 + (hi - lo) - 1;
-    return static_cast<PairType>(static_cast<int>(PairType::count) + 2 * (max_ball_materials - 1) + pair);
+    return static_cast<PairType>(pair_type_count + 2 * (max_ball_materials - 1) + pair);
   }
   KOKKOS_INLINE_FUNCTION int material_of(int b) const { return b < max_mixed_balls ? ball_material[b] : 0; }
 
-  // Magnitude of the normal force along n (positive = repulsive). effective_radius() gives
-  // the contact's R*, which only Hertz's law needs (it costs a division).
+  // Magnitude of the normal force along n (positive = repulsive), clamped at 0 where the
+  // laws say so. effective_radius() gives the contact's R*, which only Hertz's law needs
+  // (it costs a division).
   template <LawSet Laws = LawSet::any, class EffectiveRadius>
   KOKKOS_INLINE_FUNCTION double normal_force(PairType t, double reduced_mass, double overlap, double overlap_rate,
                                              const EffectiveRadius& effective_radius) const {
@@ -108,43 +98,34 @@ struct ContactLaws {
   template <LawSet Laws = LawSet::any, class EffectiveRadius>
   KOKKOS_INLINE_FUNCTION double normal_force(PairType t, double reduced_mass, double overlap, double overlap_rate,
                                              const EffectiveRadius& effective_radius, double& s) const {
-    const PairLaw& p = (*this)[t];
-    double f;
-    if (Laws == LawSet::any && p.hertz_stiffness > 0) {
-      s = kmath::sqrt(effective_radius() * overlap);
-      f = p.hertz_stiffness * s * overlap + p.hertz_damping * kmath::sqrt(s * reduced_mass) * overlap_rate;
-    } else {
-      f = p.k_n(reduced_mass) * overlap + p.g_n(reduced_mass) * overlap_rate;
-    }
+    const double f = (*this)[t].normal.template force<Laws>(reduced_mass, overlap, overlap_rate, effective_radius, s);
     return (clamp_attraction && f < 0) ? 0.0 : f;
   }
+  // The elastic energy stored at overlap d.
+  template <class EffectiveRadius>
+  KOKKOS_INLINE_FUNCTION double elastic_energy(PairType t, double reduced_mass, double overlap,
+                                               const EffectiveRadius& effective_radius) const {
+    return (*this)[t].normal.elastic_energy(reduced_mass, overlap, effective_radius);
+  }
+
   bool all_linear() const {
     for (const PairLaw& p : law)
-      if (p.hertz_stiffness > 0) return false;
+      if (p.normal.kind != NormalLawKind::linear) return false;
     return true;
   }
   // Whether some pair type has friction or rolling resistance: the bodies then rotate and
   // the contacts keep a tangential history (kernels/contact_history.hpp).
   bool frictional() const {
     for (const PairLaw& p : law)
-      if (p.friction > 0 || p.rolling_friction > 0) return true;
+      if (p.frictional()) return true;
     return false;
   }
   // Whether some pair type's rolling resistance is a spring (EPSD): the contacts then keep
   // a rolling spring beside the tangential one.
   bool rolling_springs() const {
     for (const PairLaw& p : law)
-      if (p.rolling_friction > 0 && p.rolling_stiffness_factor > 0) return true;
+      if (p.rolling.kind == RollingLawKind::epsd) return true;
     return false;
-  }
-  // The elastic energy stored at overlap d: 1/2 k_n d^2, or (2/5) (4/3) E* s d^2 (Hertz).
-  template <class EffectiveRadius>
-  KOKKOS_INLINE_FUNCTION double elastic_energy(PairType t, double reduced_mass, double overlap,
-                                               const EffectiveRadius& effective_radius) const {
-    const PairLaw& p = (*this)[t];
-    if (p.hertz_stiffness > 0)
-      return 0.4 * p.hertz_stiffness * kmath::sqrt(effective_radius() * overlap) * overlap * overlap;
-    return 0.5 * p.k_n(reduced_mass) * overlap * overlap;
   }
 };
 

@@ -1,10 +1,12 @@
 #pragma once
 // Energy bookkeeping for tests and settling: kinetic energy (vial frame; with the spins'
-// when the bodies rotate), potential energy
-// in the frame's gravity, and the elastic energy stored in the contacts (1/2 k_n d^2, or Hertz's).
+// when the bodies rotate), potential energy in the frame's gravity, and the elastic energy
+// stored in the contacts (each pair law's, kernels/normal_law.hpp), over each body's
+// contacts in the order of kernels/contact_traversal.hpp.
 #include <Kokkos_Core.hpp>
 
 #include "contact_forces.hpp"
+#include "contact_traversal.hpp"
 #include "grain_policy.hpp"
 #include "spin.hpp"
 
@@ -29,11 +31,43 @@ double kinetic_energy(const ExecSpace& exec, const BodyViews<MemorySpace>& bodie
 }
 
 namespace detail {
-// R* = a1 a2 / (a1 + a2) of two spheres; a wall's (side_wall_radius, or a for a base).
+// The elastic energy at overlap d of pair type t (0 where not touching), with its R*.
 KOKKOS_INLINE_FUNCTION double spring(const ContactLaws& laws, PairType t, double m_star, double overlap,
                                      double effective_radius) {
   return overlap > 0 ? laws.elastic_energy(t, m_star, overlap, [=] { return effective_radius; }) : 0.0;
 }
+
+// The elastic energy of one body's contacts (a grain, or ball `self`), added to `el`: a
+// pair of grains or of balls half from each side.
+template <class Bodies>
+struct ElasticEnergySum {
+  const ContactLaws& laws;
+  const Bodies& powder;
+  const Bodies& balls;
+  PairType wall_type;
+  int self;  // the ball's index; -1: a grain
+  double a, m;
+  double& el;
+
+  template <class EffectiveRadius>
+  KOKKOS_FORCEINLINE_FUNCTION void wall(WallPart, const WallContact& c, const EffectiveRadius& effective_radius) {
+    el += spring(laws, wall_type, m, c.overlap, effective_radius());
+  }
+  KOKKOS_FORCEINLINE_FUNCTION void grain(int j, const SpherePair& p) {
+    const double aj = powder.radius(j);
+    el += 0.5 * spring(laws, PairType::particle_particle, reduced_mass(m, powder.mass(j)),
+                       p.reach - kmath::sqrt(p.dist_sq), a * aj / (a + aj));
+  }
+  KOKKOS_FORCEINLINE_FUNCTION void ball(int o, const SpherePair& p) {
+    const double ao = balls.radius(o);
+    const double overlap = p.reach - kmath::sqrt(p.dist_sq);
+    if (self < 0)
+      el += spring(laws, laws.for_ball(PairType::ball_particle, o), reduced_mass(m, balls.mass(o)), overlap,
+                   a * ao / (a + ao));
+    else
+      el += 0.5 * spring(laws, laws.for_balls(self, o), reduced_mass(m, balls.mass(o)), overlap, a * ao / (a + ao));
+  }
+};
 }  // namespace detail
 
 template <class ExecSpace, class MemorySpace>
@@ -49,27 +83,11 @@ EnergyTally energy(const ExecSpace& exec, const SystemState<MemorySpace>& state,
       "millfire::energy::powder", light_policy(exec, powder.size()),
       KOKKOS_LAMBDA(int i, double& g, double& el) {
         using namespace detail;
-        const Vec3 ri = row(powder.position, i);
-        const double ai = powder.radius(i), mi = powder.mass(i);
-        g -= mi * dot(gravity, ri);
-        el += spring(model.laws, PairType::particle_vial, mi, side_contact(model.vial, ri, ai).overlap,
-                     side_wall_radius(ai, model.vial.radius));
-        el += spring(model.laws, PairType::particle_vial, mi, base_contact(model.vial, ri, ai).overlap, ai);
-        for (int k = 0; k < list.size(i); ++k) {  // each pair seen twice: half each time
-          const int j = list(i, k);
-          const Vec3 d = ri - row(powder.position, j);
-          const double aj = powder.radius(j);
-          const double overlap = ai + aj - kmath::sqrt(dot(d, d));
-          el += 0.5 * spring(model.laws, PairType::particle_particle, reduced_mass(mi, powder.mass(j)), overlap,
-                             ai * aj / (ai + aj));
-        }
-        for (int b = 0; b < n_balls; ++b) {
-          const Vec3 d = ri - row(balls.position, b);
-          const double ab = balls.radius(b);
-          const double overlap = ai + ab - kmath::sqrt(dot(d, d));
-          el += spring(model.laws, model.laws.for_ball(PairType::ball_particle, b), reduced_mass(mi, balls.mass(b)),
-                       overlap, ai * ab / (ai + ab));
-        }
+        const double mi = powder.mass(i);
+        g -= mi * dot(gravity, row(powder.position, i));
+        ElasticEnergySum<BodyViews<MemorySpace>> sum{model.laws, powder,           balls, PairType::particle_vial,
+                                                     -1,         powder.radius(i), mi,    el};
+        visit_grain_contacts(model.vial, powder, balls, list, i, sum);
       },
       gravitational, elastic);
   double ball_g = 0, ball_el = 0;
@@ -77,21 +95,11 @@ EnergyTally energy(const ExecSpace& exec, const SystemState<MemorySpace>& state,
       "millfire::energy::balls", light_policy(exec, n_balls),
       KOKKOS_LAMBDA(int b, double& g, double& el) {
         using namespace detail;
-        const Vec3 rb = row(balls.position, b);
-        const double ab = balls.radius(b), mb = balls.mass(b);
-        g -= mb * dot(gravity, rb);
-        const PairType wall = model.laws.for_ball(PairType::ball_vial, b);
-        el += spring(model.laws, wall, mb, side_contact(model.vial, rb, ab).overlap,
-                     side_wall_radius(ab, model.vial.radius));
-        el += spring(model.laws, wall, mb, base_contact(model.vial, rb, ab).overlap, ab);
-        for (int o = 0; o < n_balls; ++o) {
-          if (o == b) continue;
-          const Vec3 d = rb - row(balls.position, o);
-          const double ao = balls.radius(o);
-          const double overlap = ab + ao - kmath::sqrt(dot(d, d));
-          el += 0.5 * spring(model.laws, model.laws.for_balls(b, o), reduced_mass(mb, balls.mass(o)), overlap,
-                             ab * ao / (ab + ao));
-        }
+        const double mb = balls.mass(b);
+        g -= mb * dot(gravity, row(balls.position, b));
+        ElasticEnergySum<BodyViews<MemorySpace>> sum{
+            model.laws, powder, balls, model.laws.for_ball(PairType::ball_vial, b), b, balls.radius(b), mb, el};
+        visit_ball_contacts(model.vial, balls, b, sum);
       },
       ball_g, ball_el);
   tally.kinetic = kinetic_energy(exec, powder) + kinetic_energy(exec, balls);

@@ -10,10 +10,10 @@
 // h = dt/2. A sphere's orientation enters no force, so it is not tracked.
 #include <Kokkos_Core.hpp>
 
+#include "contact_kinematics.hpp"
 #include "frame_terms.hpp"
 #include "grain_policy.hpp"
 #include "particle_state.hpp"
-#include "tangential_law.hpp"
 #include "verlet.hpp"
 
 namespace millfire {

@@ -198,7 +198,7 @@ TEST(ConfigErrorsBaseline, HertzBallsOfTwoMaterialsGetTheirOwnModuli) {
   EXPECT_NEAR(m.with_ball[0][1].effective_modulus, carbide_steel, 1e-9 * carbide_steel);
   EXPECT_NEAR(m.with_ball[1][1].effective_modulus, carbide_carbide, 1e-9 * carbide_carbide);
   const ContactLaws laws = contact_laws_from(c.contact);
-  auto hertz_k = [&](PairType t) { return laws[t].hertz_stiffness; };
+  auto hertz_k = [&](PairType t) { return laws[t].normal.hertz.stiffness; };
   EXPECT_DOUBLE_EQ(hertz_k(laws.for_ball(PairType::ball_vial, 0)), 4.0 / 3 * c.contact.pair[0].effective_modulus);
   EXPECT_DOUBLE_EQ(hertz_k(laws.for_ball(PairType::ball_vial, 2)), 4.0 / 3 * c.contact.pair[0].effective_modulus);
   EXPECT_DOUBLE_EQ(hertz_k(laws.for_ball(PairType::ball_vial, 1)), 4.0 / 3 * m.with_vial[1].effective_modulus);
@@ -212,8 +212,8 @@ TEST(ConfigErrorsBaseline, HertzBallsOfTwoMaterialsGetTheirOwnModuli) {
   EXPECT_EQ(again.contact.ball_materials.with_ball[0][1].effective_modulus, m.with_ball[0][1].effective_modulus);
   EXPECT_EQ(again.contact.ball_materials.with_vial[1].effective_shear_modulus, m.with_vial[1].effective_shear_modulus);
   // ball_particle stays Eq. (1): its variant is the same law.
-  EXPECT_EQ(laws[laws.for_ball(PairType::ball_particle, 1)].stiffness_per_mass,
-            laws[PairType::ball_particle].stiffness_per_mass);
+  EXPECT_EQ(laws[laws.for_ball(PairType::ball_particle, 1)].normal.linear.stiffness_per_mass,
+            laws[PairType::ball_particle].normal.linear.stiffness_per_mass);
   // The time step is checked against the stiffest ball on the vial, carbide on steel
   // (t_c ~ E*^(-2/5)): a step the steel balls would allow is refused.
   const double R = vial_side_radius(4e-3, 0.5 * c.vial.diameter);

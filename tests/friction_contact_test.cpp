@@ -176,14 +176,18 @@ TYPED_TEST(FrictionContact, RollingFrictionSlowsARollingSphereAtFiveSeventhsMuRG
   const double sample = 2e-3;
   // The constant torque, and the EPSD spring fully mobilised while the sphere rolls on.
   ContactLaws epsd = linear_friction_laws(0.5, mu, mu_r);
-  for (PairLaw& p : epsd.law) p.rolling_stiffness_factor = 2.25 * mu_r * mu_r;
+  for (PairLaw& p : epsd.law)
+    if (p.rolling.kind != RollingLawKind::none) {
+      p.rolling.kind = RollingLawKind::epsd;
+      p.rolling.stiffness_factor = 2.25 * mu_r * mu_r;
+    }
   for (const ContactLaws& laws : {linear_friction_laws(0.5, mu, mu_r), epsd}) {
     const auto v = slide_on_floor<TypeParam>(laws, v0, 0.08, sample, nullptr);
     // Well after the transition: the slope of v over 30 ms.
     const size_t from = static_cast<size_t>(std::ceil(3 * sliding_time / sample)), to = from + 15;
     ASSERT_LT(to, v.size());
     const double deceleration = (v[from][1] - v[to][1]) / ((to - from) * sample);
-    const bool spring = laws[PairType::particle_vial].rolling_stiffness_factor > 0;
+    const bool spring = laws[PairType::particle_vial].rolling.kind == RollingLawKind::epsd;
     std::printf("rolling friction (%s): deceleration %.5f m/s^2 (5/7 mu_r g = %.5f)\n", spring ? "epsd" : "constant",
                 deceleration, 5.0 / 7 * mu_r * g);
     EXPECT_NEAR(deceleration, 5.0 / 7 * mu_r * g, 5e-3 * 5.0 / 7 * mu_r * g) << (spring ? "epsd" : "constant");
@@ -280,9 +284,9 @@ Rocking rock(double eta_r, double periods, NormalLaw law = NormalLaw::linear) {
   const PairLaw& p = laws[PairType::particle_vial];
   double k_n = p.k_n(grain_mass), k_t = 2.0 / 7 * k_n, overlap = grain_mass * g / k_n;
   if (hertz) {  // (4/3) E* sqrt(a) d^(3/2) = m g
-    overlap = std::cbrt(std::pow(grain_mass * g / (p.hertz_stiffness * std::sqrt(a)), 2));
-    k_n = p.hertz_stiffness * std::sqrt(a * overlap);
-    k_t = p.mindlin_stiffness * std::sqrt(a * overlap);
+    overlap = std::cbrt(std::pow(grain_mass * g / (p.normal.hertz.stiffness * std::sqrt(a)), 2));
+    k_n = p.normal.hertz.stiffness * std::sqrt(a * overlap);
+    k_t = p.tangential.mindlin.stiffness * std::sqrt(a * overlap);
   }
   Rocking r;
   r.k_r = 2.25 * mu_r * mu_r * k_n * a * a;

@@ -66,7 +66,10 @@ TYPED_TEST(HertzContact, BallsOfOtherMaterialsTakeTheirOwnLaws) {
       p.effective_shear_modulus = 0.4 * modulus;
       return pair_law_from(p);
     };
-    for (PairLaw& law : laws.law) law.friction = friction;
+    for (PairLaw& law : laws.law) {
+      law.tangential.friction = friction;
+      law.tangential.kind = friction > 0 ? TangentialLawKind::mindlin : TangentialLawKind::none;
+    }
     laws[ContactLaws::ball_slot(PairType::ball_vial, 1)] = variant(4e9);
     laws[ContactLaws::ball_slot(PairType::ball_particle, 1)] = variant(7e8);
     laws[ContactLaws::ball_pair_slot(1, 2)] = variant(3e9);

@@ -24,7 +24,7 @@ constexpr double dt = 5e-6;
 // The clamped oscillator x'' = -max(0, w0^2 x + 2 beta w0 x') from x = 0, x' = v0 until x
 // returns to 0, integrated with RK4 at t_c/1e5: -x'/v0 at release.
 double exact_clamped_restitution(const PairLaw& law) {
-  const double k = law.stiffness_per_mass, g = law.damping_per_mass;
+  const double k = law.normal.linear.stiffness_per_mass, g = law.normal.linear.damping_per_mass;
   const double h = 1e-5 * M_PI / std::sqrt(k);
   auto acc = [&](double x, double v) { return x > 0 ? -std::max(0.0, k * x + g * v) : 0.0; };
   double x = 0, v = speed;

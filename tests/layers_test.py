@@ -15,7 +15,7 @@ import sys
 ALLOWED = {
     "kernels": set(),
     "render": set(),
-    "model": set(),
+    "model": {"kernels/pair_type.hpp"},
     "io": {"model"},
     "engine": {"model", "kernels"},
     "measure": {"model", "io", "kernels/impact_event.hpp"},

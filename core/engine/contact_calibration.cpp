@@ -6,45 +6,51 @@
 namespace millfire {
 
 namespace {
-// The tangential half and the rolling resistance (kernels/tangential_law.hpp).
-PairLaw with_friction(PairLaw law, const PairParams& p) {
+// The tangential law and the rolling resistance (kernels/tangential_law.hpp,
+// kernels/rolling_law.hpp): none where their coefficient is 0.
+TangentialLaw tangential_law_from(const PairParams& p) {
+  TangentialLaw law;
+  if (p.friction > 0)
+    law.kind = p.form == PairForm::hertz ? TangentialLawKind::mindlin : TangentialLawKind::cundall_strack;
   law.friction = p.friction;
-  law.rolling_friction = p.rolling_friction;
-  if (p.rolling_model == RollingModel::epsd) {
-    law.rolling_stiffness_factor = 2.25 * p.rolling_friction * p.rolling_friction;
-    law.rolling_damping_ratio = p.rolling_damping_ratio;
-  }
-  law.tangential_stiffness_ratio = p.tangential_stiffness_ratio;
-  law.tangential_damping_ratio = p.tangential_damping_ratio;
-  if (p.form == PairForm::hertz) {
-    law.mindlin_stiffness = 8 * p.effective_shear_modulus;
-    law.mindlin_damping = hertz_damping_factor(p.restitution) * std::sqrt(8 * p.effective_shear_modulus);
-  }
+  law.cundall_strack = {p.tangential_stiffness_ratio, p.tangential_damping_ratio};
+  if (p.form == PairForm::hertz)
+    law.mindlin = {8 * p.effective_shear_modulus,
+                   hertz_damping_factor(p.restitution) * std::sqrt(8 * p.effective_shear_modulus)};
   return law;
 }
-PairLaw normal_law_from(const PairParams& p);
+RollingLaw rolling_law_from(const PairParams& p) {
+  RollingLaw law;
+  law.friction = p.rolling_friction;
+  if (p.rolling_model == RollingModel::epsd) {
+    law.stiffness_factor = 2.25 * p.rolling_friction * p.rolling_friction;
+    law.damping_ratio = p.rolling_damping_ratio;
+  }
+  if (p.rolling_friction > 0) law.kind = law.stiffness_factor > 0 ? RollingLawKind::epsd : RollingLawKind::constant;
+  return law;
+}
+NormalLaw normal_law_from(const PairParams& p);
 }  // namespace
 
-PairLaw pair_law_from(const PairParams& p) { return with_friction(normal_law_from(p), p); }
+PairLaw pair_law_from(const PairParams& p) { return {normal_law_from(p), tangential_law_from(p), rolling_law_from(p)}; }
 
 namespace {
-PairLaw normal_law_from(const PairParams& p) {
-  PairLaw law;
+NormalLaw normal_law_from(const PairParams& p) {
+  NormalLaw law;
   if (p.form == PairForm::stiffness_damping) {
-    law.stiffness = p.stiffness;
-    law.damping = p.damping;
+    law.linear.stiffness = p.stiffness;
+    law.linear.damping = p.damping;
     return law;
   }
   if (p.form == PairForm::hertz) {
-    law.hertz_stiffness = 4.0 / 3.0 * p.effective_modulus;
-    law.hertz_damping = hertz_damping_factor(p.restitution) * std::sqrt(2 * p.effective_modulus);
+    law.kind = NormalLawKind::hertz;
+    law.hertz.stiffness = 4.0 / 3.0 * p.effective_modulus;
+    law.hertz.damping = hertz_damping_factor(p.restitution) * std::sqrt(2 * p.effective_modulus);
     return law;
   }
-  const double log_e = std::log(p.restitution);
-  const double beta = -log_e / std::sqrt(M_PI * M_PI + log_e * log_e);
-  const double w0 = M_PI / (p.contact_duration * std::sqrt(1 - beta * beta));
-  law.stiffness_per_mass = w0 * w0;
-  law.damping_per_mass = 2 * beta * w0;
+  const LinearOscillator o = linear_oscillator(p.restitution, p.contact_duration);
+  law.linear.stiffness_per_mass = o.w0 * o.w0;
+  law.linear.damping_per_mass = 2 * o.beta * o.w0;
   return law;
 }
 }  // namespace

@@ -524,11 +524,11 @@ void resolve_hertz_moduli(RunConfig& c) {
   for (size_t i = 0; i < c.balls.size(); ++i) material(fmt::format("ball[{}].material", i), c.balls[i].material);
   const Material& ball = material("ball[0].material", first_ball.material);
   bool hertz_ball_pair = false;
-  for (int t = 0; t < 5; ++t) {
+  for (int t = 0; t < pair_type_count; ++t) {
     PairParams& p = c.contact.pair[t];
     if (p.form != PairForm::hertz) continue;
-    hertz_ball_pair |= t == 0 || t == 2 || t == 4;  // ball_vial, ball_particle, ball_ball
-    const Material* body[5][2] = {
+    hertz_ball_pair |= has_ball(pair_type_at(t));
+    const Material* body[pair_type_count][2] = {
         {&ball, &vial}, {&powder, &vial}, {&ball, &powder}, {&powder, &powder}, {&ball, &ball}};
     const MaterialPairModuli m = moduli_of(*body[t][0], *body[t][1]);
     p.effective_modulus = m.effective_modulus;

@@ -86,7 +86,7 @@ void visit(Visitor& v, RunConfig& c) {
   v.section("contact",
             "the normal force per pair type: Eq. (1), linear spring-dashpot, or Hertz (docs/model.md section 4)");
   v.boolean("clamp_attraction", c.contact.clamp_attraction, "clamp the normal force at >= 0 (no dashpot pull)");
-  for (int p = 0; p < 5; ++p) v.pair(pair_names[p], c.contact.pair[p]);
+  for (int p = 0; p < pair_type_count; ++p) v.pair(pair_names[p], c.contact.pair[p]);
   v.materials(c.materials);
 
   v.section("neighbors", "Verlet list built through the cell grid");

@@ -15,11 +15,17 @@ void pair_constants(const PairParams& p, double m, double& k_n, double& g_n) {
     g_n = p.damping;
     return;
   }
-  const double log_e = std::log(p.restitution);
-  const double beta = -log_e / std::sqrt(M_PI * M_PI + log_e * log_e);
-  const double w0 = M_PI / (p.contact_duration * std::sqrt(1 - beta * beta));
-  k_n = m * w0 * w0;
-  g_n = 2 * beta * m * w0;
+  const LinearOscillator o = linear_oscillator(p.restitution, p.contact_duration);
+  k_n = m * o.w0 * o.w0;
+  g_n = 2 * o.beta * m * o.w0;
+}
+
+LinearOscillator linear_oscillator(double restitution, double contact_duration) {
+  const double log_e = std::log(restitution);
+  LinearOscillator o;
+  o.beta = -log_e / std::sqrt(M_PI * M_PI + log_e * log_e);
+  o.w0 = M_PI / (contact_duration * std::sqrt(1 - o.beta * o.beta));
+  return o;
 }
 
 double restitution_of(double k_n, double g_n, double m) {
@@ -63,7 +69,7 @@ struct HertzBodies {
 
 // A Hertz ball pair type's contacts, each ball (each pair of balls for ball_ball) with its
 // own mass, radius and material: the shortest of them is the one to check.
-std::vector<HertzBodies> hertz_ball_contacts(const RunConfig& c, int t, double grain, double a_grain) {
+std::vector<HertzBodies> hertz_ball_contacts(const RunConfig& c, PairType t, double grain, double a_grain) {
   const BallMaterials& materials = c.contact.ball_materials;
   const std::vector<int>& of = materials.of_ball;
   if (of.size() != c.balls.size())
@@ -72,11 +78,12 @@ std::vector<HertzBodies> hertz_ball_contacts(const RunConfig& c, int t, double g
   std::vector<HertzBodies> out;
   for (size_t i = 0; i < c.balls.size(); ++i) {
     const double m = c.balls[i].mass, a = 0.5 * c.balls[i].diameter;
-    if (t == 0) out.push_back({m, vial_side_radius(a, vial_radius), materials.with_vial[of[i]].effective_modulus});
-    if (t == 2)
+    if (t == PairType::ball_vial)
+      out.push_back({m, vial_side_radius(a, vial_radius), materials.with_vial[of[i]].effective_modulus});
+    if (t == PairType::ball_particle)
       out.push_back(
           {m * grain / (m + grain), a * a_grain / (a + a_grain), materials.with_powder[of[i]].effective_modulus});
-    for (size_t j = i + 1; t == 4 && j < c.balls.size(); ++j) {
+    for (size_t j = i + 1; t == PairType::ball_ball && j < c.balls.size(); ++j) {
       const double mj = c.balls[j].mass, aj = 0.5 * c.balls[j].diameter;
       out.push_back({m * mj / (m + mj), a * aj / (a + aj), materials.with_ball[of[i]][of[j]].effective_modulus});
     }
@@ -110,28 +117,29 @@ std::vector<DurationCheck> contact_duration_checks(const RunConfig& c) {
   const double a_grain = 0.5 * smallest_grain, vial_radius = 0.5 * c.vial.diameter;
   auto r_star = [](double a, double b) { return a * b / (a + b); };
   struct Case {
-    int type;
+    PairType type;
     bool present;
     double m, R;
-  };  // type: index into pair_names
+  };
   const Case cases[] = {
-      {0 /* ball_vial */, !c.balls.empty(), lightest_ball, vial_side_radius(largest_ball, vial_radius)},
-      {1 /* particle_vial */, powder, grain, vial_side_radius(a_grain, vial_radius)},
-      {2 /* ball_particle */, powder && !c.balls.empty(), m_star(grain, lightest_ball), r_star(a_grain, largest_ball)},
-      {3 /* particle_particle */, c.powder.count > 1, m_star(grain, grain), r_star(a_grain, a_grain)},
-      {4 /* ball_ball */, c.balls.size() > 1, m_star(lightest_ball, second_lightest_ball),
+      {PairType::ball_vial, !c.balls.empty(), lightest_ball, vial_side_radius(largest_ball, vial_radius)},
+      {PairType::particle_vial, powder, grain, vial_side_radius(a_grain, vial_radius)},
+      {PairType::ball_particle, powder && !c.balls.empty(), m_star(grain, lightest_ball),
+       r_star(a_grain, largest_ball)},
+      {PairType::particle_particle, c.powder.count > 1, m_star(grain, grain), r_star(a_grain, a_grain)},
+      {PairType::ball_ball, c.balls.size() > 1, m_star(lightest_ball, second_lightest_ball),
        r_star(largest_ball, largest_ball)},
   };
   std::vector<DurationCheck> checks;
   for (const Case& k : cases) {
     if (!k.present) continue;
     DurationCheck d;
-    d.pair_name = pair_names[k.type];
+    d.pair_name = pair_name(k.type);
     d.reduced_mass = k.m;
-    const PairParams& p = c.contact.pair[k.type];
+    const PairParams& p = c.contact[k.type];
     if (p.form == PairForm::hertz) {
       std::vector<HertzBodies> bodies{{k.m, k.R, p.effective_modulus}};
-      if (k.type == 0 || k.type == 2 || k.type == 4) bodies = hertz_ball_contacts(c, k.type, grain, a_grain);
+      if (has_ball(k.type)) bodies = hertz_ball_contacts(c, k.type, grain, a_grain);
       d.hertz = true;
       d.contact_duration = std::numeric_limits<double>::infinity();
       for (const HertzBodies& b : bodies) {
@@ -145,7 +153,7 @@ std::vector<DurationCheck> contact_duration_checks(const RunConfig& c) {
       checks.push_back(d);
       continue;
     }
-    pair_constants(c.contact.pair[k.type], k.m, d.stiffness, d.damping);
+    pair_constants(c.contact[k.type], k.m, d.stiffness, d.damping);
     d.contact_duration = contact_duration_of(d.stiffness, d.damping, k.m);
     // An overdamped raw law still needs dt well below the spring's own time scale.
     if (!std::isfinite(d.contact_duration)) d.contact_duration = M_PI * std::sqrt(k.m / d.stiffness);

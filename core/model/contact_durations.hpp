@@ -8,6 +8,13 @@
 
 namespace millfire {
 
+// The damped oscillator of a linear contact with restitution e and duration t_c (docs/model.md
+// section 4): damping ratio beta = -ln e / sqrt(pi^2 + ln^2 e), undamped frequency
+// w0 = pi / (t_c sqrt(1 - beta^2)); k_n = m* w0^2, g_n = 2 beta m* w0.
+struct LinearOscillator {
+  double beta = 0, w0 = 0;
+};
+LinearOscillator linear_oscillator(double restitution, double contact_duration);
 double restitution_of(double k_n, double g_n, double reduced_mass);       // e
 double contact_duration_of(double k_n, double g_n, double reduced_mass);  // t_c (inf if overdamped)
 // k_n and g_n of one pair type for a pair of reduced mass m*.

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "kernels/pair_type.hpp"
+
 namespace millfire {
 
 struct RunParams {
@@ -113,9 +115,6 @@ struct PairParams {
   double effective_shear_modulus = 0;  // hertz: G* = 1 / ((2 - nu1)/G1 + (2 - nu2)/G2), Pa (from the materials)
 };
 
-inline constexpr const char* pair_names[] = {"ball_vial", "particle_vial", "ball_particle", "particle_particle",
-                                             "ball_ball"};
-
 // Hertz's E* and G* of one pair of materials (Pa).
 struct MaterialPairModuli {
   double effective_modulus = 0, effective_shear_modulus = 0;
@@ -135,15 +134,11 @@ struct BallMaterials {
 };
 
 struct ContactParams {
-  PairParams pair[5];            // indexed by PairType
-  bool clamp_attraction = true;  // clamp Eq. (1) at >= 0 (docs/model.md section 4)
-  BallMaterials ball_materials;  // derived from the materials, not read
-  // Some pair type has friction or rolling resistance: the bodies rotate.
-  bool frictional() const {
-    for (const PairParams& p : pair)
-      if (p.friction > 0 || p.rolling_friction > 0) return true;
-    return false;
-  }
+  PairParams pair[pair_type_count];  // indexed by PairType
+  bool clamp_attraction = true;      // clamp Eq. (1) at >= 0 (docs/model.md section 4)
+  BallMaterials ball_materials;      // derived from the materials, not read
+  PairParams& operator[](PairType t) { return pair[static_cast<int>(t)]; }
+  const PairParams& operator[](PairType t) const { return pair[static_cast<int>(t)]; }
 };
 
 struct NeighborParams {
