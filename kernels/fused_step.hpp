@@ -1,7 +1,7 @@
 #pragma once
-// The fused form of the step's per-body stages (kernels/step.hpp): two launches where the
-// plain form has up to six (a launch costs microseconds on a CPU and more on a GPU,
-// comparable to the work of a few thousand grains):
+// The fused form of the step's per-body stages (kernels/step.hpp): two launches where one
+// kernel per stage and kind of body (tests/plain_step.hpp) takes up to six (a launch costs
+// microseconds on a CPU and more on a GPU, comparable to the work of a few thousand grains):
 //   begin_step: kick-drift of powder and balls (with friction, their spins' half kicks),
 //               and the grains' displacements since the neighbour list was built (the
 //               rebuild test's DisplacementBound);
@@ -21,6 +21,7 @@
 #include "ball_impacts.hpp"
 #include "displacement_bound.hpp"
 #include "escaped_grains.hpp"
+#include "flag_dispatch.hpp"
 #include "grain_policy.hpp"
 #include "pair_results.hpp"
 #include "reaction.hpp"
@@ -137,14 +138,10 @@ DisplacementBound begin_step(const ExecSpace& exec, const BodyViews<MemorySpace>
   const ClosingKickTerms closing = closing_kick_terms(frame, dt);
   if (partners && !(spinning && close_powder_first))
     throw std::logic_error("begin_step: the partners' contacts are added only before a deferred closing kick");
-  const bool close = close_powder_first;
-  if (spinning)
-    return terms.rotating
-               ? detail::begin_step_in<true, true>(exec, powder, balls, terms, closing, watch, close, partners)
-               : detail::begin_step_in<false, true>(exec, powder, balls, terms, closing, watch, close, partners);
-  return terms.rotating
-             ? detail::begin_step_in<true, false>(exec, powder, balls, terms, closing, watch, close, partners)
-             : detail::begin_step_in<false, false>(exec, powder, balls, terms, closing, watch, close, partners);
+  return with_flags(terms.rotating, spinning, [&](auto rotating, auto spins) {
+    return detail::begin_step_in<decltype(rotating)::value, decltype(spins)::value>(
+        exec, powder, balls, terms, closing, watch, close_powder_first, partners);
+  });
 }
 
 struct EndOfStep {
@@ -209,16 +206,9 @@ template <class ExecSpace, class MemorySpace>
 void end_step(const ExecSpace& exec, const SystemState<MemorySpace>& state, const FrameTerms& frame, double dt,
               const EndOfStep& what, const ImpactRecorder<MemorySpace>& impacts, bool spinning = false) {
   const ClosingKickTerms terms = closing_kick_terms(frame, dt);
-  if (spinning) {
-    if (terms.rotating)
-      detail::end_step_in<true, true>(exec, state, terms, what, impacts);
-    else
-      detail::end_step_in<false, true>(exec, state, terms, what, impacts);
-  } else if (terms.rotating) {
-    detail::end_step_in<true, false>(exec, state, terms, what, impacts);
-  } else {
-    detail::end_step_in<false, false>(exec, state, terms, what, impacts);
-  }
+  with_flags(terms.rotating, spinning, [&](auto rotating, auto spins) {
+    detail::end_step_in<decltype(rotating)::value, decltype(spins)::value>(exec, state, terms, what, impacts);
+  });
 }
 
 }  // namespace millfire

@@ -67,27 +67,6 @@ KOKKOS_FORCEINLINE_FUNCTION void spin_closing_kick_of(const Bodies& b, int i, co
 }
 }  // namespace detail
 
-// Every body's spin half kick, in a launch of its own (the plain step form).
-template <class ExecSpace, class MemorySpace>
-void spin_half_kick(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies, const FrameTerms& frame, double dt) {
-  if (bodies.size() == 0) return;
-  const KickDriftTerms terms = kick_drift_terms(frame, dt);
-  Kokkos::parallel_for(
-      "millfire::spin::half_kick", light_policy(exec, bodies.size()),
-      KOKKOS_LAMBDA(int i) { detail::spin_half_kick_of(bodies, i, terms, detail::inverse_inertia_of(bodies, i)); });
-}
-
-// Every body's spin closing kick, in a launch of its own (the plain step form).
-template <class ExecSpace, class MemorySpace>
-void spin_closing_kick(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies, const FrameTerms& frame,
-                       double dt) {
-  if (bodies.size() == 0) return;
-  const ClosingKickTerms terms = closing_kick_terms(frame, dt);
-  Kokkos::parallel_for(
-      "millfire::spin::closing_kick", light_policy(exec, bodies.size()),
-      KOKKOS_LAMBDA(int i) { detail::spin_closing_kick_of(bodies, i, terms, detail::inverse_inertia_of(bodies, i)); });
-}
-
 // The rotational kinetic energy 1/2 I |w|^2 (vial frame); 0 for bodies that do not rotate.
 template <class ExecSpace, class MemorySpace>
 double rotational_energy(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies) {

@@ -13,14 +13,18 @@
 //                 closed at t + dt
 //   ignition      the grains within reach of a hot one ignited (every few steps), and the
 //                 ball's hardest hits tracked while the reaction waits to be started
-// The StepForm says how the per-body stages are launched. `plain` runs one kernel per stage
-// and kind of body, in the order above. `fused` (kernels/fused_step.hpp) merges what touches
-// the same body: the kick-drift and the closing kick of grains and balls in one launch each
-// on a GPU; on the host, the closing kick with Eq. (2) or the impacts, and, between two
-// steps nobody looks at, a step's closing kick with the next one's kick-drift. Each body
-// touches only its own data, so the two forms give the same bits (tests/fused_step_test.cpp).
+// The step's form says how the per-body stages are launched: `FusedLaunches`
+// (kernels/fused_step.hpp) merges what touches the same body: the kick-drift and the closing
+// kick of grains and balls in one launch each on a GPU; on the host, the closing kick with
+// Eq. (2) or the impacts, and, between two steps nobody looks at, a step's closing kick with
+// the next one's kick-drift. Each body touches only its own data, so the launch grouping
+// changes no bit (tests/fused_step_test.cpp steps a form of one kernel per stage and kind
+// of body, tests/plain_step.hpp, against it). A form F gives
+//   F::kick_drift(exec, StepSystem&, frame at t, dt)         -> the grains' DisplacementBound
+//   F::closing_kick(exec, StepSystem&, frame at t + dt, dt, EndOfStep)
+//   F::can_defer_powder_kick<ExecSpace>                      whether EndOfStep::powder_kick
+//                                                            may be false
 #include <Kokkos_Core.hpp>
-#include <stdexcept>
 
 #include "ball_hits.hpp"
 #include "ball_impacts.hpp"
@@ -33,8 +37,6 @@
 #include "spin.hpp"
 
 namespace millfire {
-
-enum class StepForm { plain, fused };
 
 // Everything a step reads and writes.
 template <class MemorySpace>
@@ -86,104 +88,33 @@ void compute_forces(const ExecSpace& exec, StepSystem<MemorySpace>& s, HistoryUp
   compute_ball_forces(exec, s.state, s.model, s.ball_buffer);
 }
 
-namespace plain {
-// (nvcc's extended lambdas need their enclosing function's parameters to be of types it
-// can name in its stub file: the Views' holders, not StepSystem.)
+// The production form (kernels/fused_step.hpp).
+struct FusedLaunches {
+  template <class ExecSpace>
+  static constexpr bool can_defer_powder_kick = millfire::can_defer_powder_kick<ExecSpace>;
 
-template <bool Rotating, class ExecSpace, class MemorySpace>
-DisplacementBound kick_drift_in(const ExecSpace& exec, const BodyViews<MemorySpace>& powder,
-                                const BodyViews<MemorySpace>& balls, const DisplacementWatch<MemorySpace>& watch,
-                                const KickDriftTerms& terms) {
-  DisplacementBound bound;
-  Kokkos::parallel_reduce(
-      "millfire::step::plain::kick_drift_powder", grain_policy(exec, powder.size()),
-      KOKKOS_LAMBDA(int k, DisplacementBound& moved) {
-        watch.add(moved, k, detail::kick_drift_of<Rotating>(powder, k, terms));
-      },
-      DisplacementBoundReducer(bound));
-  if (balls.size() > 0)
-    Kokkos::parallel_for(
-        "millfire::step::plain::kick_drift_balls", light_policy(exec, balls.size()),
-        KOKKOS_LAMBDA(int b) { detail::kick_drift_of<Rotating>(balls, b, terms); });
-  return bound;
-}
-
-template <bool Rotating, class ExecSpace, class MemorySpace>
-void closing_kick_in(const ExecSpace& exec, const SystemState<MemorySpace>& state,
-                     const ImpactRecorder<MemorySpace>& impacts, const ClosingKickTerms& terms, const EndOfStep& end) {
-  const auto powder = state.powder;
-  const auto balls = state.balls;
-  const auto reaction = state.reaction;
-  Kokkos::parallel_for(
-      "millfire::step::plain::kick_powder", grain_policy(exec, powder.size()),
-      KOKKOS_LAMBDA(int k) { detail::final_half_kick<Rotating>(powder, k, terms); });
-  if (end.reaction)
-    Kokkos::parallel_for(
-        "millfire::step::plain::kinetics_powder", grain_policy(exec, powder.size()),
-        KOKKOS_LAMBDA(int k) { kinetics_of(reaction, end.model, end.time, k); });
-  if (balls.size() == 0) return;
-  Kokkos::parallel_for(
-      "millfire::step::plain::kick_balls", light_policy(exec, balls.size()),
-      KOKKOS_LAMBDA(int b) { detail::final_half_kick<Rotating>(balls, b, terms); });
-  if (end.impacts)
-    Kokkos::parallel_for(
-        "millfire::step::plain::impacts_balls", light_policy(exec, balls.size()),
-        KOKKOS_LAMBDA(int b) { record_impacts_of(balls, end.vial, impacts, end.time, b); });
-}
-
-}  // namespace plain
-
-// The kick-drift stage; returns the grains' displacements since the list's build.
-template <class ExecSpace, class MemorySpace>
-DisplacementBound kick_drift_stage(const ExecSpace& exec, StepSystem<MemorySpace>& s, const FrameTerms& now, double dt,
-                                   StepForm form) {
-  const bool spinning = s.history.on;
-  if (form == StepForm::fused)  // with a deferred kick, the frictional partners' contacts were left to it too
+  // With a deferred kick, the frictional partners' contacts were left to this pass too.
+  template <class ExecSpace, class MemorySpace>
+  static DisplacementBound kick_drift(const ExecSpace& exec, StepSystem<MemorySpace>& s, const FrameTerms& now,
+                                      double dt) {
+    const bool spinning = s.history.on;
     return begin_step(exec, s.state.powder, s.state.balls, now, dt, s.neighbors.watch(), s.powder_kick_pending,
                       spinning, spinning && s.powder_kick_pending ? &s.history.results : nullptr);
-  if (s.powder_kick_pending)
-    throw std::logic_error("the plain step began with a closing kick left undone by a fused one");
-  const KickDriftTerms terms = kick_drift_terms(now, dt);
-  const auto& b = s.state;
-  const DisplacementBound moved =
-      terms.rotating ? plain::kick_drift_in<true>(exec, b.powder, b.balls, s.neighbors.watch(), terms)
-                     : plain::kick_drift_in<false>(exec, b.powder, b.balls, s.neighbors.watch(), terms);
-  if (spinning) {
-    spin_half_kick(exec, b.powder, now, dt);
-    spin_half_kick(exec, b.balls, now, dt);
   }
-  return moved;
-}
-
-// The closing kick with Eq. (2), and the impacts (those between balls after every ball's
-// kick: they read two balls' velocities).
-template <class ExecSpace, class MemorySpace>
-void closing_kick_stage(const ExecSpace& exec, StepSystem<MemorySpace>& s, const FrameTerms& next, double dt,
-                        const EndOfStep& end, StepForm form) {
-  const bool spinning = s.history.on;
-  if (form == StepForm::fused) {
-    end_step(exec, s.state, next, dt, end, s.impacts, spinning);
-  } else {
-    const ClosingKickTerms terms = closing_kick_terms(next, dt);
-    if (terms.rotating)
-      plain::closing_kick_in<true>(exec, s.state, s.impacts, terms, end);
-    else
-      plain::closing_kick_in<false>(exec, s.state, s.impacts, terms, end);
-    if (spinning) {
-      spin_closing_kick(exec, s.state.powder, next, dt);
-      spin_closing_kick(exec, s.state.balls, next, dt);
-    }
+  template <class ExecSpace, class MemorySpace>
+  static void closing_kick(const ExecSpace& exec, StepSystem<MemorySpace>& s, const FrameTerms& next, double dt,
+                           const EndOfStep& end) {
+    end_step(exec, s.state, next, dt, end, s.impacts, s.history.on);
   }
-  if (end.impacts) record_ball_ball_impacts(exec, s.state.balls, s.impacts, end.time);
-}
+};
 
-// The step: frames `now` at t and `next` at t + dt. The plain form always closes the kick
-// (EndOfStep::powder_kick is the fused form's choice).
-template <class ExecSpace, class MemorySpace, class Hooks = NoStepHooks>
+// The step: frames `now` at t and `next` at t + dt, its per-body stages launched as `Form`
+// says (a form that cannot defer the powder's closing kick always closes it).
+template <class Form = FusedLaunches, class ExecSpace, class MemorySpace, class Hooks = NoStepHooks>
 void verlet_step(const ExecSpace& exec, StepSystem<MemorySpace>& s, const FrameTerms& now, const FrameTerms& next,
-                 double dt, EndOfStep end, StepForm form, Hooks&& hooks = {}) {
-  if (form == StepForm::plain || !can_defer_powder_kick<ExecSpace>) end.powder_kick = true;
-  const DisplacementBound moved = kick_drift_stage(exec, s, now, dt, form);
+                 double dt, EndOfStep end, Hooks&& hooks = {}) {
+  if (!Form::template can_defer_powder_kick<ExecSpace>) end.powder_kick = true;
+  const DisplacementBound moved = Form::kick_drift(exec, s, now, dt);
   s.powder_kick_pending = !end.powder_kick;
   hooks.done(StepStage::kick_drift);
   if (s.neighbors.rebuild_if_moved(exec, s.state.powder.position, moved)) {
@@ -194,7 +125,9 @@ void verlet_step(const ExecSpace& exec, StepSystem<MemorySpace>& s, const FrameT
   compute_forces(exec, s, HistoryUpdate::advance,
                  end.powder_kick ? PartnerContacts::added : PartnerContacts::left_to_next_kick);
   hooks.done(StepStage::forces);
-  closing_kick_stage(exec, s, next, dt, end, form);
+  Form::closing_kick(exec, s, next, dt, end);
+  // Those between balls after every ball's kick: they read two balls' velocities.
+  if (end.impacts) record_ball_ball_impacts(exec, s.state.balls, s.impacts, end.time);
   hooks.done(StepStage::closing_kick);
   if (end.track_hits) track_hardest_ball_hits(exec, s.state, s.model, s.hardest_hit);
   if (end.spread_ignition)

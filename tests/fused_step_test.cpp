@@ -1,6 +1,6 @@
-// The step's two forms (kernels/step.hpp) give the same bits: the simulation stepped with
-// the fused kernels (one launch per kind of pass on a GPU; on the host the closing kick
-// with Eq. (2) or the impacts, and inside steps(n) a step's closing kick with the next
+// The step's production form (kernels/step.hpp) gives the bits of one kernel per stage
+// (tests/plain_step.hpp): the simulation stepped with the fused kernels (one launch per kind of pass on a GPU; on the
+// host the closing kick with Eq. (2) or the impacts, and inside steps(n) a step's closing kick with the next
 // kick-drift) against the same simulation stepped with the plain ones (one kernel per stage
 // and kind of body). The shaken spex8000 case with the ball, a burning grain, the ignition
 // spreading, the impact bookkeeping and the Morton renumbering on, 3000 steps in calls of
@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "engine/simulation_impl.hpp"
+#include "plain_step.hpp"
 #include "shaken_case.hpp"
 #include "test_support.hpp"
 
@@ -59,10 +60,9 @@ class KernelNames {
   }
 };
 
-template <class ExecSpace>
-Stepped step_in_form(const RunConfig& c, StepForm form) {
-  SimulationOn<ExecSpace> sim(c);
-  sim.use_step_form(form);
+template <class ExecSpace, class Form>
+Stepped step_in_form(const RunConfig& c) {
+  SimulationOn<ExecSpace, Form> sim(c);
   sim.ignite(17);
   Stepped out;
   KernelNames names;
@@ -83,8 +83,8 @@ Stepped step_in_form(const RunConfig& c, StepForm form) {
 // Returns whether the bodies spun.
 template <class ExecSpace>
 bool expect_the_same_bits_in_both_forms(const RunConfig& c) {
-  const Stepped fused = step_in_form<ExecSpace>(c, StepForm::fused);
-  const Stepped plain = step_in_form<ExecSpace>(c, StepForm::plain);
+  const Stepped fused = step_in_form<ExecSpace, FusedLaunches>(c);
+  const Stepped plain = step_in_form<ExecSpace, PlainLaunches>(c);
 
   const HostState &f = fused.state, &p = plain.state;
   size_t burning = 0;

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "kernels/fused_step.hpp"
+#include "plain_step.hpp"
 #include "test_support.hpp"
 
 namespace millfire::test {

@@ -88,7 +88,7 @@ struct KernelSystem : StepSystem<typename ExecSpace::memory_space> {
     EndOfStep end;
     end.time = state.time + dt;
     end.impacts = false;
-    verlet_step(exec, *this, now, next, dt, end, StepForm::plain);
+    verlet_step(exec, *this, now, next, dt, end);
     state.time += dt;
   }
   void step(const FrameTerms& frame) { step(frame, frame); }

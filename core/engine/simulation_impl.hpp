@@ -23,7 +23,8 @@ namespace millfire {
 
 ReactionModel reaction_model_from(const ReactionParams& p);
 
-template <class ExecSpace>
+// Form: the launch grouping of the step's per-body stages (kernels/step.hpp).
+template <class ExecSpace, class Form = FusedLaunches>
 class SimulationOn final : public Simulation {
   using memory_space = typename ExecSpace::memory_space;
 
@@ -112,7 +113,7 @@ class SimulationOn final : public Simulation {
   void steps(long count) override {
     try {
       for (long k = 0; k < count; ++k) {
-        one_step(can_defer_powder_kick<ExecSpace> && k + 1 < count && !tracking_hits_);
+        one_step(Form::template can_defer_powder_kick<ExecSpace> && k + 1 < count && !tracking_hits_);
         if (++steps_since_health_ >= health_every) check_health();
       }
     } catch (const NonFinitePositions&) {  // the list's rebuild test saw them first
@@ -320,7 +321,6 @@ class SimulationOn final : public Simulation {
   const ContactModel& contact_model() const { return sys_.model; }
   long renumberings() const { return renumberings_; }
   // How the step's per-body stages are launched (kernels/step.hpp); fused unless a test asks.
-  void use_step_form(StepForm form) { form_ = form; }
   // The grain's own number of each current index (kernels/spatial_order.hpp).
   const Kokkos::View<int*, memory_space>& original_id() const { return original_id_; }
 
@@ -367,7 +367,7 @@ class SimulationOn final : public Simulation {
         if (sim.reorder_due()) sim.renumber_in_space_order();
       }
     };
-    verlet_step(exec_, sys_, now, next, dt_, end, form_, Hooks{*this, {}});
+    verlet_step<Form>(exec_, sys_, now, next, dt_, end, Hooks{*this, {}});
   }
   // The list's first build in a state: the powder renumbered in space order first (the
   // placement numbers the grains at random).
@@ -491,7 +491,6 @@ class SimulationOn final : public Simulation {
   std::unique_ptr<VialMotion> motion_;
   ReactionModel reaction_model_;
   StepSystem<memory_space> sys_;
-  StepForm form_ = StepForm::fused;
   Kokkos::View<int*, memory_space> original_id_;  // the grain's own number, by current index
   SpaceOrdering<memory_space> ordering_;
   int builds_at_reorder_ = 0;
