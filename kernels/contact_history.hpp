@@ -16,8 +16,7 @@
 // listed in one row only is owned there; each row's owned places are listed (`owned`), so
 // that the force kernel visits only those. Most places of a row hold no contact; a bit per
 // place (the first 64 of each row) marks those whose spring may be non-zero, so the force
-// kernel reads and clears only those (perf: clearing every place each step doubled the
-// force stage of a gas).
+// kernel reads and clears only those, not every place of every row at every step.
 // Likewise a grain's bits `touching` mark its wall and ball slots that may be non-zero, so
 // that a grain touching nothing reads none of them (nor does the balls' sum its shares).
 #include <Kokkos_Core.hpp>

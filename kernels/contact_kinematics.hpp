@@ -43,6 +43,24 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 turned_into_plane(Vec3 x, Vec3 n) {
   }
   return x;
 }
+
+// A spring with a dashpot beside it under Coulomb's limit `cap`: where the spring's own force
+// exceeds the cap, the contact slides (the spring, and its stretch with it, shortened to the
+// cap; no dashpot); else the spring plus the dashpot, -damping() rate, itself capped.
+template <class Damping>
+KOKKOS_FORCEINLINE_FUNCTION Vec3 capped_spring_dashpot(Vec3 spring, Vec3& stretch, const Damping& damping, Vec3 rate,
+                                                       double cap) {
+  const double spring_sq = dot(spring, spring);
+  if (spring_sq > cap * cap) {
+    const double scale = cap / kmath::sqrt(spring_sq);
+    stretch = scale * stretch;
+    return scale * spring;
+  }
+  Vec3 f = spring - damping() * rate;
+  const double f_sq = dot(f, f);
+  if (f_sq > cap * cap) f = (cap / kmath::sqrt(f_sq)) * f;
+  return f;
+}
 }  // namespace detail
 
 }  // namespace millfire

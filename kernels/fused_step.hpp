@@ -44,8 +44,9 @@ inline constexpr bool can_defer_powder_kick = !fuse_body_loops<ExecSpace>;
 namespace detail {
 // A body's kicks with its spin's beside them when the bodies rotate (Spinning: some contact
 // has friction, kernels/spin.hpp). The spin and the centre touch different data, so riding
-// in one pass changes neither's bits (tests/kick_forms_test.cpp; with the spins' kicks
-// before the centre's in the deferred form, GCC rounded some centres differently).
+// in one pass changes neither's bits (tests/kick_forms_test.cpp). In the deferred form the
+// spins' kicks follow the centre's: before it, GCC fuses the centre's products otherwise and
+// rounds some centres differently.
 template <bool Rotating, bool Spinning, class Bodies>
 KOKKOS_FORCEINLINE_FUNCTION Vec3 kick_drift_body(const Bodies& b, int i, const KickDriftTerms& terms) {
   if constexpr (Spinning) spin_half_kick_of(b, i, terms, inverse_inertia_of(b, i));

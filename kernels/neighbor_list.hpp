@@ -334,14 +334,12 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
   ++builds_;
 }
 
-// A gas of thousands of grains has some grain gaining neighbours at nearly every build
-// (seen: 88 % of the 5e3 benchmark's builds), and one short row cost a second search of
-// every grain. The rows that overflowed move instead to the allocation's spare places
-// after the last row, sized to their need just found, and only they are searched again.
-// Each row's content and order are what a full pass gives (the same slot positions, the
-// same traversal), so nothing downstream changes; only where a row lies. The next build
-// lays every row out again from the counts. False (a full pass is needed) when the record
-// or the spare places are too small.
+// A gas of thousands of grains has some grain gaining neighbours at nearly every build, and
+// one short row would cost a second search of every grain. The rows that overflowed move instead to the allocation's
+// spare places after the last row, sized to their need just found, and only they are searched again. Each row's content
+// and order are what a full pass gives (the same slot positions, the same traversal), so nothing downstream changes;
+// only where a row lies. The next build lays every row out again from the counts. False (a full pass is needed) when
+// the record or the spare places are too small.
 template <class MemorySpace>
 template <class ExecSpace>
 bool NeighborList<MemorySpace>::rows_moved_to_spare(const ExecSpace& exec, int total, int recorded) {

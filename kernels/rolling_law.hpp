@@ -51,17 +51,9 @@ struct RollingLaw {
     Vec3 m = detail::turned_into_plane(spring, n);
     if (advance) m = m - (k_r * dt) * w_r;
     const double cap = friction * effective_radius * kmath::fabs(f_n);
-    const double m_sq = dot(m, m);
-    Vec3 torque;
-    if (m_sq > cap * cap) {  // fully mobilised: the spring at its limit, no damping
-      m = (cap / kmath::sqrt(m_sq)) * m;
-      torque = m;
-    } else {
-      const double damping = 2 * damping_ratio * kmath::sqrt(3.5 * c.rolling_inertia() * k_r);
-      torque = m - damping * w_r;
-      const double torque_sq = dot(torque, torque);
-      if (torque_sq > cap * cap) torque = (cap / kmath::sqrt(torque_sq)) * torque;
-    }
+    // Fully mobilised, the spring stays at its limit, without damping.
+    const Vec3 torque = detail::capped_spring_dashpot(
+        m, m, [&] { return 2 * damping_ratio * kmath::sqrt(3.5 * c.rolling_inertia() * k_r); }, w_r, cap);
     if (advance) spring = m;
     return torque;
   }

@@ -58,18 +58,7 @@ struct TangentialLaw {
     Vec3 x = detail::turned_into_plane(xi, n);
     if (advance) x = x + dt * v_t;
     const double cap = friction * kmath::fabs(f_n);  // |F_n|: the unclamped law's dashpot may pull
-    const Vec3 spring = (-k_t) * x;
-    const double spring_sq = dot(spring, spring);
-    Vec3 f_t;
-    if (spring_sq > cap * cap) {  // sliding
-      const double scale = cap / kmath::sqrt(spring_sq);
-      x = scale * x;
-      f_t = scale * spring;
-    } else {
-      f_t = spring - g_t * v_t;
-      const double f_t_sq = dot(f_t, f_t);
-      if (f_t_sq > cap * cap) f_t = (cap / kmath::sqrt(f_t_sq)) * f_t;
-    }
+    const Vec3 f_t = detail::capped_spring_dashpot((-k_t) * x, x, [=] { return g_t; }, v_t, cap);
     if (advance) xi = x;
     return f_t;
   }

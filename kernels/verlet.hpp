@@ -41,9 +41,8 @@ ClosingKickTerms closing_kick_terms(const FrameTerms& frame, double dt);
 namespace detail {
 // Each kick comes in two forms: Rotating = false for a frame with W = dW = 0 (a vial that
 // only translates, as in the axial shaking of the peer benchmark), where P and V are zero
-// and S the identity, so the three matrix products (half the kick's arithmetic, perf: 60 of
-// the fused kick's 100 us a step on 6000 grains) drop out. Adding the zero products would
-// change no bit of a result but the sign of an exact zero.
+// and S the identity, so the three matrix products (half the kick's arithmetic) drop out. Adding the zero products
+// would change no bit of a result but the sign of an exact zero.
 
 // F_i / m_i + a0: the part of body i's acceleration every kick form shares.
 template <class Bodies>
@@ -70,8 +69,8 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 drift_from(const Bodies& b, int i, const Vec3& 
 
 // Half kick then drift of body i, everything read once and kept in registers; returns
 // r(t+dt).
-// (Forced inline: called in two branches of the fused kernels, it was otherwise compiled
-// as a call per grain.)
+// (Forced inline: the fused kernels call it in two branches, where a call per grain would
+// cost more than its body.)
 template <bool Rotating = true, class Bodies>
 KOKKOS_FORCEINLINE_FUNCTION Vec3 kick_drift_of(const Bodies& b, int i, const KickDriftTerms& t) {
   const Vec3 r{b.position(i, 0), b.position(i, 1), b.position(i, 2)};
@@ -117,26 +116,8 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 close_then_kick_drift_of(const Bodies& b, int i
 }
 }  // namespace detail
 
-// v(t+dt/2) = v(t) + dt/2 a(t);  r(t+dt) = r(t) + dt v(t+dt/2). `frame` is evaluated at t.
-template <class ExecSpace, class MemorySpace>
-void kick_drift(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies, const FrameTerms& frame, double dt,
-                const char* label) {
-  const KickDriftTerms terms = kick_drift_terms(frame, dt);
-  Kokkos::parallel_for(
-      label, light_policy(exec, bodies.size()), KOKKOS_LAMBDA(int i) { detail::kick_drift_of(bodies, i, terms); });
-}
-
-// v(t+dt) = v(t+dt/2) + dt/2 a(t+dt), Coriolis at v(t+dt). `frame` is evaluated at t+dt.
-template <class ExecSpace, class MemorySpace>
-void kick(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies, const FrameTerms& frame, double dt,
-          const char* label) {
-  const ClosingKickTerms terms = closing_kick_terms(frame, dt);
-  Kokkos::parallel_for(
-      label, light_policy(exec, bodies.size()), KOKKOS_LAMBDA(int i) { detail::final_half_kick(bodies, i, terms); });
-}
-
-// v *= factor (and the spins): the settling drag (a numerical device of docs/model.md section 7 only; the
-// frictionless model otherwise sloshes for seconds before it comes to rest).
+// v *= factor (and the spins): the settling drag (a numerical device of docs/model.md section 7 only;
+// grains without friction otherwise slosh for seconds before they come to rest).
 template <class ExecSpace, class MemorySpace>
 void damp_velocities(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies, double factor) {
   Kokkos::parallel_for(

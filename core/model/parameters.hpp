@@ -150,7 +150,7 @@ struct SettlingParams {
   std::string placement = "random";        // random sequential placement, seeded by run.seed
   double max_time = 0.5;                   // s of settling before giving up with a warning
   double kinetic_energy_per_body = 1e-12;  // J: settled when the mean KE falls below this
-  double drag = 20;                        // 1/s: numerical drag while settling only (no friction in the model)
+  double drag = 20;  // 1/s: numerical drag while settling only (frictionless grains do not come to rest)
 };
 
 enum class IgnitionStart { random_particle, hardest_hit };
