@@ -99,7 +99,7 @@ void powder_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state,
   const auto balls = state.balls;
   const auto list = neighbors.rows();
   Kokkos::parallel_for(
-      "millfire::forces::powder", grain_policy(exec, powder.size()), KOKKOS_LAMBDA(int i) {
+      "millfire::forces::powder", grain_policy(exec, powder.size()), KOKKOS_LAMBDA(int i) MILLFIRE_INLINED_BODY {
         using namespace detail;
         NormalForceSum<Laws, BodyViews<MemorySpace>> sum{
             model,          powder, balls, PairType::particle_vial, -1, row(powder.velocity, i), powder.radius(i),

@@ -17,6 +17,15 @@
 #include <Kokkos_Core.hpp>
 #include <cstdint>
 
+// MILLFIRE_INLINED_BODY, after a kernel lambda's parameters, asks GCC and Clang to inline
+// the lambda's body into the host backend's loop over the grains. Empty where nvcc
+// compiles the lambda.
+#if defined(__GNUC__) && !defined(__CUDACC__)
+#define MILLFIRE_INLINED_BODY __attribute__((always_inline))
+#else
+#define MILLFIRE_INLINED_BODY
+#endif
+
 namespace millfire {
 
 template <class ExecSpace>
