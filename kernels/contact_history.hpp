@@ -116,11 +116,12 @@ struct ContactHistory {
   template <class ExecSpace>
   void restore_pairs(const ExecSpace& exec, const NeighborRows<MemorySpace>& rows, const std::vector<double>& saved);
 
-  std::size_t device_bytes() const {
-    return view_bytes(pair, start, count, partner, other_place, owned, owned_count, stretched, touching, wall,
-                      ball_particle, ball_share, ball_wall, ball_ball, rolling_pair, spare_pair, spare_rolling_pair,
-                      spare_stretched, spare_start, spare_count, spare_partner, spare_other_place, spare_owned,
-                      spare_owned_count) +
+  // The memory of the pairs' springs and their layout (the per-body tables, which the
+  // engine's state lists, aside).
+  std::size_t layout_bytes() const {
+    return view_bytes(pair, start, count, partner, other_place, owned, owned_count, stretched, ball_share, rolling_pair,
+                      spare_pair, spare_rolling_pair, spare_stretched, spare_start, spare_count, spare_partner,
+                      spare_other_place, spare_owned, spare_owned_count) +
            results.device_bytes();
   }
 

@@ -125,7 +125,7 @@ Outcome stirred_gas_after_200_steps(const std::string& backend, int ulps = 0) {
   auto sim = make_simulation(c, backend);
   HostState s = sim->copy_state(StateParts::bodies_and_velocities);
   nudge(s, ulps);
-  sim->restore(s, 0);
+  sim->start_from(s, 0);
   start_stirred(*sim, stirred_velocities(c, 1.0));
   std::vector<ImpactEvent> impacts;
   steps_draining_impacts(*sim, 200, impacts);
@@ -147,7 +147,7 @@ Outcome shaken_small_case(const std::string& backend, int ulps = 0) {
   auto sim = make_simulation(config, backend);
   HostState s = settled;
   nudge(s, ulps);
-  sim->restore(s, 0);
+  sim->start_from(s, 0);
   std::vector<ImpactEvent> impacts;
   steps_draining_impacts(*sim, 500, impacts);
   sim->ignite(0);

@@ -4,7 +4,9 @@
 // fresh simulation resumed from the checkpoint and stepped 1500 steps in calls of another
 // length ends with the same bits in every coordinate, velocity, ignition time, temperature
 // and impact, after the same list builds and renumberings; with friction on, also through
-// every spin and tangential spring.
+// every spin and tangential spring. A checkpoint that lacks one of the engine's fields, or
+// has one the engine has not, is refused naming it; a start from a host state takes the
+// spins it holds.
 #include <cstring>
 #include <vector>
 
@@ -109,6 +111,79 @@ TYPED_TEST(EngineCheckpoint, RefusesTheStateOfAnotherConfig) {
   other.powder.count = 300;
   SimulationOn<TypeParam> smaller(other);
   EXPECT_THROW(smaller.resume(saved), std::invalid_argument);
+}
+
+// The message of the invalid_argument that resuming `c` throws, or "".
+template <class ExecSpace>
+std::string refusal_of(const RunConfig& config, const millfire::EngineCheckpoint& c) {
+  SimulationOn<ExecSpace> sim(config);
+  try {
+    sim.resume(c);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TYPED_TEST(EngineCheckpoint, RefusesACheckpointThatLacksAFieldOrHasAnUnknownOne) {
+  const RunConfig c = burning_shaken_case();
+  SimulationOn<TypeParam> sim(c);
+  sim.steps(10);
+  const millfire::EngineCheckpoint saved = sim.checkpoint();
+  EXPECT_EQ(refusal_of<TypeParam>(c, saved), "");
+
+  millfire::EngineCheckpoint lacking = saved;
+  ASSERT_EQ(lacking.reals.erase("powder.velocity"), 1u);
+  EXPECT_EQ(refusal_of<TypeParam>(c, lacking), "resume: the checkpoint has no powder.velocity");
+
+  millfire::EngineCheckpoint unknown = saved;
+  unknown.reals["powder.charge"] = std::vector<double>(c.powder.count, 1.0);
+  EXPECT_EQ(refusal_of<TypeParam>(c, unknown),
+            "resume: the checkpoint has a field powder.charge that this engine has not");
+
+  millfire::EngineCheckpoint shorter = saved;
+  shorter.integers.at("powder.original_id").pop_back();
+  EXPECT_NE(refusal_of<TypeParam>(c, shorter).find("(powder.original_id: "), std::string::npos)
+      << refusal_of<TypeParam>(c, shorter);
+
+  millfire::EngineCheckpoint uncounted = saved;
+  ASSERT_EQ(uncounted.counters.erase("renumberings"), 1u);
+  EXPECT_EQ(refusal_of<TypeParam>(c, uncounted), "resume: the checkpoint has no renumberings");
+}
+
+// With friction, a start from a copied state takes its spins; without spins in the state
+// the bodies start at rest.
+TYPED_TEST(EngineCheckpoint, AStartFromAHostStateTakesItsSpins) {
+  RunConfig c = burning_shaken_case();
+  for (PairParams& p : c.contact.pair) p.friction = 0.4;
+  SimulationOn<TypeParam> first(c);
+  first.steps(300);
+  const HostState copied = first.copy_state(StateParts::bodies_and_velocities);
+  ASSERT_EQ(copied.powder_spin.size(), 3u * c.powder.count);
+  size_t spinning = 0;
+  for (double w : copied.powder_spin) spinning += w != 0;
+  EXPECT_GT(spinning, 0u);
+
+  SimulationOn<TypeParam> started(c);
+  started.start_from(copied, 300);
+  const HostState again = started.copy_state(StateParts::bodies_and_velocities);
+  EXPECT_EQ(differing(copied.powder_spin, again.powder_spin), 0u);
+  EXPECT_EQ(differing(copied.ball_spin, again.ball_spin), 0u);
+  EXPECT_EQ(differing(copied.powder_position, again.powder_position), 0u);
+  EXPECT_EQ(differing(copied.powder_velocity, again.powder_velocity), 0u);
+
+  HostState still = copied;
+  still.powder_spin.clear();
+  still.ball_spin.clear();
+  started.start_from(still, 300);
+  for (double w : started.copy_state(StateParts::bodies_and_velocities).powder_spin) EXPECT_EQ(w, 0.0);
+
+  HostState wrong = copied;
+  wrong.powder_spin.pop_back();
+  EXPECT_THROW(started.start_from(wrong, 300), std::invalid_argument);
+
+  SimulationOn<TypeParam> frictionless(burning_shaken_case());  // no spins to take
+  EXPECT_THROW(frictionless.start_from(copied, 300), std::invalid_argument);
 }
 
 }  // namespace

@@ -98,7 +98,7 @@ bool expect_the_same_bits_in_both_forms(const RunConfig& c) {
   };
   for (const std::string& k : plain.step_kernels) EXPECT_TRUE(plain_kernel(k)) << k;
   for (const std::string& k : fused.step_kernels) EXPECT_FALSE(plain_kernel(k)) << k;
-  const bool spinning = !fused.engine.powder.spin.empty();
+  const bool spinning = !fused.engine.real("powder.spin").empty();
   EXPECT_EQ(launched(plain, "millfire::spin::half_kick"), spinning);
   EXPECT_TRUE(launched(plain, "millfire::step::plain::kinetics_powder"));
   EXPECT_TRUE(launched(plain, "millfire::step::plain::impacts_balls"));
@@ -126,11 +126,9 @@ bool expect_the_same_bits_in_both_forms(const RunConfig& c) {
   for (size_t k = 0; k < std::min(fused.impacts.size(), plain.impacts.size()); ++k)
     EXPECT_EQ(std::memcmp(&fused.impacts[k], &plain.impacts[k], sizeof(ImpactEvent)), 0) << "impact " << k;
   const EngineCheckpoint &fe = fused.engine, &pe = plain.engine;
-  EXPECT_EQ(differing(fe.powder.spin, pe.powder.spin), 0u);
-  EXPECT_EQ(differing(fe.balls.spin, pe.balls.spin), 0u);
-  EXPECT_EQ(differing(fe.springs.pairs, pe.springs.pairs), 0u);
-  EXPECT_EQ(differing(fe.springs.wall, pe.springs.wall), 0u);
-  EXPECT_EQ(differing(fe.springs.ball_particle, pe.springs.ball_particle), 0u);
+  EXPECT_EQ(fe.reals.size(), pe.reals.size());
+  for (const auto& [field, values] : fe.reals) EXPECT_EQ(differing(values, pe.real(field)), 0u) << field;
+  EXPECT_EQ(fe.integers, pe.integers);
   return spinning;
 }
 

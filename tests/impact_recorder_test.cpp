@@ -57,7 +57,7 @@ std::vector<ImpactEvent> ball_sent_at_the_base(const RunConfig& c, double gap) {
   s.powder_velocity = {0, 0, 0};
   s.ball_position = {-half_length + radius + gap, 0, 0};
   s.ball_velocity = {-speed, 0, 0};
-  sim->restore(s, 0);
+  sim->start_from(s, 0);
   sim->steps(100);  // 0.5 ms: the approach and the contact
   long lost = 0;
   return sim->drain_impacts(lost);
@@ -108,7 +108,7 @@ std::vector<ImpactEvent> two_balls_sent_at_each_other(const RunConfig& c, const 
   const double radius = 0.5 * c.balls[0].diameter, half_gap = 0.5 * gap;
   s.ball_position = {-radius - half_gap, 0, 0, radius + half_gap, 0, 0};
   s.ball_velocity = {speed, 0, 0, -speed, 0, 0};
-  sim->restore(s, 0);
+  sim->start_from(s, 0);
   if (resume_at > 0) {
     sim->steps(resume_at);
     const EngineCheckpoint saved = sim->checkpoint();

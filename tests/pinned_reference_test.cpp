@@ -164,7 +164,7 @@ Outcome run_case(const PinnedReference& r) {
   s.powder_velocity = r.start.powder_velocity;
   s.ball_position = r.start.ball_position;
   s.ball_velocity = r.start.ball_velocity;
-  sim.restore(s, r.start_step);
+  sim.start_from(s, r.start_step);
   auto energy_now = [&] {
     const Vec3 g = frame_terms(sim.motion().at(sim.time())).gravity;
     return energy(ExecSpace(), sim.device_state(), sim.neighbor_list(), sim.contact_model(), g);

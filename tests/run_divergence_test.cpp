@@ -1,6 +1,6 @@
 // A run that leaves the physical stops (kernels/health.hpp, engine/divergence.hpp): a state
 // with a NaN velocity, a grain outside the vial or a ball faster than any contact can throw
-// it is refused when restored, and contacts far too stiff and damped for the time step (a
+// it is refused when started from, and contacts far too stiff and damped for the time step (a
 // config the validator refuses, given here to the engine directly) end the run within the
 // check interval; RunDiverged's one line names the step and the pair type, and the run
 // directory's summary says "complete": false while the streams stay .partial.
@@ -50,7 +50,7 @@ template <class ExecSpace>
 std::string divergence_after(const RunConfig& c, const HostState& start, long steps) {
   SimulationOn<ExecSpace> sim(c);
   try {
-    sim.restore(start, 0);
+    sim.start_from(start, 0);
     sim.steps(steps);
   } catch (const RunDiverged& e) {
     EXPECT_LE(e.step(), 100) << "caught within the check interval";

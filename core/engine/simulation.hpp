@@ -32,7 +32,7 @@ struct SettlingResult {
 // Which parts of the state a copy to the host holds (the grains' arrays are what costs).
 enum class StateParts {
   bodies,                 // positions and radii of grains and balls, the grains' ignition times and temperatures
-  bodies_and_velocities,  // and every velocity: what restore() takes
+  bodies_and_velocities,  // and every velocity and spin: what start_from() takes
   balls,                  // the balls' positions and velocities only
 };
 
@@ -65,9 +65,13 @@ class Simulation {
   // Copies out, in the grains' own numbering, and a restart from one.
   virtual HostState copy_state(StateParts parts = StateParts::bodies) const = 0;
   virtual std::vector<ImpactEvent> drain_impacts(long& lost) = 0;  // the impacts closed since the last drain
-  // Continues from a state copied with StateParts::bodies_and_velocities at step `step`
-  // (the reaction state, impact contacts and neighbour list start afresh).
-  virtual void restore(const HostState& state, long step) = 0;
+  // A new start at step `step` from the bodies' positions and velocities and, with
+  // friction, their spins (at rest where `state` has none), as copied with
+  // StateParts::bodies_and_velocities or made by hand. Every contact's spring starts
+  // released and the neighbour list is built afresh; the radii, masses, reaction and
+  // impact state stay as the engine has them (a new engine's: as placed, unburnt, no
+  // contact open). To continue a run bit for bit, resume() its checkpoint.
+  virtual void start_from(const HostState& state, long step) = 0;
   // The whole state between two steps (the impacts drained first), and a continuation from
   // it that takes the same steps as the run it came from; only on the same backend are
   // those steps the same bits.

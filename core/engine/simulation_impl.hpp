@@ -9,8 +9,11 @@
 
 #include "engine/contact_calibration.hpp"
 #include "engine/divergence.hpp"
+#include "engine/engine_state.hpp"
 #include "engine/frame_terms.hpp"
+#include "engine/settling.hpp"
 #include "engine/simulation.hpp"
+#include "engine/state_transfer.hpp"
 #include "kernels/energy.hpp"
 #include "kernels/health.hpp"
 #include "kernels/spatial_order.hpp"
@@ -66,40 +69,33 @@ class SimulationOn final : public Simulation {
   SettlingResult settle() override {
     const FrameTerms rest = frame_terms(make_resting_motion(motion_->at(0))->at(0));
     const int bodies = std::max(1, sys_.state.powder.size() + sys_.state.balls.size());
-    const long max_steps = static_cast<long>(std::ceil(config_.settling.max_time / dt_));
-    constexpr long check_every = 200;
     const double drag_factor = std::exp(-config_.settling.drag * dt_);
-    SettlingResult r;
     frame_now_ = rest;
     compute_forces();
-    while (r.steps < max_steps) {
+    auto damped_steps = [&](long done, long count) {
       EndOfStep end;
       end.impacts = false;
       try {
-        for (long k = 0; k < check_every; ++k) {
+        for (long k = 0; k < count; ++k) {
           advance(rest, rest, end);
           damp_velocities(exec_, sys_.state.powder, drag_factor);
           damp_velocities(exec_, sys_.state.balls, drag_factor);
         }
-        settling_steps_ = r.steps + check_every;
+        settling_steps_ = done + count;
         check_health();
       } catch (const NonFinitePositions&) {
-        settling_steps_ = r.steps + check_every;
+        settling_steps_ = done + count;
         check_health();
         throw;
       }
-      r.steps += check_every;
-      r.kinetic_energy_per_body =
-          (kinetic_energy(exec_, sys_.state.powder) + kinetic_energy(exec_, sys_.state.balls) +
-           rotational_energy(exec_, sys_.state.powder) + rotational_energy(exec_, sys_.state.balls)) /
-          bodies;
-      if (r.kinetic_energy_per_body < config_.settling.kinetic_energy_per_body && r.steps >= 2 * check_every) {
-        r.converged = true;
-        break;
-      }
-    }
+    };
+    auto energy_per_body = [&] {
+      return (kinetic_energy(exec_, sys_.state.powder) + kinetic_energy(exec_, sys_.state.balls) +
+              rotational_energy(exec_, sys_.state.powder) + rotational_energy(exec_, sys_.state.balls)) /
+             bodies;
+    };
+    const SettlingResult r = settle_bed(config_.settling, dt_, damped_steps, energy_per_body);
     settling_steps_ = -1;
-    r.settling_time = r.steps * dt_;
     frame_now_ = frame_terms(motion_->at(time_));
     compute_forces();
     return r;
@@ -148,48 +144,48 @@ class SimulationOn final : public Simulation {
     exec_.fence();
     HostState h;
     h.time = time_;
+    using host_ids = decltype(Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), original_id_));
+    const host_ids id = parts == StateParts::balls
+                            ? host_ids()  // no grain is copied
+                            : Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), original_id_);
+    FieldsToHost<host_ids> to_host{{}, id};
+    auto want = [&](const char* name, std::vector<double>& out) { to_host.wanted.push_back({name, &out}); };
     if (parts == StateParts::balls) {
-      copy_out(sys_.state.balls.position, h.ball_position);
-      copy_out(sys_.state.balls.velocity, h.ball_velocity);
-      return h;
+      want("balls.position", h.ball_position);
+      want("balls.velocity", h.ball_velocity);
+    } else {
+      want("powder.position", h.powder_position);
+      want("powder.radius", h.powder_radius);
+      want("balls.position", h.ball_position);
+      want("balls.radius", h.ball_radius);
+      want("powder.ignition_time", h.ignition_time);
+      want("powder.temperature", h.temperature);
     }
-    const bool with_velocities = parts == StateParts::bodies_and_velocities;
-    copy_out(sys_.state.powder.position, h.powder_position);
-    copy_out(sys_.state.powder.radius, h.powder_radius);
-    copy_out(sys_.state.balls.position, h.ball_position);
-    copy_out(sys_.state.balls.radius, h.ball_radius);
-    copy_out(sys_.state.reaction.ignition_time, h.ignition_time);
-    copy_out(sys_.state.reaction.temperature, h.temperature);
-    if (with_velocities) {
-      copy_out(sys_.state.powder.velocity, h.powder_velocity);
-      copy_out(sys_.state.balls.velocity, h.ball_velocity);
+    if (parts == StateParts::bodies_and_velocities) {
+      want("powder.velocity", h.powder_velocity);
+      want("balls.velocity", h.ball_velocity);
+      want("powder.spin", h.powder_spin);
+      want("balls.spin", h.ball_spin);
     }
-    // Back to the grains' own numbers (kernels/spatial_order.hpp).
-    const auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), original_id_);
-    to_original_order(id, h.powder_position, 3);
-    to_original_order(id, h.powder_radius, 1);
-    to_original_order(id, h.ignition_time, 1);
-    to_original_order(id, h.temperature, 1);
-    if (with_velocities) to_original_order(id, h.powder_velocity, 3);
+    visit_state_fields(sys_, original_id_, to_host);
     return h;
   }
 
-  void restore(const HostState& s, long step) override {
-    number_in_index_order(exec_, original_id_);  // the saved state is in the grains' own order
-    copy_in(s.powder_position, sys_.state.powder.position);
-    copy_in(s.powder_velocity, sys_.state.powder.velocity);
-    copy_in(s.ball_position, sys_.state.balls.position);
-    copy_in(s.ball_velocity, sys_.state.balls.velocity);
+  void start_from(const HostState& s, long step) override {
+    number_in_index_order(exec_, original_id_);  // the state is in the grains' own order
+    const std::string context = "start_from: the state is of another config";
+    copy_from_host(s.powder_position, sys_.state.powder.position, "powder.position", context);
+    copy_from_host(s.powder_velocity, sys_.state.powder.velocity, "powder.velocity", context);
+    copy_from_host(s.ball_position, sys_.state.balls.position, "balls.position", context);
+    copy_from_host(s.ball_velocity, sys_.state.balls.velocity, "balls.velocity", context);
+    start_spins(s.powder_spin, sys_.state.powder.spin, "powder.spin", context);  // none without friction
+    start_spins(s.ball_spin, sys_.state.balls.spin, "balls.spin", context);
     step_ = step;
     time_ = step * dt_;
     frame_now_ = frame_terms(motion_->at(time_));
     check_health();  // a state that is not physical is refused before any step
     build_neighbors();
-    if (sys_.history.on) {  // the saved state holds no spins or springs: they start at rest
-      Kokkos::deep_copy(exec_, sys_.state.powder.spin, 0.0);
-      Kokkos::deep_copy(exec_, sys_.state.balls.spin, 0.0);
-      sys_.history.clear(exec_, sys_.neighbors.rows());
-    }
+    if (sys_.history.on) sys_.history.clear(exec_, sys_.neighbors.rows());
     compute_forces();
     exec_.fence();
   }
@@ -199,93 +195,35 @@ class SimulationOn final : public Simulation {
     if (sys_.powder_kick_pending) throw std::logic_error("checkpoint: the state is not whole between steps");
     EngineCheckpoint c;
     c.step = step_;
-    auto bodies = [](const BodyViews<memory_space>& b, BodiesState& out) {
-      copy_out(b.position, out.position);
-      copy_out(b.velocity, out.velocity);
-      copy_out(b.force, out.force);
-      copy_out(b.radius, out.radius);
-      copy_out(b.mass, out.mass);
-      copy_out(b.spin, out.spin);
-      copy_out(b.torque, out.torque);
-    };
-    bodies(sys_.state.powder, c.powder);
-    bodies(sys_.state.balls, c.balls);
-    copy_out(original_id_, c.original_id);
-    const auto& r = sys_.state.reaction;
-    copy_out(r.ignition_time, c.ignition_time);
-    copy_out(r.conversion, c.conversion);
-    copy_out(r.temperature, c.temperature);
-    copy_out(sys_.hardest_hit, c.hardest_hit);
-    const auto& i = sys_.impacts;
-    copy_out_by_element(i.in_contact, c.impact_in_contact);
-    copy_out_by_element(i.time_in, c.impact_time_in);
-    copy_out_by_element(i.speed_in, c.impact_speed_in);
-    copy_out_by_element(i.free_approach, c.impact_free_approach);
+    visit_state_fields(sys_, original_id_, FieldsToCheckpoint{c});
+    if (sys_.history.on) c.reals[pair_springs] = sys_.history.pairs_in_row_order();
     c.neighbors = sys_.neighbors.saved_state();
-    if (sys_.history.on) {
-      const auto& h = sys_.history;
-      c.springs.pairs = h.pairs_in_row_order();
-      copy_out(h.wall, c.springs.wall);
-      copy_out(h.ball_particle, c.springs.ball_particle);
-      copy_out(h.ball_wall, c.springs.ball_wall);
-      copy_out(h.ball_ball, c.springs.ball_ball);
-    }
-    c.builds_at_reorder = builds_at_reorder_;
-    c.renumberings = renumberings_;
-    c.steps_since_health = steps_since_health_;
-    c.timed_steps = times_.steps;
-    c.reaction_active = reaction_active_;
-    c.tracking_hits = tracking_hits_;
+    visit_counters(*this, [&](const char* name, const auto& value) { c.counters[name] = static_cast<long>(value); });
     return c;
   }
 
   void resume(const EngineCheckpoint& c) override {
-    auto bodies = [](const BodiesState& in, BodyViews<memory_space>& b) {
-      copy_in(in.position, b.position);
-      copy_in(in.velocity, b.velocity);
-      copy_in(in.force, b.force);
-      copy_in(in.radius, b.radius);
-      copy_in(in.mass, b.mass);
-      copy_in(in.spin, b.spin);
-      copy_in(in.torque, b.torque);
-    };
-    bodies(c.powder, sys_.state.powder);
-    bodies(c.balls, sys_.state.balls);
-    copy_in(c.original_id, original_id_);
-    auto& r = sys_.state.reaction;
-    copy_in(c.ignition_time, r.ignition_time);
-    copy_in(c.conversion, r.conversion);
-    copy_in(c.temperature, r.temperature);
-    if (c.hardest_hit.size() != sys_.hardest_hit.extent(0))
-      sys_.hardest_hit =
-          Kokkos::View<double*, memory_space>("millfire::reaction::ball_hit_force", c.hardest_hit.size());
-    copy_in(c.hardest_hit, sys_.hardest_hit);
-    auto& i = sys_.impacts;
-    copy_in_by_element(c.impact_in_contact, i.in_contact);
-    copy_in_by_element(c.impact_time_in, i.time_in);
-    copy_in_by_element(c.impact_speed_in, i.speed_in);
-    copy_in_by_element(c.impact_free_approach, i.free_approach);
-    Kokkos::deep_copy(exec_, i.event_count, 0);
+    const auto& hits = c.real("powder.ball_hit_force");  // allocated while the hits are tracked
+    if (hits.size() != sys_.hardest_hit.extent(0))
+      sys_.hardest_hit = Kokkos::View<double*, memory_space>("millfire::reaction::ball_hit_force", hits.size());
+    FieldsFromCheckpoint from{c, {}};
+    visit_state_fields(sys_, original_id_, from);
+    from.refuse_the_rest({pair_springs});
+    Kokkos::deep_copy(exec_, sys_.impacts.event_count, 0);
     sys_.neighbors.restore(exec_, c.neighbors);
     if (sys_.history.on) {
-      auto& h = sys_.history;
-      h.restore_pairs(exec_, sys_.neighbors.rows(), c.springs.pairs);
-      copy_in(c.springs.wall, h.wall);
-      copy_in(c.springs.ball_particle, h.ball_particle);
-      copy_in(c.springs.ball_wall, h.ball_wall);
-      copy_in(c.springs.ball_ball, h.ball_ball);
-      h.mark_touching(exec_);
-    } else if (!c.springs.pairs.empty() || !c.springs.wall.empty()) {
-      throw std::invalid_argument("restore: the saved state has contact springs and the config no friction");
+      sys_.history.restore_pairs(exec_, sys_.neighbors.rows(), c.real(pair_springs));
+      sys_.history.mark_touching(exec_);
+    } else if (!c.real(pair_springs).empty()) {
+      throw std::invalid_argument("resume: the checkpoint has contact springs and the config no friction");
     }
     sys_.powder_kick_pending = false;
-    builds_at_reorder_ = c.builds_at_reorder;
-    renumberings_ = c.renumberings;
-    steps_since_health_ = c.steps_since_health;
     times_ = StageTimes{};
-    times_.steps = c.timed_steps;
-    reaction_active_ = c.reaction_active;
-    tracking_hits_ = c.tracking_hits;
+    visit_counters(*this, [&](const char* name, auto& value) {
+      const auto at = c.counters.find(name);
+      if (at == c.counters.end()) throw std::invalid_argument(std::string("resume: the checkpoint has no ") + name);
+      value = static_cast<std::decay_t<decltype(value)>>(at->second);
+    });
     step_ = c.step;
     time_ = step_ * dt_;
     frame_now_ = frame_terms(motion_->at(time_));
@@ -325,13 +263,10 @@ class SimulationOn final : public Simulation {
   const Kokkos::View<int*, memory_space>& original_id() const { return original_id_; }
 
   size_t device_bytes() const {
-    size_t bytes = sys_.neighbors.device_bytes() + ordering_.device_bytes() +
-                   view_bytes(sys_.hardest_hit, sys_.ball_buffer.partial);
-    for (const auto* b : {&sys_.state.powder, &sys_.state.balls})
-      bytes += view_bytes(b->position, b->velocity, b->force, b->radius, b->mass, b->spin, b->torque);
-    bytes += sys_.history.device_bytes();
-    const auto& r = sys_.state.reaction;
-    return bytes + view_bytes(r.ignition_time, r.conversion, r.temperature, original_id_);
+    FieldBytes fields;
+    visit_state_fields(sys_, original_id_, fields);
+    return fields.bytes + sys_.neighbors.device_bytes() + ordering_.device_bytes() + sys_.history.layout_bytes() +
+           view_bytes(sys_.ball_buffer.partial, sys_.impacts.events, sys_.impacts.event_count);
   }
 
  private:
@@ -386,31 +321,40 @@ class SimulationOn final : public Simulation {
   }
   void renumber_in_space_order() {
     ordering_.order(exec_, sys_.state.powder.position, sys_.neighbors.grid().shape());
-    const auto& p = sys_.state.powder;
-    const auto& r = sys_.state.reaction;
-    ordering_.gather(exec_, p.position, p.velocity, p.radius, p.mass, r.ignition_time, r.conversion, r.temperature,
-                     sys_.hardest_hit, original_id_, p.spin);
-    sys_.history.gather_per_grain(exec_, ordering_);
+    visit_state_fields(sys_, original_id_,
+                       FieldsFollowRenumbering<ExecSpace, SpaceOrdering<memory_space>>{exec_, ordering_});
     sys_.neighbors.follow_renumbering(exec_, ordering_);
-    sys_.neighbors.build(exec_, p.position);
+    sys_.neighbors.build(exec_, sys_.state.powder.position);
     if (sys_.history.on) sys_.history.follow_renumbering(exec_, sys_.neighbors.rows(), ordering_.last_order());
     builds_at_reorder_ = sys_.neighbors.builds();
     ++renumberings_;
   }
+  // The engine's counters, saved in a checkpoint by name.
+  template <class Self, class Visitor>
+  static void visit_counters(Self& self, Visitor&& visitor) {
+    visitor("builds_at_reorder", self.builds_at_reorder_);
+    visitor("renumberings", self.renumberings_);
+    visitor("steps_since_health", self.steps_since_health_);
+    visitor("timed_steps", self.times_.steps);
+    visitor("reaction_active", self.reaction_active_);
+    visitor("tracking_hits", self.tracking_hits_);
+  }
+  // The spins a start takes, or at rest where the state has none.
+  template <class View>
+  void start_spins(const std::vector<double>& spin, const View& v, const char* name, const std::string& context) {
+    if (spin.empty())
+      Kokkos::deep_copy(exec_, v, 0.0);
+    else
+      copy_from_host(spin, v, name, context);
+  }
+  // The checkpoint's name of the grain pairs' springs, in the list's row order.
+  static constexpr const char* pair_springs = "springs.pair";
   // The current index of grain `particle` (a linear search: ignite is called once a run).
   int index_of(int particle) const {
     const auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), original_id_);
     for (size_t k = 0; k < id.extent(0); ++k)
       if (id(k) == particle) return static_cast<int>(k);
     throw std::out_of_range("ignite: no grain " + std::to_string(particle));
-  }
-  template <class Ids>
-  static void to_original_order(const Ids& id, std::vector<double>& values, int width) {
-    if (values.empty()) return;
-    std::vector<double> own(values.size());
-    for (size_t k = 0; k < id.extent(0); ++k)
-      for (int c = 0; c < width; ++c) own[static_cast<size_t>(id(k)) * width + c] = values[k * width + c];
-    values.swap(own);
   }
   void compute_forces() { millfire::compute_forces(exec_, sys_); }
   void check_health() {
@@ -455,37 +399,6 @@ class SimulationOn final : public Simulation {
         sys_.state.balls, p.ball_position, [&](size_t i) { return 0.5 * config_.balls[i].diameter; },
         [&](size_t i) { return config_.balls[i].mass; });
   }
-  template <class View, class T>
-  static void copy_in(const std::vector<T>& in, const View& v) {
-    if (in.size() != v.span()) throw std::invalid_argument("restore: the saved state does not match the config");
-    auto host = Kokkos::create_mirror_view(v);
-    std::copy(in.begin(), in.end(), host.data());
-    Kokkos::deep_copy(v, host);
-  }
-  template <class View, class T>
-  static void copy_out(const View& v, std::vector<T>& out) {
-    auto host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
-    out.assign(host.data(), host.data() + host.span());
-  }
-  // A (ball, wall) table element by element, whatever the backend's layout.
-  template <class View, class T>
-  static void copy_out_by_element(const View& v, std::vector<T>& out) {
-    auto host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
-    out.clear();
-    for (size_t b = 0; b < host.extent(0); ++b)
-      for (size_t w = 0; w < host.extent(1); ++w) out.push_back(host(b, w));
-  }
-  template <class View, class T>
-  static void copy_in_by_element(const std::vector<T>& in, const View& v) {
-    if (in.size() != v.extent(0) * v.extent(1))
-      throw std::invalid_argument("restore: the saved state does not match the config");
-    auto host = Kokkos::create_mirror_view(v);
-    size_t k = 0;
-    for (size_t b = 0; b < host.extent(0); ++b)
-      for (size_t w = 0; w < host.extent(1); ++w) host(b, w) = in[k++];
-    Kokkos::deep_copy(v, host);
-  }
-
   RunConfig config_;
   ExecSpace exec_;
   std::unique_ptr<VialMotion> motion_;

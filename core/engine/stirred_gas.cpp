@@ -16,7 +16,7 @@ std::vector<double> stirred_velocities(const RunConfig& config, double stir_spee
 void start_stirred(Simulation& sim, const std::vector<double>& velocities) {
   HostState s = sim.copy_state(StateParts::bodies_and_velocities);
   s.powder_velocity = velocities;
-  sim.restore(s, 0);
+  sim.start_from(s, 0);
   sim.ignite(0);
 }
 

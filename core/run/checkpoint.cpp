@@ -4,6 +4,7 @@
 
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <sstream>
 
 #include "io/binary_archive.hpp"
@@ -19,50 +20,46 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int checkpoint_format = 4;  // 4: sealed (io/sealed_record.hpp)
+constexpr int checkpoint_format = 5;  // 4: sealed (io/sealed_record.hpp); 5: the engine's fields by name
 constexpr std::uintmax_t largest_checkpoint = std::uintmax_t{64} << 30;
 constexpr const char* magic = "millfire checkpoint";
 
-void put(ArchiveWriter& out, const BodiesState& b) {
-  out.put(b.position), out.put(b.velocity), out.put(b.force), out.put(b.radius), out.put(b.mass);
-  out.put(b.spin), out.put(b.torque);
+// A table of named arrays: the names, then the arrays in their order.
+template <class T>
+void put(ArchiveWriter& out, const std::map<std::string, T>& table) {
+  std::vector<std::string> names;
+  for (const auto& entry : table) names.push_back(entry.first);
+  out.put(names);
+  for (const auto& entry : table) out.put(entry.second);
 }
-void get(ArchiveReader& in, BodiesState& b) {
-  in.get(b.position), in.get(b.velocity), in.get(b.force), in.get(b.radius), in.get(b.mass);
-  in.get(b.spin), in.get(b.torque);
+template <class T>
+void get(ArchiveReader& in, std::map<std::string, T>& table) {
+  std::vector<std::string> names;
+  in.get(names);
+  table.clear();
+  for (const std::string& name : names) in.get(table[name]);
+  if (table.size() != names.size()) throw ArchiveCorrupt("a field is named twice");
 }
 
 void put(ArchiveWriter& out, const EngineCheckpoint& e) {
   out.put(e.step);
-  put(out, e.powder);
-  put(out, e.balls);
-  out.put(e.original_id), out.put(e.ignition_time), out.put(e.conversion), out.put(e.temperature);
-  out.put(e.hardest_hit);
-  out.put(e.impact_in_contact), out.put(e.impact_time_in), out.put(e.impact_speed_in), out.put(e.impact_free_approach);
+  put(out, e.reals);
+  put(out, e.integers);
+  put(out, e.counters);
   const NeighborListState& n = e.neighbors;
   out.put(n.built_from), out.put(n.escaped);
   out.put(n.drift[0]), out.put(n.drift[1]), out.put(n.drift[2]);
   out.put(n.builds), out.put(n.escapes_checked), out.put(n.rows_moved), out.put(n.kept_by_escape_check);
-  const ContactSpringsState& s = e.springs;
-  out.put(s.pairs), out.put(s.wall), out.put(s.ball_particle), out.put(s.ball_wall), out.put(s.ball_ball);
-  out.put(e.builds_at_reorder), out.put(e.renumberings), out.put(e.steps_since_health), out.put(e.timed_steps);
-  out.put(e.reaction_active), out.put(e.tracking_hits);
 }
 void get(ArchiveReader& in, EngineCheckpoint& e) {
   in.get(e.step);
-  get(in, e.powder);
-  get(in, e.balls);
-  in.get(e.original_id), in.get(e.ignition_time), in.get(e.conversion), in.get(e.temperature);
-  in.get(e.hardest_hit);
-  in.get(e.impact_in_contact), in.get(e.impact_time_in), in.get(e.impact_speed_in), in.get(e.impact_free_approach);
+  get(in, e.reals);
+  get(in, e.integers);
+  get(in, e.counters);
   NeighborListState& n = e.neighbors;
   in.get(n.built_from), in.get(n.escaped);
   in.get(n.drift[0]), in.get(n.drift[1]), in.get(n.drift[2]);
   in.get(n.builds), in.get(n.escapes_checked), in.get(n.rows_moved), in.get(n.kept_by_escape_check);
-  ContactSpringsState& s = e.springs;
-  in.get(s.pairs), in.get(s.wall), in.get(s.ball_particle), in.get(s.ball_wall), in.get(s.ball_ball);
-  in.get(e.builds_at_reorder), in.get(e.renumberings), in.get(e.steps_since_health), in.get(e.timed_steps);
-  in.get(e.reaction_active), in.get(e.tracking_hits);
 }
 
 // The impacts as columns.
