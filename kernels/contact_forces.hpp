@@ -18,12 +18,15 @@ namespace millfire {
 
 namespace detail {
 // Force on body 1 from a contact with overlap d > 0 along n (pointing from 2 to 1);
-// effective_radius() gives R* for Hertz's law.
-template <LawSet Laws, class EffectiveRadius>
+// shape() gives R* for Hertz's law, shape.area(d) the area for cohesion.
+template <LawSet Laws, class Shape>
 KOKKOS_INLINE_FUNCTION Vec3 pair_force(const ContactLaws& laws, PairType type, double m_star, double overlap,
-                                       Vec3 normal, Vec3 relative_velocity, const EffectiveRadius& effective_radius) {
+                                       Vec3 normal, Vec3 relative_velocity, const Shape& shape) {
   const double overlap_rate = -dot(relative_velocity, normal);
-  return laws.normal_force<Laws>(type, m_star, overlap, overlap_rate, effective_radius) * normal;
+  const Vec3 f = laws.normal_force<Laws>(type, m_star, overlap, overlap_rate, shape) * normal;
+  if (Laws == LawSet::any && laws[type].cohesion.on())
+    return f - laws.cohesion_force<Laws>(type, overlap, shape) * normal;
+  return f;
 }
 
 // Force on sphere 1 (mass m1) from sphere 2 (m2) at separation d = r1 - r2, in contact:
@@ -38,7 +41,7 @@ KOKKOS_INLINE_FUNCTION Vec3 sphere_pair_force(const ContactLaws& laws, PairType 
   const double total = m1 + m2;
   const double q = 1.0 / (total * dist);
   return pair_force<Laws>(laws, type, m1 * m2 * dist * q, reach - dist, (total * q) * d, relative_velocity,
-                          [=] { return a1 * a2 / reach; });
+                          SphereContactShape{a1, a2, reach});
 }
 
 // Ball b's force on a grain (velocity v, radius a, mass m) at `p` from it, zero where apart
@@ -71,9 +74,9 @@ struct NormalForceSum {
   double a, m;
   Vec3 f;
 
-  template <class EffectiveRadius>
-  KOKKOS_FORCEINLINE_FUNCTION void wall(WallPart, const WallContact& c, const EffectiveRadius& effective_radius) {
-    if (c.overlap > 0) f = f + pair_force<Laws>(model.laws, wall_type, m, c.overlap, c.normal, v, effective_radius);
+  template <class Shape>
+  KOKKOS_FORCEINLINE_FUNCTION void wall(WallPart, const WallContact& c, const Shape& shape) {
+    if (c.overlap > 0) f = f + pair_force<Laws>(model.laws, wall_type, m, c.overlap, c.normal, v, shape);
   }
   KOKKOS_FORCEINLINE_FUNCTION void grain(int j, const SpherePair& p) {
     f = f + sphere_pair_force<Laws>(model.laws, PairType::particle_particle, m, powder.mass(j), p.d, p.dist_sq, a,

@@ -1,12 +1,14 @@
 #pragma once
 // A contact law per pair type (docs/model.md section 4): a normal law (linear or Hertz's,
 // kernels/normal_law.hpp), a tangential law (none, Cundall-Strack or Mindlin's,
-// kernels/tangential_law.hpp) and a rolling resistance (none, constant or EPSD,
-// kernels/rolling_law.hpp), each a type with its kind. ContactLaws holds the law of every
+// kernels/tangential_law.hpp), a rolling resistance (none, constant or EPSD,
+// kernels/rolling_law.hpp) and a cohesion (none or SJKR, kernels/cohesion_law.hpp), each a
+// type with its kind. ContactLaws holds the law of every
 // pair type, with variants for balls of other materials.
 #include <Kokkos_Core.hpp>
 #include <cstdint>
 
+#include "cohesion_law.hpp"
 #include "kernel_math.hpp"
 #include "normal_law.hpp"
 #include "pair_type.hpp"
@@ -19,6 +21,7 @@ struct PairLaw {
   NormalLaw normal;
   TangentialLaw tangential;
   RollingLaw rolling;
+  CohesionLaw cohesion;
 
   // The linear normal law's constants for a pair of reduced mass m*.
   KOKKOS_INLINE_FUNCTION double k_n(double reduced_mass) const { return normal.linear.k_n(reduced_mass); }
@@ -108,10 +111,18 @@ struct ContactLaws {
     return (*this)[t].normal.elastic_energy(reduced_mass, overlap, effective_radius);
   }
 
+  // Whether every law is Eq. (1) alone, without cohesion: the kernels for LawSet::linear.
   bool all_linear() const {
     for (const PairLaw& p : law)
-      if (p.normal.kind != NormalLawKind::linear) return false;
+      if (p.normal.kind != NormalLawKind::linear || p.cohesion.on()) return false;
     return true;
+  }
+  // The cohesive attraction of a contact of type t at overlap d (0 without cohesion):
+  // subtracted from the normal force after its clamp. Kernels for linear laws alone have none.
+  template <LawSet Laws, class Shape>
+  KOKKOS_INLINE_FUNCTION double cohesion_force(PairType t, double overlap, const Shape& shape) const {
+    if (Laws == LawSet::linear || !(*this)[t].cohesion.on()) return 0;
+    return (*this)[t].cohesion.force(shape.area(overlap));
   }
   // Whether some pair type has friction or rolling resistance: the bodies then rotate and
   // the contacts keep a tangential history (kernels/contact_history.hpp).

@@ -3,16 +3,19 @@
 // the frictional forces, the energy): a grain's vial side, its vial base, the grains of its
 // neighbour-list row, the balls; a ball's side, base, the other balls. A visitor is told of
 // each candidate contact with its geometry and says what the contact does:
-//   wall(WallPart, WallContact, effective_radius)   each wall (overlap <= 0: not touching)
+//   wall(WallPart, WallContact, shape)              each wall (overlap <= 0: not touching);
+//                                                    shape() is R*, shape.area(d) the contact's
+//                                                    area (kernels/cohesion_law.hpp)
 //   grain(j, SpherePair)                             each touching grain of the full row
 //   ball(b, SpherePair)                              each ball (each other ball), touching
 //                                                    or not (SpherePair::touching)
 // or, through the places of the row that own their pair (kernels/pair_ownership.hpp: each
 // pair seen once), grain(j, SpherePair, RowPlace) and grain_apart(j, SpherePair, RowPlace),
-// touching or not. The traversal computes no force: a new
-// per-contact quantity is one visitor.
+// touching or not. The traversal computes no force: a new per-contact quantity is one
+// visitor.
 #include <Kokkos_Core.hpp>
 
+#include "cohesion_law.hpp"
 #include "contact_law.hpp"
 #include "kernel_math.hpp"
 #include "neighbor_list.hpp"
@@ -38,6 +41,17 @@ KOKKOS_INLINE_FUNCTION double side_wall_radius(double a, double vial_radius) {
   return a / kmath::sqrt(1 - a / vial_radius);
 }
 }  // namespace detail
+
+// A sphere of radius a against the side: R* as above, the contact area a plane's
+// (kernels/cohesion_law.hpp).
+struct SideContactShape {
+  double a, vial_radius;
+  KOKKOS_INLINE_FUNCTION double operator()() const { return detail::side_wall_radius(a, vial_radius); }
+  KOKKOS_INLINE_FUNCTION double area(double overlap) const { return PlaneContactArea::area(a, overlap); }
+  KOKKOS_INLINE_FUNCTION double area_integral(double overlap) const {
+    return PlaneContactArea::area_integral(a, overlap);
+  }
+};
 
 enum class WallPart { side, base };
 
@@ -67,8 +81,8 @@ KOKKOS_FORCEINLINE_FUNCTION void visit_walls(const VialGeometry& vial, Vec3 r, d
   WallContact side;
   if (!clear_of_side(vial, r, a)) side = side_contact(vial, r, a);
   const double vial_radius = vial.radius;
-  visitor.wall(WallPart::side, side, [=] { return detail::side_wall_radius(a, vial_radius); });
-  visitor.wall(WallPart::base, base_contact(vial, r, a), [=] { return a; });
+  visitor.wall(WallPart::side, side, SideContactShape{a, vial_radius});
+  visitor.wall(WallPart::base, base_contact(vial, r, a), BaseContactShape{a});
 }
 
 // Grain i's full row: each listed grain it touches (every pair seen from both sides).

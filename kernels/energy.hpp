@@ -1,8 +1,9 @@
 #pragma once
 // Energy bookkeeping for tests and settling: kinetic energy (vial frame; with the spins'
 // when the bodies rotate), potential energy in the frame's gravity, and the elastic energy
-// stored in the contacts (each pair law's, kernels/normal_law.hpp), over each body's
-// contacts in the order of kernels/contact_traversal.hpp.
+// stored in the contacts (each pair law's, kernels/normal_law.hpp, with the cohesion's
+// potential, kernels/cohesion_law.hpp), over each body's contacts in the order of
+// kernels/contact_traversal.hpp.
 #include <Kokkos_Core.hpp>
 
 #include "contact_forces.hpp"
@@ -37,6 +38,14 @@ KOKKOS_INLINE_FUNCTION double spring(const ContactLaws& laws, PairType t, double
   return overlap > 0 ? laws.elastic_energy(t, m_star, overlap, [=] { return effective_radius; }) : 0.0;
 }
 
+// The cohesion's potential energy at overlap d: -k times the area's integral over the
+// overlap, zero where the surfaces part (0 apart or without cohesion).
+template <class Shape>
+KOKKOS_INLINE_FUNCTION double cohesive_energy(const ContactLaws& laws, PairType t, double overlap, const Shape& shape) {
+  const CohesionLaw& c = laws[t].cohesion;
+  return overlap > 0 && c.on() ? -c.energy_density * shape.area_integral(overlap) : 0.0;
+}
+
 // The elastic energy of one body's contacts (a grain, or ball `self`), added to `el`: a
 // pair of grains or of balls half from each side.
 template <class Bodies>
@@ -49,23 +58,24 @@ struct ElasticEnergySum {
   double a, m;
   double& el;
 
-  template <class EffectiveRadius>
-  KOKKOS_FORCEINLINE_FUNCTION void wall(WallPart, const WallContact& c, const EffectiveRadius& effective_radius) {
-    el += spring(laws, wall_type, m, c.overlap, effective_radius());
+  template <class Shape>
+  KOKKOS_FORCEINLINE_FUNCTION void wall(WallPart, const WallContact& c, const Shape& shape) {
+    el += spring(laws, wall_type, m, c.overlap, shape()) + cohesive_energy(laws, wall_type, c.overlap, shape);
   }
   KOKKOS_FORCEINLINE_FUNCTION void grain(int j, const SpherePair& p) {
     const double aj = powder.radius(j);
-    el += 0.5 * spring(laws, PairType::particle_particle, reduced_mass(m, powder.mass(j)),
-                       p.reach - kmath::sqrt(p.dist_sq), a * aj / (a + aj));
+    const double overlap = p.reach - kmath::sqrt(p.dist_sq);
+    el +=
+        0.5 * (spring(laws, PairType::particle_particle, reduced_mass(m, powder.mass(j)), overlap, a * aj / (a + aj)) +
+               cohesive_energy(laws, PairType::particle_particle, overlap, SphereContactShape{a, aj, p.reach}));
   }
   KOKKOS_FORCEINLINE_FUNCTION void ball(int o, const SpherePair& p) {
     const double ao = balls.radius(o);
     const double overlap = p.reach - kmath::sqrt(p.dist_sq);
-    if (self < 0)
-      el += spring(laws, laws.for_ball(PairType::ball_particle, o), reduced_mass(m, balls.mass(o)), overlap,
-                   a * ao / (a + ao));
-    else
-      el += 0.5 * spring(laws, laws.for_balls(self, o), reduced_mass(m, balls.mass(o)), overlap, a * ao / (a + ao));
+    const PairType t = self < 0 ? laws.for_ball(PairType::ball_particle, o) : laws.for_balls(self, o);
+    const double e = spring(laws, t, reduced_mass(m, balls.mass(o)), overlap, a * ao / (a + ao)) +
+                     cohesive_energy(laws, t, overlap, SphereContactShape{a, ao, p.reach});
+    el += self < 0 ? e : 0.5 * e;
   }
 };
 }  // namespace detail

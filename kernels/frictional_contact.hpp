@@ -10,7 +10,8 @@ namespace millfire {
 // The force of one contact with overlap d > 0, its tangential displacement `xi` and its
 // rolling spring's torque `rolling` (EPSD) carried to the end of the step. With `advance`
 // false (a force evaluation outside a step), the springs are read but neither stretched
-// nor stored. Always inlined (frictional_contact leaves that to the compiler).
+// nor stored. effective_radius() is the contact's R*, effective_radius.area(d) its area
+// (kernels/cohesion_law.hpp). Always inlined (frictional_contact leaves that to the compiler).
 template <LawSet Laws, class EffectiveRadius>
 KOKKOS_FORCEINLINE_FUNCTION FrictionalForce frictional_contact_inlined(
     const ContactLaws& laws, PairType type, double m_star, double overlap, const ContactKinematics& c,
@@ -21,6 +22,8 @@ KOKKOS_FORCEINLINE_FUNCTION FrictionalForce frictional_contact_inlined(
   const double f_n = laws.normal_force<Laws>(type, m_star, overlap, -dot(c.relative_velocity, n), effective_radius, s);
   FrictionalForce out;
   out.force = f_n * n;
+  if (Laws == LawSet::any && p.cohesion.on())  // after the clamp, unseen by the tangential law
+    out.force = out.force - laws.cohesion_force<Laws>(type, overlap, effective_radius) * n;
   if (p.tangential.kind != TangentialLawKind::none) {
     const Vec3 f_t = p.tangential.template force<Laws>(p.normal, m_star, s, f_n, c, xi, dt, advance);
     out.force = out.force + f_t;

@@ -42,7 +42,7 @@ KOKKOS_FORCEINLINE_FUNCTION FrictionalForce sphere_contact(const ContactLaws& la
   const double dist = kmath::sqrt(dist_sq), total = m1 + m2;
   const double q = 1.0 / (total * dist);
   const ContactKinematics c{(total * q) * d, v1 - v2, a1 * w1 + a2 * w2, w1 - w2, inertia_1, sphere_inertia(m2, a2)};
-  const auto effective_radius = [=] { return a1 * a2 / reach; };
+  const SphereContactShape effective_radius{a1, a2, reach};
   if constexpr (Laws == LawSet::linear)
     return frictional_contact_inlined<Laws>(laws, type, m1 * m2 * dist * q, reach - dist, c, effective_radius, xi,
                                             rolling, dt, advance);

@@ -18,6 +18,7 @@ add_executable(millfire_tests
   bad_input_test.cpp
   interruption_test.cpp
   run_resume_test.cpp
+  cohesion_test.cpp
   engine_checkpoint_test.cpp
   binary_archive_test.cpp
   config_fuzz_test.cpp

@@ -12,7 +12,9 @@
 #include "cli_support.hpp"
 #include "engine/contact_calibration.hpp"
 #include "model/config.hpp"
+#include "model/config_override.hpp"
 #include "model/contact_durations.hpp"
+#include "model/default_config.hpp"
 #include "test_paths.hpp"
 
 namespace millfire::test {
@@ -36,6 +38,12 @@ const BadConfig bad_configs[] = {
     {"unknown_key", "[vial]\nlenght_mm = 20\n", {"vial.lenght_mm", "unknown key"}},
     {"unknown_section", "[vail]\nlength_mm = 20\n", {"[vail]", "unknown section"}},
     {"unknown_key_in_pair_table", "[contact.ball_vial]\nrestitutoin = 0.5\n", {"contact.ball_vial.restitutoin"}},
+    {"negative_cohesion",
+     "[contact.particle_particle]\ncohesion_energy_density_J_m3 = -1\n",
+     {"contact.particle_particle.cohesion_energy_density_J_m3 = -1: must be in [0, 1e+12]"}},
+    {"cohesion_outgrowing_the_spring",
+     "[contact.particle_vial]\ncohesion_energy_density_J_m3 = 1e11\n",
+     {"contact.particle_vial.cohesion_energy_density_J_m3 = 1e+11: the cohesion's pull grows faster", "below"}},
     {"wrong_unit_m_for_mm", "[vial]\nlength_m = 0.058\n", {"vial.length_m", "vial.length_mm"}},
     {"wrong_unit_in_ball", "[[ball]]\nmass_kg = 0.008\n", {"ball[0].mass_kg", "ball[0].mass_g"}},
     {"wrong_unit_ms_for_us",
@@ -362,6 +370,25 @@ TEST(ConfigErrorsFiles, CliCheckAcceptsAGoodConfig) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;
   EXPECT_NE(r.out.find("length_mm = 20"), std::string::npos) << r.out;
+}
+
+// The cohesion is a key of each pair table: the resolved config writes it where it acts
+// (never for the paper's case) and reads it back; the laws then leave the linear kernels.
+TEST(ConfigCohesion, IsAPairKeyThatTheResolvedConfigKeepsWhereItActs) {
+  const RunConfig plain = parse_config(embedded_paper_case, "paper");
+  EXPECT_EQ(resolved_config_toml(plain).find("cohesion"), std::string::npos);
+  EXPECT_TRUE(contact_laws_from(plain.contact).all_linear());
+  const RunConfig c = parse_config(
+      apply_overrides(embedded_paper_case, {"contact.particle_particle.cohesion_energy_density_J_m3=2e5"}), "paper");
+  const int pp = static_cast<int>(PairType::particle_particle);
+  EXPECT_EQ(c.contact.pair[pp].cohesion_energy_density, 2e5);
+  const RunConfig again = parse_config(resolved_config_toml(c), "resolved.toml");
+  EXPECT_EQ(again.contact.pair[pp].cohesion_energy_density, 2e5);
+  EXPECT_EQ(resolved_config_toml(again), resolved_config_toml(c));
+  const ContactLaws laws = contact_laws_from(c.contact);
+  EXPECT_EQ(laws[PairType::particle_particle].cohesion.energy_density, 2e5);
+  EXPECT_FALSE(laws[PairType::particle_vial].cohesion.on());
+  EXPECT_FALSE(laws.all_linear());
 }
 
 }  // namespace

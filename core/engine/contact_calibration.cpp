@@ -32,7 +32,9 @@ RollingLaw rolling_law_from(const PairParams& p) {
 NormalLaw normal_law_from(const PairParams& p);
 }  // namespace
 
-PairLaw pair_law_from(const PairParams& p) { return {normal_law_from(p), tangential_law_from(p), rolling_law_from(p)}; }
+PairLaw pair_law_from(const PairParams& p) {
+  return {normal_law_from(p), tangential_law_from(p), rolling_law_from(p), CohesionLaw{p.cohesion_energy_density}};
+}
 
 namespace {
 NormalLaw normal_law_from(const PairParams& p) {

@@ -201,6 +201,8 @@ class Reader {
       fail(where +
            ".rolling_model = \"epsd\": the spring's torque is capped at mu_r R* F_n and its stiffness is "
            "2.25 mu_r^2 k_n R*^2; give rolling_friction > 0");
+    real("cohesion_energy_density_J_m3", p.cohesion_energy_density, 1, config_schema::cohesion_energy_density_range,
+         "cohesion energy density k (J/m^3)");
     if (p.tangential_stiffness_ratio > 1)
       fail(
           fmt::format("{}.tangential_stiffness_ratio = {:g}: must be <= 1 (the tangential spring would oscillate "
@@ -374,6 +376,7 @@ class Writer {
       t.insert("rolling_model", "epsd");
       t.insert("rolling_damping_ratio", p.rolling_damping_ratio);
     }
+    if (p.cohesion_energy_density > 0) t.insert("cohesion_energy_density_J_m3", p.cohesion_energy_density);
     current_->insert_or_assign(name, std::move(t));
   }
   void materials(std::map<std::string, Material>& materials) {
@@ -467,6 +470,9 @@ class Documenter {
     row(name + ".rolling_damping_ratio", fmt::format("{:g}", p.rolling_damping_ratio),
         "epsd: the rolling dashpot's fraction of critical damping eta_r; " +
             bound_text(config_schema::rolling_damping_range));
+    row(name + ".cohesion_energy_density_J_m3", fmt::format("{:g}", p.cohesion_energy_density),
+        "SJKR cohesion: an attraction k A over the contact area A while the surfaces overlap (J/m^3); 0 = none; " +
+            bound_text(config_schema::cohesion_energy_density_range));
   }
   void materials(std::map<std::string, Material>& materials) {
     section("materials.NAME",
@@ -795,6 +801,17 @@ void validate(const RunConfig& c) {
                       "dt must be <= m*/g_n = {:.3g} s: lower time_step_s, or give contact.{} a higher restitution "
                       "or a lower damping_kg_per_s",
                       c.run.time_step, check.pair_name, damping_rate, 1 / damping_rate, check.pair_name));
+    // A linear law's spring must outgrow the cohesion, whose pull grows as 2 pi r k d at
+    // small overlap: k_n of the lightest bodies against the widest contact.
+    const PairParams& p = c.contact[check.type];
+    const double cohesion_stiffness = 2 * M_PI * check.widest_contact_radius * p.cohesion_energy_density;
+    if (p.form != PairForm::hertz && cohesion_stiffness >= check.stiffness)
+      fail(fmt::format(
+          "contact.{}.cohesion_energy_density_J_m3 = {:g}: the cohesion's pull grows faster with the overlap "
+          "({:.3g} N/m) than the spring's push (k_n = {:.3g} N/m), so the contact would not hold the bodies "
+          "apart; it must be below {:.3g}, or use model = \"hertz\"",
+          check.pair_name, p.cohesion_energy_density, cohesion_stiffness, check.stiffness,
+          check.stiffness / (2 * M_PI * check.widest_contact_radius)));
   }
   if (c.reaction.enabled) {
     const auto& r = c.reaction;

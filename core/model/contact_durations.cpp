@@ -116,25 +116,29 @@ std::vector<DurationCheck> contact_duration_checks(const RunConfig& c) {
   for (auto& b : c.balls) largest_ball = std::max(largest_ball, 0.5 * b.diameter);
   const double a_grain = 0.5 * smallest_grain, vial_radius = 0.5 * c.vial.diameter;
   auto r_star = [](double a, double b) { return a * b / (a + b); };
+  const double a_largest = 0.5 * grain_size_range(c.powder).largest;
   struct Case {
     PairType type;
     bool present;
-    double m, R;
+    double m, R, widest;
   };
   const Case cases[] = {
-      {PairType::ball_vial, !c.balls.empty(), lightest_ball, vial_side_radius(largest_ball, vial_radius)},
-      {PairType::particle_vial, powder, grain, vial_side_radius(a_grain, vial_radius)},
-      {PairType::ball_particle, powder && !c.balls.empty(), m_star(grain, lightest_ball),
-       r_star(a_grain, largest_ball)},
-      {PairType::particle_particle, c.powder.count > 1, m_star(grain, grain), r_star(a_grain, a_grain)},
+      {PairType::ball_vial, !c.balls.empty(), lightest_ball, vial_side_radius(largest_ball, vial_radius), largest_ball},
+      {PairType::particle_vial, powder, grain, vial_side_radius(a_grain, vial_radius), a_largest},
+      {PairType::ball_particle, powder && !c.balls.empty(), m_star(grain, lightest_ball), r_star(a_grain, largest_ball),
+       r_star(a_largest, largest_ball)},
+      {PairType::particle_particle, c.powder.count > 1, m_star(grain, grain), r_star(a_grain, a_grain),
+       r_star(a_largest, a_largest)},
       {PairType::ball_ball, c.balls.size() > 1, m_star(lightest_ball, second_lightest_ball),
-       r_star(largest_ball, largest_ball)},
+       r_star(largest_ball, largest_ball), r_star(largest_ball, largest_ball)},
   };
   std::vector<DurationCheck> checks;
   for (const Case& k : cases) {
     if (!k.present) continue;
     DurationCheck d;
+    d.type = k.type;
     d.pair_name = pair_name(k.type);
+    d.widest_contact_radius = k.widest;
     d.reduced_mass = k.m;
     const PairParams& p = c.contact[k.type];
     if (p.form == PairForm::hertz) {

@@ -35,10 +35,14 @@ double vial_side_radius(double a, double vial_radius);
 inline constexpr double hertz_check_speed = 10;  // m/s
 
 struct DurationCheck {
+  PairType type = PairType::ball_vial;
   std::string pair_name;
   double contact_duration = 0;  // shortest t_c of this pair type among the bodies of the config, s
   double stiffness = 0, damping = 0, reduced_mass = 0;  // of that shortest pair (Hertz: at its deepest overlap)
   bool hertz = false;
+  // The widest cohesive contact of this pair type among the config's bodies: its area grows
+  // as 2 pi r d (kernels/cohesion_law.hpp), r = R* of the largest spheres, a against a wall.
+  double widest_contact_radius = 0;
 };
 // One entry per pair type that occurs in the config.
 std::vector<DurationCheck> contact_duration_checks(const RunConfig& config);

@@ -113,6 +113,8 @@ struct PairParams {
   RollingModel rolling_model = RollingModel::constant;
   double rolling_damping_ratio = 0.3;  // epsd: eta_r, the rolling dashpot's fraction of critical
   double effective_shear_modulus = 0;  // hertz: G* = 1 / ((2 - nu1)/G1 + (2 - nu2)/G2), Pa (from the materials)
+  // Cohesion (docs/model.md section 4): SJKR's attraction k A over the contact area; 0 = none.
+  double cohesion_energy_density = 0;  // k, J/m^3
 };
 
 // Hertz's E* and G* of one pair of materials (Pa).
