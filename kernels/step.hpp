@@ -38,6 +38,24 @@
 
 namespace millfire {
 
+// The powder's closing kick that a step leaves to the next step's kick-drift pass, where the
+// form can (FusedLaunches on the host backends: one pass over the grains less per step).
+// While it is pending the grains' velocities are v(t - dt/2), the state is not whole (no
+// checkpoint, no copy with velocities), and with friction the contacts that other grains
+// own are still to be added to the grains: the kick's pass adds them first.
+template <class MemorySpace>
+struct DeferredPowderKick {
+  bool pending = false;
+
+  // What the force evaluation of a step does with the partners' contacts: added, or left
+  // to the pass that does the kick.
+  PartnerContacts partners() const { return pending ? PartnerContacts::left_to_next_kick : PartnerContacts::added; }
+  // The partners' results the kick's pass adds (with friction, while pending), else none.
+  const PairResults<MemorySpace>* partner_results(const ContactHistory<MemorySpace>& history) const {
+    return pending && history.on ? &history.results : nullptr;
+  }
+};
+
 // Everything a step reads and writes.
 template <class MemorySpace>
 struct StepSystem {
@@ -48,7 +66,7 @@ struct StepSystem {
   ImpactRecorder<MemorySpace> impacts;
   Kokkos::View<double*, MemorySpace> hardest_hit;  // per grain, while EndOfStep::track_hits
   ContactHistory<MemorySpace> history;             // the tangential springs, with friction (else off)
-  bool powder_kick_pending = false;  // the grains' velocities are v(t-dt/2): the last closing kick was left undone
+  DeferredPowderKick<MemorySpace> deferred_kick;   // the last step's powder kick, if it left it
 };
 
 // With friction or rolling resistance in some pair law, the bodies get spins and torques and
@@ -93,13 +111,13 @@ struct FusedLaunches {
   template <class ExecSpace>
   static constexpr bool can_defer_powder_kick = millfire::can_defer_powder_kick<ExecSpace>;
 
-  // With a deferred kick, the frictional partners' contacts were left to this pass too.
+  // A deferred kick (and with it the frictional partners' contacts) is done by this pass.
   template <class ExecSpace, class MemorySpace>
   static DisplacementBound kick_drift(const ExecSpace& exec, StepSystem<MemorySpace>& s, const FrameTerms& now,
                                       double dt) {
-    const bool spinning = s.history.on;
-    return begin_step(exec, s.state.powder, s.state.balls, now, dt, s.neighbors.watch(), s.powder_kick_pending,
-                      spinning, spinning && s.powder_kick_pending ? &s.history.results : nullptr);
+    const DeferredPowderKick<MemorySpace>& kick = s.deferred_kick;
+    return begin_step(exec, s.state.powder, s.state.balls, now, dt, s.neighbors.watch(), kick.pending, s.history.on,
+                      kick.partner_results(s.history));
   }
   template <class ExecSpace, class MemorySpace>
   static void closing_kick(const ExecSpace& exec, StepSystem<MemorySpace>& s, const FrameTerms& next, double dt,
@@ -115,15 +133,14 @@ void verlet_step(const ExecSpace& exec, StepSystem<MemorySpace>& s, const FrameT
                  double dt, EndOfStep end, Hooks&& hooks = {}) {
   if (!Form::template can_defer_powder_kick<ExecSpace>) end.powder_kick = true;
   const DisplacementBound moved = Form::kick_drift(exec, s, now, dt);
-  s.powder_kick_pending = !end.powder_kick;
+  s.deferred_kick.pending = !end.powder_kick;
   hooks.done(StepStage::kick_drift);
   if (s.neighbors.rebuild_if_moved(exec, s.state.powder.position, moved)) {
     if (s.history.on) s.history.follow_rebuild(exec, s.neighbors.rows());
     hooks.rebuilt();
   }
   hooks.done(StepStage::neighbours);
-  compute_forces(exec, s, HistoryUpdate::advance,
-                 end.powder_kick ? PartnerContacts::added : PartnerContacts::left_to_next_kick);
+  compute_forces(exec, s, HistoryUpdate::advance, s.deferred_kick.partners());
   hooks.done(StepStage::forces);
   Form::closing_kick(exec, s, next, dt, end);
   // Those between balls after every ball's kick: they read two balls' velocities.

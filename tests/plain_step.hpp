@@ -84,7 +84,7 @@ struct PlainLaunches {
   template <class ExecSpace, class MemorySpace>
   static DisplacementBound kick_drift(const ExecSpace& exec, StepSystem<MemorySpace>& s, const FrameTerms& now,
                                       double dt) {
-    if (s.powder_kick_pending)
+    if (s.deferred_kick.pending)
       throw std::logic_error("the plain step began with a closing kick left undone by a fused one");
     const KickDriftTerms terms = kick_drift_terms(now, dt);
     const auto& b = s.state;

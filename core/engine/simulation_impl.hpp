@@ -192,7 +192,7 @@ class SimulationOn final : public Simulation {
 
   EngineCheckpoint checkpoint() const override {
     exec_.fence();
-    if (sys_.powder_kick_pending) throw std::logic_error("checkpoint: the state is not whole between steps");
+    if (sys_.deferred_kick.pending) throw std::logic_error("checkpoint: the state is not whole between steps");
     EngineCheckpoint c;
     c.step = step_;
     visit_state_fields(sys_, original_id_, FieldsToCheckpoint{c});
@@ -217,7 +217,7 @@ class SimulationOn final : public Simulation {
     } else if (!c.real(pair_springs).empty()) {
       throw std::invalid_argument("resume: the checkpoint has contact springs and the config no friction");
     }
-    sys_.powder_kick_pending = false;
+    sys_.deferred_kick.pending = false;
     times_ = StageTimes{};
     visit_counters(*this, [&](const char* name, auto& value) {
       const auto at = c.counters.find(name);
