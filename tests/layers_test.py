@@ -11,7 +11,7 @@ import os
 import re
 import sys
 
-# What each folder may include besides itself (the README's "Architecture").
+# What each folder may include besides itself (README and docs/architecture.md).
 ALLOWED = {
     "kernels": set(),
     "render": set(),
