@@ -94,15 +94,11 @@ struct ContactHistory {
     follow(exec, rows, index_view());
   }
   // The grains were renumbered (new index k holds old grain order(k)) and the list built
-  // again: the per-grain springs have been gathered with the bodies; the pairs' follow.
+  // again: the per-grain tables have been gathered with the bodies (they are fields of the
+  // engine's state, core/engine/engine_state.hpp); the pairs' follow.
   template <class ExecSpace>
   void follow_renumbering(const ExecSpace& exec, const NeighborRows<MemorySpace>& rows, const index_view& order) {
     follow(exec, rows, order);
-  }
-  // The per-grain tables that a renumbering gathers with the bodies.
-  template <class Ordering, class ExecSpace>
-  void gather_per_grain(const ExecSpace& exec, Ordering& ordering) const {
-    ordering.gather(exec, wall, ball_particle, touching);
   }
   // The bits `touching` set from the springs (after the tables were written from outside,
   // as by a restart); the shares are rewritten by the next force evaluation.
