@@ -58,7 +58,7 @@ INSTANTIATE_TEST_SUITE_P(
                    "contact.particle_particle.rolling_model = \"cdt\": unknown value; use one of constant, epsd"},
         BadCommand{"tangential_spring_too_stiff",
                    "check " + small() + " --set contact.particle_particle.tangential_stiffness_ratio=2",
-                   "tangential_stiffness_ratio = 2: must be <= 1"},
+                   "tangential_stiffness_ratio = 2: must be in [0, 1]"},
         BadCommand{"empty_sweep_out", "sweep " + small() + " --seeds 1 --until 0.001 --out ''",
                    "--out: give the sweep's directory a name"},
         // `check` checks the cameras as `run` does, each key with its range.

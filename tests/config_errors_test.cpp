@@ -3,6 +3,7 @@
 // `millfire check` with exit code 2 and that one line on stderr.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <toml++/toml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -56,7 +57,7 @@ const BadConfig bad_configs[] = {
     {"restitution_above_one", "[contact.ball_vial]\nrestitution = 1.5\n", {"contact.ball_vial.restitution"}},
     {"both_pair_forms",
      "[contact.ball_vial]\nrestitution = 0.5\nstiffness_N_per_m = 1e7\ndamping_kg_per_s = 1\n",
-     {"contact.ball_vial"}},
+     {"contact.ball_vial.restitution", "not both"}},
     {"overlapping_balls",
      "[[ball]]\nposition_mm = [0, 0, 0]\n[[ball]]\nposition_mm = [5, 0, 0]\n",
      {"ball[1].position_mm", "ball[0]"}},
@@ -110,6 +111,17 @@ const BadConfig bad_configs[] = {
     {"new_material_without_modulus",
      "[materials.clay]\npoisson_ratio = 0.3\n",
      {"materials.clay", "youngs_modulus_GPa"}},
+    {"new_material_without_poisson_ratio",
+     "[materials.clay]\nyoungs_modulus_GPa = 1\n",
+     {"materials.clay.poisson_ratio: must be given for a material that is not built in"}},
+    {"hertz_with_a_tangential_ratio",
+     "[contact.ball_vial]\nmodel = \"hertz\"\ntangential_damping_ratio = 0.2\n",
+     {"contact.ball_vial.tangential_damping_ratio", "restitution only"}},
+    {"raw_form_without_damping",
+     "[contact.ball_ball]\nstiffness_N_per_m = 1e7\n",
+     {"contact.ball_ball.damping_kg_per_s: must be given in the raw form"}},
+    {"a_pair_table_that_is_a_number", "[contact]\nball_vial = 3\n", {"contact.ball_vial: must be a table"}},
+    {"a_ball_that_is_a_number", "ball = [1, 2]\n", {"ball: must be an array of tables"}},
     {"material_modulus_in_pascal",
      "[materials.steel]\nyoungs_modulus_Pa = 2e11\n",
      {"materials.steel.youngs_modulus_Pa", "youngs_modulus_GPa"}},
@@ -229,7 +241,7 @@ TEST(ConfigErrorsBaseline, HertzBallsOfTwoMaterialsGetTheirOwnModuli) {
   const double steel_tc = hertz_impact(steel_steel, R, 8e-3, hertz_check_speed).duration;
   bool checked = false;
   for (const DurationCheck& d : contact_duration_checks(c))
-    if (d.pair_name == "ball_vial") {
+    if (d.type == PairType::ball_vial) {
       EXPECT_NEAR(d.contact_duration, carbide_tc, 1e-9 * carbide_tc);
       checked = true;
     }
@@ -389,6 +401,67 @@ TEST(ConfigCohesion, IsAPairKeyThatTheResolvedConfigKeepsWhereItActs) {
   EXPECT_EQ(laws[PairType::particle_particle].cohesion.energy_density, 2e5);
   EXPECT_FALSE(laws[PairType::particle_vial].cohesion.on());
   EXPECT_FALSE(laws.all_linear());
+}
+
+// Every form a pair table, a material and a ball take comes back from the resolved config
+// as it was, and the resolved config holds the keys that apply and no other.
+TEST(ConfigSubSchemas, EveryFormOfAPairTableAMaterialAndABallSurvivesTheResolvedConfig) {
+  const std::vector<std::string> sets = {
+      "contact.ball_vial={ stiffness_N_per_m = 2e7, damping_kg_per_s = 0.5, friction = 0.2 }",
+      "contact.particle_particle={ model = \"hertz\", restitution = 0.6, friction = 0.3, rolling_friction = 0.05, "
+      "rolling_model = \"epsd\", rolling_damping_ratio = 0.2 }",
+      "contact.particle_vial.cohesion_energy_density_J_m3=1e4",
+      "materials.soft={ youngs_modulus_GPa = 0.01, poisson_ratio = 0.3 }",
+      "materials.steel.poisson_ratio=0.28",
+      "powder.material=\"soft\"",
+      "ball=[{ mass_g = 4, diameter_mm = 10, position_mm = [1.5, 2.25, -3.1] }, { material = \"quartz\" }]",
+  };
+  const RunConfig c = parse_config(apply_overrides(embedded_paper_case, sets), "forms.toml");
+  const std::string resolved = resolved_config_toml(c);
+  const RunConfig again = parse_config(resolved, "resolved.toml");
+  EXPECT_EQ(resolved_config_toml(again), resolved);
+  const toml::table t = toml::parse(resolved);
+  const auto& raw = *t["contact"]["ball_vial"].as_table();
+  EXPECT_TRUE(raw.contains("stiffness_N_per_m") && raw.contains("damping_kg_per_s"));
+  EXPECT_FALSE(raw.contains("restitution") || raw.contains("contact_duration_us") || raw.contains("model"));
+  const auto& hertz = *t["contact"]["particle_particle"].as_table();
+  EXPECT_EQ(hertz["model"].value<std::string>(), "hertz");
+  EXPECT_EQ(hertz["rolling_model"].value<std::string>(), "epsd");
+  EXPECT_EQ(hertz["rolling_damping_ratio"].value<double>(), 0.2);
+  for (const char* absent : {"contact_duration_us", "stiffness_N_per_m", "tangential_stiffness_ratio",
+                             "tangential_damping_ratio", "cohesion_energy_density_J_m3"})
+    EXPECT_FALSE(hertz.contains(absent)) << absent;
+  EXPECT_FALSE(t["contact"]["ball_ball"].as_table()->contains("rolling_damping_ratio"));
+  EXPECT_EQ(t["contact"]["particle_vial"]["cohesion_energy_density_J_m3"].value<double>(), 1e4);
+  EXPECT_EQ(t["materials"]["steel"]["poisson_ratio"].value<double>(), 0.28);
+  EXPECT_EQ(t["materials"]["soft"]["youngs_modulus_GPa"].value<double>(), 0.01);
+  ASSERT_EQ(again.balls.size(), 2u);
+  EXPECT_TRUE(again.balls[0].placed);
+  EXPECT_FALSE(again.balls[1].placed);
+  EXPECT_EQ(again.balls[1].material, "quartz");
+  EXPECT_EQ(t["ball"][0]["position_mm"][1].value<double>(), 2.25);  // as written, not 2.2500000000000004
+}
+
+// A key given where the keys before it say it does not apply is refused, naming it, for
+// every pair type.
+TEST(ConfigSubSchemas, AKeyThatDoesNotApplyIsRefusedInEveryPairTable) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"model = \"hertz\"", "contact_duration_us = 40"},
+      {"model = \"hertz\"", "stiffness_N_per_m = 1e7"},
+      {"model = \"hertz\"", "tangential_stiffness_ratio = 0.3"},
+      {"stiffness_N_per_m = 1e7\ndamping_kg_per_s = 1", "contact_duration_us = 40"},
+      {"rolling_friction = 0.1", "rolling_damping_ratio = 0.2"},
+  };
+  for (const char* pair : pair_names)
+    for (const auto& [given, refused] : cases) {
+      const std::string key = refused.substr(0, refused.find(' '));
+      try {
+        parse_config(fmt::format("[contact.{}]\n{}\n{}\n", pair, given, refused), "applies.toml");
+        ADD_FAILURE() << pair << ": " << refused << " after " << given << " was accepted";
+      } catch (const ConfigError& e) {
+        EXPECT_NE(std::string(e.what()).find(fmt::format("contact.{}.{}: ", pair, key)), std::string::npos) << e.what();
+      }
+    }
 }
 
 }  // namespace

@@ -48,11 +48,11 @@ std::string divergence_message(const RunConfig& c, const HealthFindings& grains,
   std::string nearest;
   double worst = -1, period_share = 0, damping_share = 0;
   for (const auto& check : contact_duration_checks(c)) {
-    if (!involves(check.pair_name, !grains.sound(), !balls.sound())) continue;
+    if (!involves(check.pair_name(), !grains.sound(), !balls.sound())) continue;
     const double p = dt / (check.contact_duration / 5), d = dt * check.damping / check.reduced_mass;
     if (std::max(p, d) > worst) {
       worst = std::max(p, d);
-      nearest = check.pair_name;
+      nearest = check.pair_name();
       period_share = dt / check.contact_duration;
       damping_share = d;
     }

@@ -2,35 +2,175 @@
 // The one list of config keys. A visitor walks it to read, write or document a config,
 // so the three never disagree. Units are in the key names (length_mm, mass_g, ...);
 // `scale` converts the written number to SI.
+//
+// A visitor has, for a key: real, reals, integer, integer_u64, boolean, text, choice, point,
+// ignition_start; for a section: section; for the tables within it: table (one named
+// table), named_tables (a table of tables the config names, [materials.NAME]) and
+// table_array (an array of tables, [[ball]]); and given(key), whether the table being read
+// names the key (false for a visitor that does not read).
+#include <initializer_list>
+#include <string>
+#include <utility>
+
 #include "model/parameters.hpp"
 
 namespace millfire::config_schema {
 
 // The values a key may take, in its written unit: [low, high], low itself excluded where
-// `open_low`, and 0 as well where `or_zero` (a key that 0 turns off or leaves to its
-// default). Every number is physical: a ball is millimetres, not 1e-324 m.
+// `open_low`, high where `open_high`, and 0 as well where `or_zero` (a key that 0 turns off
+// or leaves to its default). Every number is physical: a ball is millimetres, not 1e-324 m.
 struct Bound {
   double low, high;
-  bool open_low = false, or_zero = false;
-  bool admits(double x) const { return (or_zero && x == 0) || ((open_low ? x > low : x >= low) && x <= high); }
+  bool open_low = false, or_zero = false, open_high = false;
+  bool admits(double x) const {
+    return (or_zero && x == 0) || ((open_low ? x > low : x >= low) && (open_high ? x < high : x <= high));
+  }
 };
-constexpr Bound within(double low, double high) { return {low, high, false, false}; }
-constexpr Bound above(double low, double high) { return {low, high, true, false}; }
-constexpr Bound zero_or(double low, double high) { return {low, high, false, true}; }
+constexpr Bound within(double low, double high) { return {low, high, false, false, false}; }
+constexpr Bound above(double low, double high) { return {low, high, true, false, false}; }
+constexpr Bound zero_or(double low, double high) { return {low, high, false, true, false}; }
+constexpr Bound half_open(double low, double high) { return {low, high, false, false, true}; }
 
-// The pair tables', materials' and balls' keys (written by hand in config.cpp's visitors).
+// Whether a key of a table applies, given the keys visited before it: always, or while a
+// condition holds. A reader refuses a key given where it does not apply (with `otherwise`:
+// why, and the fix) and one missing where it is `required`; a writer leaves out a key that
+// does not apply, and one at its off value (0, or its first choice) where `left_out_when_off`;
+// the reference says `when` it applies.
+struct Applies {
+  bool holds = true;
+  std::string when;       // "with model = \"linear\"": for the reference and the errors
+  std::string otherwise;  // the error's text where the key is given but does not apply
+  bool required = false;  // no default: it must be given where it applies
+  bool left_out_when_off = false;
+};
+inline Applies left_out_when_off() {
+  Applies a;
+  a.left_out_when_off = true;
+  return a;
+}
+inline Applies applies_if(bool holds, std::string when, std::string otherwise) {
+  Applies a;
+  a.holds = holds;
+  a.when = std::move(when);
+  a.otherwise = std::move(otherwise);
+  return a;
+}
+
+// ---- a pair type's table, [contact.PAIR] (docs/model.md section 4) ---------------------
+
+// The normal law's parameters: the linear law takes e and t_c, or k_n and g_n (the raw form,
+// chosen by naming either); Hertz's law takes e only.
+inline Applies normal_law_keys(const std::string& table, PairForm form, std::initializer_list<PairForm> forms,
+                               const char* when, bool required = false) {
+  Applies a;
+  a.holds = false;
+  for (PairForm f : forms) a.holds = a.holds || f == form;
+  a.when = when;
+  a.required = required;
+  a.otherwise = form == PairForm::hertz
+                    ? "model = \"hertz\" takes restitution only (its stiffness, contact duration and Mindlin's "
+                      "tangential spring follow from the bodies' materials and e); remove the key, or replace the "
+                      "whole table: --set '" +
+                          table + "={ model = \"hertz\", restitution = 0.5 }'"
+                    : "give either restitution + contact_duration_us or stiffness_N_per_m + damping_kg_per_s, not "
+                      "both";
+  return a;
+}
+
 inline constexpr Bound restitution_range = above(0, 1);
 inline constexpr Bound contact_duration_range = within(1e-6, 1e6);  // us
 inline constexpr Bound stiffness_range = within(1e-6, 1e15);        // N/m
 inline constexpr Bound damping_range = within(0, 1e12);             // kg/s
 inline constexpr Bound friction_range = within(0, 10);
-inline constexpr Bound tangential_ratio_range = within(0, 1e3);
+// Above 1 the tangential spring oscillates faster than the time step resolves.
+inline constexpr Bound tangential_stiffness_ratio_range = within(0, 1);
+inline constexpr Bound tangential_damping_ratio_range = within(0, 1e3);
 inline constexpr Bound rolling_damping_range = within(0, 10);
 inline constexpr Bound cohesion_energy_density_range = within(0, 1e12);  // J/m^3
-inline constexpr Bound youngs_modulus_range = within(1e-6, 1e4);         // GPa
-inline constexpr Bound poisson_ratio_range = within(0, 0.5);
+
+template <class Visitor>
+void visit_pair(Visitor& v, const std::string& table, PairParams& p) {
+  using F = PairForm;
+  std::string model = p.form == F::hertz ? "hertz" : "linear";
+  v.choice("model", model, {"linear", "hertz"},
+           "normal force law: Eq. (1), or Hertz's (its stiffness from the two bodies' materials, restitution its "
+           "only key, Mindlin's tangential spring where there is friction)",
+           left_out_when_off());
+  if (model == "hertz")
+    p.form = F::hertz;
+  else if (p.form == F::hertz)
+    p.form = F::restitution_duration;
+  if (p.form != F::hertz && (v.given("stiffness_N_per_m") || v.given("damping_kg_per_s")))
+    p.form = F::stiffness_damping;
+  const char* raw_form = "in the raw form (stiffness_N_per_m and damping_kg_per_s, instead of e and t_c)";
+  v.real("restitution", p.restitution, 1, restitution_range, "coefficient of restitution e",
+         normal_law_keys(table, p.form, {F::restitution_duration, F::hertz}, "unless in the raw form"));
+  v.real("contact_duration_us", p.contact_duration, 1e-6, contact_duration_range, "contact duration t_c (us)",
+         normal_law_keys(table, p.form, {F::restitution_duration}, "with model = \"linear\", unless in the raw form"));
+  v.real("stiffness_N_per_m", p.stiffness, 1, stiffness_range, "k_n (N/m)",
+         normal_law_keys(table, p.form, {F::stiffness_damping}, raw_form, true));
+  v.real("damping_kg_per_s", p.damping, 1, damping_range, "g_n (kg/s)",
+         normal_law_keys(table, p.form, {F::stiffness_damping}, raw_form, true));
+
+  v.real("friction", p.friction, 1, friction_range,
+         "Coulomb coefficient mu of the tangential force; 0 = frictionless (the paper's model)");
+  const Applies linear_tangential =
+      normal_law_keys(table, p.form, {F::restitution_duration, F::stiffness_damping}, "with model = \"linear\"");
+  v.real("tangential_stiffness_ratio", p.tangential_stiffness_ratio, 1, tangential_stiffness_ratio_range,
+         "k_t / k_n of the tangential spring: 2/7 gives it the normal period, above 1 it outruns the time step",
+         linear_tangential);
+  v.real("tangential_damping_ratio", p.tangential_damping_ratio, 1, tangential_damping_ratio_range,
+         "g_t / g_n of the tangential dashpot", linear_tangential);
+
+  v.real("rolling_friction", p.rolling_friction, 1, friction_range,
+         "rolling resistance mu_r: a torque mu_r R* F_n against the relative spin (or that torque's limit, epsd)");
+  std::string rolling = p.rolling_model == RollingModel::epsd ? "epsd" : "constant";
+  v.choice("rolling_model", rolling, {"constant", "epsd"},
+           "rolling resistance: a constant torque (type A), or an elastic-plastic spring-dashpot (k_r = 2.25 "
+           "mu_r^2 k_n R*^2) against the relative rolling",
+           left_out_when_off());
+  p.rolling_model = rolling == "epsd" ? RollingModel::epsd : RollingModel::constant;
+  v.real("rolling_damping_ratio", p.rolling_damping_ratio, 1, rolling_damping_range,
+         "the rolling dashpot's fraction of critical damping eta_r",
+         applies_if(p.rolling_model == RollingModel::epsd, "with rolling_model = \"epsd\"",
+                    "only the spring-dashpot rolling resistance has a dashpot; set rolling_model = \"epsd\" or "
+                    "remove rolling_damping_ratio"));
+
+  v.real("cohesion_energy_density_J_m3", p.cohesion_energy_density, 1, cohesion_energy_density_range,
+         "SJKR cohesion: an attraction k A over the contact area A while the surfaces overlap (J/m^3); 0 = none",
+         left_out_when_off());
+}
+
+// ---- a material, [materials.NAME] ------------------------------------------------------
+
+inline constexpr Bound youngs_modulus_range = within(1e-6, 1e4);  // GPa
+// An incompressible solid (nu = 0.5) has no Hertz modulus.
+inline constexpr Bound poisson_ratio_range = half_open(0, 0.5);
+
+template <class Visitor>
+void visit_material(Visitor& v, Material& m) {
+  Applies new_material;  // a built-in material has both; a new one gives both
+  new_material.required = m.youngs_modulus == 0;
+  if (new_material.required) new_material.when = "for a material that is not built in";
+  v.real("youngs_modulus_GPa", m.youngs_modulus, 1e9, youngs_modulus_range, "Young's modulus E (GPa)", new_material);
+  v.real("poisson_ratio", m.poisson_ratio, 1, poisson_ratio_range, "Poisson's ratio nu", new_material);
+}
+
+// ---- a ball, [[ball]] ------------------------------------------------------------------
+
 inline constexpr Bound ball_mass_range = within(1e-6, 1e6);       // g
 inline constexpr Bound ball_diameter_range = within(0.01, 1000);  // mm
+
+template <class Visitor>
+void visit_ball(Visitor& v, BallParams& b) {
+  v.real("mass_g", b.mass, 1e-3, ball_mass_range, "mass of the ball (g)");
+  v.real("diameter_mm", b.diameter, 1e-3, ball_diameter_range, "diameter of the ball (mm)");
+  v.text("material", b.material, "material of the ball, for Hertz contacts (a name in [materials])");
+  v.point("position_mm", b.position, b.placed, 1e-3, "random",
+          "start [x, y, z] (mm, vial frame); must lie inside the vial, clear of other balls");
+}
+
+// ---- the whole config ------------------------------------------------------------------
 
 template <class Visitor>
 void visit(Visitor& v, RunConfig& c) {
@@ -57,7 +197,8 @@ void visit(Visitor& v, RunConfig& c) {
   v.text("table_file", c.motion.table_file,
          "table: CSV with columns t_s,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad over one period (relative to the config)");
 
-  v.balls(c.balls);
+  v.table_array("ball", "array of tables, one [[ball]] per milling ball (default: one)", c.balls,
+                [&](BallParams& b) { visit_ball(v, b); });
 
   v.section("powder", "the reactive grains: one size, or a size distribution (docs/model.md section 3)");
   v.integer("count", c.powder.count, 0, "number of grains");
@@ -87,8 +228,14 @@ void visit(Visitor& v, RunConfig& c) {
   v.section("contact",
             "the normal force per pair type: Eq. (1), linear spring-dashpot, or Hertz (docs/model.md section 4)");
   v.boolean("clamp_attraction", c.contact.clamp_attraction, "clamp the normal force at >= 0 (no dashpot pull)");
-  for (int p = 0; p < pair_type_count; ++p) v.pair(pair_names[p], c.contact.pair[p]);
-  v.materials(c.materials);
+  for (int p = 0; p < pair_type_count; ++p) {
+    const std::string table = std::string("contact.") + pair_names[p];
+    v.table(pair_names[p], [&] { visit_pair(v, table, c.contact.pair[p]); });
+  }
+  v.named_tables("materials",
+                 "elastic constants of a material that vial.material, ball.material or powder.material "
+                 "names (Hertz contacts only)",
+                 c.materials, [&](Material& m) { visit_material(v, m); });
 
   v.section("neighbors", "Verlet list built through the cell grid");
   v.real("skin_mm", c.neighbors.skin, 1e-3, above(0, 100),

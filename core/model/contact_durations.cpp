@@ -137,7 +137,6 @@ std::vector<DurationCheck> contact_duration_checks(const RunConfig& c) {
     if (!k.present) continue;
     DurationCheck d;
     d.type = k.type;
-    d.pair_name = pair_name(k.type);
     d.widest_contact_radius = k.widest;
     d.reduced_mass = k.m;
     const PairParams& p = c.contact[k.type];

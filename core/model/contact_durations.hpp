@@ -36,7 +36,7 @@ inline constexpr double hertz_check_speed = 10;  // m/s
 
 struct DurationCheck {
   PairType type = PairType::ball_vial;
-  std::string pair_name;
+  const char* pair_name() const { return millfire::pair_name(type); }
   double contact_duration = 0;  // shortest t_c of this pair type among the bodies of the config, s
   double stiffness = 0, damping = 0, reduced_mass = 0;  // of that shortest pair (Hertz: at its deepest overlap)
   bool hertz = false;
