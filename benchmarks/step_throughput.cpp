@@ -177,6 +177,37 @@ std::string cpu_model() {
   return "unknown CPU";
 }
 
+// The first line a shell command prints, or "" (for the JSON's provenance).
+std::string first_line_of(const std::string& command) {
+  std::unique_ptr<FILE, int (*)(FILE*)> p(popen(command.c_str(), "r"), pclose);
+  char line[256] = {0};
+  if (!p || !std::fgets(line, sizeof line, p.get())) return "";
+  std::string out(line);
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  return out;
+}
+
+// What the JSON says of where its figures come from: when (UTC), the source checkout's
+// commit (with "-dirty" where its source, the docs aside, has uncommitted changes; the
+// binary's own source is the checkout it was built from), the Kokkos version and the machine.
+std::string provenance_json(const std::string& config_dir, const std::vector<std::string>& sets, long steps,
+                            double stir_speed) {
+  const std::string repo = "git -C '" + config_dir + "/..' ";
+  const std::string commit = first_line_of(repo + "rev-parse --short HEAD 2>/dev/null");
+  const bool dirty =
+      !commit.empty() &&
+      !first_line_of(repo + "status --porcelain -uno -- CMakeLists.txt core kernels render benchmarks 2>/dev/null")
+           .empty();
+  std::vector<std::string> quoted;
+  for (const auto& a : sets) quoted.push_back(fmt::format("\"{}\"", a));
+  return fmt::format(
+      "  \"date\": \"{}\",\n  \"commit\": \"{}{}\",\n  \"kokkos\": \"{}.{}.{}\",\n  \"cpu\": \"{}\",\n"
+      "  \"cores\": {},\n  \"steps\": {},\n  \"stir_speed_m_per_s\": {},\n  \"sets\": [{}],\n",
+      first_line_of("date -u +%Y-%m-%d"), commit.empty() ? "unknown" : commit, dirty ? "-dirty" : "",
+      KOKKOS_VERSION / 10000, KOKKOS_VERSION / 100 % 100, KOKKOS_VERSION % 100, cpu_model(), first_line_of("nproc"),
+      steps, stir_speed, fmt::join(quoted, ", "));
+}
+
 // The largest |dx| from Serial a backend may show: OpenMP runs every sum in Serial's order
 // (docs/performance.md), so none; another backend rounds otherwise.
 double tolerance_for(const std::string& backend, double max_deviation) {
@@ -341,7 +372,7 @@ int main(int argc, char** argv) {
     }
   }
   std::ofstream out(json);
-  out << fmt::format("{{\n  \"cpu\": \"{}\",\n  \"rows\": [\n    {}\n  ]\n}}\n", cpu_model(),
+  out << fmt::format("{{\n{}  \"rows\": [\n    {}\n  ]\n}}\n", provenance_json(config_dir, sets, steps, stir_speed),
                      fmt::join(rows, ",\n    "));
   fmt::print("millfire_step_benchmark: table written to {}\n", json);
   for (const auto& d : deviations) fmt::print(stderr, "millfire_step_benchmark: beyond the tolerance: {}\n", d);

@@ -48,6 +48,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DT = 5e-6
@@ -256,6 +257,30 @@ def run_millfire(model, seed, args, sets, workdir):
     return frames, args.particles * summary["steps"] / stepping
 
 
+def provenance():
+    """When (UTC), the checkout's commit, the machine and LAMMPS' version, for the results table."""
+    def first_line(cmd):
+        try:
+            return subprocess.run(cmd, capture_output=True, text=True, cwd=HERE).stdout.splitlines()[0].strip()
+        except (OSError, IndexError):
+            return ""
+    commit = first_line(["git", "rev-parse", "--short", "HEAD"]) or "unknown"
+    source = ["CMakeLists.txt", "core", "kernels", "render", "benchmarks"]  # what millfire is built from
+    if first_line(["git", "-C", os.path.join(HERE, "../.."), "status", "--porcelain", "-uno", "--"] + source):
+        commit += "-dirty"
+    cpu = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")),
+               "unknown CPU")
+    version = ""
+    try:
+        help_text = subprocess.run(["lmp", "-h"], capture_output=True, text=True).stdout
+        version = next((line.split(" - ", 1)[1].strip() for line in help_text.splitlines()
+                        if line.startswith("Large-scale Atomic/Molecular Massively Parallel Simulator - ")), "")
+    except OSError:
+        pass
+    return dict(date=time.strftime("%Y-%m-%d", time.gmtime()), commit=commit, cpu=cpu, cores=os.cpu_count(),
+                lammps_version=version or "unknown")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--models", default="hooke,hertz,hertz_tsuji")
@@ -320,7 +345,7 @@ def main():
               f"({args.threads} thread(s)) {b['speed']:.4g} "
               f"particle-steps/s  ratio {b['speed'] / a['speed']:.2f}\n", flush=True)
     with open(args.json, "w") as f:
-        json.dump(dict(args=vars(args), results=results), f, indent=1)
+        json.dump(dict(provenance(), args=vars(args), results=results), f, indent=1)
     return 0
 
 

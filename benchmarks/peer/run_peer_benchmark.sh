@@ -210,7 +210,8 @@ done
 load_after="$(cut -d' ' -f1-3 /proc/loadavg)"
 
 commit="$(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo unknown)"
-dirty="$(git -C "$here" status --porcelain 2>/dev/null | grep -qv '^??' && echo " (with uncommitted changes)" || true)"
+# "-dirty": the source millfire is built from (not the docs) has uncommitted changes.
+dirty="$(git -C "$here/../.." status --porcelain -uno -- CMakeLists.txt core kernels render benchmarks 2>/dev/null | grep -q . && echo "-dirty" || true)"
 cpu="$(lscpu 2>/dev/null | sed -n 's/^Model name: *//p' | head -1)"
 lmp_version="$([ "$have_lmp" = 1 ] && lmp -h 2>/dev/null | sed -n 's/^Large-scale Atomic\/Molecular Massively Parallel Simulator - //p' | head -1 || true)"
 python3 - "$results" "$json" <<EOF
@@ -258,7 +259,8 @@ if ratio is not None:
               % (mbest["variant"], ", ".join("%.2f" % x for x in round_ratios), round_median))
 else:
     print("no ratio: LAMMPS was not measured" if not lbest else "no ratio: millfire openmp 2 threads was not measured")
-doc = {"system": {"particles": ${particles}, "diameter_m": 6e-4, "mass_kg": 7e-7, "vial_length_m": 0.058,
+doc = {"date": "$(date -u +%Y-%m-%d)",
+       "system": {"particles": ${particles}, "diameter_m": 6e-4, "mass_kg": 7e-7, "vial_length_m": 0.058,
                   "vial_diameter_m": 0.038, "motion": "harmonic x = a sin(w t), a = 0.025 m, f = 14.58 Hz",
                   "time_step_s": 5e-6, "settle_steps": ${settle}, "timed_steps": ${steps}, "rounds": ${rounds},
                   "start": "random gas in the vial, settled at rest for settle_steps (untimed), then shaken"},
