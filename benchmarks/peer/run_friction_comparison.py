@@ -238,16 +238,21 @@ def run_lammps(model, seed, args, lammps, workdir):
     return frames, atoms * steps / seconds
 
 
+def millfire_sets(seed, args, sets):
+    """The --set arguments of a millfire run of the comparison."""
+    out = []
+    for s in [f"run.seed={seed}", f"powder.count={args.particles}", f"settling.max_time_s={args.settle * DT}",
+              f"neighbors.skin_mm={args.millfire_skin}", f"output.snapshot_interval_ms={DUMP_EVERY * DT * 1e3}",
+              "output.checkpoint_interval_s=0"] + list(sets):
+        out += ["--set", s]
+    return out
+
+
 def run_millfire(model, seed, args, sets, workdir):
     out = os.path.join(workdir, f"mf-{model}-{seed}")
     until = args.steps * DT
     cmd = [args.millfire, "run", os.path.join(HERE, "millfire_vial.toml"), "--quiet", "--until", repr(until),
-           "--out", out, "--set", f"run.seed={seed}", "--set", f"powder.count={args.particles}",
-           "--set", f"settling.max_time_s={args.settle * DT}", "--set", f"neighbors.skin_mm={args.millfire_skin}",
-           "--set", f"output.snapshot_interval_ms={DUMP_EVERY * DT * 1e3}", "--set", "output.checkpoint_interval_s=0"]
-    for s in sets:
-        cmd += ["--set", s]
-    cmd += ["--threads", str(args.threads)]
+           "--out", out] + millfire_sets(seed, args, sets) + ["--threads", str(args.threads)]
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     summary = json.load(open(os.path.join(out, "summary.json")))
     stages = summary.get("stage_seconds", {})
@@ -296,7 +301,19 @@ def main():
     ap.add_argument("--millfire", default=os.environ.get("MILLFIRE", os.path.join(HERE, "../../build/core/millfire")))
     ap.add_argument("--workdir")
     ap.add_argument("--json", default="friction_comparison.json")
+    ap.add_argument("--check", action="store_true",
+                    help="only check that millfire accepts every model's config (millfire check; no LAMMPS), and exit")
     args = ap.parse_args()
+    if args.check:
+        for model in args.models.split(","):
+            _, sets = constants(model, args.mu)
+            cmd = [args.millfire] + millfire_sets(1, args, sets) + ["check", os.path.join(HERE, "millfire_vial.toml")]
+            if subprocess.run(cmd, stdout=subprocess.DEVNULL).returncode != 0:
+                print(f"run_friction_comparison.py: millfire refuses the {model} model's config (above)",
+                      file=sys.stderr)
+                return 1
+        print(f"run_friction_comparison.py: millfire accepts the config of every model ({args.models})")
+        return 0
     if not shutil.which("lmp"):
         print("run_friction_comparison.py: lmp not found (Debian: apt-get install lammps)", file=sys.stderr)
         return 2

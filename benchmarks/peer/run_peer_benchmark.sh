@@ -27,20 +27,22 @@
 #   --no-sweep           skip the neighbour-skin sweep; use --lammps-skin / --millfire-skin
 #   --lammps-skin M      LAMMPS neighbor skin in m (default: the sweep's fastest, else 0.0003)
 #   --millfire-skin MM   millfire neighbors.skin_mm (default: the sweep's fastest, else 0.1)
-#   --skins "A B ..."    skins swept, in mm (default "0.2 0.3 0.4 0.5": 0.4 was the fastest for
-#                        both codes in the fifth session, 0.1 the slowest for both before)
+#   --skins "A B ..."    skins swept, in mm (default "0.2 0.3 0.4 0.5")
 #   --no-mpi             skip LAMMPS on 2 MPI processes
 #   --lab                also run LAMMPS in the lab frame (moving region) in every round
 #                        (the sweep always runs it once per skin)
 #   --workdir DIR        scratch directory (default: a fresh mktemp -d, removed at the end)
 #   --keep               keep the scratch directory
-# Installs nothing. Without lmp it says so, runs millfire alone and exits 0.
+#   --check              only check that millfire accepts the config of every skin's runs
+#                        (millfire check; no run, no LAMMPS), and exit
+# Installs nothing. Without lmp it says so, runs millfire alone and exits 0. A millfire run
+# that fails is reported and left out, and the script exits 1 after writing the JSON.
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 rounds=3 steps=20000 settle=24000 particles=6000 json="./peer_benchmark.json"
 millfire="${MILLFIRE:-}" sweep=1 lammps_skin="" millfire_skin="" skins="0.2 0.3 0.4 0.5"
-use_mpi=1 use_lab=0 workdir="" keep=0
+use_mpi=1 use_lab=0 workdir="" keep=0 check=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --rounds) rounds="$2"; shift 2 ;;
@@ -57,6 +59,7 @@ while [ $# -gt 0 ]; do
     --lab) use_lab=1; shift ;;
     --workdir) workdir="$2"; shift 2 ;;
     --keep) keep=1; shift ;;
+    --check) check=1; shift ;;
     -h|--help) sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
     *) echo "run_peer_benchmark.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
@@ -117,6 +120,16 @@ lammps_run() {  # kind round frame procs skin_m
     "$skin_mm" "$secs" "$s" "$(python3 -c "print($n*$s/$secs)")"
 }
 
+# millfire's config for a skin (mm): the peer system's, with the count, the skin and a
+# settling of exactly --settle-steps (its kinetic-energy criterion at the smallest value the
+# key takes, which a bed under gravity does not reach in that time).
+millfire_config() {
+  sed -e "s/^count = .*/count = $particles/" -e "s/^skin_mm = .*/skin_mm = $1/" \
+      -e "s/^max_time_s = .*/max_time_s = $settle_s/" -e "s/^kinetic_energy_per_body_J = .*/kinetic_energy_per_body_J = 1e-30/" \
+      "$here/millfire_vial.toml"
+}
+millfire_failures=0
+
 millfire_run() {  # kind round backend threads skin_mm [OMP_WAIT_POLICY]
   local kind="$1" round="$2" backend="$3" threads="$4" skin="$5" policy="${6:-}"
   local cfg="$workdir/millfire-$skin.toml" out="$workdir/mf-$kind-$round-$backend-t$threads-$skin${policy:+-$policy}"
@@ -125,14 +138,13 @@ millfire_run() {  # kind round backend threads skin_mm [OMP_WAIT_POLICY]
   # (millfire sets GOMP_SPINCOUNT=10000 unless set, which wins over the policy: a passive
   # run must say GOMP_SPINCOUNT=0 to sleep at once.)
   [ -n "$policy" ] && env+=(OMP_WAIT_POLICY="$policy" GOMP_SPINCOUNT=0)
-  sed -e "s/^count = .*/count = $particles/" -e "s/^skin_mm = .*/skin_mm = $skin/" \
-      -e "s/^max_time_s = .*/max_time_s = $settle_s/" -e "s/^kinetic_energy_per_body_J = .*/kinetic_energy_per_body_J = 1e-300/" \
-      "$here/millfire_vial.toml" > "$cfg"
+  millfire_config "$skin" > "$cfg"
   rm -rf "$out"
   if ! env "${env[@]}" \
        "$millfire" --threads "$threads" --backend "$backend" run "$cfg" --out "$out" --until "$until_s" --quiet \
        > "$out.log" 2>&1; then
-    echo "  millfire $backend t=$threads skin=$skin failed; see $out.log" >&2; tail -5 "$out.log" >&2 || true; return 0
+    echo "  millfire $backend t=$threads skin=$skin failed; see $out.log" >&2; tail -5 "$out.log" >&2 || true
+    millfire_failures=$((millfire_failures + 1)); return 0
   fi
   python3 - "$out/summary.json" "$kind" "$round" "$variant" "$threads" "$skin" >> "$results" <<'EOF'
 import json, sys
@@ -143,6 +155,16 @@ print("\t".join([kind, "millfire", variant, "1", str(d.get("threads", threads)),
 EOF
   tail -1 "$results" | awk -F'\t' -v k="$kind" '{printf "  %-8s millfire %s t=%s skin=%s mm: %s s for %s steps -> %.3g particle-steps/s\n", k, $3, $5, $6, $10, $8, $8*$9/$10}'
 }
+
+if [ "$check" = 1 ]; then
+  for s in $skins ${millfire_skin:+$millfire_skin}; do
+    millfire_config "$s" > "$workdir/check-$s.toml"
+    "$millfire" check "$workdir/check-$s.toml" > /dev/null ||
+      { echo "run_peer_benchmark.sh: millfire refuses the config of skin $s mm (above)" >&2; exit 1; }
+  done
+  echo "run_peer_benchmark.sh: millfire accepts the config of every skin ($skins${millfire_skin:+ $millfire_skin})"
+  exit 0
+fi
 
 echo "peer benchmark: $particles grains, $settle settle steps (untimed), $steps timed shaking steps, $rounds rounds"
 echo "  millfire: $millfire"
@@ -277,3 +299,7 @@ doc = {"date": "$(date -u +%Y-%m-%d)",
 with open(out, "w") as f: json.dump(doc, f, indent=2)
 print("wrote", out)
 EOF
+if [ "$millfire_failures" -gt 0 ]; then
+  echo "run_peer_benchmark.sh: $millfire_failures millfire run(s) failed (above); the table lacks them" >&2
+  exit 1
+fi
