@@ -76,3 +76,22 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME library_layers COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.py ${PROJECT_SOURCE_DIR})
   set_tests_properties(library_layers PROPERTIES LABELS structure)
 endif()
+# The README's and the docs' results tables are those scripts/benchmark_tables.py makes from
+# the benchmarks' JSON in benchmarks/results/.
+if(Python3_Interpreter_FOUND)
+  add_test(NAME benchmark_tables COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/benchmark_tables_test.py
+                                         ${PROJECT_SOURCE_DIR})
+  set_tests_properties(benchmark_tables PROPERTIES LABELS structure)
+endif()
+# The peer race's and the friction comparison's millfire configs are configs millfire
+# accepts (a key's range once refused the race's settling criterion, and every millfire run
+# of the race failed).
+add_test(NAME peer_benchmark_configs COMMAND bash ${PROJECT_SOURCE_DIR}/benchmarks/peer/run_peer_benchmark.sh --check
+                                             --millfire $<TARGET_FILE:millfire>)
+set_tests_properties(peer_benchmark_configs PROPERTIES LABELS structure)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME friction_comparison_configs
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/benchmarks/peer/run_friction_comparison.py --check
+                   --millfire $<TARGET_FILE:millfire>)
+  set_tests_properties(friction_comparison_configs PROPERTIES LABELS structure)
+endif()
