@@ -4,7 +4,8 @@
 # they need beyond glibc (libstdc++, libgomp, fmt, ...), and this machine's glibc with its
 # loader apart in lib/glibc, which scripts/gpu_check.sh uses when the machine's own glibc
 # is older than the one the binaries were linked against. The source tree (configs/,
-# docs/) travels beside it.
+# docs/) travels beside it. BUNDLE_DIR.tar.gz is the bundle packed for the journey
+# (scripts/check_device_transfer.sh says whether it and the tree fit one transfer).
 #   scripts/device_bundle.sh [BUILD_DIR] [BUNDLE_DIR]   (defaults: build-cuda, device-bundle)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -28,4 +29,8 @@ ldd --version | sed -n 1p > "$bundle/lib/glibc/VERSION"
 # The newest glibc symbol version any binary asks for: the machine's glibc must have it.
 objdump -T "$bundle"/bin/* "$bundle"/lib/*.so* 2>/dev/null | grep -o 'GLIBC_[0-9.]*' | sort -uV | tail -n 1 \
   > "$bundle/lib/glibc/NEEDED"
+# The archive that travels to the GPU machine (scripts/gpu_check.sh unpacks it there):
+# gzip, which every Linux machine has.
+tar -C "$(dirname "$bundle")" -cf - "$(basename "$bundle")" | gzip -9 > "$bundle.tar.gz"
 echo "bundle: $bundle ($(du -sh "$bundle" | cut -f1); needs $(cat "$bundle/lib/glibc/NEEDED") or the bundled $(cat "$bundle/lib/glibc/VERSION"))"
+echo "bundle archive: $bundle.tar.gz ($(du -h "$bundle.tar.gz" | cut -f1))"

@@ -10,15 +10,28 @@
 # Each stage runs under its own time limit (550 s in all, inside the device's 10-minute
 # command) and the next runs whatever the last gave; the summary names the stages that
 # failed, and the exit code is their count.
-#   scripts/gpu_check.sh [--dry-run] BUNDLE_DIR OUT_DIR
+#   scripts/gpu_check.sh [--dry-run] BUNDLE_DIR|BUNDLE.tar.gz OUT_DIR
 # --dry-run: for a machine without a GPU. With a bundle of the CPU build (device_bundle.sh
 # build BUNDLE) every stage runs with OpenMP in CUDA's place on small sizes; with a CUDA
 # bundle only the stages that need no GPU run.
 set -uo pipefail
 dry=0
 if [[ "${1:-}" == "--dry-run" ]]; then dry=1; shift; fi
-bundle=$(cd "${1:?usage: gpu_check.sh [--dry-run] BUNDLE_DIR OUT_DIR}" && pwd)
-out=${2:?usage: gpu_check.sh [--dry-run] BUNDLE_DIR OUT_DIR}
+given=${1:?usage: gpu_check.sh [--dry-run] BUNDLE_DIR|BUNDLE.tar.gz OUT_DIR}
+out=${2:?usage: gpu_check.sh [--dry-run] BUNDLE_DIR|BUNDLE.tar.gz OUT_DIR}
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
+if [[ -f "$given" && "$given" == *.tar.gz ]]; then  # the archive device_bundle.sh packs
+  tar -C "$scratch" -xzf "$given" || { echo "gpu_check: $given: not a bundle archive" >&2; exit 1; }
+  bundle=$(find "$scratch" -mindepth 2 -maxdepth 2 -name bin -type d | sed -n 1p)
+  [[ -n "$bundle" ]] || { echo "gpu_check: $given holds no bundle (no bin/)" >&2; exit 1; }
+  bundle=$(dirname "$bundle")
+elif [[ -d "$given/bin" ]]; then
+  bundle=$(cd "$given" && pwd)
+else
+  echo "gpu_check: $given: neither a bundle directory nor a bundle archive (scripts/device_bundle.sh makes both)" >&2
+  exit 1
+fi
 mkdir -p "$out"; out=$(cd "$out" && pwd)
 root=$(cd "$(dirname "$0")/.." && pwd)
 log="$out/check.log"
@@ -54,8 +67,8 @@ elif ! "$bundle/bin/millfire" --help > /dev/null 2>> "$log"; then
   launcher=("$bundle/lib/glibc/$(ls "$bundle/lib/glibc" | grep '^ld-linux' | sed -n 1p)" --library-path "$bundle/lib/glibc:$bundle/lib")
 fi
 # A wrapper per binary that starts it the same way (the CLI tests start millfire too).
-bin=$(mktemp -d)
-trap 'rm -rf "$bin"' EXIT
+bin="$scratch/wrappers"
+mkdir -p "$bin"
 for exe in millfire millfire_tests millfire_step_benchmark; do
   printf '#!/usr/bin/env bash\nexec %s "%s" "$@"\n' "${launcher[*]}" "$bundle/bin/$exe" > "$bin/$exe"
   chmod +x "$bin/$exe"
