@@ -144,7 +144,7 @@ struct ContactParams {
 };
 
 struct NeighborParams {
-  double skin = 0.3e-3;           // m: list radius = max(2 a_max, d_ig) + skin (docs/performance.md, "The neighbour list")
+  double skin = 0.3e-3;           // m: list radius = max(2 a_max, d_ig) + skin (docs/performance.md)
   int reorder_every_builds = 20;  // renumber the grains in space order every n-th build (0: never)
 };
 
