@@ -3,10 +3,10 @@
 // `millfire check` with exit code 2 and that one line on stderr.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <toml++/toml.h>
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -403,6 +403,26 @@ TEST(ConfigCohesion, IsAPairKeyThatTheResolvedConfigKeepsWhereItActs) {
   EXPECT_FALSE(laws.all_linear());
 }
 
+// The lines of one [TABLE] of a resolved config, up to the next table's header (read as
+// text: toml++ is host code, which the CUDA build's test files cannot include).
+std::vector<std::string> table_lines(const std::string& resolved, const std::string& table) {
+  std::vector<std::string> lines;
+  std::istringstream in(resolved);
+  bool inside = false;
+  for (std::string line; std::getline(in, line);) {
+    const std::string trimmed = line.substr(std::min(line.find_first_not_of(' '), line.size()));
+    if (!trimmed.empty() && trimmed[0] == '[') {
+      inside = trimmed == "[" + table + "]";
+      continue;
+    }
+    if (inside && !trimmed.empty()) lines.push_back(trimmed);
+  }
+  return lines;
+}
+bool has_key(const std::vector<std::string>& lines, const std::string& key) {
+  return std::any_of(lines.begin(), lines.end(), [&](const std::string& l) { return l.rfind(key + " = ", 0) == 0; });
+}
+
 // Every form a pair table, a material and a ball take comes back from the resolved config
 // as it was, and the resolved config holds the keys that apply and no other.
 TEST(ConfigSubSchemas, EveryFormOfAPairTableAMaterialAndABallSurvivesTheResolvedConfig) {
@@ -420,26 +440,30 @@ TEST(ConfigSubSchemas, EveryFormOfAPairTableAMaterialAndABallSurvivesTheResolved
   const std::string resolved = resolved_config_toml(c);
   const RunConfig again = parse_config(resolved, "resolved.toml");
   EXPECT_EQ(resolved_config_toml(again), resolved);
-  const toml::table t = toml::parse(resolved);
-  const auto& raw = *t["contact"]["ball_vial"].as_table();
-  EXPECT_TRUE(raw.contains("stiffness_N_per_m") && raw.contains("damping_kg_per_s"));
-  EXPECT_FALSE(raw.contains("restitution") || raw.contains("contact_duration_us") || raw.contains("model"));
-  const auto& hertz = *t["contact"]["particle_particle"].as_table();
-  EXPECT_EQ(hertz["model"].value<std::string>(), "hertz");
-  EXPECT_EQ(hertz["rolling_model"].value<std::string>(), "epsd");
-  EXPECT_EQ(hertz["rolling_damping_ratio"].value<double>(), 0.2);
+  const auto raw = table_lines(resolved, "contact.ball_vial");
+  EXPECT_TRUE(has_key(raw, "stiffness_N_per_m") && has_key(raw, "damping_kg_per_s"));
+  EXPECT_FALSE(has_key(raw, "restitution") || has_key(raw, "contact_duration_us") || has_key(raw, "model"));
+  EXPECT_EQ(again.contact[PairType::ball_vial].form, PairForm::stiffness_damping);
+  const auto hertz = table_lines(resolved, "contact.particle_particle");
+  EXPECT_TRUE(has_key(hertz, "model") && has_key(hertz, "rolling_model") && has_key(hertz, "rolling_damping_ratio"));
   for (const char* absent : {"contact_duration_us", "stiffness_N_per_m", "tangential_stiffness_ratio",
                              "tangential_damping_ratio", "cohesion_energy_density_J_m3"})
-    EXPECT_FALSE(hertz.contains(absent)) << absent;
-  EXPECT_FALSE(t["contact"]["ball_ball"].as_table()->contains("rolling_damping_ratio"));
-  EXPECT_EQ(t["contact"]["particle_vial"]["cohesion_energy_density_J_m3"].value<double>(), 1e4);
-  EXPECT_EQ(t["materials"]["steel"]["poisson_ratio"].value<double>(), 0.28);
-  EXPECT_EQ(t["materials"]["soft"]["youngs_modulus_GPa"].value<double>(), 0.01);
+    EXPECT_FALSE(has_key(hertz, absent)) << absent;
+  const PairParams& pp = again.contact[PairType::particle_particle];
+  EXPECT_EQ(pp.form, PairForm::hertz);
+  EXPECT_EQ(pp.rolling_model, RollingModel::epsd);
+  EXPECT_EQ(pp.rolling_damping_ratio, 0.2);
+  EXPECT_FALSE(has_key(table_lines(resolved, "contact.ball_ball"), "rolling_damping_ratio"));
+  EXPECT_TRUE(has_key(table_lines(resolved, "contact.particle_vial"), "cohesion_energy_density_J_m3"));
+  EXPECT_EQ(again.contact[PairType::particle_vial].cohesion_energy_density, 1e4);
+  EXPECT_EQ(again.materials.at("steel").poisson_ratio, 0.28);
+  EXPECT_EQ(again.materials.at("soft").youngs_modulus, c.materials.at("soft").youngs_modulus);
   ASSERT_EQ(again.balls.size(), 2u);
   EXPECT_TRUE(again.balls[0].placed);
+  EXPECT_EQ(again.balls[0].position[1], c.balls[0].position[1]);
   EXPECT_FALSE(again.balls[1].placed);
   EXPECT_EQ(again.balls[1].material, "quartz");
-  EXPECT_EQ(t["ball"][0]["position_mm"][1].value<double>(), 2.25);  // as written, not 2.2500000000000004
+  EXPECT_NE(resolved.find("position_mm = [ 1.5, 2.25,"), std::string::npos) << "as written, not 2.2500000000000004";
 }
 
 // A key given where the keys before it say it does not apply is refused, naming it, for
