@@ -47,13 +47,7 @@ class Reader {
  public:
   explicit Reader(const toml::table& root) : root_(root) {}
 
-  void section(const std::string& name, const char*) {
-    path_ = name;
-    sections_.insert(name);
-    table_ = root_[name].as_table();
-    if (!table_ && root_.contains(name)) fail(name + ": must be a table ([" + name + "])");
-    known_[path_];
-  }
+  void section(const std::string& name, const char*) { enter(name, root_.get(name)); }
   void real(const std::string& key, double& field, double scale, const Bound& bound, const char* doc,
             const Applies& rule = {}) {
     const toml::node* n = lookup(key, rule);
