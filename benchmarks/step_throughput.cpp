@@ -70,10 +70,13 @@ millfire::RunConfig bench_config(long n, const std::string& dir, const std::vect
 }
 
 // Every case starts from the stirred gas (core/engine/stirred_gas.hpp). 1 m/s is the order of the
-// paper's grain speeds (the vial wall peaks at 2 pi f A = 2.3 m/s).
+// paper's grain speeds (the vial wall peaks at 2 pi f A = 2.3 m/s). The OpenMP backend's
+// threads are fixed: a column is the named thread count's, never one thread's in its place.
 std::unique_ptr<millfire::Simulation> stirred_gas(const millfire::RunConfig& c, const std::string& backend,
                                                   double stir_speed) {
-  return millfire::make_stirred_gas(c, backend, stir_speed);
+  auto sim = millfire::make_stirred_gas(c, backend, stir_speed);
+  sim->set_host_threads(millfire::HostThreads::fixed);
+  return sim;
 }
 
 std::vector<double> final_positions(const millfire::RunConfig& c, const std::string& backend, long steps,

@@ -268,7 +268,14 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
     overflowed_ = index_view("millfire::neighbors::overflowed", n / 8 + 32);
     counted_ = false;
   }
-  Kokkos::deep_copy(exec, built_from_, position);
+  // A kernel on exec, not a deep_copy: Kokkos copies between host Views on its default
+  // host space (all the OpenMP threads) whatever space it is given, and a build on one
+  // thread (engine/thread_governor.hpp) would wait for the team.
+  auto built_from = built_from_;
+  Kokkos::parallel_for(
+      "millfire::neighbors::built_from", light_policy(exec, n), KOKKOS_LAMBDA(int i) {
+        for (int d = 0; d < 3; ++d) built_from(i, d) = position(i, d);
+      });
   const double radius_sq = list_radius() * list_radius();
   const CellSearch<MemorySpace> cells = grid_.search();
   auto start = start_;

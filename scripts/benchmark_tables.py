@@ -4,6 +4,7 @@
     scripts/benchmark_tables.py step STEP.json [--friction STEP_FRICTION.json] [--update FILE ...]
     scripts/benchmark_tables.py peer PEER.json [--update FILE ...]
     scripts/benchmark_tables.py friction FRICTION_COMPARISON.json [--update FILE ...]
+    scripts/benchmark_tables.py shared SHARED_MACHINE.json [--update FILE ...]
 
 `step` reads what `millfire_step_benchmark --json` writes: ns per particle-step for every
 backend and thread count at each N, and the device memory per grain; with --friction, a
@@ -11,19 +12,22 @@ second run of the benchmark with friction on (its `--set` assignments named in t
 table's heading) adds its columns. `peer` reads what `benchmarks/peer/run_peer_benchmark.sh
 --json` writes: the codes' best rates and their ratio. `friction` reads what
 `benchmarks/peer/run_friction_comparison.py --json` writes: per contact model, what the two
-codes compute (kinetic energy, axial distribution) and how fast.
+codes compute (kinetic energy, axial distribution) and how fast. `shared` reads what
+`benchmarks/shared_machine.py --json` writes: a run's wall time alone and beside busy
+processes, by the way it uses its threads.
 
 The table is printed; with --update, each FILE's block between the lines
 
     <!-- benchmark_tables.py KIND: generated, do not edit -->
     <!-- end of benchmark_tables.py KIND -->
 
-is replaced by it (KIND is `step`, `peer` or `friction`), so that a figure is replaced by rerunning the
+is replaced by it (KIND is `step`, `peer`, `friction` or `shared`), so that a figure is replaced by rerunning the
 benchmark and this script, never by hand. A FILE without the block is an error.
 """
 import argparse
 import json
 import re
+import statistics
 import sys
 
 
@@ -179,6 +183,23 @@ def friction_table(doc):
     return caption + ":\n\n" + "\n".join(lines) + "\n"
 
 
+def shared_table(doc):
+    ways = doc["ways"]
+    one = ways[-1]  # the one-thread run, the reference of each load
+    header = ["busy processes beside it"] + [f"{w}, s" for w in ways] + [f"{w} against 1 thread" for w in ways[:-1]]
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    for load, by_way in doc["results"].items():
+        median = {w: statistics.median(r["wall_s"] for r in by_way[w]) for w in ways}
+        cells = [load] + [f"{median[w]:.2f}" for w in ways] + [f"{median[one] / median[w]:.2f}x" for w in ways[:-1]]
+        lines.append("| " + " | ".join(cells) + " |")
+    caption = (f"`benchmarks/shared_machine.py`: a whole run of `{doc.get('config', '?')}` ({doc.get('settle_s', '?'):g} "
+               f"s of settling, {doc.get('until_s', '?'):g} s shaken), wall time in s, the median of "
+               f"{doc.get('rounds', '?')} alternating rounds, alone and beside busy processes (an endless loop each); "
+               f"{doc.get('date', 'undated')}, commit {doc.get('commit', 'unknown')}, {doc.get('cpu', 'unknown CPU')} "
+               f"({doc.get('cores', '?')} cores)")
+    return caption + ":\n\n" + "\n".join(lines) + "\n"
+
+
 def update(path, kind, table):
     text = open(path).read()
     pattern = re.compile(re.escape(begin_marker(kind)) + r"\n.*?" + re.escape(end_marker(kind)), re.S)
@@ -191,7 +212,7 @@ def update(path, kind, table):
 
 def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("kind", choices=["step", "peer", "friction"])
+    ap.add_argument("kind", choices=["step", "peer", "friction", "shared"])
     ap.add_argument("json")
     ap.add_argument("--friction", help="step: a second step benchmark JSON, with friction on")
     ap.add_argument("--update", nargs="*", default=[], help="files whose generated block is replaced")
@@ -201,6 +222,8 @@ def main(argv):
         table = step_table(doc, json.load(open(args.friction)) if args.friction else None)
     elif args.kind == "peer":
         table = peer_table(doc)
+    elif args.kind == "shared":
+        table = shared_table(doc)
     else:
         table = friction_table(doc)
     print(table, end="")

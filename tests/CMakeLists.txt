@@ -35,7 +35,8 @@ add_executable(millfire_tests
   backend_equivalence_test.cpp
   config_errors_test.cpp
   reaction_test.cpp
-  cli_test.cpp)
+  cli_test.cpp
+  thread_governor_test.cpp)
 target_link_libraries(millfire_tests PRIVATE millfire_run millfire_report millfire_kernels GTest::gtest Threads::Threads tomlplusplus::tomlplusplus)
 if(Kokkos_ENABLE_CUDA)
   # Host code (toml++ does not get through nvcc's front end).

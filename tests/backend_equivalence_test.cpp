@@ -13,6 +13,7 @@
 #include <string>
 
 #include "engine/simulation.hpp"
+#include "engine/simulation_impl.hpp"
 #include "engine/stirred_gas.hpp"
 #include "model/config.hpp"
 #include "model/config_override.hpp"
@@ -32,6 +33,7 @@ double max_abs_difference(const std::vector<double>& a, const std::vector<double
 HostState run_small_case(const std::string& backend) {
   const RunConfig config = load_config_file(source_file("configs/small_test.toml"));
   auto sim = make_simulation(config, backend);
+  sim->set_host_threads(HostThreads::fixed);  // every step on every thread
   sim->settle();
   sim->steps(500);
   sim->ignite(0);  // the reaction too: ignition times must agree (T_ig is reached 8.4 ms on)
@@ -83,6 +85,37 @@ TEST(BackendEquivalence, SerialAndOpenMPGiveTheSameTrajectory) {
     return sim->copy_state(StateParts::bodies_and_velocities);
   }();
   EXPECT_GT(max_abs_difference(start.ball_position, s.ball_position), 1e-4);
+}
+#endif
+
+#ifdef KOKKOS_ENABLE_OPENMP
+// The OpenMP backend's steps on one thread go through the Serial backend
+// (engine/thread_governor.hpp): a governor that changes team every step or two, settling
+// and shaking, reaction and rebuilds included, gives the bits of Serial's run.
+TEST(BackendEquivalence, OpenMPStepsThatChangeTeamEveryStepGiveTheBitsOfSerial) {
+  ASSERT_GE(Kokkos::OpenMP().concurrency(), 2) << "run with OMP_NUM_THREADS >= 2 to exercise threads";
+  const RunConfig config = load_config_file(source_file("configs/small_test.toml"));
+  SimulationOn<Kokkos::OpenMP> sim(config);
+  GovernorTiming every_step;
+  every_step.window_s = 0;              // each step a window
+  every_step.longest_wait_windows = 1;  // a probe after every window
+  every_step.switch_margin = 1e300;     // that always wins
+  sim.set_governor_timing(every_step);
+  sim.settle();
+  sim.steps(500);
+  sim.ignite(0);
+  sim.steps(2000);
+  const HostState changing = sim.copy_state(StateParts::bodies_and_velocities);
+  const long steps = sim.governor().steps(), alone = sim.governor().steps_on_one_thread();
+  EXPECT_GT(alone, steps / 3) << "the steps ran on one thread too";
+  EXPECT_LT(alone, 2 * steps / 3) << "and on the team";
+  const HostState serial = run_small_case("serial");
+  EXPECT_TRUE(changing.powder_position == serial.powder_position) << "not bitwise identical";
+  EXPECT_TRUE(changing.powder_velocity == serial.powder_velocity);
+  EXPECT_TRUE(changing.ball_position == serial.ball_position);
+  EXPECT_TRUE(changing.ball_velocity == serial.ball_velocity);
+  EXPECT_EQ(changing.ignition_time, serial.ignition_time);
+  EXPECT_EQ(changing.temperature, serial.temperature);
 }
 #endif
 

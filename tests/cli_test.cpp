@@ -169,7 +169,11 @@ TEST(Cli, OpenmpDefaultsReachTheRuntimeUnlessTheEnvironmentSaysOtherwise) {
       "env -u OMP_PROC_BIND -u OMP_PLACES -u GOMP_CPU_AFFINITY -u OMP_WAIT_POLICY -u GOMP_SPINCOUNT";
   const CommandResult defaults = run_cli("backends", scratch.path(), bare);
   ASSERT_EQ(defaults.exit_code, 0) << defaults.err;
-  if (defaults.out.find("openmp:") == std::string::npos) GTEST_SKIP() << "no OpenMP backend: " << defaults.out;
+  const std::string backends = defaults.out.substr(0, defaults.out.find('\n'));
+  if (backends.find("openmp") == std::string::npos) GTEST_SKIP() << "no OpenMP backend: " << defaults.out;
+  // With the backend, its settings are printed (the file that prints them must be compiled
+  // with OpenMP, or the binary runs on libgomp's own defaults).
+  ASSERT_NE(defaults.out.find("openmp:"), std::string::npos) << defaults.out;
   EXPECT_NE(defaults.out.find("proc_bind false"), std::string::npos) << defaults.out;
   EXPECT_NE(defaults.out.find("OMP_WAIT_POLICY=passive"), std::string::npos) << defaults.out;
   EXPECT_NE(defaults.out.find("GOMP_SPINCOUNT=10000"), std::string::npos) << defaults.out;

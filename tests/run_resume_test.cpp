@@ -62,7 +62,8 @@ int wait_for(pid_t child) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
-// Every file under `dir` by its relative path; summary.* without the lines of wall times.
+// Every file under `dir` by its relative path; summary.* without the lines of wall times and
+// of the steps the thread governor ran on one thread (it times the steps).
 std::map<std::string, std::string> files_of(const fs::path& dir) {
   std::map<std::string, std::string> files;
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
@@ -74,7 +75,8 @@ std::map<std::string, std::string> files_of(const fs::path& dir) {
       std::istringstream lines(text);
       while (std::getline(lines, line))
         if (line.find("wall") == std::string::npos && line.find("second") == std::string::npos &&
-            line.find("the time went") == std::string::npos && line.find("steps/s") == std::string::npos)
+            line.find("the time went") == std::string::npos && line.find("steps/s") == std::string::npos &&
+            line.find("one_thread") == std::string::npos && line.find("one for") == std::string::npos)
           kept += line + "\n";
       text = kept;
     }

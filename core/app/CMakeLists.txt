@@ -1,5 +1,5 @@
 # The command line: run, sweep, calibrate, report, render, check, backends.
-set(sources arguments.cpp main.cpp mpi_session.cpp openmp_environment.cpp render_command.cpp)
+set(sources arguments.cpp main.cpp mpi_session.cpp render_command.cpp)
 add_executable(millfire ${sources})
 target_include_directories(millfire PRIVATE ${PROJECT_SOURCE_DIR}/core)
 target_link_libraries(millfire PRIVATE millfire_run millfire_report CLI11::CLI11 tomlplusplus::tomlplusplus)

@@ -12,11 +12,11 @@
 
 #include "app/arguments.hpp"
 #include "app/mpi_session.hpp"
-#include "app/openmp_environment.hpp"
 #include "app/render_command.hpp"
 #include "engine/backend_probe.hpp"
 #include "engine/divergence.hpp"
 #include "engine/kokkos_session.hpp"
+#include "engine/openmp_environment.hpp"
 #include "io/staged_directory.hpp"
 #include "model/config.hpp"
 #include "model/config_override.hpp"
@@ -50,6 +50,10 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   app.add_option("--threads", threads, "host threads for the OpenMP backend (default: all cores)")
       ->check(CLI::NonNegativeNumber);
+  bool fixed_threads = false;
+  app.add_flag("--fixed-threads", fixed_threads,
+               "keep every OpenMP thread on every step (default: a step runs on one thread while that "
+               "measures faster, as when other work takes the cores)");
   app.add_option("--backend", backend, "backend: " + backend_list() + " (default: the first)");
   app.add_option("--set", sets, "override a config key: section.key=value (repeatable)");
 
@@ -195,6 +199,7 @@ int main(int argc, char** argv) {
     const millfire::InterruptionWatch interruptions;  // Ctrl-C ends a run at its current step
     millfire::RunOptions options;
     options.backend = backend;
+    options.host_threads = fixed_threads ? millfire::HostThreads::fixed : millfire::HostThreads::adaptive;
     if (until != -1 && !(std::isfinite(until) && until > 0 && until <= 1e6))
       throw millfire::ConfigError(fmt::format("config error: --until {}: give a time in s, > 0 and finite", until));
     options.until = until;

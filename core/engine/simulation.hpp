@@ -20,7 +20,16 @@ struct StageTimes {
   double measurement = 0, render = 0;  // the run's outputs and its footage (filled in by the run)
   bool fenced = false;                 // the step's stages timed apart (a fence after each)
   long steps = 0, neighbor_builds = 0;
+  // The OpenMP backend's steps that its thread governor timed, settling included, and those
+  // of them that it ran on one thread (engine/thread_governor.hpp); 0 and 0 elsewhere.
+  long governed_steps = 0, steps_on_one_thread = 0;
 };
+
+// How the OpenMP backend uses its threads. `adaptive`: on every step all of them, except
+// while one thread measures faster (another process takes cores, and the team waits for it
+// at every barrier); the steps then run through the Serial backend, which gives the same
+// bits. `fixed`: all of them on every step. The other backends have one way.
+enum class HostThreads { adaptive, fixed };
 
 struct SettlingResult {
   long steps = 0;
@@ -81,7 +90,8 @@ class Simulation {
   // The backend and what the steps cost.
   virtual BackendInfo backend() const = 0;
   virtual StageTimes stage_times() const = 0;
-  virtual void set_stage_timing(bool fenced) = 0;  // fence after each stage to attribute time
+  virtual void set_stage_timing(bool fenced) = 0;          // fence after each stage to attribute time
+  virtual void set_host_threads(HostThreads threads) = 0;  // adaptive unless set
 };
 
 // "serial" | "openmp" | "cuda" (those compiled in); empty = the fastest available.

@@ -14,6 +14,7 @@
 #include "engine/settling.hpp"
 #include "engine/simulation.hpp"
 #include "engine/state_transfer.hpp"
+#include "engine/thread_governor.hpp"
 #include "kernels/energy.hpp"
 #include "kernels/health.hpp"
 #include "kernels/spatial_order.hpp"
@@ -25,6 +26,16 @@
 namespace millfire {
 
 ReactionModel reaction_model_from(const ReactionParams& p);
+
+// Whether the steps of this space may run on one thread, through Kokkos' Serial backend on
+// the same host memory (engine/thread_governor.hpp).
+template <class ExecSpace>
+inline constexpr bool can_run_on_one_thread =
+#if defined(KOKKOS_ENABLE_OPENMP) && defined(KOKKOS_ENABLE_SERIAL)
+    std::is_same_v<ExecSpace, Kokkos::OpenMP>;
+#else
+    false;
+#endif
 
 // Form: the launch grouping of the step's per-body stages (kernels/step.hpp).
 template <class ExecSpace, class Form = FusedLaunches>
@@ -76,11 +87,12 @@ class SimulationOn final : public Simulation {
       EndOfStep end;
       end.impacts = false;
       try {
-        for (long k = 0; k < count; ++k) {
-          advance(rest, rest, end);
-          damp_velocities(exec_, sys_.state.powder, drag_factor);
-          damp_velocities(exec_, sys_.state.balls, drag_factor);
-        }
+        for (long k = 0; k < count; ++k)
+          on_chosen_team([&](const auto& exec) {
+            advance(exec, rest, rest, end);
+            damp_velocities(exec, sys_.state.powder, drag_factor);
+            damp_velocities(exec, sys_.state.balls, drag_factor);
+          });
         settling_steps_ = done + count;
         check_health();
       } catch (const NonFinitePositions&) {
@@ -89,10 +101,16 @@ class SimulationOn final : public Simulation {
         throw;
       }
     };
+    // Summed on one thread where the space allows (the Serial backend on the same memory):
+    // the sum's rounding then follows the bodies' order alone, and the settling ends at the
+    // same step whatever the threads and the machine's load.
     auto energy_per_body = [&] {
-      return (kinetic_energy(exec_, sys_.state.powder) + kinetic_energy(exec_, sys_.state.balls) +
-              rotational_energy(exec_, sys_.state.powder) + rotational_energy(exec_, sys_.state.balls)) /
-             bodies;
+      double energy = 0;
+      on_one_thread_if_host([&](const auto& exec) {
+        energy = kinetic_energy(exec, sys_.state.powder) + kinetic_energy(exec, sys_.state.balls) +
+                 rotational_energy(exec, sys_.state.powder) + rotational_energy(exec, sys_.state.balls);
+      });
+      return energy / bodies;
     };
     const SettlingResult r = settle_bed(config_.settling, dt_, damped_steps, energy_per_body);
     settling_steps_ = -1;
@@ -109,7 +127,9 @@ class SimulationOn final : public Simulation {
   void steps(long count) override {
     try {
       for (long k = 0; k < count; ++k) {
-        one_step(Form::template can_defer_powder_kick<ExecSpace> && k + 1 < count && !tracking_hits_);
+        const bool defer_powder_kick =
+            Form::template can_defer_powder_kick<ExecSpace> && k + 1 < count && !tracking_hits_;
+        on_chosen_team([&](const auto& exec) { one_step(exec, defer_powder_kick); });
         if (++steps_since_health_ >= health_every) check_health();
       }
     } catch (const NonFinitePositions&) {  // the list's rebuild test saw them first
@@ -249,15 +269,21 @@ class SimulationOn final : public Simulation {
     StageTimes t = times_;
     t.neighbor_builds = sys_.neighbors.builds();
     t.fenced = fenced_;
+    t.governed_steps = governor_.steps();
+    t.steps_on_one_thread = governor_.steps_on_one_thread();
     return t;
   }
   void set_stage_timing(bool fenced) override { fenced_ = fenced; }
+  void set_host_threads(HostThreads threads) override { host_threads_ = threads; }
   // What the tests that audit the real step read between steps (not part of the engine's
   // interface): the bodies in their current order, the neighbour list, the contact model.
   const SystemState<memory_space>& device_state() const { return sys_.state; }
   const NeighborList<memory_space>& neighbor_list() const { return sys_.neighbors; }
   const ContactModel& contact_model() const { return sys_.model; }
   long renumberings() const { return renumberings_; }
+  // The thread governor's timing (engine/thread_governor.hpp), from the next step on.
+  void set_governor_timing(const GovernorTiming& timing) { governor_ = ThreadGovernor(timing); }
+  const ThreadGovernor& governor() const { return governor_; }
   // How the step's per-body stages are launched (kernels/step.hpp); fused unless a test asks.
   // The grain's own number of each current index (kernels/spatial_order.hpp).
   const Kokkos::View<int*, memory_space>& original_id() const { return original_id_; }
@@ -270,8 +296,41 @@ class SimulationOn final : public Simulation {
   }
 
  private:
+  // step(exec) on the team the governor chose, all threads or one (engine/thread_governor.hpp),
+  // timed for its next choice; on exec_ alone where the space has no such choice or the
+  // threads are fixed.
+  template <class Step>
+  void on_chosen_team(Step&& step) {
+    if constexpr (can_run_on_one_thread<ExecSpace>) {
+      if (host_threads_ == HostThreads::adaptive) {
+        const Kokkos::Timer timer;
+        with_team(step);
+        governor_.after_step(timer.seconds());
+        return;
+      }
+    }
+    step(exec_);
+  }
+  // f(Kokkos::Serial) where the steps may run on one thread, else f(exec_).
+  template <class F>
+  void on_one_thread_if_host(F&& f) {
+    if constexpr (can_run_on_one_thread<ExecSpace>)
+      f(Kokkos::Serial());
+    else
+      f(exec_);
+  }
+  // f(exec) on the team that runs the steps now.
+  template <class F>
+  void with_team(F&& f) {
+    if constexpr (can_run_on_one_thread<ExecSpace>) {
+      if (host_threads_ == HostThreads::adaptive && governor_.team() == HostTeam::one_thread)
+        return f(Kokkos::Serial());
+    }
+    f(exec_);
+  }
   // One step; with `defer_powder_kick` the powder's closing kick is left to the next step.
-  void one_step(bool defer_powder_kick) {
+  template <class Exec>
+  void one_step(const Exec& exec, bool defer_powder_kick) {
     const FrameTerms next = frame_terms(motion_->at(time_ + dt_));
     EndOfStep end;
     end.time = (step_ + 1) * dt_;
@@ -281,7 +340,7 @@ class SimulationOn final : public Simulation {
     end.powder_kick = !defer_powder_kick;
     end.track_hits = tracking_hits_;
     end.spread_ignition = reaction_active_ && (step_ + 1) % config_.reaction.check_interval_steps == 0;
-    advance(frame_now_, next, end);
+    advance(exec, frame_now_, next, end);
     frame_now_ = next;
     ++step_;
     time_ = end.time;
@@ -289,9 +348,11 @@ class SimulationOn final : public Simulation {
   }
   // One velocity-Verlet step between frames `now` and `next` (kernels/step.hpp), timed by
   // stage when asked; a rebuilt list may renumber the grains in space order.
-  void advance(const FrameTerms& now, const FrameTerms& next, const EndOfStep& end) {
+  template <class Exec>
+  void advance(const Exec& exec, const FrameTerms& now, const FrameTerms& next, const EndOfStep& end) {
     struct Hooks {
       SimulationOn& sim;
+      const Exec& exec;
       Kokkos::Timer timer;
       void done(StepStage stage) {
         StageTimes& t = sim.times_;
@@ -299,16 +360,16 @@ class SimulationOn final : public Simulation {
         sim.stage_done(timer, *bucket[static_cast<int>(stage)]);
       }
       void rebuilt() {
-        if (sim.reorder_due()) sim.renumber_in_space_order();
+        if (sim.reorder_due()) sim.renumber_in_space_order(exec);
       }
     };
-    verlet_step<Form>(exec_, sys_, now, next, dt_, end, Hooks{*this, {}});
+    verlet_step<Form>(exec, sys_, now, next, dt_, end, Hooks{*this, exec, {}});
   }
   // The list's first build in a state: the powder renumbered in space order first (the
   // placement numbers the grains at random).
   void build_neighbors() {
     if (config_.neighbors.reorder_every_builds > 0)
-      renumber_in_space_order();
+      renumber_in_space_order(exec_);
     else
       sys_.neighbors.build(exec_, sys_.state.powder.position);
   }
@@ -319,13 +380,13 @@ class SimulationOn final : public Simulation {
     const int every = config_.neighbors.reorder_every_builds;
     return every > 0 && sys_.neighbors.builds() - builds_at_reorder_ >= every;
   }
-  void renumber_in_space_order() {
-    ordering_.order(exec_, sys_.state.powder.position, sys_.neighbors.grid().shape());
-    visit_state_fields(sys_, original_id_,
-                       FieldsFollowRenumbering<ExecSpace, SpaceOrdering<memory_space>>{exec_, ordering_});
-    sys_.neighbors.follow_renumbering(exec_, ordering_);
-    sys_.neighbors.build(exec_, sys_.state.powder.position);
-    if (sys_.history.on) sys_.history.follow_renumbering(exec_, sys_.neighbors.rows(), ordering_.last_order());
+  template <class Exec>
+  void renumber_in_space_order(const Exec& exec) {
+    ordering_.order(exec, sys_.state.powder.position, sys_.neighbors.grid().shape());
+    visit_state_fields(sys_, original_id_, FieldsFollowRenumbering<Exec, SpaceOrdering<memory_space>>{exec, ordering_});
+    sys_.neighbors.follow_renumbering(exec, ordering_);
+    sys_.neighbors.build(exec, sys_.state.powder.position);
+    if (sys_.history.on) sys_.history.follow_renumbering(exec, sys_.neighbors.rows(), ordering_.last_order());
     builds_at_reorder_ = sys_.neighbors.builds();
     ++renumberings_;
   }
@@ -359,7 +420,8 @@ class SimulationOn final : public Simulation {
   void compute_forces() { millfire::compute_forces(exec_, sys_); }
   void check_health() {
     steps_since_health_ = 0;
-    const StateHealth h = state_health(exec_, sys_.state, sys_.model.vial, speed_limit_);
+    StateHealth h;
+    with_team([&](const auto& exec) { h = state_health(exec, sys_.state, sys_.model.vial, speed_limit_); });
     if (h.sound()) return;
     auto findings = [](const BodyHealth& b) {
       return HealthFindings{b.non_finite, b.outside, b.too_fast, b.farthest_out, b.fastest};
@@ -417,6 +479,8 @@ class SimulationOn final : public Simulation {
   long step_ = 0;
   bool reaction_active_ = false, tracking_hits_ = false, fenced_ = false;
   StageTimes times_;
+  HostThreads host_threads_ = HostThreads::adaptive;
+  ThreadGovernor governor_;
 };
 
 }  // namespace millfire

@@ -186,6 +186,7 @@ void shake(const RunConfig& config, const RunOptions& options, Simulation& sim, 
 // diverges stops with RunDiverged, its summary saying so.
 RunSummary run_case(const RunConfig& config, const RunOptions& options) {
   auto sim = make_simulation(config, options.backend);
+  sim->set_host_threads(options.host_threads);
   RunSummary s;
   const BackendInfo backend = sim->backend();
   s.backend = backend.name;

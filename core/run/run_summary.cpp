@@ -22,6 +22,11 @@ std::string summary_text(const RunConfig& c, const RunSummary& s) {
                      s.wall_seconds, s.steps_per_second, s.steps_per_second * std::max(1, s.particles),
                      s.settle_wall_seconds);
   const auto& st = s.stages;
+  if (st.steps_on_one_thread > 0)
+    out += fmt::format(
+        "  threads            one for {:.0f} % of the steps, where it measured faster than {} (other work on "
+        "the cores; --fixed-threads keeps them all)\n",
+        100.0 * st.steps_on_one_thread / std::max(1L, st.governed_steps), s.threads);
   if (st.fenced)
     out += fmt::format(
         "  where the time went  integration {:.1f} s, neighbours {:.1f} s, forces {:.1f} s, reaction "
@@ -73,11 +78,14 @@ std::string summary_json(const RunConfig& c, const RunSummary& s) {
       json_value(st.integration, "{:.6g}"), json_value(st.neighbors, "{:.6g}"), json_value(st.forces, "{:.6g}"),
       json_value(st.reaction, "{:.6g}"), json_value(st.measurement, "{:.6g}"), json_value(st.render, "{:.6g}"),
       st.fenced);
+  const std::string one_thread = json_value(
+      st.governed_steps > 0 ? static_cast<double>(st.steps_on_one_thread) / st.governed_steps : NAN, "{:.4g}");
   // Key and JSON text, in order; "complete" last.
   const std::vector<std::pair<const char*, std::string>> fields = {
       {"config", json_string(c.source)},
       {"backend", json_string(s.backend)},
       {"threads", std::to_string(s.threads)},
+      {"fraction_of_steps_on_one_thread", one_thread},
       {"particles", std::to_string(s.particles)},
       {"end_time_s", json_value(s.end_time, "{:.6g}")},
       {"steps", std::to_string(s.steps)},

@@ -16,9 +16,10 @@ struct ResumePoint;
 struct EnsembleShare;
 
 struct RunOptions {
-  std::filesystem::path out_dir;  // empty: write nothing (sweeps)
-  std::string backend;            // empty: fastest available
-  double until = -1;              // s; < 0: the config's end time
+  std::filesystem::path out_dir;                     // empty: write nothing (sweeps)
+  std::string backend;                               // empty: fastest available
+  HostThreads host_threads = HostThreads::adaptive;  // the OpenMP backend's (engine/simulation.hpp)
+  double until = -1;                                 // s; < 0: the config's end time
   bool progress = true;
   bool render = true;  // footage, where the config enables it and render/ is built
   // Continue from the whole engine (spins, springs, the ball's tracked hits: what a

@@ -1,6 +1,7 @@
 #pragma once
 // The OpenMP runtime's environment: libgomp reads it before main, so the binary sets its
-// defaults by starting itself again (docs/performance.md, "Host backends").
+// defaults by starting itself again (docs/performance.md, "Host backends"). Compiled with the
+// engine, as Kokkos' sources are: with its OpenMP flags where it has the backend.
 #include <string>
 
 namespace millfire {

@@ -1,4 +1,4 @@
-#include "app/openmp_environment.hpp"
+#include "engine/openmp_environment.hpp"
 
 #include <fmt/format.h>
 
