@@ -24,8 +24,8 @@ std::string summary_text(const RunConfig& c, const RunSummary& s) {
   const auto& st = s.stages;
   if (st.steps_on_one_thread > 0)
     out += fmt::format(
-        "  threads            one for {:.0f} % of the steps, where it measured faster than {} (other work on "
-        "the cores; --fixed-threads keeps them all)\n",
+        "  threads            one for {:.0f} % of the steps, where it measured faster than {} (few grains, or "
+        "other work on the cores; --fixed-threads keeps them all)\n",
         100.0 * st.steps_on_one_thread / std::max(1L, st.governed_steps), s.threads);
   if (st.fenced)
     out += fmt::format(
