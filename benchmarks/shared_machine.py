@@ -80,6 +80,7 @@ def main():
     ways = [dict(name=f"{args.threads} threads (default)", threads=args.threads, flags=[]),
             dict(name=f"{args.threads} threads, --fixed-threads", threads=args.threads, flags=["--fixed-threads"]),
             dict(name="1 thread", threads=1, flags=[])]
+    started = provenance()  # the source as the runs find it
     workdir = args.workdir or tempfile.mkdtemp(prefix="millfire-shared-")
     results = {str(load): {w["name"]: [] for w in ways} for load in loads}
     for r in range(args.rounds):
@@ -96,7 +97,7 @@ def main():
                 for p in busy:
                     p.kill()
                     p.wait()
-    doc = dict(provenance(), config=os.path.relpath(args.config, ROOT), until_s=args.until, settle_s=args.settle,
+    doc = dict(started, config=os.path.relpath(args.config, ROOT), until_s=args.until, settle_s=args.settle,
                rounds=args.rounds, ways=[w["name"] for w in ways], results=results)
     if args.json:
         with open(args.json, "w") as f:

@@ -268,7 +268,7 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
     overflowed_ = index_view("millfire::neighbors::overflowed", n / 8 + 32);
     counted_ = false;
   }
-  // A kernel on exec, not a deep_copy: Kokkos copies between host Views on its default
+  // A kernel on exec, not a deep_copy: Kokkos 3.4 copies between host Views on its default
   // host space (all the OpenMP threads) whatever space it is given, and a build on one
   // thread (engine/thread_governor.hpp) would wait for the team.
   auto built_from = built_from_;

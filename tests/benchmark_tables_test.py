@@ -91,6 +91,28 @@ class FrictionTable(unittest.TestCase):
                       "| 2.2e+07 | 2.21 |", text)
 
 
+def wall(*seconds):
+    return [{"wall_s": x} for x in seconds]
+
+
+SHARED = {"date": "2026-01-05", "commit": "4567def", "cpu": "Some CPU", "cores": 2,
+          "config": "benchmarks/peer/millfire_vial.toml", "until_s": 0.1, "settle_s": 0.05, "rounds": 3,
+          "ways": ["2 threads (default)", "2 threads, --fixed-threads", "1 thread"],
+          "results": {"0": {"2 threads (default)": wall(3.0, 3.2, 3.1), "2 threads, --fixed-threads": wall(3.0, 2.9, 3.1),
+                            "1 thread": wall(4.6, 4.7, 4.5)},
+                      "1": {"2 threads (default)": wall(4.8, 4.9, 5.0), "2 threads, --fixed-threads": wall(19, 17, 18),
+                            "1 thread": wall(4.6, 4.6, 4.6)}}}
+
+
+class SharedTable(unittest.TestCase):
+    def test_a_row_per_load_with_the_median_of_each_way_and_its_speed_against_one_thread(self):
+        lines = tables.shared_table(SHARED).splitlines()
+        self.assertIn("the median of 3 alternating rounds", lines[0])
+        self.assertIn("2026-01-05, commit 4567def, Some CPU (2 cores)", lines[0])
+        self.assertEqual(lines[4], "| 0 | 3.10 | 3.00 | 4.60 | 1.48x | 1.53x |")
+        self.assertEqual(lines[5], "| 1 | 4.90 | 18.00 | 4.60 | 0.94x | 0.26x |")
+
+
 class Update(unittest.TestCase):
     def test_only_the_block_is_replaced(self):
         with tempfile.TemporaryDirectory() as d:
@@ -138,6 +160,10 @@ class TheDocumentsTables(unittest.TestCase):
     def test_the_friction_table(self):
         want = tables.friction_table(self.results("friction_comparison.json"))
         self.assertEqual(generated_block(os.path.join(SOURCE, "docs/peer-benchmark.md"), "friction"), want)
+
+    def test_the_shared_machine_table(self):
+        want = tables.shared_table(self.results("shared_machine.json"))
+        self.assertEqual(generated_block(os.path.join(SOURCE, "docs/performance.md"), "shared"), want)
 
 
 if __name__ == "__main__":
