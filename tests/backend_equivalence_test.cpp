@@ -13,7 +13,7 @@
 #include <string>
 
 #include "engine/simulation.hpp"
-#include "engine/simulation_impl.hpp"
+#include "engine/simulation_on.hpp"
 #include "engine/stirred_gas.hpp"
 #include "model/config.hpp"
 #include "model/config_override.hpp"

@@ -16,7 +16,8 @@
 #include <vector>
 
 #include "engine/contact_calibration.hpp"
-#include "engine/simulation_impl.hpp"
+#include "engine/frame_terms.hpp"
+#include "engine/simulation_on.hpp"
 #include "model/config.hpp"
 #include "model/config_override.hpp"
 #include "test_paths.hpp"

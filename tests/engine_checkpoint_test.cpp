@@ -10,7 +10,7 @@
 #include <cstring>
 #include <vector>
 
-#include "engine/simulation_impl.hpp"
+#include "engine/simulation_on.hpp"
 #include "shaken_case.hpp"
 #include "test_support.hpp"
 

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/simulation_impl.hpp"
+#include "engine/simulation_on_impl.hpp"
 #include "plain_step.hpp"
 #include "shaken_case.hpp"
 #include "test_support.hpp"

@@ -32,7 +32,8 @@
 #include <random>
 
 #include "engine/contact_calibration.hpp"
-#include "engine/simulation_impl.hpp"
+#include "engine/frame_terms.hpp"
+#include "engine/simulation_on.hpp"
 #include "host_reference_step.hpp"
 #include "model/config.hpp"
 #include "pinned_reference_io.hpp"

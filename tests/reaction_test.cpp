@@ -8,7 +8,7 @@
 #include <cmath>
 #include <random>
 
-#include "engine/simulation_impl.hpp"  // reaction_model_from
+#include "engine/simulation_on.hpp"  // reaction_model_from
 #include "test_support.hpp"
 
 namespace millfire::test {

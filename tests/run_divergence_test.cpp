@@ -10,7 +10,7 @@
 #include <string>
 
 #include "engine/divergence.hpp"
-#include "engine/simulation_impl.hpp"
+#include "engine/simulation_on.hpp"
 #include "model/config.hpp"
 #include "run/run.hpp"
 #include "small_gas.hpp"

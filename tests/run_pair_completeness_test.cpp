@@ -9,7 +9,8 @@
 #include <cstdio>
 #include <vector>
 
-#include "engine/simulation_impl.hpp"
+#include "engine/simulation_on.hpp"
+#include "model/neighbor_reach.hpp"
 #include "shaken_case.hpp"
 #include "test_support.hpp"
 

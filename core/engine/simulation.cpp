@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "engine/simulation_impl.hpp"
+#include "engine/simulation_on.hpp"
 
 namespace millfire {
 

@@ -1,7 +1,7 @@
 #pragma once
 // The simulation as the orchestration sees it: one step of the model on a backend chosen
-// at run time. The implementation (simulation_impl.hpp) is a template on the Kokkos
-// execution space, instantiated for every backend compiled in.
+// at run time. The implementation (engine/simulation_on.hpp) is a template on the Kokkos
+// execution space, compiled once for every backend compiled in.
 #include <memory>
 #include <string>
 #include <vector>
