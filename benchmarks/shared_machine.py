@@ -25,23 +25,10 @@ import sys
 import tempfile
 import time
 
+from provenance import provenance
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, "..")
-
-
-def provenance():
-    def first_line(cmd):
-        try:
-            return subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT).stdout.splitlines()[0].strip()
-        except (OSError, IndexError):
-            return ""
-    commit = first_line(["git", "rev-parse", "--short", "HEAD"]) or "unknown"
-    source = ["CMakeLists.txt", "core", "kernels", "render", "benchmarks"]  # what millfire is built from
-    if first_line(["git", "status", "--porcelain", "-uno", "--"] + source):
-        commit += "-dirty"
-    cpu = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")),
-               "unknown CPU")
-    return dict(date=time.strftime("%Y-%m-%d", time.gmtime()), commit=commit, cpu=cpu, cores=os.cpu_count())
 
 
 def busy_processes(count):

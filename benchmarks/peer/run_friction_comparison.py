@@ -51,6 +51,8 @@ import tempfile
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, ".."))
+from provenance import provenance  # noqa: E402  (benchmarks/provenance.py)
 DT = 5e-6
 MASS, DIAMETER = 7e-7, 6e-4
 FREQUENCY = 14.58
@@ -262,19 +264,8 @@ def run_millfire(model, seed, args, sets, workdir):
     return frames, args.particles * summary["steps"] / stepping
 
 
-def provenance():
-    """When (UTC), the checkout's commit, the machine and LAMMPS' version, for the results table."""
-    def first_line(cmd):
-        try:
-            return subprocess.run(cmd, capture_output=True, text=True, cwd=HERE).stdout.splitlines()[0].strip()
-        except (OSError, IndexError):
-            return ""
-    commit = first_line(["git", "rev-parse", "--short", "HEAD"]) or "unknown"
-    source = ["CMakeLists.txt", "core", "kernels", "render", "benchmarks"]  # what millfire is built from
-    if first_line(["git", "-C", os.path.join(HERE, "../.."), "status", "--porcelain", "-uno", "--"] + source):
-        commit += "-dirty"
-    cpu = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")),
-               "unknown CPU")
+def provenance_with_lammps():
+    """The benchmarks' provenance (benchmarks/provenance.py) and LAMMPS' version."""
     version = ""
     try:
         help_text = subprocess.run(["lmp", "-h"], capture_output=True, text=True).stdout
@@ -282,8 +273,7 @@ def provenance():
                         if line.startswith("Large-scale Atomic/Molecular Massively Parallel Simulator - ")), "")
     except OSError:
         pass
-    return dict(date=time.strftime("%Y-%m-%d", time.gmtime()), commit=commit, cpu=cpu, cores=os.cpu_count(),
-                lammps_version=version or "unknown")
+    return dict(provenance(), lammps_version=version or "unknown")
 
 
 def main():
@@ -304,6 +294,7 @@ def main():
     ap.add_argument("--check", action="store_true",
                     help="only check that millfire accepts every model's config (millfire check; no LAMMPS), and exit")
     args = ap.parse_args()
+    started = provenance_with_lammps()  # the source as the runs find it
     if args.check:
         for model in args.models.split(","):
             _, sets = constants(model, args.mu)
@@ -362,7 +353,7 @@ def main():
               f"({args.threads} thread(s)) {b['speed']:.4g} "
               f"particle-steps/s  ratio {b['speed'] / a['speed']:.2f}\n", flush=True)
     with open(args.json, "w") as f:
-        json.dump(dict(provenance(), args=vars(args), results=results), f, indent=1)
+        json.dump(dict(started, args=vars(args), results=results), f, indent=1)
     return 0
 
 
