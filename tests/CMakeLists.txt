@@ -1,29 +1,22 @@
 # The physics test suite (docs/model.md sections 2-8).
 # One executable, several translation units so that the Kokkos templates compile in
 # parallel; a custom main initialises Kokkos once for the whole process.
-add_executable(millfire_tests
-  test_main.cpp
+# The files that compile against Kokkos (the kernels on every backend compiled in) and those
+# that include no Kokkos header: in a CUDA build nvcc_wrapper hands the latter to the host
+# compiler (toml++ does not get through nvcc's front end, and g++ alone is faster).
+set(kokkos_sources
+  kernel_system.cpp
   contact_collision_test.cpp
   hertz_contact_test.cpp
   friction_contact_test.cpp
-  grain_sizes_test.cpp
   energy_conservation_test.cpp
   energy_balance_test.cpp
   run_pair_completeness_test.cpp
   pinned_reference_test.cpp
   fused_step_test.cpp
   run_divergence_test.cpp
-  run_directory_test.cpp
-  run_directory_attacks_test.cpp
-  bad_input_test.cpp
-  interruption_test.cpp
-  run_resume_test.cpp
   cohesion_test.cpp
   engine_checkpoint_test.cpp
-  binary_archive_test.cpp
-  config_fuzz_test.cpp
-  config_mutator.cpp
-  pinned_reference_io.cpp
   vial_motion_test.cpp
   moving_frame_test.cpp
   kick_forms_test.cpp
@@ -31,18 +24,27 @@ add_executable(millfire_tests
   spatial_order_test.cpp
   strongest_hit_test.cpp
   impact_recorder_test.cpp
-  calibrate_test.cpp
   backend_equivalence_test.cpp
   config_errors_test.cpp
-  reaction_test.cpp
+  reaction_test.cpp)
+set(host_sources
+  test_main.cpp
+  grain_sizes_test.cpp
+  run_directory_test.cpp
+  run_directory_attacks_test.cpp
+  bad_input_test.cpp
+  interruption_test.cpp
+  run_resume_test.cpp
+  binary_archive_test.cpp
+  config_fuzz_test.cpp
+  config_mutator.cpp
+  pinned_reference_io.cpp
+  calibrate_test.cpp
   cli_test.cpp
   thread_governor_test.cpp)
+add_executable(millfire_tests ${kokkos_sources} ${host_sources})
 target_link_libraries(millfire_tests PRIVATE millfire_run millfire_report millfire_kernels GTest::gtest Threads::Threads tomlplusplus::tomlplusplus)
-if(Kokkos_ENABLE_CUDA)
-  # Host code (toml++ does not get through nvcc's front end).
-  set_source_files_properties(pinned_reference_io.cpp config_mutator.cpp PROPERTIES COMPILE_OPTIONS "--host-only")
-endif()
-target_compile_options(millfire_tests PRIVATE ${MILLFIRE_WARNINGS})
+millfire_host_sources(millfire_tests ${host_sources})
 # The CLI binary under test and the source tree (configs/).
 add_dependencies(millfire_tests millfire)
 target_compile_definitions(millfire_tests PRIVATE

@@ -509,7 +509,7 @@ TYPED_TEST(FrictionContact, SpringsFollowTheirContactsThroughABuildAndARenumberi
   const auto wall_before = side_x();
   EXPECT_EQ(std::count_if(wall_before.begin(), wall_before.end(), [](double x) { return x != 0; }), 9);
   const auto& p = sys.state.powder;
-  compute_forces(sys.exec, sys, HistoryUpdate::hold);
+  sys.compute_forces();
   const auto force_before = host_rows(p.force), torque_before = host_rows(p.torque);
   gather_rows(sys.exec, order, p.position, p.velocity, p.radius, p.mass, p.spin, sys.history.wall,
               sys.history.ball_particle, sys.history.touching);
@@ -520,7 +520,7 @@ TYPED_TEST(FrictionContact, SpringsFollowTheirContactsThroughABuildAndARenumberi
   for (int k = 0; k < n; ++k) EXPECT_EQ(wall_after[k], wall_before[id[k]]);
   // The same forces and torques on each grain, springs and their marks carried along (the
   // sums over a row may add in another order).
-  compute_forces(sys.exec, sys, HistoryUpdate::hold);
+  sys.compute_forces();
   const auto force_after = host_rows(p.force), torque_after = host_rows(p.torque);
   double largest_force = 0, largest_torque = 0;
   for (int k = 0; k < n; ++k)
@@ -551,7 +551,7 @@ TYPED_TEST(FrictionContact, EachGrainGetsEveryContactOfItsRowEvaluatedOnce) {
   const ContactLaws laws = linear_friction_laws(0.5, 0.5, 0.05);
   KernelSystem<TypeParam> sys(powder, {}, big_vial, laws, contact_time / 50, 2 * grain_radius, 0.1e-3);
   for (int k = 0; k < 20; ++k) sys.step(FrameTerms{});
-  compute_forces(sys.exec, sys, HistoryUpdate::hold);
+  sys.compute_forces();
   const auto& p = sys.state.powder;
   const auto r = host_rows(p.position), v = host_rows(p.velocity), w = host_rows(p.spin);
   const auto force = host_rows(p.force), torque = host_rows(p.torque);

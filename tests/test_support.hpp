@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "kernels/energy.hpp"
@@ -43,58 +44,24 @@ struct KernelSystem : StepSystem<typename ExecSpace::memory_space> {
 
   // interaction_radius must cover every particle-particle contact distance (a_i + a_j).
   KernelSystem(const std::vector<BodySpec>& powder, const std::vector<BodySpec>& balls, const VialGeometry& vial,
-               const ContactLaws& laws, double time_step, double interaction_radius, double skin) {
-    model.vial = vial;
-    model.laws = laws;
-    dt = time_step;
-    state.powder = upload("test::powder", powder);
-    state.balls = upload("test::balls", balls);
-    state.reaction = ReactionViews<memory_space>(static_cast<int>(powder.size()), 298);
-    neighbors = NeighborList<memory_space>(
-        make_grid_shape({vial.half_length, vial.radius, vial.radius}, interaction_radius + skin), interaction_radius,
-        skin);
-    ball_buffer = BallReductionBuffer<memory_space>(static_cast<int>(powder.size()), static_cast<int>(balls.size()));
-    neighbors.build(exec, state.powder.position);
-    prepare_rotation(exec, *this, dt);
-    compute_forces();
-  }
-
-  static BodyViews<memory_space> upload(const std::string& name, const std::vector<BodySpec>& bodies) {
-    BodyViews<memory_space> b(name, static_cast<int>(bodies.size()));
-    auto pos = Kokkos::create_mirror_view(b.position);
-    auto vel = Kokkos::create_mirror_view(b.velocity);
-    auto rad = Kokkos::create_mirror_view(b.radius);
-    auto mass = Kokkos::create_mirror_view(b.mass);
-    for (size_t i = 0; i < bodies.size(); ++i) {
-      for (int d = 0; d < 3; ++d) {
-        pos(i, d) = bodies[i].position[d];
-        vel(i, d) = bodies[i].velocity[d];
-      }
-      rad(i) = bodies[i].radius;
-      mass(i) = bodies[i].mass;
-    }
-    Kokkos::deep_copy(b.position, pos);
-    Kokkos::deep_copy(b.velocity, vel);
-    Kokkos::deep_copy(b.radius, rad);
-    Kokkos::deep_copy(b.mass, mass);
-    return b;
-  }
-
-  void compute_forces() { millfire::compute_forces(exec, *this); }
-
+               const ContactLaws& laws, double time_step, double interaction_radius, double skin);
+  static BodyViews<memory_space> upload(const std::string& name, const std::vector<BodySpec>& bodies);
+  void compute_forces();  // with friction, the springs only read (HistoryUpdate::hold)
   // One velocity-Verlet step from frame `now` (at t) to frame `next` (at t + dt): no
   // reaction, no impact bookkeeping.
-  void step(const FrameTerms& now, const FrameTerms& next) {
-    EndOfStep end;
-    end.time = state.time + dt;
-    end.impacts = false;
-    verlet_step(exec, *this, now, next, dt, end);
-    state.time += dt;
-  }
+  void step(const FrameTerms& now, const FrameTerms& next);
   void step(const FrameTerms& frame) { step(frame, frame); }
-
-  EnergyTally energy_now(Vec3 gravity) { return energy(exec, state, neighbors, model, gravity); }
+  EnergyTally energy_now(Vec3 gravity);
 };
+
+// Its members are compiled once per backend, in tests/kernel_system.cpp.
+#ifdef KOKKOS_ENABLE_CUDA
+extern template struct KernelSystem<Kokkos::Cuda>;
+#endif
+#ifdef KOKKOS_ENABLE_OPENMP
+extern template struct KernelSystem<Kokkos::OpenMP>;
+#endif
+extern template struct KernelSystem<Kokkos::Serial>;
 
 // Host copies of an (n, 3) view and of a scalar view.
 template <class View>

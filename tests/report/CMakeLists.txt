@@ -1,6 +1,6 @@
 # The measurements of docs/model.md section 8 (axial histograms, pyrometers, steady flow) and
 # `millfire report`. Host code only: no Kokkos session is needed.
-add_executable(millfire_report_tests
+set(sources
   axial_histogram_test.cpp
   pyrometer_test.cpp
   steady_flow_test.cpp
@@ -9,9 +9,10 @@ add_executable(millfire_report_tests
   impact_window_test.cpp
   summary_figures_test.cpp
   calibration_bands_test.cpp)
+add_executable(millfire_report_tests ${sources})
 target_link_libraries(millfire_report_tests PRIVATE millfire_report millfire_run GTest::gtest_main)
 target_include_directories(millfire_report_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_compile_options(millfire_report_tests PRIVATE ${MILLFIRE_WARNINGS})
+millfire_host_sources(millfire_report_tests ${sources})
 add_dependencies(millfire_report_tests millfire)
 target_compile_definitions(millfire_report_tests PRIVATE
   MILLFIRE_CLI="$<TARGET_FILE:millfire>"
