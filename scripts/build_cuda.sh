@@ -8,7 +8,8 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build-cuda}
-"$root/scripts/bootstrap.sh" --cuda
+source "$root/scripts/stage_time.sh"
+timed "bootstrap (CUDA Kokkos)" "$root/scripts/bootstrap.sh" --cuda
 export PATH=/usr/local/cuda/bin:$PATH
 cache=${MILLFIRE_CACHE:-/opt/millfire}
 variant=serial-openmp-cuda-sm80-sm90
@@ -18,7 +19,7 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DMILLFIRE_HOST_ARCH= -DMILLFIRE_ENABLE_RENDER=OFF -DMILLFIRE_ENABLE_TESTS=ON -DMILLFIRE_ENABLE_MPI=OFF \
   > "$build.configure.log" 2>&1 || { cat "$build.configure.log"; exit 1; }
 # nvcc repeats Eigen's host/device warnings for every instantiation: keep them in the log.
-if ! cmake --build "$build" -j"$(nproc)" > "$build.build.log" 2>&1; then
+if ! timed "CUDA build" cmake --build "$build" -j"$(nproc)" > "$build.build.log" 2>&1; then
   grep -E "error|Error" -A5 "$build.build.log" | head -n 80
   echo "CUDA variant: build failed (full log: $build.build.log)"
   exit 1
