@@ -45,11 +45,17 @@ set(host_sources
 add_executable(millfire_tests ${kokkos_sources} ${host_sources})
 target_link_libraries(millfire_tests PRIVATE millfire_run millfire_report millfire_kernels GTest::gtest Threads::Threads tomlplusplus::tomlplusplus)
 millfire_host_sources(millfire_tests ${host_sources})
-# The CLI binary under test and the source tree (configs/).
-add_dependencies(millfire_tests millfire)
-target_compile_definitions(millfire_tests PRIVATE
-  MILLFIRE_CLI="$<TARGET_FILE:millfire>"
-  MILLFIRE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The CLI binary under test and the source tree (configs/), in a generated header that
+# tests/test_paths.hpp includes: on the command line, nvcc_wrapper's path to the host
+# compiler would hand their quotes on escaped.
+set(test_paths_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
+file(GENERATE OUTPUT ${test_paths_dir}/test_build_paths.hpp
+     CONTENT "#pragma once\n#define MILLFIRE_CLI \"$<TARGET_FILE:millfire>\"\n#define MILLFIRE_SOURCE_DIR \"${PROJECT_SOURCE_DIR}\"\n")
+function(millfire_test_paths target)
+  add_dependencies(${target} millfire)
+  target_include_directories(${target} PRIVATE ${test_paths_dir})
+endfunction()
+millfire_test_paths(millfire_tests)
 
 include(GoogleTest)
 # OMP_WAIT_POLICY=passive: on a loaded 2-core machine spinning OpenMP threads make the

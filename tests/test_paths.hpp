@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <string>
 
+#include "test_build_paths.hpp"  // the build's MILLFIRE_SOURCE_DIR and MILLFIRE_CLI (tests/CMakeLists.txt)
+
 namespace millfire::test {
 
 inline std::string source_file(const std::string& relative) {

@@ -17,9 +17,6 @@ target_link_libraries(millfire_render_tests PRIVATE millfire_render PNG::PNG GTe
 target_compile_options(millfire_render_tests PRIVATE ${MILLFIRE_WARNINGS})
 # run_footage_test.cpp runs the millfire binary (tests/cli_support.hpp) on configs/.
 target_include_directories(millfire_render_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-add_dependencies(millfire_render_tests millfire)
-target_compile_definitions(millfire_render_tests PRIVATE
-  MILLFIRE_CLI="$<TARGET_FILE:millfire>"
-  MILLFIRE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+millfire_test_paths(millfire_render_tests)
 include(GoogleTest)
 gtest_discover_tests(millfire_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS render)

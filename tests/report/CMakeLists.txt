@@ -13,10 +13,7 @@ add_executable(millfire_report_tests ${sources})
 target_link_libraries(millfire_report_tests PRIVATE millfire_report millfire_run GTest::gtest_main)
 target_include_directories(millfire_report_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 millfire_host_sources(millfire_report_tests ${sources})
-add_dependencies(millfire_report_tests millfire)
-target_compile_definitions(millfire_report_tests PRIVATE
-  MILLFIRE_CLI="$<TARGET_FILE:millfire>"
-  MILLFIRE_SOURCE_DIR="${millfire_SOURCE_DIR}")
+millfire_test_paths(millfire_report_tests)
 
 include(GoogleTest)
 gtest_discover_tests(millfire_report_tests DISCOVERY_TIMEOUT 60
