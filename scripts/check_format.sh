@@ -5,10 +5,15 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 command -v clang-format >/dev/null || { echo "check_format: clang-format is not installed (scripts/bootstrap.sh installs it)" >&2; exit 2; }
 mapfile -t files < <(git ls-files '*.cpp' '*.hpp' '*.h' '*.cu')
-bad=()
-for f in "${files[@]}"; do
-  clang-format --dry-run --Werror "$f" >/dev/null 2>&1 || bad+=("$f")
-done
+# One clang-format for all files (one per file spends 20 s starting them); it names each
+# file it would change in a diagnostic "FILE:LINE:COL: error: ...".
+status=0
+report=$(clang-format --dry-run --Werror "${files[@]}" 2>&1) || status=$?
+mapfile -t bad < <(grep -oE '^[^:]+:[0-9]+:[0-9]+: error' <<< "$report" | cut -d: -f1 | sort -u)
+if ((status != 0 && ${#bad[@]} == 0)); then
+  echo "check_format: clang-format failed: $(head -n 3 <<< "$report")" >&2
+  exit 2
+fi
 if ((${#bad[@]})); then
   echo "check_format: ${#bad[@]} file(s) not laid out as .clang-format says (clang-format -i FILE fixes one):" >&2
   printf '  %s\n' "${bad[@]}" >&2
