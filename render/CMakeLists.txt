@@ -22,11 +22,13 @@ add_library(millfire_render STATIC
   movie_writer.cpp
   osmesa_context.cpp
   planck_table.cpp
+  point_splat.cpp
   png_writer.cpp
   render_target.cpp
   scene_renderer.cpp
   shader_program.cpp
   shaders.cpp
+  splat_pass.cpp
   sphere_pass.cpp
   vial_pass.cpp
 )

@@ -12,7 +12,7 @@ CameraFilm::CameraFilm(const CameraSpec& camera)
   }
 }
 
-SceneRenderer::SceneRenderer() : spheres_(table_) {}
+SceneRenderer::SceneRenderer(PlainPointRasterizer plain_points) : spheres_(table_, plain_points) {}
 
 void SceneRenderer::upload(const SceneSnapshot& snapshot) { spheres_.upload(snapshot); }
 
@@ -31,7 +31,7 @@ void SceneRenderer::render(const CameraSpec& camera, const SceneSnapshot& snapsh
   glClearDepth(1.0);
   glDepthMask(GL_TRUE);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  spheres_.draw(view, camera);
+  spheres_.draw(view, camera, snapshot);
   vial_.draw(view, camera, snapshot);
   if (film.exposure) exposure_.accumulate(film.frame, *film.exposure, film.subframes_exposed == 0);
   ++film.subframes_exposed;

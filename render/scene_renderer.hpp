@@ -27,7 +27,7 @@ struct CameraFilm {
 
 class SceneRenderer {
  public:
-  SceneRenderer();
+  explicit SceneRenderer(PlainPointRasterizer plain_points = PlainPointRasterizer::automatic);
 
   // Once per snapshot, before render() for each camera.
   void upload(const SceneSnapshot& snapshot);
@@ -39,10 +39,9 @@ class SceneRenderer {
   void read_frame(CameraFilm& film, Image& image);
 
   const SensorEmissionTable& emission_table() const { return table_; }
-  // Whether the uploaded powder goes as point sprites for this view (else quads).
-  bool powder_as_points(const CameraView& view, const CameraSpec& camera) const {
-    return spheres_.powder_as_points(view, camera);
-  }
+  // How the uploaded powder goes for this view, and where plain points are rasterized.
+  SpherePass::PowderStyle powder_style(const CameraView& view) const { return spheres_.powder_style(view); }
+  bool plain_points_on_cpu() const { return spheres_.plain_points_on_cpu(); }
 
  private:
   SensorEmissionTable table_;

@@ -26,6 +26,9 @@ namespace millfire::render::shaders {
   "  emitted = gain * (colour_camera ? e.rgb : vec3(e.a));\n"                                  \
   "}\n"
 
+// The key light, in camera space: from the image's upper left, towards the viewer.
+#define KEY_LIGHT "const vec3 key_light = vec3(-0.5, 0.7, 0.5) / length(vec3(-0.5, 0.7, 0.5));\n"
+
 // The quad lies in the plane through the sphere's centre perpendicular to the
 // line of sight to it, with half-size r d / sqrt(d^2 - r^2): the radius of the
 // silhouette cone there, so the quad covers the exact perspective outline.
@@ -70,11 +73,69 @@ void main() {
 }
 )";
 
+// Grains a few pixels across or less: one plain point per grain, its side
+// giving the disc's area (sqrt(pi)/2 of the diameter, at least a pixel), its
+// depth the grain's nearest point, its signal the disc's mean, all in the
+// vertex shader. Lambert on the camera's direction averages 2/3 over a
+// sphere's disc; a key light at angle g from the line of sight averages
+// (2 / 3 pi) (sin g + (pi - g) cos g). The side is whole pixels, at least
+// one; a grain under a pixel covers only part of it, and its signal is
+// scaled by that share.
+const char* const sphere_plain_point_vertex = SPHERE_VERTEX_PROLOGUE KEY_LIGHT R"(
+uniform float ambient;
+uniform float diffuse;
+flat out vec3 plain_signal;
+void main() {
+  centre = (camera_from_vial * vec4(centre_vial, 1)).xyz;
+  sphere_radius = radius;
+  emit();
+  float depth = -centre.z;
+  float distance = length(centre);
+  if (depth <= radius * 1.0001) {  // touches the eye plane: not drawn
+    gl_Position = vec4(2, 2, 2, 1);
+    gl_PointSize = 1.0;
+    return;
+  }
+  float focal_px = 0.5 * viewport_px.x * clip_from_camera[0][0];
+  float side_px = 0.8862269 * 2.0 * focal_px * radius / depth;
+  float size = max(1.0, floor(side_px + 0.5));
+  gl_PointSize = size;
+  float coverage = min(side_px * side_px, 1.0);
+  float cos_key = dot(key_light, -centre / distance);
+  float g = acos(clamp(cos_key, -1.0, 1.0));
+  float key = 0.2122066 * (sin(g) + (3.1415927 - g) * cos_key);
+  plain_signal = coverage * min(emitted + ambient * 0.6666667 + diffuse * key, vec3(1.0));
+  gl_Position = clip_from_camera * vec4(centre * (1.0 - radius / distance), 1);
+}
+)";
+
+const char* const plain_point_fragment = R"(#version 450 core
+flat in vec3 plain_signal;
+out vec4 signal;
+void main() {
+  signal = vec4(plain_signal, 1.0);
+}
+)";
+
+// A PointSplat's signal and depth, where a grain is (depth below 1).
+const char* const splat_fragment = R"(#version 450 core
+uniform sampler2D splat_signal;
+uniform sampler2D splat_depth;
+out vec4 signal;
+void main() {
+  ivec2 pixel = ivec2(gl_FragCoord.xy);
+  float depth = texelFetch(splat_depth, pixel, 0).r;
+  if (depth >= 1.0) discard;
+  gl_FragDepth = depth;
+  signal = texelFetch(splat_signal, pixel, 0);
+}
+)";
+
 // Ray from the eye through the fragment's pixel; the nearer intersection
 // gives depth and the normal. The discriminant is r^2 - |c - (c.dir) dir|^2,
 // not (c.dir)^2 - |c|^2 + r^2, which cancels catastrophically in float for
 // sub-millimetre grains seen from decimetres away.
-const char* const sphere_fragment = R"(#version 450 core
+const char* const sphere_fragment = "#version 450 core\n" KEY_LIGHT R"(
 flat in vec3 centre;
 flat in float sphere_radius;
 flat in vec3 emitted;
@@ -83,8 +144,6 @@ uniform vec2 viewport_px;
 uniform float ambient;
 uniform float diffuse;
 out vec4 signal;
-// The key light, in camera space: from the image's upper left, towards the viewer.
-const vec3 key_light = vec3(-0.5, 0.7, 0.5) / length(vec3(-0.5, 0.7, 0.5));
 void main() {
   vec2 ndc = gl_FragCoord.xy / viewport_px * 2.0 - 1.0;
   vec3 dir = normalize(vec3(ndc.x / clip_from_camera[0][0], ndc.y / clip_from_camera[1][1], -1.0));
@@ -144,3 +203,4 @@ void main() {
 }  // namespace millfire::render::shaders
 
 #undef SPHERE_VERTEX_PROLOGUE
+#undef KEY_LIGHT

@@ -8,6 +8,11 @@ namespace millfire::render::shaders {
 extern const char* const sphere_quad_vertex;
 extern const char* const sphere_point_vertex;
 extern const char* const sphere_fragment;
+// Grains a few pixels across: plain points shaded per grain, no ray cast.
+extern const char* const sphere_plain_point_vertex;
+extern const char* const plain_point_fragment;
+// A PointSplat's image (CPU plain points), drawn full screen with its depth.
+extern const char* const splat_fragment;
 // Vial outline lines, blended.
 extern const char* const vial_vertex;
 extern const char* const vial_fragment;

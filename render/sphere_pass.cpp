@@ -21,16 +21,25 @@ void upload_floats(GLuint buffer, const void* data, std::size_t bytes) {
 
 }  // namespace
 
-SpherePass::ImpostorProgram::ImpostorProgram(const char* name, const char* vertex_source)
-    : program(name, vertex_source, shaders::sphere_fragment), camera_from_vial(program.uniform("camera_from_vial")),
+SpherePass::ImpostorProgram::ImpostorProgram(const char* name, const char* vertex_source, const char* fragment_source)
+    : program(name, vertex_source, fragment_source), camera_from_vial(program.uniform("camera_from_vial")),
       clip_from_camera(program.uniform("clip_from_camera")), viewport_px(program.uniform("viewport_px")),
       table_scale(program.uniform("table_scale")), gain(program.uniform("gain")), ambient(program.uniform("ambient")),
       diffuse(program.uniform("diffuse")), colour_camera(program.uniform("colour_camera")),
       emission_table(program.uniform("emission_table")) {}
 
-SpherePass::SpherePass(const SensorEmissionTable& table)
-    : quads_("sphere impostor quads", shaders::sphere_quad_vertex),
-      points_("sphere impostor points", shaders::sphere_point_vertex) {
+SpherePass::SpherePass(const SensorEmissionTable& table, PlainPointRasterizer plain_points)
+    : quads_("sphere impostor quads", shaders::sphere_quad_vertex, shaders::sphere_fragment),
+      points_("sphere impostor points", shaders::sphere_point_vertex, shaders::sphere_fragment),
+      plain_points_("plain grain points", shaders::sphere_plain_point_vertex, shaders::plain_point_fragment),
+      splat_(table) {
+  if (plain_points == PlainPointRasterizer::automatic) {
+    const char* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    const std::string name = renderer != nullptr ? renderer : "";
+    plain_points_on_cpu_ = name.find("llvmpipe") != std::string::npos || name.find("softpipe") != std::string::npos;
+  } else {
+    plain_points_on_cpu_ = plain_points == PlainPointRasterizer::cpu;
+  }
   GLfloat point_sizes[2] = {1, 1};
   glGetFloatv(GL_POINT_SIZE_RANGE, point_sizes);
   largest_point_px_ = point_sizes[1];
@@ -109,14 +118,9 @@ void SpherePass::upload(const SceneSnapshot& s) {
                                 std::to_string(s.ball_position.size()) + ", " + std::to_string(s.ball_radius.size()) +
                                 ")");
   }
-  reserve(powder_, powder);
   largest_powder_radius_ = 0;
   for (float radius : s.powder_radius) largest_powder_radius_ = std::max(largest_powder_radius_, radius);
-  if (powder > 0) {
-    upload_floats(powder_.position, s.powder_position.data(), powder * 3 * sizeof(float));
-    upload_floats(powder_.radius, s.powder_radius.data(), powder * sizeof(float));
-    upload_floats(powder_.temperature, s.powder_temperature.data(), powder * sizeof(float));
-  }
+  powder_on_gl_ = false;
   reserve(balls_, s.ball_position.size());
   if (balls_.count > 0) {
     upload_floats(balls_.position, s.ball_position.data(), balls_.count * 3 * sizeof(float));
@@ -125,16 +129,30 @@ void SpherePass::upload(const SceneSnapshot& s) {
   glBindBuffer(GL_ARRAY_BUFFER, 0);
 }
 
-bool SpherePass::powder_as_points(const CameraView& view, const CameraSpec&) const {
+void SpherePass::upload_powder(const SceneSnapshot& s) {
+  const std::size_t powder = s.powder_position.size();
+  reserve(powder_, powder);
+  if (powder > 0) {
+    upload_floats(powder_.position, s.powder_position.data(), powder * 3 * sizeof(float));
+    upload_floats(powder_.radius, s.powder_radius.data(), powder * sizeof(float));
+    upload_floats(powder_.temperature, s.powder_temperature.data(), powder * sizeof(float));
+  }
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  powder_on_gl_ = true;
+}
+
+SpherePass::PowderStyle SpherePass::powder_style(const CameraView& view) const {
   // The point vertex shader's size bound, for the largest grain at the near
   // plane and the frame's corner (the worst case), must fit the point size limit.
   const double r = largest_powder_radius_, depth = view.near_m;
-  if (depth <= 2 * r) return false;
+  if (depth <= 2 * r) return PowderStyle::impostor_quads;
   const double focal_px = 0.5 * view.viewport_width_px * view.clip_from_camera(0, 0);
+  if (2 * focal_px * r / depth <= kPlainPointLargestPx) return PowderStyle::plain_points;
   const double tan_corner = std::hypot(1.0 / view.clip_from_camera(0, 0), 1.0 / view.clip_from_camera(1, 1));
   const double off_axis = tan_corner * depth;
   const double size_px = 2 * focal_px * ((off_axis + r) / (depth - r) - off_axis / depth) + 2;
-  return size_px < std::min<double>(largest_point_px_ - 1, 2 * kGuardBandPx);
+  return size_px < std::min<double>(largest_point_px_ - 1, 2 * kGuardBandPx) ? PowderStyle::impostor_points
+                                                                             : PowderStyle::impostor_quads;
 }
 
 void SpherePass::use(const ImpostorProgram& impostor, const CameraView& view, const CameraSpec& camera) const {
@@ -151,17 +169,26 @@ void SpherePass::use(const ImpostorProgram& impostor, const CameraView& view, co
   glUniform1i(impostor.emission_table, kEmissionTextureUnit);
 }
 
-void SpherePass::draw(const CameraView& view, const CameraSpec& camera) const {
+void SpherePass::draw(const CameraView& view, const CameraSpec& camera, const SceneSnapshot& snapshot) {
   glActiveTexture(GL_TEXTURE0 + kEmissionTextureUnit);
   glBindTexture(GL_TEXTURE_1D, table_texture_);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
-  if (powder_.count > 0) {
+  const PowderStyle style = powder_style(view);
+  if (!snapshot.powder_position.empty() && style == PowderStyle::plain_points && plain_points_on_cpu_) {
+    splat_.rasterize(view, snapshot,
+                     {static_cast<float>(camera.gain), static_cast<float>(camera.ambient),
+                      static_cast<float>(camera.diffuse), camera.colour});
+    splat_pass_.draw(splat_);
+    glActiveTexture(GL_TEXTURE0 + kEmissionTextureUnit);
+    glBindTexture(GL_TEXTURE_1D, table_texture_);
+  } else if (!snapshot.powder_position.empty()) {
+    if (!powder_on_gl_) upload_powder(snapshot);
     glBindVertexArray(powder_.vertex_array);
-    if (powder_as_points(view, camera)) {
-      use(points_, view, camera);
+    if (style != PowderStyle::impostor_quads) {
+      use(style == PowderStyle::plain_points ? plain_points_ : points_, view, camera);
       glEnable(GL_PROGRAM_POINT_SIZE);
       // The per-instance attributes serve as per-vertex ones here: one point per grain.
       for (GLuint attribute : {kPositionAttribute, kRadiusAttribute, kTemperatureAttribute})

@@ -8,7 +8,9 @@
 
 #include "camera_view.hpp"
 #include "planck_table.hpp"
+#include "point_splat.hpp"
 #include "shader_program.hpp"
+#include "splat_pass.hpp"
 
 namespace millfire::render {
 
@@ -21,20 +23,36 @@ constexpr int kGuardBandPx = 16;
 // Ball temperature for shading: the steel ball does not burn (docs/model.md).
 constexpr float kBallTemperatureK = 298;
 
+// Powder whose largest grain is at most this many pixels across, wherever it
+// is in the view, goes as plain points: one flat-shaded square per grain.
+constexpr double kPlainPointLargestPx = 3;
+
+// Where plain points are rasterized: on the CPU (PointSplat) or by GL.
+// automatic: on the CPU when GL is a software rasterizer (llvmpipe,
+// softpipe), by GL on a GPU.
+enum class PlainPointRasterizer { automatic, cpu, gl };
+
 class SpherePass {
  public:
-  explicit SpherePass(const SensorEmissionTable& table);
+  explicit SpherePass(const SensorEmissionTable& table,
+                      PlainPointRasterizer plain_points = PlainPointRasterizer::automatic);
   ~SpherePass();
   SpherePass(const SpherePass&) = delete;
   SpherePass& operator=(const SpherePass&) = delete;
 
-  // Copies the snapshot's spheres to GL buffers (once per snapshot, shared by
-  // all cameras). Throws std::invalid_argument when array lengths differ.
+  // Copies the snapshot's balls to GL buffers (once per snapshot, shared by
+  // all cameras); its powder follows when a camera first draws it in GL.
+  // Throws std::invalid_argument when array lengths differ.
   void upload(const SceneSnapshot& snapshot);
-  // Draws into the bound framebuffer (the view's viewport) with depth test and write.
-  void draw(const CameraView& view, const CameraSpec& camera) const;
-  // Whether draw() sends the powder as point sprites for this view.
-  bool powder_as_points(const CameraView& view, const CameraSpec& camera) const;  // camera: unused today
+  // Draws the uploaded snapshot into the bound framebuffer (the view's
+  // viewport) with depth test and write.
+  void draw(const CameraView& view, const CameraSpec& camera, const SceneSnapshot& snapshot);
+  // Whether plain points go through PointSplat.
+  bool plain_points_on_cpu() const { return plain_points_on_cpu_; }
+  // How draw() sends the powder for this view: grains a few pixels across as
+  // plain points, small ones as impostor point sprites, large ones as quads.
+  enum class PowderStyle { plain_points, impostor_points, impostor_quads };
+  PowderStyle powder_style(const CameraView& view) const;
 
  private:
   struct SphereBuffers {
@@ -42,7 +60,7 @@ class SpherePass {
     std::size_t capacity = 0, count = 0;
   };
   struct ImpostorProgram {
-    ImpostorProgram(const char* name, const char* vertex_source);
+    ImpostorProgram(const char* name, const char* vertex_source, const char* fragment_source);
     ShaderProgram program;
     GLint camera_from_vial, clip_from_camera, viewport_px, table_scale, gain, ambient, diffuse, colour_camera,
         emission_table;
@@ -50,12 +68,17 @@ class SpherePass {
   void create(SphereBuffers& buffers, bool with_temperature);
   void reserve(SphereBuffers& buffers, std::size_t count);
   void use(const ImpostorProgram& impostor, const CameraView& view, const CameraSpec& camera) const;
+  void upload_powder(const SceneSnapshot& snapshot);
 
-  ImpostorProgram quads_, points_;
+  ImpostorProgram quads_, points_, plain_points_;
   GLuint table_texture_ = 0;
   float table_scale_x_ = 0, table_scale_y_ = 0, largest_point_px_ = 1;
   SphereBuffers powder_, balls_;
+  bool powder_on_gl_ = false;  // the uploaded snapshot's powder is in powder_
   float largest_powder_radius_ = 0;
+  bool plain_points_on_cpu_ = false;
+  PointSplat splat_;
+  SplatPass splat_pass_;
 };
 
 }  // namespace millfire::render

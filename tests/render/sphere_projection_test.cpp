@@ -115,7 +115,7 @@ TEST(SphereProjection, GrainCutByTheFrameEdgeIsStillDrawn) {
   SceneSnapshot scene = empty_scene();
   add_grain(scene, {-0.0546f, 0, 0}, 0.003f, 2183);
   const Image image = render_frame(camera, scene);
-  ASSERT_TRUE(shared_renderer().powder_as_points(camera_view(camera, scene), camera));
+  ASSERT_EQ(shared_renderer().powder_style(camera_view(camera, scene)), SpherePass::PowderStyle::impostor_points);
   EXPECT_EQ(image.at(0, 128), 255);
   EXPECT_EQ(image.at(4, 128), 255);
 }
@@ -128,7 +128,7 @@ TEST(SphereProjection, CloseUpGrainUsesQuadsAndKeepsItsSize) {
   scene.vial_radius_m = scene.vial_half_length_m = 0.004;  // near plane close to the camera
   add_grain(scene, {0, 0, 0}, 0.003f, 2183);
   const Image image = render_frame(camera, scene);
-  ASSERT_FALSE(shared_renderer().powder_as_points(camera_view(camera, scene), camera));
+  ASSERT_EQ(shared_renderer().powder_style(camera_view(camera, scene)), SpherePass::PowderStyle::impostor_quads);
   const double focal_px = 256 / std::tan(15 * kPi / 180);
   const double expected_radius_px = focal_px * 0.003 / std::sqrt(0.012 * 0.012 - 0.003 * 0.003);
   const LitRegion disc = lit_region(image, 128);
