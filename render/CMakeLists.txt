@@ -20,6 +20,7 @@ add_library(millfire_render STATIC
   footage_recorder.cpp
   frame_encoder.cpp
   movie_writer.cpp
+  occlusion_cull.cpp
   osmesa_context.cpp
   planck_table.cpp
   point_splat.cpp

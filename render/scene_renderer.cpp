@@ -12,7 +12,7 @@ CameraFilm::CameraFilm(const CameraSpec& camera)
   }
 }
 
-SceneRenderer::SceneRenderer(PlainPointRasterizer plain_points) : spheres_(table_, plain_points) {}
+SceneRenderer::SceneRenderer(CpuAssist cpu_assist) : spheres_(table_, cpu_assist) {}
 
 void SceneRenderer::upload(const SceneSnapshot& snapshot) { spheres_.upload(snapshot); }
 

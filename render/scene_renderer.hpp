@@ -27,7 +27,7 @@ struct CameraFilm {
 
 class SceneRenderer {
  public:
-  explicit SceneRenderer(PlainPointRasterizer plain_points = PlainPointRasterizer::automatic);
+  explicit SceneRenderer(CpuAssist cpu_assist = CpuAssist::automatic);
 
   // Once per snapshot, before render() for each camera.
   void upload(const SceneSnapshot& snapshot);
@@ -41,7 +41,7 @@ class SceneRenderer {
   const SensorEmissionTable& emission_table() const { return table_; }
   // How the uploaded powder goes for this view, and where plain points are rasterized.
   SpherePass::PowderStyle powder_style(const CameraView& view) const { return spheres_.powder_style(view); }
-  bool plain_points_on_cpu() const { return spheres_.plain_points_on_cpu(); }
+  bool cpu_assists() const { return spheres_.cpu_assists(); }
 
  private:
   SensorEmissionTable table_;

@@ -28,17 +28,17 @@ SpherePass::ImpostorProgram::ImpostorProgram(const char* name, const char* verte
       diffuse(program.uniform("diffuse")), colour_camera(program.uniform("colour_camera")),
       emission_table(program.uniform("emission_table")) {}
 
-SpherePass::SpherePass(const SensorEmissionTable& table, PlainPointRasterizer plain_points)
+SpherePass::SpherePass(const SensorEmissionTable& table, CpuAssist cpu_assist)
     : quads_("sphere impostor quads", shaders::sphere_quad_vertex, shaders::sphere_fragment),
       points_("sphere impostor points", shaders::sphere_point_vertex, shaders::sphere_fragment),
       plain_points_("plain grain points", shaders::sphere_plain_point_vertex, shaders::plain_point_fragment),
       splat_(table) {
-  if (plain_points == PlainPointRasterizer::automatic) {
+  if (cpu_assist == CpuAssist::automatic) {
     const char* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
     const std::string name = renderer != nullptr ? renderer : "";
-    plain_points_on_cpu_ = name.find("llvmpipe") != std::string::npos || name.find("softpipe") != std::string::npos;
+    cpu_assists_ = name.find("llvmpipe") != std::string::npos || name.find("softpipe") != std::string::npos;
   } else {
-    plain_points_on_cpu_ = plain_points == PlainPointRasterizer::cpu;
+    cpu_assists_ = cpu_assist == CpuAssist::on;
   }
   GLfloat point_sizes[2] = {1, 1};
   glGetFloatv(GL_POINT_SIZE_RANGE, point_sizes);
@@ -141,6 +141,28 @@ void SpherePass::upload_powder(const SceneSnapshot& s) {
   powder_on_gl_ = true;
 }
 
+std::size_t SpherePass::upload_visible_powder(const CameraView& view, const SceneSnapshot& s) {
+  cull_.visible_grains(view, s, visible_);
+  visible_position_.resize(visible_.size());
+  visible_radius_.resize(visible_.size());
+  visible_temperature_.resize(visible_.size());
+  for (std::size_t k = 0; k < visible_.size(); ++k) {
+    const std::uint32_t i = visible_[k];
+    visible_position_[k] = s.powder_position[i];
+    visible_radius_[k] = s.powder_radius[i];
+    visible_temperature_[k] = s.powder_temperature[i];
+  }
+  reserve(powder_, visible_.size());
+  if (!visible_.empty()) {
+    upload_floats(powder_.position, visible_position_.data(), visible_.size() * 3 * sizeof(float));
+    upload_floats(powder_.radius, visible_radius_.data(), visible_.size() * sizeof(float));
+    upload_floats(powder_.temperature, visible_temperature_.data(), visible_.size() * sizeof(float));
+  }
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  powder_on_gl_ = false;  // powder_ holds this view's grains only
+  return visible_.size();
+}
+
 SpherePass::PowderStyle SpherePass::powder_style(const CameraView& view) const {
   // The point vertex shader's size bound, for the largest grain at the near
   // plane and the frame's corner (the worst case), must fit the point size limit.
@@ -177,7 +199,7 @@ void SpherePass::draw(const CameraView& view, const CameraSpec& camera, const Sc
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
   const PowderStyle style = powder_style(view);
-  if (!snapshot.powder_position.empty() && style == PowderStyle::plain_points && plain_points_on_cpu_) {
+  if (!snapshot.powder_position.empty() && style == PowderStyle::plain_points && cpu_assists_) {
     splat_.rasterize(view, snapshot,
                      {static_cast<float>(camera.gain), static_cast<float>(camera.ambient),
                       static_cast<float>(camera.diffuse), camera.colour});
@@ -185,7 +207,12 @@ void SpherePass::draw(const CameraView& view, const CameraSpec& camera, const Sc
     glActiveTexture(GL_TEXTURE0 + kEmissionTextureUnit);
     glBindTexture(GL_TEXTURE_1D, table_texture_);
   } else if (!snapshot.powder_position.empty()) {
-    if (!powder_on_gl_) upload_powder(snapshot);
+    std::size_t count = snapshot.powder_position.size();
+    if (cpu_assists_ && style != PowderStyle::plain_points && count >= kGrainsWorthCulling) {
+      count = upload_visible_powder(view, snapshot);
+    } else if (!powder_on_gl_) {
+      upload_powder(snapshot);
+    }
     glBindVertexArray(powder_.vertex_array);
     if (style != PowderStyle::impostor_quads) {
       use(style == PowderStyle::plain_points ? plain_points_ : points_, view, camera);
@@ -193,12 +220,12 @@ void SpherePass::draw(const CameraView& view, const CameraSpec& camera, const Sc
       // The per-instance attributes serve as per-vertex ones here: one point per grain.
       for (GLuint attribute : {kPositionAttribute, kRadiusAttribute, kTemperatureAttribute})
         glVertexAttribDivisor(attribute, 0);
-      glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(powder_.count));
+      glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(count));
       for (GLuint attribute : {kPositionAttribute, kRadiusAttribute, kTemperatureAttribute})
         glVertexAttribDivisor(attribute, 1);
     } else {
       use(quads_, view, camera);
-      glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(powder_.count));
+      glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(count));
     }
   }
   if (balls_.count > 0) {

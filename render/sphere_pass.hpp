@@ -6,7 +6,11 @@
 // could exceed the largest point size; then, and for balls, instanced quads.
 #pragma once
 
+#include <cstdint>
+#include <vector>
+
 #include "camera_view.hpp"
+#include "occlusion_cull.hpp"
 #include "planck_table.hpp"
 #include "point_splat.hpp"
 #include "shader_program.hpp"
@@ -27,15 +31,17 @@ constexpr float kBallTemperatureK = 298;
 // is in the view, goes as plain points: one flat-shaded square per grain.
 constexpr double kPlainPointLargestPx = 3;
 
-// Where plain points are rasterized: on the CPU (PointSplat) or by GL.
-// automatic: on the CPU when GL is a software rasterizer (llvmpipe,
-// softpipe), by GL on a GPU.
-enum class PlainPointRasterizer { automatic, cpu, gl };
+// Work the CPU takes from a software GL: plain points rasterized by
+// PointSplat, and impostors that cannot show dropped by OcclusionCull
+// (above kGrainsWorthCulling grains). automatic: on when GL is a software
+// rasterizer (llvmpipe, softpipe), off on a GPU, which does both faster.
+enum class CpuAssist { automatic, on, off };
+
+constexpr std::size_t kGrainsWorthCulling = 20000;
 
 class SpherePass {
  public:
-  explicit SpherePass(const SensorEmissionTable& table,
-                      PlainPointRasterizer plain_points = PlainPointRasterizer::automatic);
+  explicit SpherePass(const SensorEmissionTable& table, CpuAssist cpu_assist = CpuAssist::automatic);
   ~SpherePass();
   SpherePass(const SpherePass&) = delete;
   SpherePass& operator=(const SpherePass&) = delete;
@@ -47,8 +53,8 @@ class SpherePass {
   // Draws the uploaded snapshot into the bound framebuffer (the view's
   // viewport) with depth test and write.
   void draw(const CameraView& view, const CameraSpec& camera, const SceneSnapshot& snapshot);
-  // Whether plain points go through PointSplat.
-  bool plain_points_on_cpu() const { return plain_points_on_cpu_; }
+  // Whether the CPU assists GL (CpuAssist).
+  bool cpu_assists() const { return cpu_assists_; }
   // How draw() sends the powder for this view: grains a few pixels across as
   // plain points, small ones as impostor point sprites, large ones as quads.
   enum class PowderStyle { plain_points, impostor_points, impostor_quads };
@@ -69,6 +75,8 @@ class SpherePass {
   void reserve(SphereBuffers& buffers, std::size_t count);
   void use(const ImpostorProgram& impostor, const CameraView& view, const CameraSpec& camera) const;
   void upload_powder(const SceneSnapshot& snapshot);
+  // Uploads the grains that may show in the view; returns their count.
+  std::size_t upload_visible_powder(const CameraView& view, const SceneSnapshot& snapshot);
 
   ImpostorProgram quads_, points_, plain_points_;
   GLuint table_texture_ = 0;
@@ -76,9 +84,13 @@ class SpherePass {
   SphereBuffers powder_, balls_;
   bool powder_on_gl_ = false;  // the uploaded snapshot's powder is in powder_
   float largest_powder_radius_ = 0;
-  bool plain_points_on_cpu_ = false;
+  bool cpu_assists_ = false;
   PointSplat splat_;
   SplatPass splat_pass_;
+  OcclusionCull cull_;
+  std::vector<std::uint32_t> visible_;
+  std::vector<Eigen::Vector3f> visible_position_;
+  std::vector<float> visible_radius_, visible_temperature_;
 };
 
 }  // namespace millfire::render

@@ -9,6 +9,7 @@ add_executable(millfire_render_tests
   png_writer_test.cpp
   render_test_support.cpp
   run_footage_test.cpp
+  occlusion_cull_test.cpp
   plain_point_test.cpp
   shading_test.cpp
   sphere_projection_test.cpp

@@ -60,7 +60,7 @@ double total_signal(const Image& image) {
 TEST(PlainPoints, CpuAndGlGiveTheSameFrame) {
   const SceneSnapshot scene = fine_powder();
   shared_renderer();  // makes the tests' GL context current
-  SceneRenderer cpu(PlainPointRasterizer::cpu), in_gl(PlainPointRasterizer::gl);
+  SceneRenderer cpu(CpuAssist::on), in_gl(CpuAssist::off);
   for (bool colour : {false, true}) {
     const CameraSpec camera = overhead_camera(0.3, 0.5, colour);
     const Image a = render_with(cpu, camera, scene), b = render_with(in_gl, camera, scene);
@@ -100,12 +100,12 @@ TEST(PlainPoints, GrainsGiveTheLightOfTheirDiscs) {
       add_grain(small, {0.003f * (i % 10 - 4.5f), 0.003f * (i / 10 - 4), 0}, static_cast<float>(radius), 298);
       small_discs_px += kPi * std::pow(focal_px() * radius / kEyeHeight, 2);
     }
-    for (PlainPointRasterizer where : {PlainPointRasterizer::cpu, PlainPointRasterizer::gl}) {
+    for (CpuAssist where : {CpuAssist::on, CpuAssist::off}) {
       SceneRenderer renderer(where);
       const double mean = (total_signal(render_with(renderer, camera, small)) - outline) / small_discs_px;
       ASSERT_EQ(renderer.powder_style(camera_view(camera, small)), SpherePass::PowderStyle::plain_points);
-      EXPECT_NEAR(mean / mean_over_disc, 1, 0.03) << "ambient " << ambient << ", diffuse " << diffuse
-                                                  << (where == PlainPointRasterizer::cpu ? ", cpu" : ", gl");
+      EXPECT_NEAR(mean / mean_over_disc, 1, 0.03)
+          << "ambient " << ambient << ", diffuse " << diffuse << (where == CpuAssist::on ? ", cpu" : ", gl");
     }
   }
 }
