@@ -4,7 +4,8 @@
 // thread). Prints a table; --json PATH also writes it as JSON.
 //
 //   millfire_render_benchmark [--frames-small 200] [--frames-large 10] [--size 1024]
-//                             [--out /tmp/millfire_render_benchmark] [--json results.json]
+//                             [--backend osmesa|egl] [--out /tmp/millfire_render_benchmark]
+//                             [--json results.json]
 #include <sys/resource.h>
 
 #include <chrono>
@@ -104,7 +105,7 @@ void time_stages(mr::SceneRenderer& renderer, const mr::CameraSpec& camera, cons
   for (int i = 0; i < frames; ++i) {
     renderer.upload(scene);
     renderer.render(camera, scene, film);
-    glFinish();
+    mr::glFinish();
   }
   row.draw_ms = 1e3 * seconds_since(start) / frames;
   row.draw_cpu_ms = 1e3 * (process_cpu_seconds() - cpu_start) / frames;
@@ -113,7 +114,7 @@ void time_stages(mr::SceneRenderer& renderer, const mr::CameraSpec& camera, cons
   for (int i = 0; i < frames; ++i) {
     renderer.upload(scene);
     renderer.render(camera, scene, film);
-    glFinish();
+    mr::glFinish();
     start = Clock::now();
     renderer.read_frame(film, image);
     readback_s += seconds_since(start);
@@ -129,9 +130,9 @@ void time_stages(mr::SceneRenderer& renderer, const mr::CameraSpec& camera, cons
 
 // The real path: FootageRecorder, PNGs on its encoder thread, files on disk.
 void time_recorder(const mr::CameraSpec& camera, mr::SceneSnapshot scene, int frames, const std::filesystem::path& out,
-                   Row& row) {
+                   mr::GlBackend backend, Row& row) {
   std::filesystem::remove_all(out);
-  mr::FootageRecorder recorder({camera}, out, false);
+  mr::FootageRecorder recorder({camera}, out, false, backend);
   scene.time_s = 0;
   recorder.record(scene);  // warm-up frame
   const auto start = Clock::now();
@@ -165,12 +166,20 @@ int main(int argc, char** argv) {
   const int size = argument(argc, argv, "--size", 1024);
   const std::filesystem::path out = text_argument(argc, argv, "--out", "/tmp/millfire_render_benchmark");
   const std::string json_path = text_argument(argc, argv, "--json", "");
+  const std::string backend_name = text_argument(argc, argv, "--backend", "osmesa");
+  mr::GlBackend backend;
+  try {
+    backend = mr::gl_backend_named(backend_name);
+  } catch (const std::invalid_argument&) {
+    std::fprintf(stderr, "millfire_render_benchmark: --backend %s: must be osmesa or egl\n", backend_name.c_str());
+    return 2;
+  }
   std::filesystem::create_directories(out);
 
   const double load_before = load_average();
   const char* lp_threads_given = std::getenv("LP_NUM_THREADS");
   const std::string lp_threads = lp_threads_given != nullptr ? lp_threads_given : "(unset: the core count)";
-  auto context = mr::make_offscreen_gl_context();
+  auto context = mr::make_offscreen_gl_context(backend);
   const std::string renderer_name = context->description();
   const mr::CameraSpec camera = benchmark_camera(size);
 
@@ -202,9 +211,10 @@ int main(int argc, char** argv) {
   context.reset();
   for (std::size_t i = 0; i < rows.size(); ++i)
     time_recorder(camera, vial_scene(cases[i].spheres, cases[i].radius_m), cases[i].frames, out / cases[i].folder,
-                  rows[i]);
+                  backend, rows[i]);
 
-  std::printf("millfire_render_benchmark: %dx%d monochrome, %s\n", size, size, renderer_name.c_str());
+  std::printf("millfire_render_benchmark: %dx%d monochrome, %s backend, %s\n", size, size, backend_name.c_str(),
+              renderer_name.c_str());
   std::printf("LP_NUM_THREADS=%s, %u CPU threads, load average %.2f before, %.2f after\n", lp_threads.c_str(),
               std::thread::hardware_concurrency(), load_before, load_average());
   std::printf("%-14s %8s %7s %8s %8s %9s %8s %8s %9s %9s\n", "case", "spheres", "r", "draw", "draw", "readback", "png",
@@ -222,7 +232,7 @@ int main(int argc, char** argv) {
   if (!json_path.empty()) {
     std::ofstream json(json_path);
     json << "{\n  \"benchmark\": \"millfire_render\",\n  \"width_px\": " << size << ",\n  \"height_px\": " << size
-         << ",\n  \"renderer\": \"" << renderer_name
+         << ",\n  \"backend\": \"" << backend_name << "\",\n  \"renderer\": \"" << renderer_name
          << "\",\n  \"cpu_threads\": " << std::thread::hardware_concurrency()
          << ",\n  \"load_average_before\": " << load_before << ",\n  \"rows\": [\n";
     for (std::size_t i = 0; i < rows.size(); ++i) {

@@ -1,4 +1,4 @@
-# millfire_render: off-screen camera footage (OSMesa, libpng, ffmpeg pipe).
+# millfire_render: off-screen camera footage (OSMesa or EGL, libpng, ffmpeg pipe).
 # Plain host C++17 (also C++20); no Kokkos, so nvcc_wrapper builds it as host code.
 
 find_package(PkgConfig QUIET)
@@ -16,9 +16,12 @@ add_library(millfire_render STATIC
   bitmap_font.cpp
   camera_parsing.cpp
   camera_view.cpp
+  egl_context.cpp
   exposure_pass.cpp
   footage_recorder.cpp
   frame_encoder.cpp
+  gl_context.cpp
+  gl_functions.cpp
   movie_writer.cpp
   occlusion_cull.cpp
   osmesa_context.cpp
@@ -40,7 +43,10 @@ target_include_directories(millfire_render
 target_compile_features(millfire_render PUBLIC cxx_std_17)
 target_link_libraries(millfire_render
   PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus
-  PRIVATE PkgConfig::OSMESA PNG::PNG Threads::Threads)
+  PRIVATE PNG::PNG Threads::Threads ${CMAKE_DL_LIBS})
+# OSMesa and EGL are opened at run time (osmesa_context.cpp, egl_context.cpp): their
+# headers are needed to build, their libraries only where a backend is used.
+target_include_directories(millfire_render PRIVATE ${OSMESA_INCLUDE_DIRS})
 target_compile_options(millfire_render PRIVATE ${MILLFIRE_WARNINGS})
 if(Kokkos_ENABLE_CUDA)
   # Host code: in a CUDA build nvcc_wrapper hands it to the host compiler.

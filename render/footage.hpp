@@ -1,5 +1,5 @@
 // High-speed camera footage of the vial (docs/model.md section 11): cameras from
-// TOML, a recorder that renders snapshots off-screen (OSMesa) into numbered
+// TOML, a recorder that renders snapshots off-screen (OSMesa or EGL) into numbered
 // PNG frames and, where ffmpeg is on the PATH, one MP4 per camera.
 #pragma once
 
@@ -10,6 +10,8 @@
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "gl_context.hpp"
 
 namespace millfire::render {
 
@@ -85,9 +87,11 @@ struct FootageProgress {
 
 class FootageRecorder {
  public:
-  // Creates the GL context (throws std::runtime_error when it cannot) and
-  // out_dir/frames/<camera>/. make_movies: also pipe frames to ffmpeg.
-  FootageRecorder(std::vector<CameraSpec> cameras, std::filesystem::path out_dir, bool make_movies);
+  // Creates the GL context through backend (throws std::runtime_error when
+  // it cannot) and out_dir/frames/<camera>/. make_movies: also pipe frames
+  // to ffmpeg.
+  FootageRecorder(std::vector<CameraSpec> cameras, std::filesystem::path out_dir, bool make_movies,
+                  GlBackend backend = GlBackend::osmesa);
   ~FootageRecorder();
   FootageRecorder(const FootageRecorder&) = delete;
   FootageRecorder& operator=(const FootageRecorder&) = delete;

@@ -87,13 +87,14 @@ struct FootageRecorder::Impl {
   void advance(CameraChannel& channel);
 };
 
-FootageRecorder::FootageRecorder(std::vector<CameraSpec> cameras, std::filesystem::path out_dir, bool make_movies)
+FootageRecorder::FootageRecorder(std::vector<CameraSpec> cameras, std::filesystem::path out_dir, bool make_movies,
+                                 GlBackend backend)
     : impl_(std::make_unique<Impl>()) {
   Impl& impl = *impl_;
   impl.out_dir = std::move(out_dir);
   impl.make_movies = make_movies;
   impl.movies_possible = make_movies && ffmpeg_on_path();
-  impl.context = make_offscreen_gl_context();
+  impl.context = make_offscreen_gl_context(backend);
   impl.renderer = std::make_unique<SceneRenderer>();
   for (CameraSpec& camera : cameras) {
     CameraChannel channel;

@@ -1,13 +1,23 @@
 // An off-screen OpenGL 4.5 core context. Rendering goes to framebuffer
 // objects owned by the passes, so a context needs no window-system surface of
-// any useful size. OSMesa is the only backend today; an EGL (surfaceless)
-// backend is the planned replacement since Mesa 25.1 removed OSMesa.
+// any useful size. Two backends: OSMesa (Mesa's llvmpipe, linked) and EGL
+// with no surface (a GPU's driver, or Mesa's llvmpipe; libEGL opened at run
+// time). GL entry points come from the backend (gl.hpp).
 #pragma once
 
 #include <memory>
 #include <string>
 
 namespace millfire::render {
+
+enum class GlBackend { osmesa, egl };
+
+// "osmesa" or "egl" (render.backend); throws std::invalid_argument otherwise.
+GlBackend gl_backend_named(const std::string& name);
+
+// Whether the backend's library can be opened here (libOSMesa, libEGL);
+// making a context may still fail (EGL without a display).
+bool gl_backend_present(GlBackend backend);
 
 class GlContext {
  public:
@@ -18,8 +28,8 @@ class GlContext {
   virtual std::string description() const = 0;
 };
 
-// The default backend (OSMesa). Throws std::runtime_error with a one-line
-// message when no GL 4.5 core context can be made.
-std::unique_ptr<GlContext> make_offscreen_gl_context();
+// Throws std::runtime_error with a one-line message when the backend cannot
+// make a GL 4.5 core context.
+std::unique_ptr<GlContext> make_offscreen_gl_context(GlBackend backend = GlBackend::osmesa);
 
 }  // namespace millfire::render

@@ -1,6 +1,12 @@
 #include "osmesa_context.hpp"
 
+// gl.hpp (glcorearb.h) must come before osmesa.h, whose gl.h would hide
+// glcorearb.h's GL 1.x function types.
+// clang-format off
+#include "gl.hpp"
 #include <GL/osmesa.h>
+// clang-format on
+#include <dlfcn.h>
 
 #ifdef __GLIBC__
 #include <malloc.h>
@@ -10,8 +16,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
-
-#include "gl.hpp"
+#include <type_traits>
 
 namespace millfire::render {
 
@@ -43,9 +48,56 @@ void keep_heap_slack_for_llvmpipe() {
 #endif
 }
 
+// libOSMesa, opened when the first context is made: a binary that renders
+// only through EGL (a GPU machine) does not need it.
+struct OsmesaLibrary {
+  decltype(&OSMesaCreateContextAttribs) create_context = nullptr;
+  decltype(&OSMesaDestroyContext) destroy_context = nullptr;
+  decltype(&OSMesaMakeCurrent) make_current = nullptr;
+  decltype(&OSMesaGetProcAddress) get_proc_address = nullptr;
+};
+
+void* open_osmesa() {
+  for (const char* name : {"libOSMesa.so.8", "libOSMesa.so.6", "libOSMesa.so"})
+    if (void* handle = dlopen(name, RTLD_NOW | RTLD_LOCAL)) return handle;
+  return nullptr;
+}
+
+const OsmesaLibrary& osmesa_library() {
+  static const OsmesaLibrary library = [] {
+    void* handle = open_osmesa();
+    if (handle == nullptr) {
+      throw std::runtime_error(
+          "millfire render: render.backend = \"osmesa\" needs libOSMesa.so.8 (Debian package libosmesa6), which "
+          "could not be opened; render.backend = \"egl\" renders through a GPU's driver or Mesa's EGL");
+    }
+    OsmesaLibrary l;
+    const auto symbol = [&](auto& function, const char* name) {
+      function = reinterpret_cast<std::remove_reference_t<decltype(function)>>(dlsym(handle, name));
+      if (function == nullptr) throw std::runtime_error(std::string("millfire render: libOSMesa has no ") + name);
+    };
+    symbol(l.create_context, "OSMesaCreateContextAttribs");
+    symbol(l.destroy_context, "OSMesaDestroyContext");
+    symbol(l.make_current, "OSMesaMakeCurrent");
+    symbol(l.get_proc_address, "OSMesaGetProcAddress");
+    return l;
+  }();
+  return library;
+}
+
 }  // namespace
 
+bool osmesa_library_present() {
+  static const bool present = [] {
+    void* handle = open_osmesa();
+    if (handle != nullptr) dlclose(handle);
+    return handle != nullptr;
+  }();
+  return present;
+}
+
 OsmesaContext::OsmesaContext() : placeholder_buffer_(kPlaceholderSize * kPlaceholderSize * 4, 0) {
+  const OsmesaLibrary& osmesa = osmesa_library();
   choose_llvmpipe_threads();
   keep_heap_slack_for_llvmpipe();
   const int attributes[] = {OSMESA_FORMAT,
@@ -63,7 +115,7 @@ OsmesaContext::OsmesaContext() : placeholder_buffer_(kPlaceholderSize * kPlaceho
                             OSMESA_CONTEXT_MINOR_VERSION,
                             5,
                             0};
-  OSMesaContext context = OSMesaCreateContextAttribs(attributes, nullptr);
+  OSMesaContext context = osmesa.create_context(attributes, nullptr);
   if (context == nullptr) {
     throw std::runtime_error(
         "millfire render: OSMesa could not create an OpenGL 4.5 core context "
@@ -74,24 +126,18 @@ OsmesaContext::OsmesaContext() : placeholder_buffer_(kPlaceholderSize * kPlaceho
 }
 
 OsmesaContext::~OsmesaContext() {
-  if (context_ != nullptr) OSMesaDestroyContext(static_cast<OSMesaContext>(context_));
+  if (context_ != nullptr) osmesa_library().destroy_context(static_cast<OSMesaContext>(context_));
 }
 
 void OsmesaContext::make_current() {
-  if (!OSMesaMakeCurrent(static_cast<OSMesaContext>(context_), placeholder_buffer_.data(), GL_UNSIGNED_BYTE,
-                         kPlaceholderSize, kPlaceholderSize)) {
+  const OsmesaLibrary& osmesa = osmesa_library();
+  if (!osmesa.make_current(static_cast<OSMesaContext>(context_), placeholder_buffer_.data(), GL_UNSIGNED_BYTE,
+                           kPlaceholderSize, kPlaceholderSize)) {
     throw std::runtime_error("millfire render: OSMesaMakeCurrent failed");
   }
+  use_gl_functions_of(osmesa.get_proc_address, "OSMesa");
 }
 
-std::string OsmesaContext::description() const {
-  auto text = [](GLenum name) {
-    const GLubyte* value = glGetString(name);
-    return value != nullptr ? std::string(reinterpret_cast<const char*>(value)) : std::string("?");
-  };
-  return text(GL_RENDERER) + " / " + text(GL_VERSION);
-}
-
-std::unique_ptr<GlContext> make_offscreen_gl_context() { return std::make_unique<OsmesaContext>(); }
+std::string OsmesaContext::description() const { return gl_description(); }
 
 }  // namespace millfire::render

@@ -1,4 +1,4 @@
-// GlContext backed by Mesa's off-screen library (llvmpipe on this machine).
+// GlContext backed by Mesa's off-screen library (llvmpipe), opened at run time.
 #pragma once
 
 #include <vector>
@@ -6,6 +6,9 @@
 #include "gl_context.hpp"
 
 namespace millfire::render {
+
+// Whether libOSMesa can be opened here (checked once).
+bool osmesa_library_present();
 
 class OsmesaContext final : public GlContext {
  public:

@@ -23,7 +23,7 @@ log() { echo "[bootstrap] $*"; }
 
 # ---- Debian packages -------------------------------------------------------
 packages=(build-essential cmake ninja-build pkg-config git xz-utils dpkg-dev python3
-  libeigen3-dev libpng-dev zlib1g-dev libosmesa6-dev libgl-dev
+  libeigen3-dev libpng-dev zlib1g-dev libosmesa6-dev libgl-dev libegl-dev libegl-mesa0
   libgtest-dev googletest libbenchmark-dev libtomlplusplus-dev libcli11-dev libfmt-dev
   ffmpeg gnuplot-nox openmpi-bin libopenmpi-dev clang-format)
 missing=()

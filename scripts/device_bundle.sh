@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Packs the CUDA variant for a bare GPU machine (an NVIDIA driver, no Debian packages, a
-# glibc of unknown age): the millfire, test and benchmark binaries, the shared libraries
+# glibc of unknown age): the millfire, test and benchmark binaries (the render benchmark
+# too: its EGL backend opens the machine's libEGL.so.1, never bundled), the shared libraries
 # they need beyond glibc (libstdc++, libgomp, fmt, ...), and this machine's glibc with its
 # loader apart in lib/glibc, which scripts/gpu_check.sh uses when the machine's own glibc
 # is older than the one the binaries were linked against. The source tree (configs/,
@@ -12,7 +13,8 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build-cuda}
 bundle=${2:-$root/device-bundle}
 rm -rf "$bundle"; mkdir -p "$bundle/bin" "$bundle/lib/glibc"
-for exe in core/millfire tests/millfire_tests benchmarks/millfire_step_benchmark; do
+for exe in core/millfire tests/millfire_tests benchmarks/millfire_step_benchmark \
+  benchmarks/render/millfire_render_benchmark; do
   [[ -x "$build/$exe" ]] || { echo "device_bundle: $build/$exe missing (run scripts/build_cuda.sh first)" >&2; exit 1; }
   cp "$build/$exe" "$bundle/bin/"
   strip --strip-unneeded "$bundle/bin/$(basename "$exe")"

@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # The GPU check: run on a GPU machine from the repository root, with a bundle made by
-# scripts/device_bundle.sh, it writes everything under OUT (five files):
+# scripts/device_bundle.sh, it writes everything under OUT (six files):
 #   check.log            every stage's output and its verdict (the probe, the kernel launches
 #                        and host copies per step), and a closing summary
 #   equivalence.xml      CUDA run twice, and CUDA against Serial (gtest XML)
 #   tests.xml            the rest of the CUDA build's test suite, every backend (gtest XML)
 #   step_benchmark.json  the step benchmark: CUDA and OpenMP on all cores, N = 5e3 to 2e6
 #   paper_summary.json   the paper's case on CUDA for 0.1 s
+#   render_benchmark.json  the off-screen camera through EGL (render.backend = "egl"): the
+#                        GPU's driver where there is one, Mesa's llvmpipe elsewhere
 # Each stage runs under its own time limit (550 s in all, inside the device's 10-minute
 # command) and the next runs whatever the last gave; the summary names the stages that
 # failed, and the exit code is their count.
@@ -69,7 +71,7 @@ fi
 # A wrapper per binary that starts it the same way (the CLI tests start millfire too).
 bin="$scratch/wrappers"
 mkdir -p "$bin"
-for exe in millfire millfire_tests millfire_step_benchmark; do
+for exe in millfire millfire_tests millfire_step_benchmark millfire_render_benchmark; do
   printf '#!/usr/bin/env bash\nexec %s "%s" "$@"\n' "${launcher[*]}" "$bundle/bin/$exe" > "$bin/$exe"
   chmod +x "$bin/$exe"
 done
@@ -87,12 +89,19 @@ say "millfire GPU check, $(date -u '+%Y-%m-%d %H:%M UTC'), commit $(git -C "$roo
 stage machine 30 bash -c 'uname -a; nproc; free -g | sed -n 1,2p; ldd --version | sed -n 1p; nvidia-smi || echo "no nvidia-smi"'
 stage bundle 30 bash -o pipefail -c "millfire backends && millfire_tests --gtest_list_tests | tail -n 3 &&
   millfire_step_benchmark --help | sed -n 1,3p"
+if ((dry)); then
+  stage render_egl 20 millfire_render_benchmark --backend egl --frames-small 5 --frames-large 1 --size 256 \
+    --out "$scratch/render" --json "$out/render_benchmark.json"
+else
+  stage render_egl 20 millfire_render_benchmark --backend egl --frames-small 100 --frames-large 10 \
+    --out "$scratch/render" --json "$out/render_benchmark.json"
+fi
 if ((dry && has_cuda)); then
   say "dry run with a CUDA bundle: the stages that need a GPU are left out"
 else
   stage probe 60 millfire backends --probe
-  stage equivalence 90 millfire_tests --gtest_filter='BackendEquivalence.*' --gtest_output="xml:$out/equivalence.xml"
-  stage tests 140 millfire_tests --gtest_filter='-BackendEquivalence.*' --gtest_output="xml:$out/tests.xml"
+  stage equivalence 85 millfire_tests --gtest_filter='BackendEquivalence.*' --gtest_output="xml:$out/equivalence.xml"
+  stage tests 125 millfire_tests --gtest_filter='-BackendEquivalence.*' --gtest_output="xml:$out/tests.xml"
   if ((dry)); then
     stage step_benchmark 300 millfire_step_benchmark --backends "$gpu" --sizes "$sizes" --threads-list "$threads" --steps 40 \
       --work 1e5 --config-dir "$root/configs" --json "$out/step_benchmark.json"

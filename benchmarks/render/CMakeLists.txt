@@ -1,4 +1,4 @@
-# Needs the renderer (MILLFIRE_ENABLE_RENDER, OSMesa found).
+# Needs the renderer (MILLFIRE_ENABLE_RENDER, OSMesa's headers found).
 if(NOT TARGET millfire_render)
   return()
 endif()

@@ -284,6 +284,9 @@ void visit(Visitor& v, RunConfig& c) {
   v.section("render", "high-speed-camera footage (render/, docs/model.md section 11)");
   v.boolean("enabled", c.render.enabled, "render footage while the run goes");
   v.boolean("movies", c.render.movies, "also encode an MP4 per camera where ffmpeg is on the PATH");
+  v.choice("backend", c.render.backend, {"osmesa", "egl"},
+           "OpenGL context: osmesa (Mesa's llvmpipe on the CPU) or egl (a GPU's driver, headless; Mesa's llvmpipe "
+           "where there is none)");
   v.real("start_time_s", c.render.start_time, 1, within(0, 1e6), "footage starts (s)");
   v.real("end_time_s", c.render.end_time, 1, above(0, 1e30), "footage ends (s)");
   v.cameras(c.render.cameras_toml);

@@ -182,11 +182,12 @@ struct OutputParams {
 };
 
 struct RenderParams {
-  bool enabled = true;       // footage from the running simulation
-  bool movies = true;        // MP4 per camera where ffmpeg is on the PATH
-  double start_time = 0.95;  // s: footage window (default: the combustion window)
-  double end_time = 1e30;    // s: until the end of the run
-  std::string cameras_toml;  // the [[render.camera]] array as TOML text, parsed by render/
+  bool enabled = true;             // footage from the running simulation
+  bool movies = true;              // MP4 per camera where ffmpeg is on the PATH
+  std::string backend = "osmesa";  // OpenGL context: "osmesa" or "egl"
+  double start_time = 0.95;        // s: footage window (default: the combustion window)
+  double end_time = 1e30;          // s: until the end of the run
+  std::string cameras_toml;        // the [[render.camera]] array as TOML text, parsed by render/
 };
 
 struct RunConfig {

@@ -72,7 +72,8 @@ class FootageObserver final : public RunObserver {
  public:
   bool renders() const override { return true; }
   FootageObserver(const RunConfig& c, const VialMotion& motion, const std::filesystem::path& dir)
-      : config_(c), cameras_(cameras_of(c, motion)), recorder_(cameras_, dir, c.render.movies) {}
+      : config_(c), cameras_(cameras_of(c, motion)),
+        recorder_(cameras_, dir, c.render.movies, render::gl_backend_named(c.render.backend)) {}
   double next_time() const override {
     const double t = recorder_.next_frame_time();
     const double next = std::isfinite(t) ? t : config_.render.start_time;
@@ -139,7 +140,7 @@ std::unique_ptr<RunObserver> make_footage_observer(const RunConfig& config, cons
   if (!config.render.enabled) return nullptr;
   return std::make_unique<FootageObserver>(config, motion, run_dir);
 }
-bool footage_available() { return true; }
+bool footage_available() { return render::gl_backend_present(render::GlBackend::osmesa); }
 void check_cameras(const RunConfig& config) { parsed_cameras(config); }
 #else
 std::unique_ptr<RunObserver> make_footage_observer(const RunConfig& config, const VialMotion&,

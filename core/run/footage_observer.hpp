@@ -13,7 +13,7 @@ namespace millfire {
 std::unique_ptr<RunObserver> make_footage_observer(const RunConfig& config, const VialMotion& motion,
                                                    const std::filesystem::path& run_dir);
 
-bool footage_available();  // render/ compiled in
+bool footage_available();  // render/ compiled in, and the default backend (OSMesa) can be opened here
 
 // Every key of the config's cameras checked as a run checks them (ConfigError naming the
 // key), for `millfire check` and before a run's first step; nothing without a renderer.

@@ -1,9 +1,11 @@
-# Needs the renderer (MILLFIRE_ENABLE_RENDER, OSMesa found).
-if(NOT TARGET millfire_render)
+# Needs the renderer (MILLFIRE_ENABLE_RENDER, OSMesa's headers found). Not in a CUDA build:
+# render/ is host code, the same there, and its tests run in the host builds.
+if(NOT TARGET millfire_render OR Kokkos_ENABLE_CUDA)
   return()
 endif()
 add_executable(millfire_render_tests
   camera_parsing_test.cpp
+  egl_backend_test.cpp
   footage_recorder_test.cpp
   png_test_support.cpp
   png_writer_test.cpp
