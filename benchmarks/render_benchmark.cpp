@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -158,9 +159,7 @@ std::string text_argument(int argc, char** argv, const std::string& name, const 
   return fallback;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   const int small_frames = argument(argc, argv, "--frames-small", 200);
   const int large_frames = argument(argc, argv, "--frames-large", 10);
   const int size = argument(argc, argv, "--size", 1024);
@@ -247,4 +246,15 @@ int main(int argc, char** argv) {
     json << "  ]\n}\n";
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& error) {  // no GL context, a failed write: one line
+    std::fprintf(stderr, "millfire_render_benchmark: %s\n", error.what());
+    return 1;
+  }
 }
