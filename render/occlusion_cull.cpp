@@ -18,7 +18,7 @@ constexpr std::size_t kGrainsForTwoThreads = 5000;
 }  // namespace
 
 void OcclusionCull::project_and_cover(const CameraView& view, const SceneSnapshot& s, Part& part) {
-  part.cover_depth.assign(static_cast<std::size_t>(width_) * height_, std::numeric_limits<float>::infinity());
+  part.cover_depth.assign(static_cast<std::size_t>(cells_x_) * cells_y_, std::numeric_limits<float>::infinity());
   const Eigen::Matrix4f& camera_from_vial = view.camera_from_vial;
   const Eigen::Matrix4f& clip_from_camera = view.clip_from_camera;
   const float focal_x = 0.5f * static_cast<float>(width_) * std::abs(clip_from_camera(0, 0));
@@ -42,19 +42,21 @@ void OcclusionCull::project_and_cover(const CameraView& view, const SceneSnapsho
         std::max((off_x + radius) / p.near - off_x / p.depth, (off_y + radius) / p.near - off_y / p.depth);
     p.outer_px = focal_max * half_extent + kOuterMarginPx;
 
-    // Pixel centres (px + 0.5, py + 0.5) inside the inner disc, row by row.
+    // Cells whose every pixel centre (px + 0.5, py + 0.5) lies inside the inner disc, row by row.
     if (p.inner_px <= 0) continue;
-    const int py0 = std::max(0, static_cast<int>(std::ceil(p.y - p.inner_px - 0.5f)));
-    const int py1 = std::min(height_ - 1, static_cast<int>(std::floor(p.y + p.inner_px - 0.5f)));
-    for (int py = py0; py <= py1; ++py) {
-      const float dy = static_cast<float>(py) + 0.5f - p.y;
+    const float cell = static_cast<float>(kCellPx), last_centre = cell - 0.5f;
+    const int cy0 = std::max(0, static_cast<int>(std::ceil((p.y - p.inner_px - 0.5f) / cell)));
+    const int cy1 = std::min(cells_y_ - 1, static_cast<int>(std::floor((p.y + p.inner_px - last_centre) / cell)));
+    for (int cy = cy0; cy <= cy1; ++cy) {
+      const float top = static_cast<float>(cy) * cell;
+      const float dy = std::max(std::abs(top + 0.5f - p.y), std::abs(top + last_centre - p.y));
       const float span_squared = p.inner_px * p.inner_px - dy * dy;
       if (span_squared < 0) continue;
       const float span = std::sqrt(span_squared);
-      const int px0 = std::max(0, static_cast<int>(std::ceil(p.x - span - 0.5f)));
-      const int px1 = std::min(width_ - 1, static_cast<int>(std::floor(p.x + span - 0.5f)));
-      float* row = part.cover_depth.data() + static_cast<std::size_t>(py) * width_;
-      for (int px = px0; px <= px1; ++px) row[px] = std::min(row[px], p.depth);
+      const int cx0 = std::max(0, static_cast<int>(std::ceil((p.x - span - 0.5f) / cell)));
+      const int cx1 = std::min(cells_x_ - 1, static_cast<int>(std::floor((p.x + span - last_centre) / cell)));
+      float* row = part.cover_depth.data() + static_cast<std::size_t>(cy) * cells_x_;
+      for (int cx = cx0; cx <= cx1; ++cx) row[cx] = std::min(row[cx], p.depth);
     }
   }
 }
@@ -73,9 +75,10 @@ void OcclusionCull::find_visible(Part& part) const {
     if (px1 < 0 || py1 < 0 || px0 >= width_ || py0 >= height_) continue;  // outside the viewport
     const float beyond = p.near / (1 + kDepthMargin);
     bool hidden = true;
-    for (int py = std::max(0, py0); py <= std::min(height_ - 1, py1) && hidden; ++py) {
-      const float* row = cover.data() + static_cast<std::size_t>(py) * width_;
-      for (int px = std::max(0, px0); px <= std::min(width_ - 1, px1) && hidden; ++px) hidden = row[px] < beyond;
+    const int cx0 = std::max(0, px0) / kCellPx, cx1 = std::min(width_ - 1, px1) / kCellPx;
+    for (int cy = std::max(0, py0) / kCellPx; cy <= std::min(height_ - 1, py1) / kCellPx && hidden; ++cy) {
+      const float* row = cover.data() + static_cast<std::size_t>(cy) * cells_x_;
+      for (int cx = cx0; cx <= cx1 && hidden; ++cx) hidden = row[cx] < beyond;
     }
     if (!hidden) part.visible.push_back(static_cast<std::uint32_t>(i));
   }
@@ -85,6 +88,8 @@ void OcclusionCull::visible_grains(const CameraView& view, const SceneSnapshot& 
                                    std::vector<std::uint32_t>& visible) {
   width_ = view.viewport_width_px;
   height_ = view.viewport_height_px;
+  cells_x_ = (width_ + kCellPx - 1) / kCellPx;
+  cells_y_ = (height_ + kCellPx - 1) / kCellPx;
   const std::size_t grains = s.powder_position.size();
   projected_.resize(grains);
   const bool two_threads = grains >= kGrainsForTwoThreads && std::thread::hardware_concurrency() >= 2;

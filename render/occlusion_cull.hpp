@@ -2,11 +2,12 @@
 // impostors. llvmpipe pays for every sphere it sets up, bins and shades,
 // seen or not; in a dense bed most are hidden behind the grains in front.
 //
-// A cover image of the viewport keeps, per pixel, the nearest eye depth at
-// which some grain surely covers the pixel's centre: a grain's disc of
+// A cover image of the viewport keeps, per cell of kCellPx x kCellPx pixels,
+// the nearest eye depth at which some grain surely covers every pixel centre
+// of the cell: a grain's disc of
 // radius f r / d around its projected centre (d its eye depth) lies inside
 // its outline, and every ray through that disc meets the sphere nearer than
-// d. A grain whose nearest point lies beyond the cover depth of every pixel
+// d. A grain whose nearest point lies beyond the cover depth of every cell
 // its outline can touch is hidden: GL's depth test would reject each of its
 // fragments. Dropping it leaves the frame the same, bit for bit.
 #pragma once
@@ -21,6 +22,10 @@ namespace millfire::render {
 
 class OcclusionCull {
  public:
+  // 1 px cells: 2 px ones drop a third fewer grains of the test's bed and save 8 % of the
+  // overfull vial's frame time (render benchmark).
+  static constexpr int kCellPx = 1;
+
   // The snapshot's powder grains that may show in the view, in their order.
   // Two threads above a few thousand grains; the result does not depend on it.
   void visible_grains(const CameraView& view, const SceneSnapshot& snapshot, std::vector<std::uint32_t>& visible);
@@ -36,13 +41,13 @@ class OcclusionCull {
   };
   struct Part {
     std::size_t first, last;
-    std::vector<float> cover_depth;  // per pixel; infinity where no grain surely covers it
+    std::vector<float> cover_depth;  // per cell; infinity where no grain surely covers it
     std::vector<std::uint32_t> visible;
   };
   void project_and_cover(const CameraView& view, const SceneSnapshot& snapshot, Part& part);
   void find_visible(Part& part) const;
 
-  int width_ = 0, height_ = 0;
+  int width_ = 0, height_ = 0, cells_x_ = 0, cells_y_ = 0;
   std::vector<Projected> projected_;
   Part parts_[2];
 };
