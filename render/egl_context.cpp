@@ -8,10 +8,10 @@
 #include <EGL/eglext.h>
 #include <dlfcn.h>
 
-#include <type_traits>
 #include <vector>
 
 #include "gl.hpp"
+#include "shared_library.hpp"
 
 namespace millfire::render {
 
@@ -45,10 +45,7 @@ const EglLibrary& egl_library() {
           std::string(dlerror()) + "; render.backend = \"osmesa\" renders without it");
     }
     EglLibrary l;
-    const auto symbol = [&](auto& function, const char* name) {
-      function = reinterpret_cast<std::remove_reference_t<decltype(function)>>(dlsym(handle, name));
-      if (function == nullptr) throw std::runtime_error(std::string("millfire render: libEGL.so.1 has no ") + name);
-    };
+    const auto symbol = [&](auto& function, const char* name) { take_symbol(handle, function, name, "libEGL.so.1"); };
     symbol(l.get_proc_address, "eglGetProcAddress");
     symbol(l.get_error, "eglGetError");
     symbol(l.query_string, "eglQueryString");

@@ -4,6 +4,7 @@
 // glcorearb.h's GL 1.x function types.
 // clang-format off
 #include "gl.hpp"
+#include "shared_library.hpp"
 #include <GL/osmesa.h>
 // clang-format on
 #include <dlfcn.h>
@@ -16,7 +17,6 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
-#include <type_traits>
 
 namespace millfire::render {
 
@@ -72,10 +72,7 @@ const OsmesaLibrary& osmesa_library() {
           "could not be opened; render.backend = \"egl\" renders through a GPU's driver or Mesa's EGL");
     }
     OsmesaLibrary l;
-    const auto symbol = [&](auto& function, const char* name) {
-      function = reinterpret_cast<std::remove_reference_t<decltype(function)>>(dlsym(handle, name));
-      if (function == nullptr) throw std::runtime_error(std::string("millfire render: libOSMesa has no ") + name);
-    };
+    const auto symbol = [&](auto& function, const char* name) { take_symbol(handle, function, name, "libOSMesa"); };
     symbol(l.create_context, "OSMesaCreateContextAttribs");
     symbol(l.destroy_context, "OSMesaDestroyContext");
     symbol(l.make_current, "OSMesaMakeCurrent");

@@ -40,15 +40,6 @@ CameraSpec lit_camera(bool colour) {
   return camera;
 }
 
-Image render_once(SceneRenderer& renderer, const CameraSpec& camera, const SceneSnapshot& scene) {
-  CameraFilm film(camera);
-  renderer.upload(scene);
-  renderer.render(camera, scene, film);
-  Image image;
-  renderer.read_frame(film, image);
-  return image;
-}
-
 TEST(EglBackend, GivesOsmesasFramesBitForBit) {
   const SceneSnapshot coarse = mixed_scene(0.0008f), fine = mixed_scene(0.0001f);
   std::vector<Image> through_osmesa;
@@ -63,7 +54,7 @@ TEST(EglBackend, GivesOsmesasFramesBitForBit) {
     std::size_t k = 0;
     for (bool colour : {false, true})
       for (const SceneSnapshot* scene : {&coarse, &fine}) {
-        const Image image = render_once(renderer, lit_camera(colour), *scene);
+        const Image image = render_frame_with(renderer, lit_camera(colour), *scene);
         EXPECT_TRUE(image.pixels == through_osmesa[k].pixels) << "colour " << colour << ", scene " << k % 2;
         ++k;
       }

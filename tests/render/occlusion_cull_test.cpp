@@ -13,15 +13,6 @@
 namespace millfire::render::testing {
 namespace {
 
-Image render_with(SceneRenderer& renderer, const CameraSpec& camera, const SceneSnapshot& scene) {
-  CameraFilm film(camera);
-  renderer.upload(scene);
-  renderer.render(camera, scene, film);
-  Image image;
-  renderer.read_frame(film, image);
-  return image;
-}
-
 // 22,000 grains of 1 mm at random in a bed 11 mm deep at the vial's bottom
 // (they may overlap: only the picture matters here), a fifth of them
 // burning, and the ball on them.
@@ -56,7 +47,7 @@ TEST(OcclusionCull, DroppingHiddenGrainsLeavesTheFrameTheSame) {
   CameraSpec close = test_camera({0.01, 0, 0.03}, {0.01, 0, -0.01}, {0, 1, 0}, 40, 256);  // grains cut by the edge
   close.ambient = 0.3;
   for (const View& view : {View{"overhead", overhead}, View{"oblique", oblique}, View{"close", close}}) {
-    const Image a = render_with(assisted, view.camera, scene), b = render_with(plain, view.camera, scene);
+    const Image a = render_frame_with(assisted, view.camera, scene), b = render_frame_with(plain, view.camera, scene);
     ASSERT_NE(assisted.powder_style(camera_view(view.camera, scene)), SpherePass::PowderStyle::plain_points)
         << view.name;
     long differ = 0;

@@ -27,15 +27,6 @@ CameraSpec overhead_camera(double ambient, double diffuse, bool colour = false) 
   return camera;
 }
 
-Image render_with(SceneRenderer& renderer, const CameraSpec& camera, const SceneSnapshot& scene) {
-  CameraFilm film(camera);
-  renderer.upload(scene);
-  renderer.render(camera, scene, film);
-  Image image;
-  renderer.read_frame(film, image);
-  return image;
-}
-
 // 30,000 grains of 0.1-0.2 mm at random in the vial, a third of them hot, and the ball.
 SceneSnapshot fine_powder() {
   SceneSnapshot scene = empty_scene();
@@ -63,7 +54,7 @@ TEST(PlainPoints, CpuAndGlGiveTheSameFrame) {
   SceneRenderer cpu(CpuAssist::on), in_gl(CpuAssist::off);
   for (bool colour : {false, true}) {
     const CameraSpec camera = overhead_camera(0.3, 0.5, colour);
-    const Image a = render_with(cpu, camera, scene), b = render_with(in_gl, camera, scene);
+    const Image a = render_frame_with(cpu, camera, scene), b = render_frame_with(in_gl, camera, scene);
     ASSERT_EQ(cpu.powder_style(camera_view(camera, scene)), SpherePass::PowderStyle::plain_points);
     ASSERT_EQ(a.pixels.size(), b.pixels.size());
     long differ = 0, lit = 0;
@@ -102,7 +93,7 @@ TEST(PlainPoints, GrainsGiveTheLightOfTheirDiscs) {
     }
     for (CpuAssist where : {CpuAssist::on, CpuAssist::off}) {
       SceneRenderer renderer(where);
-      const double mean = (total_signal(render_with(renderer, camera, small)) - outline) / small_discs_px;
+      const double mean = (total_signal(render_frame_with(renderer, camera, small)) - outline) / small_discs_px;
       ASSERT_EQ(renderer.powder_style(camera_view(camera, small)), SpherePass::PowderStyle::plain_points);
       EXPECT_NEAR(mean / mean_over_disc, 1, 0.03)
           << "ambient " << ambient << ", diffuse " << diffuse << (where == CpuAssist::on ? ", cpu" : ", gl");

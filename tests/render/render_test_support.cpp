@@ -26,7 +26,10 @@ SharedGl& shared_gl() {
 SceneRenderer& shared_renderer() { return shared_gl().renderer; }
 
 Image render_frame(const CameraSpec& camera, const SceneSnapshot& snapshot) {
-  SceneRenderer& renderer = shared_renderer();
+  return render_frame_with(shared_renderer(), camera, snapshot);
+}
+
+Image render_frame_with(SceneRenderer& renderer, const CameraSpec& camera, const SceneSnapshot& snapshot) {
   CameraFilm film(camera);
   renderer.upload(snapshot);
   renderer.render(camera, snapshot, film);

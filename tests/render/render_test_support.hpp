@@ -14,6 +14,8 @@ SceneRenderer& shared_renderer();
 
 // Renders snapshot once with camera (no time stamp) and reads the frame back.
 Image render_frame(const CameraSpec& camera, const SceneSnapshot& snapshot);
+// The same with a renderer of the test's own (its context current).
+Image render_frame_with(SceneRenderer& renderer, const CameraSpec& camera, const SceneSnapshot& snapshot);
 
 // A lab camera at eye looking at target, 256x256, no ambient light.
 CameraSpec test_camera(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Eigen::Vector3d& up,
