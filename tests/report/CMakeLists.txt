@@ -1,5 +1,10 @@
 # The measurements of docs/model.md section 8 (axial histograms, pyrometers, steady flow) and
-# `millfire report`. Host code only: no Kokkos session is needed.
+# `millfire report`. Host code only: no Kokkos session is needed. Not in a CUDA build: the
+# code is the same there, its tests run in the host builds, and the device bundle leaves
+# them out.
+if(Kokkos_ENABLE_CUDA)
+  return()
+endif()
 set(sources
   axial_histogram_test.cpp
   pyrometer_test.cpp
