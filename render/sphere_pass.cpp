@@ -129,15 +129,19 @@ void SpherePass::upload(const SceneSnapshot& s) {
   glBindBuffer(GL_ARRAY_BUFFER, 0);
 }
 
-void SpherePass::upload_powder(const SceneSnapshot& s) {
-  const std::size_t powder = s.powder_position.size();
-  reserve(powder_, powder);
-  if (powder > 0) {
-    upload_floats(powder_.position, s.powder_position.data(), powder * 3 * sizeof(float));
-    upload_floats(powder_.radius, s.powder_radius.data(), powder * sizeof(float));
-    upload_floats(powder_.temperature, s.powder_temperature.data(), powder * sizeof(float));
+void SpherePass::fill_powder(const Eigen::Vector3f* position, const float* radius, const float* temperature,
+                             std::size_t count) {
+  reserve(powder_, count);
+  if (count > 0) {
+    upload_floats(powder_.position, position, count * 3 * sizeof(float));
+    upload_floats(powder_.radius, radius, count * sizeof(float));
+    upload_floats(powder_.temperature, temperature, count * sizeof(float));
   }
   glBindBuffer(GL_ARRAY_BUFFER, 0);
+}
+
+void SpherePass::upload_powder(const SceneSnapshot& s) {
+  fill_powder(s.powder_position.data(), s.powder_radius.data(), s.powder_temperature.data(), s.powder_position.size());
   powder_on_gl_ = true;
 }
 
@@ -152,13 +156,7 @@ std::size_t SpherePass::upload_visible_powder(const CameraView& view, const Scen
     visible_radius_[k] = s.powder_radius[i];
     visible_temperature_[k] = s.powder_temperature[i];
   }
-  reserve(powder_, visible_.size());
-  if (!visible_.empty()) {
-    upload_floats(powder_.position, visible_position_.data(), visible_.size() * 3 * sizeof(float));
-    upload_floats(powder_.radius, visible_radius_.data(), visible_.size() * sizeof(float));
-    upload_floats(powder_.temperature, visible_temperature_.data(), visible_.size() * sizeof(float));
-  }
-  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  fill_powder(visible_position_.data(), visible_radius_.data(), visible_temperature_.data(), visible_.size());
   powder_on_gl_ = false;  // powder_ holds this view's grains only
   return visible_.size();
 }

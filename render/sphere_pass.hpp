@@ -74,6 +74,8 @@ class SpherePass {
   void create(SphereBuffers& buffers, bool with_temperature);
   void reserve(SphereBuffers& buffers, std::size_t count);
   void use(const ImpostorProgram& impostor, const CameraView& view, const CameraSpec& camera) const;
+  // Fills powder_ with count grains.
+  void fill_powder(const Eigen::Vector3f* position, const float* radius, const float* temperature, std::size_t count);
   void upload_powder(const SceneSnapshot& snapshot);
   // Uploads the grains that may show in the view; returns their count.
   std::size_t upload_visible_powder(const CameraView& view, const SceneSnapshot& snapshot);
