@@ -37,13 +37,8 @@ struct EglLibrary {
 
 const EglLibrary& egl_library() {
   static const EglLibrary library = [] {
-    void* handle = dlopen("libEGL.so.1", RTLD_NOW | RTLD_LOCAL);
-    if (handle == nullptr) {
-      throw std::runtime_error(
-          "millfire render: render.backend = \"egl\" needs libEGL.so.1 (a GPU driver's, or Debian's libegl1 with "
-          "libegl-mesa0), which could not be opened: " +
-          std::string(dlerror()) + "; render.backend = \"osmesa\" renders without it");
-    }
+    void* handle = open_first_library({"libEGL.so.1"});
+    if (handle == nullptr) throw std::runtime_error("millfire render: " + egl_missing());
     EglLibrary l;
     const auto symbol = [&](auto& function, const char* name) { take_symbol(handle, function, name, "libEGL.so.1"); };
     symbol(l.get_proc_address, "eglGetProcAddress");
@@ -98,13 +93,11 @@ std::vector<std::pair<EGLDisplay, std::string>> candidate_displays(const EglLibr
 
 }  // namespace
 
-bool egl_library_present() {
-  static const bool present = [] {
-    void* handle = dlopen("libEGL.so.1", RTLD_NOW | RTLD_LOCAL);
-    if (handle != nullptr) dlclose(handle);
-    return handle != nullptr;
-  }();
-  return present;
+std::string egl_missing() {
+  static const bool present = library_opens({"libEGL.so.1"});
+  return present ? ""
+                 : "render.backend = \"egl\" needs libEGL.so.1 (a GPU driver's, or Debian's libegl1 with "
+                   "libegl-mesa0), which this machine lacks; render.backend = \"osmesa\" renders without it";
 }
 
 EglContext::EglContext() {
@@ -183,13 +176,12 @@ std::string EglContext::description() const { return gl_description() + " (" + p
 
 namespace millfire::render {
 
-bool egl_library_present() { return false; }
-
-EglContext::EglContext() {
-  throw std::runtime_error(
-      "millfire render: render.backend = \"egl\": this millfire was built without EGL's headers (Debian package "
-      "libegl-dev; then build again); render.backend = \"osmesa\" renders without them");
+std::string egl_missing() {
+  return "render.backend = \"egl\": this millfire was built without EGL's headers (Debian package libegl-dev; "
+         "then build again); render.backend = \"osmesa\" renders without them";
 }
+
+EglContext::EglContext() { throw std::runtime_error("millfire render: " + egl_missing()); }
 EglContext::~EglContext() = default;
 void EglContext::make_current() {}
 std::string EglContext::description() const { return "EGL (not built)"; }

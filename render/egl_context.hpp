@@ -10,8 +10,8 @@
 
 namespace millfire::render {
 
-// Whether libEGL.so.1 can be opened here (checked once).
-bool egl_library_present();
+// Empty where libEGL.so.1 opens here (checked once), else why this backend cannot run.
+std::string egl_missing();
 
 class EglContext final : public GlContext {
  public:

@@ -13,8 +13,8 @@ GlBackend gl_backend_named(const std::string& name) {
   throw std::invalid_argument("render.backend = \"" + name + "\": must be \"osmesa\" or \"egl\"");
 }
 
-bool gl_backend_present(GlBackend backend) {
-  return backend == GlBackend::egl ? egl_library_present() : osmesa_library_present();
+std::string gl_backend_missing(GlBackend backend) {
+  return backend == GlBackend::egl ? egl_missing() : osmesa_missing();
 }
 
 std::unique_ptr<GlContext> make_offscreen_gl_context(GlBackend backend) {

@@ -15,9 +15,10 @@ enum class GlBackend { osmesa, egl };
 // "osmesa" or "egl" (render.backend); throws std::invalid_argument otherwise.
 GlBackend gl_backend_named(const std::string& name);
 
-// Whether the backend's library can be opened here (libOSMesa, libEGL);
-// making a context may still fail (EGL without a display).
-bool gl_backend_present(GlBackend backend);
+// Empty where the backend's library opens here (libOSMesa, libEGL), else one
+// line on why the backend cannot run and what to choose instead. Making a
+// context may still fail (EGL without a display).
+std::string gl_backend_missing(GlBackend backend);
 
 class GlContext {
  public:

@@ -57,20 +57,12 @@ struct OsmesaLibrary {
   decltype(&OSMesaGetProcAddress) get_proc_address = nullptr;
 };
 
-void* open_osmesa() {
-  for (const char* name : {"libOSMesa.so.8", "libOSMesa.so.6", "libOSMesa.so"})
-    if (void* handle = dlopen(name, RTLD_NOW | RTLD_LOCAL)) return handle;
-  return nullptr;
-}
+const std::initializer_list<const char*> kOsmesaNames = {"libOSMesa.so.8", "libOSMesa.so.6", "libOSMesa.so"};
 
 const OsmesaLibrary& osmesa_library() {
   static const OsmesaLibrary library = [] {
-    void* handle = open_osmesa();
-    if (handle == nullptr) {
-      throw std::runtime_error(
-          "millfire render: render.backend = \"osmesa\" needs libOSMesa.so.8 (Debian package libosmesa6), which "
-          "could not be opened; render.backend = \"egl\" renders through a GPU's driver or Mesa's EGL");
-    }
+    void* handle = open_first_library(kOsmesaNames);
+    if (handle == nullptr) throw std::runtime_error("millfire render: " + osmesa_missing());
     OsmesaLibrary l;
     const auto symbol = [&](auto& function, const char* name) { take_symbol(handle, function, name, "libOSMesa"); };
     symbol(l.create_context, "OSMesaCreateContextAttribs");
@@ -84,13 +76,11 @@ const OsmesaLibrary& osmesa_library() {
 
 }  // namespace
 
-bool osmesa_library_present() {
-  static const bool present = [] {
-    void* handle = open_osmesa();
-    if (handle != nullptr) dlclose(handle);
-    return handle != nullptr;
-  }();
-  return present;
+std::string osmesa_missing() {
+  static const bool present = library_opens(kOsmesaNames);
+  return present ? ""
+                 : "render.backend = \"osmesa\" needs libOSMesa.so.8 (Debian package libosmesa6), which this "
+                   "machine lacks; render.backend = \"egl\" renders through a GPU's driver or Mesa's EGL";
 }
 
 OsmesaContext::OsmesaContext() : placeholder_buffer_(kPlaceholderSize * kPlaceholderSize * 4, 0) {

@@ -1,14 +1,15 @@
 // GlContext backed by Mesa's off-screen library (llvmpipe), opened at run time.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "gl_context.hpp"
 
 namespace millfire::render {
 
-// Whether libOSMesa can be opened here (checked once).
-bool osmesa_library_present();
+// Empty where libOSMesa opens here (checked once), else why this backend cannot run.
+std::string osmesa_missing();
 
 class OsmesaContext final : public GlContext {
  public:

@@ -4,10 +4,25 @@
 
 #include <dlfcn.h>
 
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
 
 namespace millfire::render {
+
+// The first of names that dlopen opens, or nullptr.
+inline void* open_first_library(std::initializer_list<const char*> names) {
+  for (const char* name : names)
+    if (void* handle = dlopen(name, RTLD_NOW | RTLD_LOCAL)) return handle;
+  return nullptr;
+}
+
+// Whether one of names opens here (the handle is closed again).
+inline bool library_opens(std::initializer_list<const char*> names) {
+  void* handle = open_first_library(names);
+  if (handle != nullptr) dlclose(handle);
+  return handle != nullptr;
+}
 
 // Points function at the library's symbol name; throws std::runtime_error
 // naming the library and the symbol when it has none.

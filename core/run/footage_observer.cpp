@@ -138,17 +138,14 @@ class FootageObserver final : public RunObserver {
 std::unique_ptr<RunObserver> make_footage_observer(const RunConfig& config, const VialMotion& motion,
                                                    const std::filesystem::path& run_dir) {
   if (!config.render.enabled) return nullptr;
-  const render::GlBackend backend = render::gl_backend_named(config.render.backend);
-  if (!render::gl_backend_present(backend)) {
-    fmt::print(stderr, "millfire: footage skipped: render.backend = \"{}\" needs {}, which this machine lacks ({})\n",
-               config.render.backend, backend == render::GlBackend::egl ? "libEGL.so.1" : "libOSMesa.so.8",
-               backend == render::GlBackend::egl ? "render.backend = \"osmesa\" renders on the CPU with Mesa"
-                                                 : "render.backend = \"egl\" renders through a GPU's driver");
+  const std::string missing = render::gl_backend_missing(render::gl_backend_named(config.render.backend));
+  if (!missing.empty()) {
+    fmt::print(stderr, "millfire: footage skipped: {}\n", missing);
     return nullptr;
   }
   return std::make_unique<FootageObserver>(config, motion, run_dir);
 }
-bool footage_available() { return render::gl_backend_present(render::GlBackend::osmesa); }
+bool footage_available() { return render::gl_backend_missing(render::GlBackend::osmesa).empty(); }
 void check_cameras(const RunConfig& config) { parsed_cameras(config); }
 #else
 std::unique_ptr<RunObserver> make_footage_observer(const RunConfig& config, const VialMotion&,
