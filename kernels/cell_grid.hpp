@@ -56,32 +56,37 @@ struct CellSearch {
   index_view slot_cell;      // flat cell of the slot's particle
   position_view slot_position;
 
-  // Calls visit(j, r_j) for every particle j in the 27 cells around cell (ix, iy, iz), in
-  // an order that depends only on the positions.
-  template <class Visit>
-  KOKKOS_INLINE_FUNCTION void for_each_near(int ix, int iy, int iz, Visit&& visit) const {
+  // Calls run(begin, end, first_cell, last_cell) for each of the nine rows of three cells
+  // (along x) around cell (ix, iy, iz): the slots begin .. end - 1 hold the row's particles
+  // and those of the other cells folded onto its buckets, whose slot_cell lies outside
+  // first_cell .. last_cell. In an order that depends only on the positions.
+  template <class Run>
+  KOKKOS_FORCEINLINE_FUNCTION void for_each_run(int ix, int iy, int iz, Run&& run) const {
     const int x0 = kmath::max(ix - 1, 0), x1 = kmath::min(ix + 1, shape.nx - 1);
     for (int cz = kmath::max(iz - 1, 0); cz <= kmath::min(iz + 1, shape.nz - 1); ++cz)
       for (int cy = kmath::max(iy - 1, 0); cy <= kmath::min(iy + 1, shape.ny - 1); ++cy) {
         const int first = shape.flat(x0, cy, cz), last = shape.flat(x1, cy, cz);
         const unsigned b0 = static_cast<unsigned>(first) & mask, b1 = static_cast<unsigned>(last) & mask;
         if (b0 <= b1) {
-          visit_slots(bucket_start(b0), bucket_start(b1 + 1), first, last, visit);
+          run(bucket_start(b0), bucket_start(b1 + 1), first, last);
         } else {  // the row wraps around the last bucket
-          visit_slots(bucket_start(b0), bucket_start(mask + 1), first, last, visit);
-          visit_slots(bucket_start(0), bucket_start(b1 + 1), first, last, visit);
+          run(bucket_start(b0), bucket_start(mask + 1), first, last);
+          run(bucket_start(0), bucket_start(b1 + 1), first, last);
         }
       }
   }
 
- private:
+  // Calls visit(j, r_j) for every particle j in the 27 cells around cell (ix, iy, iz), in
+  // an order that depends only on the positions.
   template <class Visit>
-  KOKKOS_INLINE_FUNCTION void visit_slots(int begin, int end, int first_cell, int last_cell, Visit& visit) const {
-    for (int a = begin; a < end; ++a) {
-      const int c = slot_cell(a);
-      if (c >= first_cell && c <= last_cell)
-        visit(slot_particle(a), Vec3{slot_position(a, 0), slot_position(a, 1), slot_position(a, 2)});
-    }
+  KOKKOS_INLINE_FUNCTION void for_each_near(int ix, int iy, int iz, Visit&& visit) const {
+    for_each_run(ix, iy, iz, [&](int begin, int end, int first_cell, int last_cell) {
+      for (int a = begin; a < end; ++a) {
+        const int c = slot_cell(a);
+        if (c >= first_cell && c <= last_cell)
+          visit(slot_particle(a), Vec3{slot_position(a, 0), slot_position(a, 1), slot_position(a, 2)});
+      }
+    });
   }
 };
 

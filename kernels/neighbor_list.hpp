@@ -17,6 +17,7 @@
 #include "escaped_grains.hpp"
 #include "grain_policy.hpp"
 #include "neighbor_list_state.hpp"
+#include "neighbor_row_fill.hpp"
 #include "spatial_order.hpp"
 
 namespace millfire {
@@ -232,28 +233,6 @@ class NeighborList {
   long kept_by_escape_check_ = 0;
 };
 
-// Grain i's row: every grain within sqrt(radius_sq) of ri (i's own slot position) written
-// from entries(first) on, into at most `capacity` places; returns how many it found.
-// Without a branch on the distance: about one candidate in six is a neighbour, and a
-// mispredicted branch per hit cost more than the search. Every candidate is written at the
-// next free place and counted only if near, so a row needs one place beyond its
-// neighbours, the scratch for the last candidate (a row whose neighbours filled it kept
-// whatever candidate came last, itself included): found + 1 > capacity means the row
-// must be searched again with more room.
-template <class MemorySpace>
-KOKKOS_INLINE_FUNCTION int fill_row(const CellSearch<MemorySpace>& cells, int i, const Vec3& ri, double radius_sq,
-                                    const Kokkos::View<int*, MemorySpace>& entries, int first, int capacity) {
-  int ix, iy, iz;
-  cells.shape.cell_coordinates(ri, ix, iy, iz);
-  int found = 0;
-  cells.for_each_near(ix, iy, iz, [&](int j, const Vec3& rj) {
-    const Vec3 d = ri - rj;
-    entries(first + (found < capacity ? found : capacity - 1)) = j;
-    found += (dot(d, d) < radius_sq) & (j != i);
-  });
-  return found;
-}
-
 template <class MemorySpace>
 template <class ExecSpace>
 void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view& position) {
@@ -313,7 +292,7 @@ void NeighborList<MemorySpace>::build(const ExecSpace& exec, const position_view
     // Over the grid's slots rather than the particle index: consecutive work items are
     // neighbours in space and read the same runs of slots.
     Kokkos::parallel_for(
-        "millfire::neighbors::build", grain_policy(exec, n), KOKKOS_LAMBDA(int a) {
+        "millfire::neighbors::build", grain_policy(exec, n), KOKKOS_LAMBDA(int a) MILLFIRE_INLINED_BODY {
           const int i = cells.slot_particle(a);
           const Vec3 ri{cells.slot_position(a, 0), cells.slot_position(a, 1), cells.slot_position(a, 2)};
           const int first = start(i), capacity = start(i + 1) - first;

@@ -12,6 +12,7 @@
 #include <random>
 #include <set>
 #include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -410,6 +411,44 @@ TYPED_TEST(NeighborListTest, CellGridHoldsEveryGrainOnce) {
       }
     }
   for (int i = 0; i < c.n; ++i) EXPECT_EQ(seen[i], 1);
+}
+
+// The host's blocked search of a row (kernels/neighbor_row_fill.hpp) writes what the
+// one-by-one search a GPU runs writes: the same count and, where the row fits, the same
+// neighbours in the same order, for rows too short by any margin and in a grid whose cells
+// outnumber its buckets (the sparse case: other cells' grains inside a run's slots).
+TEST(NeighborRowFill, TheBlockedSearchWritesTheRowsOfTheOneByOneSearch) {
+  using Host = Kokkos::DefaultHostExecutionSpace;
+  int fitting = 0, overflowing = 0;
+  for (const Case& c : cases) {
+    const Positions r = random_positions(c.n, c.half_extent, c.outside, 23);
+    ListUnderTest<Host> t(r, c.half_extent, interaction, skin);
+    const auto cells = t.list.grid().search();
+    const double radius_sq = t.list.list_radius() * t.list.list_radius();
+    if (std::string(c.name) == "sparse") {
+      EXPECT_GT(cells.shape.cell_count(), static_cast<int>(cells.mask) + 1)
+          << "a grid whose buckets hold several cells";
+    }
+    for (int a = 0; a < c.n; ++a) {
+      const int i = cells.slot_particle(a);
+      const Vec3 ri{cells.slot_position(a, 0), cells.slot_position(a, 1), cells.slot_position(a, 2)};
+      for (const int capacity : {1, 2, 3, 5, 8, 17, 64, 400}) {
+        std::vector<int> one(capacity, -7), blocked(capacity, -7);
+        const int found = detail::fill_row_one_by_one(cells, i, ri, radius_sq, one.data(), capacity);
+        ASSERT_EQ(detail::fill_row_in_blocks(cells, i, ri, radius_sq, blocked.data(), capacity), found)
+            << c.name << ", grain " << i << ", " << capacity << " places";
+        if (found + 1 > capacity) {
+          ++overflowing;
+          continue;
+        }
+        ++fitting;
+        for (int k = 0; k < found; ++k)
+          ASSERT_EQ(blocked[k], one[k]) << c.name << ", grain " << i << ", place " << k << " of " << found;
+      }
+    }
+  }
+  EXPECT_GT(fitting, 1000);
+  EXPECT_GT(overflowing, 1000);
 }
 
 }  // namespace
