@@ -55,7 +55,7 @@ bool escaped_pairs_listed(const ExecSpace& exec, const CellSearch<MemorySpace>& 
   int missing = 0;
   Kokkos::parallel_reduce(
       "millfire::neighbors::escaped_pairs", grain_policy(exec, static_cast<int>(escaped.extent(0))),
-      KOKKOS_LAMBDA(int i, int& lost) {
+      KOKKOS_LAMBDA(int i, int& lost) MILLFIRE_INLINED_BODY {
         if (!escaped(i)) return;
         const Vec3 ri{position(i, 0), position(i, 1), position(i, 2)};
         const int listed = list.size(i);

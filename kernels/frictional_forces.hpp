@@ -331,7 +331,7 @@ void add_partner_contacts(const ExecSpace& exec, const SystemState<MemorySpace>&
   const auto results = history.results;
   Kokkos::parallel_for(
       "millfire::forces::frictional_partner_contacts", grain_policy(exec, powder.size()),
-      KOKKOS_LAMBDA(int i) { results.add_to(powder, i); });
+      KOKKOS_LAMBDA(int i) MILLFIRE_INLINED_BODY { results.add_to(powder, i); });
 }
 
 template <LawSet Laws, class ExecSpace, class MemorySpace>

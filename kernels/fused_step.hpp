@@ -81,7 +81,7 @@ DisplacementBound begin_step_in(const ExecSpace& exec, const BodyViews<MemorySpa
       const PairResults<MemorySpace> results = *partners;
       Kokkos::parallel_reduce(
           "millfire::step::partners_close_kick_drift_powder", grain_policy(exec, n),
-          KOKKOS_LAMBDA(int k, DisplacementBound& moved) {
+          KOKKOS_LAMBDA(int k, DisplacementBound& moved) MILLFIRE_INLINED_BODY {
             results.add_to(powder, k);
             watch.add(moved, k, close_then_kick_drift_body<Rotating, Spinning>(powder, k, closing, terms));
           },
@@ -89,16 +89,15 @@ DisplacementBound begin_step_in(const ExecSpace& exec, const BodyViews<MemorySpa
     } else if (close_powder_first) {
       Kokkos::parallel_reduce(
           "millfire::step::close_kick_drift_powder", grain_policy(exec, n),
-          KOKKOS_LAMBDA(int k, DisplacementBound& moved) {
+          KOKKOS_LAMBDA(int k, DisplacementBound& moved) MILLFIRE_INLINED_BODY {
             watch.add(moved, k, close_then_kick_drift_body<Rotating, Spinning>(powder, k, closing, terms));
           },
           DisplacementBoundReducer(bound));
     } else {
       Kokkos::parallel_reduce(
           "millfire::step::kick_drift_powder", grain_policy(exec, n),
-          KOKKOS_LAMBDA(int k, DisplacementBound& moved) {
-            watch.add(moved, k, kick_drift_body<Rotating, Spinning>(powder, k, terms));
-          },
+          KOKKOS_LAMBDA(int k, DisplacementBound& moved)
+              MILLFIRE_INLINED_BODY { watch.add(moved, k, kick_drift_body<Rotating, Spinning>(powder, k, terms)); },
           DisplacementBoundReducer(bound));
     }
     if (balls.size() > 0)
@@ -172,14 +171,14 @@ void end_step_in(const ExecSpace& exec, const SystemState<MemorySpace>& state, c
             KOKKOS_LAMBDA(int k) { kinetics_of(reaction, what.model, what.time, k); });
     } else if (what.reaction)
       Kokkos::parallel_for(
-          "millfire::step::kick_kinetics_powder", grain_policy(exec, n), KOKKOS_LAMBDA(int k) {
+          "millfire::step::kick_kinetics_powder", grain_policy(exec, n), KOKKOS_LAMBDA(int k) MILLFIRE_INLINED_BODY {
             closing_kick_body<Rotating, Spinning>(powder, k, terms);
             kinetics_of(reaction, what.model, what.time, k);
           });
     else
       Kokkos::parallel_for(
           "millfire::step::kick_powder", grain_policy(exec, n),
-          KOKKOS_LAMBDA(int k) { closing_kick_body<Rotating, Spinning>(powder, k, terms); });
+          KOKKOS_LAMBDA(int k) MILLFIRE_INLINED_BODY { closing_kick_body<Rotating, Spinning>(powder, k, terms); });
     if (balls.size() > 0)
       Kokkos::parallel_for(
           "millfire::step::kick_impacts_balls", light_policy(exec, balls.size()), KOKKOS_LAMBDA(int b) {
