@@ -204,7 +204,7 @@ void ContactHistory<MemorySpace>::follow(const ExecSpace& exec, const NeighborRo
           const int j_was = renumbered ? order(j) : j;
           bool kept = false;
           for (int q = 0; q < places && owned; ++q) {
-            const int p = (from + q) % places;
+            const int p = from + q < places ? from + q : from + q - places;  // (from + q) mod places
             if (old_partner(first + p) == j_was) {
               // The old spring: here, or negated at the old owner's place.
               int at = first + p, bit = p;
@@ -223,7 +223,7 @@ void ContactHistory<MemorySpace>::follow(const ExecSpace& exec, const NeighborRo
                 if (k < 64) now |= std::uint64_t{1} << k;
                 kept = true;
               }
-              from = (p + 1) % places;
+              from = p + 1 < places ? p + 1 : 0;
               break;
             }
           }
