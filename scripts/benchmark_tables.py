@@ -165,18 +165,21 @@ def friction_table(doc):
     args = doc.get("args", {})
     lines = [
         "| model | KE per grain, LAMMPS (spread) | KE per grain, millfire (spread) | axial L1 between codes "
-        "| largest L1 between seeds | LAMMPS, particle-steps/s | millfire | ratio |",
-        "|---|---|---|---|---|---|---|---|",
+        "| largest L1 between seeds | LAMMPS best, particle-steps/s | millfire | ratio | by round (median) |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for model, r in doc["results"].items():
         lammps, millfire = r["codes"]["LAMMPS"], r["codes"]["millfire"]
+        rounds = ", ".join(f"{x:.2f}" for x in r["ratios_by_round"])
         lines.append(f"| {model} | {lammps['ke_mean']:.4e} J ({lammps['ke_spread']:.2g}) "
                      f"| {millfire['ke_mean']:.4e} J ({millfire['ke_spread']:.2g}) | {r['hist_l1_between']:.4f} "
-                     f"| {r['hist_l1_within']:.4f} | {lammps['speed']:.3g} | {millfire['speed']:.3g} "
-                     f"| {millfire['speed'] / lammps['speed']:.2f} |")
-    caption = (f"mu = {args.get('mu', '?'):g}, {args.get('particles', '?')} grains, seeds {args.get('seeds', '?')}, "
-               f"{args.get('steps', '?')} shaken steps after {args.get('settle', '?')} settling steps; LAMMPS on "
-               f"{args.get('lammps_procs', '?')} process(es), millfire on {args.get('threads', '?')} OpenMP "
+                     f"| {r['hist_l1_within']:.4f} | {lammps['speed']:.3g} ({lammps['best_procs']} process(es)) "
+                     f"| {millfire['speed']:.3g} | **{millfire['speed'] / lammps['speed']:.2f}** "
+                     f"| {rounds} ({r['ratio_median']:.2f}) |")
+    procs = str(args.get("lammps_procs", "?")).replace(",", ", ")
+    caption = (f"mu = {args.get('mu', '?'):g}, {args.get('particles', '?')} grains, seeds {args.get('seeds', '?')} "
+               f"(one round each: LAMMPS on {procs} process(es), then millfire), {args.get('steps', '?')} shaken steps "
+               f"after {args.get('settle', '?')} settling steps; millfire on {args.get('threads', '?')} OpenMP "
                f"threads; {doc.get('date', 'undated')}, commit {doc.get('commit', 'unknown')}, "
                f"{doc.get('cpu', 'unknown CPU')} ({doc.get('cores', '?')} cores), LAMMPS "
                f"{doc.get('lammps_version', '?')}")

@@ -76,19 +76,21 @@ def code(ke, spread, speed):
 
 COMPARISON = {"date": "2026-01-04", "commit": "0123abc", "cpu": "Some CPU", "cores": 2, "lammps_version": "29 Sep 2021",
               "args": {"mu": 0.5, "particles": 6000, "seeds": "1,2,3", "steps": 40000, "settle": 24000,
-                       "lammps_procs": 1, "threads": 2},
-              "results": {"hooke": {"codes": {"LAMMPS": code(1.7405e-6, 4.1e-9, 9.94e6),
+                       "lammps_procs": "1,2", "threads": 2},
+              "results": {"hooke": {"codes": {"LAMMPS": dict(code(1.7405e-6, 4.1e-9, 9.94e6), best_procs=2),
                                               "millfire": code(1.7416e-6, 8.4e-9, 2.2e7)},
-                                    "hist_l1_between": 0.01534, "hist_l1_within": 0.02471}}}
+                                    "hist_l1_between": 0.01534, "hist_l1_within": 0.02471,
+                                    "ratios_by_round": [2.1, 2.25, 1.5], "ratio_median": 2.1}}}
 
 
 class FrictionTable(unittest.TestCase):
-    def test_a_row_per_model_with_both_codes_and_their_ratio(self):
+    def test_a_row_per_model_with_both_codes_and_their_ratios(self):
         text = tables.friction_table(COMPARISON)
-        self.assertIn("mu = 0.5, 6000 grains, seeds 1,2,3, 40000 shaken steps after 24000 settling steps; LAMMPS on "
-                      "1 process(es), millfire on 2 OpenMP threads; 2026-01-04, commit 0123abc", text)
-        self.assertIn("| hooke | 1.7405e-06 J (4.1e-09) | 1.7416e-06 J (8.4e-09) | 0.0153 | 0.0247 | 9.94e+06 "
-                      "| 2.2e+07 | 2.21 |", text)
+        self.assertIn("mu = 0.5, 6000 grains, seeds 1,2,3 (one round each: LAMMPS on 1, 2 process(es), then "
+                      "millfire), 40000 shaken steps after 24000 settling steps; millfire on 2 OpenMP threads; "
+                      "2026-01-04, commit 0123abc", text)
+        self.assertIn("| hooke | 1.7405e-06 J (4.1e-09) | 1.7416e-06 J (8.4e-09) | 0.0153 | 0.0247 "
+                      "| 9.94e+06 (2 process(es)) | 2.2e+07 | **2.21** | 2.10, 2.25, 1.50 (2.10) |", text)
 
 
 def wall(*seconds):

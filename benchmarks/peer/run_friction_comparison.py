@@ -3,7 +3,7 @@
 
     benchmarks/peer/run_friction_comparison.py [--models hooke,hertz,hertz_tsuji] [--seeds 1,2,3]
         [--steps 40000] [--settle 24000] [--particles 6000] [--mu 0.5] [--threads 2]
-        [--lammps-procs 1] [--millfire-skin 0.4] [--lammps-skin 0.4] [--millfire PATH]
+        [--lammps-procs 1,2] [--millfire-skin 0.4] [--lammps-skin 0.4] [--millfire PATH]
         [--workdir DIR] [--json PATH]
 
 Both codes run the grains of benchmarks/peer/millfire_vial.toml (6000 grains of 0.6 mm, no
@@ -33,7 +33,11 @@ tables compare, per model, over the seeds:
     second half of the shaking): the L1 distance between the two codes' seed-averaged
     histograms beside the largest L1 distance between two seeds of one code;
   - the speed: particle-steps per second of the shaking, LAMMPS' "Loop time" against
-    millfire's stepping time (its output time taken out).
+    millfire's stepping time (its output time taken out). Each seed is a round: LAMMPS on
+    each of --lammps-procs process counts, then millfire, one after the other, so that a
+    round's runs meet nearly the same machine; the ratio is taken against LAMMPS' best
+    count, for the bests over the rounds and round by round (with its median). The
+    kinetic energies and histograms of LAMMPS are those of its first process count.
 Both take a neighbour skin of 0.4 mm by default (each code's fastest in the frictionless
 benchmark's sweep, run_peer_benchmark.sh). Needs lmp (Debian's lammps package) and a
 millfire binary; installs nothing.
@@ -45,6 +49,7 @@ import math
 import os
 import re
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -220,7 +225,7 @@ def read_millfire_snapshots(run_dir):
     return frames
 
 
-def run_lammps(model, seed, args, lammps, workdir):
+def run_lammps(model, seed, procs, args, lammps, workdir):
     dump = os.path.join(workdir, f"lmp-{model}-{seed}.dump")
     log = os.path.join(workdir, f"lmp-{model}-{seed}.log")
     cmd = ["lmp", "-in", os.path.join(HERE, "lammps_vial_friction.in"), "-log", "none", "-nocite", "-screen", log,
@@ -230,8 +235,8 @@ def run_lammps(model, seed, args, lammps, workdir):
            "-var", "dump", str(DUMP_EVERY), "-var", "dumpfile", dump]
     for k, v in lammps.items():
         cmd += ["-var", k, repr(v)]
-    if args.lammps_procs > 1:
-        cmd = ["mpirun", "-np", str(args.lammps_procs), "--allow-run-as-root", "--oversubscribe"] + cmd
+    if procs > 1:
+        cmd = ["mpirun", "-np", str(procs), "--allow-run-as-root", "--oversubscribe"] + cmd
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, env=dict(os.environ, OMP_NUM_THREADS="1"))
     loop = [l for l in open(log) if l.startswith("Loop time of")][-1].split()
     seconds, steps, atoms = float(loop[3]), int(loop[8]), int(loop[11])
@@ -285,7 +290,8 @@ def main():
     ap.add_argument("--particles", type=int, default=6000)
     ap.add_argument("--mu", type=float, default=0.5)
     ap.add_argument("--threads", type=int, default=2, help="millfire's OpenMP threads")
-    ap.add_argument("--lammps-procs", type=int, default=1, help="LAMMPS MPI processes (mpirun when above 1)")
+    ap.add_argument("--lammps-procs", default="1,2",
+                    help="LAMMPS' MPI process counts, comma-separated (mpirun above 1); its best is compared")
     ap.add_argument("--millfire-skin", type=float, default=0.4, help="millfire's neighbors.skin_mm")
     ap.add_argument("--lammps-skin", type=float, default=0.4, help="LAMMPS' neighbor skin, mm")
     ap.add_argument("--millfire", default=os.environ.get("MILLFIRE", os.path.join(HERE, "../../build/core/millfire")))
@@ -314,22 +320,31 @@ def main():
     workdir = args.workdir or tempfile.mkdtemp(prefix="friction-peer.")
     os.makedirs(workdir, exist_ok=True)
     seeds = [int(s) for s in args.seeds.split(",")]
+    process_counts = [int(p) for p in str(args.lammps_procs).split(",")]
     t_from = args.steps * DT / 2
     results = {}
     for model in args.models.split(","):
         lammps, sets = constants(model, args.mu)
-        per_code = {}
-        for code in ("LAMMPS", "millfire"):
-            runs = []
-            for seed in seeds:
-                if code == "LAMMPS":
-                    frames, speed = run_lammps(model, seed, args, lammps, workdir)
-                else:
-                    frames, speed = run_millfire(model, seed, args, sets, workdir)
-                ke, hist = observables(frames, t_from)
-                runs.append(dict(seed=seed, ke=ke, hist=hist, speed=speed))
-                print(f"{model:6} {code:9} seed {seed}: KE/grain {ke:.4e} J, {speed:.4g} particle-steps/s", flush=True)
-            per_code[code] = runs
+        per_code = {"LAMMPS": [], "millfire": []}
+        rounds = []
+        for seed in seeds:  # a round: LAMMPS at each process count, then millfire
+            lammps_speeds = {}
+            for procs in process_counts:
+                frames, speed = run_lammps(model, seed, procs, args, lammps, workdir)
+                lammps_speeds[procs] = speed
+                print(f"{model:6} LAMMPS    seed {seed}, {procs} process(es): {speed:.4g} particle-steps/s", flush=True)
+                if procs == process_counts[0]:
+                    ke, hist = observables(frames, t_from)
+                    first = dict(seed=seed, ke=ke, hist=hist)
+            best = max(lammps_speeds.values())
+            per_code["LAMMPS"].append(dict(first, speed=best, speed_by_procs=lammps_speeds))
+            frames, speed = run_millfire(model, seed, args, sets, workdir)
+            ke, hist = observables(frames, t_from)
+            per_code["millfire"].append(dict(seed=seed, ke=ke, hist=hist, speed=speed))
+            rounds.append(speed / best)
+            print(f"{model:6} LAMMPS    seed {seed}: KE/grain {first['ke']:.4e} J")
+            print(f"{model:6} millfire  seed {seed}: KE/grain {ke:.4e} J, {speed:.4g} particle-steps/s; "
+                  f"round ratio {speed / best:.2f}", flush=True)
         summary = {}
         for code, runs in per_code.items():
             kes = [r["ke"] for r in runs]
@@ -342,16 +357,21 @@ def main():
         between = l1(a["mean_hist"], b["mean_hist"])
         ke_diff = abs(a["ke_mean"] - b["ke_mean"])
         spread = max(a["ke_spread"], b["ke_spread"])
+        best_by_procs = {str(p): max(r["speed_by_procs"][p] for r in per_code["LAMMPS"]) for p in process_counts}
+        a["speed_by_procs"] = best_by_procs
+        a["best_procs"] = int(max(best_by_procs, key=best_by_procs.get))
         results[model] = dict(codes=summary, ke_difference=ke_diff, ke_spread=spread, hist_l1_between=between,
-                              hist_l1_within=max(a["seed_l1"], b["seed_l1"]), constants=lammps, millfire_sets=sets)
+                              hist_l1_within=max(a["seed_l1"], b["seed_l1"]), ratios_by_round=rounds,
+                              ratio_median=statistics.median(rounds), constants=lammps, millfire_sets=sets)
         print(f"\n{model}: KE per grain  LAMMPS {a['ke_mean']:.4e} (spread {a['ke_spread']:.2e})  millfire "
               f"{b['ke_mean']:.4e} (spread {b['ke_spread']:.2e})  difference {ke_diff:.2e} "
               f"({'within' if ke_diff <= spread else 'beyond'} the spread)")
         print(f"{model}: axial histograms, mean L1 over {PHASES} phases: between the codes {between:.4f}, between "
               f"two seeds of one code up to {max(a['seed_l1'], b['seed_l1']):.4f}")
-        print(f"{model}: speed  LAMMPS ({args.lammps_procs} process(es)) {a['speed']:.4g}  millfire "
-              f"({args.threads} thread(s)) {b['speed']:.4g} "
-              f"particle-steps/s  ratio {b['speed'] / a['speed']:.2f}\n", flush=True)
+        print(f"{model}: speed  LAMMPS (best: {a['best_procs']} process(es)) {a['speed']:.4g}  millfire "
+              f"({args.threads} thread(s)) {b['speed']:.4g} particle-steps/s  ratio {b['speed'] / a['speed']:.2f}; "
+              f"by round {', '.join(f'{x:.2f}' for x in rounds)} (median {statistics.median(rounds):.2f})\n",
+              flush=True)
     with open(args.json, "w") as f:
         json.dump(dict(started, args=vars(args), results=results), f, indent=1)
     return 0
