@@ -8,9 +8,9 @@
 // neighbours (the scratch for the last candidate): found + 1 > capacity means the row must
 // be searched again with more room. Places from `found` on hold nothing anybody reads.
 //
-// Two forms with one answer (tests/neighbor_row_fill_test.cpp): one candidate at a time on
-// a GPU; on the host, the slots of each run of cells (CellSearch::for_each_run) in blocks,
-// first whether each is a neighbour (a loop without a branch that the compiler
+// Two forms with one answer (tests/neighbor_list_test.cpp, NeighborRowFill): one candidate
+// at a time on a GPU; on the host, the slots of each run of cells (CellSearch::for_each_run)
+// in blocks, first whether each is a neighbour (a loop without a branch that the compiler
 // vectorises), then the block written. The distance is the same arithmetic in both.
 #include <Kokkos_Core.hpp>
 

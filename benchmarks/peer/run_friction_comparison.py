@@ -38,8 +38,8 @@ tables compare, per model, over the seeds:
     round's runs meet nearly the same machine; the ratio is taken against LAMMPS' best
     count, for the bests over the rounds and round by round (with its median). The
     kinetic energies and histograms of LAMMPS are those of its first process count.
-Both take a neighbour skin of 0.4 mm by default (each code's fastest in the frictionless
-benchmark's sweep, run_peer_benchmark.sh). Needs lmp (Debian's lammps package) and a
+Both take a neighbour skin of 0.4 mm by default (millfire with friction runs faster at 0.4 mm
+than at 0.5, its fastest without; --millfire-skin, --lammps-skin). Needs lmp (Debian's lammps package) and a
 millfire binary; installs nothing.
 """
 import argparse
