@@ -8,6 +8,7 @@
 
 #include "contact_law.hpp"
 #include "contact_traversal.hpp"
+#include "dissipation.hpp"
 #include "grain_policy.hpp"
 #include "kernel_math.hpp"
 #include "neighbor_list.hpp"
@@ -19,11 +20,14 @@ namespace millfire {
 namespace detail {
 // Force on body 1 from a contact with overlap d > 0 along n (pointing from 2 to 1);
 // shape() gives R* for Hertz's law, shape.area(d) the area for cohesion.
+// With `dissipated` on, the contact's dissipation in the step is added to it.
 template <LawSet Laws, class Shape>
 KOKKOS_INLINE_FUNCTION Vec3 pair_force(const ContactLaws& laws, PairType type, double m_star, double overlap,
-                                       Vec3 normal, Vec3 relative_velocity, const Shape& shape) {
+                                       Vec3 normal, Vec3 relative_velocity, const Shape& shape,
+                                       ContactDissipation& dissipated) {
   const double overlap_rate = -dot(relative_velocity, normal);
-  const Vec3 f = laws.normal_force<Laws>(type, m_star, overlap, overlap_rate, shape) * normal;
+  double s = 0;
+  const Vec3 f = laws.normal_force<Laws>(type, m_star, overlap, overlap_rate, shape, s, dissipated) * normal;
   if (Laws == LawSet::any && laws[type].cohesion.on())
     return f - laws.cohesion_force<Laws>(type, overlap, shape) * normal;
   return f;
@@ -36,12 +40,19 @@ KOKKOS_INLINE_FUNCTION Vec3 pair_force(const ContactLaws& laws, PairType type, d
 template <LawSet Laws>
 KOKKOS_INLINE_FUNCTION Vec3 sphere_pair_force(const ContactLaws& laws, PairType type, double m1, double m2, Vec3 d,
                                               double dist_sq, double a1, double a2, double reach,
-                                              Vec3 relative_velocity) {
+                                              Vec3 relative_velocity, ContactDissipation& dissipated) {
   const double dist = kmath::sqrt(dist_sq);
   const double total = m1 + m2;
   const double q = 1.0 / (total * dist);
   return pair_force<Laws>(laws, type, m1 * m2 * dist * q, reach - dist, (total * q) * d, relative_velocity,
-                          SphereContactShape{a1, a2, reach});
+                          SphereContactShape{a1, a2, reach}, dissipated);
+}
+template <LawSet Laws>
+KOKKOS_INLINE_FUNCTION Vec3 sphere_pair_force(const ContactLaws& laws, PairType type, double m1, double m2, Vec3 d,
+                                              double dist_sq, double a1, double a2, double reach,
+                                              Vec3 relative_velocity) {
+  ContactDissipation none;
+  return sphere_pair_force<Laws>(laws, type, m1, m2, d, dist_sq, a1, a2, reach, relative_velocity, none);
 }
 
 // Ball b's force on a grain (velocity v, radius a, mass m) at `p` from it, zero where apart
@@ -49,20 +60,28 @@ KOKKOS_INLINE_FUNCTION Vec3 sphere_pair_force(const ContactLaws& laws, PairType 
 // zero or the contact's keeps the sum's rounding that of the contacts alone.
 template <LawSet Laws, class Bodies>
 KOKKOS_INLINE_FUNCTION Vec3 ball_on_particle_at(const ContactLaws& laws, const Bodies& balls, int b,
-                                                const SpherePair& p, Vec3 v, double a, double m) {
+                                                const SpherePair& p, Vec3 v, double a, double m,
+                                                ContactDissipation& dissipated) {
   if (!p.touching()) return {};
   return sphere_pair_force<Laws>(laws, laws.for_ball<Laws>(PairType::ball_particle, b), m, balls.mass(b), p.d,
-                                 p.dist_sq, a, balls.radius(b), p.reach, v - row(balls.velocity, b));
+                                 p.dist_sq, a, balls.radius(b), p.reach, v - row(balls.velocity, b), dissipated);
 }
 
 // Ball-particle force on the particle at r (the ball gets its negative).
 template <LawSet Laws = LawSet::any, class Bodies>
 KOKKOS_INLINE_FUNCTION Vec3 ball_on_particle(const ContactLaws& laws, const Bodies& balls, int b, Vec3 r, Vec3 v,
+                                             double a, double m, ContactDissipation& dissipated) {
+  return ball_on_particle_at<Laws>(laws, balls, b, sphere_pair(r, a, balls, b), v, a, m, dissipated);
+}
+template <LawSet Laws = LawSet::any, class Bodies>
+KOKKOS_INLINE_FUNCTION Vec3 ball_on_particle(const ContactLaws& laws, const Bodies& balls, int b, Vec3 r, Vec3 v,
                                              double a, double m) {
-  return ball_on_particle_at<Laws>(laws, balls, b, sphere_pair(r, a, balls, b), v, a, m);
+  ContactDissipation none;
+  return ball_on_particle<Laws>(laws, balls, b, r, v, a, m, none);
 }
 
-// The normal forces on one body (a grain, or ball `self`), summed over its contacts.
+// The normal forces on one body (a grain, or ball `self`), summed over its contacts, and
+// the body's shares of their dissipation (kernels/dissipation.hpp) when those are on.
 template <LawSet Laws, class Bodies>
 struct NormalForceSum {
   const ContactModel& model;
@@ -73,23 +92,35 @@ struct NormalForceSum {
   Vec3 v;
   double a, m;
   Vec3 f;
+  DissipationShares dissipated;
 
   template <class Shape>
   KOKKOS_FORCEINLINE_FUNCTION void wall(WallPart, const WallContact& c, const Shape& shape) {
-    if (c.overlap > 0) f = f + pair_force<Laws>(model.laws, wall_type, m, c.overlap, c.normal, v, shape);
+    if (c.overlap <= 0) return;
+    ContactDissipation e = dissipated.contact();
+    f = f + pair_force<Laws>(model.laws, wall_type, m, c.overlap, c.normal, v, shape, e);
+    if (self < 0)
+      dissipated.add_half(GrainPartner::vial, e);
+    else
+      dissipated.add_half(BallPartner::vial, e);
   }
   KOKKOS_FORCEINLINE_FUNCTION void grain(int j, const SpherePair& p) {
+    ContactDissipation e = dissipated.contact();
     f = f + sphere_pair_force<Laws>(model.laws, PairType::particle_particle, m, powder.mass(j), p.d, p.dist_sq, a,
-                                    powder.radius(j), p.reach, v - row(powder.velocity, j));
+                                    powder.radius(j), p.reach, v - row(powder.velocity, j), e);
+    dissipated.add_half(GrainPartner::grain, e);
   }
   KOKKOS_FORCEINLINE_FUNCTION void ball(int o, const SpherePair& p) {
+    ContactDissipation e = dissipated.contact();
     if (self < 0) {  // a grain adds each ball's force, zero where apart
-      f = f + ball_on_particle_at<Laws>(model.laws, balls, o, p, v, a, m);
+      f = f + ball_on_particle_at<Laws>(model.laws, balls, o, p, v, a, m, e);
+      dissipated.add_half(GrainPartner::ball, e);
       return;
     }
     if (!p.touching()) return;
     f = f + sphere_pair_force<Laws>(model.laws, model.laws.for_balls<Laws>(self, o), m, balls.mass(o), p.d, p.dist_sq,
-                                    a, balls.radius(o), p.reach, v - row(balls.velocity, o));
+                                    a, balls.radius(o), p.reach, v - row(balls.velocity, o), e);
+    dissipated.add_half(BallPartner::ball, e);
   }
 };
 }  // namespace detail
@@ -97,33 +128,40 @@ struct NormalForceSum {
 namespace detail {
 template <LawSet Laws, class ExecSpace, class MemorySpace>
 void powder_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state,
-                   const NeighborList<MemorySpace>& neighbors, const ContactModel& model) {
+                   const NeighborList<MemorySpace>& neighbors, const ContactModel& model,
+                   const DissipationTally<MemorySpace>& tally, bool accounting) {
   const auto powder = state.powder;
   const auto balls = state.balls;
   const auto list = neighbors.rows();
+  const auto dissipated = tally.powder;
+  const DissipationShares no_shares = tally.shares(accounting);
   Kokkos::parallel_for(
       "millfire::forces::powder", grain_policy(exec, powder.size()), KOKKOS_LAMBDA(int i) MILLFIRE_INLINED_BODY {
         using namespace detail;
         NormalForceSum<Laws, BodyViews<MemorySpace>> sum{
-            model,          powder, balls, PairType::particle_vial, -1, row(powder.velocity, i), powder.radius(i),
-            powder.mass(i), {}};
+            model,          powder, balls,    PairType::particle_vial, -1, row(powder.velocity, i), powder.radius(i),
+            powder.mass(i), {},     no_shares};
         visit_grain_contacts(model.vial, powder, balls, list, i, sum);
         powder.force(i, 0) = sum.f.x;
         powder.force(i, 1) = sum.f.y;
         powder.force(i, 2) = sum.f.z;
+        sum.dissipated.add_to(dissipated, i);
       });
 }
 }  // namespace detail
 
 // Contact force on every powder particle (compiled without the Hertz branch when every law
 // is linear).
+// With `accounting` (a step's evaluation) and the tally on, each grain's shares of its
+// contacts' dissipation are added to it.
 template <class ExecSpace, class MemorySpace>
 void compute_powder_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state,
-                           const NeighborList<MemorySpace>& neighbors, const ContactModel& model) {
+                           const NeighborList<MemorySpace>& neighbors, const ContactModel& model,
+                           const DissipationTally<MemorySpace>& tally = {}, bool accounting = false) {
   if (model.laws.all_linear())
-    detail::powder_forces<LawSet::linear>(exec, state, neighbors, model);
+    detail::powder_forces<LawSet::linear>(exec, state, neighbors, model, tally, accounting);
   else
-    detail::powder_forces<LawSet::any>(exec, state, neighbors, model);
+    detail::powder_forces<LawSet::any>(exec, state, neighbors, model, tally, accounting);
 }
 
 // Scratch for the ball's share of the ball-particle forces: summed per fixed chunk of
@@ -141,10 +179,12 @@ struct BallReductionBuffer {
     return spread > 32 ? spread : 32;
   }
   int chunk = 512;
-  // (chunk, ball, xyz), and the torque's xyz after them with friction (kernels/frictional_forces.hpp)
+  // (chunk, ball, xyz), and the torque's xyz after them with friction
+  // (kernels/frictional_forces.hpp); last, the ball's share of the chunk's dissipation
+  // (kernels/dissipation.hpp) while it is accounted.
   Kokkos::View<double***, Kokkos::LayoutRight, MemorySpace> partial;
   BallReductionBuffer() = default;
-  BallReductionBuffer(int particles, int balls, int components = 3)
+  BallReductionBuffer(int particles, int balls, int components = 4)
       : chunk(chunk_for(particles)),
         partial("millfire::forces::ball_partial", (particles + chunk - 1) / chunk, balls, components) {}
 };
@@ -152,26 +192,34 @@ struct BallReductionBuffer {
 namespace detail {
 template <LawSet Laws, class ExecSpace, class MemorySpace>
 void ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state, const ContactModel& model,
-                 const BallReductionBuffer<MemorySpace>& buffer) {
+                 const BallReductionBuffer<MemorySpace>& buffer, const DissipationTally<MemorySpace>& tally,
+                 bool accounting) {
   const auto powder = state.powder;
   const auto balls = state.balls;
   const auto partial = buffer.partial;
+  const auto dissipated = tally.balls;
+  const DissipationShares no_shares = tally.shares(accounting);
   const int n_powder = powder.size(), n_balls = balls.size();
   const int chunks = static_cast<int>(partial.extent(0));
-  const int chunk = buffer.chunk;
+  const int chunk = buffer.chunk, share_column = static_cast<int>(partial.extent(2)) - 1;
   if (n_balls == 0) return;
   Kokkos::parallel_for(
       "millfire::forces::ball_powder_chunks", light_policy(exec, chunks), KOKKOS_LAMBDA(int c) {
         using namespace detail;
         for (int b = 0; b < n_balls; ++b) {
           Vec3 sum;
+          DissipationShares shares = no_shares;
           const int end = kmath::min(n_powder, (c + 1) * chunk);
-          for (int i = c * chunk; i < end; ++i)
+          for (int i = c * chunk; i < end; ++i) {
+            ContactDissipation e = shares.contact();
             sum = sum - ball_on_particle<Laws>(model.laws, balls, b, row(powder.position, i), row(powder.velocity, i),
-                                               powder.radius(i), powder.mass(i));
+                                               powder.radius(i), powder.mass(i), e);
+            shares.add_half(BallPartner::grain, e);
+          }
           partial(c, b, 0) = sum.x;
           partial(c, b, 1) = sum.y;
           partial(c, b, 2) = sum.z;
+          if (shares.on) partial(c, b, share_column) = shares.share[static_cast<int>(BallPartner::grain)];
         }
       });
   Kokkos::parallel_for(
@@ -185,10 +233,15 @@ void ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state, c
                                                          row(balls.velocity, b),
                                                          balls.radius(b),
                                                          balls.mass(b),
-                                                         {}};
+                                                         {},
+                                                         no_shares};
         visit_ball_contacts(model.vial, balls, b, sum);
         Vec3 f = sum.f;
         for (int c = 0; c < chunks; ++c) f = f + Vec3{partial(c, b, 0), partial(c, b, 1), partial(c, b, 2)};
+        if (sum.dissipated.on)
+          for (int c = 0; c < chunks; ++c)
+            sum.dissipated.share[static_cast<int>(BallPartner::grain)] += partial(c, b, share_column);
+        sum.dissipated.add_to(dissipated, b);
         balls.force(b, 0) = f.x;
         balls.force(b, 1) = f.y;
         balls.force(b, 2) = f.z;
@@ -197,13 +250,16 @@ void ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state, c
 }  // namespace detail
 
 // Contact force on every ball: from the vial, the other balls and the powder.
+// With `accounting` and the tally on, each ball's shares of its contacts' dissipation are
+// added to it.
 template <class ExecSpace, class MemorySpace>
 void compute_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state, const ContactModel& model,
-                         const BallReductionBuffer<MemorySpace>& buffer) {
+                         const BallReductionBuffer<MemorySpace>& buffer,
+                         const DissipationTally<MemorySpace>& tally = {}, bool accounting = false) {
   if (model.laws.all_linear())
-    detail::ball_forces<LawSet::linear>(exec, state, model, buffer);
+    detail::ball_forces<LawSet::linear>(exec, state, model, buffer, tally, accounting);
   else
-    detail::ball_forces<LawSet::any>(exec, state, model, buffer);
+    detail::ball_forces<LawSet::any>(exec, state, model, buffer, tally, accounting);
 }
 
 }  // namespace millfire

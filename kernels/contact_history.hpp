@@ -59,11 +59,12 @@ struct ContactHistory {
   Kokkos::View<std::uint32_t*, MemorySpace> touching;
   // The per-body tables: tangential springs first, then (EPSD) the rolling springs in the
   // same order (wall: side at 6, base at 9; per ball: from 3 balls on).
-  table_view wall;           // (grains, 6 or 12)
-  table_view ball_particle;  // (grains, 3 or 6 balls)
-  table_view ball_share;     // (grains, 6 balls): force xyz, torque xyz on ball b
-  table_view ball_wall;      // (balls, 6 or 12)
-  table_view ball_ball;      // (balls, 3 or 6 balls)
+  table_view wall;              // (grains, 6 or 12)
+  table_view ball_particle;     // (grains, 3 or 6 balls)
+  table_view ball_share;        // (grains, 6 balls): force xyz, torque xyz on ball b
+  table_view ball_dissipation;  // (grains, balls): ball b's half of the contact's dissipation, while accounted
+  table_view ball_wall;         // (balls, 6 or 12)
+  table_view ball_ball;         // (balls, 3 or 6 balls)
 
   ContactHistory() = default;
   ContactHistory(int grains, int balls, double time_step, bool rolling_springs = false)
@@ -73,6 +74,13 @@ struct ContactHistory {
         ball_share("millfire::history::ball_share", grains, 6 * balls),
         ball_wall("millfire::history::ball_wall", balls, rolling_springs ? 12 : 6),
         ball_ball("millfire::history::ball_ball", balls, (rolling_springs ? 6 : 3) * balls) {}
+
+  // The dissipation accounted (kernels/dissipation.hpp): the tables for the partners' halves,
+  // laid out from the next follow() on.
+  void account_dissipation(int grains, int balls) {
+    results.with_shares = true;
+    ball_dissipation = table_view("millfire::history::ball_dissipation", grains, balls);
+  }
 
   // Values per place of the list in pairs_in_row_order: the tangential spring, then the
   // rolling one (EPSD).
@@ -115,9 +123,9 @@ struct ContactHistory {
   // The memory of the pairs' springs and their layout (the per-body tables, which the
   // engine's state lists, aside).
   std::size_t layout_bytes() const {
-    return view_bytes(pair, start, count, partner, other_place, owned, owned_count, stretched, ball_share, rolling_pair,
-                      spare_pair, spare_rolling_pair, spare_stretched, spare_start, spare_count, spare_partner,
-                      spare_other_place, spare_owned, spare_owned_count) +
+    return view_bytes(pair, start, count, partner, other_place, owned, owned_count, stretched, ball_share,
+                      ball_dissipation, rolling_pair, spare_pair, spare_rolling_pair, spare_stretched, spare_start,
+                      spare_count, spare_partner, spare_other_place, spare_owned, spare_owned_count) +
            results.device_bytes();
   }
 

@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "cohesion_law.hpp"
+#include "dissipation.hpp"
 #include "kernel_math.hpp"
 #include "normal_law.hpp"
 #include "pair_type.hpp"
@@ -101,8 +102,23 @@ struct ContactLaws {
   template <LawSet Laws = LawSet::any, class EffectiveRadius>
   KOKKOS_INLINE_FUNCTION double normal_force(PairType t, double reduced_mass, double overlap, double overlap_rate,
                                              const EffectiveRadius& effective_radius, double& s) const {
-    const double f = (*this)[t].normal.template force<Laws>(reduced_mass, overlap, overlap_rate, effective_radius, s);
-    return (clamp_attraction && f < 0) ? 0.0 : f;
+    ContactDissipation none;
+    return normal_force<Laws>(t, reduced_mass, overlap, overlap_rate, effective_radius, s, none);
+  }
+  // The same, with the power it dissipates, (F - F_elastic) dd/dt (kernels/dissipation.hpp),
+  // added to `dissipated` while it is on. F - F_elastic is taken as F - (F_elastic +
+  // F_dashpot) + F_dashpot: the spring's product then feeds the force alone, and the force
+  // rounds as it does without the accounting.
+  template <LawSet Laws, class EffectiveRadius>
+  KOKKOS_INLINE_FUNCTION double normal_force(PairType t, double reduced_mass, double overlap, double overlap_rate,
+                                             const EffectiveRadius& effective_radius, double& s,
+                                             ContactDissipation& dissipated) const {
+    const NormalForceParts parts =
+        (*this)[t].normal.template parts<Laws>(reduced_mass, overlap, overlap_rate, effective_radius, s);
+    const double f = parts.total();
+    const double out = (clamp_attraction && f < 0) ? 0.0 : f;
+    dissipated.add_normal_power((out - f + parts.damping) * overlap_rate);
+    return out;
   }
   // The elastic energy stored at overlap d.
   template <class EffectiveRadius>

@@ -37,7 +37,8 @@ template <LawSet Laws>
 KOKKOS_FORCEINLINE_FUNCTION FrictionalForce sphere_contact(const ContactLaws& laws, PairType type, Vec3 d,
                                                            double dist_sq, double m1, double a1, Vec3 v1, Vec3 w1,
                                                            double inertia_1, double m2, double a2, Vec3 v2, Vec3 w2,
-                                                           Vec3& xi, Vec3& rolling, double dt, bool advance) {
+                                                           Vec3& xi, Vec3& rolling, double dt, bool advance,
+                                                           ContactDissipation& dissipated) {
   const double reach = a1 + a2;
   const double dist = kmath::sqrt(dist_sq), total = m1 + m2;
   const double q = 1.0 / (total * dist);
@@ -45,10 +46,10 @@ KOKKOS_FORCEINLINE_FUNCTION FrictionalForce sphere_contact(const ContactLaws& la
   const SphereContactShape effective_radius{a1, a2, reach};
   if constexpr (Laws == LawSet::linear)
     return frictional_contact_inlined<Laws>(laws, type, m1 * m2 * dist * q, reach - dist, c, effective_radius, xi,
-                                            rolling, dt, advance);
+                                            rolling, dt, advance, dissipated);
   else
     return frictional_contact<Laws>(laws, type, m1 * m2 * dist * q, reach - dist, c, effective_radius, xi, rolling, dt,
-                                    advance);
+                                    advance, dissipated);
 }
 
 // The slots of a grain's springs that may hold a non-zero value (ContactHistory::touching):
@@ -93,13 +94,14 @@ struct FrictionalBody {
 };
 
 // One wall contact of a body with its springs in row i of `springs` (marked by `bit` in
-// `touching`): out of contact they are released, in contact read, stretched and stored.
+// `touching`): out of contact they are released, in contact read, stretched and stored;
+// its dissipation into `dissipated` (kernels/dissipation.hpp).
 template <LawSet Laws, class Springs, class EffectiveRadius>
 KOKKOS_FORCEINLINE_FUNCTION void frictional_wall_contact(const ContactLaws& laws, PairType type, const WallContact& c,
                                                          const EffectiveRadius& effective_radius, FrictionalBody& body,
                                                          const Springs& springs, int i, SpringSlots slots,
                                                          std::uint32_t bit, TouchingBits& touching, double dt,
-                                                         bool advance) {
+                                                         bool advance, ContactDissipation& dissipated) {
   const bool held = touching.held(bit);
   if (c.overlap <= 0) {
     if (held && advance) slots.release(springs, i);
@@ -109,8 +111,8 @@ KOKKOS_FORCEINLINE_FUNCTION void frictional_wall_contact(const ContactLaws& laws
   Vec3 xi, rolling;
   slots.read(springs, i, held, xi, rolling);
   const ContactKinematics k{c.normal, body.v, body.a * body.w, body.w, body.inertia, 0.0};
-  const FrictionalForce out =
-      frictional_contact<Laws>(laws, type, body.m, c.overlap, k, effective_radius, xi, rolling, dt, advance);
+  const FrictionalForce out = frictional_contact<Laws>(laws, type, body.m, c.overlap, k, effective_radius, xi, rolling,
+                                                       dt, advance, dissipated);
   const bool stretched = nonzero(xi) || nonzero(rolling);
   if (advance && (held || stretched)) slots.store(springs, i, xi, rolling);
   if (advance ? stretched : held) touching.after |= bit;
@@ -132,17 +134,19 @@ struct GrainSprings {
   typename History::vector_view pair, rolling_pair;
   typename History::index_view owned, owned_count, slot, in_reach;
   decltype(PairResults<MemorySpace>::value) value;
+  decltype(PairResults<MemorySpace>::share) share;
   decltype(PairResults<MemorySpace>::reach_marks) reach_marks;
   decltype(History::stretched) stretched;
   decltype(History::touching) touching;
-  typename History::table_view wall, ball_particle, ball_share;
+  typename History::table_view wall, ball_particle, ball_share, ball_dissipation;
   double dt;
   bool rolling;
   explicit GrainSprings(const History& h)
       : pair(h.pair), rolling_pair(h.rolling_pair), owned(h.owned), owned_count(h.owned_count), slot(h.results.slot),
-        in_reach(h.results.in_reach), value(h.results.value), reach_marks(h.results.reach_marks),
-        stretched(h.stretched), touching(h.touching), wall(h.wall), ball_particle(h.ball_particle),
-        ball_share(h.ball_share), dt(h.dt), rolling(h.rolling) {}
+        in_reach(h.results.in_reach), value(h.results.value), share(h.results.share),
+        reach_marks(h.results.reach_marks), stretched(h.stretched), touching(h.touching), wall(h.wall),
+        ball_particle(h.ball_particle), ball_share(h.ball_share), ball_dissipation(h.ball_dissipation), dt(h.dt),
+        rolling(h.rolling) {}
 };
 
 // What a ball's frictional contacts read and write of the history.
@@ -169,11 +173,14 @@ struct GrainFrictionalContacts {
   TouchingBits touching;
   std::uint64_t marks, reached;          // the row's places with a spring, in reach, as left before
   std::uint64_t now = 0, reach_now = 0;  // the same, as this evaluation leaves them
+  DissipationShares dissipated;          // the grain's shares; the partners' halves left in their slots
 
   template <class EffectiveRadius>
   KOKKOS_FORCEINLINE_FUNCTION void wall(WallPart part, const WallContact& c, const EffectiveRadius& effective_radius) {
+    ContactDissipation e = dissipated.contact();
     frictional_wall_contact<Laws>(laws, PairType::particle_vial, c, effective_radius, body, springs.wall, i,
-                                  wall_slots(part, springs.rolling), wall_bit(part), touching, springs.dt, advance);
+                                  wall_slots(part, springs.rolling), wall_bit(part), touching, springs.dt, advance, e);
+    dissipated.add_half(GrainPartner::vial, e);
   }
   KOKKOS_FORCEINLINE_FUNCTION void grain_apart(int, const SpherePair&, RowPlace at) {
     const bool marked = at.k >= 64 || (marks >> at.k & 1);
@@ -193,14 +200,17 @@ struct GrainFrictionalContacts {
     Vec3 xi = marked ? row(springs.pair, place) : Vec3{};
     Vec3 rolling = marked && springs.rolling ? row(springs.rolling_pair, place) : Vec3{};
     const double aj = powder.radius(j);
+    ContactDissipation e = dissipated.contact();
     const FrictionalForce out = sphere_contact<Laws>(
         laws, PairType::particle_particle, p.d, p.dist_sq, body.m, body.a, body.v, body.w, body.inertia, powder.mass(j),
-        aj, row(powder.velocity, j), row(powder.spin, j), xi, rolling, springs.dt, advance);
+        aj, row(powder.velocity, j), row(powder.spin, j), xi, rolling, springs.dt, advance, e);
     body.add(out);
+    dissipated.add_half(GrainPartner::grain, e);
     const int s = springs.slot(place);
-    if (s >= 0) {  // on j: the force negated, the rolling torque negated, -a_j n x F_t
+    if (s >= 0) {  // on j: the force negated, the rolling torque negated, -a_j n x F_t; j's half
       store_at(springs.value, s, 0, -out.force);
       store_at(springs.value, s, 3, -out.rolling_torque - aj * out.n_cross_ft);
+      if (dissipated.on) springs.share(s) = 0.5 * e.total();
       if (k >= 64 || !(reached >> k & 1)) springs.in_reach(s) = 1;
     }
     if (k < 64) reach_now |= std::uint64_t{1} << k;
@@ -225,11 +235,14 @@ struct GrainFrictionalContacts {
     const SpringSlots slots = ball_slots(b);
     Vec3 xi, rolling;
     slots.read(springs.ball_particle, i, touching.held(bit), xi, rolling);
+    ContactDissipation e = dissipated.contact();
     const FrictionalForce out =
         sphere_contact<Laws>(laws, laws.for_ball<Laws>(PairType::ball_particle, b), p.d, p.dist_sq, body.m, body.a,
                              body.v, body.w, body.inertia, balls.mass(b), balls.radius(b), row(balls.velocity, b),
-                             row(balls.spin, b), xi, rolling, springs.dt, advance);
+                             row(balls.spin, b), xi, rolling, springs.dt, advance, e);
     body.add(out);
+    dissipated.add_half(GrainPartner::ball, e);
+    if (dissipated.on) springs.ball_dissipation(i, b) = 0.5 * e.total();  // the ball's half, for its sum
     if (advance) slots.store(springs.ball_particle, i, xi, rolling);
     store_at(springs.ball_share, i, 6 * b, -out.force);
     store_at(springs.ball_share, i, 6 * b + 3, -out.rolling_torque - balls.radius(b) * out.n_cross_ft);
@@ -237,6 +250,7 @@ struct GrainFrictionalContacts {
   }
   KOKKOS_FORCEINLINE_FUNCTION void ball_apart(int b) {
     const std::uint32_t bit = ball_touching_bit(b);
+    if (dissipated.on && bit == 0) springs.ball_dissipation(i, b) = 0;  // a ball whose sum reads every grain
     if (!touching.held(bit)) return;
     const SpringSlots slots = ball_slots(b);
     if (advance) {
@@ -262,11 +276,15 @@ struct BallFrictionalContacts {
   bool advance;
   FrictionalBody body;
   TouchingBits every_slot;
+  DissipationShares dissipated;
 
   template <class EffectiveRadius>
   KOKKOS_FORCEINLINE_FUNCTION void wall(WallPart part, const WallContact& c, const EffectiveRadius& effective_radius) {
+    ContactDissipation e = dissipated.contact();
     frictional_wall_contact<Laws>(laws, wall_type, c, effective_radius, body, springs.wall, b,
-                                  wall_slots(part, springs.rolling), wall_bit(part), every_slot, springs.dt, advance);
+                                  wall_slots(part, springs.rolling), wall_bit(part), every_slot, springs.dt, advance,
+                                  e);
+    dissipated.add_half(BallPartner::vial, e);
   }
   KOKKOS_FORCEINLINE_FUNCTION SpringSlots ball_slots(int o) const {
     return {3 * o, springs.rolling ? 3 * balls.size() + 3 * o : -1};
@@ -279,10 +297,12 @@ struct BallFrictionalContacts {
     const SpringSlots slots = ball_slots(o);
     Vec3 xi, rolling;
     slots.read(springs.ball_ball, b, true, xi, rolling);
+    ContactDissipation e = dissipated.contact();
     const FrictionalForce out = sphere_contact<Laws>(
         laws, laws.for_balls<Laws>(b, o), p.d, p.dist_sq, body.m, body.a, body.v, body.w, body.inertia, balls.mass(o),
-        balls.radius(o), row(balls.velocity, o), row(balls.spin, o), xi, rolling, springs.dt, advance);
+        balls.radius(o), row(balls.velocity, o), row(balls.spin, o), xi, rolling, springs.dt, advance, e);
     body.add(out);
+    dissipated.add_half(BallPartner::ball, e);
     if (advance) slots.store(springs.ball_ball, b, xi, rolling);
   }
 };
@@ -293,11 +313,14 @@ struct BallFrictionalContacts {
 template <LawSet Laws, class ExecSpace, class MemorySpace>
 void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state,
                               const NeighborList<MemorySpace>& neighbors, const ContactModel& model,
-                              const ContactHistory<MemorySpace>& history, bool advance) {
+                              const ContactHistory<MemorySpace>& history, bool advance,
+                              const DissipationTally<MemorySpace>& tally) {
   const auto powder = state.powder;
   const auto balls = state.balls;
   const auto list = neighbors.rows();
   const detail::GrainSprings<MemorySpace> springs(history);
+  const auto dissipated = tally.powder;
+  const DissipationShares no_shares = tally.shares(advance);
   Kokkos::parallel_for(
       "millfire::forces::frictional_powder", grain_policy(exec, powder.size()), KOKKOS_LAMBDA(int i) {
         using namespace detail;
@@ -312,40 +335,54 @@ void frictional_powder_forces(const ExecSpace& exec, const SystemState<MemorySpa
             FrictionalBody{row(powder.velocity, i), row(powder.spin, i), ai, mi, sphere_inertia(mi, ai), {}, {}},
             TouchingBits{springs.touching(i), 0},
             springs.stretched(i),
-            springs.reach_marks(i)};
+            springs.reach_marks(i),
+            0,
+            0,
+            no_shares};
         visit_owned_grain_contacts(model.vial, powder, balls, list, springs.owned, springs.owned_count, i, contacts);
         if (advance) springs.stretched(i) = contacts.now;
         springs.reach_marks(i) = contacts.reach_now;
         springs.touching(i) = contacts.touching.after;
         store_at(powder.force, i, 0, contacts.body.f);
         store_at(powder.torque, i, 0, contacts.body.torque);
+        contacts.dissipated.add_to(dissipated, i);
       });
 }
 
 // The grain-grain contacts that other grains own, added to each grain's force and torque
-// from its slots, in row order.
+// from its slots, in row order; with `accounting` and the tally on, their dissipation's
+// halves to the grain's shares.
 template <class ExecSpace, class MemorySpace>
 void add_partner_contacts(const ExecSpace& exec, const SystemState<MemorySpace>& state,
-                          const ContactHistory<MemorySpace>& history) {
+                          const ContactHistory<MemorySpace>& history, const DissipationTally<MemorySpace>& tally = {},
+                          bool accounting = false) {
   const auto powder = state.powder;
   const auto results = history.results;
+  const auto dissipated = tally.powder;
+  const bool shares = accounting && tally.on();
   Kokkos::parallel_for(
       "millfire::forces::frictional_partner_contacts", grain_policy(exec, powder.size()),
-      KOKKOS_LAMBDA(int i) MILLFIRE_INLINED_BODY { results.add_to(powder, i); });
+      KOKKOS_LAMBDA(int i) MILLFIRE_INLINED_BODY {
+        results.add_to(powder, i);
+        if (shares) results.add_shares_to(dissipated, i);
+      });
 }
 
 template <LawSet Laws, class ExecSpace, class MemorySpace>
 void frictional_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state, const ContactModel& model,
                             const ContactHistory<MemorySpace>& history, const BallReductionBuffer<MemorySpace>& buffer,
-                            bool advance) {
+                            bool advance, const DissipationTally<MemorySpace>& tally) {
   const auto powder = state.powder;
   const auto balls = state.balls;
   const auto partial = buffer.partial;
   const auto share = history.ball_share;
+  const auto ball_dissipation = history.ball_dissipation;
   const auto touching_of = history.touching;
+  const auto dissipated = tally.balls;
+  const DissipationShares no_shares = tally.shares(advance);
   const int n_powder = powder.size(), n_balls = balls.size();
   const int chunks = static_cast<int>(partial.extent(0));
-  const int chunk = buffer.chunk;
+  const int chunk = buffer.chunk, share_column = static_cast<int>(partial.extent(2)) - 1;
   const detail::BallSprings<MemorySpace> springs(history);
   if (n_balls == 0) return;
   // The grains' shares in fixed chunks, in grain order: only those of grains touching the
@@ -355,11 +392,14 @@ void frictional_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace
         const int end = kmath::min(n_powder, (c + 1) * chunk);
         for (int b = 0; b < n_balls; ++b) {
           const std::uint32_t bit = ball_touching_bit(b);
-          double sum[6] = {0, 0, 0, 0, 0, 0};
+          double sum[6] = {0, 0, 0, 0, 0, 0}, dissipation = 0;
           for (int i = c * chunk; i < end; ++i)
-            if (bit == 0 || (touching_of(i) & bit) != 0)
+            if (bit == 0 || (touching_of(i) & bit) != 0) {
               for (int q = 0; q < 6; ++q) sum[q] += share(i, 6 * b + q);
+              if (no_shares.on) dissipation += ball_dissipation(i, b);
+            }
           for (int q = 0; q < 6; ++q) partial(c, b, q) = sum[q];
+          if (no_shares.on) partial(c, b, share_column) = dissipation;
         }
       });
   Kokkos::parallel_for(
@@ -374,13 +414,18 @@ void frictional_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace
             model.laws.for_ball<Laws>(PairType::ball_vial, b),
             advance,
             FrictionalBody{row(balls.velocity, b), row(balls.spin, b), ab, mb, sphere_inertia(mb, ab), {}, {}},
-            {}};
+            {},
+            no_shares};
         visit_ball_contacts(model.vial, balls, b, contacts);
         Vec3 f = contacts.body.f, torque = contacts.body.torque;
         for (int c = 0; c < chunks; ++c) {
           f = f + Vec3{partial(c, b, 0), partial(c, b, 1), partial(c, b, 2)};
           torque = torque + Vec3{partial(c, b, 3), partial(c, b, 4), partial(c, b, 5)};
         }
+        if (contacts.dissipated.on)
+          for (int c = 0; c < chunks; ++c)
+            contacts.dissipated.share[static_cast<int>(BallPartner::grain)] += partial(c, b, share_column);
+        contacts.dissipated.add_to(dissipated, b);
         store_at(balls.force, b, 0, f);
         store_at(balls.torque, b, 0, torque);
       });
@@ -392,21 +437,24 @@ enum class PartnerContacts { added, left_to_next_kick };
 
 // Forces and torques on every body, the springs stretched over the step (advance) or only
 // read (hold: a force evaluation outside a step, as after placement or a restart).
+// With `advance` and the tally on, each body's shares of its contacts' dissipation are
+// added to it (the partners' halves of the grain pairs with the partners' contacts).
 template <class ExecSpace, class MemorySpace>
 void compute_frictional_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state,
                                const NeighborList<MemorySpace>& neighbors, const ContactModel& model,
                                const ContactHistory<MemorySpace>& history,
                                const BallReductionBuffer<MemorySpace>& buffer, HistoryUpdate update,
-                               PartnerContacts partners = PartnerContacts::added) {
+                               PartnerContacts partners = PartnerContacts::added,
+                               const DissipationTally<MemorySpace>& tally = {}) {
   const bool advance = update == HistoryUpdate::advance;
   if (model.laws.all_linear()) {
-    frictional_powder_forces<LawSet::linear>(exec, state, neighbors, model, history, advance);
-    frictional_ball_forces<LawSet::linear>(exec, state, model, history, buffer, advance);
+    frictional_powder_forces<LawSet::linear>(exec, state, neighbors, model, history, advance, tally);
+    frictional_ball_forces<LawSet::linear>(exec, state, model, history, buffer, advance, tally);
   } else {
-    frictional_powder_forces<LawSet::any>(exec, state, neighbors, model, history, advance);
-    frictional_ball_forces<LawSet::any>(exec, state, model, history, buffer, advance);
+    frictional_powder_forces<LawSet::any>(exec, state, neighbors, model, history, advance, tally);
+    frictional_ball_forces<LawSet::any>(exec, state, model, history, buffer, advance, tally);
   }
-  if (partners == PartnerContacts::added) add_partner_contacts(exec, state, history);
+  if (partners == PartnerContacts::added) add_partner_contacts(exec, state, history, tally, advance);
 }
 
 }  // namespace millfire

@@ -20,6 +20,7 @@
 
 #include "ball_impacts.hpp"
 #include "displacement_bound.hpp"
+#include "dissipation.hpp"
 #include "escaped_grains.hpp"
 #include "flag_dispatch.hpp"
 #include "grain_policy.hpp"
@@ -73,16 +74,19 @@ template <bool Rotating, bool Spinning, class ExecSpace, class MemorySpace>
 DisplacementBound begin_step_in(const ExecSpace& exec, const BodyViews<MemorySpace>& powder,
                                 const BodyViews<MemorySpace>& balls, const KickDriftTerms& terms,
                                 const ClosingKickTerms& closing, const DisplacementWatch<MemorySpace>& watch,
-                                bool close_powder_first, const PairResults<MemorySpace>* partners) {
+                                bool close_powder_first, const PairResults<MemorySpace>* partners,
+                                const DissipationTable<MemorySpace>& dissipated) {
   const int n = powder.size();
   DisplacementBound bound;
   if constexpr (!fuse_body_loops<ExecSpace>) {
     if (close_powder_first && partners) {
       const PairResults<MemorySpace> results = *partners;
+      const bool shares = dissipated.extent(0) > 0;
       Kokkos::parallel_reduce(
           "millfire::step::partners_close_kick_drift_powder", grain_policy(exec, n),
           KOKKOS_LAMBDA(int k, DisplacementBound& moved) MILLFIRE_INLINED_BODY {
             results.add_to(powder, k);
+            if (shares) results.add_shares_to(dissipated, k);
             watch.add(moved, k, close_then_kick_drift_body<Rotating, Spinning>(powder, k, closing, terms));
           },
           DisplacementBoundReducer(bound));
@@ -128,19 +132,21 @@ DisplacementBound begin_step_in(const ExecSpace& exec, const BodyViews<MemorySpa
 // the previous step left the powder's closing kick undone (EndOfStep::powder_kick) and
 // this pass does it first, at the same frame `frame` (the previous step's end); with
 // `partners` too, it first adds to each grain the frictional contacts other grains own
-// (PartnerContacts::left_to_next_kick), in the order their own pass adds them.
+// (PartnerContacts::left_to_next_kick), in the order their own pass adds them, and their
+// dissipation's halves to the grains' shares in `dissipated` (where the tally is on).
 template <class ExecSpace, class MemorySpace>
 DisplacementBound begin_step(const ExecSpace& exec, const BodyViews<MemorySpace>& powder,
                              const BodyViews<MemorySpace>& balls, const FrameTerms& frame, double dt,
                              const DisplacementWatch<MemorySpace>& watch, bool close_powder_first = false,
-                             bool spinning = false, const PairResults<MemorySpace>* partners = nullptr) {
+                             bool spinning = false, const PairResults<MemorySpace>* partners = nullptr,
+                             const DissipationTable<MemorySpace>& dissipated = {}) {
   const KickDriftTerms terms = kick_drift_terms(frame, dt);
   const ClosingKickTerms closing = closing_kick_terms(frame, dt);
   if (partners && !(spinning && close_powder_first))
     throw std::logic_error("begin_step: the partners' contacts are added only before a deferred closing kick");
   return with_flags(terms.rotating, spinning, [&](auto rotating, auto spins) {
     return detail::begin_step_in<decltype(rotating)::value, decltype(spins)::value>(
-        exec, powder, balls, terms, closing, watch, close_powder_first, partners);
+        exec, powder, balls, terms, closing, watch, close_powder_first, partners, dissipated);
   });
 }
 

@@ -22,6 +22,12 @@ enum class NormalLawKind : std::uint8_t { linear, hertz };
 // paper's case: no test of the kind inside the contact loops), or any.
 enum class LawSet { linear, any };
 
+// The force along n before any clamp, in its two parts: the spring's and the dashpot's.
+struct NormalForceParts {
+  double elastic = 0, damping = 0;
+  KOKKOS_INLINE_FUNCTION double total() const { return elastic + damping; }
+};
+
 struct LinearNormalLaw {
   double stiffness = 0;           // k_n, N/m (raw form)
   double damping = 0;             // g_n, kg/s (raw form)
@@ -32,7 +38,10 @@ struct LinearNormalLaw {
   KOKKOS_INLINE_FUNCTION double g_n(double reduced_mass) const { return damping + reduced_mass * damping_per_mass; }
   // The force along n (positive = repulsive), before any clamp.
   KOKKOS_INLINE_FUNCTION double force(double reduced_mass, double overlap, double overlap_rate) const {
-    return k_n(reduced_mass) * overlap + g_n(reduced_mass) * overlap_rate;
+    return parts(reduced_mass, overlap, overlap_rate).total();
+  }
+  KOKKOS_INLINE_FUNCTION NormalForceParts parts(double reduced_mass, double overlap, double overlap_rate) const {
+    return {k_n(reduced_mass) * overlap, g_n(reduced_mass) * overlap_rate};
   }
   KOKKOS_INLINE_FUNCTION double secant_stiffness(double reduced_mass) const { return k_n(reduced_mass); }
   KOKKOS_INLINE_FUNCTION double elastic_energy(double reduced_mass, double overlap) const {
@@ -49,7 +58,11 @@ struct HertzNormalLaw {
     return kmath::sqrt(effective_radius * overlap);
   }
   KOKKOS_INLINE_FUNCTION double force(double reduced_mass, double overlap, double overlap_rate, double s) const {
-    return stiffness * s * overlap + damping * kmath::sqrt(s * reduced_mass) * overlap_rate;
+    return parts(reduced_mass, overlap, overlap_rate, s).total();
+  }
+  KOKKOS_INLINE_FUNCTION NormalForceParts parts(double reduced_mass, double overlap, double overlap_rate,
+                                                double s) const {
+    return {stiffness * s * overlap, damping * kmath::sqrt(s * reduced_mass) * overlap_rate};
   }
   KOKKOS_INLINE_FUNCTION double secant_stiffness(double s) const { return stiffness * s; }
   // (2/5) (4/3) E* s d^2: the integral of the elastic force over the overlap.
@@ -69,11 +82,17 @@ struct NormalLaw {
   template <LawSet Laws, class EffectiveRadius>
   KOKKOS_INLINE_FUNCTION double force(double reduced_mass, double overlap, double overlap_rate,
                                       const EffectiveRadius& effective_radius, double& s) const {
+    return parts<Laws>(reduced_mass, overlap, overlap_rate, effective_radius, s).total();
+  }
+  // The same force in its spring's and its dashpot's parts.
+  template <LawSet Laws, class EffectiveRadius>
+  KOKKOS_INLINE_FUNCTION NormalForceParts parts(double reduced_mass, double overlap, double overlap_rate,
+                                                const EffectiveRadius& effective_radius, double& s) const {
     if (Laws == LawSet::any && kind == NormalLawKind::hertz) {
       s = HertzNormalLaw::contact_radius(effective_radius(), overlap);
-      return hertz.force(reduced_mass, overlap, overlap_rate, s);
+      return hertz.parts(reduced_mass, overlap, overlap_rate, s);
     }
-    return linear.force(reduced_mass, overlap, overlap_rate);
+    return linear.parts(reduced_mass, overlap, overlap_rate);
   }
   // The secant stiffness at the s that force() gave.
   template <LawSet Laws>

@@ -10,6 +10,8 @@
 //                partner's slot for it; else -1
 //   value        per slot: the force (0..2) and the torque (3..5) on the slot's grain,
 //                written while in reach
+//   share        per slot, while the dissipation is accounted (kernels/dissipation.hpp): the
+//                partner's half of the contact's dissipation in the step, written while in reach
 //   in_reach     per slot: 1 where the pair was in reach at the last evaluation, else 0
 //   reach_marks  per grain: bit k set where place k of its row (k < 64) owns a pair that
 //                was in reach at the last evaluation, so that the owner writes the
@@ -36,8 +38,10 @@ struct PairResults {
   using index_view = Kokkos::View<int*, MemorySpace>;
   index_view first, slot;
   Kokkos::View<double* [6], Kokkos::LayoutRight, MemorySpace> value;
-  index_view in_reach;  // int, not char: a char store may alias anything
+  Kokkos::View<double*, MemorySpace> share;  // empty unless with_shares
+  index_view in_reach;                       // int, not char: a char store may alias anything
   Kokkos::View<std::uint64_t*, MemorySpace> reach_marks;
+  bool with_shares = false;  // lay out `share` too (the dissipation is accounted)
 
   // The slots of a new layout of the list (`rows`, with each place's other place and each
   // row's count of owning places), no pair in reach. The Views are kept while they are
@@ -48,6 +52,7 @@ struct PairResults {
     const int n = static_cast<int>(rows.count.extent(0));
     const std::size_t places = rows.entries.extent(0), slots = places / 2 + 1;
     sized(value, slots, "millfire::pairs::value");
+    if (with_shares) sized(share, slots, "millfire::pairs::share");
     sized(first, n + 1, "millfire::pairs::first");
     sized(slot, places, "millfire::pairs::slot");
     zeroed(exec, in_reach, slots, "millfire::pairs::in_reach");
@@ -92,7 +97,17 @@ struct PairResults {
     detail::store_at(powder.torque, i, 0, torque);
   }
 
-  std::size_t device_bytes() const { return view_bytes(first, slot, value, in_reach, reach_marks); }
+  // The partners' halves of the dissipation of the contacts that other grains own, added
+  // to grain i's shares (`tally`'s grain column), in row order.
+  template <class Table>
+  KOKKOS_FORCEINLINE_FUNCTION void add_shares_to(const Table& tally, int i) const {
+    double sum = 0;
+    for (int s = first(i), end = first(i + 1); s < end; ++s)
+      if (in_reach(s)) sum += share(s);
+    if (sum != 0) tally(i, 0) += sum;
+  }
+
+  std::size_t device_bytes() const { return view_bytes(first, slot, value, share, in_reach, reach_marks); }
 
  private:
   template <class V>

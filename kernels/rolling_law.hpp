@@ -16,6 +16,7 @@
 #include <cstdint>
 
 #include "contact_kinematics.hpp"
+#include "dissipation.hpp"
 
 namespace millfire {
 
@@ -30,21 +31,26 @@ struct RollingLaw {
   // The torque on body 1 at a contact whose normal law gave f_n with secant stiffness k_n,
   // the epsd spring `spring` carried to the end of the step (stored back with `advance`).
   // Not for kind none.
+  // With `dissipated` on (a step), the work the torque takes from the bodies' relative spin,
+  // -M . w_rel dt, less what the EPSD spring stores, |M_k|^2 / (2 k_r), is added to it.
   KOKKOS_FORCEINLINE_FUNCTION Vec3 torque(const ContactKinematics& c, double f_n, double k_n, double effective_radius,
-                                          Vec3& spring, double dt, bool advance) const {
-    if (kind == RollingLawKind::epsd) return spring_dashpot(c, f_n, k_n, effective_radius, spring, dt, advance);
+                                          Vec3& spring, double dt, bool advance, ContactDissipation& dissipated) const {
+    if (kind == RollingLawKind::epsd)
+      return spring_dashpot(c, f_n, k_n, effective_radius, spring, dt, advance, dissipated);
     Vec3 out;
     const double spin = kmath::sqrt(dot(c.relative_spin, c.relative_spin));
     if (spin > 0) {
       const double limit = kmath::min(friction * effective_radius * kmath::fabs(f_n), c.rolling_inertia() * spin / dt);
       out = (-limit / spin) * c.relative_spin;
     }
+    if (dissipated.on) dissipated.rolling += -dot(out, c.relative_spin) * dt;
     return out;
   }
 
  private:
   KOKKOS_INLINE_FUNCTION Vec3 spring_dashpot(const ContactKinematics& c, double f_n, double k_n,
-                                             double effective_radius, Vec3& spring, double dt, bool advance) const {
+                                             double effective_radius, Vec3& spring, double dt, bool advance,
+                                             ContactDissipation& dissipated) const {
     const Vec3 n = c.normal;
     const Vec3 w_r = c.relative_spin - dot(c.relative_spin, n) * n;
     const double k_r = stiffness_factor * k_n * effective_radius * effective_radius;
@@ -54,6 +60,8 @@ struct RollingLaw {
     // Fully mobilised, the spring stays at its limit, without damping.
     const Vec3 torque = detail::capped_spring_dashpot(
         m, m, [&] { return 2 * damping_ratio * kmath::sqrt(3.5 * c.rolling_inertia() * k_r); }, w_r, cap);
+    if (dissipated.on && k_r > 0)
+      dissipated.rolling += -dot(torque, w_r) * dt - (dot(m, m) - dot(spring, spring)) / (2 * k_r);
     if (advance) spring = m;
     return torque;
   }

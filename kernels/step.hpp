@@ -30,6 +30,7 @@
 #include "ball_impacts.hpp"
 #include "contact_forces.hpp"
 #include "contact_history.hpp"
+#include "dissipation.hpp"
 #include "frictional_forces.hpp"
 #include "fused_step.hpp"
 #include "neighbor_list.hpp"
@@ -67,6 +68,7 @@ struct StepSystem {
   Kokkos::View<double*, MemorySpace> hardest_hit;  // per grain, while EndOfStep::track_hits
   ContactHistory<MemorySpace> history;             // the tangential springs, with friction (else off)
   DeferredPowderKick<MemorySpace> deferred_kick;   // the last step's powder kick, if it left it
+  DissipationTally<MemorySpace> dissipation;       // each body's dissipated energy, while accounted (else off)
 };
 
 // With friction or rolling resistance in some pair law, the bodies get spins and torques and
@@ -79,8 +81,9 @@ void prepare_rotation(const ExecSpace& exec, StepSystem<MemorySpace>& s, double 
   s.state.balls.allocate_rotation("millfire::balls");
   s.history =
       ContactHistory<MemorySpace>(s.state.powder.size(), s.state.balls.size(), dt, s.model.laws.rolling_springs());
+  if (s.dissipation.on()) s.history.account_dissipation(s.state.powder.size(), s.state.balls.size());
   s.history.clear(exec, s.neighbors.rows());
-  s.ball_buffer = BallReductionBuffer<MemorySpace>(s.state.powder.size(), s.state.balls.size(), 6);
+  s.ball_buffer = BallReductionBuffer<MemorySpace>(s.state.powder.size(), s.state.balls.size(), 7);
 }
 
 enum class StepStage { kick_drift, neighbours, forces, closing_kick, ignition };
@@ -93,17 +96,20 @@ struct NoStepHooks {
 
 // Forces at the current positions: the grains' contacts through the list, the balls'
 // through a reduction over the grains.
-// With friction, `update` says whether the springs are stretched over a step (inside one)
-// or only read (a force evaluation between steps).
+// `update` says whether the evaluation is a step's (advance: with friction the springs are
+// stretched over it, and the contacts' dissipation is added to the tally where that is on)
+// or one between steps (hold: the springs only read, nothing dissipated).
 // With friction, `partners` may leave the contacts that other grains own to be added by
 // the next step's first pass (a deferred closing kick: kernels/fused_step.hpp).
 template <class ExecSpace, class MemorySpace>
 void compute_forces(const ExecSpace& exec, StepSystem<MemorySpace>& s, HistoryUpdate update = HistoryUpdate::hold,
                     PartnerContacts partners = PartnerContacts::added) {
+  const bool accounting = update == HistoryUpdate::advance;
   if (s.history.on)
-    return compute_frictional_forces(exec, s.state, s.neighbors, s.model, s.history, s.ball_buffer, update, partners);
-  compute_powder_forces(exec, s.state, s.neighbors, s.model);
-  compute_ball_forces(exec, s.state, s.model, s.ball_buffer);
+    return compute_frictional_forces(exec, s.state, s.neighbors, s.model, s.history, s.ball_buffer, update, partners,
+                                     s.dissipation);
+  compute_powder_forces(exec, s.state, s.neighbors, s.model, s.dissipation, accounting);
+  compute_ball_forces(exec, s.state, s.model, s.ball_buffer, s.dissipation, accounting);
 }
 
 // The production form (kernels/fused_step.hpp).
@@ -117,7 +123,7 @@ struct FusedLaunches {
                                       double dt) {
     const DeferredPowderKick<MemorySpace>& kick = s.deferred_kick;
     return begin_step(exec, s.state.powder, s.state.balls, now, dt, s.neighbors.watch(), kick.pending, s.history.on,
-                      kick.partner_results(s.history));
+                      kick.partner_results(s.history), s.dissipation.powder);
   }
   template <class ExecSpace, class MemorySpace>
   static void closing_kick(const ExecSpace& exec, StepSystem<MemorySpace>& s, const FrameTerms& next, double dt,

@@ -16,6 +16,7 @@
 #include <cstdint>
 
 #include "contact_kinematics.hpp"
+#include "dissipation.hpp"
 #include "normal_law.hpp"
 
 namespace millfire {
@@ -41,9 +42,12 @@ struct TangentialLaw {
   // F_t on body 1 at a contact whose normal law gave f_n (and Hertz's s), with the spring
   // xi carried to the end of the step. With `advance` false (a force evaluation outside a
   // step), xi is read but neither stretched nor stored. Not for kind none.
+  // With `dissipated` on (a step), the energy the force takes from the bodies less what the
+  // spring stores, -F_t . v_t dt - k_t (|xi'|^2 - |xi|^2) / 2, is added to it.
   template <LawSet Laws>
   KOKKOS_FORCEINLINE_FUNCTION Vec3 force(const NormalLaw& normal, double m_star, double s, double f_n,
-                                         const ContactKinematics& c, Vec3& xi, double dt, bool advance) const {
+                                         const ContactKinematics& c, Vec3& xi, double dt, bool advance,
+                                         ContactDissipation& dissipated) const {
     const Vec3 n = c.normal;
     const Vec3 v_c = c.relative_velocity - cross(c.arm_spin, n);
     const Vec3 v_t = v_c - dot(v_c, n) * n;
@@ -59,6 +63,9 @@ struct TangentialLaw {
     if (advance) x = x + dt * v_t;
     const double cap = friction * kmath::fabs(f_n);  // |F_n|: the unclamped law's dashpot may pull
     const Vec3 f_t = detail::capped_spring_dashpot((-k_t) * x, x, [=] { return g_t; }, v_t, cap);
+    // (Turned into the plane, the spring keeps its length: |xi| is the length before the
+    // step's stretch.)
+    if (dissipated.on) dissipated.tangential += -dot(f_t, v_t) * dt - 0.5 * k_t * (dot(x, x) - dot(xi, xi));
     if (advance) xi = x;
     return f_t;
   }

@@ -11,6 +11,8 @@ set(kokkos_sources
   friction_contact_test.cpp
   energy_conservation_test.cpp
   energy_balance_test.cpp
+  dissipation_test.cpp
+  friction_dissipation_test.cpp
   run_pair_completeness_test.cpp
   pinned_reference_test.cpp
   fused_step_test.cpp

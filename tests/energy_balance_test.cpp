@@ -75,8 +75,10 @@ Balance balance_now(const KernelSystem<ExecSpace>& sys, const FrameTerms& frame)
 
 struct BalanceRun {
   double energy_change = 0, frame_work = 0, dissipated = 0;
+  double accounted = 0;  // the dissipation the force kernels accounted (kernels/dissipation.hpp)
   long contact_samples = 0;
   double residual() const { return energy_change - (frame_work - dissipated); }
+  double accounted_residual() const { return energy_change - (frame_work - accounted); }
 };
 
 // 300 grains and a ball in a 20 x 12 mm vial on the rotating spex8000 motion, e = 0.5 and
@@ -92,6 +94,7 @@ BalanceRun shaken_gas(double dt) {
   const auto [powder, balls] = small_gas_bodies(c);
   KernelSystem<ExecSpace> sys(powder, balls, {0.5 * c.vial.diameter, 0.5 * c.vial.length}, contact_laws_from(contact),
                               dt, c.powder.diameter, 0.1e-3);
+  sys.account_dissipation();
 
   const double t0 = 0.011;  // a phase of strong acceleration
   const long steps = std::lround(5e-3 / dt);
@@ -110,6 +113,8 @@ BalanceRun shaken_gas(double dt) {
     before = after;
   }
   run.energy_change = before.energy - e0;
+  const DissipationTotals d = sys.dissipated();
+  run.accounted = d.grains[0] + 2 * d.grains[1] + d.grains[2] + 2 * d.balls[0] + d.balls[1] + d.balls[2];
   return run;
 }
 
@@ -136,6 +141,24 @@ TYPED_TEST(EnergyBalance, ChangeEqualsFrameWorkMinusDissipationToFirstOrderInDt)
     EXPECT_LT(residual[k], 0.12 * (dts[k] / 5e-6) * r.dissipated) << "dt = " << dts[k];
   }
   // First order: each halving of dt at least about halves the residual.
+  EXPECT_LT(residual[1], 0.6 * residual[0]);
+  EXPECT_LT(residual[2], 0.6 * residual[1]);
+}
+
+// The same balance with the dissipation the force kernels accounted, contact by contact at
+// each step's force evaluation: it closes as tightly, and as fast with dt.
+TYPED_TEST(EnergyBalance, TheKernelsAccountedDissipationClosesItToFirstOrderInDt) {
+  const double dts[] = {5e-6, 2.5e-6, 1.25e-6};
+  double residual[3];
+  for (int k = 0; k < 3; ++k) {
+    const BalanceRun r = shaken_gas<TypeParam>(dts[k]);
+    residual[k] = std::fabs(r.accounted_residual());
+    std::printf(
+        "dt = %.3g us: accounted %.4e J (host's brute force %.4e J), residual %.3e J (%.2e of the dissipation)\n",
+        1e6 * dts[k], r.accounted, r.dissipated, r.accounted_residual(), residual[k] / r.accounted);
+    EXPECT_GT(r.accounted, 0);
+    EXPECT_LT(residual[k], 0.12 * (dts[k] / 5e-6) * r.accounted) << "dt = " << dts[k];
+  }
   EXPECT_LT(residual[1], 0.6 * residual[0]);
   EXPECT_LT(residual[2], 0.6 * residual[1]);
 }

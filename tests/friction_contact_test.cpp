@@ -570,10 +570,11 @@ TYPED_TEST(FrictionContact, EachGrainGetsEveryContactOfItsRowEvaluatedOnce) {
     if (dot(d, d) >= 4 * grain_radius * grain_radius) continue;
     ++contacts;
     Vec3 xi = vec(seen), rolling;
+    ContactDissipation none;
     const FrictionalForce out = detail::sphere_contact<LawSet::linear>(
         laws, PairType::particle_particle, d, dot(d, d), grain_mass, grain_radius, vec(v[i]), vec(w[i]),
         sphere_inertia(grain_mass, grain_radius), grain_mass, grain_radius, vec(v[j]), vec(w[j]), xi, rolling, sys.dt,
-        false);
+        false, none);
     f_ref[i] = f_ref[i] + out.force;
     t_ref[i] = t_ref[i] + out.rolling_torque - grain_radius * out.n_cross_ft;
   }

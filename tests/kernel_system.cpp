@@ -65,6 +65,20 @@ EnergyTally KernelSystem<ExecSpace>::energy_now(Vec3 gravity) {
   return energy(exec, state, neighbors, model, gravity);
 }
 
+template <class ExecSpace>
+void KernelSystem<ExecSpace>::account_dissipation() {
+  this->dissipation = DissipationTally<memory_space>(state.powder.size(), state.balls.size(), dt);
+  if (this->history.on) {  // the partners' halves laid out with the springs
+    this->history.account_dissipation(state.powder.size(), state.balls.size());
+    this->history.follow_rebuild(exec, neighbors.rows());
+  }
+}
+
+template <class ExecSpace>
+DissipationTotals KernelSystem<ExecSpace>::dissipated() const {
+  return dissipation_totals(exec, this->dissipation);
+}
+
 #ifdef KOKKOS_ENABLE_CUDA
 template struct KernelSystem<Kokkos::Cuda>;
 #endif

@@ -52,6 +52,10 @@ struct KernelSystem : StepSystem<typename ExecSpace::memory_space> {
   void step(const FrameTerms& now, const FrameTerms& next);
   void step(const FrameTerms& frame) { step(frame, frame); }
   EnergyTally energy_now(Vec3 gravity);
+  // Each body's dissipation accounted from the next step on (kernels/dissipation.hpp), and
+  // the sums of the shares so far.
+  void account_dissipation();
+  DissipationTotals dissipated() const;
 };
 
 // Its members are compiled once per backend, in tests/kernel_system.cpp.

@@ -1,0 +1,121 @@
+#pragma once
+// The energy the contacts dissipate (docs/model.md section 4, "Dissipation"), computed in
+// the force kernels from each contact's own forces and displacements, never as the residual
+// of a balance:
+//   normal      (F_n - F_elastic) dd/dt dt: the dashpot's g dd^2 dt, or, while the clamp
+//               holds the force at zero, the spring's energy F_elastic (-dd) dt that leaves
+//               with it; the cohesion is conservative
+//   tangential  -F_t . v_t dt - (E_t' - E_t), E_t = k_t |xi|^2 / 2: the work the bodies
+//               lose to the contact less what its spring stores (the dashpot's, and the
+//               slider's where the spring is shortened to Coulomb's limit)
+//   rolling     -M . w_rel dt, less the EPSD spring's stored |M_k|^2 / (2 k_r) where it has one
+// at the force evaluation of each step (the step's positions, its half-step velocities).
+// Each contact's energy goes half to each of its two bodies (a wall's half to the vial): a
+// grain's share is its mechanical dose. The per-body sums are gathered, each body adding
+// its own contacts in the traversal's order (kernels/contact_traversal.hpp): no atomics, the
+// same bits on every backend.
+#include <Kokkos_Core.hpp>
+#include <vector>
+
+#include "grain_policy.hpp"
+
+namespace millfire {
+
+// The partner a body's share was dissipated with: the columns of DissipationTally's tables.
+// A grain's: another grain, the vial, a ball; a ball's: the vial, another ball, a grain.
+enum class GrainPartner : int { grain = 0, vial = 1, ball = 2 };
+enum class BallPartner : int { vial = 0, ball = 1, grain = 2 };
+inline constexpr int dissipation_partners = 3;
+
+// What one contact dissipates in a step, J, by mechanism: filled by the contact laws when
+// `on` (a contact evaluated without accounting leaves it at zero and costs nothing more).
+struct ContactDissipation {
+  bool on = false;
+  double dt = 0;
+  double normal = 0, tangential = 0, rolling = 0;
+  KOKKOS_FORCEINLINE_FUNCTION void add_normal_power(double power) {
+    if (on) normal += power * dt;
+  }
+  KOKKOS_FORCEINLINE_FUNCTION double total() const { return normal + tangential + rolling; }
+};
+
+// One body's shares of its contacts' dissipation in a step, by partner, summed in the
+// order the kernel visits them.
+struct DissipationShares {
+  bool on = false;
+  double dt = 0;
+  double share[dissipation_partners] = {0, 0, 0};
+  KOKKOS_FORCEINLINE_FUNCTION ContactDissipation contact() const { return {on, dt}; }
+  template <class Partner>
+  KOKKOS_FORCEINLINE_FUNCTION void add_half(Partner partner, const ContactDissipation& c) {
+    if (on) share[static_cast<int>(partner)] += 0.5 * c.total();
+  }
+  // Adds the shares to row k of `table` (untouched where every share is zero).
+  template <class Table>
+  KOKKOS_FORCEINLINE_FUNCTION void add_to(const Table& table, int k) const {
+    if (!on || (share[0] == 0 && share[1] == 0 && share[2] == 0)) return;
+    for (int p = 0; p < dissipation_partners; ++p) table(k, p) += share[p];
+  }
+};
+
+// A table of bodies' shares by partner (DissipationTally's).
+template <class MemorySpace>
+using DissipationTable = Kokkos::View<double* [dissipation_partners], Kokkos::LayoutRight, MemorySpace>;
+
+// The energy each body's contacts dissipated since the accounting began, its shares by
+// partner, J: per grain and per ball. Off (empty tables) while nobody asks for it, and
+// then the force kernels compute exactly what they compute without it.
+template <class MemorySpace>
+struct DissipationTally {
+  using table_view = DissipationTable<MemorySpace>;
+  table_view powder, balls;
+  double dt = 0;
+
+  DissipationTally() = default;
+  DissipationTally(int grains, int n_balls, double dt_)
+      : powder("millfire::dissipation::powder", grains), balls("millfire::dissipation::balls", n_balls), dt(dt_) {}
+  bool on() const { return dt > 0; }
+  // The shares a kernel sums for one body in a step (`accounting`: a step's evaluation).
+  KOKKOS_INLINE_FUNCTION DissipationShares shares(bool accounting) const { return {accounting && dt > 0, dt}; }
+};
+
+// Every body's dissipated energy summed, J: the grains' shares by partner, the balls'.
+// Summed in fixed chunks of grains and then over the chunks in order, so the totals are
+// the same on every backend and thread count.
+struct DissipationTotals {
+  double grains[dissipation_partners] = {0, 0, 0};
+  double balls[dissipation_partners] = {0, 0, 0};
+};
+
+template <class ExecSpace, class Table>
+void sum_in_chunks(const ExecSpace& exec, const Table& table, double out[dissipation_partners]) {
+  constexpr int chunk = 512;
+  const int rows = static_cast<int>(table.extent(0)), chunks = (rows + chunk - 1) / chunk;
+  for (int p = 0; p < dissipation_partners; ++p) out[p] = 0;
+  if (chunks == 0) return;
+  Kokkos::View<double* [dissipation_partners], Kokkos::LayoutRight, typename Table::memory_space> partial(
+      "millfire::dissipation::partial", chunks);
+  Kokkos::parallel_for(
+      "millfire::dissipation::chunks", light_policy(exec, chunks), KOKKOS_LAMBDA(int c) {
+        const int end = c * chunk + chunk < rows ? c * chunk + chunk : rows;
+        for (int p = 0; p < dissipation_partners; ++p) {
+          double sum = 0;
+          for (int k = c * chunk; k < end; ++k) sum += table(k, p);
+          partial(c, p) = sum;
+        }
+      });
+  const auto host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), partial);
+  for (int c = 0; c < chunks; ++c)
+    for (int p = 0; p < dissipation_partners; ++p) out[p] += host(c, p);
+}
+
+template <class ExecSpace, class MemorySpace>
+DissipationTotals dissipation_totals(const ExecSpace& exec, const DissipationTally<MemorySpace>& tally) {
+  DissipationTotals t;
+  if (!tally.on()) return t;
+  sum_in_chunks(exec, tally.powder, t.grains);
+  sum_in_chunks(exec, tally.balls, t.balls);
+  return t;
+}
+
+}  // namespace millfire
