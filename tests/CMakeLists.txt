@@ -12,6 +12,7 @@ set(kokkos_sources
   energy_conservation_test.cpp
   energy_balance_test.cpp
   dissipation_test.cpp
+  dissipation_engine_test.cpp
   friction_dissipation_test.cpp
   run_pair_completeness_test.cpp
   pinned_reference_test.cpp

@@ -48,6 +48,9 @@ void visit_state_fields(System& s, Ids& original_id, Visitor&& visitor) {
   visitor("powder.conversion", s.state.reaction.conversion, grain);
   visitor("powder.temperature", s.state.reaction.temperature, grain);
   visitor("powder.ball_hit_force", s.hardest_hit, grain);
+  // Each body's shares of its contacts' dissipation, while accounted (kernels/dissipation.hpp).
+  visitor("powder.dissipated", s.dissipation.powder, grain);
+  visitor("balls.dissipated", s.dissipation.balls, ball);
   // The balls' contacts open at the step, by (ball, wall or other ball): kernels/ball_impacts.hpp.
   visitor("impacts.in_contact", s.impacts.in_contact, ball);
   visitor("impacts.time_in", s.impacts.time_in, ball);

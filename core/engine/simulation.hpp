@@ -41,7 +41,7 @@ struct SettlingResult {
 // Which parts of the state a copy to the host holds (the grains' arrays are what costs).
 enum class StateParts {
   bodies,                 // positions and radii of grains and balls, the grains' ignition times and temperatures
-  bodies_and_velocities,  // and every velocity and spin: what start_from() takes
+  bodies_and_velocities,  // and every velocity and spin (what start_from() takes), and each body's dissipation
   balls,                  // the balls' positions and velocities only
 };
 
@@ -74,6 +74,9 @@ class Simulation {
   // Copies out, in the grains' own numbering, and a restart from one.
   virtual HostState copy_state(StateParts parts = StateParts::bodies) const = 0;
   virtual std::vector<ImpactEvent> drain_impacts(long& lost) = 0;  // the impacts closed since the last drain
+  // The contacts' dissipated energy so far (output.dissipation_interval_ms > 0; else not
+  // accounted): the same bits on every backend.
+  virtual DissipatedEnergy dissipated_energy() const = 0;
   // A new start at step `step` from the bodies' positions and velocities and, with
   // friction, their spins (at rest where `state` has none), as copied with
   // StateParts::bodies_and_velocities or made by hand. Every contact's spring starts

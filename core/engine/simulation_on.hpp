@@ -60,6 +60,7 @@ class SimulationOn final : public Simulation {
   EngineCheckpoint checkpoint() const override;
   void resume(const EngineCheckpoint& c) override;
   std::vector<ImpactEvent> drain_impacts(long& lost) override;
+  DissipatedEnergy dissipated_energy() const override;
 
   StageTimes stage_times() const override;
   void set_stage_timing(bool fenced) override { fenced_ = fenced; }

@@ -43,6 +43,7 @@ SimulationOn<ExecSpace, Form>::SimulationOn(const RunConfig& config, ExecSpace e
   sys_.impacts = ImpactRecorder<memory_space>(nb, 4096);
   if (config.reaction.start == IgnitionStart::hardest_hit)
     sys_.hardest_hit = Kokkos::View<double*, memory_space>("millfire::reaction::ball_hit_force", n);
+  if (config.output.dissipation_interval > 0) sys_.dissipation = DissipationTally<memory_space>(n, nb, dt_);
   frame_now_ = frame_terms(motion_->at(0));
   speed_limit_ = speed_limit_of(*motion_, config.vial);
   build_neighbors();
@@ -93,6 +94,9 @@ SettlingResult SimulationOn<ExecSpace, Form>::settle() {
   };
   const SettlingResult r = settle_bed(config_.settling, dt_, damped_steps, energy_per_body);
   settling_steps_ = -1;
+  // The run's dissipation is the milling's: the settling's is not counted.
+  Kokkos::deep_copy(exec_, sys_.dissipation.powder, 0.0);
+  Kokkos::deep_copy(exec_, sys_.dissipation.balls, 0.0);
   frame_now_ = frame_terms(motion_->at(time_));
   compute_forces();
   return r;
@@ -167,6 +171,8 @@ HostState SimulationOn<ExecSpace, Form>::copy_state(StateParts parts) const {
     want("balls.velocity", h.ball_velocity);
     want("powder.spin", h.powder_spin);
     want("balls.spin", h.ball_spin);
+    want("powder.dissipated", h.powder_dissipated);
+    want("balls.dissipated", h.ball_dissipated);
   }
   visit_state_fields(sys_, original_id_, to_host);
   return h;
@@ -248,6 +254,21 @@ std::vector<ImpactEvent> SimulationOn<ExecSpace, Form>::drain_impacts(long& lost
   }
   Kokkos::deep_copy(exec_, sys_.impacts.event_count, 0);
   return events;
+}
+
+template <class ExecSpace, class Form>
+DissipatedEnergy SimulationOn<ExecSpace, Form>::dissipated_energy() const {
+  DissipatedEnergy e;
+  if (!sys_.dissipation.on()) return e;
+  const DissipationTotals t = dissipation_totals(exec_, sys_.dissipation);
+  e.accounted = true;
+  e.grain_grain = t.grains[static_cast<int>(GrainPartner::grain)];
+  e.grain_vial = t.grains[static_cast<int>(GrainPartner::vial)];
+  e.grain_ball = t.grains[static_cast<int>(GrainPartner::ball)];
+  e.ball_vial = t.balls[static_cast<int>(BallPartner::vial)];
+  e.ball_ball = t.balls[static_cast<int>(BallPartner::ball)];
+  e.ball_grain = t.balls[static_cast<int>(BallPartner::grain)];
+  return e;
 }
 
 template <class ExecSpace, class Form>

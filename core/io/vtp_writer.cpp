@@ -46,6 +46,23 @@ void write_vtp_snapshot(const std::filesystem::path& path, const HostState& s) {
     append_vectors(s.powder_velocity, np);
     append_vectors(s.ball_velocity, nb);
   }
+  if (s.powder_spin.size() == 3 * np && s.ball_spin.size() == 3 * nb) {
+    append(
+        "</DataArray>\n<DataArray type=\"Float64\" Name=\"angular_velocity\" NumberOfComponents=\"3\" "
+        "format=\"ascii\">\n");
+    append_vectors(s.powder_spin, np);
+    append_vectors(s.ball_spin, nb);
+  }
+  if (s.powder_dissipated.size() == 3 * np && s.ball_dissipated.size() == 3 * nb) {
+    // Each body's shares of its contacts' dissipation (kernels/dissipation.hpp): a grain's is
+    // its mechanical dose.
+    append("</DataArray>\n<DataArray type=\"Float64\" Name=\"dose_J\" format=\"ascii\">\n");
+    auto dose = [&](const std::vector<double>& d, size_t count) {
+      for (size_t i = 0; i < count; ++i) append(fmt::format("{:.9g}\n", d[3 * i] + d[3 * i + 1] + d[3 * i + 2]));
+    };
+    dose(s.powder_dissipated, np);
+    dose(s.ball_dissipated, nb);
+  }
   append("</DataArray>\n<DataArray type=\"Int32\" Name=\"body\" format=\"ascii\">\n");
   for (size_t i = 0; i < np; ++i) append("0\n");
   for (size_t b = 0; b < nb; ++b) append("1\n");

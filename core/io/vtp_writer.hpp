@@ -1,7 +1,8 @@
 #pragma once
 // Particle snapshots as VTK PolyData (.vtp, which ParaView opens), vial frame: positions,
-// radius, temperature, ignition time, velocity (when the state holds them) and body kind; plus the
-// .pvd collection that strings them in time.
+// radius, temperature, ignition time, velocity and angular velocity and each body's dose
+// (the energy its contacts dissipated, its share: when the state holds them) and body kind;
+// plus the .pvd collection that strings them in time.
 #include <filesystem>
 #include <string>
 #include <utility>

@@ -272,6 +272,8 @@ void visit(Visitor& v, RunConfig& c) {
   v.real("snapshot_interval_ms", c.output.snapshot_interval, 1e-3, zero_or(1e-6, 1e9),
          "between VTP snapshots (ms); 0 = none");
   v.real("reaction_interval_ms", c.output.reaction_interval, 1e-3, within(1e-6, 1e9), "between reaction.csv rows (ms)");
+  v.real("dissipation_interval_ms", c.output.dissipation_interval, 1e-3, zero_or(1e-6, 1e9),
+         "between dissipation.csv rows (ms); 0 = no dissipation accounted");
   v.real("impact_speed_threshold_m_per_s", c.output.impact_speed_threshold, 1, within(0, 1e3),
          "slower ball contacts (with a wall or, relative, another ball) are rests, not impacts (m/s)");
   v.real("steady_state_start_s", c.output.steady_state_start, 1, within(0, 1e6),

@@ -12,6 +12,31 @@ struct HostState {
   std::vector<double> ignition_time, temperature;
   std::vector<double> ball_position, ball_velocity, ball_radius;
   std::vector<double> powder_spin, ball_spin;  // xyz interleaved, rad/s; with friction only
+  // Each body's shares of the energy its contacts dissipated since the run began, J, three
+  // per body (a grain's with grains, the vial, balls; a ball's with the vial, balls,
+  // grains: kernels/dissipation.hpp); empty where not accounted.
+  std::vector<double> powder_dissipated, ball_dissipated;
+};
+
+// The energy the contacts dissipated since the run began (settling excluded), J: the sums
+// of the bodies' shares, each contact's energy half on each of its bodies, a wall's half on
+// the vial.
+struct DissipatedEnergy {
+  bool accounted = false;
+  double grain_grain = 0, grain_vial = 0, grain_ball = 0;  // the grains' shares, by partner
+  double ball_vial = 0, ball_ball = 0, ball_grain = 0;     // the balls' shares, by partner
+  // By pair type, both bodies' shares.
+  double particle_particle() const { return grain_grain; }
+  double particle_vial() const { return 2 * grain_vial; }
+  double ball_particle() const { return grain_ball + ball_grain; }
+  double ball_vial_pairs() const { return 2 * ball_vial; }
+  double ball_ball_pairs() const { return ball_ball; }
+  double total() const {
+    return particle_particle() + particle_vial() + ball_particle() + ball_vial_pairs() + ball_ball_pairs();
+  }
+  double powder() const { return grain_grain + grain_vial + grain_ball; }  // the grains' shares: their dose
+  double balls() const { return ball_vial + ball_ball + ball_grain; }
+  double vial() const { return grain_vial + ball_vial; }
 };
 
 }  // namespace millfire

@@ -122,6 +122,12 @@ void measure(const RunConfig& config, Simulation& sim, const RunOutputs& outputs
     s.reversals = vial_reversals(sim.motion(), s.reaction.first_ignition, s.end_time, 1e-4);
     s.ignition_peak_fraction = ignition_peak_fraction(config, final_state.ignition_time, s.reversals, s.end_time);
   }
+  const DissipatedEnergy dissipated = sim.dissipated_energy();
+  s.dissipation_accounted = dissipated.accounted;
+  if (dissipated.accounted) {
+    s.dissipated = by_type(dissipated);
+    s.steady_power = outputs.dissipation().mean_power(s.impacts_from, s.end_time);
+  }
   s.stages = sim.stage_times();
 }
 
@@ -175,6 +181,7 @@ void shake(const RunConfig& config, const RunOptions& options, Simulation& sim, 
   const HostState final_state = sim.copy_state(StateParts::bodies);
   if (options.engine_out) *options.engine_out = sim.checkpoint();
   if (options.impacts_out) *options.impacts_out = impacts;
+  outputs.sample_final_dissipation(sim);
   measure(config, sim, outputs, impacts, final_state, s);
   outputs.finish(sim, final_state, s);
 }

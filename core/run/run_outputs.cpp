@@ -36,6 +36,7 @@ RunOutputs::RunOutputs(const RunConfig& config, const RunOptions& options, const
   const double dt = config.run.time_step;
   trajectory_every_ = steps_of(config.output.trajectory_interval, dt);
   snapshot_every_ = config.output.snapshot_interval > 0 ? steps_of(config.output.snapshot_interval, dt) : 0;
+  dissipation_every_ = config.output.dissipation_interval > 0 ? steps_of(config.output.dissipation_interval, dt) : 0;
   if (!writing_) {
     // Without a run directory (a sweep's runs) the steady flow is still measured: the impact
     // means start there, and the sweep reports its time.
@@ -65,6 +66,10 @@ RunOutputs::RunOutputs(const RunConfig& config, const RunOptions& options, const
   trajectory_->write(header + "\n");
   impacts_ = std::make_unique<AtomicFile>(options_.out_dir / "impacts.csv");
   impacts_->write("time_in_s,time_out_s,ball,partner,normal_speed_in_m_per_s,normal_speed_out_m_per_s,restitution\n");
+  if (dissipation_every_) {
+    dissipation_ = std::make_unique<AtomicFile>(options_.out_dir / "dissipation.csv");
+    dissipation_->write(DissipationSeries::csv_header());
+  }
   observers_ = make_observers(config, sim.motion(), options_.out_dir, options.render);
 }
 
@@ -77,6 +82,10 @@ SteadyFlowAnalysis RunOutputs::steady_flow() const {
 }
 
 void RunOutputs::begin(Simulation& sim) {
+  if (dissipation_every_) {
+    sample_dissipation(sim);
+    next_dissipation_ = sim.step_index() + dissipation_every_;
+  }
   if (!writing_) {
     notify_observers(sim);
     return;
@@ -94,6 +103,7 @@ void RunOutputs::begin(Simulation& sim) {
 long RunOutputs::steps_until_due(const Simulation& sim) const {
   const long k = sim.step_index();
   long next = next_drain_;
+  if (dissipation_every_) next = std::min(next, next_dissipation_);
   if (writing_) {
     next = std::min(next, next_trajectory_);
     if (snapshot_every_) next = std::min(next, next_snapshot_);
@@ -112,6 +122,10 @@ void RunOutputs::after_steps(Simulation& sim, std::vector<ImpactEvent>& impacts)
   if (k >= next_drain_) {
     take_impacts(sim, impacts);
     next_drain_ = k + drain_every_;
+  }
+  if (dissipation_every_ && k >= next_dissipation_) {
+    sample_dissipation(sim);
+    next_dissipation_ = k + dissipation_every_;
   }
   if (!writing_) {
     notify_observers(sim);
@@ -170,6 +184,16 @@ void RunOutputs::write_trajectory_row(const Simulation& sim) {
   trajectory_->write(row + "\n");
 }
 
+void RunOutputs::sample_dissipation(const Simulation& sim) {
+  const std::string row = dissipation_series_.add(sim.time(), sim.dissipated_energy());
+  if (dissipation_) dissipation_->write(row);
+}
+
+void RunOutputs::sample_final_dissipation(const Simulation& sim) {
+  if (dissipation_every_ && (dissipation_series_.empty() || dissipation_series_.last_time() < sim.time()))
+    sample_dissipation(sim);
+}
+
 void RunOutputs::write_snapshot(const Simulation& sim) {
   const std::string name = fmt::format("snapshot_{:06d}.vtp", snapshots_.size());
   write_vtp_snapshot(options_.out_dir / "snapshots" / name, sim.copy_state(StateParts::bodies_and_velocities));
@@ -209,7 +233,10 @@ std::string RunOutputs::saved_state() {
   ArchiveWriter out;
   out.put(trajectory_->length());
   out.put(impacts_->length());
+  out.put(dissipation_ ? dissipation_->length() : std::uintmax_t{0});
   out.put(next_trajectory_), out.put(next_snapshot_), out.put(next_drain_), out.put(impacts_lost_);
+  out.put(next_dissipation_);
+  dissipation_series_.save(out);
   out.put(render_seconds_), out.put(output_seconds_);
   std::vector<double> times;
   std::vector<std::string> names;
@@ -224,9 +251,14 @@ void RunOutputs::load_state(const std::string& record) {
   ArchiveReader in(record);
   const auto trajectory_length = in.get<std::uintmax_t>();
   const auto impacts_length = in.get<std::uintmax_t>();
+  const auto dissipation_length = in.get<std::uintmax_t>();
   trajectory_ = std::make_unique<AtomicFile>(options_.out_dir / "trajectory.csv", trajectory_length);
   impacts_ = std::make_unique<AtomicFile>(options_.out_dir / "impacts.csv", impacts_length);
+  if (dissipation_every_)
+    dissipation_ = std::make_unique<AtomicFile>(options_.out_dir / "dissipation.csv", dissipation_length);
   in.get(next_trajectory_), in.get(next_snapshot_), in.get(next_drain_), in.get(impacts_lost_);
+  in.get(next_dissipation_);
+  dissipation_series_.load(in);
   in.get(render_seconds_), in.get(output_seconds_);
   std::vector<double> times;
   std::vector<std::string> names;
@@ -266,6 +298,7 @@ void RunOutputs::finish(Simulation& sim, const HostState& final_state, RunSummar
   if (snapshot_every_ && (snapshots_.empty() || snapshots_.back().first < sim.time())) write_snapshot(sim);
   trajectory_->commit();
   impacts_->commit();
+  if (dissipation_) dissipation_->commit();
   if (snapshot_every_) write_pvd_collection(options_.out_dir / "snapshots.pvd", snapshots_);
   if (config_.reaction.enabled && summary.reaction.first_ignition >= 0) {
     write_reaction_table(sim, final_state, summary.end_time);

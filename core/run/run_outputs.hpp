@@ -1,6 +1,6 @@
 #pragma once
-// The run directory: resolved config, trajectory.csv, impacts.csv, reaction.csv,
-// reversals.csv, snapshots/*.vtp + snapshots.pvd, summary.txt and summary.json.
+// The run directory: resolved config, trajectory.csv, impacts.csv, dissipation.csv,
+// reaction.csv, reversals.csv, snapshots/*.vtp + snapshots.pvd, summary.txt and summary.json.
 // Streams are written as .partial and renamed at the end; summary.json comes last, and the
 // whole directory, written as a staging beside the target, replaces it then
 // (io/staged_directory.hpp).
@@ -10,6 +10,7 @@
 
 #include "io/atomic_file.hpp"
 #include "io/staged_directory.hpp"
+#include "measure/dissipation_series.hpp"
 #include "measure/run_observer.hpp"
 #include "measure/steady_flow.hpp"
 #include "measure/stroke_axis.hpp"
@@ -45,10 +46,15 @@ class RunOutputs {
   // The steady-flow criterion's verdict on the run so far (measure/steady_flow.hpp); not
   // judged when the run had no steady-flow observer.
   SteadyFlowAnalysis steady_flow() const;
+  // The contacts' dissipation sampled so far (output.dissipation_interval_ms; empty when
+  // not accounted), with a last sample at the run's end once `sample_final_dissipation`.
+  const DissipationSeries& dissipation() const { return dissipation_series_; }
+  void sample_final_dissipation(const Simulation& sim);
 
  private:
   void write_trajectory_row(const Simulation& sim);
   void write_snapshot(const Simulation& sim);
+  void sample_dissipation(const Simulation& sim);
   void notify_observers(const Simulation& sim);
   void write_reaction_table(const Simulation& sim, const HostState& final_state, double end_time);
   void load_state(const std::string& record);  // a resumed run's outputs as they were
@@ -56,12 +62,13 @@ class RunOutputs {
   const RunConfig& config_;
   RunOptions options_;
   bool writing_ = false;
-  long trajectory_every_ = 1, snapshot_every_ = 0, drain_every_ = 1000;
-  long next_trajectory_ = 0, next_snapshot_ = 0, next_drain_ = 0;
+  long trajectory_every_ = 1, snapshot_every_ = 0, drain_every_ = 1000, dissipation_every_ = 0;
+  long next_trajectory_ = 0, next_snapshot_ = 0, next_drain_ = 0, next_dissipation_ = 0;
   long impacts_lost_ = 0;
   double render_seconds_ = 0, output_seconds_ = 0;
-  std::unique_ptr<StagedDirectory> directory_;  // before the files in it: destroyed after them
-  std::unique_ptr<AtomicFile> trajectory_, impacts_;
+  std::unique_ptr<StagedDirectory> directory_;                      // before the files in it: destroyed after them
+  std::unique_ptr<AtomicFile> trajectory_, impacts_, dissipation_;  // dissipation.csv while accounted
+  DissipationSeries dissipation_series_;
   std::vector<std::pair<double, std::string>> snapshots_;
   std::vector<std::unique_ptr<RunObserver>> observers_;
   StrokeAxis stroke_;  // the vial's position along its stroke, for the CSVs

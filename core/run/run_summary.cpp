@@ -54,6 +54,20 @@ std::string summary_text(const RunConfig& c, const RunSummary& s) {
     out += "  mean impact speed  none: no impacts counted   [paper: about 4.9 m/s]\n";
     out += "  mean restitution   none: no impacts counted   [paper: about 0.5]\n";
   }
+  if (s.dissipation_accounted) {
+    const DissipationByType& d = s.dissipated;
+    const double total = d.total(), share = total > 0 ? 100 / total : 0;
+    out += fmt::format(
+        "  dissipated         {:.4g} J: grain-grain {:.1f} %, grain-vial {:.1f} %, ball-grain {:.1f} %, ball-vial "
+        "{:.1f} %, ball-ball {:.1f} %; the powder's share {:.4g} J\n",
+        total, d.particle_particle * share, d.particle_vial * share, d.ball_particle * share, d.ball_vial * share,
+        d.ball_ball * share, d.powder);
+    if (s.end_time > s.impacts_from)
+      out += fmt::format("  dissipated power   {:.4g} W after {:.3f} s (the powder's share {:.4g} W)\n",
+                         s.steady_power.total(), s.impacts_from, s.steady_power.powder);
+    else
+      out += fmt::format("  dissipated power   none: the run ends before {:.3f} s\n", s.impacts_from);
+  }
   if (c.reaction.enabled) {
     const auto& r = s.reaction;
     out += fmt::format("  ignited            {} of {} grains; first at {:.4f} s\n", r.ignited, r.particles,
@@ -66,6 +80,18 @@ std::string summary_text(const RunConfig& c, const RunSummary& s) {
   }
   return out;
 }
+
+namespace {
+std::string dissipation_json(const DissipationByType& d) {
+  return fmt::format(
+      "{{\"particle_particle\": {}, \"particle_vial\": {}, \"ball_particle\": {}, \"ball_vial\": {}, "
+      "\"ball_ball\": {}, \"total\": {}, \"powder_share\": {}, \"balls_share\": {}, \"vial_share\": {}}}",
+      json_value(d.particle_particle, "{:.6g}"), json_value(d.particle_vial, "{:.6g}"),
+      json_value(d.ball_particle, "{:.6g}"), json_value(d.ball_vial, "{:.6g}"), json_value(d.ball_ball, "{:.6g}"),
+      json_value(d.total(), "{:.6g}"), json_value(d.powder, "{:.6g}"), json_value(d.balls, "{:.6g}"),
+      json_value(d.vial, "{:.6g}"));
+}
+}  // namespace
 
 std::string summary_json(const RunConfig& c, const RunSummary& s) {
   const auto& r = s.reaction;
@@ -111,6 +137,9 @@ std::string summary_json(const RunConfig& c, const RunSummary& s) {
       {"cycles_to_95", json_value(r.cycles_to_95, "{:.6g}")},
       {"vial_reversals_s", "[" + reversals + "]"},
       {"ignition_peak_fraction", json_value(s.ignition_peak_fraction, "{:.4g}")},
+      {"dissipated_J", s.dissipation_accounted ? dissipation_json(s.dissipated) : "null"},
+      {"dissipated_power_after_impacts_from_W",
+       s.dissipation_accounted && s.end_time > s.impacts_from ? dissipation_json(s.steady_power) : "null"},
       {"stage_seconds", stages},
       {"neighbor_builds", std::to_string(st.neighbor_builds)},
   };

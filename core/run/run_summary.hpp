@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/simulation.hpp"
+#include "measure/dissipation_series.hpp"
 #include "measure/measurements.hpp"
 #include "model/host_state.hpp"
 
@@ -48,6 +49,10 @@ struct RunSummary {
   ReactionFigures reaction;
   std::vector<double> reversals;        // in the combustion window
   double ignition_peak_fraction = NAN;  // new-ignition peaks within 1/4 cycle after a reversal (NaN: no peak)
+  // The contacts' dissipation (output.dissipation_interval_ms > 0): the run's energies, J,
+  // and the mean power over the impact means' span (impacts_from to the end), W.
+  bool dissipation_accounted = false;
+  DissipationByType dissipated, steady_power;
   StageTimes stages;
   bool complete = true;  // false: the run stopped before its end time, for the reason below
   std::string stopped;

@@ -1,0 +1,87 @@
+#include "measure/dissipation_series.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+namespace millfire {
+namespace {
+constexpr int fields = 8;
+// The k-th field (const or not).
+template <class D>
+auto& field(D& d, int k) {
+  decltype(&d.vial) all[fields] = {&d.particle_particle, &d.particle_vial, &d.ball_particle, &d.ball_vial,
+                                   &d.ball_ball,         &d.powder,        &d.balls,         &d.vial};
+  return *all[k];
+}
+DissipationByType combine(const DissipationByType& a, double wa, const DissipationByType& b, double wb) {
+  DissipationByType out;
+  for (int k = 0; k < fields; ++k) field(out, k) = wa * field(a, k) + wb * field(b, k);
+  return out;
+}
+}  // namespace
+
+DissipationByType by_type(const DissipatedEnergy& e) {
+  DissipationByType d;
+  d.particle_particle = e.particle_particle();
+  d.particle_vial = e.particle_vial();
+  d.ball_particle = e.ball_particle();
+  d.ball_vial = e.ball_vial_pairs();
+  d.ball_ball = e.ball_ball_pairs();
+  d.powder = e.powder();
+  d.balls = e.balls();
+  d.vial = e.vial();
+  return d;
+}
+
+std::string DissipationSeries::csv_header() {
+  return "time_s,particle_particle_J,particle_vial_J,ball_particle_J,ball_vial_J,ball_ball_J,total_J,"
+         "powder_share_J,balls_share_J,vial_share_J,power_W\n";
+}
+
+std::string DissipationSeries::add(double t, const DissipatedEnergy& e) {
+  const DissipationByType d = by_type(e);
+  double power = 0;
+  if (!times_.empty() && t > times_.back()) power = (d.total() - energies_.back().total()) / (t - times_.back());
+  times_.push_back(t);
+  energies_.push_back(d);
+  return fmt::format("{:.7f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g}\n", t,
+                     d.particle_particle, d.particle_vial, d.ball_particle, d.ball_vial, d.ball_ball, d.total(),
+                     d.powder, d.balls, d.vial, power);
+}
+
+DissipationByType DissipationSeries::at(double t) const {
+  if (t <= times_.front()) return energies_.front();
+  if (t >= times_.back()) return energies_.back();
+  const size_t k = static_cast<size_t>(std::upper_bound(times_.begin(), times_.end(), t) - times_.begin());
+  const double w = (t - times_[k - 1]) / (times_[k] - times_[k - 1]);
+  return combine(energies_[k - 1], 1 - w, energies_[k], w);
+}
+
+DissipationByType DissipationSeries::mean_power(double from, double to) const {
+  if (times_.size() < 2) return {};
+  from = std::max(from, times_.front());
+  to = std::min(to, times_.back());
+  if (!(to > from)) return {};
+  return combine(at(to), 1 / (to - from), at(from), -1 / (to - from));
+}
+
+void DissipationSeries::save(ArchiveWriter& out) const {
+  std::vector<double> flat;
+  for (const DissipationByType& d : energies_)
+    for (int k = 0; k < fields; ++k) flat.push_back(field(d, k));
+  out.put(times_);
+  out.put(flat);
+}
+
+void DissipationSeries::load(ArchiveReader& in) {
+  std::vector<double> flat;
+  in.get(times_);
+  in.get(flat);
+  if (flat.size() != fields * times_.size()) throw ArchiveCorrupt("the dissipation rows are damaged");
+  energies_.assign(times_.size(), {});
+  for (size_t r = 0; r < times_.size(); ++r)
+    for (int k = 0; k < fields; ++k) field(energies_[r], k) = flat[r * fields + k];
+}
+
+}  // namespace millfire

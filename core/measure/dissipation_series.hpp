@@ -1,0 +1,41 @@
+#pragma once
+// The contacts' dissipated energy over a run (kernels/dissipation.hpp), sampled every
+// output.dissipation_interval_ms: the rows of dissipation.csv, the mean power by pair type
+// over a span (the mill's power draw in the steady flow), and the same rows back from a
+// checkpoint.
+#include <string>
+#include <vector>
+
+#include "io/binary_archive.hpp"
+#include "model/host_state.hpp"
+
+namespace millfire {
+
+// Energies by pair type and by body, J (or, as a rate, W).
+struct DissipationByType {
+  double particle_particle = 0, particle_vial = 0, ball_particle = 0, ball_vial = 0, ball_ball = 0;
+  double powder = 0, balls = 0, vial = 0;  // the bodies' shares
+  double total() const { return particle_particle + particle_vial + ball_particle + ball_vial + ball_ball; }
+};
+DissipationByType by_type(const DissipatedEnergy& e);
+
+class DissipationSeries {
+ public:
+  static std::string csv_header();
+  // Adds the sample at time t and returns its CSV row (with the mean power since the last row).
+  std::string add(double t, const DissipatedEnergy& e);
+  bool empty() const { return times_.empty(); }
+  double last_time() const { return times_.back(); }
+  // The mean power over [from, to] (clamped to the samples, linear between them), W; zero
+  // where the span holds fewer than two samples.
+  DissipationByType mean_power(double from, double to) const;
+  void save(ArchiveWriter& out) const;
+  void load(ArchiveReader& in);
+
+ private:
+  DissipationByType at(double t) const;
+  std::vector<double> times_;
+  std::vector<DissipationByType> energies_;
+};
+
+}  // namespace millfire

@@ -1,0 +1,99 @@
+// The engine's dissipation accounting (kernels/dissipation.hpp) on a frictional, rolling
+// powder with a ball: the same bits on Serial and OpenMP and whether the steps leave each
+// powder kick (and the partners' halves) to the next step or not; each grain's shares, as
+// copied out, add up to the totals; and the settling's dissipation is not counted.
+#include <gtest/gtest.h>
+
+#include <Kokkos_Core.hpp>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "engine/simulation.hpp"
+#include "model/config.hpp"
+#include "model/config_override.hpp"
+#include "test_paths.hpp"
+
+namespace millfire::test {
+namespace {
+
+RunConfig frictional_small_case() {
+  return parse_config(apply_overrides(read_text_file(source_file("configs/small_test.toml")),
+                                      {"contact.particle_particle.friction=0.5", "contact.particle_vial.friction=0.5",
+                                       "contact.ball_particle.friction=0.5", "contact.ball_vial.friction=0.5",
+                                       "contact.particle_particle.rolling_friction=0.1"}),
+                      "frictional small case");
+}
+
+bool same(const DissipatedEnergy& a, const DissipatedEnergy& b) {
+  return a.accounted == b.accounted && a.grain_grain == b.grain_grain && a.grain_vial == b.grain_vial &&
+         a.grain_ball == b.grain_ball && a.ball_vial == b.ball_vial && a.ball_ball == b.ball_ball &&
+         a.ball_grain == b.ball_grain;
+}
+
+TEST(DissipationEngine, StepsInOneCallAccountTheBitsOfOneStepAtATime) {
+  const RunConfig config = frictional_small_case();
+  auto batched = make_simulation(config, "serial");
+  auto single = make_simulation(config, "serial");
+  for (auto* sim : {batched.get(), single.get()}) {
+    sim->settle();
+    EXPECT_EQ(sim->dissipated_energy().total(), 0) << "the settling's dissipation is not the run's";
+  }
+  batched->steps(1500);
+  for (int k = 0; k < 1500; ++k) single->step();
+  const DissipatedEnergy b = batched->dissipated_energy(), s = single->dissipated_energy();
+  EXPECT_TRUE(b.accounted);
+  EXPECT_GT(b.grain_grain, 0);
+  EXPECT_GT(b.grain_vial, 0);
+  EXPECT_TRUE(same(b, s));
+  EXPECT_TRUE(batched->copy_state(StateParts::bodies_and_velocities).powder_dissipated ==
+              single->copy_state(StateParts::bodies_and_velocities).powder_dissipated);
+}
+
+TEST(DissipationEngine, TheGrainsSharesAddUpToTheTotals) {
+  auto sim = make_simulation(frictional_small_case(), "serial");
+  sim->settle();
+  sim->steps(1500);
+  const HostState h = sim->copy_state(StateParts::bodies_and_velocities);
+  const DissipatedEnergy e = sim->dissipated_energy();
+  ASSERT_EQ(h.powder_dissipated.size(), 3 * h.powder_radius.size());
+  double by_partner[3] = {0, 0, 0};
+  for (size_t i = 0; i < h.powder_radius.size(); ++i)
+    for (int p = 0; p < 3; ++p) by_partner[p] += h.powder_dissipated[3 * i + p];
+  EXPECT_NEAR(by_partner[0], e.grain_grain, 1e-12 * e.total());
+  EXPECT_NEAR(by_partner[1], e.grain_vial, 1e-12 * e.total());
+  EXPECT_NEAR(by_partner[2], e.grain_ball, 1e-12 * e.total());
+  ASSERT_EQ(h.ball_dissipated.size(), 3 * h.ball_radius.size());
+  EXPECT_EQ(h.ball_dissipated[0], e.ball_vial);
+  EXPECT_EQ(h.ball_dissipated[2], e.ball_grain);
+}
+
+TEST(DissipationEngine, OffLeavesNothingAccounted) {
+  RunConfig config = frictional_small_case();
+  config.output.dissipation_interval = 0;
+  auto sim = make_simulation(config, "serial");
+  sim->settle();
+  sim->steps(100);
+  EXPECT_FALSE(sim->dissipated_energy().accounted);
+  EXPECT_TRUE(sim->copy_state(StateParts::bodies_and_velocities).powder_dissipated.empty());
+}
+
+#ifdef KOKKOS_ENABLE_OPENMP
+TEST(DissipationEngine, SerialAndOpenMPAccountTheSameBits) {
+  ASSERT_GE(Kokkos::OpenMP().concurrency(), 2) << "run with OMP_NUM_THREADS >= 2 to exercise threads";
+  const RunConfig config = frictional_small_case();
+  std::vector<DissipatedEnergy> got;
+  for (const char* backend : {"serial", "openmp"}) {
+    auto sim = make_simulation(config, backend);
+    sim->set_host_threads(HostThreads::fixed);
+    sim->settle();
+    sim->steps(1500);
+    got.push_back(sim->dissipated_energy());
+  }
+  EXPECT_GT(got[0].total(), 0);
+  EXPECT_TRUE(same(got[0], got[1]));
+}
+#endif
+
+}  // namespace
+}  // namespace millfire::test
