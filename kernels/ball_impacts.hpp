@@ -2,7 +2,12 @@
 // Ball impacts (docs/model.md section 8), detected on the device after each full step: a
 // contact opens when a ball's overlap with a wall or with another ball becomes positive and
 // closes when it returns to zero; the closed contact is appended to an event buffer that
-// the host drains now and then (a rare event, not a per-step copy).
+// the host drains now and then (a rare event, not a per-step copy). While the dissipation
+// is accounted, each contact also gets the energy it dissipated: the change of the ball's
+// shares (kernels/dissipation.hpp) from the last step before it to the step it closed, doubled
+// (the other body's half is the same): its wall column for a wall (side and base share it:
+// a ball touching both at once gives each contact their sum), its ball column for another
+// ball, and its grain column for the powder caught meanwhile.
 // The speeds are those of free flight on either side of the contact: the approach speed is
 // the normal velocity (relative, between two balls) at the end of the last step without
 // overlap, the separation speed that at the end of the first step without overlap again.
@@ -11,6 +16,7 @@
 // the restitution 15 % high.)
 #include <Kokkos_Core.hpp>
 
+#include "dissipation.hpp"
 #include "grain_policy.hpp"
 #include "impact_event.hpp"
 #include "kernel_math.hpp"
@@ -30,24 +36,37 @@ struct ImpactRecorder {
   Kokkos::View<double**, MemorySpace> free_approach;      // (ball, column): at the last step without overlap
   Kokkos::View<ImpactEvent*, MemorySpace> events;
   Kokkos::View<int, MemorySpace> event_count;  // may exceed capacity: then events were lost
+  DissipationTable<MemorySpace> shares;        // the balls' dissipation shares (empty: not accounted)
+  Kokkos::View<double**, MemorySpace>
+      shares_in;  // (ball, 2 column + 0|1): the partner's and the grains' at the opening
 
   ImpactRecorder() = default;
-  ImpactRecorder(int balls, int capacity)
+  ImpactRecorder(int balls, int capacity, const DissipationTable<MemorySpace>& ball_shares = {})
       : in_contact("millfire::impacts::in_contact", balls, ball_column(balls)),
         time_in("millfire::impacts::time_in", balls, ball_column(balls)),
         speed_in("millfire::impacts::speed_in", balls, ball_column(balls)),
         free_approach("millfire::impacts::free_approach", balls, ball_column(balls)),
-        events("millfire::impacts::events", capacity), event_count("millfire::impacts::event_count") {}
+        events("millfire::impacts::events", capacity), event_count("millfire::impacts::event_count"),
+        shares(ball_shares), shares_in("millfire::impacts::shares_in", balls, 2 * ball_column(balls)) {}
 };
 
 namespace detail {
 
 // Ball b's contact in `column` at `time`: `approach` is the normal speed towards the other
 // surface (> 0 closing). A contact that closes is logged as `closed` with its speeds.
+// (`partner`: the ball's share column of the thing met.)
 template <class MemorySpace>
-KOKKOS_INLINE_FUNCTION void track_contact(const ImpactRecorder<MemorySpace>& rec, int b, int column, bool touching,
-                                          double approach, double time, ImpactEvent closed) {
-  if (!touching) rec.free_approach(b, column) = approach;
+KOKKOS_INLINE_FUNCTION void track_contact(const ImpactRecorder<MemorySpace>& rec, int b, int column,
+                                          BallPartner partner, bool touching, double approach, double time,
+                                          ImpactEvent closed) {
+  const bool accounted = rec.shares.extent(0) > 0;
+  if (!touching) {
+    rec.free_approach(b, column) = approach;
+    if (accounted && !rec.in_contact(b, column)) {  // the shares at the last step without overlap
+      rec.shares_in(b, 2 * column) = rec.shares(b, static_cast<int>(partner));
+      rec.shares_in(b, 2 * column + 1) = rec.shares(b, static_cast<int>(BallPartner::grain));
+    }
+  }
   if (touching && !rec.in_contact(b, column)) {
     rec.in_contact(b, column) = 1;
     rec.time_in(b, column) = time;
@@ -60,6 +79,11 @@ KOKKOS_INLINE_FUNCTION void track_contact(const ImpactRecorder<MemorySpace>& rec
       closed.time_out = time;
       closed.normal_speed_in = rec.speed_in(b, column);
       closed.normal_speed_out = -approach;
+      if (accounted) {
+        closed.dissipated = 2 * (rec.shares(b, static_cast<int>(partner)) - rec.shares_in(b, 2 * column));
+        closed.powder_dissipated =
+            2 * (rec.shares(b, static_cast<int>(BallPartner::grain)) - rec.shares_in(b, 2 * column + 1));
+      }
       rec.events(slot) = closed;
     }
   }
@@ -81,7 +105,8 @@ KOKKOS_INLINE_FUNCTION void record_impacts_of(const Bodies& balls, const VialGeo
     ImpactEvent closed;
     closed.ball = b;
     closed.wall = w;
-    detail::track_contact(rec, b, w, c.overlap > 0 && (w == 0 || w == base_wall), -dot(v, c.normal), time, closed);
+    detail::track_contact(rec, b, w, BallPartner::vial, c.overlap > 0 && (w == 0 || w == base_wall), -dot(v, c.normal),
+                          time, closed);
   }
 }
 
@@ -101,8 +126,8 @@ KOKKOS_INLINE_FUNCTION void record_ball_ball_impacts_of(const Bodies& balls, con
     closed.ball = b;
     closed.wall = -1;
     closed.other_ball = o;
-    detail::track_contact(rec, b, ball_column(o), balls.radius(b) + balls.radius(o) - dist > 0, -dot(dv, n), time,
-                          closed);
+    detail::track_contact(rec, b, ball_column(o), BallPartner::ball, balls.radius(b) + balls.radius(o) - dist > 0,
+                          -dot(dv, n), time, closed);
   }
 }
 

@@ -2,6 +2,8 @@
 // One ball impact, as the kernels record it (kernels/ball_impacts.hpp) and the host reads
 // it: a plain struct, so that host code needs no Kokkos header to use it. A ball meets
 // either one of the vial's walls or another ball.
+#include <limits>
+
 namespace millfire {
 
 // The vial's walls (kernels/vial_geometry.hpp): the cylinder's side and its two bases.
@@ -12,6 +14,11 @@ struct ImpactEvent {
   double time_in = 0, time_out = 0;  // s
   double normal_speed_in = 0;        // approach speed before the touch, m/s (> 0)
   double normal_speed_out = 0;       // separation speed after the release, m/s
+  // While the dissipation is accounted (kernels/dissipation.hpp; else NaN): what the contact
+  // dissipated, J (the ball's wall shares or, between balls, its ball shares, over the
+  // contact, doubled), and what the ball's contacts with grains dissipated meanwhile, J.
+  double dissipated = std::numeric_limits<double>::quiet_NaN();
+  double powder_dissipated = std::numeric_limits<double>::quiet_NaN();
   int ball = 0;
   int wall = 0;         // a Wall, when other_ball < 0
   int other_ball = -1;  // the ball met (> ball), or -1: a wall

@@ -105,28 +105,41 @@ TEST(Cli, RunWritesACompleteRunDirectoryAndTheResolvedConfigRoundTrips) {
   EXPECT_NEAR(reversals[0], T / 4, 1e-7);
   EXPECT_NE(summary.find(fmt::format("\"vial_reversals_s\": [{:.6f}]", T / 4)), std::string::npos) << summary;
 
-  // impacts.csv: seven columns; the summary counts and averages those from impacts_from_s
+  // impacts.csv: nine columns; the summary counts and averages those from impacts_from_s
   // at the threshold speed or faster.
   const CsvTable impacts = read_csv(out / "impacts.csv");
-  EXPECT_EQ(impacts.header.size(), 7u);
+  EXPECT_EQ(impacts.header.size(), 9u);
+  const auto dissipated = impacts.numbers("dissipated_J");
   const auto t_in = impacts.numbers("time_in_s"), t_out = impacts.numbers("time_out_s"),
              v_in = impacts.numbers("normal_speed_in_m_per_s"), v_out = impacts.numbers("normal_speed_out_m_per_s"),
              e = impacts.numbers("restitution");
   const auto wall = impacts.text("partner");
   ASSERT_FALSE(t_in.empty()) << "no impact: nothing below is compared";
   long counted = 0;
-  double speed_sum = 0;
+  double speed_sum = 0, dissipated_sum = 0;
   for (size_t i = 0; i < t_in.size(); ++i) {
     EXPECT_LT(t_in[i], t_out[i]) << "impact " << i;
     EXPECT_NEAR(e[i], v_out[i] / v_in[i], 1e-5 * e[i]) << "impact " << i;
     EXPECT_NE(std::find(std::begin(wall_names), std::end(wall_names), wall[i]), std::end(wall_names)) << wall[i];
+    EXPECT_GT(dissipated[i], 0) << "impact " << i;
     if (t_in[i] >= json_number(summary, "impacts_from_s") && v_in[i] >= config.output.impact_speed_threshold)
-      ++counted, speed_sum += v_in[i];
+      ++counted, speed_sum += v_in[i], dissipated_sum += dissipated[i];
   }
   EXPECT_EQ(json_number(summary, "impacts_counted"), counted);
   if (counted > 0) {
     EXPECT_NEAR(json_number(summary, "mean_impact_speed_m_per_s"), speed_sum / counted, 1e-5 * speed_sum / counted);
+    EXPECT_NEAR(json_number(summary, "mean_impact_dissipated_J"), dissipated_sum / counted,
+                1e-5 * dissipated_sum / counted);
   }
+
+  // dissipation.csv: a row every interval from 0 to the end, the energies growing; its last
+  // total the summary's.
+  const CsvTable dissipation = read_csv(out / "dissipation.csv");
+  const auto d_time = dissipation.numbers("time_s"), d_total = dissipation.numbers("total_J");
+  ASSERT_EQ(static_cast<long>(d_time.size()), std::llround(end / config.output.dissipation_interval) + 1);
+  for (size_t i = 1; i < d_total.size(); ++i) EXPECT_GE(d_total[i], d_total[i - 1]) << "row " << i;
+  EXPECT_GT(d_total.back(), 0);
+  EXPECT_NE(summary.find(fmt::format("\"total\": {:.6g}", d_total.back())), std::string::npos) << summary;
 
   // A snapshot every snapshot interval from 0 to the end, each listed with its time.
   const std::string pvd = read_text(out / "snapshots.pvd");

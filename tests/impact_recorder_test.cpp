@@ -87,6 +87,39 @@ TEST(ImpactRecorder, RecordsTheTrueApproachSpeedAndTheTrajectorysRestitution) {
   EXPECT_NEAR(sum / phases / exact, 1.0, 0.035);
 }
 
+// The energy an impact dissipated, as the recorder gives it from the ball's shares of the
+// accounted dissipation (kernels/dissipation.hpp), against the kinetic energy the ball lost
+// between its free-flight speeds on either side (the vial rests and takes none): first order
+// in dt, as the accounting is: 1.0 % at t_c/100 (asserted 3 %) and half of it at t_c/200.
+TEST(ImpactRecorder, AnImpactsDissipatedEnergyIsTheKineticEnergyTheBallLoses) {
+  double error[2];
+  for (int k = 0; k < 2; ++k) {
+    RunConfig c = resting_vial();
+    c.run.time_step = (k == 0 ? 0.5e-6 : 0.25e-6);
+    auto sim = make_simulation(c, "serial");
+    HostState s = sim->copy_state(StateParts::bodies_and_velocities);
+    const double half_length = 0.5 * c.vial.length, radius = 0.5 * c.balls[0].diameter;
+    s.powder_position = {half_length - c.powder.diameter, 0, -0.5 * c.vial.diameter + c.powder.diameter};
+    s.powder_velocity = {0, 0, 0};
+    s.ball_position = {-half_length + radius + 3.3 * speed * dt, 0, 0};
+    s.ball_velocity = {-speed, 0, 0};
+    sim->start_from(s, 0);
+    sim->steps(std::lround(0.5e-3 / c.run.time_step));
+    long lost_events = 0;
+    const auto events = sim->drain_impacts(lost_events);
+    ASSERT_EQ(events.size(), 1u);
+    const ImpactEvent& e = events[0];
+    const double lost =
+        0.5 * c.balls[0].mass * (e.normal_speed_in * e.normal_speed_in - e.normal_speed_out * e.normal_speed_out);
+    error[k] = e.dissipated / lost - 1;
+    std::printf("dt = t_c/%.0f: dissipated %.6e J, kinetic energy lost %.6e J (%+.2e)\n", 50e-6 / c.run.time_step,
+                e.dissipated, lost, error[k]);
+    EXPECT_NEAR(e.dissipated, lost, 3e-2 * lost);
+    EXPECT_EQ(e.powder_dissipated, 0) << "no grain near";
+  }
+  EXPECT_LT(std::fabs(error[1]), 0.6 * std::fabs(error[0]));
+}
+
 // Two balls on the axis of a vial too large to touch, sent at each other at `speed` each,
 // the touch `gap` away; returns the recorded events.
 RunConfig two_balls() {

@@ -40,10 +40,11 @@ SimulationOn<ExecSpace, Form>::SimulationOn(const RunConfig& config, ExecSpace e
       make_grid_shape({sys_.model.vial.half_length, sys_.model.vial.radius, sys_.model.vial.radius}, list_radius),
       interaction, config.neighbors.skin);
   sys_.ball_buffer = BallReductionBuffer<memory_space>(n, nb);
-  sys_.impacts = ImpactRecorder<memory_space>(nb, 4096);
+
   if (config.reaction.start == IgnitionStart::hardest_hit)
     sys_.hardest_hit = Kokkos::View<double*, memory_space>("millfire::reaction::ball_hit_force", n);
   if (config.output.dissipation_interval > 0) sys_.dissipation = DissipationTally<memory_space>(n, nb, dt_);
+  sys_.impacts = ImpactRecorder<memory_space>(nb, 4096, sys_.dissipation.balls);
   frame_now_ = frame_terms(motion_->at(0));
   speed_limit_ = speed_limit_of(*motion_, config.vial);
   build_neighbors();

@@ -18,18 +18,22 @@ ImpactStatistics impact_statistics(const std::vector<ImpactEvent>& events, doubl
   for (const auto& e : events)
     if (fast_enough(e) && e.between_balls()) ++s.ball_ball_impacts, sum_between += e.normal_speed_in;
   if (s.ball_ball_impacts > 0) s.ball_ball_mean_speed = sum_between / static_cast<double>(s.ball_ball_impacts);
-  double sum_v = 0, sum_e = 0;
+  double sum_v = 0, sum_e = 0, sum_d = 0, sum_p = 0;
   for (const auto& e : events) {
     if (!counted(e)) continue;
     ++s.impacts;
     (e.wall == static_cast<int>(Wall::side) ? s.side_impacts : s.base_impacts)++;
     sum_v += e.normal_speed_in;
     sum_e += restitution(e);
+    sum_d += e.dissipated;
+    sum_p += e.powder_dissipated;
   }
   if (s.impacts == 0) return s;
   const double n = static_cast<double>(s.impacts);
   s.mean_speed = sum_v / n;
   s.mean_restitution = sum_e / n;
+  s.mean_dissipated = sum_d / n;
+  s.mean_powder_dissipated = sum_p / n;
   // The spreads from the deviations from the means (a second pass): the mean of the squares
   // less the square of the mean cancels to rounding, which a contracted multiply-add leaves
   // at sqrt(ulp) ~ 1e-8 of the mean where the spread is zero.

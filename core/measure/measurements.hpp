@@ -1,6 +1,7 @@
 #pragma once
 // What a run measures (docs/model.md section 8), computed on the host from the rare events and
 // the final ignition times: nothing here touches the step path.
+#include <cmath>
 #include <vector>
 
 #include "kernels/impact_event.hpp"
@@ -18,6 +19,9 @@ struct ImpactStatistics {
   long side_impacts = 0, base_impacts = 0;
   long ball_ball_impacts = 0;       // counted ones between two balls
   double ball_ball_mean_speed = 0;  // their mean relative normal speed before the touch, m/s
+  // The counted impacts' mean dissipated energy and that of the ball's contacts with grains
+  // meanwhile, J (NaN: not accounted, or no impact).
+  double mean_dissipated = NAN, mean_powder_dissipated = NAN;
 };
 // Over the impacts that open at or after `from_time` (the steady flow's start) at
 // `speed_threshold` or faster (between balls: relative speed).

@@ -65,7 +65,9 @@ RunOutputs::RunOutputs(const RunConfig& config, const RunOptions& options, const
         fmt::format(",ball{0}_x_m,ball{0}_y_m,ball{0}_z_m,ball{0}_vx_m_per_s,ball{0}_vy_m_per_s,ball{0}_vz_m_per_s", b);
   trajectory_->write(header + "\n");
   impacts_ = std::make_unique<AtomicFile>(options_.out_dir / "impacts.csv");
-  impacts_->write("time_in_s,time_out_s,ball,partner,normal_speed_in_m_per_s,normal_speed_out_m_per_s,restitution\n");
+  impacts_->write(
+      "time_in_s,time_out_s,ball,partner,normal_speed_in_m_per_s,normal_speed_out_m_per_s,restitution,dissipated_J,"
+      "powder_dissipated_J\n");
   if (dissipation_every_) {
     dissipation_ = std::make_unique<AtomicFile>(options_.out_dir / "dissipation.csv");
     dissipation_->write(DissipationSeries::csv_header());
@@ -149,9 +151,10 @@ void RunOutputs::take_impacts(Simulation& sim, std::vector<ImpactEvent>& impacts
   impacts_lost_ += lost;
   if (writing_)
     for (const auto& e : fresh)
-      impacts_->write(fmt::format("{:.7f},{:.7f},{},{},{:.6g},{:.6g},{:.6g}\n", e.time_in, e.time_out, e.ball,
-                                  impact_partner_name(e), e.normal_speed_in, e.normal_speed_out,
-                                  e.normal_speed_in > 0 ? e.normal_speed_out / e.normal_speed_in : 0.0));
+      impacts_->write(fmt::format("{:.7f},{:.7f},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", e.time_in, e.time_out,
+                                  e.ball, impact_partner_name(e), e.normal_speed_in, e.normal_speed_out,
+                                  e.normal_speed_in > 0 ? e.normal_speed_out / e.normal_speed_in : 0.0, e.dissipated,
+                                  e.powder_dissipated));
   impacts.insert(impacts.end(), fresh.begin(), fresh.end());
 }
 

@@ -50,6 +50,10 @@ std::string summary_text(const RunConfig& c, const RunSummary& s) {
                        s.impacts.speed_spread);
     out += fmt::format("  mean restitution   {:.3f} (sd {:.3f})       [paper: about 0.5]\n", s.impacts.mean_restitution,
                        s.impacts.restitution_spread);
+    if (s.dissipation_accounted)
+      out +=
+          fmt::format("  mean impact energy {:.4g} J dissipated; the ball's contacts with grains meanwhile {:.4g} J\n",
+                      s.impacts.mean_dissipated, s.impacts.mean_powder_dissipated);
   } else {
     out += "  mean impact speed  none: no impacts counted   [paper: about 4.9 m/s]\n";
     out += "  mean restitution   none: no impacts counted   [paper: about 0.5]\n";
@@ -127,6 +131,9 @@ std::string summary_json(const RunConfig& c, const RunSummary& s) {
       {"impact_speed_sd_m_per_s", json_value(s.impacts.impacts ? s.impacts.speed_spread : NAN, "{:.6g}")},
       {"mean_restitution", json_value(s.impacts.impacts ? s.impacts.mean_restitution : NAN, "{:.6g}")},
       {"restitution_sd", json_value(s.impacts.impacts ? s.impacts.restitution_spread : NAN, "{:.6g}")},
+      {"mean_impact_dissipated_J", json_value(s.impacts.impacts ? s.impacts.mean_dissipated : NAN, "{:.6g}")},
+      {"mean_impact_powder_dissipated_J",
+       json_value(s.impacts.impacts ? s.impacts.mean_powder_dissipated : NAN, "{:.6g}")},
       {"ball_ball_impacts_counted", std::to_string(s.impacts.ball_ball_impacts)},
       {"mean_ball_ball_impact_speed_m_per_s",
        json_value(s.impacts.ball_ball_impacts ? s.impacts.ball_ball_mean_speed : NAN, "{:.6g}")},

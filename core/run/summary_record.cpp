@@ -16,6 +16,7 @@ void put_summary(ArchiveWriter& out, const RunSummary& s) {
   out.put(r.particles), out.put(r.ignited), out.put(r.first_ignition), out.put(r.time_to_50);
   out.put(r.time_to_95), out.put(r.cycles_to_95);
   out.put(s.reversals), out.put(s.ignition_peak_fraction), out.put(s.complete), out.put(s.stopped);
+  out.put(s.impacts.mean_dissipated), out.put(s.impacts.mean_powder_dissipated);
   out.put(s.dissipation_accounted);
   for (const DissipationByType* d : {&s.dissipated, &s.steady_power})
     out.put(std::vector<double>{d->particle_particle, d->particle_vial, d->ball_particle, d->ball_vial, d->ball_ball,
@@ -37,6 +38,7 @@ RunSummary get_summary(ArchiveReader& in) {
   in.get(r.particles), in.get(r.ignited), in.get(r.first_ignition), in.get(r.time_to_50);
   in.get(r.time_to_95), in.get(r.cycles_to_95);
   in.get(s.reversals), in.get(s.ignition_peak_fraction), in.get(s.complete), in.get(s.stopped);
+  in.get(s.impacts.mean_dissipated), in.get(s.impacts.mean_powder_dissipated);
   in.get(s.dissipation_accounted);
   for (DissipationByType* d : {&s.dissipated, &s.steady_power}) {
     std::vector<double> v;
