@@ -33,6 +33,7 @@ set(kokkos_sources
 set(host_sources
   test_main.cpp
   grain_sizes_test.cpp
+  dose_distribution_test.cpp
   run_directory_test.cpp
   run_directory_attacks_test.cpp
   bad_input_test.cpp

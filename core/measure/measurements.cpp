@@ -48,6 +48,31 @@ ImpactStatistics impact_statistics(const std::vector<ImpactEvent>& events, doubl
   return s;
 }
 
+DoseDistribution dose_distribution(const std::vector<double>& shares) {
+  DoseDistribution d;
+  std::vector<double> dose(shares.size() / 3);
+  for (size_t i = 0; i < dose.size(); ++i) dose[i] = shares[3 * i] + shares[3 * i + 1] + shares[3 * i + 2];
+  d.grains = static_cast<int>(dose.size());
+  if (dose.empty()) return d;
+  double sum = 0;
+  for (double x : dose) sum += x;
+  d.mean = sum / dose.size();
+  double squares = 0;
+  for (double x : dose) squares += (x - d.mean) * (x - d.mean);
+  d.variation = d.mean > 0 ? std::sqrt(squares / dose.size()) / d.mean : 0;
+  std::sort(dose.begin(), dose.end());
+  // The value below which a fraction q of the grains lie (the nearest rank).
+  auto quantile = [&](double q) {
+    const size_t rank = static_cast<size_t>(std::ceil(q * dose.size()));
+    return dose[std::min(dose.size() - 1, rank > 0 ? rank - 1 : 0)];
+  };
+  d.median = quantile(0.5);
+  d.p90 = quantile(0.9);
+  d.p99 = quantile(0.99);
+  d.max = dose.back();
+  return d;
+}
+
 std::vector<double> vial_reversals(const VialMotion& motion, double begin, double end, double resolution) {
   std::vector<double> out;
   double t0 = begin, v0 = motion.at(begin).axial_velocity();

@@ -38,6 +38,16 @@ struct ReactionFigures {
 };
 ReactionFigures reaction_figures(const std::vector<double>& ignition_time, double frequency);
 
+// How evenly the powder is milled: the grains' doses (each grain's shares of its contacts'
+// dissipation, summed: kernels/dissipation.hpp) over the grains, J.
+struct DoseDistribution {
+  int grains = 0;
+  double mean = 0, median = 0, p90 = 0, p99 = 0, max = 0;
+  double variation = 0;  // standard deviation / mean (0 where the mean is 0)
+};
+// From the grains' shares, three per grain (HostState::powder_dissipated).
+DoseDistribution dose_distribution(const std::vector<double>& shares);
+
 // Number of particles ignited at or before each t in `times` (ignition_time < 0 = never).
 std::vector<int> ignited_by(const std::vector<double>& ignition_time, const std::vector<double>& times);
 

@@ -127,6 +127,7 @@ void measure(const RunConfig& config, Simulation& sim, const RunOutputs& outputs
   if (dissipated.accounted) {
     s.dissipated = by_type(dissipated);
     s.steady_power = outputs.dissipation().mean_power(s.impacts_from, s.end_time);
+    s.doses = dose_distribution(sim.copy_state(StateParts::bodies_and_velocities).powder_dissipated);
   }
   s.stages = sim.stage_times();
 }

@@ -66,6 +66,11 @@ std::string summary_text(const RunConfig& c, const RunSummary& s) {
         "{:.1f} %, ball-ball {:.1f} %; the powder's share {:.4g} J\n",
         total, d.particle_particle * share, d.particle_vial * share, d.ball_particle * share, d.ball_vial * share,
         d.ball_ball * share, d.powder);
+    const DoseDistribution& g = s.doses;
+    out += fmt::format(
+        "  grain doses        mean {:.4g} J (sd/mean {:.2f}), median {:.4g}, 90th percentile {:.4g}, 99th {:.4g}, "
+        "max {:.4g} J; mean dose rate {:.4g} W per grain\n",
+        g.mean, g.variation, g.median, g.p90, g.p99, g.max, s.end_time > 0 ? g.mean / s.end_time : 0.0);
     if (s.end_time > s.impacts_from)
       out += fmt::format("  dissipated power   {:.4g} W after {:.3f} s (the powder's share {:.4g} W)\n",
                          s.steady_power.total(), s.impacts_from, s.steady_power.powder);
@@ -94,6 +99,13 @@ std::string dissipation_json(const DissipationByType& d) {
       json_value(d.ball_particle, "{:.6g}"), json_value(d.ball_vial, "{:.6g}"), json_value(d.ball_ball, "{:.6g}"),
       json_value(d.total(), "{:.6g}"), json_value(d.powder, "{:.6g}"), json_value(d.balls, "{:.6g}"),
       json_value(d.vial, "{:.6g}"));
+}
+std::string dose_json(const DoseDistribution& d) {
+  return fmt::format(
+      "{{\"grains\": {}, \"mean\": {}, \"median\": {}, \"p90\": {}, \"p99\": {}, \"max\": {}, "
+      "\"sd_over_mean\": {}}}",
+      d.grains, json_value(d.mean, "{:.6g}"), json_value(d.median, "{:.6g}"), json_value(d.p90, "{:.6g}"),
+      json_value(d.p99, "{:.6g}"), json_value(d.max, "{:.6g}"), json_value(d.variation, "{:.4g}"));
 }
 }  // namespace
 
@@ -145,6 +157,7 @@ std::string summary_json(const RunConfig& c, const RunSummary& s) {
       {"vial_reversals_s", "[" + reversals + "]"},
       {"ignition_peak_fraction", json_value(s.ignition_peak_fraction, "{:.4g}")},
       {"dissipated_J", s.dissipation_accounted ? dissipation_json(s.dissipated) : "null"},
+      {"grain_doses_J", s.dissipation_accounted ? dose_json(s.doses) : "null"},
       {"dissipated_power_after_impacts_from_W",
        s.dissipation_accounted && s.end_time > s.impacts_from ? dissipation_json(s.steady_power) : "null"},
       {"stage_seconds", stages},

@@ -53,6 +53,7 @@ struct RunSummary {
   // and the mean power over the impact means' span (impacts_from to the end), W.
   bool dissipation_accounted = false;
   DissipationByType dissipated, steady_power;
+  DoseDistribution doses;  // the grains' doses at the end
   StageTimes stages;
   bool complete = true;  // false: the run stopped before its end time, for the reason below
   std::string stopped;

@@ -18,6 +18,9 @@ void put_summary(ArchiveWriter& out, const RunSummary& s) {
   out.put(s.reversals), out.put(s.ignition_peak_fraction), out.put(s.complete), out.put(s.stopped);
   out.put(s.impacts.mean_dissipated), out.put(s.impacts.mean_powder_dissipated);
   out.put(s.dissipation_accounted);
+  const DoseDistribution& doses = s.doses;
+  out.put(doses.grains);
+  out.put(std::vector<double>{doses.mean, doses.median, doses.p90, doses.p99, doses.max, doses.variation});
   for (const DissipationByType* d : {&s.dissipated, &s.steady_power})
     out.put(std::vector<double>{d->particle_particle, d->particle_vial, d->ball_particle, d->ball_vial, d->ball_ball,
                                 d->powder, d->balls, d->vial});
@@ -40,6 +43,14 @@ RunSummary get_summary(ArchiveReader& in) {
   in.get(s.reversals), in.get(s.ignition_peak_fraction), in.get(s.complete), in.get(s.stopped);
   in.get(s.impacts.mean_dissipated), in.get(s.impacts.mean_powder_dissipated);
   in.get(s.dissipation_accounted);
+  {
+    in.get(s.doses.grains);
+    std::vector<double> v;
+    in.get(v);
+    if (v.size() != 6) throw ArchiveCorrupt("a run summary's doses are damaged");
+    s.doses.mean = v[0], s.doses.median = v[1], s.doses.p90 = v[2], s.doses.p99 = v[3], s.doses.max = v[4];
+    s.doses.variation = v[5];
+  }
   for (DissipationByType* d : {&s.dissipated, &s.steady_power}) {
     std::vector<double> v;
     in.get(v);
