@@ -8,6 +8,7 @@
 
 #include "engine/contact_calibration.hpp"
 #include "model/contact_durations.hpp"
+#include "test_contact_laws.hpp"
 #include "test_support.hpp"
 #include "two_body_collision.hpp"
 
@@ -16,7 +17,6 @@ namespace {
 
 constexpr double restitutions[] = {0.5, 0.6, 0.7, 0.4, 0.8};  // per pair type, all different
 constexpr double durations[] = {50e-6, 40e-6, 30e-6, 60e-6, 45e-6};
-constexpr double moduli[] = {2e9, 3e8, 5e8, 1e8, 1e9};  // Hertz's E* per pair type, Pa
 
 ContactLaws linear_laws(bool clamp) {
   ContactParams p;
@@ -26,17 +26,6 @@ ContactLaws linear_laws(bool clamp) {
     p.pair[t].contact_duration = durations[t];
   }
   p.clamp_attraction = clamp;
-  return contact_laws_from(p);
-}
-
-ContactLaws hertz_laws(double restitution) {
-  ContactParams p;
-  for (int t = 0; t < 5; ++t) {
-    p.pair[t].form = PairForm::hertz;
-    p.pair[t].restitution = restitution;
-    p.pair[t].effective_modulus = moduli[t];
-  }
-  p.clamp_attraction = false;
   return contact_laws_from(p);
 }
 
@@ -145,7 +134,7 @@ TYPED_TEST(Dissipation, AHertzImpactDissipatesHalfMStarOneMinusESquaredVSquared)
   for (const double e : {0.3, 0.8}) {
     const ContactLaws laws = hertz_laws(e);
     for (const Collision& c : all_collisions(0.02e-3)) {
-      const double E = moduli[static_cast<int>(c.type)];
+      const double E = hertz_moduli[static_cast<int>(c.type)];
       const double t_c = hertz_impact(E, c.effective_radius, c.reduced_mass, approach_speed).duration;
       const double want = 0.5 * c.reduced_mass * (1 - e * e) * approach_speed * approach_speed;
       const Impact m = impact<TypeParam>(c, laws, t_c);

@@ -23,6 +23,7 @@
 
 #include "engine/contact_calibration.hpp"
 #include "model/contact_durations.hpp"
+#include "test_contact_laws.hpp"
 #include "test_support.hpp"
 #include "two_body_collision.hpp"
 
@@ -45,19 +46,6 @@ ContactParams linear_friction_params(double restitution, double mu) {
 ContactLaws linear_friction_laws(double restitution, double mu, double rolling = 0) {
   ContactParams p = linear_friction_params(restitution, mu);
   for (PairParams& q : p.pair) q.rolling_friction = rolling;
-  return contact_laws_from(p);
-}
-
-// Hertz-Mindlin on every pair type, soft enough for a short test (E* = 1e8, G* = 4e7 Pa).
-ContactLaws hertz_mindlin_laws(double restitution, double mu) {
-  ContactParams p;
-  for (PairParams& q : p.pair) {
-    q.form = PairForm::hertz;
-    q.restitution = restitution;
-    q.effective_modulus = 1e8;
-    q.effective_shear_modulus = 4e7;
-    q.friction = mu;
-  }
   return contact_laws_from(p);
 }
 

@@ -11,6 +11,7 @@
 
 #include "engine/contact_calibration.hpp"
 #include "model/contact_durations.hpp"
+#include "test_contact_laws.hpp"
 #include "test_support.hpp"
 #include "two_body_collision.hpp"
 
@@ -27,18 +28,6 @@ ContactParams linear_params(double restitution, double mu, double mu_r = 0, bool
     q.friction = mu;
     q.rolling_friction = mu_r;
     if (epsd) q.rolling_model = RollingModel::epsd;
-  }
-  return p;
-}
-
-ContactParams hertz_mindlin_params(double restitution, double mu) {
-  ContactParams p;
-  for (PairParams& q : p.pair) {
-    q.form = PairForm::hertz;
-    q.restitution = restitution;
-    q.effective_modulus = 1e8;
-    q.effective_shear_modulus = 4e7;
-    q.friction = mu;
   }
   return p;
 }

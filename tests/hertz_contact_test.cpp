@@ -8,25 +8,12 @@
 
 #include "engine/contact_calibration.hpp"
 #include "model/contact_durations.hpp"
+#include "test_contact_laws.hpp"
 #include "test_support.hpp"
 #include "two_body_collision.hpp"
 
 namespace millfire::test {
 namespace {
-
-// E* per pair type (Pa), all different, so that a pair type using another's law fails.
-constexpr double moduli[] = {2e9, 3e8, 5e8, 1e8, 1e9};
-
-ContactLaws hertz_laws(double restitution, bool clamp = false) {
-  ContactParams p;
-  for (int t = 0; t < 5; ++t) {
-    p.pair[t].form = PairForm::hertz;
-    p.pair[t].restitution = restitution;
-    p.pair[t].effective_modulus = moduli[t];
-  }
-  p.clamp_attraction = clamp;
-  return contact_laws_from(p);
-}
 
 template <class ExecSpace>
 class HertzContact : public ::testing::Test {};
@@ -37,7 +24,7 @@ TYPED_TEST_SUITE(HertzContact, Backends);
 TYPED_TEST(HertzContact, ElasticImpactsMatchHertzsDurationAndPeakForce) {
   const ContactLaws laws = hertz_laws(1.0);
   for (const Collision& c : all_collisions(0.02e-3)) {
-    const double E = moduli[static_cast<int>(c.type)];
+    const double E = hertz_moduli[static_cast<int>(c.type)];
     const HertzImpact want = hertz_impact(E, c.effective_radius, c.reduced_mass, approach_speed);
     const Measured m = collide<TypeParam>(c, laws, want.duration / 1000, FrameTerms{});
     ASSERT_TRUE(m.complete) << c.name;
@@ -76,7 +63,7 @@ TYPED_TEST(HertzContact, BallsOfOtherMaterialsTakeTheirOwnLaws) {
     laws.ball_material[0] = 1;
     laws.ball_material[1] = 2;
     for (const Collision& c : all_collisions(0.02e-3)) {
-      double E = moduli[static_cast<int>(c.type)];
+      double E = hertz_moduli[static_cast<int>(c.type)];
       if (c.type == PairType::ball_vial) E = 4e9;
       if (c.type == PairType::ball_particle) E = 7e8;
       if (c.type == PairType::ball_ball) E = 3e9;
@@ -131,7 +118,7 @@ TYPED_TEST(HertzContact, DampedImpactsRestituteEAtAnySpeed) {
     const ContactLaws laws = hertz_laws(e);
     for (const double speed : {0.3, 3.0}) {  // m/s
       for (const Collision& c : all_collisions(0.02e-3, speed)) {
-        const double E = moduli[static_cast<int>(c.type)];
+        const double E = hertz_moduli[static_cast<int>(c.type)];
         const double t_c = hertz_impact(E, c.effective_radius, c.reduced_mass, speed).duration;
         const Measured m = collide<TypeParam>(c, laws, t_c / 1000, FrameTerms{});
         ASSERT_TRUE(m.complete) << c.name;
@@ -170,7 +157,7 @@ TYPED_TEST(HertzContact, ClampedDashpotGivesTheClampedOscillatorsRestitution) {
     const double want = clamped_hertz_restitution(e);
     const ContactLaws laws = hertz_laws(e, true);
     for (const Collision& c : all_collisions(0.02e-3)) {
-      const double E = moduli[static_cast<int>(c.type)];
+      const double E = hertz_moduli[static_cast<int>(c.type)];
       const double t_c = hertz_impact(E, c.effective_radius, c.reduced_mass, approach_speed).duration;
       const Measured m = collide<TypeParam>(c, laws, t_c / 1000, FrameTerms{});
       ASSERT_TRUE(m.complete) << c.name;
