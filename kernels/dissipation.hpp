@@ -109,6 +109,38 @@ void sum_in_chunks(const ExecSpace& exec, const Table& table, double out[dissipa
     for (int p = 0; p < dissipation_partners; ++p) out[p] += host(c, p);
 }
 
+// The grain of the largest dose (its shares summed) and the dose; of two alike, the lower
+// index. -1 without grains or accounting. Exact in any order: the same on every backend.
+struct MostDosed {
+  int index = -1;
+  double dose = 0;
+};
+template <class ExecSpace, class MemorySpace>
+MostDosed most_dosed(const ExecSpace& exec, const DissipationTally<MemorySpace>& tally) {
+  MostDosed m;
+  const auto table = tally.powder;
+  const int n = static_cast<int>(table.extent(0));
+  if (!tally.on() || n == 0) return m;
+  double largest = 0;
+  Kokkos::parallel_reduce(
+      "millfire::dissipation::largest_dose", grain_policy(exec, n),
+      KOKKOS_LAMBDA(int i, double& best) {
+        const double dose = table(i, 0) + table(i, 1) + table(i, 2);
+        if (dose > best) best = dose;
+      },
+      Kokkos::Max<double>(largest));
+  int first = n;
+  Kokkos::parallel_reduce(
+      "millfire::dissipation::first_of_largest_dose", grain_policy(exec, n),
+      KOKKOS_LAMBDA(int i, int& lowest) {
+        if (table(i, 0) + table(i, 1) + table(i, 2) == largest && i < lowest) lowest = i;
+      },
+      Kokkos::Min<int>(first));
+  m.index = first < n ? first : -1;
+  m.dose = largest;
+  return m;
+}
+
 template <class ExecSpace, class MemorySpace>
 DissipationTotals dissipation_totals(const ExecSpace& exec, const DissipationTally<MemorySpace>& tally) {
   DissipationTotals t;

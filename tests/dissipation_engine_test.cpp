@@ -1,10 +1,13 @@
 // The engine's dissipation accounting (kernels/dissipation.hpp) on a frictional, rolling
 // powder with a ball: the same bits on Serial and OpenMP and whether the steps leave each
 // powder kick (and the partners' halves) to the next step or not; each grain's shares, as
-// copied out, add up to the totals; and the settling's dissipation is not counted.
+// copied out, add up to the totals; the settling's dissipation is not counted; and the dose
+// start ignites the first grain to reach the critical dose.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <Kokkos_Core.hpp>
+#include <cmath>
 #include <numeric>
 #include <string>
 #include <vector>
@@ -12,6 +15,7 @@
 #include "engine/simulation.hpp"
 #include "model/config.hpp"
 #include "model/config_override.hpp"
+#include "run/ignition_schedule.hpp"
 #include "test_paths.hpp"
 
 namespace millfire::test {
@@ -94,6 +98,57 @@ TEST(DissipationEngine, SerialAndOpenMPAccountTheSameBits) {
   EXPECT_TRUE(same(got[0], got[1]));
 }
 #endif
+
+}  // namespace
+}  // namespace millfire::test
+
+namespace millfire::test {
+namespace {
+
+// reaction.start = "dose": the schedule ignites the first grain whose dose reaches the
+// critical dose, at the step it does, and none before.
+TEST(DoseIgnition, TheFirstGrainToReachTheCriticalDoseIgnitesWhenItDoesAndNoneBefore) {
+  const double critical = 5e-7;  // J: reached by a grain about halfway through configs/small_test.toml
+  const RunConfig config =
+      parse_config(apply_overrides(read_text_file(source_file("configs/small_test.toml")),
+                                   {"reaction.start=\"dose\"", fmt::format("reaction.critical_dose_J={}", critical)}),
+                   "dose start");
+  auto sim = make_simulation(config, "serial");
+  sim->settle();
+  const IgnitionSchedule schedule(config, *sim);
+  const long end = std::lround(config.run.end_time / config.run.time_step);
+  while (!sim->reaction_started() && sim->step_index() < end) {
+    schedule.act(*sim);
+    if (sim->reaction_started()) break;
+    sim->steps(schedule.steps_until_next(sim->step_index(), end - sim->step_index()));
+  }
+  ASSERT_TRUE(sim->reaction_started()) << "no grain reached " << critical << " J";
+  const long k = sim->step_index();
+  const HostState s = sim->copy_state();
+  std::vector<int> ignited;
+  for (size_t i = 0; i < s.ignition_time.size(); ++i)
+    if (s.ignition_time[i] >= 0) ignited.push_back(static_cast<int>(i));
+  ASSERT_EQ(ignited.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.ignition_time[ignited[0]], k * config.run.time_step);
+  // The same run, step for step: below the dose a step before, the ignited grain at it then.
+  auto again = make_simulation(config, "serial");
+  again->settle();
+  again->steps(k - 1);
+  EXPECT_LT(again->most_dosed_grain().second, critical);
+  again->step();
+  EXPECT_EQ(again->most_dosed_grain().first, ignited[0]);
+  EXPECT_GE(again->most_dosed_grain().second, critical);
+  EXPECT_GT(k, 100) << "not a trivial start";
+}
+
+TEST(DoseIgnition, NeedsACriticalDoseAndTheAccounting) {
+  const std::string text = read_text_file(source_file("configs/small_test.toml"));
+  EXPECT_THROW(parse_config(apply_overrides(text, {"reaction.start=\"dose\""}), "no dose"), ConfigError);
+  EXPECT_THROW(parse_config(apply_overrides(text, {"reaction.start=\"dose\"", "reaction.critical_dose_J=1e-6",
+                                                   "output.dissipation_interval_ms=0"}),
+                            "no accounting"),
+               ConfigError);
+}
 
 }  // namespace
 }  // namespace millfire::test

@@ -4,6 +4,7 @@
 // execution space, compiled once for every backend compiled in.
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/engine_checkpoint.hpp"
@@ -77,6 +78,11 @@ class Simulation {
   // The contacts' dissipated energy so far (output.dissipation_interval_ms > 0; else not
   // accounted): the same bits on every backend.
   virtual DissipatedEnergy dissipated_energy() const = 0;
+  // The grain (its own number) of the largest dose so far and that dose, J; -1 where not
+  // accounted (reaction.start = "dose": run/ignition_schedule.hpp).
+  virtual std::pair<int, double> most_dosed_grain() const = 0;
+  // Whether some grain has been ignited.
+  virtual bool reaction_started() const = 0;
   // A new start at step `step` from the bodies' positions and velocities and, with
   // friction, their spins (at rest where `state` has none), as copied with
   // StateParts::bodies_and_velocities or made by hand. Every contact's spring starts

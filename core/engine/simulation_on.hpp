@@ -61,6 +61,8 @@ class SimulationOn final : public Simulation {
   void resume(const EngineCheckpoint& c) override;
   std::vector<ImpactEvent> drain_impacts(long& lost) override;
   DissipatedEnergy dissipated_energy() const override;
+  std::pair<int, double> most_dosed_grain() const override;
+  bool reaction_started() const override { return reaction_active_; }
 
   StageTimes stage_times() const override;
   void set_stage_timing(bool fenced) override { fenced_ = fenced; }

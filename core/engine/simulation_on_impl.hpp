@@ -273,6 +273,16 @@ DissipatedEnergy SimulationOn<ExecSpace, Form>::dissipated_energy() const {
 }
 
 template <class ExecSpace, class Form>
+std::pair<int, double> SimulationOn<ExecSpace, Form>::most_dosed_grain() const {
+  const MostDosed m = most_dosed(exec_, sys_.dissipation);
+  if (m.index < 0) return {-1, 0.0};
+  int id = 0;
+  Kokkos::deep_copy(exec_, id, Kokkos::subview(original_id_, m.index));
+  exec_.fence();
+  return {id, m.dose};
+}
+
+template <class ExecSpace, class Form>
 StageTimes SimulationOn<ExecSpace, Form>::stage_times() const {
   StageTimes t = times_;
   t.neighbor_builds = sys_.neighbors.builds();

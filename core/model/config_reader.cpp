@@ -124,9 +124,13 @@ class Reader {
     fail(fmt::format("{}.{} = \"{}\": unknown value; use one of {}", path_, key, value, list));
   }
   void ignition_start(const std::string& key, IgnitionStart& field, const char* doc) {
-    std::string value = field == IgnitionStart::hardest_hit ? "hardest_hit" : "random";
-    choice(key, value, {"random", "hardest_hit"}, doc);
-    field = value == "random" ? IgnitionStart::random_particle : IgnitionStart::hardest_hit;
+    std::string value = field == IgnitionStart::hardest_hit ? "hardest_hit"
+                        : field == IgnitionStart::dose      ? "dose"
+                                                            : "random";
+    choice(key, value, {"random", "hardest_hit", "dose"}, doc);
+    field = value == "random"        ? IgnitionStart::random_particle
+            : value == "hardest_hit" ? IgnitionStart::hardest_hit
+                                     : IgnitionStart::dose;
   }
   void point(const std::string& key, double (&field)[3], bool& given, double scale, const char*, const char* doc) {
     const toml::node* n = lookup(key);

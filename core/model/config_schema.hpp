@@ -264,7 +264,10 @@ void visit(Visitor& v, RunConfig& c) {
   v.integer("check_interval_steps", c.reaction.check_interval_steps, 1, "ignition rule checked every m steps");
   v.real("ignition_start_time_s", c.reaction.ignition_start_time, 1, within(0, 1e6), "t_ign0: first ignition (s)");
   v.ignition_start("start", c.reaction.start,
-                   "first particle: random (seeded) or hardest_hit (by the ball, last cycle)");
+                   "first particle: random (seeded) or hardest_hit (by the ball, last cycle), both at t_ign0; or "
+                   "dose: the first whose dose reaches critical_dose_J, when it does");
+  v.real("critical_dose_J", c.reaction.critical_dose, 1, zero_or(1e-30, 1e6),
+         "start = \"dose\": the dose (J) at which a grain ignites");
 
   v.section("output", "what the run writes");
   v.real("trajectory_interval_ms", c.output.trajectory_interval, 1e-3, within(1e-6, 1e9),

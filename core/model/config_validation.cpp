@@ -223,6 +223,12 @@ void validate(const RunConfig& c) {
           "ever ignite another; raise maximum_temperature_K (docs/model.md section 6)",
           r.ignition_temperature, r.maximum_temperature));
     if (c.powder.count == 0) fail("reaction.enabled: there is no powder to react; set powder.count or enabled = false");
+    if (r.start == IgnitionStart::dose && !(r.critical_dose > 0))
+      fail("reaction.critical_dose_J: start = \"dose\" needs the dose at which a grain ignites (> 0 J)");
+    if (r.start == IgnitionStart::dose && !(c.output.dissipation_interval > 0))
+      fail(
+          "output.dissipation_interval_ms = 0: start = \"dose\" needs the dissipation accounted; set it > 0 (or "
+          "another reaction.start)");
   }
   if (c.render.end_time <= c.render.start_time) fail("render.end_time_s: must be after render.start_time_s");
 }

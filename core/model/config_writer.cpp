@@ -45,7 +45,9 @@ class Writer {
     if (given) current_->insert_or_assign(key, toml::array{field[0] / scale, field[1] / scale, field[2] / scale});
   }
   void ignition_start(const std::string& key, IgnitionStart& field, const char*) {
-    current_->insert_or_assign(key, field == IgnitionStart::hardest_hit ? "hardest_hit" : "random");
+    current_->insert_or_assign(key, field == IgnitionStart::hardest_hit ? "hardest_hit"
+                                    : field == IgnitionStart::dose      ? "dose"
+                                                                        : "random");
   }
 
   template <class Body>

@@ -155,7 +155,7 @@ struct SettlingParams {
   double drag = 20;  // 1/s: numerical drag while settling only (frictionless grains do not come to rest)
 };
 
-enum class IgnitionStart { random_particle, hardest_hit };
+enum class IgnitionStart { random_particle, hardest_hit, dose };
 
 struct ReactionParams {
   bool enabled = true;
@@ -169,6 +169,7 @@ struct ReactionParams {
   int check_interval_steps = 1;
   double ignition_start_time = 1.0;  // s: after the paper's ~1 s relaxation
   IgnitionStart start = IgnitionStart::random_particle;
+  double critical_dose = 0;  // J: start = dose ignites the first grain whose dose reaches it
 };
 
 struct OutputParams {

@@ -32,6 +32,16 @@ IgnitionSchedule::IgnitionSchedule(const RunConfig& config, const Simulation& si
 void IgnitionSchedule::act(Simulation& sim) const {
   if (!active_) return;
   const long k = sim.step_index();
+  if (config_.reaction.start == IgnitionStart::dose) {
+    started_ = started_ || sim.reaction_started();
+    if (started_ || k % std::max(1, config_.reaction.check_interval_steps) != 0) return;
+    const auto [grain, dose] = sim.most_dosed_grain();
+    if (grain >= 0 && dose >= config_.reaction.critical_dose) {
+      sim.ignite(grain);
+      started_ = true;
+    }
+    return;
+  }
   if (config_.reaction.start == IgnitionStart::hardest_hit && k == std::max(0L, tracking_step_))
     sim.track_ball_hits(true);
   if (k == ignition_step_) {
@@ -42,6 +52,11 @@ void IgnitionSchedule::act(Simulation& sim) const {
 
 long IgnitionSchedule::steps_until_next(long k, long limit) const {
   if (!active_) return limit;
+  if (config_.reaction.start == IgnitionStart::dose) {
+    if (started_) return limit;
+    const long every = std::max(1, config_.reaction.check_interval_steps);
+    return std::min(limit, every - k % every);  // the next step the dose is checked at
+  }
   if (k < ignition_step_) limit = std::min(limit, ignition_step_ - k);
   if (k < tracking_step_) limit = std::min(limit, tracking_step_ - k);
   return limit;

@@ -128,6 +128,9 @@ void measure(const RunConfig& config, Simulation& sim, const RunOutputs& outputs
     s.dissipated = by_type(dissipated);
     s.steady_power = outputs.dissipation().mean_power(s.impacts_from, s.end_time);
     s.doses = dose_distribution(sim.copy_state(StateParts::bodies_and_velocities).powder_dissipated);
+    if (config.reaction.enabled && config.reaction.start == IgnitionStart::dose && s.reaction.first_ignition < 0 &&
+        s.doses.max > 0)
+      s.predicted_first_ignition = s.end_time * config.reaction.critical_dose / s.doses.max;
   }
   s.stages = sim.stage_times();
 }

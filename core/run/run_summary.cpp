@@ -79,8 +79,19 @@ std::string summary_text(const RunConfig& c, const RunSummary& s) {
   }
   if (c.reaction.enabled) {
     const auto& r = s.reaction;
-    out += fmt::format("  ignited            {} of {} grains; first at {:.4f} s\n", r.ignited, r.particles,
-                       r.first_ignition);
+    if (r.first_ignition >= 0)
+      out += fmt::format("  ignited            {} of {} grains; first at {:.4f} s{}\n", r.ignited, r.particles,
+                         r.first_ignition,
+                         c.reaction.start == IgnitionStart::dose
+                             ? fmt::format(" (the first grain to reach {:.4g} J)", c.reaction.critical_dose)
+                             : "");
+    else if (s.predicted_first_ignition > 0)
+      out += fmt::format(
+          "  ignited            none: no grain reached {:.4g} J (the most dosed has {:.4g} J); at its mean dose rate "
+          "over the run it would reach it at about {:.4g} s\n",
+          c.reaction.critical_dose, s.doses.max, s.predicted_first_ignition);
+    else
+      out += fmt::format("  ignited            none of {} grains\n", r.particles);
     auto t = [](double x) { return x >= 0 ? fmt::format("{:.4f} s", x) : std::string("not reached"); };
     out += fmt::format("  time to 50 %       {}\n", t(r.time_to_50));
     out += fmt::format("  time to 95 %       {}   [paper: 0.083 s]\n", t(r.time_to_95));
@@ -151,6 +162,8 @@ std::string summary_json(const RunConfig& c, const RunSummary& s) {
        json_value(s.impacts.ball_ball_impacts ? s.impacts.ball_ball_mean_speed : NAN, "{:.6g}")},
       {"ignited", std::to_string(r.ignited)},
       {"first_ignition_s", json_value(r.first_ignition, "{:.9g}")},
+      {"predicted_first_ignition_s",
+       json_value(s.predicted_first_ignition > 0 ? s.predicted_first_ignition : NAN, "{:.6g}")},
       {"time_to_50_s", json_value(r.time_to_50, "{:.9g}")},
       {"time_to_95_s", json_value(r.time_to_95, "{:.9g}")},
       {"cycles_to_95", json_value(r.cycles_to_95, "{:.6g}")},

@@ -54,6 +54,9 @@ struct RunSummary {
   bool dissipation_accounted = false;
   DissipationByType dissipated, steady_power;
   DoseDistribution doses;  // the grains' doses at the end
+  // reaction.start = "dose" without an ignition: when the most-dosed grain would reach the
+  // critical dose at its mean dose rate over the run, s (-1: not predicted).
+  double predicted_first_ignition = -1;
   StageTimes stages;
   bool complete = true;  // false: the run stopped before its end time, for the reason below
   std::string stopped;

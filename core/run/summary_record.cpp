@@ -19,7 +19,7 @@ void put_summary(ArchiveWriter& out, const RunSummary& s) {
   out.put(s.impacts.mean_dissipated), out.put(s.impacts.mean_powder_dissipated);
   out.put(s.dissipation_accounted);
   const DoseDistribution& doses = s.doses;
-  out.put(doses.grains);
+  out.put(doses.grains), out.put(s.predicted_first_ignition);
   out.put(std::vector<double>{doses.mean, doses.median, doses.p90, doses.p99, doses.max, doses.variation});
   for (const DissipationByType* d : {&s.dissipated, &s.steady_power})
     out.put(std::vector<double>{d->particle_particle, d->particle_vial, d->ball_particle, d->ball_vial, d->ball_ball,
@@ -44,7 +44,7 @@ RunSummary get_summary(ArchiveReader& in) {
   in.get(s.impacts.mean_dissipated), in.get(s.impacts.mean_powder_dissipated);
   in.get(s.dissipation_accounted);
   {
-    in.get(s.doses.grains);
+    in.get(s.doses.grains), in.get(s.predicted_first_ignition);
     std::vector<double> v;
     in.get(v);
     if (v.size() != 6) throw ArchiveCorrupt("a run summary's doses are damaged");
