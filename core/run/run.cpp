@@ -187,6 +187,7 @@ void shake(const RunConfig& config, const RunOptions& options, Simulation& sim, 
   if (options.impacts_out) *options.impacts_out = impacts;
   outputs.sample_final_dissipation(sim);
   measure(config, sim, outputs, impacts, final_state, s);
+  outputs.write_impact_spectrum(impacts, s);
   outputs.finish(sim, final_state, s);
 }
 

@@ -10,6 +10,7 @@
 #include "io/kill_point.hpp"
 #include "io/vtp_writer.hpp"
 #include "measure/impact_partner.hpp"
+#include "measure/impact_spectrum.hpp"
 #include "measure/steady_flow.hpp"
 #include "measure/stroke_axis.hpp"
 #include "model/config.hpp"
@@ -293,6 +294,13 @@ void RunOutputs::abandon(const RunSummary& summary) {
   write_file_atomically(options_.out_dir / "summary.json", summary_json(config_, summary));
   kill_point("finish:summary-written");
   directory_->commit();
+}
+
+void RunOutputs::write_impact_spectrum(const std::vector<ImpactEvent>& impacts, const RunSummary& summary) {
+  if (!writing_ || !summary.dissipation_accounted) return;
+  write_file_atomically(
+      options_.out_dir / "impact_spectrum.csv",
+      impact_spectrum_csv(impact_spectrum(impacts, summary.impacts_from, config_.output.impact_speed_threshold)));
 }
 
 void RunOutputs::finish(Simulation& sim, const HostState& final_state, RunSummary& summary) {

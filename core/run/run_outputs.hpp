@@ -1,5 +1,5 @@
 #pragma once
-// The run directory: resolved config, trajectory.csv, impacts.csv, dissipation.csv,
+// The run directory: resolved config, trajectory.csv, impacts.csv, impact_spectrum.csv, dissipation.csv,
 // reaction.csv, reversals.csv, snapshots/*.vtp + snapshots.pvd, summary.txt and summary.json.
 // Streams are written as .partial and renamed at the end; summary.json comes last, and the
 // whole directory, written as a staging beside the target, replaces it then
@@ -29,6 +29,9 @@ class RunOutputs {
   void take_impacts(Simulation& sim, std::vector<ImpactEvent>& impacts);
   // Writes the rest and the summary, with the outputs' and the footage's time in its stages.
   void finish(Simulation& sim, const HostState& final_state, RunSummary& summary);
+  // impact_spectrum.csv from the run's impacts (while the dissipation is accounted), over
+  // the impact means' span.
+  void write_impact_spectrum(const std::vector<ImpactEvent>& impacts, const RunSummary& summary);
   // For a run that stopped early: summary.txt and summary.json say so ("complete": false);
   // the streams stay .partial.
   void abandon(const RunSummary& summary);
