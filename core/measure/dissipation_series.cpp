@@ -40,14 +40,25 @@ std::string DissipationSeries::csv_header() {
 }
 
 std::string DissipationSeries::add(double t, const DissipatedEnergy& e) {
-  const DissipationByType d = by_type(e);
-  double power = 0;
-  if (!times_.empty() && t > times_.back()) power = (d.total() - energies_.back().total()) / (t - times_.back());
   times_.push_back(t);
-  energies_.push_back(d);
+  energies_.push_back(by_type(e));
+  return row(times_.size() - 1);
+}
+
+std::string DissipationSeries::row(size_t k) const {
+  const DissipationByType& d = energies_[k];
+  const double t = times_[k];
+  double power = 0;
+  if (k > 0 && t > times_[k - 1]) power = (d.total() - energies_[k - 1].total()) / (t - times_[k - 1]);
   return fmt::format("{:.7f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g}\n", t,
                      d.particle_particle, d.particle_vial, d.ball_particle, d.ball_vial, d.ball_ball, d.total(),
                      d.powder, d.balls, d.vial, power);
+}
+
+std::string DissipationSeries::csv_rows() const {
+  std::string out;
+  for (size_t k = 0; k < times_.size(); ++k) out += row(k);
+  return out;
 }
 
 DissipationByType DissipationSeries::at(double t) const {

@@ -24,6 +24,8 @@ class DissipationSeries {
   static std::string csv_header();
   // Adds the sample at time t and returns its CSV row (with the mean power since the last row).
   std::string add(double t, const DissipatedEnergy& e);
+  // Every row so far, as add() gave them.
+  std::string csv_rows() const;
   bool empty() const { return times_.empty(); }
   double last_time() const { return times_.back(); }
   // The mean power over [from, to] (clamped to the samples, linear between them), W; zero
@@ -34,6 +36,7 @@ class DissipationSeries {
 
  private:
   DissipationByType at(double t) const;
+  std::string row(size_t k) const;
   std::vector<double> times_;
   std::vector<DissipationByType> energies_;
 };

@@ -185,6 +185,7 @@ void shake(const RunConfig& config, const RunOptions& options, Simulation& sim, 
   const HostState final_state = sim.copy_state(StateParts::bodies);
   if (options.engine_out) *options.engine_out = sim.checkpoint();
   if (options.impacts_out) *options.impacts_out = impacts;
+  if (options.dissipation_out) *options.dissipation_out = outputs.dissipation();
   outputs.sample_final_dissipation(sim);
   measure(config, sim, outputs, impacts, final_state, s);
   outputs.write_impact_spectrum(impacts, s);

@@ -38,6 +38,7 @@ RunOutputs::RunOutputs(const RunConfig& config, const RunOptions& options, const
   trajectory_every_ = steps_of(config.output.trajectory_interval, dt);
   snapshot_every_ = config.output.snapshot_interval > 0 ? steps_of(config.output.snapshot_interval, dt) : 0;
   dissipation_every_ = config.output.dissipation_interval > 0 ? steps_of(config.output.dissipation_interval, dt) : 0;
+  if (options.start_engine && options.start_dissipation) dissipation_series_ = *options.start_dissipation;
   if (!writing_) {
     // Without a run directory (a sweep's runs) the steady flow is still measured: the impact
     // means start there, and the sweep reports its time.
@@ -71,7 +72,7 @@ RunOutputs::RunOutputs(const RunConfig& config, const RunOptions& options, const
       "powder_dissipated_J\n");
   if (dissipation_every_) {
     dissipation_ = std::make_unique<AtomicFile>(options_.out_dir / "dissipation.csv");
-    dissipation_->write(DissipationSeries::csv_header());
+    dissipation_->write(DissipationSeries::csv_header() + dissipation_series_.csv_rows());
   }
   observers_ = make_observers(config, sim.motion(), options_.out_dir, options.render);
 }
@@ -86,7 +87,7 @@ SteadyFlowAnalysis RunOutputs::steady_flow() const {
 
 void RunOutputs::begin(Simulation& sim) {
   if (dissipation_every_) {
-    sample_dissipation(sim);
+    sample_final_dissipation(sim);  // unless a continued run's samples end here
     next_dissipation_ = sim.step_index() + dissipation_every_;
   }
   if (!writing_) {

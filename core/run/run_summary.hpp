@@ -28,8 +28,10 @@ struct RunOptions {
   // those of the whole:
   const EngineCheckpoint* start_engine = nullptr;           // continue from this engine state (no settling)
   const std::vector<ImpactEvent>* start_impacts = nullptr;  // ... after these impacts
+  const DissipationSeries* start_dissipation = nullptr;     // ... and these dissipation samples
   EngineCheckpoint* engine_out = nullptr;                   // the engine's state at the end, if wanted
   std::vector<ImpactEvent>* impacts_out = nullptr;          // every impact of the run, if wanted
+  DissipationSeries* dissipation_out = nullptr;             // the dissipation's samples, if wanted
   const ResumePoint* resume = nullptr;                      // go on from this checkpoint (run/checkpoint.hpp)
   const EnsembleShare* ensemble = nullptr;                  // a sweep's share of the runs (run/ensemble.hpp); null: all
 };

@@ -61,13 +61,18 @@ struct WorkItem {
 
 std::string csv_row(const SweepSpec& spec, const SweepRow& row) {
   const auto& f = row.summary;
-  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{:.1f}\n", spec.parameter, row.value, row.seed,
+  const bool accounted = f.dissipation_accounted;
+  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.1f}\n", spec.parameter, row.value, row.seed,
                      f.reaction.ignited, f.reaction.particles, csv_value(f.reaction.first_ignition, "{:.7f}"),
                      csv_value(f.reaction.time_to_50, "{:.7f}"), csv_value(f.reaction.time_to_95, "{:.7f}"),
                      csv_value(f.reaction.cycles_to_95, "{:.4f}"),
                      csv_value(f.impacts.impacts ? f.impacts.mean_speed : NAN, "{:.4f}"),  // no mean over no impacts
                      csv_value(f.impacts.impacts ? f.impacts.mean_restitution : NAN, "{:.4f}"),
                      csv_value(f.steady_flow_time, "{:.4f}"), csv_value(f.ignition_peak_fraction, "{:.4g}"),
+                     csv_value(accounted && f.end_time > f.impacts_from ? f.steady_power.total() : NAN, "{:.6g}"),
+                     csv_value(accounted ? f.doses.max : NAN, "{:.6g}"),
+                     csv_value(accounted && f.end_time > 0 ? f.doses.mean / f.end_time : NAN, "{:.6g}"),
+                     csv_value(f.predicted_first_ignition > 0 ? f.predicted_first_ignition : NAN, "{:.6g}"),
                      f.wall_seconds + f.settle_wall_seconds);
 }
 
@@ -80,7 +85,7 @@ fs::path record_path(const fs::path& out, const SweepSpec& spec, const std::stri
   return out / "runs" / (name + ".run");
 }
 
-constexpr const char* record_kind = "millfire sweep run 2";  // 2: sealed (io/sealed_record.hpp)
+constexpr const char* record_kind = "millfire sweep run 3";  // 2: sealed (io/sealed_record.hpp); 3: dissipation
 constexpr std::uintmax_t largest_record = 1u << 20;
 
 std::uint64_t run_fingerprint(const RunConfig& config, const RunOptions& options) {
@@ -212,11 +217,14 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
     relax.until = options.until >= 0 ? std::min(options.until, base.reaction.ignition_start_time)
                                      : base.reaction.ignition_start_time;
     // Handed on as the whole engine (spins, springs, the balls' open contacts, the ball's
-    // tracked hits) with the impacts so far: each value's run is the run it would be alone.
+    // tracked hits) with the impacts and the dissipation's samples so far: each value's run
+    // is the run it would be alone.
     EngineCheckpoint relaxed_engine;
     std::vector<ImpactEvent> relaxation_impacts;
+    DissipationSeries relaxation_dissipation;
     relax.engine_out = &relaxed_engine;
     relax.impacts_out = &relaxation_impacts;
+    relax.dissipation_out = &relaxation_dissipation;
     RunSummary mechanics;
     // Alone, a run's line is begun before it and ended after; shared, each line is whole.
     const char* const pending = share.alone() ? " ..." : "";
@@ -240,6 +248,7 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
       if (relaxed_once) {
         run.start_engine = &relaxed_engine;
         run.start_impacts = &relaxation_impacts;
+        run.start_dissipation = &relaxation_dissipation;
       }
       const std::string line = fmt::format("millfire sweep{}: {}{}seed {}", who,
                                            spec.parameter.empty() ? "" : spec.parameter + " = " + value,
@@ -299,7 +308,8 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
       std::string csv =
           "parameter,value,seed,ignited,particles,first_ignition_s,time_to_50_s,time_to_95_s,"
           "cycles_to_95,mean_impact_speed_m_per_s,mean_restitution,time_to_steady_flow_s,"
-          "ignition_peak_fraction,wall_seconds\n";
+          "ignition_peak_fraction,dissipated_power_W,max_grain_dose_J,mean_dose_rate_W,"
+          "predicted_first_ignition_s,wall_seconds\n";
       for (const auto& row : rows) csv += csv_row(spec, row);
       write_file_atomically(options.out_dir / "sweep_runs.csv", csv);
       write_file_atomically(options.out_dir / "sweep.md", sweep_table_markdown(spec, rows));
@@ -317,13 +327,14 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
 std::string sweep_table_markdown(const SweepSpec& spec, const std::vector<SweepRow>& rows) {
   std::string out = fmt::format(
       "| {} | seeds | time to 95 % (mean ± sd [min, max]) | cycles to 95 % | time to 50 % | "
-      "mean ball impact speed |\n|---|---|---|---|---|---|\n",
+      "mean ball impact speed | dissipated power | first ignition, or its prediction |\n"
+      "|---|---|---|---|---|---|---|---|\n",
       spec.parameter.empty() ? "config" : spec.parameter);
   std::vector<std::string> values;
   for (const auto& r : rows)
     if (std::find(values.begin(), values.end(), r.value) == values.end()) values.push_back(r.value);
   for (const auto& v : values) {
-    std::vector<double> t95, c95, t50, speed;
+    std::vector<double> t95, c95, t50, speed, power, first;
     int total = 0;
     for (const auto& r : rows) {
       if (r.value != v) continue;
@@ -333,10 +344,17 @@ std::string sweep_table_markdown(const SweepSpec& spec, const std::vector<SweepR
       if (f.time_to_50 >= 0) t50.push_back(f.time_to_50);
       if (r.summary.impacts.impacts)
         speed.push_back(r.summary.impacts.mean_speed);  // a run without impacts has no mean
+      if (r.summary.dissipation_accounted && r.summary.end_time > r.summary.impacts_from)
+        power.push_back(r.summary.steady_power.total());
+      if (f.first_ignition >= 0)
+        first.push_back(f.first_ignition);
+      else if (r.summary.predicted_first_ignition > 0)
+        first.push_back(r.summary.predicted_first_ignition);
     }
-    out += fmt::format("| {} | {} | {} | {} | {} | {} |\n", v.empty() ? "as given" : v, total,
+    out += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |\n", v.empty() ? "as given" : v, total,
                        cell(spread_of(t95), total, "s"), cell(spread_of(c95), total, ""),
-                       cell(spread_of(t50), total, "s"), cell(spread_of(speed), total, "m/s"));
+                       cell(spread_of(t50), total, "s"), cell(spread_of(speed), total, "m/s"),
+                       cell(spread_of(power), total, "W"), cell(spread_of(first), total, "s"));
   }
   return out;
 }
