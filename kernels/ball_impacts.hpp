@@ -7,7 +7,8 @@
 // shares (kernels/dissipation.hpp) from the last step before it to the step it closed, doubled
 // (the other body's half is the same): its wall column for a wall (side and base share it:
 // a ball touching both at once gives each contact their sum), its ball column for another
-// ball, and its grain column for the powder caught meanwhile.
+// ball, and its grain column for the powder caught meanwhile; the tangential and rolling part
+// of the first from the balls' frictional table.
 // The speeds are those of free flight on either side of the contact: the approach speed is
 // the normal velocity (relative, between two balls) at the end of the last step without
 // overlap, the separation speed that at the end of the first step without overlap again.
@@ -35,19 +36,21 @@ struct ImpactRecorder {
   Kokkos::View<double**, MemorySpace> time_in, speed_in;  // (ball, column)
   Kokkos::View<double**, MemorySpace> free_approach;      // (ball, column): at the last step without overlap
   Kokkos::View<ImpactEvent*, MemorySpace> events;
-  Kokkos::View<int, MemorySpace> event_count;  // may exceed capacity: then events were lost
-  DissipationTable<MemorySpace> shares;        // the balls' dissipation shares (empty: not accounted)
+  Kokkos::View<int, MemorySpace> event_count;   // may exceed capacity: then events were lost
+  DissipationTable<MemorySpace> shares;         // the balls' dissipation shares (empty: not accounted)
+  BallFrictionalTable<MemorySpace> frictional;  // their tangential and rolling part
   Kokkos::View<double**, MemorySpace>
-      shares_in;  // (ball, 2 column + 0|1): the partner's and the grains' at the opening
+      shares_in;  // (ball, 3 column + 0|1|2): the partner's, the grains' and the frictional at the opening
 
   ImpactRecorder() = default;
-  ImpactRecorder(int balls, int capacity, const DissipationTable<MemorySpace>& ball_shares = {})
+  ImpactRecorder(int balls, int capacity, const DissipationTally<MemorySpace>& tally = {})
       : in_contact("millfire::impacts::in_contact", balls, ball_column(balls)),
         time_in("millfire::impacts::time_in", balls, ball_column(balls)),
         speed_in("millfire::impacts::speed_in", balls, ball_column(balls)),
         free_approach("millfire::impacts::free_approach", balls, ball_column(balls)),
         events("millfire::impacts::events", capacity), event_count("millfire::impacts::event_count"),
-        shares(ball_shares), shares_in("millfire::impacts::shares_in", balls, 2 * ball_column(balls)) {}
+        shares(tally.balls), frictional(tally.balls_frictional),
+        shares_in("millfire::impacts::shares_in", balls, 3 * ball_column(balls)) {}
 };
 
 namespace detail {
@@ -60,11 +63,14 @@ KOKKOS_INLINE_FUNCTION void track_contact(const ImpactRecorder<MemorySpace>& rec
                                           BallPartner partner, bool touching, double approach, double time,
                                           ImpactEvent closed) {
   const bool accounted = rec.shares.extent(0) > 0;
+  const int frictional =
+      static_cast<int>(partner == BallPartner::vial ? BallFrictionalPartner::vial : BallFrictionalPartner::ball);
   if (!touching) {
     rec.free_approach(b, column) = approach;
     if (accounted && !rec.in_contact(b, column)) {  // the shares at the last step without overlap
-      rec.shares_in(b, 2 * column) = rec.shares(b, static_cast<int>(partner));
-      rec.shares_in(b, 2 * column + 1) = rec.shares(b, static_cast<int>(BallPartner::grain));
+      rec.shares_in(b, 3 * column) = rec.shares(b, static_cast<int>(partner));
+      rec.shares_in(b, 3 * column + 1) = rec.shares(b, static_cast<int>(BallPartner::grain));
+      rec.shares_in(b, 3 * column + 2) = rec.frictional(b, frictional);
     }
   }
   if (touching && !rec.in_contact(b, column)) {
@@ -80,9 +86,10 @@ KOKKOS_INLINE_FUNCTION void track_contact(const ImpactRecorder<MemorySpace>& rec
       closed.normal_speed_in = rec.speed_in(b, column);
       closed.normal_speed_out = -approach;
       if (accounted) {
-        closed.dissipated = 2 * (rec.shares(b, static_cast<int>(partner)) - rec.shares_in(b, 2 * column));
+        closed.dissipated = 2 * (rec.shares(b, static_cast<int>(partner)) - rec.shares_in(b, 3 * column));
         closed.powder_dissipated =
-            2 * (rec.shares(b, static_cast<int>(BallPartner::grain)) - rec.shares_in(b, 2 * column + 1));
+            2 * (rec.shares(b, static_cast<int>(BallPartner::grain)) - rec.shares_in(b, 3 * column + 1));
+        closed.tangential_dissipated = 2 * (rec.frictional(b, frictional) - rec.shares_in(b, 3 * column + 2));
       }
       rec.events(slot) = closed;
     }

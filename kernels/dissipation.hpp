@@ -65,15 +65,23 @@ using DissipationTable = Kokkos::View<double* [dissipation_partners], Kokkos::La
 // The energy each body's contacts dissipated since the accounting began, its shares by
 // partner, J: per grain and per ball. Off (empty tables) while nobody asks for it, and
 // then the force kernels compute exactly what they compute without it.
+// The frictional part (tangential and rolling) of each ball's shares with the vial and with
+// the other balls, J: the columns of BallFrictionalTable.
+enum class BallFrictionalPartner : int { vial = 0, ball = 1 };
+template <class MemorySpace>
+using BallFrictionalTable = Kokkos::View<double* [2], Kokkos::LayoutRight, MemorySpace>;
+
 template <class MemorySpace>
 struct DissipationTally {
   using table_view = DissipationTable<MemorySpace>;
   table_view powder, balls;
+  BallFrictionalTable<MemorySpace> balls_frictional;  // part of `balls`' vial and ball columns
   double dt = 0;
 
   DissipationTally() = default;
   DissipationTally(int grains, int n_balls, double dt_)
-      : powder("millfire::dissipation::powder", grains), balls("millfire::dissipation::balls", n_balls), dt(dt_) {}
+      : powder("millfire::dissipation::powder", grains), balls("millfire::dissipation::balls", n_balls),
+        balls_frictional("millfire::dissipation::balls_frictional", n_balls), dt(dt_) {}
   bool on() const { return dt > 0; }
   // The shares a kernel sums for one body in a step (`accounting`: a step's evaluation).
   KOKKOS_INLINE_FUNCTION DissipationShares shares(bool accounting) const { return {accounting && dt > 0, dt}; }

@@ -277,7 +277,11 @@ struct BallFrictionalContacts {
   FrictionalBody body;
   TouchingBits every_slot;
   DissipationShares dissipated;
+  double frictional[2] = {0, 0};  // the tangential and rolling part of the vial and ball shares
 
+  KOKKOS_FORCEINLINE_FUNCTION void add_frictional_half(BallFrictionalPartner partner, const ContactDissipation& e) {
+    if (dissipated.on) frictional[static_cast<int>(partner)] += 0.5 * (e.tangential + e.rolling);
+  }
   template <class EffectiveRadius>
   KOKKOS_FORCEINLINE_FUNCTION void wall(WallPart part, const WallContact& c, const EffectiveRadius& effective_radius) {
     ContactDissipation e = dissipated.contact();
@@ -285,6 +289,7 @@ struct BallFrictionalContacts {
                                   wall_slots(part, springs.rolling), wall_bit(part), every_slot, springs.dt, advance,
                                   e);
     dissipated.add_half(BallPartner::vial, e);
+    add_frictional_half(BallFrictionalPartner::vial, e);
   }
   KOKKOS_FORCEINLINE_FUNCTION SpringSlots ball_slots(int o) const {
     return {3 * o, springs.rolling ? 3 * balls.size() + 3 * o : -1};
@@ -303,6 +308,7 @@ struct BallFrictionalContacts {
         balls.radius(o), row(balls.velocity, o), row(balls.spin, o), xi, rolling, springs.dt, advance, e);
     body.add(out);
     dissipated.add_half(BallPartner::ball, e);
+    add_frictional_half(BallFrictionalPartner::ball, e);
     if (advance) slots.store(springs.ball_ball, b, xi, rolling);
   }
 };
@@ -379,6 +385,7 @@ void frictional_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace
   const auto ball_dissipation = history.ball_dissipation;
   const auto touching_of = history.touching;
   const auto dissipated = tally.balls;
+  const auto frictional = tally.balls_frictional;
   const DissipationShares no_shares = tally.shares(advance);
   const int n_powder = powder.size(), n_balls = balls.size();
   const int chunks = static_cast<int>(partial.extent(0));
@@ -426,6 +433,8 @@ void frictional_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace
           for (int c = 0; c < chunks; ++c)
             contacts.dissipated.share[static_cast<int>(BallPartner::grain)] += partial(c, b, share_column);
         contacts.dissipated.add_to(dissipated, b);
+        if (contacts.dissipated.on)
+          for (int p = 0; p < 2; ++p) frictional(b, p) += contacts.frictional[p];
         store_at(balls.force, b, 0, f);
         store_at(balls.torque, b, 0, torque);
       });

@@ -17,7 +17,10 @@ struct ImpactEvent {
   // While the dissipation is accounted (kernels/dissipation.hpp; else NaN): what the contact
   // dissipated, J (the ball's wall shares or, between balls, its ball shares, over the
   // contact, doubled), and what the ball's contacts with grains dissipated meanwhile, J.
+  // `tangential_dissipated` is the part of `dissipated` that the tangential and rolling
+  // friction took (0 without friction).
   double dissipated = std::numeric_limits<double>::quiet_NaN();
+  double tangential_dissipated = std::numeric_limits<double>::quiet_NaN();
   double powder_dissipated = std::numeric_limits<double>::quiet_NaN();
   int ball = 0;
   int wall = 0;         // a Wall, when other_ball < 0

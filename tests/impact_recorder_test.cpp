@@ -120,6 +120,56 @@ TEST(ImpactRecorder, AnImpactsDissipatedEnergyIsTheKineticEnergyTheBallLoses) {
   EXPECT_LT(std::fabs(error[1]), 0.6 * std::fabs(error[0]));
 }
 
+// A ball sent obliquely at the base with friction (mu = 0.3, no spin before): the impact's
+// energy is the kinetic energy of translation and spin that the ball loses, and its
+// tangential part what the tangential motion loses less the spin gained (the normal force
+// acts through the centre: it does no work on either). First order in dt, as the accounting
+// is: within 5 % at t_c/100, the error halving at t_c/200.
+TEST(ImpactRecorder, AnObliqueImpactsTangentialPartIsWhatTheSlidingAndTheSpinTake) {
+  double error[2];
+  for (int k = 0; k < 2; ++k) {
+    RunConfig c = parse_config(
+        apply_overrides(read_text_file(source_file("configs/small_test.toml")),
+                        {"powder.count=1", "motion.stroke_amplitude_mm=0", "reaction.enabled=false",
+                         "contact.ball_vial={ restitution = 0.4, contact_duration_us = 50, friction = 0.3 }"}),
+        "resting vial, friction");
+    c.run.time_step = (k == 0 ? 0.5e-6 : 0.25e-6);
+    auto sim = make_simulation(c, "serial");
+    HostState s = sim->copy_state(StateParts::bodies_and_velocities);
+    const double half_length = 0.5 * c.vial.length, radius = 0.5 * c.balls[0].diameter, m = c.balls[0].mass;
+    const double tangential_speed = 2.0;
+    s.powder_position = {half_length - c.powder.diameter, 0, -0.5 * c.vial.diameter + c.powder.diameter};
+    s.powder_velocity = {0, 0, 0};
+    s.ball_position = {-half_length + radius + 3.3 * speed * dt, 0, 0};
+    s.ball_velocity = {-speed, tangential_speed, 0};
+    sim->start_from(s, 0);
+    sim->steps(std::lround(0.5e-3 / c.run.time_step));
+    long lost_events = 0;
+    const auto events = sim->drain_impacts(lost_events);
+    ASSERT_EQ(events.size(), 1u);
+    const ImpactEvent& e = events[0];
+    const HostState after = sim->copy_state(StateParts::bodies_and_velocities);
+    ASSERT_EQ(after.ball_spin.size(), 3u);
+    const double vy = after.ball_velocity[1];
+    double spin_sq = 0;
+    for (int d = 0; d < 3; ++d) spin_sq += after.ball_spin[d] * after.ball_spin[d];
+    const double inertia = 0.4 * m * radius * radius;
+    const double normal_lost =
+        0.5 * m * (e.normal_speed_in * e.normal_speed_in - e.normal_speed_out * e.normal_speed_out);
+    const double tangential_lost = 0.5 * m * (tangential_speed * tangential_speed - vy * vy) - 0.5 * inertia * spin_sq;
+    error[k] = e.tangential_dissipated / tangential_lost - 1;
+    std::printf(
+        "dt = t_c/%.0f: dissipated %.6e J (tangential %.6e J); lost: normal %.6e J, tangential and spin %.6e J "
+        "(%+.2e)\n",
+        50e-6 / c.run.time_step, e.dissipated, e.tangential_dissipated, normal_lost, tangential_lost, error[k]);
+    EXPECT_LT(vy, tangential_speed) << "the friction slowed the sliding";
+    EXPECT_GT(tangential_lost, 0.05 * normal_lost) << "a tangential loss worth the name";
+    EXPECT_NEAR(e.tangential_dissipated, tangential_lost, 5e-2 * tangential_lost);
+    EXPECT_NEAR(e.dissipated - e.tangential_dissipated, normal_lost, 3e-2 * normal_lost);
+  }
+  EXPECT_LT(std::fabs(error[1]), 0.6 * std::fabs(error[0]));
+}
+
 // Two balls on the axis of a vial too large to touch, sent at each other at `speed` each,
 // the touch `gap` away; returns the recorded events.
 RunConfig two_balls() {

@@ -51,6 +51,7 @@ void visit_state_fields(System& s, Ids& original_id, Visitor&& visitor) {
   // Each body's shares of its contacts' dissipation, while accounted (kernels/dissipation.hpp).
   visitor("powder.dissipated", s.dissipation.powder, grain);
   visitor("balls.dissipated", s.dissipation.balls, ball);
+  visitor("balls.dissipated_frictional", s.dissipation.balls_frictional, ball);
   // The balls' contacts open at the step, by (ball, wall or other ball): kernels/ball_impacts.hpp.
   visitor("impacts.in_contact", s.impacts.in_contact, ball);
   visitor("impacts.time_in", s.impacts.time_in, ball);

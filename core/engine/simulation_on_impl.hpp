@@ -44,7 +44,7 @@ SimulationOn<ExecSpace, Form>::SimulationOn(const RunConfig& config, ExecSpace e
   if (config.reaction.start == IgnitionStart::hardest_hit)
     sys_.hardest_hit = Kokkos::View<double*, memory_space>("millfire::reaction::ball_hit_force", n);
   if (config.output.dissipation_interval > 0) sys_.dissipation = DissipationTally<memory_space>(n, nb, dt_);
-  sys_.impacts = ImpactRecorder<memory_space>(nb, 4096, sys_.dissipation.balls);
+  sys_.impacts = ImpactRecorder<memory_space>(nb, 4096, sys_.dissipation);
   frame_now_ = frame_terms(motion_->at(0));
   speed_limit_ = speed_limit_of(*motion_, config.vial);
   build_neighbors();
@@ -98,6 +98,7 @@ SettlingResult SimulationOn<ExecSpace, Form>::settle() {
   // The run's dissipation is the milling's: the settling's is not counted.
   Kokkos::deep_copy(exec_, sys_.dissipation.powder, 0.0);
   Kokkos::deep_copy(exec_, sys_.dissipation.balls, 0.0);
+  Kokkos::deep_copy(exec_, sys_.dissipation.balls_frictional, 0.0);
   frame_now_ = frame_terms(motion_->at(time_));
   compute_forces();
   return r;

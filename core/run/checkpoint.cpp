@@ -21,7 +21,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr int checkpoint_format =
-    6;  // 4: sealed (io/sealed_record.hpp); 5: the engine's fields by name; 6: dissipation
+    7;  // 4: sealed (io/sealed_record.hpp); 5: the engine's fields by name; 6: dissipation; 7: its frictional part
 constexpr std::uintmax_t largest_checkpoint = std::uintmax_t{64} << 30;
 constexpr const char* magic = "millfire checkpoint";
 
@@ -65,25 +65,27 @@ void get(ArchiveReader& in, EngineCheckpoint& e) {
 
 // The impacts as columns.
 void put(ArchiveWriter& out, const std::vector<ImpactEvent>& impacts) {
-  std::vector<double> times_in, times_out, speeds_in, speeds_out, dissipated, powder_dissipated;
+  std::vector<double> times_in, times_out, speeds_in, speeds_out, dissipated, powder_dissipated, tangential;
   std::vector<int> balls, walls, other_balls;
   for (const ImpactEvent& e : impacts) {
     times_in.push_back(e.time_in), times_out.push_back(e.time_out);
     speeds_in.push_back(e.normal_speed_in), speeds_out.push_back(e.normal_speed_out);
     dissipated.push_back(e.dissipated), powder_dissipated.push_back(e.powder_dissipated);
+    tangential.push_back(e.tangential_dissipated);
     balls.push_back(e.ball), walls.push_back(e.wall), other_balls.push_back(e.other_ball);
   }
   out.put(times_in), out.put(times_out), out.put(speeds_in), out.put(speeds_out), out.put(balls), out.put(walls);
-  out.put(other_balls), out.put(dissipated), out.put(powder_dissipated);
+  out.put(other_balls), out.put(dissipated), out.put(powder_dissipated), out.put(tangential);
 }
 void get(ArchiveReader& in, std::vector<ImpactEvent>& impacts) {
-  std::vector<double> times_in, times_out, speeds_in, speeds_out, dissipated, powder_dissipated;
+  std::vector<double> times_in, times_out, speeds_in, speeds_out, dissipated, powder_dissipated, tangential;
   std::vector<int> balls, walls, other_balls;
   in.get(times_in), in.get(times_out), in.get(speeds_in), in.get(speeds_out), in.get(balls), in.get(walls);
-  in.get(other_balls), in.get(dissipated), in.get(powder_dissipated);
+  in.get(other_balls), in.get(dissipated), in.get(powder_dissipated), in.get(tangential);
   const size_t n = times_in.size();
   if (times_out.size() != n || speeds_in.size() != n || speeds_out.size() != n || balls.size() != n ||
-      walls.size() != n || other_balls.size() != n || dissipated.size() != n || powder_dissipated.size() != n)
+      walls.size() != n || other_balls.size() != n || dissipated.size() != n || powder_dissipated.size() != n ||
+      tangential.size() != n)
     throw ArchiveCorrupt("the impacts' columns differ in length");
   impacts.resize(n);
   for (size_t k = 0; k < n; ++k) {
@@ -91,6 +93,7 @@ void get(ArchiveReader& in, std::vector<ImpactEvent>& impacts) {
     e.time_in = times_in[k], e.time_out = times_out[k];
     e.normal_speed_in = speeds_in[k], e.normal_speed_out = speeds_out[k];
     e.dissipated = dissipated[k], e.powder_dissipated = powder_dissipated[k];
+    e.tangential_dissipated = tangential[k];
     e.ball = balls[k], e.wall = walls[k], e.other_ball = other_balls[k];
   }
 }
