@@ -178,10 +178,8 @@ void shake(const RunConfig& config, const RunOptions& options, Simulation& sim, 
   s.wall_seconds = seconds_since(start);
   s.steps = sim.step_index();
   s.steps_per_second = (s.steps - first_step) / std::max(s.wall_seconds, 1e-9);
-  long lost = 0;
-  const auto last = sim.drain_impacts(lost);
-  impacts.insert(impacts.end(), last.begin(), last.end());
-  s.impacts_lost = lost + outputs.impacts_lost();
+  outputs.take_impacts(sim, impacts);  // the impacts closed since the last drain, impacts.csv's too
+  s.impacts_lost = outputs.impacts_lost();
   const HostState final_state = sim.copy_state(StateParts::bodies);
   if (options.engine_out) *options.engine_out = sim.checkpoint();
   if (options.impacts_out) *options.impacts_out = impacts;
