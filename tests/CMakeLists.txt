@@ -34,6 +34,7 @@ set(host_sources
   test_main.cpp
   grain_sizes_test.cpp
   dose_distribution_test.cpp
+  impact_classes_test.cpp
   impact_spectrum_test.cpp
   run_directory_test.cpp
   run_directory_attacks_test.cpp

@@ -12,9 +12,12 @@
 #include <utility>
 
 #include "cli_support.hpp"
+#include "measure/impact_classes.hpp"
 #include "measure/impact_partner.hpp"
 #include "model/config.hpp"
 #include "report/csv_table.hpp"
+#include "report/impact_table.hpp"
+#include "report/run_directory.hpp"
 #include "test_paths.hpp"
 
 namespace millfire::test {
@@ -105,11 +108,19 @@ TEST(Cli, RunWritesACompleteRunDirectoryAndTheResolvedConfigRoundTrips) {
   EXPECT_NEAR(reversals[0], T / 4, 1e-7);
   EXPECT_NE(summary.find(fmt::format("\"vial_reversals_s\": [{:.6f}]", T / 4)), std::string::npos) << summary;
 
-  // impacts.csv: nine columns; the summary counts and averages those from impacts_from_s
-  // at the threshold speed or faster.
+  // impacts.csv: eleven columns; the summary counts and averages those from impacts_from_s
+  // at the threshold speed or faster. Each row's class is the one its list gives it.
   const CsvTable impacts = read_csv(out / "impacts.csv");
-  EXPECT_EQ(impacts.header.size(), 9u);
-  const auto dissipated = impacts.numbers("dissipated_J");
+  EXPECT_EQ(impacts.header.size(), 11u);
+  {
+    const RunDirectory run = read_run_directory(out);
+    const std::vector<ImpactEvent> events = recorded_impacts(run);
+    const std::vector<ImpactClass> classes = impact_classes(events);
+    const auto written = impacts.text("class");
+    ASSERT_EQ(written.size(), classes.size());
+    for (size_t i = 0; i < classes.size(); ++i) EXPECT_EQ(written[i], impact_class_name(classes[i])) << "impact " << i;
+  }
+  const auto dissipated = impacts.numbers("dissipated_J"), tangential = impacts.numbers("tangential_dissipated_J");
   const auto t_in = impacts.numbers("time_in_s"), t_out = impacts.numbers("time_out_s"),
              v_in = impacts.numbers("normal_speed_in_m_per_s"), v_out = impacts.numbers("normal_speed_out_m_per_s"),
              e = impacts.numbers("restitution");
@@ -122,6 +133,8 @@ TEST(Cli, RunWritesACompleteRunDirectoryAndTheResolvedConfigRoundTrips) {
     EXPECT_NEAR(e[i], v_out[i] / v_in[i], 1e-5 * e[i]) << "impact " << i;
     EXPECT_NE(std::find(std::begin(wall_names), std::end(wall_names), wall[i]), std::end(wall_names)) << wall[i];
     EXPECT_GT(dissipated[i], 0) << "impact " << i;
+    EXPECT_GE(tangential[i], 0) << "impact " << i;
+    EXPECT_LE(tangential[i], dissipated[i]) << "impact " << i;
     if (t_in[i] >= json_number(summary, "impacts_from_s") && v_in[i] >= config.output.impact_speed_threshold)
       ++counted, speed_sum += v_in[i], dissipated_sum += dissipated[i];
   }

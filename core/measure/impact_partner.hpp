@@ -16,4 +16,7 @@ std::string impact_partner_name(const ImpactEvent& e);
 // Whether a partner's name is another ball's (else a wall's).
 bool names_a_ball(std::string_view partner);
 
+// Sets e.wall or e.other_ball from a partner's name; false for a name that is neither.
+bool read_impact_partner(std::string_view partner, ImpactEvent& e);
+
 }  // namespace millfire

@@ -9,6 +9,7 @@ namespace millfire {
 
 ImpactStatistics impact_statistics(const std::vector<ImpactEvent>& events, double from_time, double speed_threshold) {
   ImpactStatistics s;
+  s.classes = impact_class_figures(events, from_time, speed_threshold);
   auto fast_enough = [&](const ImpactEvent& e) {
     return e.time_in >= from_time && e.normal_speed_in >= speed_threshold;
   };
@@ -18,7 +19,7 @@ ImpactStatistics impact_statistics(const std::vector<ImpactEvent>& events, doubl
   for (const auto& e : events)
     if (fast_enough(e) && e.between_balls()) ++s.ball_ball_impacts, sum_between += e.normal_speed_in;
   if (s.ball_ball_impacts > 0) s.ball_ball_mean_speed = sum_between / static_cast<double>(s.ball_ball_impacts);
-  double sum_v = 0, sum_e = 0, sum_d = 0, sum_p = 0;
+  double sum_v = 0, sum_e = 0, sum_d = 0, sum_p = 0, sum_t = 0;
   for (const auto& e : events) {
     if (!counted(e)) continue;
     ++s.impacts;
@@ -27,6 +28,7 @@ ImpactStatistics impact_statistics(const std::vector<ImpactEvent>& events, doubl
     sum_e += restitution(e);
     sum_d += e.dissipated;
     sum_p += e.powder_dissipated;
+    sum_t += e.tangential_dissipated;
   }
   if (s.impacts == 0) return s;
   const double n = static_cast<double>(s.impacts);
@@ -34,6 +36,7 @@ ImpactStatistics impact_statistics(const std::vector<ImpactEvent>& events, doubl
   s.mean_restitution = sum_e / n;
   s.mean_dissipated = sum_d / n;
   s.mean_powder_dissipated = sum_p / n;
+  s.mean_tangential_dissipated = sum_t / n;
   // The spreads from the deviations from the means (a second pass): the mean of the squares
   // less the square of the mean cancels to rounding, which a contracted multiply-add leaves
   // at sqrt(ulp) ~ 1e-8 of the mean where the spread is zero.

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "kernels/impact_event.hpp"
+#include "measure/impact_classes.hpp"
 #include "model/parameters.hpp"
 #include "model/vial_motion.hpp"
 
@@ -22,6 +23,8 @@ struct ImpactStatistics {
   // The counted impacts' mean dissipated energy and that of the ball's contacts with grains
   // meanwhile, J (NaN: not accounted, or no impact).
   double mean_dissipated = NAN, mean_powder_dissipated = NAN;
+  double mean_tangential_dissipated = NAN;  // the part of mean_dissipated that friction took
+  ImpactClassTable classes;                 // the same impacts, and those between balls, by class
 };
 // Over the impacts that open at or after `from_time` (the steady flow's start) at
 // `speed_threshold` or faster (between balls: relative speed).

@@ -70,6 +70,23 @@ void write_report_page(const fs::path& run_dir, const ReportPage& p) {
     }
     html += "</table>\n";
   }
+  for (const PageTable& t : p.tables) {
+    md += fmt::format("\n## {}\n\n{}\n\n|", t.title, t.note);
+    html += fmt::format("<h2>{}</h2>\n<p>{}</p>\n<table>\n<tr>", escape(t.title), escape(t.note));
+    for (const auto& h : t.header) md += " " + h + " |", html += "<th>" + escape(h) + "</th>";
+    md += "\n|";
+    for (size_t k = 0; k < t.header.size(); ++k) md += "---|";
+    md += "\n";
+    html += "</tr>\n";
+    for (const auto& r : t.rows) {
+      md += "|";
+      html += "<tr>";
+      for (const auto& cell : r) md += " " + cell + " |", html += "<td>" + escape(cell) + "</td>";
+      md += "\n";
+      html += "</tr>\n";
+    }
+    html += "</table>\n";
+  }
   md += "\n## Figures\n";
   html += "<h2>Figures</h2>\n";
   for (const auto& f : p.figures) {

@@ -17,12 +17,20 @@ struct FrameShot {
   std::string file;            // relative to the run directory
 };
 
+// A table of text cells under a title, with a note on what it counts.
+struct PageTable {
+  std::string title, note;
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+};
+
 struct ReportPage {
   std::string title;
   std::vector<std::pair<std::string, std::string>> facts;  // the run: label, value
   std::vector<std::string> problems;                       // missing inputs
   std::vector<CalibrationRow> calibration;
   std::vector<std::pair<std::string, std::string>> comparisons;  // with the experiment, not graded
+  std::vector<PageTable> tables;                                 // after the comparisons
   std::vector<Figure> figures;
   std::vector<FrameShot> frames;
   std::string frames_note;  // why there are none, or how they were chosen

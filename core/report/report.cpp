@@ -15,6 +15,7 @@
 #include "model/vial_motion.hpp"
 #include "report/calibration.hpp"
 #include "report/figures.hpp"
+#include "report/impact_table.hpp"
 #include "report/page.hpp"
 #include "report/run_directory.hpp"
 
@@ -253,6 +254,7 @@ int run_report(const fs::path& run_dir, const ReportOptions& options) {
       {"hottest pyrometer reading (experiment: about 2183 K)",
        std::isfinite(hottest) ? fmt::format("{:.0f} K", hottest) : "no reading"},
   };
+  if (!run.impacts.empty()) page.tables.push_back(impact_class_table(run));
   add_frames(run, ignition, bright, complete, page);
   write_report_page(run_dir, page);
   // The run's marker lists the report's files too: a run that replaces this one removes them.

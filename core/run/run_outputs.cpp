@@ -69,7 +69,7 @@ RunOutputs::RunOutputs(const RunConfig& config, const RunOptions& options, const
   impacts_ = std::make_unique<AtomicFile>(options_.out_dir / "impacts.csv");
   impacts_->write(
       "time_in_s,time_out_s,ball,partner,normal_speed_in_m_per_s,normal_speed_out_m_per_s,restitution,dissipated_J,"
-      "powder_dissipated_J\n");
+      "tangential_dissipated_J,powder_dissipated_J,class\n");
   if (dissipation_every_) {
     dissipation_ = std::make_unique<AtomicFile>(options_.out_dir / "dissipation.csv");
     dissipation_->write(DissipationSeries::csv_header() + dissipation_series_.csv_rows());
@@ -151,12 +151,16 @@ void RunOutputs::take_impacts(Simulation& sim, std::vector<ImpactEvent>& impacts
   long lost = 0;
   auto fresh = sim.drain_impacts(lost);
   impacts_lost_ += lost;
-  if (writing_)
-    for (const auto& e : fresh)
-      impacts_->write(fmt::format("{:.7f},{:.7f},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", e.time_in, e.time_out,
-                                  e.ball, impact_partner_name(e), e.normal_speed_in, e.normal_speed_out,
+  for (; classified_ < impacts.size(); ++classified_) classifier_.next(impacts[classified_]);
+  for (const auto& e : fresh) {
+    const ImpactClass c = classifier_.next(e);
+    ++classified_;
+    if (writing_)
+      impacts_->write(fmt::format("{:.7f},{:.7f},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{}\n", e.time_in,
+                                  e.time_out, e.ball, impact_partner_name(e), e.normal_speed_in, e.normal_speed_out,
                                   e.normal_speed_in > 0 ? e.normal_speed_out / e.normal_speed_in : 0.0, e.dissipated,
-                                  e.powder_dissipated));
+                                  e.tangential_dissipated, e.powder_dissipated, impact_class_name(c)));
+  }
   impacts.insert(impacts.end(), fresh.begin(), fresh.end());
 }
 

@@ -11,6 +11,7 @@
 #include "io/atomic_file.hpp"
 #include "io/staged_directory.hpp"
 #include "measure/dissipation_series.hpp"
+#include "measure/impact_classes.hpp"
 #include "measure/run_observer.hpp"
 #include "measure/steady_flow.hpp"
 #include "measure/stroke_axis.hpp"
@@ -68,6 +69,10 @@ class RunOutputs {
   long trajectory_every_ = 1, snapshot_every_ = 0, drain_every_ = 1000, dissipation_every_ = 0;
   long next_trajectory_ = 0, next_snapshot_ = 0, next_drain_ = 0, next_dissipation_ = 0;
   long impacts_lost_ = 0;
+  // impacts.csv's class column: the classifier has seen the first `classified_` impacts of
+  // the run's list (a resumed or continued run's earlier ones too, replayed once).
+  ImpactClassifier classifier_;
+  size_t classified_ = 0;
   double render_seconds_ = 0, output_seconds_ = 0;
   std::unique_ptr<StagedDirectory> directory_;                      // before the files in it: destroyed after them
   std::unique_ptr<AtomicFile> trajectory_, impacts_, dissipation_;  // dissipation.csv while accounted

@@ -51,9 +51,22 @@ std::string summary_text(const RunConfig& c, const RunSummary& s) {
     out += fmt::format("  mean restitution   {:.3f} (sd {:.3f})       [paper: about 0.5]\n", s.impacts.mean_restitution,
                        s.impacts.restitution_spread);
     if (s.dissipation_accounted)
-      out +=
-          fmt::format("  mean impact energy {:.4g} J dissipated; the ball's contacts with grains meanwhile {:.4g} J\n",
-                      s.impacts.mean_dissipated, s.impacts.mean_powder_dissipated);
+      out += fmt::format(
+          "  mean impact energy {:.4g} J dissipated ({:.4g} J of it by friction); the ball's contacts with "
+          "grains meanwhile {:.4g} J\n",
+          s.impacts.mean_dissipated, s.impacts.mean_tangential_dissipated, s.impacts.mean_powder_dissipated);
+    out += "  by class           (docs/report.md, \"Impact classes\")\n";
+    for (int k = 0; k < impact_class_count; ++k) {
+      const ImpactClassFigures& f = s.impacts.classes[k];
+      if (k == static_cast<int>(ImpactClass::between_balls) && c.balls.size() < 2) continue;
+      out += fmt::format(
+          "    {:<14} {:>4} counted{}\n", impact_class_name(static_cast<ImpactClass>(k)), f.impacts,
+          f.impacts
+              ? fmt::format(", mean speed {:.3f} m/s (sd {:.3f}), restitution {:.3f}{}", f.mean_speed, f.speed_spread,
+                            f.mean_restitution,
+                            s.dissipation_accounted ? fmt::format(", {:.4g} J dissipated", f.mean_dissipated) : "")
+              : "");
+    }
   } else {
     out += "  mean impact speed  none: no impacts counted   [paper: about 4.9 m/s]\n";
     out += "  mean restitution   none: no impacts counted   [paper: about 0.5]\n";
@@ -118,6 +131,21 @@ std::string dose_json(const DoseDistribution& d) {
       d.grains, json_value(d.mean, "{:.6g}"), json_value(d.median, "{:.6g}"), json_value(d.p90, "{:.6g}"),
       json_value(d.p99, "{:.6g}"), json_value(d.max, "{:.6g}"), json_value(d.variation, "{:.4g}"));
 }
+// {"crossing": {"counted": n, "mean_speed_m_per_s": ..., ...}, ...}, with keys unlike the top
+// level's, so that a flat lookup of a top-level key never meets them.
+std::string impact_classes_json(const ImpactClassTable& table) {
+  std::string out = "{";
+  for (int c = 0; c < impact_class_count; ++c) {
+    const ImpactClassFigures& f = table[c];
+    out += fmt::format(
+        "{}\"{}\": {{\"counted\": {}, \"mean_speed_m_per_s\": {}, \"speed_sd_m_per_s\": {}, "
+        "\"restitution\": {}, \"mean_dissipated_J\": {}}}",
+        c ? ", " : "", impact_class_name(static_cast<ImpactClass>(c)), f.impacts, json_value(f.mean_speed, "{:.6g}"),
+        json_value(f.speed_spread, "{:.6g}"), json_value(f.mean_restitution, "{:.6g}"),
+        json_value(f.mean_dissipated, "{:.6g}"));
+  }
+  return out + "}";
+}
 }  // namespace
 
 std::string summary_json(const RunConfig& c, const RunSummary& s) {
@@ -155,8 +183,11 @@ std::string summary_json(const RunConfig& c, const RunSummary& s) {
       {"mean_restitution", json_value(s.impacts.impacts ? s.impacts.mean_restitution : NAN, "{:.6g}")},
       {"restitution_sd", json_value(s.impacts.impacts ? s.impacts.restitution_spread : NAN, "{:.6g}")},
       {"mean_impact_dissipated_J", json_value(s.impacts.impacts ? s.impacts.mean_dissipated : NAN, "{:.6g}")},
+      {"mean_impact_tangential_dissipated_J",
+       json_value(s.impacts.impacts ? s.impacts.mean_tangential_dissipated : NAN, "{:.6g}")},
       {"mean_impact_powder_dissipated_J",
        json_value(s.impacts.impacts ? s.impacts.mean_powder_dissipated : NAN, "{:.6g}")},
+      {"impacts_by_class", impact_classes_json(s.impacts.classes)},
       {"ball_ball_impacts_counted", std::to_string(s.impacts.ball_ball_impacts)},
       {"mean_ball_ball_impact_speed_m_per_s",
        json_value(s.impacts.ball_ball_impacts ? s.impacts.ball_ball_mean_speed : NAN, "{:.6g}")},

@@ -24,6 +24,11 @@ void put_summary(ArchiveWriter& out, const RunSummary& s) {
   for (const DissipationByType* d : {&s.dissipated, &s.steady_power})
     out.put(std::vector<double>{d->particle_particle, d->particle_vial, d->ball_particle, d->ball_vial, d->ball_ball,
                                 d->powder, d->balls, d->vial});
+  out.put(i.ball_ball_impacts), out.put(i.ball_ball_mean_speed), out.put(i.mean_tangential_dissipated);
+  for (const ImpactClassFigures& f : i.classes) {
+    out.put(f.impacts);
+    out.put(std::vector<double>{f.mean_speed, f.speed_spread, f.mean_restitution, f.mean_dissipated});
+  }
 }
 
 RunSummary get_summary(ArchiveReader& in) {
@@ -56,6 +61,14 @@ RunSummary get_summary(ArchiveReader& in) {
     in.get(v);
     if (v.size() != 8) throw ArchiveCorrupt("a run summary's dissipation is damaged");
     *d = {v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]};
+  }
+  in.get(i.ball_ball_impacts), in.get(i.ball_ball_mean_speed), in.get(i.mean_tangential_dissipated);
+  for (ImpactClassFigures& f : i.classes) {
+    in.get(f.impacts);
+    std::vector<double> v;
+    in.get(v);
+    if (v.size() != 4) throw ArchiveCorrupt("a run summary's impact classes are damaged");
+    f.mean_speed = v[0], f.speed_spread = v[1], f.mean_restitution = v[2], f.mean_dissipated = v[3];
   }
   return s;
 }

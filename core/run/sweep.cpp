@@ -62,8 +62,9 @@ struct WorkItem {
 std::string csv_row(const SweepSpec& spec, const SweepRow& row) {
   const auto& f = row.summary;
   const bool accounted = f.dissipation_accounted;
-  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.1f}\n", spec.parameter, row.value, row.seed,
-                     f.reaction.ignited, f.reaction.particles, csv_value(f.reaction.first_ignition, "{:.7f}"),
+  const ImpactClassFigures& crossing = f.impacts.classes[static_cast<int>(ImpactClass::crossing)];
+  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.1f}\n", spec.parameter, row.value,
+                     row.seed, f.reaction.ignited, f.reaction.particles, csv_value(f.reaction.first_ignition, "{:.7f}"),
                      csv_value(f.reaction.time_to_50, "{:.7f}"), csv_value(f.reaction.time_to_95, "{:.7f}"),
                      csv_value(f.reaction.cycles_to_95, "{:.4f}"),
                      csv_value(f.impacts.impacts ? f.impacts.mean_speed : NAN, "{:.4f}"),  // no mean over no impacts
@@ -73,6 +74,7 @@ std::string csv_row(const SweepSpec& spec, const SweepRow& row) {
                      csv_value(accounted ? f.doses.max : NAN, "{:.6g}"),
                      csv_value(accounted && f.end_time > 0 ? f.doses.mean / f.end_time : NAN, "{:.6g}"),
                      csv_value(f.predicted_first_ignition > 0 ? f.predicted_first_ignition : NAN, "{:.6g}"),
+                     crossing.impacts, csv_value(crossing.mean_speed, "{:.4f}"),
                      f.wall_seconds + f.settle_wall_seconds);
 }
 
@@ -85,7 +87,8 @@ fs::path record_path(const fs::path& out, const SweepSpec& spec, const std::stri
   return out / "runs" / (name + ".run");
 }
 
-constexpr const char* record_kind = "millfire sweep run 3";  // 2: sealed (io/sealed_record.hpp); 3: dissipation
+constexpr const char* record_kind =
+    "millfire sweep run 4";  // 2: sealed (io/sealed_record.hpp); 3: dissipation; 4: impact classes
 constexpr std::uintmax_t largest_record = 1u << 20;
 
 std::uint64_t run_fingerprint(const RunConfig& config, const RunOptions& options) {
@@ -309,7 +312,7 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
           "parameter,value,seed,ignited,particles,first_ignition_s,time_to_50_s,time_to_95_s,"
           "cycles_to_95,mean_impact_speed_m_per_s,mean_restitution,time_to_steady_flow_s,"
           "ignition_peak_fraction,dissipated_power_W,max_grain_dose_J,mean_dose_rate_W,"
-          "predicted_first_ignition_s,wall_seconds\n";
+          "predicted_first_ignition_s,crossing_impacts,mean_crossing_impact_speed_m_per_s,wall_seconds\n";
       for (const auto& row : rows) csv += csv_row(spec, row);
       write_file_atomically(options.out_dir / "sweep_runs.csv", csv);
       write_file_atomically(options.out_dir / "sweep.md", sweep_table_markdown(spec, rows));
