@@ -199,6 +199,80 @@ bool steady_flow_plot(const RunDirectory& run, std::string& script) {
   return true;
 }
 
+// The dissipated power over time by pair type, each a 10 ms average of dissipation.csv's
+// energies (their differences over the window), with the summary's mean over the impact
+// means' span (from its start, dashed).
+bool power_plot(const RunDirectory& run, std::string& script) {
+  const CsvTable& t = run.dissipation;
+  const auto time = t.numbers("time_s");
+  if (time.size() < 3) return false;
+  struct Curve {
+    const char *column, *title, *colour;
+  };
+  std::vector<Curve> curves = {{"total_J", "all contacts", "#202020"},
+                               {"ball_vial_J", "ball-vial", "#c00000"},
+                               {"particle_particle_J", "grain-grain", "#3060a0"},
+                               {"particle_vial_J", "grain-vial", "#008000"},
+                               {"ball_particle_J", "ball-grain", "#d08000"}};
+  if (run.config.balls.size() > 1) curves.push_back({"ball_ball_J", "ball-ball", "#8000a0"});
+  const double interval = (time.back() - time.front()) / static_cast<double>(time.size() - 1);
+  const size_t window = std::max<size_t>(1, static_cast<size_t>(std::lround(0.01 / interval)));
+  std::vector<std::vector<double>> energy;
+  for (const Curve& c : curves) energy.push_back(t.numbers(c.column));
+  std::string rows;
+  for (size_t i = window; i < time.size(); i += window) {
+    const double span = time[i] - time[i - window];
+    if (!(span > 0)) continue;
+    rows += fmt::format("{:.6f}", 0.5 * (time[i] + time[i - window]));
+    for (const auto& e : energy) rows += fmt::format(" {:.6g}", (e[i] - e[i - window]) / span);
+    rows += "\n";
+  }
+  if (rows.empty()) return false;
+  script += block("power", rows);
+  script += output("dissipated_power");
+  script += fmt::format(
+      "set title 'Dissipated power by pair type ({:.0f} ms averages)'\nset xlabel 'time (s)'\n"
+      "set ylabel 'power (W)'\nset key top left\n",
+      1e3 * window * interval);
+  const double from = json_number(run.summary_json, "impacts_from_s");
+  if (std::isfinite(from))
+    script += fmt::format("set arrow 1 from {0:.6f}, graph 0 to {0:.6f}, graph 1 nohead dt 2 lc rgb '#888888'\n", from);
+  std::string plot = "plot ";
+  for (size_t c = 0; c < curves.size(); ++c)
+    plot += fmt::format("{}$power using 1:{} with lines lw {} lc rgb '{}' title '{}'", c ? ", " : "", c + 2,
+                        c == 0 ? 2 : 1, curves[c].colour, curves[c].title);
+  script += plot + "\nunset arrow 1\nset key default\n";
+  return true;
+}
+
+// The impact-energy spectrum (impact_spectrum.csv): the counted impacts per bin of dissipated
+// energy, on a logarithmic axis, those on the vial and those between balls.
+bool spectrum_plot(const RunDirectory& run, std::string& script) {
+  const CsvTable& t = run.spectrum;
+  const auto low = t.numbers("energy_low_J"), high = t.numbers("energy_high_J");
+  const auto wall = t.numbers("ball_wall_impacts"), between = t.numbers("ball_ball_impacts");
+  if (low.empty() || wall.size() != low.size() || between.size() != low.size()) return false;
+  size_t first = low.size(), last = 0;
+  for (size_t i = 0; i < low.size(); ++i)
+    if (wall[i] > 0 || between[i] > 0) first = std::min(first, i), last = i;
+  if (first > last) return false;
+  first = first > 0 ? first - 1 : 0, last = std::min(low.size() - 1, last + 1);  // a bin of room on each side
+  std::string rows;
+  for (size_t i = first; i <= last; ++i)
+    rows += fmt::format("{:.6g} {:.6g} {:.0f} {:.0f}\n", low[i], high[i], wall[i], between[i]);
+  script += block("spectrum", rows);
+  script += output("impact_spectrum");
+  script +=
+      "set title 'Impact-energy spectrum: counted ball impacts per bin of dissipated energy'\n"
+      "set xlabel 'energy dissipated in the impact (J)'\nset ylabel 'impacts'\nset logscale x\n"
+      "set style fill solid 0.6\nset key top left\n"
+      "plot $spectrum using (sqrt($1*$2)):3:1:2:(0):3 with boxxyerror lc rgb '#3060a0' title 'on the vial'";
+  if (run.config.balls.size() > 1)
+    script += ", $spectrum using (sqrt($1*$2)):4:1:2:(0):4 with boxxyerror lc rgb '#c05000' title 'between balls'";
+  script += "\nunset logscale x\nset key default\n";
+  return true;
+}
+
 // The camera's brightness beside the reacting grains: the paper saw "a considerable increase
 // of brightness" through the quartz vial after ignition.
 bool brightness_plot(const RunDirectory& run, std::string& script) {
@@ -300,6 +374,15 @@ std::vector<Figure> make_figures(const RunDirectory& run, const IgnitionPeakAnal
        "cycles' (chi-square of the run's cycle-to-cycle scatter over its point of probability 1e-5: above 1, it "
        "differs); dashed, the limit; green, the time of steady flow (every later window agrees).",
        "", "", false},
+      {"dissipated_power", "Dissipated power",
+       "The power the contacts dissipate, by pair type, averaged over 10 ms from dissipation.csv (docs/model.md "
+       "section 4, \"Dissipation\"); dashed: the start of the impact means, from which the summary's mean power "
+       "runs.",
+       "", "", false},
+      {"impact_spectrum", "Impact-energy spectrum",
+       "The counted ball impacts by the energy each dissipated, five bins a decade (impact_spectrum.csv): on the "
+       "vial and, with several balls, between balls.",
+       "", "", false},
       {"brightness", "Camera brightness",
        "Each camera's mean (solid) and 99th-percentile (dashed) pixel brightness "
        "per frame, measured on the frames before the time stamp is burnt in, beside the fraction of reacting grains "
@@ -318,6 +401,8 @@ std::vector<Figure> make_figures(const RunDirectory& run, const IgnitionPeakAnal
       distribution_plot("impact_speeds", "Ball impact speed", "normal impact speed (m/s)", impacts.speed, 0.25, script),
       distribution_plot("restitution", "Ball restitution", "restitution", impacts.restitution, 0.02, script),
       steady_flow_plot(run, script),
+      power_plot(run, script),
+      spectrum_plot(run, script),
       brightness_plot(run, script),
   };
   const char* missing[] = {"no pyrometers.csv (no reaction in this run?)",
@@ -326,6 +411,8 @@ std::vector<Figure> make_figures(const RunDirectory& run, const IgnitionPeakAnal
                            "no counted impacts in impacts.csv",
                            "no counted impacts in impacts.csv",
                            "fewer than two cycles in steady_flow.csv",
+                           "no dissipation.csv (output.dissipation_interval_ms = 0?)",
+                           "no counted impact with an energy in impact_spectrum.csv",
                            "no frames with a brightness column in times.csv (render.enabled = false?)"};
   script += "set output\n";
   const fs::path folder = run.dir / "report";

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "measure/impact_spectrum.hpp"
 #include "measure/phase_histograms.hpp"
 #include "measure/pyrometers.hpp"
 #include "measure/steady_flow.hpp"
@@ -77,8 +78,20 @@ void prepare_run(const fs::path& dir) {
   write(dir / "reversals.csv", reversals);
   write(dir / "impacts.csv",
         "time_in_s,time_out_s,ball,partner,normal_speed_in_m_per_s,normal_speed_out_m_per_s,"
-        "restitution\n0.01,0.0101,0,base_plus_x,2.0,1.0,0.5\n0.05,0.0501,0,base_minus_x,2.2,1.2,"
-        "0.545\n0.09,0.0901,0,side,0.3,0.1,0.33\n");
+        "restitution,dissipated_J,tangential_dissipated_J,powder_dissipated_J,class\n"
+        "0.01,0.0101,0,base_plus_x,2.0,1.0,0.5,0.012,0,1e-5,crossing\n"
+        "0.05,0.0501,0,base_minus_x,2.2,1.2,0.545,0.014,0,2e-5,crossing\n"
+        "0.09,0.0901,0,side,0.3,0.1,0.33,1e-4,0,0,side\n");
+  // The accounting's files: the energies growing at 1 W and 2 W, and the impacts' spectrum.
+  std::string dissipation =
+      "time_s,particle_particle_J,particle_vial_J,ball_particle_J,ball_vial_J,ball_ball_J,total_J\n";
+  for (int k = 0; k <= 200; ++k)
+    dissipation += fmt::format("{:.4f},{:.6g},0,0,{:.6g},0,{:.6g}\n", 1e-3 * k, 1e-3 * k, 2e-3 * k, 3e-3 * k);
+  write(dir / "dissipation.csv", dissipation);
+  ImpactEvent a, b;
+  a.time_in = 0.01, a.normal_speed_in = 2.0, a.dissipated = 0.012;
+  b.time_in = 0.05, b.normal_speed_in = 2.2, b.dissipated = 0.014;
+  write(dir / "impact_spectrum.csv", impact_spectrum_csv(impact_spectrum({a, b}, 0, 0.5)));
   write(dir / "summary.json",
         "{\n  \"end_time_s\": 0.2,\n  \"impacts_counted\": 2,\n  \"mean_impact_speed_m_per_s\": "
         "2.1,\n  \"mean_restitution\": 0.52,\n  \"first_ignition_s\": 0.0,\n  \"time_to_95_s\": "
@@ -151,8 +164,8 @@ TEST(Report, HandMadeRunGivesEveryFigureAndThePage) {
   const fs::path dir = scratch.path() / "run";
   prepare_run(dir);
   ASSERT_EQ(run_report(dir, quiet()), 0) << read_text(dir / "report/figures.log");
-  for (const char* id :
-       {"fig1_pyrometers", "fig3_axial_histograms", "fig4_reaction", "impact_speeds", "restitution", "steady_flow"}) {
+  for (const char* id : {"fig1_pyrometers", "fig3_axial_histograms", "fig4_reaction", "impact_speeds", "restitution",
+                         "steady_flow", "dissipated_power", "impact_spectrum"}) {
     const fs::path png = dir / "report" / (std::string(id) + ".png");
     ASSERT_TRUE(fs::exists(png)) << png;
     EXPECT_EQ(read_text(png).substr(1, 3), "PNG");
@@ -165,6 +178,11 @@ TEST(Report, HandMadeRunGivesEveryFigureAndThePage) {
   EXPECT_NE(md.find("| mean ball restitution at the vial | about 0.5 | 0.45-0.55 | 0.52 (1 of 1 seeds) | pass |"),
             std::string::npos);
   EXPECT_NE(md.find("| ignition peaks after vial reversals"), std::string::npos);
+  // The impacts by class: the two counted ones cross the vial; the slow side contact is not counted.
+  EXPECT_NE(md.find("| crossing | 2 | 2.100 | 0.100 | 0.523 | 0.013 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| side | 0 | - |"), std::string::npos);
+  // The power figure's data: 3 W in all, 2 W of it ball-vial.
+  EXPECT_NE(read_text(dir / "report/figures.gp").find(" 3 2 1 0 0"), std::string::npos);
 }
 
 TEST(Report, IgnitionPeaksOfThePreparedRunFollowTheReversals) {
