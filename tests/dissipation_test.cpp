@@ -146,6 +146,52 @@ TYPED_TEST(Dissipation, AHertzImpactDissipatesHalfMStarOneMinusESquaredVSquared)
   }
 }
 
+// A grain resting on the +x base, pressed against it by the ball sent at it along the axis:
+// every contact the grain has is its own, so by the split rule it takes half of all that is
+// dissipated (half of the ball's contact, in its ball column, and half of the wall's, in its
+// vial column), the ball the other half of their contact in its grain column, and the vial
+// the rest; all of it is the kinetic energy the two lose. Stiff contacts (t_c = 1 us for the
+// grain's masses), so that the ball's 8 g at 0.2 m/s squeezes the grain by a few per cent.
+TYPED_TEST(Dissipation, AGrainPinnedBetweenBallAndWallTakesHalfOfItsContactsEnergy) {
+  ContactParams p;
+  for (int t = 0; t < 5; ++t) {
+    p.pair[t].form = PairForm::restitution_duration;
+    p.pair[t].restitution = restitutions[t];
+    p.pair[t].contact_duration = 1e-6;
+  }
+  p.clamp_attraction = true;
+  const ContactLaws laws = contact_laws_from(p);
+  const double speed = 0.2, gap = 1e-6, dt = 1e-8;
+  BodySpec grain{{big_vial.half_length - grain_radius, 0, 0}, {0, 0, 0}, grain_radius, grain_mass};
+  BodySpec ball{
+      {big_vial.half_length - 2 * grain_radius - ball_radius - gap, 0, 0}, {speed, 0, 0}, ball_radius, ball_mass};
+  KernelSystem<TypeParam> sys({grain}, {ball}, big_vial, laws, dt, 2 * grain_radius, 0.1e-3);
+  sys.account_dissipation();
+  const double before = 0.5 * ball_mass * speed * speed;
+  // The approach, the squeeze (pi sqrt(m_ball / k) ~ 60 us with the two springs in series)
+  // and the ball's departure.
+  for (long k = 0; k < std::lround(200e-6 / dt); ++k) sys.step(FrameTerms{});
+  const double after =
+      kinetic(host_rows(sys.state.powder.velocity), {grain}) + kinetic(host_rows(sys.state.balls.velocity), {ball});
+  const auto g = host_rows(sys.dissipation.powder)[0], b = host_rows(sys.dissipation.balls)[0];
+  const double grain_dose = g[0] + g[1] + g[2];
+  const double total = grain_dose + b[0] + b[1] + b[2] + g[static_cast<int>(GrainPartner::vial)];  // + the vial's half
+  std::printf(
+      "pinned grain: dose %.6e J (ball contact %.6e, wall %.6e), ball %.6e J, all %.6e J, kinetic lost %.6e J\n",
+      grain_dose, g[static_cast<int>(GrainPartner::ball)], g[static_cast<int>(GrainPartner::vial)],
+      b[static_cast<int>(BallPartner::grain)], total, before - after);
+  const double rebound = host_rows(sys.state.balls.velocity)[0][0];
+  EXPECT_LT(rebound, 0) << "the ball came back";
+  EXPECT_GT(rebound, -speed) << "no faster than it came";
+  EXPECT_GT(g[static_cast<int>(GrainPartner::vial)], 0) << "the wall's contact dissipated";
+  EXPECT_GT(g[static_cast<int>(GrainPartner::ball)], 0) << "the ball's contact dissipated";
+  EXPECT_EQ(g[static_cast<int>(GrainPartner::grain)], 0);
+  EXPECT_EQ(b[static_cast<int>(BallPartner::vial)], 0) << "the ball never reached the wall";
+  EXPECT_NEAR(b[static_cast<int>(BallPartner::grain)], g[static_cast<int>(GrainPartner::ball)], 1e-12 * grain_dose);
+  EXPECT_NEAR(grain_dose, 0.5 * total, 1e-12 * total);
+  EXPECT_NEAR(total, before - after, 2e-3 * total);
+}
+
 // The same bodies stepped with and without the accounting: the same bits, body by body.
 TYPED_TEST(Dissipation, AccountingChangesNoBitOfTheMotion) {
   const ContactLaws laws = linear_laws(true);
