@@ -71,17 +71,23 @@ enum class BallFrictionalPartner : int { vial = 0, ball = 1 };
 template <class MemorySpace>
 using BallFrictionalTable = Kokkos::View<double* [2], Kokkos::LayoutRight, MemorySpace>;
 
+// The chunks the totals are summed in (dissipation_totals).
+inline constexpr int dissipation_chunk = 512;
+inline int dissipation_chunks(int rows) { return (rows + dissipation_chunk - 1) / dissipation_chunk; }
+
 template <class MemorySpace>
 struct DissipationTally {
   using table_view = DissipationTable<MemorySpace>;
   table_view powder, balls;
   BallFrictionalTable<MemorySpace> balls_frictional;  // part of `balls`' vial and ball columns
+  table_view partial;  // the totals' chunk sums (scratch, allocated once: not per sample)
   double dt = 0;
 
   DissipationTally() = default;
   DissipationTally(int grains, int n_balls, double dt_)
       : powder("millfire::dissipation::powder", grains), balls("millfire::dissipation::balls", n_balls),
-        balls_frictional("millfire::dissipation::balls_frictional", n_balls), dt(dt_) {}
+        balls_frictional("millfire::dissipation::balls_frictional", n_balls),
+        partial("millfire::dissipation::partial", dissipation_chunks(grains > n_balls ? grains : n_balls)), dt(dt_) {}
   bool on() const { return dt > 0; }
   // The shares a kernel sums for one body in a step (`accounting`: a step's evaluation).
   KOKKOS_INLINE_FUNCTION DissipationShares shares(bool accounting) const { return {accounting && dt > 0, dt}; }
@@ -95,14 +101,13 @@ struct DissipationTotals {
   double balls[dissipation_partners] = {0, 0, 0};
 };
 
+// `partial`: at least as many rows as `table` has chunks.
 template <class ExecSpace, class Table>
-void sum_in_chunks(const ExecSpace& exec, const Table& table, double out[dissipation_partners]) {
-  constexpr int chunk = 512;
-  const int rows = static_cast<int>(table.extent(0)), chunks = (rows + chunk - 1) / chunk;
+void sum_in_chunks(const ExecSpace& exec, const Table& table, const Table& partial, double out[dissipation_partners]) {
+  constexpr int chunk = dissipation_chunk;
+  const int rows = static_cast<int>(table.extent(0)), chunks = dissipation_chunks(rows);
   for (int p = 0; p < dissipation_partners; ++p) out[p] = 0;
   if (chunks == 0) return;
-  Kokkos::View<double* [dissipation_partners], Kokkos::LayoutRight, typename Table::memory_space> partial(
-      "millfire::dissipation::partial", chunks);
   Kokkos::parallel_for(
       "millfire::dissipation::chunks", light_policy(exec, chunks), KOKKOS_LAMBDA(int c) {
         const int end = c * chunk + chunk < rows ? c * chunk + chunk : rows;
@@ -112,7 +117,8 @@ void sum_in_chunks(const ExecSpace& exec, const Table& table, double out[dissipa
           partial(c, p) = sum;
         }
       });
-  const auto host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), partial);
+  const auto host = Kokkos::create_mirror_view_and_copy(
+      Kokkos::HostSpace(), Kokkos::subview(partial, Kokkos::make_pair(0, chunks), Kokkos::ALL()));
   for (int c = 0; c < chunks; ++c)
     for (int p = 0; p < dissipation_partners; ++p) out[p] += host(c, p);
 }
@@ -153,8 +159,8 @@ template <class ExecSpace, class MemorySpace>
 DissipationTotals dissipation_totals(const ExecSpace& exec, const DissipationTally<MemorySpace>& tally) {
   DissipationTotals t;
   if (!tally.on()) return t;
-  sum_in_chunks(exec, tally.powder, t.grains);
-  sum_in_chunks(exec, tally.balls, t.balls);
+  sum_in_chunks(exec, tally.powder, tally.partial, t.grains);
+  sum_in_chunks(exec, tally.balls, tally.partial, t.balls);
   return t;
 }
 
