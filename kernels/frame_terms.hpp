@@ -2,7 +2,7 @@
 // The handful of scalars that the vial's rigid motion hands to the kernels each step
 // (docs/model.md section 2), all in vial-frame components:
 //   dv/dt = F/m + G - A - dW x r - 2 W x v - W x (W x r)
-#include "vec3.hpp"
+#include "vec3_data.hpp"
 
 namespace millfire {
 

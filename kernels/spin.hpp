@@ -14,6 +14,7 @@
 #include "frame_terms.hpp"
 #include "grain_policy.hpp"
 #include "particle_state.hpp"
+#include "vec3.hpp"
 #include "verlet.hpp"
 
 namespace millfire {

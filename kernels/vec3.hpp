@@ -1,12 +1,11 @@
 #pragma once
-// A plain 3-vector for kernels: trivially copyable, usable on every backend.
+// A plain 3-vector for kernels (kernels/vec3_data.hpp) and its arithmetic: trivially
+// copyable, usable on every backend.
 #include <Kokkos_Core.hpp>
 
-namespace millfire {
+#include "vec3_data.hpp"
 
-struct Vec3 {
-  double x = 0, y = 0, z = 0;
-};
+namespace millfire {
 
 KOKKOS_FORCEINLINE_FUNCTION Vec3 operator+(Vec3 a, Vec3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 KOKKOS_FORCEINLINE_FUNCTION Vec3 operator-(Vec3 a, Vec3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }

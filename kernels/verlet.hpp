@@ -8,6 +8,7 @@
 #include "frame_terms.hpp"
 #include "grain_policy.hpp"
 #include "particle_state.hpp"
+#include "vec3.hpp"
 
 namespace millfire {
 

@@ -20,7 +20,6 @@ set(kokkos_sources
   run_divergence_test.cpp
   cohesion_test.cpp
   engine_checkpoint_test.cpp
-  vial_motion_test.cpp
   moving_frame_test.cpp
   kick_forms_test.cpp
   neighbor_list_test.cpp
@@ -35,6 +34,7 @@ set(host_sources
   grain_sizes_test.cpp
   dose_distribution_test.cpp
   impact_classes_test.cpp
+  vial_motion_test.cpp
   impact_spectrum_test.cpp
   run_directory_test.cpp
   run_directory_attacks_test.cpp
