@@ -87,6 +87,25 @@ TEST(ImpactRecorder, RecordsTheTrueApproachSpeedAndTheTrajectorysRestitution) {
   EXPECT_NEAR(sum / phases / exact, 1.0, 0.035);
 }
 
+// The ball 3.3 production steps of flight from the -x base, sent at it at `speed` (and at
+// `along` in y), stepped 0.5 ms at c's time step: its one impact, and the state after.
+ImpactEvent one_impact_at_the_base(const RunConfig& c, double along, HostState& after) {
+  auto sim = make_simulation(c, "serial");
+  HostState s = sim->copy_state(StateParts::bodies_and_velocities);
+  const double half_length = 0.5 * c.vial.length, radius = 0.5 * c.balls[0].diameter;
+  s.powder_position = {half_length - c.powder.diameter, 0, -0.5 * c.vial.diameter + c.powder.diameter};
+  s.powder_velocity = {0, 0, 0};
+  s.ball_position = {-half_length + radius + 3.3 * speed * dt, 0, 0};
+  s.ball_velocity = {-speed, along, 0};
+  sim->start_from(s, 0);
+  sim->steps(std::lround(0.5e-3 / c.run.time_step));
+  long lost_events = 0;
+  const auto events = sim->drain_impacts(lost_events);
+  after = sim->copy_state(StateParts::bodies_and_velocities);
+  EXPECT_EQ(events.size(), 1u);
+  return events.empty() ? ImpactEvent{} : events[0];
+}
+
 // The energy an impact dissipated, as the recorder gives it from the ball's shares of the
 // accounted dissipation (kernels/dissipation.hpp), against the kinetic energy the ball lost
 // between its free-flight speeds on either side (the vial rests and takes none): first order
@@ -96,19 +115,8 @@ TEST(ImpactRecorder, AnImpactsDissipatedEnergyIsTheKineticEnergyTheBallLoses) {
   for (int k = 0; k < 2; ++k) {
     RunConfig c = resting_vial();
     c.run.time_step = (k == 0 ? 0.5e-6 : 0.25e-6);
-    auto sim = make_simulation(c, "serial");
-    HostState s = sim->copy_state(StateParts::bodies_and_velocities);
-    const double half_length = 0.5 * c.vial.length, radius = 0.5 * c.balls[0].diameter;
-    s.powder_position = {half_length - c.powder.diameter, 0, -0.5 * c.vial.diameter + c.powder.diameter};
-    s.powder_velocity = {0, 0, 0};
-    s.ball_position = {-half_length + radius + 3.3 * speed * dt, 0, 0};
-    s.ball_velocity = {-speed, 0, 0};
-    sim->start_from(s, 0);
-    sim->steps(std::lround(0.5e-3 / c.run.time_step));
-    long lost_events = 0;
-    const auto events = sim->drain_impacts(lost_events);
-    ASSERT_EQ(events.size(), 1u);
-    const ImpactEvent& e = events[0];
+    HostState after;
+    const ImpactEvent e = one_impact_at_the_base(c, 0, after);
     const double lost =
         0.5 * c.balls[0].mass * (e.normal_speed_in * e.normal_speed_in - e.normal_speed_out * e.normal_speed_out);
     error[k] = e.dissipated / lost - 1;
@@ -134,21 +142,9 @@ TEST(ImpactRecorder, AnObliqueImpactsTangentialPartIsWhatTheSlidingAndTheSpinTak
                          "contact.ball_vial={ restitution = 0.4, contact_duration_us = 50, friction = 0.3 }"}),
         "resting vial, friction");
     c.run.time_step = (k == 0 ? 0.5e-6 : 0.25e-6);
-    auto sim = make_simulation(c, "serial");
-    HostState s = sim->copy_state(StateParts::bodies_and_velocities);
-    const double half_length = 0.5 * c.vial.length, radius = 0.5 * c.balls[0].diameter, m = c.balls[0].mass;
-    const double tangential_speed = 2.0;
-    s.powder_position = {half_length - c.powder.diameter, 0, -0.5 * c.vial.diameter + c.powder.diameter};
-    s.powder_velocity = {0, 0, 0};
-    s.ball_position = {-half_length + radius + 3.3 * speed * dt, 0, 0};
-    s.ball_velocity = {-speed, tangential_speed, 0};
-    sim->start_from(s, 0);
-    sim->steps(std::lround(0.5e-3 / c.run.time_step));
-    long lost_events = 0;
-    const auto events = sim->drain_impacts(lost_events);
-    ASSERT_EQ(events.size(), 1u);
-    const ImpactEvent& e = events[0];
-    const HostState after = sim->copy_state(StateParts::bodies_and_velocities);
+    const double radius = 0.5 * c.balls[0].diameter, m = c.balls[0].mass, tangential_speed = 2.0;
+    HostState after;
+    const ImpactEvent e = one_impact_at_the_base(c, tangential_speed, after);
     ASSERT_EQ(after.ball_spin.size(), 3u);
     const double vy = after.ball_velocity[1];
     double spin_sq = 0;
