@@ -124,13 +124,15 @@ void sum_in_chunks(const ExecSpace& exec, const Table& table, const Table& parti
 }
 
 // The grain of the largest dose (its shares summed) and the dose; of two alike, the lower
-// index. -1 without grains or accounting. Exact in any order: the same on every backend.
+// index. -1 without grains or accounting, or where the largest dose is below `named_from`
+// (then one reduction, not two: the dose start asks only whether a grain has reached the
+// critical dose). Exact in any order: the same on every backend.
 struct MostDosed {
   int index = -1;
   double dose = 0;
 };
 template <class ExecSpace, class MemorySpace>
-MostDosed most_dosed(const ExecSpace& exec, const DissipationTally<MemorySpace>& tally) {
+MostDosed most_dosed(const ExecSpace& exec, const DissipationTally<MemorySpace>& tally, double named_from = 0) {
   MostDosed m;
   const auto table = tally.powder;
   const int n = static_cast<int>(table.extent(0));
@@ -143,6 +145,8 @@ MostDosed most_dosed(const ExecSpace& exec, const DissipationTally<MemorySpace>&
         if (dose > best) best = dose;
       },
       Kokkos::Max<double>(largest));
+  m.dose = largest;
+  if (largest < named_from) return m;
   int first = n;
   Kokkos::parallel_reduce(
       "millfire::dissipation::first_of_largest_dose", grain_policy(exec, n),
@@ -151,7 +155,6 @@ MostDosed most_dosed(const ExecSpace& exec, const DissipationTally<MemorySpace>&
       },
       Kokkos::Min<int>(first));
   m.index = first < n ? first : -1;
-  m.dose = largest;
   return m;
 }
 

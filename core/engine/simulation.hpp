@@ -79,8 +79,9 @@ class Simulation {
   // accounted): the same bits on every backend.
   virtual DissipatedEnergy dissipated_energy() const = 0;
   // The grain (its own number) of the largest dose so far and that dose, J; -1 where not
-  // accounted (reaction.start = "dose": run/ignition_schedule.hpp).
-  virtual std::pair<int, double> most_dosed_grain() const = 0;
+  // accounted, or where the dose is below `named_from` (reaction.start = "dose":
+  // run/ignition_schedule.hpp; the grain costs a second pass over the doses).
+  virtual std::pair<int, double> most_dosed_grain(double named_from = 0) const = 0;
   // Whether some grain has been ignited.
   virtual bool reaction_started() const = 0;
   // A new start at step `step` from the bodies' positions and velocities and, with

@@ -61,7 +61,7 @@ class SimulationOn final : public Simulation {
   void resume(const EngineCheckpoint& c) override;
   std::vector<ImpactEvent> drain_impacts(long& lost) override;
   DissipatedEnergy dissipated_energy() const override;
-  std::pair<int, double> most_dosed_grain() const override;
+  std::pair<int, double> most_dosed_grain(double named_from = 0) const override;
   bool reaction_started() const override { return reaction_active_; }
 
   StageTimes stage_times() const override;

@@ -274,9 +274,9 @@ DissipatedEnergy SimulationOn<ExecSpace, Form>::dissipated_energy() const {
 }
 
 template <class ExecSpace, class Form>
-std::pair<int, double> SimulationOn<ExecSpace, Form>::most_dosed_grain() const {
-  const MostDosed m = most_dosed(exec_, sys_.dissipation);
-  if (m.index < 0) return {-1, 0.0};
+std::pair<int, double> SimulationOn<ExecSpace, Form>::most_dosed_grain(double named_from) const {
+  const MostDosed m = most_dosed(exec_, sys_.dissipation, named_from);
+  if (m.index < 0) return {-1, m.dose};
   int id = 0;
   Kokkos::deep_copy(exec_, id, Kokkos::subview(original_id_, m.index));
   exec_.fence();

@@ -35,7 +35,7 @@ void IgnitionSchedule::act(Simulation& sim) const {
   if (config_.reaction.start == IgnitionStart::dose) {
     started_ = started_ || sim.reaction_started();
     if (started_ || k % std::max(1, config_.reaction.check_interval_steps) != 0) return;
-    const auto [grain, dose] = sim.most_dosed_grain();
+    const auto [grain, dose] = sim.most_dosed_grain(config_.reaction.critical_dose);
     if (grain >= 0 && dose >= config_.reaction.critical_dose) {
       sim.ignite(grain);
       started_ = true;
