@@ -40,7 +40,6 @@ SimulationOn<ExecSpace, Form>::SimulationOn(const RunConfig& config, ExecSpace e
       make_grid_shape({sys_.model.vial.half_length, sys_.model.vial.radius, sys_.model.vial.radius}, list_radius),
       interaction, config.neighbors.skin);
   sys_.ball_buffer = BallReductionBuffer<memory_space>(n, nb);
-
   if (config.reaction.start == IgnitionStart::hardest_hit)
     sys_.hardest_hit = Kokkos::View<double*, memory_space>("millfire::reaction::ball_hit_force", n);
   if (config.output.dissipation_interval > 0) sys_.dissipation = DissipationTally<memory_space>(n, nb, dt_);

@@ -37,6 +37,33 @@ std::vector<ImpactClass> impact_classes(const std::vector<ImpactEvent>& events) 
   return classes;
 }
 
+ImpactClassFigures impact_figures(const std::vector<const ImpactEvent*>& impacts) {
+  ImpactClassFigures f;
+  f.impacts = static_cast<long>(impacts.size());
+  if (impacts.empty()) return f;
+  auto restitution = [](const ImpactEvent& e) { return e.normal_speed_out / e.normal_speed_in; };
+  double speed = 0, restitutions = 0, dissipated = 0, tangential = 0, powder = 0;
+  for (const ImpactEvent* e : impacts) {
+    speed += e->normal_speed_in;
+    restitutions += restitution(*e);
+    dissipated += e->dissipated;
+    tangential += e->tangential_dissipated;
+    powder += e->powder_dissipated;
+  }
+  const double n = static_cast<double>(impacts.size());
+  f.mean_speed = speed / n, f.mean_restitution = restitutions / n;
+  f.mean_dissipated = dissipated / n, f.mean_tangential_dissipated = tangential / n;
+  f.mean_powder_dissipated = powder / n;
+  double squares_v = 0, squares_e = 0;
+  for (const ImpactEvent* e : impacts) {
+    squares_v += (e->normal_speed_in - f.mean_speed) * (e->normal_speed_in - f.mean_speed);
+    squares_e += (restitution(*e) - f.mean_restitution) * (restitution(*e) - f.mean_restitution);
+  }
+  f.speed_spread = std::sqrt(squares_v / n);
+  f.restitution_spread = std::sqrt(squares_e / n);
+  return f;
+}
+
 ImpactClassTable impact_class_figures(const std::vector<ImpactEvent>& events, double from_time,
                                       double speed_threshold) {
   const std::vector<ImpactClass> classes = impact_classes(events);
@@ -45,24 +72,7 @@ ImpactClassTable impact_class_figures(const std::vector<ImpactEvent>& events, do
     if (events[i].time_in >= from_time && events[i].normal_speed_in >= speed_threshold)
       counted[static_cast<int>(classes[i])].push_back(&events[i]);
   ImpactClassTable table;
-  for (int c = 0; c < impact_class_count; ++c) {
-    const auto& these = counted[c];
-    ImpactClassFigures& f = table[c];
-    f.impacts = static_cast<long>(these.size());
-    if (these.empty()) continue;
-    const double n = static_cast<double>(these.size());
-    double speed = 0, restitution = 0, dissipated = 0;
-    for (const ImpactEvent* e : these) {
-      speed += e->normal_speed_in;
-      restitution += e->normal_speed_out / e->normal_speed_in;
-      dissipated += e->dissipated;
-    }
-    f.mean_speed = speed / n, f.mean_restitution = restitution / n, f.mean_dissipated = dissipated / n;
-    double squares = 0;
-    for (const ImpactEvent* e : these)
-      squares += (e->normal_speed_in - f.mean_speed) * (e->normal_speed_in - f.mean_speed);
-    f.speed_spread = std::sqrt(squares / n);
-  }
+  for (int c = 0; c < impact_class_count; ++c) table[c] = impact_figures(counted[c]);
   return table;
 }
 

@@ -39,13 +39,21 @@ class ImpactClassifier {
 // previous base impact is the one that opened last before it).
 std::vector<ImpactClass> impact_classes(const std::vector<ImpactEvent>& events);
 
-// One class's counted impacts (opened at or after the means' start, at the threshold speed
-// or faster): their number, the mean and sd of the approach speed, the mean restitution and
-// the mean dissipated energy, J (NaN: no impact, or not accounted).
+// A set of impacts' figures: their number, the mean and sd of the approach speed and of the
+// restitution, and the mean energies, J: dissipated, the part of it friction took, and what
+// the ball's contacts with grains took meanwhile (NaN: no impact, or not accounted).
 struct ImpactClassFigures {
   long impacts = 0;
-  double mean_speed = NAN, speed_spread = NAN, mean_restitution = NAN, mean_dissipated = NAN;
+  double mean_speed = NAN, speed_spread = NAN, mean_restitution = NAN, restitution_spread = NAN;
+  double mean_dissipated = NAN, mean_tangential_dissipated = NAN, mean_powder_dissipated = NAN;
 };
+// Summed in the order given; the spreads from the deviations from the means (a second pass:
+// the mean of the squares less the square of the mean cancels to rounding, which a
+// contracted multiply-add leaves at sqrt(ulp) ~ 1e-8 of the mean where the spread is zero).
+ImpactClassFigures impact_figures(const std::vector<const ImpactEvent*>& impacts);
+
+// Each class's counted impacts (opened at or after the means' start, at the threshold speed
+// or faster).
 using ImpactClassTable = std::array<ImpactClassFigures, impact_class_count>;
 ImpactClassTable impact_class_figures(const std::vector<ImpactEvent>& events, double from_time, double speed_threshold);
 

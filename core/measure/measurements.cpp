@@ -13,41 +13,25 @@ ImpactStatistics impact_statistics(const std::vector<ImpactEvent>& events, doubl
   auto fast_enough = [&](const ImpactEvent& e) {
     return e.time_in >= from_time && e.normal_speed_in >= speed_threshold;
   };
-  auto counted = [&](const ImpactEvent& e) { return fast_enough(e) && !e.between_balls(); };
-  auto restitution = [](const ImpactEvent& e) { return e.normal_speed_out / e.normal_speed_in; };
   double sum_between = 0;
-  for (const auto& e : events)
-    if (fast_enough(e) && e.between_balls()) ++s.ball_ball_impacts, sum_between += e.normal_speed_in;
-  if (s.ball_ball_impacts > 0) s.ball_ball_mean_speed = sum_between / static_cast<double>(s.ball_ball_impacts);
-  double sum_v = 0, sum_e = 0, sum_d = 0, sum_p = 0, sum_t = 0;
+  std::vector<const ImpactEvent*> counted;
   for (const auto& e : events) {
-    if (!counted(e)) continue;
-    ++s.impacts;
+    if (!fast_enough(e)) continue;
+    if (e.between_balls()) {
+      ++s.ball_ball_impacts, sum_between += e.normal_speed_in;
+      continue;
+    }
+    counted.push_back(&e);
     (e.wall == static_cast<int>(Wall::side) ? s.side_impacts : s.base_impacts)++;
-    sum_v += e.normal_speed_in;
-    sum_e += restitution(e);
-    sum_d += e.dissipated;
-    sum_p += e.powder_dissipated;
-    sum_t += e.tangential_dissipated;
   }
+  if (s.ball_ball_impacts > 0) s.ball_ball_mean_speed = sum_between / static_cast<double>(s.ball_ball_impacts);
+  s.impacts = static_cast<long>(counted.size());
   if (s.impacts == 0) return s;
-  const double n = static_cast<double>(s.impacts);
-  s.mean_speed = sum_v / n;
-  s.mean_restitution = sum_e / n;
-  s.mean_dissipated = sum_d / n;
-  s.mean_powder_dissipated = sum_p / n;
-  s.mean_tangential_dissipated = sum_t / n;
-  // The spreads from the deviations from the means (a second pass): the mean of the squares
-  // less the square of the mean cancels to rounding, which a contracted multiply-add leaves
-  // at sqrt(ulp) ~ 1e-8 of the mean where the spread is zero.
-  double squares_v = 0, squares_e = 0;
-  for (const auto& e : events) {
-    if (!counted(e)) continue;
-    squares_v += (e.normal_speed_in - s.mean_speed) * (e.normal_speed_in - s.mean_speed);
-    squares_e += (restitution(e) - s.mean_restitution) * (restitution(e) - s.mean_restitution);
-  }
-  s.speed_spread = std::sqrt(squares_v / n);
-  s.restitution_spread = std::sqrt(squares_e / n);
+  const ImpactClassFigures f = impact_figures(counted);
+  s.mean_speed = f.mean_speed, s.speed_spread = f.speed_spread;
+  s.mean_restitution = f.mean_restitution, s.restitution_spread = f.restitution_spread;
+  s.mean_dissipated = f.mean_dissipated, s.mean_powder_dissipated = f.mean_powder_dissipated;
+  s.mean_tangential_dissipated = f.mean_tangential_dissipated;
   return s;
 }
 

@@ -27,7 +27,8 @@ void put_summary(ArchiveWriter& out, const RunSummary& s) {
   out.put(i.ball_ball_impacts), out.put(i.ball_ball_mean_speed), out.put(i.mean_tangential_dissipated);
   for (const ImpactClassFigures& f : i.classes) {
     out.put(f.impacts);
-    out.put(std::vector<double>{f.mean_speed, f.speed_spread, f.mean_restitution, f.mean_dissipated});
+    out.put(std::vector<double>{f.mean_speed, f.speed_spread, f.mean_restitution, f.restitution_spread,
+                                f.mean_dissipated, f.mean_tangential_dissipated, f.mean_powder_dissipated});
   }
 }
 
@@ -67,8 +68,9 @@ RunSummary get_summary(ArchiveReader& in) {
     in.get(f.impacts);
     std::vector<double> v;
     in.get(v);
-    if (v.size() != 4) throw ArchiveCorrupt("a run summary's impact classes are damaged");
-    f.mean_speed = v[0], f.speed_spread = v[1], f.mean_restitution = v[2], f.mean_dissipated = v[3];
+    if (v.size() != 7) throw ArchiveCorrupt("a run summary's impact classes are damaged");
+    f.mean_speed = v[0], f.speed_spread = v[1], f.mean_restitution = v[2], f.restitution_spread = v[3];
+    f.mean_dissipated = v[4], f.mean_tangential_dissipated = v[5], f.mean_powder_dissipated = v[6];
   }
   return s;
 }
