@@ -51,6 +51,13 @@ set(host_sources
 add_executable(millfire_tests ${kokkos_sources} ${host_sources})
 target_link_libraries(millfire_tests PRIVATE millfire_run millfire_report millfire_kernels GTest::gtest Threads::Threads tomlplusplus::tomlplusplus)
 millfire_host_sources(millfire_tests ${host_sources})
+# The test files' own optimization level (empty: the build type's). The CUDA build compiles
+# them at -O1: their host side is most of nvcc's time, and they run the engine's libraries,
+# compiled at the build type's level.
+set(MILLFIRE_TEST_OPTIMIZATION "" CACHE STRING "Optimization flag of the test files alone, e.g. -O1 (empty: the build type's)")
+if(MILLFIRE_TEST_OPTIMIZATION)
+  target_compile_options(millfire_tests PRIVATE ${MILLFIRE_TEST_OPTIMIZATION})
+endif()
 # The CLI binary under test and the source tree (configs/), in a generated header that
 # tests/test_paths.hpp includes: on the command line, nvcc_wrapper's path to the host
 # compiler would hand their quotes on escaped.

@@ -194,7 +194,10 @@ void expect_same_events(const Outcome& a, const Outcome& b) {
   for (size_t k = 0; k < a.impacts.size(); ++k) {
     EXPECT_EQ(a.impacts[k].wall, b.impacts[k].wall) << "impact " << k;
     EXPECT_EQ(a.impacts[k].time_in, b.impacts[k].time_in) << "impact " << k;
-    EXPECT_NEAR(a.impacts[k].normal_speed_in, b.impacts[k].normal_speed_in, 1e-9) << "impact " << k;
+    // 1e-9 m/s and 1e-5 of the speed: rounding alone moves a slow contact's speed (a ball
+    // meeting a wall at 0.6 mm/s) by 1.4e-9 m/s in the -O1 build's trajectory.
+    const double speed = a.impacts[k].normal_speed_in;
+    EXPECT_NEAR(speed, b.impacts[k].normal_speed_in, 1e-9 + 1e-5 * std::abs(speed)) << "impact " << k;
   }
 }
 
