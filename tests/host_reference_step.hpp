@@ -5,6 +5,7 @@
 // kernels but the pair laws' constants and the wall geometry's definition, so it is the
 // independent check of the pinned references (tests/pinned_reference_test.cpp).
 #include <Eigen/Dense>
+#include <cmath>
 #include <vector>
 
 #include "kernels/contact_law.hpp"
@@ -50,6 +51,12 @@ void visit_contacts(std::vector<HostBody>& powder, std::vector<HostBody>& balls,
     }
   };
   auto pair = [&](PairType type, HostBody& a, HostBody& b) {
+    // Apart by more than the reach along one axis, with a margin far beyond rounding: no
+    // contact (the test below decides every other pair, as without this one).
+    const double reach = (a.radius + b.radius) * (1 + 1e-9);
+    if (std::fabs(a.r.x() - b.r.x()) > reach || std::fabs(a.r.y() - b.r.y()) > reach ||
+        std::fabs(a.r.z() - b.r.z()) > reach)
+      return;
     const Eigen::Vector3d d = a.r - b.r;
     const double dist = d.norm();
     const double overlap = a.radius + b.radius - dist;
