@@ -4,7 +4,8 @@
 # a GPU machine: the renderer with it (render.backend = "egl" draws the footage on the GPU;
 # its tests run in the host builds), host code for the compiler's default target (the
 # binaries run on another machine's CPU), the test files at -O1 (their host side is most of
-# nvcc's time; the libraries they test keep -O3). Nothing runs here: a binary with the CUDA
+# nvcc's time; the libraries they test keep -O3) and the kernel test files in groups
+# (MILLFIRE_TEST_UNITY, tests/CMakeLists.txt). Nothing runs here: a binary with the CUDA
 # backend needs a GPU and its driver at Kokkos::initialize.
 #   scripts/build_cuda.sh [BUILD_DIR]     (default: build-cuda)
 set -euo pipefail
@@ -18,7 +19,8 @@ variant=serial-openmp-cuda-sm80-sm90
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DMILLFIRE_KOKKOS_VARIANT=$variant \
   -DCMAKE_CXX_COMPILER="$cache/kokkos-3.4.01-$variant/bin/nvcc_wrapper" \
-  -DMILLFIRE_HOST_ARCH= -DMILLFIRE_ENABLE_RENDER=ON -DMILLFIRE_ENABLE_TESTS=ON -DMILLFIRE_TEST_OPTIMIZATION=-O1 -DMILLFIRE_ENABLE_MPI=OFF \
+  -DMILLFIRE_HOST_ARCH= -DMILLFIRE_ENABLE_RENDER=ON -DMILLFIRE_ENABLE_TESTS=ON -DMILLFIRE_ENABLE_MPI=OFF \
+  -DMILLFIRE_TEST_OPTIMIZATION=-O1 -DMILLFIRE_TEST_UNITY=ON \
   > "$build.configure.log" 2>&1 || { cat "$build.configure.log"; exit 1; }
 # nvcc repeats Eigen's host/device warnings for every instantiation: keep them in the log.
 if ! timed "CUDA build" cmake --build "$build" -j"$(nproc)" > "$build.build.log" 2>&1; then

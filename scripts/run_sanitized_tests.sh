@@ -7,7 +7,8 @@
 # with line tables only (-g1: the reports' stack traces name files and lines; the code is
 # that of -g, in a third less compile time). The executables are linked at a fixed address
 # (-no-pie): the instrumented test binary then starts in half the time (0.17 s against
-# 0.34 s, 2.4 million relocations less), and CTest starts it once a test.
+# 0.34 s, 2.4 million relocations less), and CTest starts it once a test. The kernel test
+# files compile in groups (MILLFIRE_TEST_UNITY, tests/CMakeLists.txt).
 #   scripts/run_sanitized_tests.sh [BUILD_DIR]     (default: build-sanitize)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -18,7 +19,7 @@ flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-fr
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
   -DCMAKE_EXE_LINKER_FLAGS="$flags -no-pie" \
-  -DMILLFIRE_ENABLE_BENCHMARKS=OFF -DMILLFIRE_ENABLE_MPI=OFF > "$build.configure.log" 2>&1 || { cat "$build.configure.log"; exit 1; }
+  -DMILLFIRE_ENABLE_BENCHMARKS=OFF -DMILLFIRE_ENABLE_MPI=OFF -DMILLFIRE_TEST_UNITY=ON > "$build.configure.log" 2>&1 || { cat "$build.configure.log"; exit 1; }
 timed "sanitized build" cmake --build "$build" -j"$(nproc)" > "$build.build.log" 2>&1 || { tail -n 60 "$build.build.log"; exit 1; }
 cd "$build"
 # Leaks are not errors here: Mesa and libgomp keep their allocations to the exit.

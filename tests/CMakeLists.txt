@@ -51,6 +51,26 @@ set(host_sources
 add_executable(millfire_tests ${kokkos_sources} ${host_sources})
 target_link_libraries(millfire_tests PRIVATE millfire_run millfire_report millfire_kernels GTest::gtest Threads::Threads tomlplusplus::tomlplusplus)
 millfire_host_sources(millfire_tests ${host_sources})
+# The kernel test files compiled in groups, one translation unit a group (CMake's unity
+# build, GROUP mode), where MILLFIRE_TEST_UNITY is on: a group parses Kokkos', GoogleTest's
+# and the engine's headers once. The sanitized and CUDA builds turn it on (CI's time is their
+# CPU time); the Release build compiles each file alone. A group's files share one anonymous
+# namespace, so no two of them define the same name.
+option(MILLFIRE_TEST_UNITY "Compile the kernel test files in groups, one translation unit a group" OFF)
+if(MILLFIRE_TEST_UNITY)
+  set_target_properties(millfire_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+  set_source_files_properties(contact_collision_test.cpp hertz_contact_test.cpp friction_contact_test.cpp
+                              cohesion_test.cpp PROPERTIES UNITY_GROUP contacts)
+  set_source_files_properties(pinned_reference_test.cpp energy_conservation_test.cpp energy_balance_test.cpp
+                              dissipation_test.cpp dissipation_engine_test.cpp friction_dissipation_test.cpp
+                              PROPERTIES UNITY_GROUP energies)
+  set_source_files_properties(reaction_test.cpp spatial_order_test.cpp neighbor_list_test.cpp
+                              run_pair_completeness_test.cpp strongest_hit_test.cpp impact_recorder_test.cpp
+                              PROPERTIES UNITY_GROUP lists_and_events)
+  set_source_files_properties(run_divergence_test.cpp engine_checkpoint_test.cpp moving_frame_test.cpp
+                              kick_forms_test.cpp backend_equivalence_test.cpp config_errors_test.cpp
+                              PROPERTIES UNITY_GROUP runs)
+endif()
 # The test files' own optimization level (empty: the build type's). The CUDA build compiles
 # them at -O1: their host side is most of nvcc's time, and they run the engine's libraries,
 # compiled at the build type's level.
