@@ -23,6 +23,7 @@
 #include "dissipation.hpp"
 #include "escaped_grains.hpp"
 #include "flag_dispatch.hpp"
+#include "frame_work.hpp"
 #include "grain_policy.hpp"
 #include "pair_results.hpp"
 #include "reaction.hpp"
@@ -48,25 +49,46 @@ namespace detail {
 // in one pass changes neither's bits (tests/kick_forms_test.cpp). In the deferred form the
 // spins' kicks follow the centre's: before it, GCC fuses the centre's products otherwise and
 // rounds some centres differently.
-template <bool Rotating, bool Spinning, class Bodies>
-KOKKOS_FORCEINLINE_FUNCTION Vec3 kick_drift_body(const Bodies& b, int i, const KickDriftTerms& terms) {
-  if constexpr (Spinning) spin_half_kick_of(b, i, terms, inverse_inertia_of(b, i));
-  return kick_drift_of<Rotating>(b, i, terms);
+// With `work` on, each adds dt times the body's frame power at t to its frame work
+// (kernels/frame_work.hpp), from the r, v and w the kicks read.
+template <bool Rotating, bool Spinning, class Bodies, class Work>
+KOKKOS_FORCEINLINE_FUNCTION void add_frame_work(const Bodies& b, int i, const KickDriftTerms& terms, const Work& work,
+                                                Vec3 r, Vec3 v, Vec3 w) {
+  const double m = b.mass(i);
+  const double inertia = Spinning ? sphere_inertia(m, b.radius(i)) : 0.0;
+  work.template add<Rotating, Spinning>(i, terms, m, inertia, r, v, w);
+}
+template <bool Rotating, bool Spinning, class Bodies, class Work = NoFrameWork>
+KOKKOS_FORCEINLINE_FUNCTION Vec3 kick_drift_body(const Bodies& b, int i, const KickDriftTerms& terms,
+                                                 const Work& work = {}) {
+  Vec3 r{}, v{}, w{};
+  if constexpr (Spinning) spin_half_kick_of(b, i, terms, inverse_inertia_of(b, i), [&](Vec3 w_t) { w = w_t; });
+  const Vec3 r_new = kick_drift_of<Rotating>(b, i, terms, [&](Vec3 r_t, Vec3 v_t) {
+    r = r_t;
+    v = v_t;
+  });
+  if (work.on()) add_frame_work<Rotating, Spinning>(b, i, terms, work, r, v, w);
+  return r_new;
 }
 template <bool Rotating, bool Spinning, class Bodies>
 KOKKOS_FORCEINLINE_FUNCTION void closing_kick_body(const Bodies& b, int i, const ClosingKickTerms& terms) {
   if constexpr (Spinning) spin_closing_kick_of(b, i, terms, inverse_inertia_of(b, i));
   final_half_kick<Rotating>(b, i, terms);
 }
-template <bool Rotating, bool Spinning, class Bodies>
+template <bool Rotating, bool Spinning, class Bodies, class Work = NoFrameWork>
 KOKKOS_FORCEINLINE_FUNCTION Vec3 close_then_kick_drift_body(const Bodies& b, int i, const ClosingKickTerms& closing,
-                                                            const KickDriftTerms& terms) {
-  const Vec3 r_new = close_then_kick_drift_of<Rotating>(b, i, closing, terms);
+                                                            const KickDriftTerms& terms, const Work& work = {}) {
+  Vec3 r{}, v{}, w{};
+  const Vec3 r_new = close_then_kick_drift_of<Rotating>(b, i, closing, terms, [&](Vec3 r_t, Vec3 v_t) {
+    r = r_t;
+    v = v_t;
+  });
   if constexpr (Spinning) {
     const double inverse_inertia = inverse_inertia_of(b, i);
     spin_closing_kick_of(b, i, closing, inverse_inertia);
-    spin_half_kick_of(b, i, terms, inverse_inertia);
+    spin_half_kick_of(b, i, terms, inverse_inertia, [&](Vec3 w_t) { w = w_t; });
   }
+  if (work.on()) add_frame_work<Rotating, Spinning>(b, i, terms, work, r, v, w);
   return r_new;
 }
 
@@ -75,8 +97,9 @@ DisplacementBound begin_step_in(const ExecSpace& exec, const BodyViews<MemorySpa
                                 const BodyViews<MemorySpace>& balls, const KickDriftTerms& terms,
                                 const ClosingKickTerms& closing, const DisplacementWatch<MemorySpace>& watch,
                                 bool close_powder_first, const PairResults<MemorySpace>* partners,
-                                const DissipationTable<MemorySpace>& dissipated) {
+                                const DissipationTable<MemorySpace>& dissipated, const FrameWork<MemorySpace>& work) {
   const int n = powder.size();
+  const FrameWorkSink<typename FrameWork<MemorySpace>::view> powder_work{work.powder}, balls_work{work.balls};
   DisplacementBound bound;
   if constexpr (!fuse_body_loops<ExecSpace>) {
     if (close_powder_first && partners) {
@@ -87,27 +110,28 @@ DisplacementBound begin_step_in(const ExecSpace& exec, const BodyViews<MemorySpa
           KOKKOS_LAMBDA(int k, DisplacementBound& moved) MILLFIRE_INLINED_BODY {
             results.add_to(powder, k);
             if (shares) results.add_shares_to(dissipated, k);
-            watch.add(moved, k, close_then_kick_drift_body<Rotating, Spinning>(powder, k, closing, terms));
+            watch.add(moved, k, close_then_kick_drift_body<Rotating, Spinning>(powder, k, closing, terms, powder_work));
           },
           DisplacementBoundReducer(bound));
     } else if (close_powder_first) {
       Kokkos::parallel_reduce(
           "millfire::step::close_kick_drift_powder", grain_policy(exec, n),
           KOKKOS_LAMBDA(int k, DisplacementBound& moved) MILLFIRE_INLINED_BODY {
-            watch.add(moved, k, close_then_kick_drift_body<Rotating, Spinning>(powder, k, closing, terms));
+            watch.add(moved, k, close_then_kick_drift_body<Rotating, Spinning>(powder, k, closing, terms, powder_work));
           },
           DisplacementBoundReducer(bound));
     } else {
       Kokkos::parallel_reduce(
           "millfire::step::kick_drift_powder", grain_policy(exec, n),
-          KOKKOS_LAMBDA(int k, DisplacementBound& moved)
-              MILLFIRE_INLINED_BODY { watch.add(moved, k, kick_drift_body<Rotating, Spinning>(powder, k, terms)); },
+          KOKKOS_LAMBDA(int k, DisplacementBound& moved) MILLFIRE_INLINED_BODY {
+            watch.add(moved, k, kick_drift_body<Rotating, Spinning>(powder, k, terms, powder_work));
+          },
           DisplacementBoundReducer(bound));
     }
     if (balls.size() > 0)
       Kokkos::parallel_for(
           "millfire::step::kick_drift_balls", light_policy(exec, balls.size()),
-          KOKKOS_LAMBDA(int b) { kick_drift_body<Rotating, Spinning>(balls, b, terms); });
+          KOKKOS_LAMBDA(int b) { kick_drift_body<Rotating, Spinning>(balls, b, terms, balls_work); });
     return bound;
   }
   Kokkos::parallel_reduce(
@@ -116,9 +140,9 @@ DisplacementBound begin_step_in(const ExecSpace& exec, const BodyViews<MemorySpa
         // Two inlined copies rather than one through a reference chosen per item: the
         // grains' loop then keeps its View pointers in registers.
         if (k < n) {
-          watch.add(moved, k, kick_drift_body<Rotating, Spinning>(powder, k, terms));
+          watch.add(moved, k, kick_drift_body<Rotating, Spinning>(powder, k, terms, powder_work));
         } else {
-          kick_drift_body<Rotating, Spinning>(balls, k - n, terms);
+          kick_drift_body<Rotating, Spinning>(balls, k - n, terms, balls_work);
         }
       },
       DisplacementBoundReducer(bound));
@@ -139,14 +163,15 @@ DisplacementBound begin_step(const ExecSpace& exec, const BodyViews<MemorySpace>
                              const BodyViews<MemorySpace>& balls, const FrameTerms& frame, double dt,
                              const DisplacementWatch<MemorySpace>& watch, bool close_powder_first = false,
                              bool spinning = false, const PairResults<MemorySpace>* partners = nullptr,
-                             const DissipationTable<MemorySpace>& dissipated = {}) {
+                             const DissipationTable<MemorySpace>& dissipated = {},
+                             const FrameWork<MemorySpace>& work = {}) {
   const KickDriftTerms terms = kick_drift_terms(frame, dt);
   const ClosingKickTerms closing = closing_kick_terms(frame, dt);
   if (partners && !(spinning && close_powder_first))
     throw std::logic_error("begin_step: the partners' contacts are added only before a deferred closing kick");
   return with_flags(terms.rotating, spinning, [&](auto rotating, auto spins) {
     return detail::begin_step_in<decltype(rotating)::value, decltype(spins)::value>(
-        exec, powder, balls, terms, closing, watch, close_powder_first, partners, dissipated);
+        exec, powder, balls, terms, closing, watch, close_powder_first, partners, dissipated, work);
   });
 }
 

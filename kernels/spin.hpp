@@ -41,13 +41,19 @@ KOKKOS_FORCEINLINE_FUNCTION void store_spin(const Bodies& b, int i, Vec3 w) {
   b.spin(i, 2) = w.z;
 }
 
+// What a spin's half kick sees of w(t) when nobody looks (kernels/frame_work.hpp looks).
+struct UnseenSpin {
+  KOKKOS_FORCEINLINE_FUNCTION void operator()(Vec3) const {}
+};
+
 // Body i's w(t+dt/2) = w(t) + dt/2 (T(t)/I - dW(t) - W(t) x w(t)); `t` of the frame at t.
 // The fused step (kernels/fused_step.hpp) calls it beside the centre's kick-drift.
-// (inverse_inertia: 1 / I of body i, inverse_inertia_of.)
-template <class Bodies>
+// (inverse_inertia: 1 / I of body i, inverse_inertia_of.) `seen(w)` gets w(t).
+template <class Bodies, class Seen = UnseenSpin>
 KOKKOS_FORCEINLINE_FUNCTION void spin_half_kick_of(const Bodies& b, int i, const KickDriftTerms& t,
-                                                   double inverse_inertia) {
+                                                   double inverse_inertia, const Seen& seen = Seen{}) {
   const Vec3 w = spin_of(b, i);
+  seen(w);
   store_spin(
       b, i,
       w + (0.5 * t.dt) * (angular_acceleration_of(b, i, inverse_inertia, t.frame_spin_up) - cross(t.frame_spin, w)));

@@ -2,7 +2,8 @@
 // One step of the model (docs/model.md section 5), t -> t + dt, as its stages in order:
 //   kick_drift    v(t+dt/2) = v + dt/2 a(t), r(t+dt) = r + dt v(t+dt/2), for grains and
 //                 balls; the grains' displacements since the neighbour list's build; with
-//                 friction, the spins' half kick (kernels/spin.hpp)
+//                 friction, the spins' half kick (kernels/spin.hpp); while accounted, the
+//                 frame's work over the step (kernels/frame_work.hpp)
 //   neighbours    the list built again when some pair may have come within reach unlisted
 //                 (with friction, the contacts' springs follow it: kernels/contact_history.hpp)
 //   forces        Eq. (1) on every contact: grain-grain, grain-ball, ball-wall, grain-wall;
@@ -69,6 +70,7 @@ struct StepSystem {
   ContactHistory<MemorySpace> history;             // the tangential springs, with friction (else off)
   DeferredPowderKick<MemorySpace> deferred_kick;   // the last step's powder kick, if it left it
   DissipationTally<MemorySpace> dissipation;       // each body's dissipated energy, while accounted (else off)
+  FrameWork<MemorySpace> frame_work;               // the vial's work on each body, while accounted (else off)
 };
 
 // With friction or rolling resistance in some pair law, the bodies get spins and torques and
@@ -123,7 +125,7 @@ struct FusedLaunches {
                                       double dt) {
     const DeferredPowderKick<MemorySpace>& kick = s.deferred_kick;
     return begin_step(exec, s.state.powder, s.state.balls, now, dt, s.neighbors.watch(), kick.pending, s.history.on,
-                      kick.partner_results(s.history), s.dissipation.powder);
+                      kick.partner_results(s.history), s.dissipation.powder, s.frame_work);
   }
   template <class ExecSpace, class MemorySpace>
   static void closing_kick(const ExecSpace& exec, StepSystem<MemorySpace>& s, const FrameTerms& next, double dt,

@@ -68,14 +68,22 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 drift_from(const Bodies& b, int i, const Vec3& 
   return r_new;
 }
 
+// What a kick sees of body i's state at t, r(t) and v(t), when nobody looks (the frame
+// work's accounting looks: kernels/frame_work.hpp).
+struct UnseenState {
+  KOKKOS_FORCEINLINE_FUNCTION void operator()(Vec3, Vec3) const {}
+};
+
 // Half kick then drift of body i, everything read once and kept in registers; returns
-// r(t+dt).
+// r(t+dt). `seen(r, v)` gets the state at t.
 // (Forced inline: the fused kernels call it in two branches, where a call per grain would
 // cost more than its body.)
-template <bool Rotating = true, class Bodies>
-KOKKOS_FORCEINLINE_FUNCTION Vec3 kick_drift_of(const Bodies& b, int i, const KickDriftTerms& t) {
+template <bool Rotating = true, class Bodies, class Seen = UnseenState>
+KOKKOS_FORCEINLINE_FUNCTION Vec3 kick_drift_of(const Bodies& b, int i, const KickDriftTerms& t,
+                                               const Seen& seen = Seen{}) {
   const Vec3 r{b.position(i, 0), b.position(i, 1), b.position(i, 2)};
   const Vec3 v{b.velocity(i, 0), b.velocity(i, 1), b.velocity(i, 2)};
+  seen(r, v);
   Vec3 a = force_per_mass_plus(b, i, t.a0);
   if constexpr (Rotating) a = a + t.position * r + t.velocity * v;
   return drift_from(b, i, r, v, a, t.dt);
@@ -99,10 +107,10 @@ KOKKOS_FORCEINLINE_FUNCTION void final_half_kick(const Bodies& b, int i, const C
 // The closing kick of one step then the kick-drift of the next, for body i, in one pass:
 // both use the same force F(t) and terms of the same frame (at t), so a0 + P r is formed
 // once and v(t) stays in registers. The same arithmetic as final_half_kick followed by
-// kick_drift_of, in the same order: the same bits.
-template <bool Rotating = true, class Bodies>
+// kick_drift_of, in the same order: the same bits. `seen(r, v)` gets the state at t.
+template <bool Rotating = true, class Bodies, class Seen = UnseenState>
 KOKKOS_FORCEINLINE_FUNCTION Vec3 close_then_kick_drift_of(const Bodies& b, int i, const ClosingKickTerms& close,
-                                                          const KickDriftTerms& drift) {
+                                                          const KickDriftTerms& drift, const Seen& seen = Seen{}) {
   const Vec3 r{b.position(i, 0), b.position(i, 1), b.position(i, 2)};
   const Vec3 v_half_before{b.velocity(i, 0), b.velocity(i, 1), b.velocity(i, 2)};
   Vec3 a_of_r = force_per_mass_plus(b, i, drift.a0);
@@ -113,6 +121,7 @@ KOKKOS_FORCEINLINE_FUNCTION Vec3 close_then_kick_drift_of(const Bodies& b, int i
     v = close.solve * v;
     a = a + drift.velocity * v;
   }
+  seen(r, v);
   return drift_from(b, i, r, v, a, drift.dt);
 }
 }  // namespace detail

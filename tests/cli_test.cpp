@@ -153,6 +153,11 @@ TEST(Cli, RunWritesACompleteRunDirectoryAndTheResolvedConfigRoundTrips) {
   for (size_t i = 1; i < d_total.size(); ++i) EXPECT_GE(d_total[i], d_total[i - 1]) << "row " << i;
   EXPECT_GT(d_total.back(), 0);
   EXPECT_NE(summary.find(fmt::format("\"total\": {:.6g}", d_total.back())), std::string::npos) << summary;
+  // Its frame work, the vial's: the summary's at the end, and not nothing.
+  const auto d_work = dissipation.numbers("frame_work_J");
+  ASSERT_EQ(d_work.size(), d_time.size());
+  EXPECT_GT(std::fabs(d_work.back()), 0.1 * d_total.back());
+  EXPECT_NE(summary.find(fmt::format("\"frame_work_J\": {:.6g}", d_work.back())), std::string::npos) << summary;
 
   // A snapshot every snapshot interval from 0 to the end, each listed with its time.
   const std::string pvd = read_text(out / "snapshots.pvd");

@@ -75,10 +75,11 @@ Balance balance_now(const KernelSystem<ExecSpace>& sys, const FrameTerms& frame)
 
 struct BalanceRun {
   double energy_change = 0, frame_work = 0, dissipated = 0;
-  double accounted = 0;  // the dissipation the force kernels accounted (kernels/dissipation.hpp)
+  double accounted = 0;             // the dissipation the force kernels accounted (kernels/dissipation.hpp)
+  double accounted_frame_work = 0;  // the frame work the kick passes accounted (kernels/frame_work.hpp)
   long contact_samples = 0;
   double residual() const { return energy_change - (frame_work - dissipated); }
-  double accounted_residual() const { return energy_change - (frame_work - accounted); }
+  double accounted_residual() const { return energy_change - (accounted_frame_work - accounted); }
 };
 
 // 300 grains and a ball in a 20 x 12 mm vial on the rotating spex8000 motion, e = 0.5 and
@@ -99,6 +100,7 @@ BalanceRun shaken_gas(double dt) {
   const double t0 = 0.011;  // a phase of strong acceleration
   const long steps = std::lround(5e-3 / dt);
   FrameTerms now = frame_terms(vial_motion->at(t0));
+  sys.account_frame_work(now);
   Balance before = balance_now(sys, now);
   const double e0 = before.energy;
   BalanceRun run;
@@ -115,6 +117,7 @@ BalanceRun shaken_gas(double dt) {
   run.energy_change = before.energy - e0;
   const DissipationTotals d = sys.dissipated();
   run.accounted = d.grains[0] + 2 * d.grains[1] + d.grains[2] + 2 * d.balls[0] + d.balls[1] + d.balls[2];
+  run.accounted_frame_work = sys.frame_work_so_far(now);
   return run;
 }
 
@@ -145,8 +148,19 @@ TYPED_TEST(EnergyBalance, ChangeEqualsFrameWorkMinusDissipationToFirstOrderInDt)
   EXPECT_LT(residual[2], 0.6 * residual[1]);
 }
 
+// The frame work the kick passes account, body by body at each step's start, is the host's
+// trapezoidal sum of the same powers (the Coriolis force's, zero, aside): the same to
+// round-off.
+TYPED_TEST(EnergyBalance, TheKickPassesAccountTheHostsFrameWork) {
+  const BalanceRun r = shaken_gas<TypeParam>(5e-6);
+  std::printf("frame work: accounted %.9e J, host's brute force %.9e J\n", r.accounted_frame_work, r.frame_work);
+  EXPECT_GT(std::fabs(r.frame_work), 10 * std::fabs(r.residual()));  // not a trivial work
+  EXPECT_NEAR(r.accounted_frame_work, r.frame_work, 1e-10 * std::fabs(r.frame_work) + 1e-15);
+}
+
 // The same balance with the dissipation the force kernels accounted, contact by contact at
-// each step's force evaluation: it closes as tightly, and as fast with dt.
+// each step's force evaluation, and the frame work the kick passes accounted: it closes as
+// tightly, and as fast with dt.
 TYPED_TEST(EnergyBalance, TheKernelsAccountedDissipationClosesItToFirstOrderInDt) {
   const double dts[] = {5e-6, 2.5e-6, 1.25e-6};
   double residual[3];
@@ -154,8 +168,10 @@ TYPED_TEST(EnergyBalance, TheKernelsAccountedDissipationClosesItToFirstOrderInDt
     const BalanceRun r = shaken_gas<TypeParam>(dts[k]);
     residual[k] = std::fabs(r.accounted_residual());
     std::printf(
-        "dt = %.3g us: accounted %.4e J (host's brute force %.4e J), residual %.3e J (%.2e of the dissipation)\n",
-        1e6 * dts[k], r.accounted, r.dissipated, r.accounted_residual(), residual[k] / r.accounted);
+        "dt = %.3g us: accounted %.4e J (host's brute force %.4e J), frame work %.4e J (%.4e J), residual %.3e J "
+        "(%.2e of the dissipation)\n",
+        1e6 * dts[k], r.accounted, r.dissipated, r.accounted_frame_work, r.frame_work, r.accounted_residual(),
+        residual[k] / r.accounted);
     EXPECT_GT(r.accounted, 0);
     EXPECT_LT(residual[k], 0.12 * (dts[k] / 5e-6) * r.accounted) << "dt = " << dts[k];
   }

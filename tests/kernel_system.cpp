@@ -79,6 +79,17 @@ DissipationTotals KernelSystem<ExecSpace>::dissipated() const {
   return dissipation_totals(exec, this->dissipation);
 }
 
+template <class ExecSpace>
+void KernelSystem<ExecSpace>::account_frame_work(const FrameTerms& now) {
+  this->frame_work = FrameWork<memory_space>(state.powder.size(), state.balls.size());
+  start_frame_work(exec, this->state, this->frame_work, kick_drift_terms(now, dt));
+}
+
+template <class ExecSpace>
+double KernelSystem<ExecSpace>::frame_work_so_far(const FrameTerms& now) const {
+  return frame_work_total(exec, this->state, this->frame_work, kick_drift_terms(now, dt));
+}
+
 #ifdef KOKKOS_ENABLE_CUDA
 template struct KernelSystem<Kokkos::Cuda>;
 #endif

@@ -4,6 +4,7 @@
 // production form (FusedLaunches), which must give the same bits. The spins' kicks are
 // launches of their own here.
 #include <stdexcept>
+#include <utility>
 
 #include "kernels/step.hpp"
 
@@ -75,6 +76,17 @@ void closing_kick_in(const ExecSpace& exec, const SystemState<MemorySpace>& stat
         KOKKOS_LAMBDA(int b) { record_impacts_of(balls, end.vial, impacts, end.time, b); });
 }
 
+// Every body's frame work over the step (kernels/frame_work.hpp), in a launch of its own
+// before the kicks: dt times its power at t, the centre's then the spin's.
+template <bool Rotating, class ExecSpace, class MemorySpace>
+void frame_work_in(const ExecSpace& exec, const BodyViews<MemorySpace>& bodies,
+                   const Kokkos::View<double*, MemorySpace>& work, const KickDriftTerms& terms) {
+  if (work.extent(0) == 0) return;
+  Kokkos::parallel_for(
+      "millfire::step::plain::frame_work", light_policy(exec, bodies.size()),
+      KOKKOS_LAMBDA(int i) { detail::add_frame_work_of<Rotating>(bodies, i, terms, work); });
+}
+
 }  // namespace plain
 
 struct PlainLaunches {
@@ -88,6 +100,9 @@ struct PlainLaunches {
       throw std::logic_error("the plain step began with a closing kick left undone by a fused one");
     const KickDriftTerms terms = kick_drift_terms(now, dt);
     const auto& b = s.state;
+    for (auto [bodies, work] : {std::pair{b.powder, s.frame_work.powder}, std::pair{b.balls, s.frame_work.balls}})
+      terms.rotating ? plain::frame_work_in<true>(exec, bodies, work, terms)
+                     : plain::frame_work_in<false>(exec, bodies, work, terms);
     const DisplacementBound moved =
         terms.rotating ? plain::kick_drift_in<true>(exec, b.powder, b.balls, s.neighbors.watch(), terms)
                        : plain::kick_drift_in<false>(exec, b.powder, b.balls, s.neighbors.watch(), terms);

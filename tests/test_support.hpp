@@ -56,6 +56,10 @@ struct KernelSystem : StepSystem<typename ExecSpace::memory_space> {
   // the sums of the shares so far.
   void account_dissipation();
   DissipationTotals dissipated() const;
+  // The frame's work accounted from the state now (frame `now`) on (kernels/frame_work.hpp),
+  // and the work so far at the state now.
+  void account_frame_work(const FrameTerms& now);
+  double frame_work_so_far(const FrameTerms& now) const;
 };
 
 // Its members are compiled once per backend, in tests/kernel_system.cpp.

@@ -52,6 +52,9 @@ void visit_state_fields(System& s, Ids& original_id, Visitor&& visitor) {
   visitor("powder.dissipated", s.dissipation.powder, grain);
   visitor("balls.dissipated", s.dissipation.balls, ball);
   visitor("balls.dissipated_frictional", s.dissipation.balls_frictional, ball);
+  // The vial's work on each body, while accounted (kernels/frame_work.hpp).
+  visitor("powder.frame_work", s.frame_work.powder, grain);
+  visitor("balls.frame_work", s.frame_work.balls, ball);
   // The balls' contacts open at the step, by (ball, wall or other ball): kernels/ball_impacts.hpp.
   visitor("impacts.in_contact", s.impacts.in_contact, ball);
   visitor("impacts.time_in", s.impacts.time_in, ball);

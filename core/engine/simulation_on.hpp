@@ -119,6 +119,8 @@ class SimulationOn final : public Simulation {
   // The current index of grain `particle` (a linear search: ignite is called once a run).
   int index_of(int particle) const;
   void compute_forces();
+  // Each body's frame work started at the present (whole) state (kernels/frame_work.hpp).
+  void start_frame_work_now();
   void check_health();
   void stage_done(Kokkos::Timer& timer, double& bucket);
   void upload_placement(const Placement& p);

@@ -42,13 +42,17 @@ SimulationOn<ExecSpace, Form>::SimulationOn(const RunConfig& config, ExecSpace e
   sys_.ball_buffer = BallReductionBuffer<memory_space>(n, nb);
   if (config.reaction.start == IgnitionStart::hardest_hit)
     sys_.hardest_hit = Kokkos::View<double*, memory_space>("millfire::reaction::ball_hit_force", n);
-  if (config.output.dissipation_interval > 0) sys_.dissipation = DissipationTally<memory_space>(n, nb, dt_);
+  if (config.output.dissipation_interval > 0) {
+    sys_.dissipation = DissipationTally<memory_space>(n, nb, dt_);
+    sys_.frame_work = FrameWork<memory_space>(n, nb);
+  }
   sys_.impacts = ImpactRecorder<memory_space>(nb, 4096, sys_.dissipation);
   frame_now_ = frame_terms(motion_->at(0));
   speed_limit_ = speed_limit_of(*motion_, config.vial);
   build_neighbors();
   prepare_rotation(exec_, sys_, dt_);
   compute_forces();
+  start_frame_work_now();
 }
 
 template <class ExecSpace, class Form>
@@ -100,6 +104,7 @@ SettlingResult SimulationOn<ExecSpace, Form>::settle() {
   Kokkos::deep_copy(exec_, sys_.dissipation.balls_frictional, 0.0);
   frame_now_ = frame_terms(motion_->at(time_));
   compute_forces();
+  start_frame_work_now();
   return r;
 }
 
@@ -196,6 +201,7 @@ void SimulationOn<ExecSpace, Form>::start_from(const HostState& s, long step) {
   build_neighbors();
   if (sys_.history.on) sys_.history.clear(exec_, sys_.neighbors.rows());
   compute_forces();
+  start_frame_work_now();
   exec_.fence();
 }
 
@@ -269,7 +275,14 @@ DissipatedEnergy SimulationOn<ExecSpace, Form>::dissipated_energy() const {
   e.ball_vial = t.balls[static_cast<int>(BallPartner::vial)];
   e.ball_ball = t.balls[static_cast<int>(BallPartner::ball)];
   e.ball_grain = t.balls[static_cast<int>(BallPartner::grain)];
+  if (sys_.deferred_kick.pending) throw std::logic_error("dissipated_energy: the state is not whole between steps");
+  e.frame_work = frame_work_total(exec_, sys_.state, sys_.frame_work, kick_drift_terms(frame_now_, dt_));
   return e;
+}
+
+template <class ExecSpace, class Form>
+void SimulationOn<ExecSpace, Form>::start_frame_work_now() {
+  start_frame_work(exec_, sys_.state, sys_.frame_work, kick_drift_terms(frame_now_, dt_));
 }
 
 template <class ExecSpace, class Form>

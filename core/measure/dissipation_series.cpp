@@ -6,12 +6,13 @@
 
 namespace millfire {
 namespace {
-constexpr int fields = 8;
+constexpr int fields = 9;
 // The k-th field (const or not).
 template <class D>
 auto& field(D& d, int k) {
   decltype(&d.vial) all[fields] = {&d.particle_particle, &d.particle_vial, &d.ball_particle, &d.ball_vial,
-                                   &d.ball_ball,         &d.powder,        &d.balls,         &d.vial};
+                                   &d.ball_ball,         &d.powder,        &d.balls,         &d.vial,
+                                   &d.frame_work};
   return *all[k];
 }
 DissipationByType combine(const DissipationByType& a, double wa, const DissipationByType& b, double wb) {
@@ -31,12 +32,13 @@ DissipationByType by_type(const DissipatedEnergy& e) {
   d.powder = e.powder();
   d.balls = e.balls();
   d.vial = e.vial();
+  d.frame_work = e.frame_work;
   return d;
 }
 
 std::string DissipationSeries::csv_header() {
   return "time_s,particle_particle_J,particle_vial_J,ball_particle_J,ball_vial_J,ball_ball_J,total_J,"
-         "powder_share_J,balls_share_J,vial_share_J,power_W\n";
+         "powder_share_J,balls_share_J,vial_share_J,power_W,frame_work_J,input_power_W\n";
 }
 
 std::string DissipationSeries::add(double t, const DissipatedEnergy& e) {
@@ -48,11 +50,14 @@ std::string DissipationSeries::add(double t, const DissipatedEnergy& e) {
 std::string DissipationSeries::row(size_t k) const {
   const DissipationByType& d = energies_[k];
   const double t = times_[k];
-  double power = 0;
-  if (k > 0 && t > times_[k - 1]) power = (d.total() - energies_[k - 1].total()) / (t - times_[k - 1]);
-  return fmt::format("{:.7f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g}\n", t,
+  double power = 0, input = 0;
+  if (k > 0 && t > times_[k - 1]) {
+    power = (d.total() - energies_[k - 1].total()) / (t - times_[k - 1]);
+    input = (d.frame_work - energies_[k - 1].frame_work) / (t - times_[k - 1]);
+  }
+  return fmt::format("{:.7f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.9g},{:.6g}\n", t,
                      d.particle_particle, d.particle_vial, d.ball_particle, d.ball_vial, d.ball_ball, d.total(),
-                     d.powder, d.balls, d.vial, power);
+                     d.powder, d.balls, d.vial, power, d.frame_work, input);
 }
 
 std::string DissipationSeries::csv_rows() const {

@@ -1,7 +1,8 @@
 #pragma once
 // The contacts' dissipated energy over a run (kernels/dissipation.hpp), sampled every
-// output.dissipation_interval_ms: the rows of dissipation.csv, the mean power by pair type
-// over a span (the mill's power draw in the steady flow), and the same rows back from a
+// output.dissipation_interval_ms, with the work the vial's motion did meanwhile: the rows of
+// dissipation.csv, the mean powers over a span (the mill's power draw in the steady flow:
+// dissipated by pair type, and put in by the vial), and the same rows back from a
 // checkpoint.
 #include <string>
 #include <vector>
@@ -15,6 +16,7 @@ namespace millfire {
 struct DissipationByType {
   double particle_particle = 0, particle_vial = 0, ball_particle = 0, ball_vial = 0, ball_ball = 0;
   double powder = 0, balls = 0, vial = 0;  // the bodies' shares
+  double frame_work = 0;                   // the vial's work on the charge (not dissipated: DissipatedEnergy)
   double total() const { return particle_particle + particle_vial + ball_particle + ball_vial + ball_ball; }
 };
 DissipationByType by_type(const DissipatedEnergy& e);

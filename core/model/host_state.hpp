@@ -25,6 +25,9 @@ struct DissipatedEnergy {
   bool accounted = false;
   double grain_grain = 0, grain_vial = 0, grain_ball = 0;  // the grains' shares, by partner
   double ball_vial = 0, ball_ball = 0, ball_grain = 0;     // the balls' shares, by partner
+  // The work the vial's motion did on the charge over the same span (gravity's and the
+  // frame's fictitious forces' in the vial frame: kernels/frame_work.hpp), J.
+  double frame_work = 0;
   // By pair type, both bodies' shares.
   double particle_particle() const { return grain_grain; }
   double particle_vial() const { return 2 * grain_vial; }

@@ -200,8 +200,8 @@ bool steady_flow_plot(const RunDirectory& run, std::string& script) {
 }
 
 // The dissipated power over time by pair type, each a 10 ms average of dissipation.csv's
-// energies (their differences over the window), with the summary's mean over the impact
-// means' span (from its start, dashed).
+// energies (their differences over the window), and the vial's input power (dotted) beside
+// it, with the summary's mean over the impact means' span (from its start, dashed).
 bool power_plot(const RunDirectory& run, std::string& script) {
   const CsvTable& t = run.dissipation;
   const auto time = t.numbers("time_s");
@@ -215,6 +215,8 @@ bool power_plot(const RunDirectory& run, std::string& script) {
                                {"particle_vial_J", "grain-vial", "#008000"},
                                {"ball_particle_J", "ball-grain", "#d08000"}};
   if (run.config.balls.size() > 1) curves.push_back({"ball_ball_J", "ball-ball", "#8000a0"});
+  const bool input = t.has("frame_work_J");  // the vial's work (absent from older run directories)
+  if (input) curves.push_back({"frame_work_J", "put in by the vial", "#909090"});
   const double interval = (time.back() - time.front()) / static_cast<double>(time.size() - 1);
   const size_t window = std::max<size_t>(1, static_cast<size_t>(std::lround(0.01 / interval)));
   std::vector<std::vector<double>> energy;
@@ -231,7 +233,8 @@ bool power_plot(const RunDirectory& run, std::string& script) {
   script += block("power", rows);
   script += output("dissipated_power");
   script += fmt::format(
-      "set title 'Dissipated power by pair type ({:.0f} ms averages)'\nset xlabel 'time (s)'\n"
+      "set title 'Dissipated power by pair type and the power the vial puts in ({:.0f} ms averages)'\nset xlabel 'time "
+      "(s)'\n"
       "set ylabel 'power (W)'\nset key top left\n",
       1e3 * window * interval);
   const double from = json_number(run.summary_json, "impacts_from_s");
@@ -239,8 +242,9 @@ bool power_plot(const RunDirectory& run, std::string& script) {
     script += fmt::format("set arrow 1 from {0:.6f}, graph 0 to {0:.6f}, graph 1 nohead dt 2 lc rgb '#888888'\n", from);
   std::string plot = "plot ";
   for (size_t c = 0; c < curves.size(); ++c)
-    plot += fmt::format("{}$power using 1:{} with lines lw {} lc rgb '{}' title '{}'", c ? ", " : "", c + 2,
-                        c == 0 ? 2 : 1, curves[c].colour, curves[c].title);
+    plot +=
+        fmt::format("{}$power using 1:{} with lines lw {}{} lc rgb '{}' title '{}'", c ? ", " : "", c + 2,
+                    c == 0 ? 2 : 1, input && c + 1 == curves.size() ? " dt 3" : "", curves[c].colour, curves[c].title);
   script += plot + "\nunset arrow 1\nset key default\n";
   return true;
 }
@@ -376,8 +380,8 @@ std::vector<Figure> make_figures(const RunDirectory& run, const IgnitionPeakAnal
        "", "", false},
       {"dissipated_power", "Dissipated power",
        "The power the contacts dissipate, by pair type, averaged over 10 ms from dissipation.csv (docs/model.md "
-       "section 4, \"Dissipation\"); dashed: the start of the impact means, from which the summary's mean power "
-       "runs.",
+       "section 4, \"Dissipation\"), and, dotted, the power the vial's motion puts in (section 4, \"The vial's "
+       "work\"); dashed: the start of the impact means, from which the summary's mean powers run.",
        "", "", false},
       {"impact_spectrum", "Impact-energy spectrum",
        "The counted ball impacts by the energy each dissipated, five bins a decade (impact_spectrum.csv): on the "

@@ -20,8 +20,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int checkpoint_format =
-    7;  // 4: sealed (io/sealed_record.hpp); 5: the engine's fields by name; 6: dissipation; 7: its frictional part
+constexpr int checkpoint_format = 8;  // 4: sealed (io/sealed_record.hpp); 5: the engine's fields by name; 6:
+                                      // dissipation; 7: its frictional part; 8: the frame work
 constexpr std::uintmax_t largest_checkpoint = std::uintmax_t{64} << 30;
 constexpr const char* magic = "millfire checkpoint";
 

@@ -84,11 +84,15 @@ std::string summary_text(const RunConfig& c, const RunSummary& s) {
         "  grain doses        mean {:.4g} J (sd/mean {:.2f}), median {:.4g}, 90th percentile {:.4g}, 99th {:.4g}, "
         "max {:.4g} J; mean dose rate {:.4g} W per grain\n",
         g.mean, g.variation, g.median, g.p90, g.p99, g.max, s.end_time > 0 ? g.mean / s.end_time : 0.0);
-    if (s.end_time > s.impacts_from)
+    if (s.end_time > s.impacts_from) {
       out += fmt::format("  dissipated power   {:.4g} W after {:.3f} s (the powder's share {:.4g} W)\n",
                          s.steady_power.total(), s.impacts_from, s.steady_power.powder);
-    else
+      out += fmt::format("  vial's power       {:.4g} W put in after {:.3f} s; {:.4g} J of work over the run\n",
+                         s.steady_power.frame_work, s.impacts_from, d.frame_work);
+    } else {
       out += fmt::format("  dissipated power   none: the run ends before {:.3f} s\n", s.impacts_from);
+      out += fmt::format("  vial's power       {:.4g} J of work over the run\n", d.frame_work);
+    }
   }
   if (c.reaction.enabled) {
     const auto& r = s.reaction;
@@ -204,6 +208,10 @@ std::string summary_json(const RunConfig& c, const RunSummary& s) {
       {"grain_doses_J", s.dissipation_accounted ? dose_json(s.doses) : "null"},
       {"dissipated_power_after_impacts_from_W",
        s.dissipation_accounted && s.end_time > s.impacts_from ? dissipation_json(s.steady_power) : "null"},
+      {"frame_work_J", s.dissipation_accounted ? json_value(s.dissipated.frame_work, "{:.6g}") : "null"},
+      {"input_power_after_impacts_from_W", s.dissipation_accounted && s.end_time > s.impacts_from
+                                               ? json_value(s.steady_power.frame_work, "{:.6g}")
+                                               : "null"},
       {"stage_seconds", stages},
       {"neighbor_builds", std::to_string(st.neighbor_builds)},
   };
