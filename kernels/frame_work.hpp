@@ -126,8 +126,8 @@ double summed_frame_power(const ExecSpace& exec, const BodyViews<MemorySpace>& b
         }
         partial(c) = sum;
       });
-  const auto host = Kokkos::create_mirror_view_and_copy(
-      Kokkos::HostSpace(), Kokkos::subview(partial, Kokkos::make_pair(0, chunks)));
+  const auto host =
+      Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), Kokkos::subview(partial, Kokkos::make_pair(0, chunks)));
   double total = 0;
   for (int c = 0; c < chunks; ++c) total += host(c);
   return total;
@@ -146,8 +146,8 @@ double chunked_sum(const ExecSpace& exec, const Kokkos::View<double*, MemorySpac
         for (int k = c * chunk; k < end; ++k) sum += values(k);
         partial(c) = sum;
       });
-  const auto host = Kokkos::create_mirror_view_and_copy(
-      Kokkos::HostSpace(), Kokkos::subview(partial, Kokkos::make_pair(0, chunks)));
+  const auto host =
+      Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), Kokkos::subview(partial, Kokkos::make_pair(0, chunks)));
   double total = 0;
   for (int c = 0; c < chunks; ++c) total += host(c);
   return total;
