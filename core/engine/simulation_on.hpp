@@ -88,7 +88,7 @@ class SimulationOn final : public Simulation {
   void on_chosen_team(Step&& step);
   // f(Kokkos::Serial) where the steps may run on one thread, else f(exec_).
   template <class F>
-  void on_one_thread_if_host(F&& f);
+  void on_one_thread_if_host(F&& f) const;
   // f(exec) on the team that runs the steps now.
   template <class F>
   void with_team(F&& f);

@@ -277,6 +277,12 @@ DissipatedEnergy SimulationOn<ExecSpace, Form>::dissipated_energy() const {
   e.ball_grain = t.balls[static_cast<int>(BallPartner::grain)];
   if (sys_.deferred_kick.pending) throw std::logic_error("dissipated_energy: the state is not whole between steps");
   e.frame_work = frame_work_total(exec_, sys_.state, sys_.frame_work, kick_drift_terms(frame_now_, dt_));
+  // Summed on one thread where the space allows: the same bits whatever the threads.
+  on_one_thread_if_host([&](const auto& exec) {
+    const EnergyTally now = energy(exec, sys_.state, sys_.neighbors, sys_.model, frame_now_.gravity);
+    e.kinetic = now.kinetic;
+    e.elastic = now.elastic;
+  });
   return e;
 }
 
@@ -329,7 +335,7 @@ void SimulationOn<ExecSpace, Form>::on_chosen_team(Step&& step) {
 
 template <class ExecSpace, class Form>
 template <class F>
-void SimulationOn<ExecSpace, Form>::on_one_thread_if_host(F&& f) {
+void SimulationOn<ExecSpace, Form>::on_one_thread_if_host(F&& f) const {
   if constexpr (can_run_on_one_thread<ExecSpace>)
     f(Kokkos::Serial());
   else

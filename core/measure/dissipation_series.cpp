@@ -6,13 +6,13 @@
 
 namespace millfire {
 namespace {
-constexpr int fields = 9;
+constexpr int fields = 11;
 // The k-th field (const or not).
 template <class D>
 auto& field(D& d, int k) {
   decltype(&d.vial) all[fields] = {&d.particle_particle, &d.particle_vial, &d.ball_particle, &d.ball_vial,
                                    &d.ball_ball,         &d.powder,        &d.balls,         &d.vial,
-                                   &d.frame_work};
+                                   &d.frame_work,        &d.kinetic,       &d.elastic};
   return *all[k];
 }
 DissipationByType combine(const DissipationByType& a, double wa, const DissipationByType& b, double wb) {
@@ -33,12 +33,14 @@ DissipationByType by_type(const DissipatedEnergy& e) {
   d.balls = e.balls();
   d.vial = e.vial();
   d.frame_work = e.frame_work;
+  d.kinetic = e.kinetic;
+  d.elastic = e.elastic;
   return d;
 }
 
 std::string DissipationSeries::csv_header() {
   return "time_s,particle_particle_J,particle_vial_J,ball_particle_J,ball_vial_J,ball_ball_J,total_J,"
-         "powder_share_J,balls_share_J,vial_share_J,power_W,frame_work_J,input_power_W\n";
+         "powder_share_J,balls_share_J,vial_share_J,power_W,frame_work_J,input_power_W,kinetic_J,elastic_J\n";
 }
 
 std::string DissipationSeries::add(double t, const DissipatedEnergy& e) {
@@ -55,9 +57,10 @@ std::string DissipationSeries::row(size_t k) const {
     power = (d.total() - energies_[k - 1].total()) / (t - times_[k - 1]);
     input = (d.frame_work - energies_[k - 1].frame_work) / (t - times_[k - 1]);
   }
-  return fmt::format("{:.7f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.9g},{:.6g}\n", t,
-                     d.particle_particle, d.particle_vial, d.ball_particle, d.ball_vial, d.ball_ball, d.total(),
-                     d.powder, d.balls, d.vial, power, d.frame_work, input);
+  return fmt::format(
+      "{:.7f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.9g},{:.6g},{:.9g},{:.9g}\n", t,
+      d.particle_particle, d.particle_vial, d.ball_particle, d.ball_vial, d.ball_ball, d.total(), d.powder, d.balls,
+      d.vial, power, d.frame_work, input, d.kinetic, d.elastic);
 }
 
 std::string DissipationSeries::csv_rows() const {

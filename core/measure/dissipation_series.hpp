@@ -17,6 +17,7 @@ struct DissipationByType {
   double particle_particle = 0, particle_vial = 0, ball_particle = 0, ball_vial = 0, ball_ball = 0;
   double powder = 0, balls = 0, vial = 0;  // the bodies' shares
   double frame_work = 0;                   // the vial's work on the charge (not dissipated: DissipatedEnergy)
+  double kinetic = 0, elastic = 0;         // the mechanical energy (DissipatedEnergy); as a rate, its change's
   double total() const { return particle_particle + particle_vial + ball_particle + ball_vial + ball_ball; }
 };
 DissipationByType by_type(const DissipatedEnergy& e);
@@ -30,6 +31,7 @@ class DissipationSeries {
   std::string csv_rows() const;
   bool empty() const { return times_.empty(); }
   double last_time() const { return times_.back(); }
+  const DissipationByType& first() const { return energies_.front(); }
   // The mean power over [from, to] (clamped to the samples, linear between them), W; zero
   // where the span holds fewer than two samples.
   DissipationByType mean_power(double from, double to) const;

@@ -28,6 +28,10 @@ struct DissipatedEnergy {
   // The work the vial's motion did on the charge over the same span (gravity's and the
   // frame's fictitious forces' in the vial frame: kernels/frame_work.hpp), J.
   double frame_work = 0;
+  // The mechanical energy at the same time, J: kinetic (translation and spin, vial frame) and
+  // elastic (the normal springs and the cohesion; not the tangential springs'), so that
+  // frame work - dissipated is their change, to the integrator's error.
+  double kinetic = 0, elastic = 0;
   // By pair type, both bodies' shares.
   double particle_particle() const { return grain_grain; }
   double particle_vial() const { return 2 * grain_vial; }

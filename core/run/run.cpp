@@ -127,6 +127,12 @@ void measure(const RunConfig& config, Simulation& sim, const RunOutputs& outputs
   if (dissipated.accounted) {
     s.dissipated = by_type(dissipated);
     s.steady_power = outputs.dissipation().mean_power(s.impacts_from, s.end_time);
+    if (!outputs.dissipation().empty()) {
+      const DissipationByType& start = outputs.dissipation().first();
+      const DissipationByType& end = s.dissipated;
+      s.balance_residual = (end.kinetic + end.elastic - start.kinetic - start.elastic) -
+                           ((end.frame_work - start.frame_work) - (end.total() - start.total()));
+    }
     s.doses = dose_distribution(sim.copy_state(StateParts::bodies_and_velocities).powder_dissipated);
     if (config.reaction.enabled && config.reaction.start == IgnitionStart::dose && s.reaction.first_ignition < 0 &&
         s.doses.max > 0)

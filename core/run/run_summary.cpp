@@ -93,6 +93,10 @@ std::string summary_text(const RunConfig& c, const RunSummary& s) {
       out += fmt::format("  dissipated power   none: the run ends before {:.3f} s\n", s.impacts_from);
       out += fmt::format("  vial's power       {:.4g} J of work over the run\n", d.frame_work);
     }
+    out += fmt::format(
+        "  energy balance     kinetic + elastic change - (work - dissipated) = {:.4g} J, {:.2g} % of the "
+        "dissipated: the integrator's error at this dt (docs/model.md, \"The vial's work\")\n",
+        s.balance_residual, total > 0 ? 100 * s.balance_residual / total : 0.0);
   }
   if (c.reaction.enabled) {
     const auto& r = s.reaction;
@@ -209,6 +213,7 @@ std::string summary_json(const RunConfig& c, const RunSummary& s) {
       {"dissipated_power_after_impacts_from_W",
        s.dissipation_accounted && s.end_time > s.impacts_from ? dissipation_json(s.steady_power) : "null"},
       {"frame_work_J", s.dissipation_accounted ? json_value(s.dissipated.frame_work, "{:.6g}") : "null"},
+      {"energy_balance_residual_J", s.dissipation_accounted ? json_value(s.balance_residual, "{:.6g}") : "null"},
       {"input_power_after_impacts_from_W", s.dissipation_accounted && s.end_time > s.impacts_from
                                                ? json_value(s.steady_power.frame_work, "{:.6g}")
                                                : "null"},

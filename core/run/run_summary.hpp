@@ -55,6 +55,10 @@ struct RunSummary {
   // and the mean power over the impact means' span (impacts_from to the end), W.
   bool dissipation_accounted = false;
   DissipationByType dissipated, steady_power;
+  // The energy balance over the accounted span: the change of kinetic and elastic energy less
+  // (the vial's work - the dissipated energy), J: the integrator's error (docs/model.md
+  // section 4, "The vial's work"), with the tangential springs' energy left out.
+  double balance_residual = 0;
   DoseDistribution doses;  // the grains' doses at the end
   // reaction.start = "dose" without an ignition: when the most-dosed grain would reach the
   // critical dose at its mean dose rate over the run, s (-1: not predicted).

@@ -23,7 +23,8 @@ void put_summary(ArchiveWriter& out, const RunSummary& s) {
   out.put(std::vector<double>{doses.mean, doses.median, doses.p90, doses.p99, doses.max, doses.variation});
   for (const DissipationByType* d : {&s.dissipated, &s.steady_power})
     out.put(std::vector<double>{d->particle_particle, d->particle_vial, d->ball_particle, d->ball_vial, d->ball_ball,
-                                d->powder, d->balls, d->vial, d->frame_work});
+                                d->powder, d->balls, d->vial, d->frame_work, d->kinetic, d->elastic});
+  out.put(s.balance_residual);
   out.put(i.ball_ball_impacts), out.put(i.ball_ball_mean_speed), out.put(i.mean_tangential_dissipated);
   for (const ImpactClassFigures& f : i.classes) {
     out.put(f.impacts);
@@ -60,9 +61,10 @@ RunSummary get_summary(ArchiveReader& in) {
   for (DissipationByType* d : {&s.dissipated, &s.steady_power}) {
     std::vector<double> v;
     in.get(v);
-    if (v.size() != 9) throw ArchiveCorrupt("a run summary's dissipation is damaged");
-    *d = {v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8]};
+    if (v.size() != 11) throw ArchiveCorrupt("a run summary's dissipation is damaged");
+    *d = {v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10]};
   }
+  in.get(s.balance_residual);
   in.get(i.ball_ball_impacts), in.get(i.ball_ball_mean_speed), in.get(i.mean_tangential_dissipated);
   for (ImpactClassFigures& f : i.classes) {
     in.get(f.impacts);
