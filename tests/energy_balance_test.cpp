@@ -16,6 +16,7 @@
 // And a contact against a moving wall: a grain thrown at the +x base of the harmonically
 // shaken vial, integrated in the vial frame by the kernels, against the same contact
 // integrated in the lab frame against the moving plane.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -77,6 +78,7 @@ struct BalanceRun {
   double energy_change = 0, frame_work = 0, dissipated = 0;
   double accounted = 0;             // the dissipation the force kernels accounted (kernels/dissipation.hpp)
   double accounted_frame_work = 0;  // the frame work the kick passes accounted (kernels/frame_work.hpp)
+  double largest_springs = 0;       // the tangential springs' largest energy seen (with friction)
   long contact_samples = 0;
   double residual() const { return energy_change - (frame_work - dissipated); }
   double accounted_residual() const { return energy_change - (accounted_frame_work - accounted); }
@@ -118,6 +120,51 @@ BalanceRun shaken_gas(double dt) {
   const DissipationTotals d = sys.dissipated();
   run.accounted = d.grains[0] + 2 * d.grains[1] + d.grains[2] + 2 * d.balls[0] + d.balls[1] + d.balls[2];
   run.accounted_frame_work = sys.frame_work_so_far(now);
+  return run;
+}
+
+// The same gas with friction 0.4 and a constant rolling resistance (mu_r = 0.05) on every
+// pair type, its balance from the kernels' sums alone: E = kinetic (translation and spin)
+// + elastic (the normal springs) + the tangential springs' k_t |xi|^2 / 2
+// (kernels/spring_energy.hpp), against the accounted frame work and dissipation.
+template <class ExecSpace>
+BalanceRun shaken_frictional_gas(double dt) {
+  const RunConfig c = small_gas_config();
+  MotionParams motion;
+  motion.model = "spex8000";
+  motion.stroke_amplitude = 10e-3;
+  const auto vial_motion = make_vial_motion(motion);
+  ContactParams contact = small_gas_contacts(0.5, true);
+  for (PairParams& p : contact.pair) {
+    p.friction = 0.4;
+    p.rolling_friction = 0.05;
+  }
+  const auto [powder, balls] = small_gas_bodies(c);
+  KernelSystem<ExecSpace> sys(powder, balls, {0.5 * c.vial.diameter, 0.5 * c.vial.length}, contact_laws_from(contact),
+                              dt, c.powder.diameter, 0.1e-3);
+  sys.account_dissipation();
+  const double t0 = 0.011;
+  const long steps = std::lround(5e-3 / dt);
+  FrameTerms now = frame_terms(vial_motion->at(t0));
+  sys.account_frame_work(now);
+  auto mechanical = [&] {
+    const EnergyTally e = sys.energy_now(now.gravity);
+    return e.kinetic + e.elastic + sys.tangential_spring_energy_now();
+  };
+  const double e0 = mechanical();
+  double springs = 0;
+  for (long n = 1; n <= steps; ++n) {
+    const FrameTerms next = frame_terms(vial_motion->at(t0 + n * dt));
+    sys.step(now, next);
+    now = next;
+    if (n % 50 == 0) springs = std::max(springs, sys.tangential_spring_energy_now());
+  }
+  BalanceRun run;
+  run.energy_change = mechanical() - e0;
+  const DissipationTotals d = sys.dissipated();
+  run.accounted = d.grains[0] + 2 * d.grains[1] + d.grains[2] + 2 * d.balls[0] + d.balls[1] + d.balls[2];
+  run.accounted_frame_work = sys.frame_work_so_far(now);
+  run.largest_springs = springs;
   return run;
 }
 
@@ -174,6 +221,28 @@ TYPED_TEST(EnergyBalance, TheKernelsAccountedDissipationClosesItToFirstOrderInDt
         residual[k] / r.accounted);
     EXPECT_GT(r.accounted, 0);
     EXPECT_LT(residual[k], 0.12 * (dts[k] / 5e-6) * r.accounted) << "dt = " << dts[k];
+  }
+  EXPECT_LT(residual[1], 0.6 * residual[0]);
+  EXPECT_LT(residual[2], 0.6 * residual[1]);
+}
+
+// With friction and rolling resistance the balance closes as tightly, and as fast with dt.
+TYPED_TEST(EnergyBalance, WithFrictionAndRollingTheAccountedBalanceClosesToFirstOrderInDt) {
+  const double dts[] = {5e-6, 2.5e-6, 1.25e-6};
+  double residual[3];
+  for (int k = 0; k < 3; ++k) {
+    const BalanceRun r = shaken_frictional_gas<TypeParam>(dts[k]);
+    residual[k] = std::fabs(r.accounted_residual());
+    std::printf(
+        "dt = %.3g us: dE = %.4e J, frame work %.4e J, accounted %.4e J, springs up to %.3e J, residual %.3e J "
+        "(%.2e of the dissipation)\n",
+        1e6 * dts[k], r.energy_change, r.accounted_frame_work, r.accounted, r.largest_springs, r.accounted_residual(),
+        residual[k] / r.accounted);
+    EXPECT_GT(r.accounted, 0);
+    EXPECT_GT(r.largest_springs, 0);  // the tangential springs hold energy
+    // 15 % of the dissipation at t_c / 10 (11.1 % measured), 7.5 % at t_c / 20 (4.4 %),
+    // 3.75 % at t_c / 40 (2.35 %).
+    EXPECT_LT(residual[k], 0.15 * (dts[k] / 5e-6) * r.accounted) << "dt = " << dts[k];
   }
   EXPECT_LT(residual[1], 0.6 * residual[0]);
   EXPECT_LT(residual[2], 0.6 * residual[1]);

@@ -1,5 +1,6 @@
 // The members of the kernel tests' small system (tests/test_support.hpp), compiled once per
 // backend: every test that steps one links to these.
+#include "kernels/spring_energy.hpp"
 #include "test_support.hpp"
 
 namespace millfire::test {
@@ -88,6 +89,11 @@ void KernelSystem<ExecSpace>::account_frame_work(const FrameTerms& now) {
 template <class ExecSpace>
 double KernelSystem<ExecSpace>::frame_work_so_far(const FrameTerms& now) const {
   return frame_work_total(exec, this->state, this->frame_work, kick_drift_terms(now, dt));
+}
+
+template <class ExecSpace>
+double KernelSystem<ExecSpace>::tangential_spring_energy_now() const {
+  return tangential_spring_energy(exec, state, neighbors, model, this->history);
 }
 
 #ifdef KOKKOS_ENABLE_CUDA

@@ -60,6 +60,8 @@ struct KernelSystem : StepSystem<typename ExecSpace::memory_space> {
   // and the work so far at the state now.
   void account_frame_work(const FrameTerms& now);
   double frame_work_so_far(const FrameTerms& now) const;
+  // The tangential springs' stored energy now (kernels/spring_energy.hpp).
+  double tangential_spring_energy_now() const;
 };
 
 // Its members are compiled once per backend, in tests/kernel_system.cpp.

@@ -15,6 +15,7 @@
 #include "engine/state_transfer.hpp"
 #include "kernels/energy.hpp"
 #include "kernels/health.hpp"
+#include "kernels/spring_energy.hpp"
 #include "model/grain_sizes.hpp"
 #include "model/neighbor_reach.hpp"
 
@@ -281,7 +282,7 @@ DissipatedEnergy SimulationOn<ExecSpace, Form>::dissipated_energy() const {
   on_one_thread_if_host([&](const auto& exec) {
     const EnergyTally now = energy(exec, sys_.state, sys_.neighbors, sys_.model, frame_now_.gravity);
     e.kinetic = now.kinetic;
-    e.elastic = now.elastic;
+    e.elastic = now.elastic + tangential_spring_energy(exec, sys_.state, sys_.neighbors, sys_.model, sys_.history);
   });
   return e;
 }

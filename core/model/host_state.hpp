@@ -29,8 +29,8 @@ struct DissipatedEnergy {
   // frame's fictitious forces' in the vial frame: kernels/frame_work.hpp), J.
   double frame_work = 0;
   // The mechanical energy at the same time, J: kinetic (translation and spin, vial frame) and
-  // elastic (the normal springs and the cohesion; not the tangential springs'), so that
-  // frame work - dissipated is their change, to the integrator's error.
+  // elastic (the normal and tangential springs and the cohesion; not the EPSD rolling
+  // springs'), so that frame work - dissipated is their change, to the integrator's error.
   double kinetic = 0, elastic = 0;
   // By pair type, both bodies' shares.
   double particle_particle() const { return grain_grain; }

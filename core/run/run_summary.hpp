@@ -57,7 +57,7 @@ struct RunSummary {
   DissipationByType dissipated, steady_power;
   // The energy balance over the accounted span: the change of kinetic and elastic energy less
   // (the vial's work - the dissipated energy), J: the integrator's error (docs/model.md
-  // section 4, "The vial's work"), with the tangential springs' energy left out.
+  // section 4, "The vial's work"), with the EPSD rolling springs' energy left out.
   double balance_residual = 0;
   DoseDistribution doses;  // the grains' doses at the end
   // reaction.start = "dose" without an ignition: when the most-dosed grain would reach the
