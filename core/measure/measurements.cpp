@@ -35,10 +35,26 @@ ImpactStatistics impact_statistics(const std::vector<ImpactEvent>& events, doubl
   return s;
 }
 
-DoseDistribution dose_distribution(const std::vector<double>& shares) {
-  DoseDistribution d;
+std::vector<double> grain_doses(const std::vector<double>& shares) {
   std::vector<double> dose(shares.size() / 3);
   for (size_t i = 0; i < dose.size(); ++i) dose[i] = shares[3 * i] + shares[3 * i + 1] + shares[3 * i + 2];
+  return dose;
+}
+
+DoseDistribution dose_distribution(const std::vector<double>& shares) { return distribution_of(grain_doses(shares)); }
+
+double predicted_dose_ignition(const std::vector<double>& doses, const std::vector<double>& rates, double end_time,
+                               double critical_dose, double max_dose) {
+  if (!rates.empty() && rates.size() == doses.size()) {
+    const size_t most = static_cast<size_t>(std::max_element(doses.begin(), doses.end()) - doses.begin());
+    if (rates[most] > 0) return end_time + std::max(0.0, critical_dose - doses[most]) / rates[most];
+    return -1;
+  }
+  return max_dose > 0 ? end_time * critical_dose / max_dose : -1;
+}
+
+DoseDistribution distribution_of(std::vector<double> dose) {
+  DoseDistribution d;
   d.grains = static_cast<int>(dose.size());
   if (dose.empty()) return d;
   double sum = 0;

@@ -50,6 +50,16 @@ struct DoseDistribution {
 };
 // From the grains' shares, three per grain (HostState::powder_dissipated).
 DoseDistribution dose_distribution(const std::vector<double>& shares);
+// The same figures of any value per grain (a dose rate, W).
+DoseDistribution distribution_of(std::vector<double> values);
+// Each grain's dose: its three shares summed.
+std::vector<double> grain_doses(const std::vector<double>& shares);
+// When the most-dosed grain at `end_time` (of two alike, the first) would reach the critical
+// dose D_c, s: its dose then extrapolated at its steady-flow rate, end + (D_c - D) / r;
+// without rates, at its mean rate over the run (end * D_c / max_dose). -1 where neither
+// can be formed.
+double predicted_dose_ignition(const std::vector<double>& doses, const std::vector<double>& rates, double end_time,
+                               double critical_dose, double max_dose);
 
 // Number of particles ignited at or before each t in `times` (ignition_time < 0 = never).
 std::vector<int> ignited_by(const std::vector<double>& ignition_time, const std::vector<double>& times);

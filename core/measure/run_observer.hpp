@@ -16,6 +16,7 @@ class RunObserver {
   virtual void observe(const HostState& state, const RigidKinematics& vial) = 0;
   virtual void finish(const std::filesystem::path& run_dir) = 0;  // write outputs (atomically)
   virtual bool renders() const { return false; }                  // its time is the renderer's share
+  virtual bool needs_doses() const { return false; }              // the state it observes holds the bodies' doses
   // What it has gathered so far, for a checkpoint, and the same taken back on resuming;
   // load() follows construction from the same config.
   virtual void save(ArchiveWriter& out) = 0;

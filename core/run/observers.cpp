@@ -2,6 +2,7 @@
 
 #include "measure/phase_histograms.hpp"
 #include "measure/pyrometers.hpp"
+#include "measure/steady_doses.hpp"
 #include "measure/steady_flow.hpp"
 #include "run/footage_observer.hpp"
 
@@ -17,6 +18,8 @@ std::vector<std::unique_ptr<RunObserver>> make_observers(const RunConfig& config
   histograms.start_time = config.output.steady_state_start;
   observers.push_back(std::make_unique<PhaseHistograms>(histograms, length, period, stroke));
   observers.push_back(std::make_unique<SteadyFlow>(SteadyFlowParams{}, length, period));
+  if (config.output.dissipation_interval > 0 && config.powder.count > 0)
+    observers.push_back(std::make_unique<SteadyFlowDoses>(config.output.steady_state_start));
   if (config.reaction.enabled && config.powder.count > 0) {  // Fig. 1
     PyrometerParams pyrometers;
     pyrometers.start_time = config.reaction.ignition_start_time;

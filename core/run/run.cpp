@@ -10,6 +10,7 @@
 #include "engine/divergence.hpp"
 #include "io/atomic_file.hpp"
 #include "io/kill_point.hpp"
+#include "measure/steady_doses.hpp"
 #include "model/config.hpp"
 #include "run/checkpoint.hpp"
 #include "run/ignition_schedule.hpp"
@@ -133,10 +134,17 @@ void measure(const RunConfig& config, Simulation& sim, const RunOutputs& outputs
       s.balance_residual = (end.kinetic + end.elastic - start.kinetic - start.elastic) -
                            ((end.frame_work - start.frame_work) - (end.total() - start.total()));
     }
-    s.doses = dose_distribution(sim.copy_state(StateParts::bodies_and_velocities).powder_dissipated);
-    if (config.reaction.enabled && config.reaction.start == IgnitionStart::dose && s.reaction.first_ignition < 0 &&
-        s.doses.max > 0)
-      s.predicted_first_ignition = s.end_time * config.reaction.critical_dose / s.doses.max;
+    const std::vector<double> shares = sim.copy_state(StateParts::bodies_and_velocities).powder_dissipated;
+    s.doses = dose_distribution(shares);
+    std::vector<double> rates;
+    if (const SteadyFlowDoses* start = outputs.steady_flow_doses()) {
+      rates = start->rates(shares, s.end_time);
+      if (!rates.empty()) s.dose_rates_from = start->time();
+    }
+    s.steady_dose_rates = distribution_of(rates);
+    if (config.reaction.enabled && config.reaction.start == IgnitionStart::dose && s.reaction.first_ignition < 0)
+      s.predicted_first_ignition =
+          predicted_dose_ignition(grain_doses(shares), rates, s.end_time, config.reaction.critical_dose, s.doses.max);
   }
   s.stages = sim.stage_times();
 }

@@ -11,6 +11,7 @@
 #include "io/vtp_writer.hpp"
 #include "measure/impact_partner.hpp"
 #include "measure/impact_spectrum.hpp"
+#include "measure/steady_doses.hpp"
 #include "measure/steady_flow.hpp"
 #include "measure/stroke_axis.hpp"
 #include "model/config.hpp"
@@ -43,6 +44,8 @@ RunOutputs::RunOutputs(const RunConfig& config, const RunOptions& options, const
     // Without a run directory (a sweep's runs) the steady flow is still measured: the impact
     // means start there, and the sweep reports its time.
     observers_.push_back(std::make_unique<SteadyFlow>(SteadyFlowParams{}, config.vial.length, sim.motion().period()));
+    if (config.output.dissipation_interval > 0 && config.powder.count > 0)
+      observers_.push_back(std::make_unique<SteadyFlowDoses>(config.output.steady_state_start));
     return;
   }
   // Everything goes to the run's own staging, which replaces the run directory at the end;
@@ -83,6 +86,12 @@ SteadyFlowAnalysis RunOutputs::steady_flow() const {
   for (const auto& o : observers_)
     if (const auto* flow = dynamic_cast<const SteadyFlow*>(o.get())) return flow->analysis();
   return {};
+}
+
+const SteadyFlowDoses* RunOutputs::steady_flow_doses() const {
+  for (const auto& o : observers_)
+    if (const auto* doses = dynamic_cast<const SteadyFlowDoses*>(o.get())) return doses;
+  return nullptr;
 }
 
 void RunOutputs::begin(Simulation& sim) {
@@ -166,10 +175,13 @@ void RunOutputs::take_impacts(Simulation& sim, std::vector<ImpactEvent>& impacts
 
 void RunOutputs::notify_observers(const Simulation& sim) {
   bool due = false;
-  for (const auto& o : observers_) due = due || o->next_time() <= sim.time() + 1e-12;
+  bool doses = false;
+  for (const auto& o : observers_)
+    if (o->next_time() <= sim.time() + 1e-12) due = true, doses = doses || o->needs_doses();
   if (!due) return;
   Stopwatch timer;
-  const HostState state = sim.copy_state();  // one copy for every observer due now
+  // One copy for every observer due now.
+  const HostState state = sim.copy_state(doses ? StateParts::bodies_and_velocities : StateParts::bodies);
   const RigidKinematics vial = sim.motion().at(sim.time());
   output_seconds_ += timer.seconds();
   for (const auto& o : observers_)

@@ -19,6 +19,8 @@
 
 namespace millfire {
 
+class SteadyFlowDoses;
+
 class RunOutputs {
  public:
   RunOutputs(const RunConfig& config, const RunOptions& options, const Simulation& sim);
@@ -50,6 +52,8 @@ class RunOutputs {
   // The steady-flow criterion's verdict on the run so far (measure/steady_flow.hpp); not
   // judged when the run had no steady-flow observer.
   SteadyFlowAnalysis steady_flow() const;
+  // The grains' doses at the steady flow's start (null while the dissipation is not accounted).
+  const SteadyFlowDoses* steady_flow_doses() const;
   // The contacts' dissipation sampled so far (output.dissipation_interval_ms; empty when
   // not accounted), with a last sample at the run's end once `sample_final_dissipation`.
   const DissipationSeries& dissipation() const { return dissipation_series_; }

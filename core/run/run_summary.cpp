@@ -84,6 +84,15 @@ std::string summary_text(const RunConfig& c, const RunSummary& s) {
         "  grain doses        mean {:.4g} J (sd/mean {:.2f}), median {:.4g}, 90th percentile {:.4g}, 99th {:.4g}, "
         "max {:.4g} J; mean dose rate {:.4g} W per grain\n",
         g.mean, g.variation, g.median, g.p90, g.p99, g.max, s.end_time > 0 ? g.mean / s.end_time : 0.0);
+    const DoseDistribution& r = s.steady_dose_rates;
+    if (s.dose_rates_from >= 0)
+      out += fmt::format(
+          "  steady dose rates  from {:.3f} s: mean {:.4g} W (sd/mean {:.2f}), median {:.4g}, 90th percentile {:.4g}, "
+          "99th {:.4g}, max {:.4g} W per grain\n",
+          s.dose_rates_from, r.mean, r.variation, r.median, r.p90, r.p99, r.max);
+    else
+      out += fmt::format("  steady dose rates  none: the run ends before {:.3f} s (output.steady_state_start_s)\n",
+                         c.output.steady_state_start);
     if (s.end_time > s.impacts_from) {
       out += fmt::format("  dissipated power   {:.4g} W after {:.3f} s (the powder's share {:.4g} W)\n",
                          s.steady_power.total(), s.impacts_from, s.steady_power.powder);
@@ -108,9 +117,11 @@ std::string summary_text(const RunConfig& c, const RunSummary& s) {
                              : "");
     else if (s.predicted_first_ignition > 0)
       out += fmt::format(
-          "  ignited            none: no grain reached {:.4g} J (the most dosed has {:.4g} J); at its mean dose rate "
-          "over the run it would reach it at about {:.4g} s\n",
-          c.reaction.critical_dose, s.doses.max, s.predicted_first_ignition);
+          "  ignited            none: no grain reached {:.4g} J (the most dosed has {:.4g} J); {} it "
+          "would reach it at about {:.4g} s\n",
+          c.reaction.critical_dose, s.doses.max,
+          s.dose_rates_from >= 0 ? "at its steady dose rate" : "at its mean rate over the run",
+          s.predicted_first_ignition);
     else
       out += fmt::format("  ignited            none of {} grains\n", r.particles);
     auto t = [](double x) { return x >= 0 ? fmt::format("{:.4f} s", x) : std::string("not reached"); };
@@ -210,6 +221,10 @@ std::string summary_json(const RunConfig& c, const RunSummary& s) {
       {"ignition_peak_fraction", json_value(s.ignition_peak_fraction, "{:.4g}")},
       {"dissipated_J", s.dissipation_accounted ? dissipation_json(s.dissipated) : "null"},
       {"grain_doses_J", s.dissipation_accounted ? dose_json(s.doses) : "null"},
+      {"steady_dose_rates_W",
+       s.dissipation_accounted && s.dose_rates_from >= 0 ? dose_json(s.steady_dose_rates) : "null"},
+      {"steady_dose_rates_from_s",
+       s.dissipation_accounted && s.dose_rates_from >= 0 ? json_value(s.dose_rates_from, "{:.9g}") : "null"},
       {"dissipated_power_after_impacts_from_W",
        s.dissipation_accounted && s.end_time > s.impacts_from ? dissipation_json(s.steady_power) : "null"},
       {"frame_work_J", s.dissipation_accounted ? json_value(s.dissipated.frame_work, "{:.6g}") : "null"},

@@ -60,8 +60,13 @@ struct RunSummary {
   // section 4, "The vial's work"), with the EPSD rolling springs' energy left out.
   double balance_residual = 0;
   DoseDistribution doses;  // the grains' doses at the end
+  // Their dose rates in the steady flow, W: each grain's dose gained from
+  // output.steady_state_start_s (dose_rates_from, s; -1: the run ends first) to the end.
+  DoseDistribution steady_dose_rates;
+  double dose_rates_from = -1;
   // reaction.start = "dose" without an ignition: when the most-dosed grain would reach the
-  // critical dose at its mean dose rate over the run, s (-1: not predicted).
+  // critical dose at its steady-flow dose rate (or, where the run ends before the steady
+  // flow's start, at its mean rate over the run), s (-1: not predicted).
   double predicted_first_ignition = -1;
   StageTimes stages;
   bool complete = true;  // false: the run stopped before its end time, for the reason below

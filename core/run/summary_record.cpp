@@ -24,7 +24,11 @@ void put_summary(ArchiveWriter& out, const RunSummary& s) {
   for (const DissipationByType* d : {&s.dissipated, &s.steady_power})
     out.put(std::vector<double>{d->particle_particle, d->particle_vial, d->ball_particle, d->ball_vial, d->ball_ball,
                                 d->powder, d->balls, d->vial, d->frame_work, d->kinetic, d->elastic});
-  out.put(s.balance_residual);
+  out.put(s.balance_residual), out.put(s.dose_rates_from), out.put(s.steady_dose_rates.grains);
+  {
+    const DoseDistribution& r = s.steady_dose_rates;
+    out.put(std::vector<double>{r.mean, r.median, r.p90, r.p99, r.max, r.variation});
+  }
   out.put(i.ball_ball_impacts), out.put(i.ball_ball_mean_speed), out.put(i.mean_tangential_dissipated);
   for (const ImpactClassFigures& f : i.classes) {
     out.put(f.impacts);
@@ -64,7 +68,14 @@ RunSummary get_summary(ArchiveReader& in) {
     if (v.size() != 11) throw ArchiveCorrupt("a run summary's dissipation is damaged");
     *d = {v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10]};
   }
-  in.get(s.balance_residual);
+  in.get(s.balance_residual), in.get(s.dose_rates_from), in.get(s.steady_dose_rates.grains);
+  {
+    std::vector<double> v;
+    in.get(v);
+    if (v.size() != 6) throw ArchiveCorrupt("a run summary's dose rates are damaged");
+    DoseDistribution& r = s.steady_dose_rates;
+    r.mean = v[0], r.median = v[1], r.p90 = v[2], r.p99 = v[3], r.max = v[4], r.variation = v[5];
+  }
   in.get(i.ball_ball_impacts), in.get(i.ball_ball_mean_speed), in.get(i.mean_tangential_dissipated);
   for (ImpactClassFigures& f : i.classes) {
     in.get(f.impacts);
