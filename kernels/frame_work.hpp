@@ -105,25 +105,18 @@ KOKKOS_FORCEINLINE_FUNCTION void add_frame_work_of(const Bodies& b, int i, const
   }
 }
 
-// The bodies' powers at the present state, summed in fixed chunks (dissipation_chunk) and
-// then over the chunks in order, W; `scale` times each body's power written to
-// `start` where that is not empty.
-template <bool Rotating, class ExecSpace, class MemorySpace, class Partial>
-double summed_frame_power(const ExecSpace& exec, const BodyViews<MemorySpace>& b, const KickDriftTerms& t,
-                          const Partial& partial, const Kokkos::View<double*, MemorySpace>& start, double scale) {
+// value(k) for k in [0, rows) summed in fixed chunks (dissipation_chunk) and then over the
+// chunks in order: the same bits on every backend and thread count.
+template <class ExecSpace, class Partial, class Value>
+double sum_in_fixed_chunks(const ExecSpace& exec, int rows, const Partial& partial, const Value& value) {
   constexpr int chunk = dissipation_chunk;
-  const int rows = b.size(), chunks = dissipation_chunks(rows);
+  const int chunks = dissipation_chunks(rows);
   if (chunks == 0) return 0;
-  const bool write = start.extent(0) > 0;
   Kokkos::parallel_for(
-      "millfire::frame_work::power_chunks", light_policy(exec, chunks), KOKKOS_LAMBDA(int c) {
+      "millfire::frame_work::chunks", light_policy(exec, chunks), KOKKOS_LAMBDA(int c) {
         const int end = c * chunk + chunk < rows ? c * chunk + chunk : rows;
         double sum = 0;
-        for (int k = c * chunk; k < end; ++k) {
-          const double p = frame_power_of<Rotating>(b, k, t);
-          if (write) start(k) = scale * p;
-          sum += p;
-        }
+        for (int k = c * chunk; k < end; ++k) sum += value(k);
         partial(c) = sum;
       });
   const auto host =
@@ -133,24 +126,25 @@ double summed_frame_power(const ExecSpace& exec, const BodyViews<MemorySpace>& b
   return total;
 }
 
-// A View's entries summed in fixed chunks, then over the chunks in order.
+// The bodies' powers at the present state, summed in fixed chunks, W; `scale` times each
+// body's power written to `start` where that is not empty.
+template <bool Rotating, class ExecSpace, class MemorySpace, class Partial>
+double summed_frame_power(const ExecSpace& exec, const BodyViews<MemorySpace>& b, const KickDriftTerms& t,
+                          const Partial& partial, const Kokkos::View<double*, MemorySpace>& start, double scale) {
+  const bool write = start.extent(0) > 0;
+  return sum_in_fixed_chunks(
+      exec, b.size(), partial, KOKKOS_LAMBDA(int k) {
+        const double p = frame_power_of<Rotating>(b, k, t);
+        if (write) start(k) = scale * p;
+        return p;
+      });
+}
+
+// A View's entries summed in fixed chunks.
 template <class ExecSpace, class MemorySpace, class Partial>
 double chunked_sum(const ExecSpace& exec, const Kokkos::View<double*, MemorySpace>& values, const Partial& partial) {
-  constexpr int chunk = dissipation_chunk;
-  const int rows = static_cast<int>(values.extent(0)), chunks = dissipation_chunks(rows);
-  if (chunks == 0) return 0;
-  Kokkos::parallel_for(
-      "millfire::frame_work::sum_chunks", light_policy(exec, chunks), KOKKOS_LAMBDA(int c) {
-        const int end = c * chunk + chunk < rows ? c * chunk + chunk : rows;
-        double sum = 0;
-        for (int k = c * chunk; k < end; ++k) sum += values(k);
-        partial(c) = sum;
-      });
-  const auto host =
-      Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), Kokkos::subview(partial, Kokkos::make_pair(0, chunks)));
-  double total = 0;
-  for (int c = 0; c < chunks; ++c) total += host(c);
-  return total;
+  return sum_in_fixed_chunks(
+      exec, static_cast<int>(values.extent(0)), partial, KOKKOS_LAMBDA(int k) { return values(k); });
 }
 }  // namespace detail
 

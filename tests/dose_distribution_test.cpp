@@ -1,10 +1,13 @@
 // The grains' dose distribution of the summary (core/measure/measurements.hpp): each
-// grain's three shares summed, the mean, the spread, and the nearest-rank percentiles.
+// grain's three shares summed, the mean, the spread, and the nearest-rank percentiles; the
+// steady-flow dose rates (core/measure/steady_doses.hpp) and the dose start's prediction.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <vector>
 
 #include "measure/measurements.hpp"
+#include "measure/steady_doses.hpp"
 
 namespace millfire::test {
 namespace {
@@ -32,6 +35,44 @@ TEST(DoseDistribution, AnEvenlyMilledPowderHasNoSpreadAndNoPowderNoneAtAll) {
   EXPECT_EQ(none.grains, 0);
   EXPECT_EQ(none.mean, 0);
   EXPECT_EQ(dose_distribution({0, 0, 0}).variation, 0);
+}
+
+// The rates count only what each grain gained after the doses were taken, and come back
+// the same from a checkpoint.
+TEST(SteadyFlowDoses, RatesAreTheDosesGainedFromTheSteadyStartOverTheTime) {
+  SteadyFlowDoses start(0.4);
+  EXPECT_EQ(start.next_time(), 0.4);
+  EXPECT_TRUE(start.needs_doses());
+  EXPECT_TRUE(start.rates({1, 1, 1}, 1.0).empty());  // not taken yet
+  HostState at_start;
+  at_start.time = 0.4;
+  at_start.powder_dissipated = {1, 0, 0, 2, 1, 0};  // doses 1 and 3 J
+  start.observe(at_start, RigidKinematics{});
+  EXPECT_TRUE(std::isinf(start.next_time()));
+  EXPECT_EQ(start.time(), 0.4);
+  const std::vector<double> rates = start.rates({2, 0.5, 0.5, 3, 1, 1}, 0.9);  // doses 3 and 5 J
+  ASSERT_EQ(rates.size(), 2u);
+  EXPECT_DOUBLE_EQ(rates[0], 2 / 0.5);
+  EXPECT_DOUBLE_EQ(rates[1], 2 / 0.5);
+  EXPECT_TRUE(start.rates({2, 0.5, 0.5, 3, 1, 1}, 0.4).empty());  // no time between
+
+  ArchiveWriter out;
+  start.save(out);
+  SteadyFlowDoses resumed(0.4);
+  ArchiveReader in(out.bytes());
+  resumed.load(in);
+  EXPECT_EQ(resumed.time(), 0.4);
+  EXPECT_EQ(resumed.rates({2, 0.5, 0.5, 3, 1, 1}, 0.9), rates);
+}
+
+// The prediction extrapolates the most-dosed grain at its steady rate, not the fastest
+// grain; without rates, the most-dosed at its mean rate over the run.
+TEST(SteadyFlowDoses, ThePredictionExtrapolatesTheMostDosedGrainAtItsSteadyRate) {
+  // Grain 0: 4 J at 1 W; grain 1: 3 J at 10 W. D_c = 10 J at t = 2 s.
+  EXPECT_DOUBLE_EQ(predicted_dose_ignition({4, 3}, {1, 10}, 2, 10, 4), 2 + 6 / 1.0);
+  EXPECT_DOUBLE_EQ(predicted_dose_ignition({4, 3}, {}, 2, 10, 4), 2 * 10 / 4.0);
+  EXPECT_EQ(predicted_dose_ignition({4, 3}, {0, 10}, 2, 10, 4), -1);  // the most-dosed gains nothing
+  EXPECT_EQ(predicted_dose_ignition({}, {}, 2, 10, 0), -1);
 }
 
 }  // namespace
