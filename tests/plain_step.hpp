@@ -4,7 +4,6 @@
 // production form (FusedLaunches), which must give the same bits. The spins' kicks are
 // launches of their own here.
 #include <stdexcept>
-#include <utility>
 
 #include "kernels/step.hpp"
 
@@ -100,9 +99,13 @@ struct PlainLaunches {
       throw std::logic_error("the plain step began with a closing kick left undone by a fused one");
     const KickDriftTerms terms = kick_drift_terms(now, dt);
     const auto& b = s.state;
-    for (auto [bodies, work] : {std::pair{b.powder, s.frame_work.powder}, std::pair{b.balls, s.frame_work.balls}})
-      terms.rotating ? plain::frame_work_in<true>(exec, bodies, work, terms)
-                     : plain::frame_work_in<false>(exec, bodies, work, terms);
+    if (terms.rotating) {
+      plain::frame_work_in<true>(exec, b.powder, s.frame_work.powder, terms);
+      plain::frame_work_in<true>(exec, b.balls, s.frame_work.balls, terms);
+    } else {
+      plain::frame_work_in<false>(exec, b.powder, s.frame_work.powder, terms);
+      plain::frame_work_in<false>(exec, b.balls, s.frame_work.balls, terms);
+    }
     const DisplacementBound moved =
         terms.rotating ? plain::kick_drift_in<true>(exec, b.powder, b.balls, s.neighbors.watch(), terms)
                        : plain::kick_drift_in<false>(exec, b.powder, b.balls, s.neighbors.watch(), terms);
