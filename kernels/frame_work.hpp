@@ -13,6 +13,7 @@
 
 #include "contact_kinematics.hpp"
 #include "dissipation.hpp"
+#include "flag_dispatch.hpp"
 #include "grain_policy.hpp"
 #include "particle_state.hpp"
 #include "vec3.hpp"
@@ -126,18 +127,21 @@ double sum_in_fixed_chunks(const ExecSpace& exec, int rows, const Partial& parti
   return total;
 }
 
-// The bodies' powers at the present state, summed in fixed chunks, W; `scale` times each
-// body's power written to `start` where that is not empty.
+// The bodies' powers at the present state, summed in fixed chunks, W.
 template <bool Rotating, class ExecSpace, class MemorySpace, class Partial>
 double summed_frame_power(const ExecSpace& exec, const BodyViews<MemorySpace>& b, const KickDriftTerms& t,
-                          const Partial& partial, const Kokkos::View<double*, MemorySpace>& start, double scale) {
-  const bool write = start.extent(0) > 0;
+                          const Partial& partial) {
   return sum_in_fixed_chunks(
-      exec, b.size(), partial, KOKKOS_LAMBDA(int k) {
-        const double p = frame_power_of<Rotating>(b, k, t);
-        if (write) start(k) = scale * p;
-        return p;
-      });
+      exec, b.size(), partial, KOKKOS_LAMBDA(int k) { return frame_power_of<Rotating>(b, k, t); });
+}
+
+// Each body's sum started at -dt/2 of its power at the present state.
+template <bool Rotating, class ExecSpace, class MemorySpace>
+void start_sums(const ExecSpace& exec, const BodyViews<MemorySpace>& b, const KickDriftTerms& t,
+                const Kokkos::View<double*, MemorySpace>& sums) {
+  Kokkos::parallel_for(
+      "millfire::frame_work::start", light_policy(exec, b.size()),
+      KOKKOS_LAMBDA(int k) { sums(k) = -0.5 * t.dt * frame_power_of<Rotating>(b, k, t); });
 }
 
 // A View's entries summed in fixed chunks.
@@ -152,12 +156,11 @@ double chunked_sum(const ExecSpace& exec, const Kokkos::View<double*, MemorySpac
 template <class ExecSpace, class MemorySpace>
 double frame_power(const ExecSpace& exec, const SystemState<MemorySpace>& state, const FrameWork<MemorySpace>& work,
                    const KickDriftTerms& t) {
-  const Kokkos::View<double*, MemorySpace> none;
-  auto sum = [&](const BodyViews<MemorySpace>& b) {
-    return t.rotating ? detail::summed_frame_power<true>(exec, b, t, work.partial, none, 0)
-                      : detail::summed_frame_power<false>(exec, b, t, work.partial, none, 0);
-  };
-  return sum(state.powder) + sum(state.balls);
+  return with_flag(t.rotating, [&](auto rotating) {
+    constexpr bool R = decltype(rotating)::value;
+    return detail::summed_frame_power<R>(exec, state.powder, t, work.partial) +
+           detail::summed_frame_power<R>(exec, state.balls, t, work.partial);
+  });
 }
 
 // Starts the accounting at the present state: every body's sum at -dt/2 of its power.
@@ -165,14 +168,11 @@ template <class ExecSpace, class MemorySpace>
 void start_frame_work(const ExecSpace& exec, const SystemState<MemorySpace>& state, const FrameWork<MemorySpace>& work,
                       const KickDriftTerms& t) {
   if (!work.on()) return;
-  auto start = [&](const BodyViews<MemorySpace>& b, const Kokkos::View<double*, MemorySpace>& into) {
-    if (t.rotating)
-      detail::summed_frame_power<true>(exec, b, t, work.partial, into, -0.5 * t.dt);
-    else
-      detail::summed_frame_power<false>(exec, b, t, work.partial, into, -0.5 * t.dt);
-  };
-  start(state.powder, work.powder);
-  start(state.balls, work.balls);
+  with_flag(t.rotating, [&](auto rotating) {
+    constexpr bool R = decltype(rotating)::value;
+    detail::start_sums<R>(exec, state.powder, t, work.powder);
+    detail::start_sums<R>(exec, state.balls, t, work.balls);
+  });
 }
 
 // The frame work since the accounting began, J, at the present state (no kick pending):

@@ -85,41 +85,61 @@ struct BalanceRun {
 };
 
 // 300 grains and a ball in a 20 x 12 mm vial on the rotating spex8000 motion, e = 0.5 and
-// t_c = 50 us for every pair type, the clamp on, for 5 ms at time step dt.
-template <class ExecSpace>
-BalanceRun shaken_gas(double dt) {
+// t_c = 50 us for every pair type (with `contact`'s friction), the clamp on, stepped for
+// 5 ms at time step dt from a phase of strong acceleration, the dissipation and the frame
+// work accounted. watch(sys, frame, n, last) sees the state before the first step (n = 0)
+// and after each (`last` after the last); the run's accounted totals are returned.
+template <class ExecSpace, class Watch>
+BalanceRun shaken(double dt, const ContactParams& contact, Watch&& watch) {
   const RunConfig c = small_gas_config();
   MotionParams motion;
   motion.model = "spex8000";
   motion.stroke_amplitude = 10e-3;
   const auto vial_motion = make_vial_motion(motion);
-  const ContactParams contact = small_gas_contacts(0.5, true);
   const auto [powder, balls] = small_gas_bodies(c);
   KernelSystem<ExecSpace> sys(powder, balls, {0.5 * c.vial.diameter, 0.5 * c.vial.length}, contact_laws_from(contact),
                               dt, c.powder.diameter, 0.1e-3);
   sys.account_dissipation();
-
-  const double t0 = 0.011;  // a phase of strong acceleration
+  const double t0 = 0.011;
   const long steps = std::lround(5e-3 / dt);
   FrameTerms now = frame_terms(vial_motion->at(t0));
   sys.account_frame_work(now);
-  Balance before = balance_now(sys, now);
-  const double e0 = before.energy;
-  BalanceRun run;
+  watch(sys, now, 0, false);
   for (long n = 1; n <= steps; ++n) {
     const FrameTerms next = frame_terms(vial_motion->at(t0 + n * dt));
     sys.step(now, next);
     now = next;
-    const Balance after = balance_now(sys, now);
-    run.frame_work += 0.5 * dt * (before.frame_power + after.frame_power);
-    run.dissipated += 0.5 * dt * (before.dissipation_rate + after.dissipation_rate);
-    run.contact_samples += after.contacts;
-    before = after;
+    watch(sys, now, n, n == steps);
   }
-  run.energy_change = before.energy - e0;
+  BalanceRun run;
   const DissipationTotals d = sys.dissipated();
   run.accounted = d.grains[0] + 2 * d.grains[1] + d.grains[2] + 2 * d.balls[0] + d.balls[1] + d.balls[2];
   run.accounted_frame_work = sys.frame_work_so_far(now);
+  return run;
+}
+
+// The frictionless gas, its balance also by the host's brute force.
+template <class ExecSpace>
+BalanceRun shaken_gas(double dt) {
+  Balance before;
+  double e0 = 0, frame_work = 0, dissipated = 0;
+  long contact_samples = 0;
+  BalanceRun run = shaken<ExecSpace>(dt, small_gas_contacts(0.5, true),
+                                     [&](const KernelSystem<ExecSpace>& sys, const FrameTerms& now, long n, bool) {
+                                       const Balance after = balance_now(sys, now);
+                                       if (n == 0) {
+                                         e0 = after.energy;
+                                       } else {
+                                         frame_work += 0.5 * dt * (before.frame_power + after.frame_power);
+                                         dissipated += 0.5 * dt * (before.dissipation_rate + after.dissipation_rate);
+                                         contact_samples += after.contacts;
+                                       }
+                                       before = after;
+                                     });
+  run.energy_change = before.energy - e0;
+  run.frame_work = frame_work;
+  run.dissipated = dissipated;
+  run.contact_samples = contact_samples;
   return run;
 }
 
@@ -129,41 +149,21 @@ BalanceRun shaken_gas(double dt) {
 // (kernels/spring_energy.hpp), against the accounted frame work and dissipation.
 template <class ExecSpace>
 BalanceRun shaken_frictional_gas(double dt) {
-  const RunConfig c = small_gas_config();
-  MotionParams motion;
-  motion.model = "spex8000";
-  motion.stroke_amplitude = 10e-3;
-  const auto vial_motion = make_vial_motion(motion);
   ContactParams contact = small_gas_contacts(0.5, true);
   for (PairParams& p : contact.pair) {
     p.friction = 0.4;
     p.rolling_friction = 0.05;
   }
-  const auto [powder, balls] = small_gas_bodies(c);
-  KernelSystem<ExecSpace> sys(powder, balls, {0.5 * c.vial.diameter, 0.5 * c.vial.length}, contact_laws_from(contact),
-                              dt, c.powder.diameter, 0.1e-3);
-  sys.account_dissipation();
-  const double t0 = 0.011;
-  const long steps = std::lround(5e-3 / dt);
-  FrameTerms now = frame_terms(vial_motion->at(t0));
-  sys.account_frame_work(now);
-  auto mechanical = [&] {
-    const EnergyTally e = sys.energy_now(now.gravity);
-    return e.kinetic + e.elastic + sys.tangential_spring_energy_now();
-  };
-  const double e0 = mechanical();
-  double springs = 0;
-  for (long n = 1; n <= steps; ++n) {
-    const FrameTerms next = frame_terms(vial_motion->at(t0 + n * dt));
-    sys.step(now, next);
-    now = next;
-    if (n % 50 == 0) springs = std::max(springs, sys.tangential_spring_energy_now());
-  }
-  BalanceRun run;
-  run.energy_change = mechanical() - e0;
-  const DissipationTotals d = sys.dissipated();
-  run.accounted = d.grains[0] + 2 * d.grains[1] + d.grains[2] + 2 * d.balls[0] + d.balls[1] + d.balls[2];
-  run.accounted_frame_work = sys.frame_work_so_far(now);
+  double e0 = 0, e1 = 0, springs = 0;
+  BalanceRun run =
+      shaken<ExecSpace>(dt, contact, [&](KernelSystem<ExecSpace>& sys, const FrameTerms& now, long n, bool last) {
+        if (n == 0 || last) {
+          const EnergyTally e = sys.energy_now(now.gravity);
+          (n == 0 ? e0 : e1) = e.kinetic + e.elastic + sys.tangential_spring_energy_now();
+        }
+        if (n > 0 && n % 50 == 0) springs = std::max(springs, sys.tangential_spring_energy_now());
+      });
+  run.energy_change = e1 - e0;
   run.largest_springs = springs;
   return run;
 }

@@ -99,13 +99,10 @@ struct PlainLaunches {
       throw std::logic_error("the plain step began with a closing kick left undone by a fused one");
     const KickDriftTerms terms = kick_drift_terms(now, dt);
     const auto& b = s.state;
-    if (terms.rotating) {
-      plain::frame_work_in<true>(exec, b.powder, s.frame_work.powder, terms);
-      plain::frame_work_in<true>(exec, b.balls, s.frame_work.balls, terms);
-    } else {
-      plain::frame_work_in<false>(exec, b.powder, s.frame_work.powder, terms);
-      plain::frame_work_in<false>(exec, b.balls, s.frame_work.balls, terms);
-    }
+    with_flag(terms.rotating, [&](auto rotating) {
+      plain::frame_work_in<decltype(rotating)::value>(exec, b.powder, s.frame_work.powder, terms);
+      plain::frame_work_in<decltype(rotating)::value>(exec, b.balls, s.frame_work.balls, terms);
+    });
     const DisplacementBound moved =
         terms.rotating ? plain::kick_drift_in<true>(exec, b.powder, b.balls, s.neighbors.watch(), terms)
                        : plain::kick_drift_in<false>(exec, b.powder, b.balls, s.neighbors.watch(), terms);
