@@ -8,7 +8,8 @@
 // (the other body's half is the same): its wall column for a wall (side and base share it:
 // a ball touching both at once gives each contact their sum), its ball column for another
 // ball, and its grain column for the powder caught meanwhile; the tangential and rolling part
-// of the first from the balls' frictional table.
+// of the first from the balls' frictional table; and the powder it trapped: the most grains
+// touching the ball at once over the steps of the contact (the ball kernels count them).
 // The speeds are those of free flight on either side of the contact: the approach speed is
 // the normal velocity (relative, between two balls) at the end of the last step without
 // overlap, the separation speed that at the end of the first step without overlap again.
@@ -41,6 +42,8 @@ struct ImpactRecorder {
   BallFrictionalTable<MemorySpace> frictional;  // their tangential and rolling part
   Kokkos::View<double**, MemorySpace>
       shares_in;  // (ball, 3 column + 0|1|2): the partner's, the grains' and the frictional at the opening
+  Kokkos::View<int**, MemorySpace> trapped;         // (ball, column): the most grains touching the ball so far
+  Kokkos::View<int*, MemorySpace> grains_touching;  // per ball, at this step (the tally's)
 
   ImpactRecorder() = default;
   ImpactRecorder(int balls, int capacity, const DissipationTally<MemorySpace>& tally = {})
@@ -50,7 +53,8 @@ struct ImpactRecorder {
         free_approach("millfire::impacts::free_approach", balls, ball_column(balls)),
         events("millfire::impacts::events", capacity), event_count("millfire::impacts::event_count"),
         shares(tally.balls), frictional(tally.balls_frictional),
-        shares_in("millfire::impacts::shares_in", balls, 3 * ball_column(balls)) {}
+        shares_in("millfire::impacts::shares_in", balls, 3 * ball_column(balls)),
+        trapped("millfire::impacts::trapped", balls, ball_column(balls)), grains_touching(tally.grains_touching) {}
 };
 
 namespace detail {
@@ -73,6 +77,10 @@ KOKKOS_INLINE_FUNCTION void track_contact(const ImpactRecorder<MemorySpace>& rec
       rec.shares_in(b, 3 * column + 2) = rec.frictional(b, frictional);
     }
   }
+  if (touching && accounted) {
+    const int now = rec.grains_touching(b);
+    if (!rec.in_contact(b, column) || now > rec.trapped(b, column)) rec.trapped(b, column) = now;
+  }
   if (touching && !rec.in_contact(b, column)) {
     rec.in_contact(b, column) = 1;
     rec.time_in(b, column) = time;
@@ -90,6 +98,7 @@ KOKKOS_INLINE_FUNCTION void track_contact(const ImpactRecorder<MemorySpace>& rec
         closed.powder_dissipated =
             2 * (rec.shares(b, static_cast<int>(BallPartner::grain)) - rec.shares_in(b, 3 * column + 1));
         closed.tangential_dissipated = 2 * (rec.frictional(b, frictional) - rec.shares_in(b, 3 * column + 2));
+        closed.trapped_grains = rec.trapped(b, column);
       }
       rec.events(slot) = closed;
     }

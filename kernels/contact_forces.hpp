@@ -184,13 +184,16 @@ struct BallReductionBuffer {
   }
   int chunk = 512;
   // (chunk, ball, xyz), and the torque's xyz after them with friction
-  // (kernels/frictional_forces.hpp); last, the ball's share of the chunk's dissipation
-  // (kernels/dissipation.hpp) while it is accounted.
+  // (kernels/frictional_forces.hpp); last, while the dissipation is accounted
+  // (kernels/dissipation.hpp), the ball's share of the chunk's dissipation and the count of
+  // the chunk's grains touching the ball (a whole number, exact in a double).
   Kokkos::View<double***, Kokkos::LayoutRight, MemorySpace> partial;
   BallReductionBuffer() = default;
-  BallReductionBuffer(int particles, int balls, int components = 4)
+  BallReductionBuffer(int particles, int balls, bool with_torque = false)
       : chunk(chunk_for(particles)),
-        partial("millfire::forces::ball_partial", (particles + chunk - 1) / chunk, balls, components) {}
+        partial("millfire::forces::ball_partial", (particles + chunk - 1) / chunk, balls, (with_torque ? 6 : 3) + 2) {}
+  KOKKOS_INLINE_FUNCTION int share_column() const { return static_cast<int>(partial.extent(2)) - 2; }
+  KOKKOS_INLINE_FUNCTION int touching_column() const { return static_cast<int>(partial.extent(2)) - 1; }
 };
 
 namespace detail {
@@ -205,7 +208,8 @@ void ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state, c
   const DissipationShares no_shares = tally.shares(accounting);
   const int n_powder = powder.size(), n_balls = balls.size();
   const int chunks = static_cast<int>(partial.extent(0));
-  const int chunk = buffer.chunk, share_column = static_cast<int>(partial.extent(2)) - 1;
+  const int chunk = buffer.chunk, share_column = buffer.share_column(), touching_column = buffer.touching_column();
+  const auto grains_touching = tally.grains_touching;
   if (n_balls == 0) return;
   Kokkos::parallel_for(
       "millfire::forces::ball_powder_chunks", light_policy(exec, chunks), KOKKOS_LAMBDA(int c) {
@@ -213,17 +217,23 @@ void ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state, c
         for (int b = 0; b < n_balls; ++b) {
           Vec3 sum;
           DissipationShares shares = no_shares;
+          int touching = 0;
           const int end = kmath::min(n_powder, (c + 1) * chunk);
           for (int i = c * chunk; i < end; ++i) {
             ContactDissipation e = shares.contact();
-            sum = sum - ball_on_particle<Laws>(model.laws, balls, b, row(powder.position, i), row(powder.velocity, i),
-                                               powder.radius(i), powder.mass(i), e);
+            const SpherePair p = sphere_pair(row(powder.position, i), powder.radius(i), balls, b);
+            sum = sum - ball_on_particle_at<Laws>(model.laws, balls, b, p, row(powder.velocity, i), powder.radius(i),
+                                                  powder.mass(i), e);
             shares.add_half(BallPartner::grain, e);
+            if (shares.on && p.touching()) ++touching;
           }
           partial(c, b, 0) = sum.x;
           partial(c, b, 1) = sum.y;
           partial(c, b, 2) = sum.z;
-          if (shares.on) partial(c, b, share_column) = shares.share[static_cast<int>(BallPartner::grain)];
+          if (shares.on) {
+            partial(c, b, share_column) = shares.share[static_cast<int>(BallPartner::grain)];
+            partial(c, b, touching_column) = touching;
+          }
         }
       });
   Kokkos::parallel_for(
@@ -242,9 +252,14 @@ void ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state, c
         visit_ball_contacts(model.vial, balls, b, sum);
         Vec3 f = sum.f;
         for (int c = 0; c < chunks; ++c) f = f + Vec3{partial(c, b, 0), partial(c, b, 1), partial(c, b, 2)};
-        if (sum.dissipated.on)
-          for (int c = 0; c < chunks; ++c)
+        if (sum.dissipated.on) {
+          double touching = 0;
+          for (int c = 0; c < chunks; ++c) {
             sum.dissipated.share[static_cast<int>(BallPartner::grain)] += partial(c, b, share_column);
+            touching += partial(c, b, touching_column);
+          }
+          grains_touching(b) = static_cast<int>(touching);
+        }
         sum.dissipated.add_to(dissipated, b);
         balls.force(b, 0) = f.x;
         balls.force(b, 1) = f.y;

@@ -107,6 +107,9 @@ struct DissipationTally {
   BallFrictionalTable<MemorySpace> balls_frictional;  // part of `balls`' vial and ball columns
   table_view partial;                // the totals' chunk sums (scratch, allocated once: not per sample)
   StressEvents<MemorySpace> stress;  // the grains' stress events (kernels/stress_events.hpp)
+  // Per ball, the grains touching it at the step's evaluation: the ball kernels count them
+  // with its shares, the impact recorder reads them (kernels/ball_impacts.hpp).
+  Kokkos::View<int*, MemorySpace> grains_touching;
   double dt = 0;
 
   DissipationTally() = default;
@@ -115,7 +118,7 @@ struct DissipationTally {
         powder_frictional("millfire::dissipation::powder_frictional", grains),
         balls_frictional("millfire::dissipation::balls_frictional", n_balls),
         partial("millfire::dissipation::partial", dissipation_chunks(grains > n_balls ? grains : n_balls)),
-        stress(grains), dt(dt_) {}
+        stress(grains), grains_touching("millfire::dissipation::grains_touching", n_balls), dt(dt_) {}
   bool on() const { return dt > 0; }
   // The shares a kernel sums for one body in a step (`accounting`: a step's evaluation).
   KOKKOS_INLINE_FUNCTION DissipationShares shares(bool accounting) const { return {accounting && dt > 0, dt}; }

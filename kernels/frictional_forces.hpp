@@ -426,24 +426,35 @@ void frictional_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace
   const DissipationShares no_shares = tally.shares(advance);
   const int n_powder = powder.size(), n_balls = balls.size();
   const int chunks = static_cast<int>(partial.extent(0));
-  const int chunk = buffer.chunk, share_column = static_cast<int>(partial.extent(2)) - 1;
+  const int chunk = buffer.chunk, share_column = buffer.share_column(), touching_column = buffer.touching_column();
+  const auto grains_touching = tally.grains_touching;
   const detail::BallSprings<MemorySpace> springs(history);
   if (n_balls == 0) return;
   // The grains' shares in fixed chunks, in grain order: only those of grains touching the
-  // ball (the others' are zero).
+  // ball (the others' are zero). In a step the touching bits are this evaluation's: the
+  // grains counted as touching the ball are those whose bit is set (past the bits' thirty
+  // balls, those that overlap it).
   Kokkos::parallel_for(
       "millfire::forces::frictional_ball_powder_chunks", light_policy(exec, chunks), KOKKOS_LAMBDA(int c) {
         const int end = kmath::min(n_powder, (c + 1) * chunk);
         for (int b = 0; b < n_balls; ++b) {
           const std::uint32_t bit = ball_touching_bit(b);
           double sum[6] = {0, 0, 0, 0, 0, 0}, dissipation = 0;
+          int touching = 0;
           for (int i = c * chunk; i < end; ++i)
             if (bit == 0 || (touching_of(i) & bit) != 0) {
               for (int q = 0; q < 6; ++q) sum[q] += share(i, 6 * b + q);
-              if (no_shares.on) dissipation += ball_dissipation(i, b);
+              if (no_shares.on) {
+                dissipation += ball_dissipation(i, b);
+                if (bit != 0 || sphere_pair(detail::row(powder.position, i), powder.radius(i), balls, b).touching())
+                  ++touching;
+              }
             }
           for (int q = 0; q < 6; ++q) partial(c, b, q) = sum[q];
-          if (no_shares.on) partial(c, b, share_column) = dissipation;
+          if (no_shares.on) {
+            partial(c, b, share_column) = dissipation;
+            partial(c, b, touching_column) = touching;
+          }
         }
       });
   Kokkos::parallel_for(
@@ -466,9 +477,14 @@ void frictional_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace
           f = f + Vec3{partial(c, b, 0), partial(c, b, 1), partial(c, b, 2)};
           torque = torque + Vec3{partial(c, b, 3), partial(c, b, 4), partial(c, b, 5)};
         }
-        if (contacts.dissipated.on)
-          for (int c = 0; c < chunks; ++c)
+        if (contacts.dissipated.on) {
+          double touching = 0;
+          for (int c = 0; c < chunks; ++c) {
             contacts.dissipated.share[static_cast<int>(BallPartner::grain)] += partial(c, b, share_column);
+            touching += partial(c, b, touching_column);
+          }
+          grains_touching(b) = static_cast<int>(touching);
+        }
         contacts.dissipated.add_to(dissipated, b);
         if (contacts.dissipated.on)
           for (int p = 0; p < 2; ++p) frictional(b, p) += contacts.frictional[p];

@@ -22,6 +22,9 @@ struct ImpactEvent {
   double dissipated = std::numeric_limits<double>::quiet_NaN();
   double tangential_dissipated = std::numeric_limits<double>::quiet_NaN();
   double powder_dissipated = std::numeric_limits<double>::quiet_NaN();
+  // The powder the impact trapped: the most grains touching the ball at once over the steps
+  // of the contact (-1 while the dissipation is not accounted).
+  int trapped_grains = -1;
   int ball = 0;
   int wall = 0;         // a Wall, when other_ball < 0
   int other_ball = -1;  // the ball met (> ball), or -1: a wall

@@ -85,7 +85,7 @@ void prepare_rotation(const ExecSpace& exec, StepSystem<MemorySpace>& s, double 
       ContactHistory<MemorySpace>(s.state.powder.size(), s.state.balls.size(), dt, s.model.laws.rolling_springs());
   if (s.dissipation.on()) s.history.account_dissipation(s.state.powder.size(), s.state.balls.size());
   s.history.clear(exec, s.neighbors.rows());
-  s.ball_buffer = BallReductionBuffer<MemorySpace>(s.state.powder.size(), s.state.balls.size(), 7);
+  s.ball_buffer = BallReductionBuffer<MemorySpace>(s.state.powder.size(), s.state.balls.size(), true);
 }
 
 enum class StepStage { kick_drift, neighbours, forces, closing_kick, ignition };

@@ -108,10 +108,10 @@ TEST(Cli, RunWritesACompleteRunDirectoryAndTheResolvedConfigRoundTrips) {
   EXPECT_NEAR(reversals[0], T / 4, 1e-7);
   EXPECT_NE(summary.find(fmt::format("\"vial_reversals_s\": [{:.6f}]", T / 4)), std::string::npos) << summary;
 
-  // impacts.csv: eleven columns; the summary counts and averages those from impacts_from_s
+  // impacts.csv: twelve columns; the summary counts and averages those from impacts_from_s
   // at the threshold speed or faster. Each row's class is the one its list gives it.
   const CsvTable impacts = read_csv(out / "impacts.csv");
-  EXPECT_EQ(impacts.header.size(), 11u);
+  EXPECT_EQ(impacts.header.size(), 12u);
   {
     const RunDirectory run = read_run_directory(out);
     const std::vector<ImpactEvent> events = recorded_impacts(run);
@@ -125,6 +125,7 @@ TEST(Cli, RunWritesACompleteRunDirectoryAndTheResolvedConfigRoundTrips) {
              v_in = impacts.numbers("normal_speed_in_m_per_s"), v_out = impacts.numbers("normal_speed_out_m_per_s"),
              e = impacts.numbers("restitution");
   const auto wall = impacts.text("partner");
+  const auto trapped = impacts.numbers("trapped_grains");
   ASSERT_FALSE(t_in.empty()) << "no impact: nothing below is compared";
   long counted = 0;
   double speed_sum = 0, dissipated_sum = 0;
@@ -135,6 +136,8 @@ TEST(Cli, RunWritesACompleteRunDirectoryAndTheResolvedConfigRoundTrips) {
     EXPECT_GT(dissipated[i], 0) << "impact " << i;
     EXPECT_GE(tangential[i], 0) << "impact " << i;
     EXPECT_LE(tangential[i], dissipated[i]) << "impact " << i;
+    EXPECT_TRUE(trapped[i] >= 0 && trapped[i] <= config.powder.count && trapped[i] == std::floor(trapped[i]))
+        << "impact " << i << ": " << trapped[i] << " grains trapped";
     if (t_in[i] >= json_number(summary, "impacts_from_s") && v_in[i] >= config.output.impact_speed_threshold)
       ++counted, speed_sum += v_in[i], dissipated_sum += dissipated[i];
   }

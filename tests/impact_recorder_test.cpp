@@ -5,7 +5,10 @@
 // each other record their impact once, with their relative speed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -124,6 +127,7 @@ TEST(ImpactRecorder, AnImpactsDissipatedEnergyIsTheKineticEnergyTheBallLoses) {
                 e.dissipated, lost, error[k]);
     EXPECT_NEAR(e.dissipated, lost, 3e-2 * lost);
     EXPECT_EQ(e.powder_dissipated, 0) << "no grain near";
+    EXPECT_EQ(e.trapped_grains, 0) << "no grain near";
   }
   EXPECT_LT(std::fabs(error[1]), 0.6 * std::fabs(error[0]));
 }
@@ -197,6 +201,93 @@ std::vector<ImpactEvent> two_balls_sent_at_each_other(const RunConfig& c, const 
   sim->steps(100 - resume_at);
   long lost = 0;
   return sim->drain_impacts(lost);
+}
+
+// Grains resting on the -x base at (y, z) `spots`, the ball sent down the axis at them and the
+// base; stepped one step at a time for 0.5 ms (a checkpoint and a resume after `resume_at`
+// steps, if > 0). Returns the recorded events and sets `peak` to the most grains a host
+// watching each step saw touching the ball while it touched the base, `at_touch` to those
+// at the first such step.
+std::vector<ImpactEvent> ball_sent_into_grains(const RunConfig& c, const std::string& backend,
+                                               const std::vector<std::array<double, 2>>& spots, int& peak,
+                                               int& at_touch, int resume_at = 0) {
+  auto sim = make_simulation(c, backend);
+  HostState s = sim->copy_state(StateParts::bodies_and_velocities);
+  const double half_length = 0.5 * c.vial.length, radius = 0.5 * c.balls[0].diameter;
+  const double a = 0.5 * c.powder.diameter;
+  const int n = static_cast<int>(spots.size());
+  s.powder_position.clear();
+  for (const auto& yz : spots) s.powder_position.insert(s.powder_position.end(), {-half_length + a, yz[0], yz[1]});
+  s.powder_velocity.assign(3 * spots.size(), 0.0);
+  s.ball_position = {-half_length + radius + 3.3 * speed * dt, 0, 0};
+  s.ball_velocity = {-speed, 0, 0};
+  sim->start_from(s, 0);
+  peak = 0, at_touch = -1;
+  for (int k = 0; k < 100; ++k) {
+    if (resume_at > 0 && k == resume_at) {
+      const EngineCheckpoint saved = sim->checkpoint();
+      sim = make_simulation(c, backend);
+      sim->resume(saved);
+    }
+    sim->steps(1);
+    const HostState now = sim->copy_state(StateParts::bodies);
+    const double* b = now.ball_position.data();
+    if (b[0] - radius >= -half_length) continue;  // the ball off the base
+    int touching = 0;
+    for (int i = 0; i < n; ++i) {
+      const double* r = now.powder_position.data() + 3 * i;
+      const double d2 = (r[0] - b[0]) * (r[0] - b[0]) + (r[1] - b[1]) * (r[1] - b[1]) + (r[2] - b[2]) * (r[2] - b[2]);
+      if (d2 < (radius + a) * (radius + a)) ++touching;
+    }
+    peak = std::max(peak, touching);
+    if (at_touch < 0) at_touch = touching;
+  }
+  long lost = 0;
+  return sim->drain_impacts(lost);
+}
+
+// The grains an impact traps are the most that touch the ball at once while it touches the
+// wall: as a host watching the steps counts them, on every backend, without and with
+// friction. The ball's cap reaches a grain on the base before the ball touches the base out
+// to 2 sqrt(R a) = 1.9 mm from the axis, a little further as it presses into the base, and
+// none at 3 mm. A checkpoint late in the impact, when fewer grains touch than did, carries
+// the most so far (the contact spans steps 3 to 11, six grains at most; after the resume
+// after step 9 four or none).
+TEST(ImpactRecorder, AnImpactCountsTheGrainsItTraps) {
+  const double inner = 1.85e-3, outer = 1.95e-3 / std::sqrt(2.0), far = 3e-3;
+  const std::vector<std::array<double, 2>> caught = {{inner, 0},  {-inner, 0},    {0, inner},
+                                                     {0, -inner}, {outer, outer}, {-outer, -outer}};
+  const std::vector<std::array<double, 2>> apart = {{far, 0}, {0, far}, {-far, 0}};
+  for (const double friction : {0.0, 0.3}) {
+    const std::string mu = std::to_string(friction);
+    for (const auto* spots : {&caught, &apart}) {
+      RunConfig c =
+          parse_config(apply_overrides(read_text_file(source_file("configs/small_test.toml")),
+                                       {"powder.count=" + std::to_string(spots->size()), "motion.stroke_amplitude_mm=0",
+                                        "reaction.enabled=false", "contact.ball_particle.friction=" + mu,
+                                        "contact.particle_vial.friction=" + mu}),
+                       "resting vial, grains on the base");
+      for (const std::string& backend : available_backends()) {
+        int peak = 0, at_touch = 0, resumed_peak = 0, resumed_touch = 0;
+        const auto events = ball_sent_into_grains(c, backend, *spots, peak, at_touch);
+        const std::string where =
+            backend + ", friction " + mu + (spots == &caught ? ", grains under the ball" : ", grains apart");
+        ASSERT_EQ(events.size(), 1u) << where;
+        std::printf("%s: %d grains trapped (the host saw %d, %d at the touch), the powder took %.4e J\n", where.c_str(),
+                    events[0].trapped_grains, peak, at_touch, events[0].powder_dissipated);
+        EXPECT_EQ(events[0].trapped_grains, peak) << where;
+        if (spots == &caught) {
+          EXPECT_GT(peak, at_touch) << where << ": more grains caught as the ball presses in";
+        } else {
+          EXPECT_EQ(peak, 0) << where;
+        }
+        const auto resumed = ball_sent_into_grains(c, backend, *spots, resumed_peak, resumed_touch, 9);
+        ASSERT_EQ(resumed.size(), 1u) << where;
+        EXPECT_EQ(resumed[0].trapped_grains, events[0].trapped_grains) << where << ", resumed";
+        EXPECT_EQ(resumed[0].powder_dissipated, events[0].powder_dissipated) << where << ", resumed";
+      }
+    }
+  }
 }
 
 // Between two balls the recorder logs one event for the pair, in the lower ball's name, with

@@ -41,7 +41,9 @@ TEST(ImpactSpectrum, BinsTheCountedImpactsEnergiesFiveADecade) {
       EXPECT_EQ(b.wall_impacts, 2);
       EXPECT_DOUBLE_EQ(b.wall_energy, 0.092);
     }
-    if (b.low <= 0.03 && 0.03 < b.high) EXPECT_EQ(b.ball_impacts, 1);
+    if (b.low <= 0.03 && 0.03 < b.high) {
+      EXPECT_EQ(b.ball_impacts, 1);
+    }
   }
   EXPECT_EQ(wall, 4);
   EXPECT_EQ(ball, 1);

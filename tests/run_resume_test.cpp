@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <map>
 #include <thread>
@@ -213,9 +214,12 @@ TEST_F(ResumeRefused, AnotherVersion) {
   std::string bytes = read_text(run() / "checkpoint.bin");
   const size_t at = bytes.find("checkpoint format ");
   ASSERT_NE(at, std::string::npos);
-  bytes[at + 18] = '1';
+  // The format's first digit changed to another: the number another version writes.
+  bytes[at + 18] = bytes[at + 18] == '1' ? '2' : '1';
+  size_t end = at + 18;
+  while (end < bytes.size() && std::isdigit(static_cast<unsigned char>(bytes[end]))) ++end;
   write_text(run() / "checkpoint.bin", bytes);
-  expect_refused(resume(), "checkpoint format 1");
+  expect_refused(resume(), bytes.substr(at, end - at));
 }
 
 TEST_F(ResumeRefused, ADamagedOrMissingCheckpoint) {

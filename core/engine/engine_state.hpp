@@ -66,6 +66,7 @@ void visit_state_fields(System& s, Ids& original_id, Visitor&& visitor) {
   visitor("impacts.speed_in", s.impacts.speed_in, ball);
   visitor("impacts.free_approach", s.impacts.free_approach, ball);
   visitor("impacts.shares_in", s.impacts.shares_in, ball);
+  visitor("impacts.trapped", s.impacts.trapped, ball);
   // The contacts' springs with friction (kernels/contact_history.hpp); the grain pairs' are
   // laid out as the list and saved in its row order (the checkpoint's "springs.pair").
   visitor("springs.wall", s.history.wall, grain);

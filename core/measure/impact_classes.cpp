@@ -42,18 +42,19 @@ ImpactClassFigures impact_figures(const std::vector<const ImpactEvent*>& impacts
   f.impacts = static_cast<long>(impacts.size());
   if (impacts.empty()) return f;
   auto restitution = [](const ImpactEvent& e) { return e.normal_speed_out / e.normal_speed_in; };
-  double speed = 0, restitutions = 0, dissipated = 0, tangential = 0, powder = 0;
+  double speed = 0, restitutions = 0, dissipated = 0, tangential = 0, powder = 0, trapped = 0;
   for (const ImpactEvent* e : impacts) {
     speed += e->normal_speed_in;
     restitutions += restitution(*e);
     dissipated += e->dissipated;
     tangential += e->tangential_dissipated;
     powder += e->powder_dissipated;
+    trapped += e->trapped_grains >= 0 ? e->trapped_grains : NAN;
   }
   const double n = static_cast<double>(impacts.size());
   f.mean_speed = speed / n, f.mean_restitution = restitutions / n;
   f.mean_dissipated = dissipated / n, f.mean_tangential_dissipated = tangential / n;
-  f.mean_powder_dissipated = powder / n;
+  f.mean_powder_dissipated = powder / n, f.mean_trapped_grains = trapped / n;
   double squares_v = 0, squares_e = 0;
   for (const ImpactEvent* e : impacts) {
     squares_v += (e->normal_speed_in - f.mean_speed) * (e->normal_speed_in - f.mean_speed);

@@ -41,11 +41,13 @@ std::vector<ImpactClass> impact_classes(const std::vector<ImpactEvent>& events);
 
 // A set of impacts' figures: their number, the mean and sd of the approach speed and of the
 // restitution, and the mean energies, J: dissipated, the part of it friction took, and what
-// the ball's contacts with grains took meanwhile (NaN: no impact, or not accounted).
+// the ball's contacts with grains took meanwhile; and the mean count of the grains trapped
+// (NaN: no impact, or not accounted).
 struct ImpactClassFigures {
   long impacts = 0;
   double mean_speed = NAN, speed_spread = NAN, mean_restitution = NAN, restitution_spread = NAN;
   double mean_dissipated = NAN, mean_tangential_dissipated = NAN, mean_powder_dissipated = NAN;
+  double mean_trapped_grains = NAN;
 };
 // Summed in the order given; the spreads from the deviations from the means (a second pass:
 // the mean of the squares less the square of the mean cancels to rounding, which a

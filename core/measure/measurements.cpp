@@ -31,7 +31,7 @@ ImpactStatistics impact_statistics(const std::vector<ImpactEvent>& events, doubl
   s.mean_speed = f.mean_speed, s.speed_spread = f.speed_spread;
   s.mean_restitution = f.mean_restitution, s.restitution_spread = f.restitution_spread;
   s.mean_dissipated = f.mean_dissipated, s.mean_powder_dissipated = f.mean_powder_dissipated;
-  s.mean_tangential_dissipated = f.mean_tangential_dissipated;
+  s.mean_tangential_dissipated = f.mean_tangential_dissipated, s.mean_trapped_grains = f.mean_trapped_grains;
   return s;
 }
 

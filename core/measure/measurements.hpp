@@ -24,6 +24,7 @@ struct ImpactStatistics {
   // meanwhile, J (NaN: not accounted, or no impact).
   double mean_dissipated = NAN, mean_powder_dissipated = NAN;
   double mean_tangential_dissipated = NAN;  // the part of mean_dissipated that friction took
+  double mean_trapped_grains = NAN;         // the grains an impact trapped, on average (NaN: not accounted)
   ImpactClassTable classes;                 // the same impacts, and those between balls, by class
 };
 // Over the impacts that open at or after `from_time` (the steady flow's start) at

@@ -20,9 +20,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int checkpoint_format = 9;  // 4: sealed (io/sealed_record.hpp); 5: the engine's fields by name; 6:
-                                      // dissipation; 7: its frictional part; 8: the frame work; 9: the grains'
-                                      // frictional parts and stress events
+constexpr int checkpoint_format = 10;  // 4: sealed (io/sealed_record.hpp); 5: the engine's fields by name; 6:
+                                       // dissipation; 7: its frictional part; 8: the frame work; 9: the grains'
+                                       // frictional parts and stress events; 10: the impacts' trapped grains
 constexpr std::uintmax_t largest_checkpoint = std::uintmax_t{64} << 30;
 constexpr const char* magic = "millfire checkpoint";
 
@@ -67,26 +67,27 @@ void get(ArchiveReader& in, EngineCheckpoint& e) {
 // The impacts as columns.
 void put(ArchiveWriter& out, const std::vector<ImpactEvent>& impacts) {
   std::vector<double> times_in, times_out, speeds_in, speeds_out, dissipated, powder_dissipated, tangential;
-  std::vector<int> balls, walls, other_balls;
+  std::vector<int> balls, walls, other_balls, trapped;
   for (const ImpactEvent& e : impacts) {
     times_in.push_back(e.time_in), times_out.push_back(e.time_out);
     speeds_in.push_back(e.normal_speed_in), speeds_out.push_back(e.normal_speed_out);
     dissipated.push_back(e.dissipated), powder_dissipated.push_back(e.powder_dissipated);
     tangential.push_back(e.tangential_dissipated);
     balls.push_back(e.ball), walls.push_back(e.wall), other_balls.push_back(e.other_ball);
+    trapped.push_back(e.trapped_grains);
   }
   out.put(times_in), out.put(times_out), out.put(speeds_in), out.put(speeds_out), out.put(balls), out.put(walls);
-  out.put(other_balls), out.put(dissipated), out.put(powder_dissipated), out.put(tangential);
+  out.put(other_balls), out.put(dissipated), out.put(powder_dissipated), out.put(tangential), out.put(trapped);
 }
 void get(ArchiveReader& in, std::vector<ImpactEvent>& impacts) {
   std::vector<double> times_in, times_out, speeds_in, speeds_out, dissipated, powder_dissipated, tangential;
-  std::vector<int> balls, walls, other_balls;
+  std::vector<int> balls, walls, other_balls, trapped;
   in.get(times_in), in.get(times_out), in.get(speeds_in), in.get(speeds_out), in.get(balls), in.get(walls);
-  in.get(other_balls), in.get(dissipated), in.get(powder_dissipated), in.get(tangential);
+  in.get(other_balls), in.get(dissipated), in.get(powder_dissipated), in.get(tangential), in.get(trapped);
   const size_t n = times_in.size();
   if (times_out.size() != n || speeds_in.size() != n || speeds_out.size() != n || balls.size() != n ||
       walls.size() != n || other_balls.size() != n || dissipated.size() != n || powder_dissipated.size() != n ||
-      tangential.size() != n)
+      tangential.size() != n || trapped.size() != n)
     throw ArchiveCorrupt("the impacts' columns differ in length");
   impacts.resize(n);
   for (size_t k = 0; k < n; ++k) {
@@ -94,7 +95,7 @@ void get(ArchiveReader& in, std::vector<ImpactEvent>& impacts) {
     e.time_in = times_in[k], e.time_out = times_out[k];
     e.normal_speed_in = speeds_in[k], e.normal_speed_out = speeds_out[k];
     e.dissipated = dissipated[k], e.powder_dissipated = powder_dissipated[k];
-    e.tangential_dissipated = tangential[k];
+    e.tangential_dissipated = tangential[k], e.trapped_grains = trapped[k];
     e.ball = balls[k], e.wall = walls[k], e.other_ball = other_balls[k];
   }
 }

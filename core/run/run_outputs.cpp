@@ -73,7 +73,7 @@ RunOutputs::RunOutputs(const RunConfig& config, const RunOptions& options, const
   impacts_ = std::make_unique<AtomicFile>(options_.out_dir / "impacts.csv");
   impacts_->write(
       "time_in_s,time_out_s,ball,partner,normal_speed_in_m_per_s,normal_speed_out_m_per_s,restitution,dissipated_J,"
-      "tangential_dissipated_J,powder_dissipated_J,class\n");
+      "tangential_dissipated_J,powder_dissipated_J,trapped_grains,class\n");
   if (dissipation_every_) {
     dissipation_ = std::make_unique<AtomicFile>(options_.out_dir / "dissipation.csv");
     dissipation_->write(DissipationSeries::csv_header() + dissipation_series_.csv_rows());
@@ -166,10 +166,11 @@ void RunOutputs::take_impacts(Simulation& sim, std::vector<ImpactEvent>& impacts
     const ImpactClass c = classifier_.next(e);
     ++classified_;
     if (writing_)
-      impacts_->write(fmt::format("{:.7f},{:.7f},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{}\n", e.time_in,
-                                  e.time_out, e.ball, impact_partner_name(e), e.normal_speed_in, e.normal_speed_out,
-                                  e.normal_speed_in > 0 ? e.normal_speed_out / e.normal_speed_in : 0.0, e.dissipated,
-                                  e.tangential_dissipated, e.powder_dissipated, impact_class_name(c)));
+      impacts_->write(fmt::format(
+          "{:.7f},{:.7f},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{}\n", e.time_in, e.time_out, e.ball,
+          impact_partner_name(e), e.normal_speed_in, e.normal_speed_out,
+          e.normal_speed_in > 0 ? e.normal_speed_out / e.normal_speed_in : 0.0, e.dissipated, e.tangential_dissipated,
+          e.powder_dissipated, e.trapped_grains >= 0 ? std::to_string(e.trapped_grains) : "nan", impact_class_name(c)));
   }
   impacts.insert(impacts.end(), fresh.begin(), fresh.end());
 }

@@ -53,19 +53,21 @@ std::string summary_text(const RunConfig& c, const RunSummary& s) {
     if (s.dissipation_accounted)
       out += fmt::format(
           "  mean impact energy {:.4g} J dissipated ({:.4g} J of it by friction); the ball's contacts with "
-          "grains meanwhile {:.4g} J\n",
-          s.impacts.mean_dissipated, s.impacts.mean_tangential_dissipated, s.impacts.mean_powder_dissipated);
+          "grains meanwhile {:.4g} J, with {:.3g} grains trapped\n",
+          s.impacts.mean_dissipated, s.impacts.mean_tangential_dissipated, s.impacts.mean_powder_dissipated,
+          s.impacts.mean_trapped_grains);
     out += "  by class           (docs/report.md, \"Impact classes\")\n";
     for (int k = 0; k < impact_class_count; ++k) {
       const ImpactClassFigures& f = s.impacts.classes[k];
       if (k == static_cast<int>(ImpactClass::between_balls) && c.balls.size() < 2) continue;
       out += fmt::format(
           "    {:<14} {:>4} counted{}\n", impact_class_name(static_cast<ImpactClass>(k)), f.impacts,
-          f.impacts
-              ? fmt::format(", mean speed {:.3f} m/s (sd {:.3f}), restitution {:.3f}{}", f.mean_speed, f.speed_spread,
-                            f.mean_restitution,
-                            s.dissipation_accounted ? fmt::format(", {:.4g} J dissipated", f.mean_dissipated) : "")
-              : "");
+          f.impacts ? fmt::format(", mean speed {:.3f} m/s (sd {:.3f}), restitution {:.3f}{}", f.mean_speed,
+                                  f.speed_spread, f.mean_restitution,
+                                  s.dissipation_accounted ? fmt::format(", {:.4g} J dissipated, {:.3g} grains trapped",
+                                                                        f.mean_dissipated, f.mean_trapped_grains)
+                                                          : "")
+                    : "");
     }
   } else {
     out += "  mean impact speed  none: no impacts counted   [paper: about 4.9 m/s]\n";
@@ -188,10 +190,10 @@ std::string impact_classes_json(const ImpactClassTable& table) {
     const ImpactClassFigures& f = table[c];
     out += fmt::format(
         "{}\"{}\": {{\"counted\": {}, \"mean_speed_m_per_s\": {}, \"speed_sd_m_per_s\": {}, "
-        "\"restitution\": {}, \"mean_dissipated_J\": {}}}",
+        "\"restitution\": {}, \"mean_dissipated_J\": {}, \"mean_trapped_grains\": {}}}",
         c ? ", " : "", impact_class_name(static_cast<ImpactClass>(c)), f.impacts, json_value(f.mean_speed, "{:.6g}"),
         json_value(f.speed_spread, "{:.6g}"), json_value(f.mean_restitution, "{:.6g}"),
-        json_value(f.mean_dissipated, "{:.6g}"));
+        json_value(f.mean_dissipated, "{:.6g}"), json_value(f.mean_trapped_grains, "{:.4g}"));
   }
   return out + "}";
 }
@@ -236,6 +238,7 @@ std::string summary_json(const RunConfig& c, const RunSummary& s) {
        json_value(s.impacts.impacts ? s.impacts.mean_tangential_dissipated : NAN, "{:.6g}")},
       {"mean_impact_powder_dissipated_J",
        json_value(s.impacts.impacts ? s.impacts.mean_powder_dissipated : NAN, "{:.6g}")},
+      {"mean_impact_trapped_grains", json_value(s.impacts.impacts ? s.impacts.mean_trapped_grains : NAN, "{:.4g}")},
       {"impacts_by_class", impact_classes_json(s.impacts.classes)},
       {"ball_ball_impacts_counted", std::to_string(s.impacts.ball_ball_impacts)},
       {"mean_ball_ball_impact_speed_m_per_s",

@@ -47,10 +47,12 @@ void put_summary(ArchiveWriter& out, const RunSummary& s) {
     out.put(std::vector<double>{r.mean, r.median, r.p90, r.p99, r.max, r.variation});
   }
   out.put(i.ball_ball_impacts), out.put(i.ball_ball_mean_speed), out.put(i.mean_tangential_dissipated);
+  out.put(i.mean_trapped_grains);
   for (const ImpactClassFigures& f : i.classes) {
     out.put(f.impacts);
     out.put(std::vector<double>{f.mean_speed, f.speed_spread, f.mean_restitution, f.restitution_spread,
-                                f.mean_dissipated, f.mean_tangential_dissipated, f.mean_powder_dissipated});
+                                f.mean_dissipated, f.mean_tangential_dissipated, f.mean_powder_dissipated,
+                                f.mean_trapped_grains});
   }
   const StressFigures& k = s.stress;
   out.put(std::vector<double>{k.from, k.span, k.events, k.stressed_fraction, k.events_per_grain_per_second,
@@ -99,13 +101,15 @@ RunSummary get_summary(ArchiveReader& in) {
     r.mean = v[0], r.median = v[1], r.p90 = v[2], r.p99 = v[3], r.max = v[4], r.variation = v[5];
   }
   in.get(i.ball_ball_impacts), in.get(i.ball_ball_mean_speed), in.get(i.mean_tangential_dissipated);
+  in.get(i.mean_trapped_grains);
   for (ImpactClassFigures& f : i.classes) {
     in.get(f.impacts);
     std::vector<double> v;
     in.get(v);
-    if (v.size() != 7) throw ArchiveCorrupt("a run summary's impact classes are damaged");
+    if (v.size() != 8) throw ArchiveCorrupt("a run summary's impact classes are damaged");
     f.mean_speed = v[0], f.speed_spread = v[1], f.mean_restitution = v[2], f.restitution_spread = v[3];
     f.mean_dissipated = v[4], f.mean_tangential_dissipated = v[5], f.mean_powder_dissipated = v[6];
+    f.mean_trapped_grains = v[7];
   }
   {
     StressFigures& k = s.stress;

@@ -88,8 +88,8 @@ fs::path record_path(const fs::path& out, const SweepSpec& spec, const std::stri
 }
 
 constexpr const char* record_kind =
-    "millfire sweep run 7";  // 2: sealed (io/sealed_record.hpp); 3: dissipation; 4, 5: impact classes; 6: frame work;
-                             // 7: the frictional parts, the stress events
+    "millfire sweep run 8";  // 2: sealed (io/sealed_record.hpp); 3: dissipation; 4, 5: impact classes; 6: frame work;
+                             // 7: the frictional parts, the stress events; 8: the impacts' trapped grains
 constexpr std::uintmax_t largest_record = 1u << 20;
 
 std::uint64_t run_fingerprint(const RunConfig& config, const RunOptions& options) {
