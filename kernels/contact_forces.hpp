@@ -194,6 +194,22 @@ struct BallReductionBuffer {
         partial("millfire::forces::ball_partial", (particles + chunk - 1) / chunk, balls, (with_torque ? 6 : 3) + 2) {}
   KOKKOS_INLINE_FUNCTION int share_column() const { return static_cast<int>(partial.extent(2)) - 2; }
   KOKKOS_INLINE_FUNCTION int touching_column() const { return static_cast<int>(partial.extent(2)) - 1; }
+  // Chunk c's part of ball b's accounting: its grains' share of their contacts with the ball,
+  // and how many of them touch it.
+  KOKKOS_INLINE_FUNCTION void store_grain_part(int c, int b, double share, int touching) const {
+    partial(c, b, share_column()) = share;
+    partial(c, b, touching_column()) = touching;
+  }
+  // Ball b's parts over the chunks, in chunk order: the shares added to `share`; returns the
+  // grains touching the ball.
+  KOKKOS_INLINE_FUNCTION int add_grain_parts(int b, double& share) const {
+    double touching = 0;
+    for (int c = 0; c < static_cast<int>(partial.extent(0)); ++c) {
+      share += partial(c, b, share_column());
+      touching += partial(c, b, touching_column());
+    }
+    return static_cast<int>(touching);
+  }
 };
 
 namespace detail {
@@ -208,7 +224,7 @@ void ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state, c
   const DissipationShares no_shares = tally.shares(accounting);
   const int n_powder = powder.size(), n_balls = balls.size();
   const int chunks = static_cast<int>(partial.extent(0));
-  const int chunk = buffer.chunk, share_column = buffer.share_column(), touching_column = buffer.touching_column();
+  const int chunk = buffer.chunk;
   const auto grains_touching = tally.grains_touching;
   if (n_balls == 0) return;
   Kokkos::parallel_for(
@@ -230,10 +246,7 @@ void ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state, c
           partial(c, b, 0) = sum.x;
           partial(c, b, 1) = sum.y;
           partial(c, b, 2) = sum.z;
-          if (shares.on) {
-            partial(c, b, share_column) = shares.share[static_cast<int>(BallPartner::grain)];
-            partial(c, b, touching_column) = touching;
-          }
+          if (shares.on) buffer.store_grain_part(c, b, shares.share[static_cast<int>(BallPartner::grain)], touching);
         }
       });
   Kokkos::parallel_for(
@@ -252,14 +265,8 @@ void ball_forces(const ExecSpace& exec, const SystemState<MemorySpace>& state, c
         visit_ball_contacts(model.vial, balls, b, sum);
         Vec3 f = sum.f;
         for (int c = 0; c < chunks; ++c) f = f + Vec3{partial(c, b, 0), partial(c, b, 1), partial(c, b, 2)};
-        if (sum.dissipated.on) {
-          double touching = 0;
-          for (int c = 0; c < chunks; ++c) {
-            sum.dissipated.share[static_cast<int>(BallPartner::grain)] += partial(c, b, share_column);
-            touching += partial(c, b, touching_column);
-          }
-          grains_touching(b) = static_cast<int>(touching);
-        }
+        if (sum.dissipated.on)
+          grains_touching(b) = buffer.add_grain_parts(b, sum.dissipated.share[static_cast<int>(BallPartner::grain)]);
         sum.dissipated.add_to(dissipated, b);
         balls.force(b, 0) = f.x;
         balls.force(b, 1) = f.y;

@@ -426,7 +426,7 @@ void frictional_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace
   const DissipationShares no_shares = tally.shares(advance);
   const int n_powder = powder.size(), n_balls = balls.size();
   const int chunks = static_cast<int>(partial.extent(0));
-  const int chunk = buffer.chunk, share_column = buffer.share_column(), touching_column = buffer.touching_column();
+  const int chunk = buffer.chunk;
   const auto grains_touching = tally.grains_touching;
   const detail::BallSprings<MemorySpace> springs(history);
   if (n_balls == 0) return;
@@ -451,10 +451,7 @@ void frictional_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace
               }
             }
           for (int q = 0; q < 6; ++q) partial(c, b, q) = sum[q];
-          if (no_shares.on) {
-            partial(c, b, share_column) = dissipation;
-            partial(c, b, touching_column) = touching;
-          }
+          if (no_shares.on) buffer.store_grain_part(c, b, dissipation, touching);
         }
       });
   Kokkos::parallel_for(
@@ -477,14 +474,9 @@ void frictional_ball_forces(const ExecSpace& exec, const SystemState<MemorySpace
           f = f + Vec3{partial(c, b, 0), partial(c, b, 1), partial(c, b, 2)};
           torque = torque + Vec3{partial(c, b, 3), partial(c, b, 4), partial(c, b, 5)};
         }
-        if (contacts.dissipated.on) {
-          double touching = 0;
-          for (int c = 0; c < chunks; ++c) {
-            contacts.dissipated.share[static_cast<int>(BallPartner::grain)] += partial(c, b, share_column);
-            touching += partial(c, b, touching_column);
-          }
-          grains_touching(b) = static_cast<int>(touching);
-        }
+        if (contacts.dissipated.on)
+          grains_touching(b) =
+              buffer.add_grain_parts(b, contacts.dissipated.share[static_cast<int>(BallPartner::grain)]);
         contacts.dissipated.add_to(dissipated, b);
         if (contacts.dissipated.on)
           for (int p = 0; p < 2; ++p) frictional(b, p) += contacts.frictional[p];
