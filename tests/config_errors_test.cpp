@@ -160,6 +160,21 @@ const BadConfig bad_configs[] = {
     {"largest_grain_does_not_fit",
      "[powder]\nsize_distribution = \"table\"\ntable_diameters_mm = [0.3, 40]\ntable_number_fractions = [1, 1]\n",
      {"powder.diameter_mm", "40 mm"}},
+    // The heat.
+    {"heat_without_the_grains_heat_capacity",
+     "[thermal]\nenabled = true\n[materials.tic]\nyoungs_modulus_GPa = 400\npoisson_ratio = 0.2\n"
+     "thermal_conductivity_W_per_m_K = 20\n[powder]\nmaterial = \"tic\"\n",
+     {"materials.tic.heat_capacity_J_per_kg_K", "powder.material = \"tic\""}},
+    {"heat_without_the_vials_conductivity",
+     "[thermal]\nenabled = true\n[materials.glass]\nyoungs_modulus_GPa = 70\npoisson_ratio = 0.2\n"
+     "[vial]\nmaterial = \"glass\"\n",
+     {"materials.glass.thermal_conductivity_W_per_m_K", "vial.material"}},
+    {"heat_past_its_time_step",
+     "[thermal]\nenabled = true\n[powder]\ndiameter_mm = 0.01\nmass_g = 3.24e-9\n",
+     {"run.time_step_s = 5e-06", "heat's conduction", "4.06e-07 s"}},
+    {"heat_capacity_out_of_range",
+     "[materials.steel]\nheat_capacity_J_per_kg_K = -5\n",
+     {"materials.steel.heat_capacity_J_per_kg_K"}},
 };
 
 // Soft grains (10 MPa) with Hertz contacts among themselves and with the steel vial.

@@ -146,6 +146,8 @@ void visit_pair(Visitor& v, const std::string& table, PairParams& p) {
 inline constexpr Bound youngs_modulus_range = within(1e-6, 1e4);  // GPa
 // An incompressible solid (nu = 0.5) has no Hertz modulus.
 inline constexpr Bound poisson_ratio_range = half_open(0, 0.5);
+inline constexpr Bound heat_capacity_range = zero_or(1, 1e5);            // J/(kg K)
+inline constexpr Bound thermal_conductivity_range = zero_or(1e-4, 1e4);  // W/(m K)
 
 template <class Visitor>
 void visit_material(Visitor& v, Material& m) {
@@ -154,6 +156,10 @@ void visit_material(Visitor& v, Material& m) {
   if (new_material.required) new_material.when = "for a material that is not built in";
   v.real("youngs_modulus_GPa", m.youngs_modulus, 1e9, youngs_modulus_range, "Young's modulus E (GPa)", new_material);
   v.real("poisson_ratio", m.poisson_ratio, 1, poisson_ratio_range, "Poisson's ratio nu", new_material);
+  v.real("heat_capacity_J_per_kg_K", m.heat_capacity, 1, heat_capacity_range,
+         "specific heat capacity c_p (J/(kg K)), for the heat; 0: not given", left_out_when_off());
+  v.real("thermal_conductivity_W_per_m_K", m.thermal_conductivity, 1, thermal_conductivity_range,
+         "thermal conductivity k (W/(m K)), for the heat; 0: not given", left_out_when_off());
 }
 
 // ---- a ball, [[ball]] ------------------------------------------------------------------
@@ -233,8 +239,8 @@ void visit(Visitor& v, RunConfig& c) {
     v.table(pair_names[p], [&] { visit_pair(v, table, c.contact.pair[p]); });
   }
   v.named_tables("materials",
-                 "elastic constants of a material that vial.material, ball.material or powder.material "
-                 "names (Hertz contacts only)",
+                 "elastic and thermal constants of a material that vial.material, ball.material or "
+                 "powder.material names (Hertz contacts, the heat)",
                  c.materials, [&](Material& m) { visit_material(v, m); });
 
   v.section("neighbors", "Verlet list built through the cell grid");
@@ -268,6 +274,15 @@ void visit(Visitor& v, RunConfig& c) {
                    "dose: the first whose dose reaches critical_dose_J, when it does");
   v.real("critical_dose_J", c.reaction.critical_dose, 1, zero_or(1e-30, 1e6),
          "start = \"dose\": the dose (J) at which a grain ignites");
+
+  v.section("thermal",
+            "heat: the grains' and balls' temperatures and conduction through the contacts (docs/model.md "
+            "section 12)");
+  v.boolean("enabled", c.thermal.enabled,
+            "conduct heat through the contacts (the materials' heat_capacity_J_per_kg_K and "
+            "thermal_conductivity_W_per_m_K); off: a grain's temperature is the reaction's adiabatic map alone");
+  v.real("vial_temperature_K", c.thermal.vial_temperature, 1, within(1, 1e4),
+         "temperature of the vial's walls, held fixed (K)");
 
   v.section("output", "what the run writes");
   v.real("trajectory_interval_ms", c.output.trajectory_interval, 1e-3, within(1e-6, 1e9),

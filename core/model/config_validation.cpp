@@ -9,6 +9,7 @@
 #include "model/config_text.hpp"
 #include "model/contact_durations.hpp"
 #include "model/grain_sizes.hpp"
+#include "model/heat_limits.hpp"
 #include "model/neighbor_reach.hpp"
 #include "model/vial_motion.hpp"
 
@@ -101,6 +102,60 @@ std::vector<std::string> config_warnings(const RunConfig& c) {
                       c.run.time_step, check.contact_duration / 10, check.pair_name()));
   return out;
 }
+
+namespace {
+// The heat's materials (docs/model.md section 12): each body's material gives the constants
+// the heat needs, and the explicit step stays within the conduction's limit.
+const Material& thermal_material(const RunConfig& c, const std::string& name, const std::string& key) {
+  const auto it = c.materials.find(name);
+  if (it == c.materials.end())
+    fail(
+        fmt::format("{} = \"{}\": no such material; thermal.enabled needs its constants, in a [materials.{}] "
+                    "table",
+                    key, name, name));
+  return it->second;
+}
+void require_thermal_constant(double value, const std::string& material, const char* constant, const std::string& key) {
+  if (!(value > 0))
+    fail(
+        fmt::format("materials.{}.{}: thermal.enabled needs it for {} = \"{}\"; give it in [materials.{}] (or "
+                    "thermal.enabled = false)",
+                    material, constant, key, material, material));
+}
+
+void validate_thermal(const RunConfig& c) {
+  if (!c.thermal.enabled) return;
+  const Material& powder = thermal_material(c, c.powder.material, "powder.material");
+  require_thermal_constant(powder.heat_capacity, c.powder.material, "heat_capacity_J_per_kg_K", "powder.material");
+  require_thermal_constant(powder.thermal_conductivity, c.powder.material, "thermal_conductivity_W_per_m_K",
+                           "powder.material");
+  const Material& vial = thermal_material(c, c.vial.material, "vial.material");
+  require_thermal_constant(vial.thermal_conductivity, c.vial.material, "thermal_conductivity_W_per_m_K",
+                           "vial.material");
+  double partner_conductivity = std::max(
+      powder.thermal_conductivity, effective_conductivity(powder.thermal_conductivity, vial.thermal_conductivity));
+  for (size_t i = 0; i < c.balls.size(); ++i) {
+    const std::string key = fmt::format("ball[{}].material", i);
+    const Material& m = thermal_material(c, c.balls[i].material, key);
+    require_thermal_constant(m.heat_capacity, c.balls[i].material, "heat_capacity_J_per_kg_K", key);
+    require_thermal_constant(m.thermal_conductivity, c.balls[i].material, "thermal_conductivity_W_per_m_K", key);
+    partner_conductivity =
+        std::max(partner_conductivity, effective_conductivity(powder.thermal_conductivity, m.thermal_conductivity));
+  }
+  if (c.powder.count == 0) return;
+  // The smallest grain's explicit update (model/heat_limits.hpp).
+  const double a = 0.5 * grain_size_range(c.powder).smallest;
+  const double limit =
+      conduction_time_step_limit(a, grain_density(c.powder), powder.heat_capacity, partner_conductivity);
+  if (c.run.time_step > limit * (1 + 1e-9))
+    fail(
+        fmt::format("run.time_step_s = {:g}: too large for the heat's conduction (the smallest grain, {:g} mm, "
+                    "could exchange more heat in a step than takes it to its partners' temperature); dt must be <= "
+                    "m c_p / (2 Z k_eff a) = {:.3g} s: lower time_step_s, or thermal.enabled = false",
+                    c.run.time_step, 2 * a * 1e3, limit));
+}
+
+}  // namespace
 
 void validate(const RunConfig& c) {
   if (c.motion.model == "table") make_vial_motion(c.motion);  // the table read and checked, as a run reads it
@@ -230,6 +285,7 @@ void validate(const RunConfig& c) {
           "output.dissipation_interval_ms = 0: start = \"dose\" needs the dissipation accounted; set it > 0 (or "
           "another reaction.start)");
   }
+  validate_thermal(c);
   if (c.render.end_time <= c.render.start_time) fail("render.end_time_s: must be after render.start_time_s");
 }
 

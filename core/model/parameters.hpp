@@ -21,15 +21,21 @@ struct VialParams {
   std::string material = "steel";  // for Hertz contacts (docs/model.md section 4)
 };
 
-// Elastic constants of a named material, for Hertz contacts.
+// Elastic constants of a named material, for Hertz contacts, and its thermal constants, for
+// the heat (docs/model.md section 12); 0: not given.
 struct Material {
-  double youngs_modulus = 0;  // E, Pa
-  double poisson_ratio = 0;   // nu
+  double youngs_modulus = 0;        // E, Pa
+  double poisson_ratio = 0;         // nu
+  double heat_capacity = 0;         // c_p, J/(kg K)
+  double thermal_conductivity = 0;  // k, W/(m K)
 };
 
-// The materials every config knows; [materials.NAME] adds to them or replaces one.
+// The materials every config knows; [materials.NAME] adds to them or replaces one. Room-
+// temperature handbook values: bearing steel (AISI 52100, the SPEX balls' and vials'),
+// fused quartz, titanium (the paper's powder is Ti + C).
 inline std::map<std::string, Material> builtin_materials() {
-  return {{"steel", {200e9, 0.30}}, {"quartz", {72e9, 0.17}}, {"titanium", {116e9, 0.32}}};
+  return {
+      {"steel", {200e9, 0.30, 475, 46.6}}, {"quartz", {72e9, 0.17, 740, 1.38}}, {"titanium", {116e9, 0.32, 523, 21.9}}};
 }
 
 // docs/model.md section 2. The SPEX 8000 trajectory is not in the paper: R, psi0 (through the
@@ -172,6 +178,13 @@ struct ReactionParams {
   double critical_dose = 0;  // J: start = dose ignites the first grain whose dose reaches it
 };
 
+// Heat (docs/model.md section 12): off, every grain's temperature is the reaction's adiabatic
+// map alone.
+struct ThermalParams {
+  bool enabled = false;
+  double vial_temperature = 298;  // K: the vial's walls, held fixed
+};
+
 struct OutputParams {
   double trajectory_interval = 1e-4;    // s between trajectory rows
   double snapshot_interval = 10e-3;     // s between particle snapshots (VTP); 0 = none
@@ -202,6 +215,7 @@ struct RunConfig {
   NeighborParams neighbors;
   SettlingParams settling;
   ReactionParams reaction;
+  ThermalParams thermal;
   OutputParams output;
   RenderParams render;
   std::map<std::string, Material> materials = builtin_materials();
