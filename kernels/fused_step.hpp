@@ -182,6 +182,7 @@ struct EndOfStep {
   bool powder_kick = true;       // false: left to the next begin_step (can_defer_powder_kick only)
   bool track_hits = false;       // the ball's hardest hit per grain (StepSystem::hardest_hit)
   bool spread_ignition = false;  // the ignition stage's spread (kernels/step.hpp)
+  bool heat = false;             // conduct heat, where the system carries it (kernels/heat_conduction.hpp)
   ReactionModel model;
   VialGeometry vial;
 };

@@ -8,8 +8,11 @@
 //                 (with friction, the contacts' springs follow it: kernels/contact_history.hpp)
 //   forces        Eq. (1) on every contact: grain-grain, grain-ball, ball-wall, grain-wall;
 //                 with friction, the tangential forces and torques (kernels/frictional_forces.hpp)
+//   heat          with the heat on, each body's conducted flow at the new overlaps and the
+//                 temperatures at t (kernels/heat_conduction.hpp)
 //   closing_kick  v(t+dt) = v(t+dt/2) + dt/2 a(t+dt), Coriolis at v(t+dt); with it Eq. (2)
-//                 for the burning grains at t + dt; with friction, the spins' closing kick
+//                 for the burning grains at t + dt; with friction, the spins' closing kick;
+//                 with the heat on, then every body's temperature at t + dt
 //   impacts       the balls' contacts with the walls and with each other opened and
 //                 closed at t + dt
 //   ignition      the grains within reach of a hot one ignited (every few steps), and the
@@ -34,6 +37,7 @@
 #include "dissipation.hpp"
 #include "frictional_forces.hpp"
 #include "fused_step.hpp"
+#include "heat_conduction.hpp"
 #include "neighbor_list.hpp"
 #include "reaction.hpp"
 #include "spin.hpp"
@@ -71,6 +75,7 @@ struct StepSystem {
   DeferredPowderKick<MemorySpace> deferred_kick;   // the last step's powder kick, if it left it
   DissipationTally<MemorySpace> dissipation;       // each body's dissipated energy, while accounted (else off)
   FrameWork<MemorySpace> frame_work;               // the vial's work on each body, while accounted (else off)
+  ThermalState<MemorySpace> thermal;               // the bodies' temperatures, with the heat on (else off)
 };
 
 // With friction or rolling resistance in some pair law, the bodies get spins and torques and
@@ -149,8 +154,11 @@ void verlet_step(const ExecSpace& exec, StepSystem<MemorySpace>& s, const FrameT
   }
   hooks.done(StepStage::neighbours);
   compute_forces(exec, s, HistoryUpdate::advance, s.deferred_kick.partners());
+  const bool heat = end.heat && s.thermal.on();
+  if (heat) conduct_heat(exec, s.state, s.neighbors.rows(), s.model.vial, s.thermal);
   hooks.done(StepStage::forces);
   Form::closing_kick(exec, s, next, dt, end);
+  if (heat) warm_bodies(exec, s.state, s.thermal, end.model, dt);
   // Those between balls after every ball's kick: they read two balls' velocities.
   if (end.impacts) record_ball_ball_impacts(exec, s.state.balls, s.impacts, end.time);
   hooks.done(StepStage::closing_kick);

@@ -29,7 +29,8 @@ set(kokkos_sources
   stress_events_test.cpp
   backend_equivalence_test.cpp
   config_errors_test.cpp
-  reaction_test.cpp)
+  reaction_test.cpp
+  heat_conduction_test.cpp)
 set(host_sources
   test_main.cpp
   grain_sizes_test.cpp
@@ -67,7 +68,7 @@ if(MILLFIRE_TEST_UNITY)
                               PROPERTIES UNITY_GROUP energies)
   set_source_files_properties(reaction_test.cpp spatial_order_test.cpp neighbor_list_test.cpp
                               run_pair_completeness_test.cpp strongest_hit_test.cpp impact_recorder_test.cpp
-                              stress_events_test.cpp
+                              stress_events_test.cpp heat_conduction_test.cpp
                               PROPERTIES UNITY_GROUP lists_and_events)
   set_source_files_properties(run_divergence_test.cpp engine_checkpoint_test.cpp moving_frame_test.cpp
                               kick_forms_test.cpp backend_equivalence_test.cpp config_errors_test.cpp

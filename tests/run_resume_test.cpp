@@ -29,6 +29,11 @@ std::vector<std::string> run_arguments(const std::string& backend, const fs::pat
                                 "--out",     out.string(),
                                 "--set",     "output.checkpoint_interval_s=0.01",
                                 "--set",     "output.progress_interval_s=0.05"};
+  // The heat's temperatures are engine state too: a hot vial moves them.
+  for (const char* s : {"thermal.enabled=true", "thermal.vial_temperature_K=800"}) {
+    a.push_back("--set");
+    a.push_back(s);
+  }
   if (footage_available())
     for (const char* s :
          {"render.enabled=true", "render.movies=true", "render.start_time_s=0.005", "render.end_time_s=0.095",

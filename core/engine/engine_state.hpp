@@ -60,6 +60,9 @@ void visit_state_fields(System& s, Ids& original_id, Visitor&& visitor) {
   // The vial's work on each body, while accounted (kernels/frame_work.hpp).
   visitor("powder.frame_work", s.frame_work.powder, grain);
   visitor("balls.frame_work", s.frame_work.balls, ball);
+  // The bodies' temperatures, with the heat on (kernels/heat_conduction.hpp).
+  visitor("powder.temperature_rise", s.thermal.powder_rise, grain);
+  visitor("balls.temperature", s.thermal.balls_temperature, ball);
   // The balls' contacts open at the step, by (ball, wall or other ball): kernels/ball_impacts.hpp.
   visitor("impacts.in_contact", s.impacts.in_contact, ball);
   visitor("impacts.time_in", s.impacts.time_in, ball);

@@ -19,6 +19,16 @@ ReactionModel reaction_model_from(const ReactionParams& p) {
   return m;
 }
 
+ThermalModel thermal_model_from(const RunConfig& c) {
+  ThermalModel m;
+  const Material& powder = c.materials.at(c.powder.material);
+  m.powder_conductivity = powder.thermal_conductivity;
+  m.powder_heat_capacity = powder.heat_capacity;
+  m.vial_conductivity = c.materials.at(c.vial.material).thermal_conductivity;
+  m.vial_temperature = c.thermal.vial_temperature;
+  return m;
+}
+
 std::vector<std::string> available_backends() {
   std::vector<std::string> names;
 #ifdef KOKKOS_ENABLE_CUDA

@@ -19,6 +19,8 @@
 namespace millfire {
 
 ReactionModel reaction_model_from(const ReactionParams& p);
+// The heat's constants (the config validated with thermal.enabled: every material known).
+ThermalModel thermal_model_from(const RunConfig& config);
 
 // Whether the steps of this space may run on one thread, through Kokkos' Serial backend on
 // the same host memory (engine/thread_governor.hpp).

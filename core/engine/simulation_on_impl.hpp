@@ -48,6 +48,18 @@ SimulationOn<ExecSpace, Form>::SimulationOn(const RunConfig& config, ExecSpace e
     sys_.frame_work = FrameWork<memory_space>(n, nb);
   }
   sys_.impacts = ImpactRecorder<memory_space>(nb, 4096, sys_.dissipation);
+  if (config.thermal.enabled) {
+    sys_.thermal = ThermalState<memory_space>(n, nb, thermal_model_from(config), config.reaction.initial_temperature);
+    const auto k = Kokkos::create_mirror_view(sys_.thermal.balls_conductivity);
+    const auto c_p = Kokkos::create_mirror_view(sys_.thermal.balls_heat_capacity);
+    for (int b = 0; b < nb; ++b) {
+      const Material& m = config.materials.at(config.balls[b].material);
+      k(b) = m.thermal_conductivity;
+      c_p(b) = m.heat_capacity;
+    }
+    Kokkos::deep_copy(sys_.thermal.balls_conductivity, k);
+    Kokkos::deep_copy(sys_.thermal.balls_heat_capacity, c_p);
+  }
   frame_now_ = frame_terms(motion_->at(0));
   speed_limit_ = speed_limit_of(*motion_, config.vial);
   build_neighbors();
@@ -174,6 +186,7 @@ HostState SimulationOn<ExecSpace, Form>::copy_state(StateParts parts) const {
     want("balls.radius", h.ball_radius);
     want("powder.ignition_time", h.ignition_time);
     want("powder.temperature", h.temperature);
+    want("balls.temperature", h.ball_temperature);
   }
   if (parts == StateParts::bodies_and_velocities) {
     want("powder.velocity", h.powder_velocity);
@@ -374,6 +387,7 @@ void SimulationOn<ExecSpace, Form>::one_step(const Exec& exec, bool defer_powder
   end.powder_kick = !defer_powder_kick;
   end.track_hits = tracking_hits_;
   end.spread_ignition = reaction_active_ && (step_ + 1) % config_.reaction.check_interval_steps == 0;
+  end.heat = config_.thermal.enabled;
   advance(exec, frame_now_, next, end);
   frame_now_ = next;
   ++step_;

@@ -37,7 +37,8 @@ void write_vtp_snapshot(const std::filesystem::path& path, const HostState& s) {
   for (size_t b = 0; b < nb; ++b) append(fmt::format("{:.9g}\n", s.ball_radius[b]));
   append("</DataArray>\n<DataArray type=\"Float64\" Name=\"temperature\" format=\"ascii\">\n");
   for (size_t i = 0; i < np; ++i) append(fmt::format("{:.9g}\n", s.temperature[i]));
-  for (size_t b = 0; b < nb; ++b) append("298\n");
+  for (size_t b = 0; b < nb; ++b)
+    append(s.ball_temperature.size() == nb ? fmt::format("{:.9g}\n", s.ball_temperature[b]) : std::string("298\n"));
   append("</DataArray>\n<DataArray type=\"Float64\" Name=\"ignition_time\" format=\"ascii\">\n");
   for (size_t i = 0; i < np; ++i) append(fmt::format("{:.9g}\n", s.ignition_time[i]));
   for (size_t b = 0; b < nb; ++b) append("-1\n");

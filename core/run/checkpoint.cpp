@@ -20,9 +20,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int checkpoint_format = 10;  // 4: sealed (io/sealed_record.hpp); 5: the engine's fields by name; 6:
+constexpr int checkpoint_format = 11;  // 4: sealed (io/sealed_record.hpp); 5: the engine's fields by name; 6:
                                        // dissipation; 7: its frictional part; 8: the frame work; 9: the grains'
-                                       // frictional parts and stress events; 10: the impacts' trapped grains
+                                       // frictional parts and stress events; 10: the impacts' trapped grains;
+                                       // 11: the bodies' temperatures with the heat
 constexpr std::uintmax_t largest_checkpoint = std::uintmax_t{64} << 30;
 constexpr const char* magic = "millfire checkpoint";
 

@@ -168,10 +168,11 @@ std::vector<SweepRow> run_sweep(const std::string& text, const std::string& sour
   std::vector<WorkItem> items;
   for (auto seed : spec.seeds) {
     const RunConfig base = config_of(seed, nullptr);
-    // (Not with the dose start: its first ignition may come before t_ign0.)
-    bool share_relaxation = base.reaction.enabled && spec.parameter.rfind("reaction.", 0) == 0 &&
-                            spec.parameter != "reaction.enabled" && base.reaction.ignition_start_time > 0 &&
-                            base.reaction.start != IgnitionStart::dose;
+    // (Not with the dose start: its first ignition may come before t_ign0. Not with the heat:
+    // the bodies' temperatures before t_ign0 follow reaction.initial_temperature_K.)
+    bool share_relaxation = base.reaction.enabled && !base.thermal.enabled &&
+                            spec.parameter.rfind("reaction.", 0) == 0 && spec.parameter != "reaction.enabled" &&
+                            base.reaction.ignition_start_time > 0 && base.reaction.start != IgnitionStart::dose;
     for (size_t v = 0; share_relaxation && v < values.size(); ++v) {
       const RunConfig c = config_of(seed, &values[v]);
       share_relaxation = c.reaction.start == base.reaction.start &&

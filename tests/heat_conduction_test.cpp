@@ -1,0 +1,184 @@
+// Heat conduction through the contacts (docs/model.md section 12): H = 2 k_eff sqrt(R* delta),
+// the explicit update T += dt sum_j H_ij (T_j - T_i) / (m_i c_p), on bodies held in place.
+//   two grains in contact relax to their heat-capacity-weighted mean, their difference by
+//   the factor 1 - dt H (1/C_1 + 1/C_2) a step, towards exp(-H (1/C_1 + 1/C_2) t) as dt -> 0;
+//   a grain on the vial's base relaxes to the vial's temperature at H_w / C;
+//   a grain on a ball: the heat one loses the other gains, to round-off;
+//   a line of touching grains carries a front as the same chain computed on the host does;
+//   Serial and OpenMP give the same bits.
+#include "kernels/heat_conduction.hpp"
+
+#include <cmath>
+#include <vector>
+
+#include "engine/simulation_on.hpp"  // reaction_model_from
+#include "test_contact_laws.hpp"
+#include "test_support.hpp"
+
+namespace millfire::test {
+namespace {
+
+constexpr double grain_radius = 0.15e-3, grain_mass = 6.4e-11;  // a titanium grain of 0.3 mm
+constexpr double k_titanium = 21.9, c_titanium = 523, k_steel = 46.6, c_steel = 475;
+constexpr double initial = 298;  // T0 of the reaction's map, K
+const VialGeometry vial{10e-3, 20e-3};
+
+ThermalModel titanium_in_steel() {
+  ThermalModel m;
+  m.powder_conductivity = k_titanium;
+  m.powder_heat_capacity = c_titanium;
+  m.vial_conductivity = k_steel;
+  m.vial_temperature = initial;
+  return m;
+}
+
+// Bodies held where they are given, their temperatures set, the heat's two stages stepped.
+template <class ExecSpace>
+struct HeldBodies {
+  using memory_space = typename ExecSpace::memory_space;
+  KernelSystem<ExecSpace> sys;
+  ThermalState<memory_space> thermal;
+  ReactionModel reaction = reaction_model_from(ReactionParams{});
+
+  HeldBodies(const std::vector<BodySpec>& powder, const std::vector<BodySpec>& balls, double dt)
+      : sys(powder, balls, vial, hertz_laws(0.9), dt, 2 * grain_radius, 0.1e-3),
+        thermal(static_cast<int>(powder.size()), static_cast<int>(balls.size()), titanium_in_steel(), initial) {
+    Kokkos::deep_copy(thermal.balls_conductivity, k_steel);
+    Kokkos::deep_copy(thermal.balls_heat_capacity, c_steel);
+  }
+  void set_grain(int i, double temperature) {
+    Kokkos::deep_copy(Kokkos::subview(sys.state.reaction.temperature, i), temperature);
+    Kokkos::deep_copy(Kokkos::subview(thermal.powder_rise, i), temperature - initial);
+  }
+  void set_ball(int b, double temperature) {
+    Kokkos::deep_copy(Kokkos::subview(thermal.balls_temperature, b), temperature);
+  }
+  void steps(int count) {
+    for (int s = 0; s < count; ++s) {
+      conduct_heat(sys.exec, sys.state, sys.neighbors.rows(), sys.model.vial, thermal);
+      warm_bodies(sys.exec, sys.state, thermal, reaction, sys.dt);
+    }
+  }
+  std::vector<double> grains() const { return host_values(sys.state.reaction.temperature); }
+  std::vector<double> balls() const { return host_values(thermal.balls_temperature); }
+};
+
+BodySpec grain_at(double x, double y = 0, double z = 0) { return {{x, y, z}, {}, grain_radius, grain_mass}; }
+
+// H of two spheres at overlap delta, and of a sphere on a plane.
+double sphere_conductance(double k1, double k2, double a1, double a2, double delta) {
+  return 2 * (2 * k1 * k2 / (k1 + k2)) * std::sqrt(a1 * a2 / (a1 + a2) * delta);
+}
+
+template <class ExecSpace>
+class HeatConduction : public ::testing::Test {};
+TYPED_TEST_SUITE(HeatConduction, Backends);
+
+TYPED_TEST(HeatConduction, TwoGrainsInContactRelaxToTheirMeanAtTheAnalyticRate) {
+  const double delta = 1e-6, t_end = 200e-6;
+  const double h = sphere_conductance(k_titanium, k_titanium, grain_radius, grain_radius, delta);
+  const double capacity = grain_mass * c_titanium, rate = 2 * h / capacity;
+  const double t1 = 1000, t2 = 300, mean = 0.5 * (t1 + t2);
+  std::vector<double> deviation;  // from the exponential, at each dt
+  for (double dt : {1e-6, 0.5e-6}) {
+    HeldBodies<TypeParam> b({grain_at(0), grain_at(2 * grain_radius - delta)}, {}, dt);
+    b.set_grain(0, t1);
+    b.set_grain(1, t2);
+    const int n = static_cast<int>(std::lround(t_end / dt));
+    b.steps(n);
+    const auto t = b.grains();
+    // The mean is kept to round-off; the difference shrinks by the explicit factor a step.
+    EXPECT_NEAR(0.5 * (t[0] + t[1]), mean, 1e-12 * mean);
+    const double explicit_difference = (t1 - t2) * std::pow(1 - dt * rate, n);
+    EXPECT_NEAR(t[0] - t[1], explicit_difference, 1e-11 * (t1 - t2));
+    deviation.push_back(std::fabs((t[0] - t[1]) - (t1 - t2) * std::exp(-rate * t_end)));
+  }
+  // The explicit update converges to the exponential at first order in dt.
+  EXPECT_GT(deviation[0], 0);
+  EXPECT_NEAR(deviation[0] / deviation[1], 2.0, 0.05);
+}
+
+TYPED_TEST(HeatConduction, AGrainOnTheBaseRelaxesToTheVialsTemperature) {
+  const double delta = 2e-6, dt = 1e-6;
+  HeldBodies<TypeParam> b({grain_at(-vial.half_length + grain_radius - delta)}, {}, dt);
+  b.set_grain(0, 1500);
+  b.steps(300);
+  // On a plane R* = a; k_eff of titanium and steel in series.
+  const double h = 2 * (2 * k_titanium * k_steel / (k_titanium + k_steel)) * std::sqrt(grain_radius * delta);
+  const double expected = initial + (1500 - initial) * std::pow(1 - dt * h / (grain_mass * c_titanium), 300);
+  EXPECT_NEAR(b.grains()[0], expected, 1e-10 * 1500);
+  EXPECT_LT(b.grains()[0], 1500 - 100);  // it has cooled, not stood still
+  // A grain clear of every wall and grain keeps its temperature exactly.
+  HeldBodies<TypeParam> alone({grain_at(0)}, {}, dt);
+  alone.set_grain(0, 1500);
+  alone.steps(10);
+  EXPECT_EQ(alone.grains()[0], 1500);
+}
+
+TYPED_TEST(HeatConduction, WhatAGrainLosesToABallTheBallGains) {
+  const double ball_radius = 6.2e-3, ball_mass = 8e-3, delta = 1e-6, dt = 1e-6;
+  const BodySpec ball{{0, 0, 0}, {}, ball_radius, ball_mass};
+  HeldBodies<TypeParam> b({grain_at(ball_radius + grain_radius - delta), grain_at(0, 5e-3 + 0.5e-3, 5e-3)}, {ball}, dt);
+  b.set_grain(0, 2000);
+  b.set_ball(0, 400);
+  b.steps(100);
+  const auto g = b.grains();
+  const auto t = b.balls();
+  const double grain_capacity = grain_mass * c_titanium, ball_capacity = ball_mass * c_steel;
+  const double lost = grain_capacity * (2000 - g[0]), gained = ball_capacity * (t[0] - 400);
+  EXPECT_GT(lost, 0);
+  // To the round-off of the ball's temperature (400 K held to 1e-13 K, against a rise of 1e-5 K).
+  EXPECT_NEAR(gained, lost, 1e-6 * lost);
+  const double h = sphere_conductance(k_titanium, k_steel, grain_radius, ball_radius, delta);
+  EXPECT_NEAR(g[0] - t[0], 1600 * std::pow(1 - dt * h * (1 / grain_capacity + 1 / ball_capacity), 100), 1e-9 * 1600);
+  EXPECT_EQ(g[1], initial);  // the grain touching nothing
+}
+
+// Grains on a line along y, each overlapping the next by delta; the first held hot by its
+// own start, the front computed on the host by the same explicit chain.
+template <class ExecSpace>
+std::vector<double> front_along_a_line(int grains, int steps, double dt, double delta) {
+  std::vector<BodySpec> line;
+  for (int i = 0; i < grains; ++i) line.push_back(grain_at(0, -5e-3 + i * (2 * grain_radius - delta)));
+  HeldBodies<ExecSpace> b(line, {}, dt);
+  b.set_grain(0, 2000);
+  b.steps(steps);
+  return b.grains();
+}
+
+TYPED_TEST(HeatConduction, ALineOfGrainsCarriesTheFrontTheExplicitChainGives) {
+  const int grains = 20, steps = 400;
+  const double dt = 1e-6, delta = 1e-6;
+  const auto t = front_along_a_line<TypeParam>(grains, steps, dt, delta);
+  const double h = sphere_conductance(k_titanium, k_titanium, grain_radius, grain_radius, delta);
+  const double capacity = grain_mass * c_titanium;
+  std::vector<double> host(grains, initial);
+  host[0] = 2000;
+  for (int s = 0; s < steps; ++s) {
+    std::vector<double> next = host;
+    for (int i = 0; i < grains; ++i) {
+      double flow = 0;
+      if (i > 0) flow += h * (host[i - 1] - host[i]);
+      if (i + 1 < grains) flow += h * (host[i + 1] - host[i]);
+      next[i] = host[i] + dt * flow / capacity;
+    }
+    host = next;
+  }
+  for (int i = 0; i < grains; ++i) EXPECT_NEAR(t[i], host[i], 1e-9 * 2000) << "grain " << i;
+  EXPECT_GT(t[5], initial + 1);  // the front has travelled
+  double heat = 0;
+  for (double x : t) heat += x - initial;
+  EXPECT_NEAR(heat, 2000 - initial, 1e-10 * 2000);
+}
+
+#if defined(KOKKOS_ENABLE_OPENMP) && defined(KOKKOS_ENABLE_SERIAL)
+TEST(HeatConductionBackends, SerialAndOpenMPGiveTheSameBits) {
+  const auto serial = front_along_a_line<Kokkos::Serial>(40, 300, 1e-6, 2e-6);
+  const auto openmp = front_along_a_line<Kokkos::OpenMP>(40, 300, 1e-6, 2e-6);
+  ASSERT_EQ(serial.size(), openmp.size());
+  for (size_t i = 0; i < serial.size(); ++i) EXPECT_EQ(serial[i], openmp[i]) << "grain " << i;
+}
+#endif
+
+}  // namespace
+}  // namespace millfire::test
