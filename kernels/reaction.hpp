@@ -25,6 +25,7 @@ struct ReactionModel {
   double maximum_temperature = 0;   // T_max, K
   double ignition_temperature = 0;  // T_ig, K
   double ignition_distance = 0;     // d_ig, m (centre distance)
+  bool thermal_spread = false;      // a grain ignites at its own T >= T_ig (the heat's), not by distance
 
   KOKKOS_INLINE_FUNCTION double conversion(double time_since_ignition) const {
     if (time_since_ignition <= 0) return 0.0;
@@ -54,7 +55,9 @@ void advance_kinetics(const ExecSpace& exec, const ReactionViews<MemorySpace>& r
       KOKKOS_LAMBDA(int i) { kinetics_of(reaction, model, time, i); });
 }
 
-// Ignites, at time t, every unreacted particle within d_ig of a particle at T >= T_ig.
+// Ignites, at time t, every unreacted particle within d_ig of a particle at T >= T_ig; with
+// the thermal spread, every unreacted particle at T >= T_ig itself (the heat's temperature,
+// kernels/heat_conduction.hpp).
 template <class ExecSpace, class MemorySpace, class PositionView>
 void spread_ignition(const ExecSpace& exec, const ReactionViews<MemorySpace>& reaction,
                      const NeighborList<MemorySpace>& neighbors, const PositionView& position,
@@ -64,9 +67,14 @@ void spread_ignition(const ExecSpace& exec, const ReactionViews<MemorySpace>& re
   const auto list = neighbors.rows();
   const double reach_sq = model.ignition_distance * model.ignition_distance;
   const double ignition_temperature = model.ignition_temperature;
+  const bool by_own_temperature = model.thermal_spread;
   Kokkos::parallel_for(
       "millfire::reaction::ignite", light_policy(exec, ignition_time.extent(0)), KOKKOS_LAMBDA(int i) {
         if (ignition_time(i) >= 0) return;
+        if (by_own_temperature) {
+          if (temperature(i) >= ignition_temperature) ignition_time(i) = time;
+          return;
+        }
         for (int k = 0; k < list.size(i); ++k) {
           const int j = list(i, k);
           if (temperature(j) < ignition_temperature) continue;

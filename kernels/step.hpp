@@ -158,7 +158,7 @@ void verlet_step(const ExecSpace& exec, StepSystem<MemorySpace>& s, const FrameT
   if (heat) conduct_heat(exec, s.state, s.neighbors.rows(), s.model.vial, s.thermal);
   hooks.done(StepStage::forces);
   Form::closing_kick(exec, s, next, dt, end);
-  if (heat) warm_bodies(exec, s.state, s.thermal, end.model, dt);
+  if (heat) warm_bodies(exec, s.state, s.thermal, end.model, s.dissipation, dt);
   // Those between balls after every ball's kick: they read two balls' velocities.
   if (end.impacts) record_ball_ball_impacts(exec, s.state.balls, s.impacts, end.time);
   hooks.done(StepStage::closing_kick);

@@ -29,6 +29,7 @@ ThermalModel titanium_in_steel() {
   m.powder_heat_capacity = c_titanium;
   m.vial_conductivity = k_steel;
   m.vial_temperature = initial;
+  m.initial_temperature = initial;
   return m;
 }
 
@@ -40,9 +41,10 @@ struct HeldBodies {
   ThermalState<memory_space> thermal;
   ReactionModel reaction = reaction_model_from(ReactionParams{});
 
-  HeldBodies(const std::vector<BodySpec>& powder, const std::vector<BodySpec>& balls, double dt)
+  HeldBodies(const std::vector<BodySpec>& powder, const std::vector<BodySpec>& balls, double dt,
+             const ThermalModel& model = titanium_in_steel())
       : sys(powder, balls, vial, hertz_laws(0.9), dt, 2 * grain_radius, 0.1e-3),
-        thermal(static_cast<int>(powder.size()), static_cast<int>(balls.size()), titanium_in_steel(), initial) {
+        thermal(static_cast<int>(powder.size()), static_cast<int>(balls.size()), model) {
     Kokkos::deep_copy(thermal.balls_conductivity, k_steel);
     Kokkos::deep_copy(thermal.balls_heat_capacity, c_steel);
   }
@@ -52,15 +54,17 @@ struct HeldBodies {
   }
   void set_ball(int b, double temperature) {
     Kokkos::deep_copy(Kokkos::subview(thermal.balls_temperature, b), temperature);
+    Kokkos::deep_copy(Kokkos::subview(thermal.balls_rise, b), temperature - initial);
   }
   void steps(int count) {
     for (int s = 0; s < count; ++s) {
       conduct_heat(sys.exec, sys.state, sys.neighbors.rows(), sys.model.vial, thermal);
-      warm_bodies(sys.exec, sys.state, thermal, reaction, sys.dt);
+      warm_bodies(sys.exec, sys.state, thermal, reaction, sys.dissipation, sys.dt);
     }
   }
   std::vector<double> grains() const { return host_values(sys.state.reaction.temperature); }
   std::vector<double> balls() const { return host_values(thermal.balls_temperature); }
+  double vial_temperature() const { return host_values(thermal.vial)[1]; }
 };
 
 BodySpec grain_at(double x, double y = 0, double z = 0) { return {{x, y, z}, {}, grain_radius, grain_mass}; }
@@ -169,6 +173,80 @@ TYPED_TEST(HeatConduction, ALineOfGrainsCarriesTheFrontTheExplicitChainGives) {
   double heat = 0;
   for (double x : t) heat += x - initial;
   EXPECT_NEAR(heat, 2000 - initial, 1e-10 * 2000);
+}
+
+TYPED_TEST(HeatConduction, ACollisionsDissipatedEnergyHeatsItsTwoGrainsHalfEach) {
+  // Two of the paper's grains (0.6 mm, 0.7 mg) meet head-on at 1 m/s in a vial far away.
+  const double a = 0.3e-3, m = 7e-7, dt = 1e-7;
+  const VialGeometry far{50e-3, 100e-3};
+  KernelSystem<TypeParam> sys({{{-a - 1e-6, 0, 0}, {0.5, 0, 0}, a, m}, {{a + 1e-6, 0, 0}, {-0.5, 0, 0}, a, m}}, {}, far,
+                              hertz_laws(0.5), dt, 2 * a, 0.1e-3);
+  ThermalModel heat = titanium_in_steel();
+  heat.dissipation_heats = true;
+  sys.thermal = ThermalState<typename TypeParam::memory_space>(2, 0, heat);
+  sys.account_dissipation();
+  const FrameTerms rest{};
+  for (int s = 0; s < 4000; ++s) sys.step(rest);
+  const auto v = host_rows(sys.state.powder.velocity);
+  ASSERT_LT(v[0][0], 0) << "the grains have not parted";
+  const DissipationTotals d = sys.dissipated();
+  const double dissipated = d.grains[0] + d.grains[1] + d.grains[2];
+  const auto t = host_values(sys.state.reaction.temperature);
+  const double capacity = m * c_titanium;
+  EXPECT_GT(dissipated, 1e-9);
+  // Half each (the same bits: the same contact's halves), all of it in the grains' heat.
+  EXPECT_EQ(t[0], t[1]);
+  EXPECT_NEAR(capacity * ((t[0] - initial) + (t[1] - initial)), dissipated, 1e-9 * dissipated);
+  // A restitution of 0.5 takes 3/4 of the relative motion's 1/2 m* v^2.
+  EXPECT_NEAR(dissipated, 0.75 * 0.5 * (m / 2) * 1.0, 0.05 * dissipated);
+}
+
+TYPED_TEST(HeatConduction, ALumpedVialTakesWhatItsWallsConductToRoundOff) {
+  // A grain on the base at 1500 K, one on the side at 298 K, a 2 mm steel ball on the base
+  // at 500 K; the vial a lumped body of 1e-4 J/K at 298 K.
+  const double delta = 1e-6, dt = 1e-6, ball_radius = 1e-3, ball_mass = 3.27e-5, vial_capacity = 1e-4;
+  ThermalModel model = titanium_in_steel();
+  model.vial_heat_capacity = vial_capacity;
+  const BodySpec ball{{-vial.half_length + ball_radius - delta, 3e-3, 0}, {}, ball_radius, ball_mass};
+  HeldBodies<TypeParam> b(
+      {grain_at(-vial.half_length + grain_radius - delta), grain_at(0, vial.radius - grain_radius + delta)}, {ball}, dt,
+      model);
+  b.set_grain(0, 1500);
+  b.set_grain(1, initial);
+  b.set_ball(0, 500);
+  const double grain_capacity = grain_mass * c_titanium, ball_capacity = ball_mass * c_steel;
+  auto heat = [&] {
+    const auto g = b.grains();
+    return grain_capacity * ((g[0] - initial) + (g[1] - initial)) + ball_capacity * (b.balls()[0] - initial) +
+           vial_capacity * (b.vial_temperature() - initial);
+  };
+  const double before = heat();
+  b.steps(200);
+  EXPECT_GT(b.vial_temperature(), initial + 0.5);  // the vial has warmed
+  EXPECT_GT(b.grains()[1], initial);               // and warms the grain on its side
+  const double exchanged = vial_capacity * (b.vial_temperature() - initial);
+  EXPECT_NEAR(heat(), before, 1e-9 * exchanged);
+}
+
+TYPED_TEST(HeatConduction, TheThermalSpreadIgnitesAGrainAtItsOwnTemperatureAlone) {
+  // Grain 0 burns at 2100 K; grain 1 touches it at 1990 K, below T_ig = 1993 K; grain 2,
+  // far from both, is at 1995 K.
+  auto ignited = [](bool thermal_spread) {
+    HeldBodies<TypeParam> b({grain_at(0), grain_at(2 * grain_radius - 1e-6), grain_at(0, 5e-3)}, {}, 1e-6);
+    b.set_grain(0, 2100);
+    b.set_grain(1, 1990);
+    b.set_grain(2, 1995);
+    Kokkos::deep_copy(Kokkos::subview(b.sys.state.reaction.ignition_time, 0), 0.1);
+    ReactionModel m = reaction_model_from(ReactionParams{});
+    m.thermal_spread = thermal_spread;
+    spread_ignition(b.sys.exec, b.sys.state.reaction, b.sys.neighbors, b.sys.state.powder.position, m, 0.5);
+    return host_values(b.sys.state.reaction.ignition_time);
+  };
+  const auto thermal = ignited(true), distance = ignited(false);
+  EXPECT_EQ(thermal[1], -1);  // a hot neighbour alone does not ignite it
+  EXPECT_EQ(thermal[2], 0.5);
+  EXPECT_EQ(distance[1], 0.5);  // the paper's rule: within d_ig of a grain at T_ig
+  EXPECT_EQ(distance[2], -1);
 }
 
 #if defined(KOKKOS_ENABLE_OPENMP) && defined(KOKKOS_ENABLE_SERIAL)

@@ -57,6 +57,8 @@ void KernelSystem<ExecSpace>::step(const FrameTerms& now, const FrameTerms& next
   EndOfStep end;
   end.time = state.time + dt;
   end.impacts = false;
+  end.heat = this->thermal.on();  // no reaction: the map stays at T0
+  end.model.initial_temperature = end.model.maximum_temperature = 298;
   verlet_step(exec, *this, now, next, dt, end);
   state.time += dt;
 }

@@ -62,7 +62,9 @@ void visit_state_fields(System& s, Ids& original_id, Visitor&& visitor) {
   visitor("balls.frame_work", s.frame_work.balls, ball);
   // The bodies' temperatures, with the heat on (kernels/heat_conduction.hpp).
   visitor("powder.temperature_rise", s.thermal.powder_rise, grain);
+  visitor("balls.temperature_rise", s.thermal.balls_rise, ball);
   visitor("balls.temperature", s.thermal.balls_temperature, ball);
+  visitor("vial.temperature", s.thermal.vial, ball);
   // The balls' contacts open at the step, by (ball, wall or other ball): kernels/ball_impacts.hpp.
   visitor("impacts.in_contact", s.impacts.in_contact, ball);
   visitor("impacts.time_in", s.impacts.time_in, ball);

@@ -16,6 +16,7 @@ ReactionModel reaction_model_from(const ReactionParams& p) {
   m.maximum_temperature = p.maximum_temperature;
   m.ignition_temperature = p.ignition_temperature;
   m.ignition_distance = p.ignition_distance;
+  m.thermal_spread = p.spread == "thermal";
   return m;
 }
 
@@ -26,6 +27,9 @@ ThermalModel thermal_model_from(const RunConfig& c) {
   m.powder_heat_capacity = powder.heat_capacity;
   m.vial_conductivity = c.materials.at(c.vial.material).thermal_conductivity;
   m.vial_temperature = c.thermal.vial_temperature;
+  m.vial_heat_capacity = c.thermal.vial_heat_capacity;
+  m.initial_temperature = c.reaction.initial_temperature;
+  m.dissipation_heats = c.thermal.dissipation_heats;
   return m;
 }
 

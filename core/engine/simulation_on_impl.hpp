@@ -49,7 +49,7 @@ SimulationOn<ExecSpace, Form>::SimulationOn(const RunConfig& config, ExecSpace e
   }
   sys_.impacts = ImpactRecorder<memory_space>(nb, 4096, sys_.dissipation);
   if (config.thermal.enabled) {
-    sys_.thermal = ThermalState<memory_space>(n, nb, thermal_model_from(config), config.reaction.initial_temperature);
+    sys_.thermal = ThermalState<memory_space>(n, nb, thermal_model_from(config));
     const auto k = Kokkos::create_mirror_view(sys_.thermal.balls_conductivity);
     const auto c_p = Kokkos::create_mirror_view(sys_.thermal.balls_heat_capacity);
     for (int b = 0; b < nb; ++b) {

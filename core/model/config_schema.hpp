@@ -274,15 +274,27 @@ void visit(Visitor& v, RunConfig& c) {
                    "dose: the first whose dose reaches critical_dose_J, when it does");
   v.real("critical_dose_J", c.reaction.critical_dose, 1, zero_or(1e-30, 1e6),
          "start = \"dose\": the dose (J) at which a grain ignites");
+  v.choice("spread", c.reaction.spread, {"distance", "thermal"},
+           "how the reaction spreads: distance (a grain within ignition_distance_mm of one at "
+           "ignition_temperature_K) or thermal (a grain whose own temperature reaches ignition_temperature_K; "
+           "needs thermal.enabled)");
 
   v.section("thermal",
-            "heat: the grains' and balls' temperatures and conduction through the contacts (docs/model.md "
+            "heat: the bodies' temperatures, conduction through the contacts and the dissipation's heat (docs/model.md "
             "section 12)");
   v.boolean("enabled", c.thermal.enabled,
-            "conduct heat through the contacts (the materials' heat_capacity_J_per_kg_K and "
-            "thermal_conductivity_W_per_m_K); off: a grain's temperature is the reaction's adiabatic map alone");
+            "give every grain and ball a temperature that conduction through the contacts (the materials' "
+            "heat_capacity_J_per_kg_K and thermal_conductivity_W_per_m_K) and the contacts' dissipated energy "
+            "change; off: a grain's temperature is the reaction's adiabatic map alone");
   v.real("vial_temperature_K", c.thermal.vial_temperature, 1, within(1, 1e4),
-         "temperature of the vial's walls, held fixed (K)");
+         "temperature of the vial's walls (K): held fixed, or the lumped vial's at the start");
+  v.real("vial_heat_capacity_J_per_K", c.thermal.vial_heat_capacity, 1, zero_or(1e-6, 1e9),
+         "heat capacity of the vial as one lumped body (J/K), warmed by what its walls conduct and their share of "
+         "the dissipation; 0: held at vial_temperature_K",
+         left_out_when_off());
+  v.boolean("dissipation_heats", c.thermal.dissipation_heats,
+            "each body's dose (its shares of its contacts' dissipated energy, output.dissipation_interval_ms > 0) "
+            "heats it");
 
   v.section("output", "what the run writes");
   v.real("trajectory_interval_ms", c.output.trajectory_interval, 1e-3, within(1e-6, 1e9),

@@ -124,7 +124,15 @@ void require_thermal_constant(double value, const std::string& material, const c
 }
 
 void validate_thermal(const RunConfig& c) {
+  if (c.reaction.enabled && c.reaction.spread == "thermal" && !c.thermal.enabled)
+    fail(
+        "reaction.spread = \"thermal\": a grain's own temperature moves only with the heat; set "
+        "thermal.enabled = true (or spread = \"distance\")");
   if (!c.thermal.enabled) return;
+  if (c.thermal.dissipation_heats && !(c.output.dissipation_interval > 0))
+    fail(
+        "output.dissipation_interval_ms = 0: thermal.dissipation_heats needs the dissipation accounted; set it > 0 "
+        "(or thermal.dissipation_heats = false)");
   const Material& powder = thermal_material(c, c.powder.material, "powder.material");
   require_thermal_constant(powder.heat_capacity, c.powder.material, "heat_capacity_J_per_kg_K", "powder.material");
   require_thermal_constant(powder.thermal_conductivity, c.powder.material, "thermal_conductivity_W_per_m_K",
@@ -141,6 +149,21 @@ void validate_thermal(const RunConfig& c) {
     require_thermal_constant(m.thermal_conductivity, c.balls[i].material, "thermal_conductivity_W_per_m_K", key);
     partner_conductivity =
         std::max(partner_conductivity, effective_conductivity(powder.thermal_conductivity, m.thermal_conductivity));
+  }
+  if (c.thermal.vial_heat_capacity > 0) {
+    // The lumped vial's update: every grain and ball on its walls at once, each at its limit.
+    double largest_ball = 0;
+    for (const auto& b : c.balls) largest_ball = std::max(largest_ball, 0.5 * b.diameter);
+    const double k =
+        effective_conductivity(std::max(powder.thermal_conductivity, partner_conductivity), vial.thermal_conductivity);
+    const double conductance = 2 * k *
+                               (c.powder.count * 0.5 * grain_size_range(c.powder).largest +
+                                static_cast<double>(c.balls.size()) * largest_ball);
+    if (c.run.time_step * conductance > c.thermal.vial_heat_capacity * (1 + 1e-9))
+      fail(fmt::format(
+          "thermal.vial_heat_capacity_J_per_K = {:g}: too small for the step (every body on the walls could take "
+          "it past their temperature in a step of {:g} s); it must be >= dt sum H = {:.3g} J/K, or 0 (held)",
+          c.thermal.vial_heat_capacity, c.run.time_step, c.run.time_step * conductance));
   }
   if (c.powder.count == 0) return;
   // The smallest grain's explicit update (model/heat_limits.hpp).

@@ -176,13 +176,18 @@ struct ReactionParams {
   double ignition_start_time = 1.0;  // s: after the paper's ~1 s relaxation
   IgnitionStart start = IgnitionStart::random_particle;
   double critical_dose = 0;  // J: start = dose ignites the first grain whose dose reaches it
+  // How the reaction spreads: "distance" (the paper's rule: a hot grain within d_ig) or
+  // "thermal" (a grain whose own temperature reaches T_ig; the heat on).
+  std::string spread = "distance";
 };
 
 // Heat (docs/model.md section 12): off, every grain's temperature is the reaction's adiabatic
 // map alone.
 struct ThermalParams {
   bool enabled = false;
-  double vial_temperature = 298;  // K: the vial's walls, held fixed
+  double vial_temperature = 298;  // K: the vial's walls, held fixed (or the lumped vial's at the start)
+  double vial_heat_capacity = 0;  // J/K: 0, the vial held at vial_temperature; else a lumped body
+  bool dissipation_heats = true;  // each body's dose (its shares of the contacts' dissipation) heats it
 };
 
 struct OutputParams {
