@@ -68,6 +68,10 @@ std::vector<render::CameraSpec> cameras_of(const RunConfig& c, const VialMotion&
   return cameras;
 }
 
+// A grain at or above this temperature is counted in times.csv as glowing: the lower end
+// of the colder pyrometer's range.
+constexpr double glow_threshold_K = 873;
+
 class FootageObserver final : public RunObserver {
  public:
   bool renders() const override { return true; }
@@ -85,10 +89,13 @@ class FootageObserver final : public RunObserver {
     std::vector<long> before;
     for (size_t k = 0; k < cameras_.size(); ++k) before.push_back(recorder_.frames_written(k));
     recorder_.record(scene_of(s, vial, config_));
+    // The grains the colder pyrometer would see (core/measure/pyrometers.cpp: 873-1873 K).
+    long glowing = 0;
+    for (double t : s.temperature) glowing += t >= glow_threshold_K;
     for (size_t k = 0; k < cameras_.size(); ++k)
       for (long f = before[k] + 1; f <= recorder_.frames_written(k); ++f) {
         const render::FrameBrightness& b = recorder_.frame_brightness(k).at(static_cast<size_t>(f - 1));
-        times_[cameras_[k].name] += fmt::format("{},{:.7f},{:.5f},{:.5f}\n", f, s.time, b.mean, b.p99);
+        times_[cameras_[k].name] += fmt::format("{},{:.7f},{:.5f},{:.5f},{}\n", f, s.time, b.mean, b.p99, glowing);
       }
   }
   void finish(const std::filesystem::path& dir) override {
@@ -96,7 +103,7 @@ class FootageObserver final : public RunObserver {
     for (const auto& cam : cameras_)
       if (std::filesystem::exists(dir / "frames" / cam.name))
         write_file_atomically(dir / "frames" / cam.name / "times.csv",
-                              "frame,time_s,mean_brightness,p99_brightness\n" + times_[cam.name]);
+                              "frame,time_s,mean_brightness,p99_brightness,grains_above_873K\n" + times_[cam.name]);
   }
   bool can_save() const override { return recorder_.between_frames(); }
   void save(ArchiveWriter& out) override {

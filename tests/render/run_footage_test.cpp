@@ -48,6 +48,7 @@ struct FrameRow {
   long frame = 0;
   std::string time;  // as written, 7 decimals
   double time_s = 0, mean = 0, p99 = 0;
+  long glowing = 0;  // grains at or above 873 K
 };
 
 std::vector<FrameRow> read_times_csv(const fs::path& path, std::string& header) {
@@ -57,15 +58,17 @@ std::vector<FrameRow> read_times_csv(const fs::path& path, std::string& header) 
   for (std::string line; std::getline(in, line);) {
     std::istringstream fields(line);
     FrameRow row;
-    std::string frame, mean, p99;
+    std::string frame, mean, p99, glowing;
     std::getline(fields, frame, ',');
     std::getline(fields, row.time, ',');
     std::getline(fields, mean, ',');
     std::getline(fields, p99, ',');
+    std::getline(fields, glowing, ',');
     row.frame = std::stol(frame);
     row.time_s = std::stod(row.time);
     row.mean = std::stod(mean);
     row.p99 = std::stod(p99);
+    row.glowing = std::stol(glowing);
     rows.push_back(row);
   }
   return rows;
@@ -151,7 +154,7 @@ TEST_F(RunFootage, FramesFollowTheCameraClockOverTheWindow) {
 
   std::string header;
   const std::vector<FrameRow> rows = read_times_csv(frames() / "times.csv", header);
-  EXPECT_EQ(header, "frame,time_s,mean_brightness,p99_brightness");
+  EXPECT_EQ(header, "frame,time_s,mean_brightness,p99_brightness,grains_above_873K");
   ASSERT_EQ(static_cast<long>(rows.size()), expected_frames);
   for (long k = 0; k < expected_frames; ++k) {
     const FrameRow& row = rows[static_cast<size_t>(k)];
@@ -208,6 +211,7 @@ TEST_F(RunFootage, FramesBrightenWhenGrainsBurn) {
       cold_mean_max = std::max(cold_mean_max, row.mean);
       cold_mean_min = std::min(cold_mean_min, row.mean);
       EXPECT_LE(row.p99, lighting_ceiling) << "no emission before ignition";
+      EXPECT_EQ(row.glowing, 0);
     }
     if (row.time_s >= kIgnitionS + 5e-3 - 1e-9) {
       ++hot;
@@ -216,6 +220,7 @@ TEST_F(RunFootage, FramesBrightenWhenGrainsBurn) {
     if (row.time_s >= kIgnitionS + 7e-3 - 1e-9) {
       ++burning;
       EXPECT_GT(row.p99, lighting_ceiling) << "burning grains outshine the lit cold powder";
+      EXPECT_GT(row.glowing, 0);
     }
   }
   EXPECT_EQ(cold, 4);     // 4-7 ms
