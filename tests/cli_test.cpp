@@ -50,6 +50,7 @@ TEST(Cli, RunWritesACompleteRunDirectoryAndTheResolvedConfigRoundTrips) {
     EXPECT_TRUE(fs::is_regular_file(out / name)) << name;
   for (const auto& entry : fs::recursive_directory_iterator(out))
     EXPECT_NE(entry.path().extension(), ".partial") << entry.path();
+  EXPECT_FALSE(fs::exists(out / "thermal.csv")) << "the heat is off";
 
   // The summary: the config's grains, end time and steps; ignition at the configured start.
   const std::string summary = read_text(out / "summary.json");
@@ -183,6 +184,37 @@ TEST(Cli, RunWritesACompleteRunDirectoryAndTheResolvedConfigRoundTrips) {
   EXPECT_TRUE(check.err.empty()) << check.err;
   // Resolving the resolved config changes nothing.
   EXPECT_EQ(check.out, read_text(resolved));
+}
+
+// With the heat on and the vial held at 800 K, the powder warms from 298 K: thermal.csv a row
+// every thermal interval, the grains' mean never falling (the vial and the dissipation only
+// add heat; conduction among the grains keeps their mean), no grain past the vial's
+// temperature but by its dose (a fraction of a kelvin here), the vial at 800 K.
+TEST(Cli, AHotVialWarmsThePowderInThermalCsv) {
+  ScratchDir scratch;
+  const fs::path out = scratch.path() / "run";
+  const CommandResult r =
+      run_cli("run " + quoted(source_file("configs/small_test.toml")) + " --out " + quoted(out.string()) +
+                  " --threads 2 --quiet --set thermal.enabled=true --set "
+                  "thermal.vial_temperature_K=800 --set reaction.enabled=false",
+              scratch.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  const RunConfig config = load_config_file(source_file("configs/small_test.toml"));
+  const CsvTable thermal = read_csv(out / "thermal.csv");
+  const auto time = thermal.numbers("time_s"), mean = thermal.numbers("grain_mean_K"),
+             hottest = thermal.numbers("grain_max_K"), ball = thermal.numbers("ball_max_K"),
+             vial = thermal.numbers("vial_K"), glowing = thermal.numbers("grains_above_873K");
+  ASSERT_EQ(static_cast<long>(time.size()), std::llround(config.run.end_time / config.output.thermal_interval) + 1);
+  EXPECT_EQ(mean.front(), 298);
+  for (size_t i = 1; i < mean.size(); ++i) {
+    SCOPED_TRACE("row " + std::to_string(i));
+    EXPECT_GE(mean[i], mean[i - 1]);
+    EXPECT_LE(hottest[i], 801);
+    EXPECT_GE(ball[i], 298);
+    EXPECT_EQ(vial[i], 800);
+    EXPECT_EQ(glowing[i], 0);
+  }
+  EXPECT_GT(hottest.back(), 299) << "the grains on the walls have warmed";
 }
 
 TEST(Cli, UnknownBackendIsRefused) {

@@ -187,6 +187,7 @@ HostState SimulationOn<ExecSpace, Form>::copy_state(StateParts parts) const {
     want("powder.ignition_time", h.ignition_time);
     want("powder.temperature", h.temperature);
     want("balls.temperature", h.ball_temperature);
+    want("vial.temperature", h.vial_temperature);
   }
   if (parts == StateParts::bodies_and_velocities) {
     want("powder.velocity", h.powder_velocity);

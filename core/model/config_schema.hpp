@@ -304,6 +304,8 @@ void visit(Visitor& v, RunConfig& c) {
   v.real("reaction_interval_ms", c.output.reaction_interval, 1e-3, within(1e-6, 1e9), "between reaction.csv rows (ms)");
   v.real("dissipation_interval_ms", c.output.dissipation_interval, 1e-3, zero_or(1e-6, 1e9),
          "between dissipation.csv rows (ms); 0 = no dissipation accounted");
+  v.real("thermal_interval_ms", c.output.thermal_interval, 1e-3, within(1e-6, 1e9),
+         "between thermal.csv rows, with the heat on (ms)");
   v.real("impact_speed_threshold_m_per_s", c.output.impact_speed_threshold, 1, within(0, 1e3),
          "slower ball contacts (with a wall or, relative, another ball) are rests, not impacts (m/s)");
   v.real("steady_state_start_s", c.output.steady_state_start, 1, within(0, 1e6),

@@ -12,6 +12,7 @@ struct HostState {
   std::vector<double> ignition_time, temperature;
   std::vector<double> ball_position, ball_velocity, ball_radius;
   std::vector<double> ball_temperature;        // K, with the heat on (else empty)
+  std::vector<double> vial_temperature;        // with the heat on: the vial's conducted rise and its temperature, K
   std::vector<double> powder_spin, ball_spin;  // xyz interleaved, rad/s; with friction only
   // Each body's shares of the energy its contacts dissipated since the run began, J, three
   // per body (a grain's with grains, the vial, balls; a ball's with the vial, balls,

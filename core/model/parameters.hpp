@@ -195,6 +195,7 @@ struct OutputParams {
   double snapshot_interval = 10e-3;     // s between particle snapshots (VTP); 0 = none
   double reaction_interval = 5e-5;      // s between rows of reaction.csv (new ignitions are exact per row)
   double dissipation_interval = 1e-3;   // s between rows of dissipation.csv; 0 = no dissipation accounted
+  double thermal_interval = 1e-3;       // s between rows of thermal.csv (with the heat on)
   double impact_speed_threshold = 0.5;  // m/s: slower ball contacts are rests, not impacts
   double steady_state_start = 0.5;      // s: impacts after this count towards the mean
   double progress_interval = 2.0;       // s of wall time between progress lines

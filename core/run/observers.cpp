@@ -4,6 +4,7 @@
 #include "measure/pyrometers.hpp"
 #include "measure/steady_doses.hpp"
 #include "measure/steady_flow.hpp"
+#include "measure/temperatures.hpp"
 #include "run/footage_observer.hpp"
 
 namespace millfire {
@@ -25,6 +26,7 @@ std::vector<std::unique_ptr<RunObserver>> make_observers(const RunConfig& config
     pyrometers.start_time = config.reaction.ignition_start_time;
     observers.push_back(std::make_unique<Pyrometers>(pyrometers, stroke));
   }
+  if (config.thermal.enabled) observers.push_back(std::make_unique<Temperatures>(config.output.thermal_interval));
   if (render)
     if (auto footage = make_footage_observer(config, motion, run_dir))
       observers.push_back(std::move(footage));  // Figs. 2, 5
