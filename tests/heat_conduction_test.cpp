@@ -228,6 +228,18 @@ TYPED_TEST(HeatConduction, ALumpedVialTakesWhatItsWallsConductToRoundOff) {
   EXPECT_NEAR(heat(), before, 1e-9 * exchanged);
 }
 
+// The adiabatic limit: a burning grain that touches nothing, with no dose, is at the
+// reaction's map exactly, whatever its conversion.
+TYPED_TEST(HeatConduction, AGrainThatNothingHeatsFollowsTheReactionsMapExactly) {
+  HeldBodies<TypeParam> b({grain_at(0), grain_at(0, 3e-3)}, {}, 1e-6);
+  for (double alpha : {0.0, 0.25, 0.899, 1.0}) {
+    Kokkos::deep_copy(Kokkos::subview(b.sys.state.reaction.conversion, 0), alpha);
+    b.steps(3);
+    EXPECT_EQ(b.grains()[0], b.reaction.temperature(alpha)) << "alpha " << alpha;
+    EXPECT_EQ(b.grains()[1], initial);
+  }
+}
+
 TYPED_TEST(HeatConduction, TheThermalSpreadIgnitesAGrainAtItsOwnTemperatureAlone) {
   // Grain 0 burns at 2100 K; grain 1 touches it at 1990 K, below T_ig = 1993 K; grain 2,
   // far from both, is at 1995 K.
