@@ -101,6 +101,49 @@ double mean_temperature_reaches(const RunDirectory& run, double fraction) {
   return NAN;
 }
 
+// With the heat the grains cool after burning: the time of the mean temperature's peak
+// after `ignition` (NaN where the peak is the run's last row: still rising).
+double mean_temperature_peak(const RunDirectory& run, double ignition) {
+  const auto t = run.reaction.numbers("time_s"), T = run.reaction.numbers("mean_temperature_K");
+  size_t best = T.size();
+  for (size_t i = 0; i < T.size(); ++i)
+    if (t[i] >= ignition && (best == T.size() || T[i] > T[best])) best = i;
+  return best + 1 < T.size() ? t[best] : NAN;
+}
+
+// The hotter pyrometer's peak and its last reading, with the heat.
+std::string pyrometer_fall(const RunDirectory& run) {
+  std::string column;
+  double lowest_end = -1;
+  for (const auto& h : run.pyrometers.header)  // NAME_LOW_HIGH_temperature_K: the highest LOW
+    if (h.size() > 14 && h.compare(h.size() - 14, 14, "_temperature_K") == 0) {
+      const auto digits = h.find_first_of("0123456789");
+      const double low = digits == std::string::npos ? 0 : std::atof(h.c_str() + digits);
+      if (low > lowest_end) lowest_end = low, column = h;
+    }
+  if (column.empty()) return "no reading";
+  const auto t = run.pyrometers.numbers("time_s"), T = run.pyrometers.numbers(column);
+  size_t peak = T.size(), last = T.size();
+  for (size_t i = 0; i < T.size(); ++i)
+    if (std::isfinite(T[i])) {
+      if (peak == T.size() || T[i] > T[peak]) peak = i;
+      last = i;
+    }
+  if (peak == T.size()) return "no reading";
+  return fmt::format("{:.0f} K at {:.4f} s, {:.0f} K at {:.4f} s ({})", T[peak], t[peak], T[last], t[last],
+                     column.substr(0, column.size() - 14));
+}
+
+// With the heat: the most grains at or above 873 K in a thermal.csv row before `ignition`.
+std::string glowing_before(const RunDirectory& run, double ignition) {
+  const auto t = run.thermal.numbers("time_s"), n = run.thermal.numbers("grains_above_873K");
+  if (t.empty() || n.size() != t.size()) return "no thermal.csv";
+  double most = 0;
+  for (size_t i = 0; i < t.size(); ++i)
+    if (!(t[i] >= ignition)) most = std::max(most, n[i]);
+  return fmt::format("{:.0f} at most (thermal.csv, every {:g} ms)", most, 1e3 * run.config.output.thermal_interval);
+}
+
 const CameraFrame* nearest(const CameraFrames& c, double t) {
   const CameraFrame* best = nullptr;
   for (const auto& f : c.frames)
@@ -219,7 +262,9 @@ int run_report(const fs::path& run_dir, const ReportOptions& options) {
   const auto& s = run.summary_json;
   const double first = json_number(s, "first_ignition_s");
   const double ignition = first >= 0 ? first : NAN;
-  const double bright = mean_temperature_reaches(run, 0.95), complete = mean_temperature_reaches(run, 0.99);
+  const bool heat = run.config.thermal.enabled;
+  const double bright = heat ? mean_temperature_peak(run, ignition) : mean_temperature_reaches(run, 0.95);
+  const double complete = mean_temperature_reaches(run, 0.99);
   const std::string source = json_text(s, "config");
   page.title = "millfire report: " + (source.empty() ? run_dir.string() : source);
   std::string seed_list;
@@ -243,17 +288,27 @@ int run_report(const fs::path& run_dir, const ReportOptions& options) {
       for (double T : run.pyrometers.numbers(h))
         if (std::isfinite(T) && !(T <= hottest)) hottest = T;
   page.comparisons = {
-      {"brightness plateau after ignition (experiment: maximum brightness about 355 ms after ignition)",
+      {heat ? "brightness peak after ignition (experiment: maximum brightness about 355 ms after ignition)"
+            : "brightness plateau after ignition (experiment: maximum brightness about 355 ms after ignition)",
        std::isfinite(bright - ignition)
-           ? fmt::format("{:.1f} ms (mean temperature at 95 % of its final rise)", 1e3 * (bright - ignition))
-           : "not reached"},
+           ? fmt::format("{:.1f} ms ({})", 1e3 * (bright - ignition),
+                         heat ? "the mean temperature's peak" : "mean temperature at 95 % of its final rise")
+       : heat ? "not reached: the mean temperature still rises at the run's end"
+              : "not reached"},
       {"combustion complete after ignition (experiment: about 400 ms)",
        std::isfinite(complete - ignition)
            ? fmt::format("{:.1f} ms (mean temperature at 99 % of its final rise)", 1e3 * (complete - ignition))
            : "not reached"},
-      {"hottest pyrometer reading (experiment: about 2183 K)",
+      {"hottest pyrometer reading (experiment: about 2183 K; adiabatic: 1991 K)",
        std::isfinite(hottest) ? fmt::format("{:.0f} K", hottest) : "no reading"},
   };
+  if (heat) {
+    page.comparisons.push_back(
+        {"the hotter pyrometer's peak and its last reading (with the heat)", pyrometer_fall(run)});
+    page.comparisons.push_back(
+        {"grains at or above 873 K before the first ignition (experiment: small, isolated light spots)",
+         glowing_before(run, ignition)});
+  }
   if (!run.impacts.empty()) page.tables.push_back(impact_class_table(run));
   add_frames(run, ignition, bright, complete, page);
   write_report_page(run_dir, page);

@@ -102,6 +102,7 @@ RunDirectory read_run_directory(const fs::path& dir) {
   csv("impacts.csv", r.impacts);
   csv("axial_histograms.csv", r.histograms);
   csv("pyrometers.csv", r.pyrometers);
+  csv("thermal.csv", r.thermal, r.config.thermal.enabled);
   csv("steady_flow.csv", r.steady_flow);
   const bool accounted = r.config.output.dissipation_interval > 0;
   csv("dissipation.csv", r.dissipation, accounted);

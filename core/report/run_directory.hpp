@@ -29,6 +29,7 @@ struct RunDirectory {
   CsvTable reaction, reversals, impacts, histograms, pyrometers, steady_flow;
   // dissipation.csv, impact_spectrum.csv, stress_spectrum.csv: while the dissipation is accounted
   CsvTable dissipation, spectrum, stress_spectrum;
+  CsvTable thermal;  // thermal.csv, with the heat on (else empty)
   std::string steady_flow_json;
   std::vector<CameraFrames> cameras;  // frames/<camera>/frame_NNNNNN.png + times.csv
   std::vector<std::string> problems;  // missing files, said on the page

@@ -231,6 +231,29 @@ TEST(Report, NotARunDirectory) {
 
 // The observers' files of a real run of the small case (harmonic stroke A sin(w t); 0.16 s,
 // 2.3 cycles), with the rows, columns and values its config implies, then the report on it.
+// With the heat the page compares the brightness's peak (the mean temperature's), the
+// hotter pyrometer's peak and last reading, and the grains glowing before ignition.
+TEST(Report, WithTheHeatThePageComparesThePeakAndTheGlowBeforeIgnition) {
+  Scratch scratch;
+  const fs::path dir = scratch.path() / "run";
+  const std::string command = "'" + test::cli_binary() + "' run '" + test::source_file("configs/small_test.toml") +
+                              "' --threads 1 --quiet --set thermal.enabled=true --set run.end_time_s=0.03 --out '" +
+                              dir.string() + "' > '" + (scratch.path() / "cli.log").string() + "' 2>&1";
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << read_text(scratch.path() / "cli.log");
+  ASSERT_EQ(run_report(dir, quiet()), 0);
+  const std::string md = read_text(dir / "report.md");
+  EXPECT_NE(md.find("| brightness peak after ignition (experiment: maximum brightness about 355 ms after ignition) |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| the hotter pyrometer's peak and its last reading (with the heat) | "), std::string::npos);
+  EXPECT_NE(md.find("| grains at or above 873 K before the first ignition (experiment: small, isolated light spots) "
+                    "| 0 at most (thermal.csv, every 1 ms) |"),
+            std::string::npos)
+      << md;
+  EXPECT_EQ(md.find("thermal.csv is missing"), std::string::npos);
+}
+
 TEST(Report, OnARealSmallRun) {
   Scratch scratch;
   const fs::path dir = scratch.path() / "run";
