@@ -80,7 +80,7 @@ PyrometerReading Pyrometer::read(const HostState& s, const RigidKinematics& vial
 }
 
 Pyrometers::Pyrometers(const PyrometerParams& params, const StrokeAxis& stroke)
-    : params_(params), stroke_(stroke), next_(std::max(0.0, params.start_time)) {
+    : RowsOnATimeGrid(std::max(0.0, params.start_time), params.interval), params_(params), stroke_(stroke) {
   for (const auto& spec : params.instruments) instruments_.emplace_back(spec, stroke);
 }
 
@@ -90,9 +90,7 @@ void Pyrometers::observe(const HostState& state, const RigidKinematics& vial) {
     const PyrometerReading r = p.read(state, vial);
     row += fmt::format(",{},{},{:.4g}", cell(r.temperature), r.hot_grains, r.fill);
   }
-  rows_.push_back(row + "\n");
-  // Readings on a fixed grid k * interval, whatever step the run landed on.
-  next_ = (std::floor(state.time / params_.interval + 1e-6) + 1) * params_.interval;
+  add_row(state.time, row + "\n");
 }
 
 void Pyrometers::finish(const std::filesystem::path& run_dir) {
@@ -100,7 +98,7 @@ void Pyrometers::finish(const std::filesystem::path& run_dir) {
   std::string header = "time_s,vial_stroke_position_m";
   for (const auto& p : instruments_) header += fmt::format(",{0}_temperature_K,{0}_hot_grains,{0}_fill", p.spec().name);
   f.write(header + "\n");
-  for (const auto& row : rows_) f.write(row);
+  for (const auto& row : rows()) f.write(row);
   f.commit();
 }
 

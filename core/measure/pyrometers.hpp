@@ -76,27 +76,16 @@ class Pyrometer {
   Eigen::Vector3d centre_, direction_;  // lab
 };
 
-class Pyrometers final : public RunObserver {
+class Pyrometers final : public RowsOnATimeGrid {
  public:
   Pyrometers(const PyrometerParams& params, const StrokeAxis& stroke);
-  double next_time() const override { return next_; }
   void observe(const HostState& state, const RigidKinematics& vial) override;
   void finish(const std::filesystem::path& run_dir) override;  // pyrometers.csv
-  void save(ArchiveWriter& out) override {
-    out.put(next_);
-    out.put(rows_);
-  }
-  void load(ArchiveReader& in) override {
-    in.get(next_);
-    in.get(rows_);
-  }
 
  private:
   PyrometerParams params_;
   StrokeAxis stroke_;
   std::vector<Pyrometer> instruments_;
-  double next_;
-  std::vector<std::string> rows_;
 };
 
 }  // namespace millfire

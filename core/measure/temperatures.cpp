@@ -32,16 +32,14 @@ void Temperatures::observe(const HostState& state, const RigidKinematics&) {
   for (double t : state.ball_temperature) hottest_ball = std::isnan(hottest_ball) ? t : std::max(hottest_ball, t);
   const double mean = state.temperature.empty() ? none : sum / static_cast<double>(state.temperature.size());
   const double vial = state.vial_temperature.size() == 2 ? state.vial_temperature[1] : none;
-  rows_.push_back(fmt::format("{:.7f},{},{},{},{},{},{}\n", state.time, cell(mean), cell(hottest),
-                              cell(hottest_unignited), glowing, cell(hottest_ball), cell(vial)));
-  // Rows on a fixed grid k * interval, whatever step the run landed on.
-  next_ = (std::floor(state.time / interval_ + 1e-6) + 1) * interval_;
+  add_row(state.time, fmt::format("{:.7f},{},{},{},{},{},{}\n", state.time, cell(mean), cell(hottest),
+                                  cell(hottest_unignited), glowing, cell(hottest_ball), cell(vial)));
 }
 
 void Temperatures::finish(const std::filesystem::path& run_dir) {
   AtomicFile f(run_dir / "thermal.csv");
   f.write("time_s,grain_mean_K,grain_max_K,unignited_grain_max_K,grains_above_873K,ball_max_K,vial_K\n");
-  for (const auto& row : rows_) f.write(row);
+  for (const auto& row : rows()) f.write(row);
   f.commit();
 }
 

@@ -4,31 +4,16 @@
 // the grains at or above 873 K (the colder pyrometer's lower end), the hottest ball, the
 // vial.
 #include <filesystem>
-#include <string>
-#include <vector>
 
 #include "measure/run_observer.hpp"
 
 namespace millfire {
 
-class Temperatures final : public RunObserver {
+class Temperatures final : public RowsOnATimeGrid {
  public:
-  explicit Temperatures(double interval) : interval_(interval) {}
-  double next_time() const override { return next_; }
+  explicit Temperatures(double interval) : RowsOnATimeGrid(0, interval) {}
   void observe(const HostState& state, const RigidKinematics& vial) override;
   void finish(const std::filesystem::path& run_dir) override;
-  void save(ArchiveWriter& out) override {
-    out.put(next_);
-    out.put(rows_);
-  }
-  void load(ArchiveReader& in) override {
-    in.get(next_);
-    in.get(rows_);
-  }
-
- private:
-  double interval_, next_ = 0;
-  std::vector<std::string> rows_;
 };
 
 }  // namespace millfire
