@@ -101,12 +101,13 @@ double mean_temperature_reaches(const RunDirectory& run, double fraction) {
   return NAN;
 }
 
-// With the heat the grains cool after burning: the time of the mean temperature's peak
-// after `ignition` (NaN where the peak is the run's last row: still rising).
+// With the heat the grains cool after burning: the time of the grains' mean temperature's
+// peak after `ignition` (thermal.csv; reaction.csv's mean is the reaction's map alone), NaN
+// where the peak is the last row: still rising.
 double mean_temperature_peak(const RunDirectory& run, double ignition) {
-  const auto t = run.reaction.numbers("time_s"), T = run.reaction.numbers("mean_temperature_K");
+  const auto t = run.thermal.numbers("time_s"), T = run.thermal.numbers("grain_mean_K");
   size_t best = T.size();
-  for (size_t i = 0; i < T.size(); ++i)
+  for (size_t i = 0; i < T.size() && i < t.size(); ++i)
     if (t[i] >= ignition && (best == T.size() || T[i] > T[best])) best = i;
   return best + 1 < T.size() ? t[best] : NAN;
 }
@@ -290,11 +291,11 @@ int run_report(const fs::path& run_dir, const ReportOptions& options) {
   page.comparisons = {
       {heat ? "brightness peak after ignition (experiment: maximum brightness about 355 ms after ignition)"
             : "brightness plateau after ignition (experiment: maximum brightness about 355 ms after ignition)",
-       std::isfinite(bright - ignition)
-           ? fmt::format("{:.1f} ms ({})", 1e3 * (bright - ignition),
-                         heat ? "the mean temperature's peak" : "mean temperature at 95 % of its final rise")
-       : heat ? "not reached: the mean temperature still rises at the run's end"
-              : "not reached"},
+       std::isfinite(bright - ignition) ? fmt::format("{:.1f} ms ({})", 1e3 * (bright - ignition),
+                                                      heat ? "the grains' mean temperature's peak, thermal.csv"
+                                                           : "mean temperature at 95 % of its final rise")
+       : heat                           ? "not reached: the mean temperature still rises at the run's end"
+                                        : "not reached"},
       {"combustion complete after ignition (experiment: about 400 ms)",
        std::isfinite(complete - ignition)
            ? fmt::format("{:.1f} ms (mean temperature at 99 % of its final rise)", 1e3 * (complete - ignition))
