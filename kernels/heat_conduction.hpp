@@ -38,6 +38,13 @@ KOKKOS_INLINE_FUNCTION double contact_conductance(double k_eff, double r_star, d
   return 2 * k_eff * kmath::sqrt(r_star * overlap);
 }
 
+// H of two touching spheres of radii a1 and a2 at their pair's geometry: the same bits
+// from either side (a1 a2 and a1 + a2 commute; a grain-ball pair is taken grain first on
+// both sides).
+KOKKOS_FORCEINLINE_FUNCTION double sphere_conductance(double k_eff, double a1, double a2, const SpherePair& p) {
+  return contact_conductance(k_eff, a1 * a2 / (a1 + a2), p.reach - kmath::sqrt(p.dist_sq));
+}
+
 // The constants the conduction reads; per ball, in ThermalState's Views.
 struct ThermalModel {
   double powder_conductivity = 0;   // k of the grains' material, W/(m K)
@@ -106,17 +113,12 @@ struct GrainHeatFlows {
     wall_flow += q;
   }
   KOKKOS_FORCEINLINE_FUNCTION void grain(int j, const SpherePair& p) {
-    const double aj = powder.radius(j);
-    const double overlap = p.reach - kmath::sqrt(p.dist_sq);
-    const double h = contact_conductance(thermal.model.powder_conductivity, a * aj / (a + aj), overlap);
-    flow += h * (temperature(j) - t);
+    flow += sphere_conductance(thermal.model.powder_conductivity, a, powder.radius(j), p) * (temperature(j) - t);
   }
   KOKKOS_FORCEINLINE_FUNCTION void ball(int b, const SpherePair& p) {
     if (!p.touching()) return;
-    const double ab = balls.radius(b);
     const double k = series_conductivity(thermal.model.powder_conductivity, thermal.balls_conductivity(b));
-    flow += contact_conductance(k, a * ab / (a + ab), p.reach - kmath::sqrt(p.dist_sq)) *
-            (thermal.balls_temperature(b) - t);
+    flow += sphere_conductance(k, a, balls.radius(b), p) * (thermal.balls_temperature(b) - t);
   }
 };
 
@@ -139,10 +141,8 @@ struct BallHeatFlows {
   }
   KOKKOS_FORCEINLINE_FUNCTION void ball(int o, const SpherePair& p) {
     if (!p.touching()) return;
-    const double ao = balls.radius(o);
     const double k = series_conductivity(thermal.balls_conductivity(self), thermal.balls_conductivity(o));
-    flow += contact_conductance(k, a * ao / (a + ao), p.reach - kmath::sqrt(p.dist_sq)) *
-            (thermal.balls_temperature(o) - t);
+    flow += sphere_conductance(k, a, balls.radius(o), p) * (thermal.balls_temperature(o) - t);
   }
 };
 }  // namespace detail
@@ -176,9 +176,7 @@ void conduct_heat(const ExecSpace& exec, const SystemState<MemorySpace>& state, 
           for (int i = c * dissipation_chunk; i < end; ++i) {
             const double a = powder.radius(i);
             const SpherePair p = sphere_pair(detail::row(powder.position, i), a, balls, b);
-            if (p.touching())
-              sum +=
-                  contact_conductance(k, a * ab / (a + ab), p.reach - kmath::sqrt(p.dist_sq)) * (temperature(i) - tb);
+            if (p.touching()) sum += sphere_conductance(k, a, ab, p) * (temperature(i) - tb);
           }
           partial(c, b) = sum;
         }
