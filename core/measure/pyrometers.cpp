@@ -79,6 +79,12 @@ PyrometerReading Pyrometer::read(const HostState& s, const RigidKinematics& vial
   return r;
 }
 
+long glowing_grains(const HostState& state) {
+  long glowing = 0;
+  for (double t : state.temperature) glowing += t >= glowing_temperature_K;
+  return glowing;
+}
+
 Pyrometers::Pyrometers(const PyrometerParams& params, const StrokeAxis& stroke)
     : RowsOnATimeGrid(std::max(0.0, params.start_time), params.interval), params_(params), stroke_(stroke) {
   for (const auto& spec : params.instruments) instruments_.emplace_back(spec, stroke);

@@ -43,9 +43,14 @@ struct PyrometerSpec {
   double min_fill = 0.01;  // ratio: least signal, as a fraction of a spot filled at T_min
 };
 
+// The colder pyrometer's lower end: a grain at or above it is one the instruments see glow.
+inline constexpr double glowing_temperature_K = 873;
+// The grains of `state` at or above glowing_temperature_K.
+long glowing_grains(const HostState& state);
+
 struct PyrometerParams {
   std::vector<PyrometerSpec> instruments{
-      PyrometerSpec{"pyrometer_873_1873", 873, 1873},
+      PyrometerSpec{"pyrometer_873_1873", glowing_temperature_K, 1873},
       PyrometerSpec{"pyrometer_1273_2873", 1273, 2873},
   };
   double interval = 1e-4;  // s between readings

@@ -10,6 +10,7 @@
 
 #include "io/run_marker.hpp"
 #include "measure/ignition_peaks.hpp"
+#include "measure/pyrometers.hpp"
 #include "model/config.hpp"
 #include "model/default_config.hpp"
 #include "model/vial_motion.hpp"
@@ -114,15 +115,9 @@ double mean_temperature_peak(const RunDirectory& run, double ignition) {
 
 // The hotter pyrometer's peak and its last reading, with the heat.
 std::string pyrometer_fall(const RunDirectory& run) {
-  std::string column;
-  double lowest_end = -1;
-  for (const auto& h : run.pyrometers.header)  // NAME_LOW_HIGH_temperature_K: the highest LOW
-    if (h.size() > 14 && h.compare(h.size() - 14, 14, "_temperature_K") == 0) {
-      const auto digits = h.find_first_of("0123456789");
-      const double low = digits == std::string::npos ? 0 : std::atof(h.c_str() + digits);
-      if (low > lowest_end) lowest_end = low, column = h;
-    }
-  if (column.empty()) return "no reading";
+  const PyrometerSpec& hotter = PyrometerParams{}.instruments.back();  // 1273-2873 K
+  const std::string column = hotter.name + "_temperature_K";
+  if (!run.pyrometers.has(column)) return "no reading";
   const auto t = run.pyrometers.numbers("time_s"), T = run.pyrometers.numbers(column);
   size_t peak = T.size(), last = T.size();
   for (size_t i = 0; i < T.size(); ++i)
@@ -132,7 +127,7 @@ std::string pyrometer_fall(const RunDirectory& run) {
     }
   if (peak == T.size()) return "no reading";
   return fmt::format("{:.0f} K at {:.4f} s, {:.0f} K at {:.4f} s ({})", T[peak], t[peak], T[last], t[last],
-                     column.substr(0, column.size() - 14));
+                     hotter.name);
 }
 
 // With the heat: the most grains at or above 873 K in a thermal.csv row before `ignition`.

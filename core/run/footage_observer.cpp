@@ -11,6 +11,7 @@
 #ifdef MILLFIRE_WITH_RENDER
 #include <toml++/toml.h>
 
+#include "measure/pyrometers.hpp"
 #include "measure/stroke_axis.hpp"
 #include "render/camera_view.hpp"
 #include "render/footage.hpp"
@@ -68,10 +69,6 @@ std::vector<render::CameraSpec> cameras_of(const RunConfig& c, const VialMotion&
   return cameras;
 }
 
-// A grain at or above this temperature is counted in times.csv as glowing: the lower end
-// of the colder pyrometer's range.
-constexpr double glow_threshold_K = 873;
-
 class FootageObserver final : public RunObserver {
  public:
   bool renders() const override { return true; }
@@ -89,9 +86,7 @@ class FootageObserver final : public RunObserver {
     std::vector<long> before;
     for (size_t k = 0; k < cameras_.size(); ++k) before.push_back(recorder_.frames_written(k));
     recorder_.record(scene_of(s, vial, config_));
-    // The grains the colder pyrometer would see (core/measure/pyrometers.cpp: 873-1873 K).
-    long glowing = 0;
-    for (double t : s.temperature) glowing += t >= glow_threshold_K;
+    const long glowing = glowing_grains(s);
     for (size_t k = 0; k < cameras_.size(); ++k)
       for (long f = before[k] + 1; f <= recorder_.frames_written(k); ++f) {
         const render::FrameBrightness& b = recorder_.frame_brightness(k).at(static_cast<size_t>(f - 1));
