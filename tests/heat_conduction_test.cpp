@@ -11,7 +11,7 @@
 #include <cmath>
 #include <vector>
 
-#include "engine/simulation_on.hpp"  // reaction_model_from
+#include "engine/simulation_on.hpp"  // reaction_model_from, thermal_model_from
 #include "test_contact_laws.hpp"
 #include "test_support.hpp"
 
@@ -23,14 +23,13 @@ constexpr double k_titanium = 21.9, c_titanium = 523, k_steel = 46.6, c_steel = 
 constexpr double initial = 298;  // T0 of the reaction's map, K
 const VialGeometry vial{10e-3, 20e-3};
 
+// The default config's heat: titanium grains, a steel vial at T0, the dissipation's heat
+// off (these tests hold the bodies and account nothing unless they say so).
 ThermalModel titanium_in_steel() {
-  ThermalModel m;
-  m.powder_conductivity = k_titanium;
-  m.powder_heat_capacity = c_titanium;
-  m.vial_conductivity = k_steel;
-  m.vial_temperature = initial;
-  m.initial_temperature = initial;
-  return m;
+  RunConfig config;
+  config.thermal.enabled = true;
+  config.thermal.dissipation_heats = false;
+  return thermal_model_from(config);
 }
 
 // Bodies held where they are given, their temperatures set, the heat's two stages stepped.
