@@ -115,7 +115,8 @@ double mean_temperature_peak(const RunDirectory& run, double ignition) {
 
 // The hotter pyrometer's peak and its last reading, with the heat.
 std::string pyrometer_fall(const RunDirectory& run) {
-  const PyrometerSpec& hotter = PyrometerParams{}.instruments.back();  // 1273-2873 K
+  const PyrometerSpec hotter =
+      PyrometerParams{}.instruments.back();  // 1273-2873 K (a copy: the params are a temporary)
   const std::string column = hotter.name + "_temperature_K";
   if (!run.pyrometers.has(column)) return "no reading";
   const auto t = run.pyrometers.numbers("time_s"), T = run.pyrometers.numbers(column);
